@@ -1,0 +1,236 @@
+"""Command line of the sizing model: ``python -m sizing table | fig204 | sweep``.
+
+Bad input never shows a traceback: one line on stderr naming the input, then exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import fields
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .compare import QUANTITY_UNITS, fig204_frame, table201, table201_comparison
+from .inputs import SizingInputError, SizingInputs
+from .sweep import sweep
+
+__all__ = ["main", "parse_range", "OPTION_OF_INPUT"]
+
+#: command-line option of each sizing input, with the unit shown in --help
+OPTION_OF_INPUT = {
+    "wingspan_m": ("--wingspan", "m"),
+    "aspect_ratio": ("--aspect-ratio", "-"),
+    "wing_loading_kg_m2": ("--wing-loading", "kg/m2"),
+    "lift_coefficient": ("--lift-coefficient", "-"),
+    "drag_coefficient": ("--drag-coefficient", "-, tether drag included"),
+    "climb_rate_ms": ("--climb-rate", "m/s"),
+    "propeller_efficiency": ("--propeller-efficiency", "-, in (0, 1]"),
+    "rail_length_m": ("--rail-length", "m"),
+    "target_height_m": ("--target-height", "m"),
+    "viscous_friction_kg_s": ("--viscous-friction", "kg/s"),
+    "battery_energy_density_Wh_kg": ("--battery-energy-density", "Wh/kg, an assumption"),
+    "motor_power_density_W_kg": ("--motor-power-density", "W/kg, an assumption"),
+    "wind_speed_ms": ("--wind-speed", "m/s, for the rated power P_m"),
+    "air_density_kg_m3": ("--air-density", "kg/m3"),
+    "gravity_ms2": ("--gravity", "m/s2"),
+}
+
+
+class CliError(Exception):
+    """A bad command line; its message is the one line shown to the user."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str):  # one line and exit 2 instead of usage + message
+        raise CliError(f"{self.prog}: {message}")
+
+
+def parse_range(text: str, name: str) -> np.ndarray:
+    """``VALUE`` or ``START:STOP:STEP`` (STOP included when it falls on the grid) -> values."""
+    parts = text.split(":")
+    try:
+        numbers = [float(p) for p in parts]
+    except ValueError:
+        raise CliError(f"{name}={text!r} is not allowed: must be a number VALUE or a range "
+                       "START:STOP:STEP") from None
+    if len(numbers) == 1:
+        values = np.array(numbers)
+    elif len(numbers) == 3:
+        start, stop, step = numbers
+        if not all(math.isfinite(v) for v in numbers):
+            raise CliError(f"{name}={text!r} is not allowed: range bounds must be finite")
+        if step <= 0:
+            raise CliError(f"{name}={text!r} is not allowed: STEP must be > 0")
+        if stop < start:
+            raise CliError(f"{name}={text!r} is not allowed: the range is reversed "
+                           "(STOP must be >= START)")
+        count = (stop - start) / step
+        if count > 4e6:
+            raise CliError(f"{name}={text!r} is not allowed: more than 4,000,000 values")
+        n = int(math.floor(count + 1e-9)) + 1
+        values = start + step * np.arange(n)
+    else:
+        raise CliError(f"{name}={text!r} is not allowed: must be VALUE or START:STOP:STEP")
+    return values
+
+
+def _build_parser() -> _Parser:
+    parser = _Parser(prog="python -m sizing", description="Take-off sizing, Eqs. (20.1)-(20.8).")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    form_help = ("printed form of Eq. (20.4): 'expanded' (default; Table 20.1 follows it) or "
+                 "'factored' (drag term v* F_D, half as large)")
+
+    table = sub.add_parser("table", help="Table 20.1: ours beside the chapter's printed values")
+    table.add_argument("--format", choices=["text", "csv", "json", "markdown"], default="text")
+    table.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                       default="expanded", help=form_help)
+
+    fig = sub.add_parser("fig204", help="Fig. 20.4: P_g and P_ob against wing loading")
+    fig.add_argument("--format", choices=["text", "csv", "json", "markdown"], default="text")
+    fig.add_argument("--plot", metavar="FILE.html", help="also write the figure as HTML")
+    fig.add_argument("--points", type=int, default=24, help="wing loadings per panel (2 to 25)")
+    fig.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                     default="expanded", help=form_help)
+
+    sw = sub.add_parser("sweep", help="the full grid of the given inputs",
+                        description="Every input takes VALUE or START:STOP:STEP (STOP included "
+                        "when it falls on the grid); the sweep is the full grid of all ranges.")
+    defaults = SizingInputs()
+    for f in fields(SizingInputs):
+        option, unit = OPTION_OF_INPUT[f.name]
+        sw.add_argument(option, dest=f.name, metavar="RANGE",
+                        help=f"[{unit}] default {getattr(defaults, f.name):g}")
+    sw.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                    default="expanded", help=form_help)
+    sw.add_argument("--format", choices=["csv", "json"], default="csv")
+    sw.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    return parser
+
+
+def _json_records(frame: pd.DataFrame) -> str:
+    return frame.to_json(orient="records", double_precision=15)
+
+
+def _markdown(frame: pd.DataFrame) -> str:
+    cols = [str(c) for c in frame.columns]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
+    for row in frame.itertuples(index=False):
+        lines.append("| " + " | ".join(_cell(v) for v in row) + " |")
+    return "\n".join(lines)
+
+
+def _cell(value) -> str:
+    if isinstance(value, float):
+        return "" if math.isnan(value) else f"{value:.4g}"
+    return str(value)
+
+
+def _text_table(frame: pd.DataFrame) -> str:
+    cells = [[str(c) for c in frame.columns]] + [[_cell(v) for v in row]
+                                                 for row in frame.itertuples(index=False)]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(cells[0]))]
+    return "\n".join("  ".join(c.rjust(w) if j else c.ljust(w) for j, (c, w) in
+                               enumerate(zip(r, widths, strict=True))) for r in cells)
+
+
+def _table_display(form: str) -> pd.DataFrame:
+    """Table 20.1 in the chapter's units: a row per quantity; ours, chapter, diff per aircraft."""
+    long = table201_comparison(form)
+    rows = []
+    for quantity, (label, unit, scale) in QUANTITY_UNITS.items():
+        row = {"quantity": f"{label} ({unit})"}
+        for aircraft, part in long[long["quantity"] == quantity].groupby("aircraft", sort=False):
+            r = part.iloc[0]
+            row[f"{aircraft} ours"] = f"{r['ours'] * scale:.3g}"
+            row[f"{aircraft} chapter"] = "" if r["chapter"] is None or pd.isna(r["chapter"]) \
+                else f"{r['chapter'] * scale:g}"
+            diff = r["relative_difference"]
+            row[f"{aircraft} diff"] = "" if diff is None or pd.isna(diff) else f"{diff:+.1%}"
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _cmd_table(args) -> str:
+    if args.format == "json":
+        ours = table201(args.ground_power_form)
+        long = table201_comparison(args.ground_power_form)
+        records = []
+        for rec in json.loads(_json_records(ours)):
+            part = long[long["aircraft"] == rec["aircraft"]]
+            rec["chapter"] = {q: c for q, c in zip(part["quantity"], part["chapter"], strict=True)
+                              if c is not None and not pd.isna(c)}
+            rec["relative_difference"] = {
+                q: d for q, d in zip(part["quantity"], part["relative_difference"], strict=True)
+                if d is not None and not pd.isna(d)}
+            records.append(rec)
+        return json.dumps(records, indent=2)
+    if args.format == "csv":
+        return table201_comparison(args.ground_power_form).to_csv(index=False)
+    display = _table_display(args.ground_power_form)
+    if args.format == "markdown":
+        return _markdown(display)
+    note = ("Table 20.1, Eqs. (20.1)-(20.8); E_batt = 150 Wh/kg and E_mot = 2.8 kW/kg are "
+            f"assumptions; Eq. (20.4) in its {args.ground_power_form} form.\n"
+            "The chapter rounds to whole units; its v* is computed with m alone.\n\n")
+    return note + _text_table(display)
+
+
+def _cmd_fig204(args) -> str:
+    if not 2 <= args.points <= 100_000:
+        raise CliError(f"--points={args.points} is not allowed: must be 2 to 100000")
+    frame = fig204_frame(args.points, args.ground_power_form)
+    if args.plot:
+        from .plots import fig204_figure
+
+        fig204_figure(frame).write_html(args.plot, include_plotlyjs="cdn")
+    cols = ["panel", "wingspan_m", "wing_loading_kg_m2", "mech_power_W", "ground_power_W",
+            "onboard_power_W", "ground_power_frac", "onboard_power_frac", "added_mass_kg",
+            "feasible"]
+    frame = frame[cols]
+    return {"csv": lambda: frame.to_csv(index=False), "json": lambda: _json_records(frame),
+            "markdown": lambda: _markdown(frame), "text": lambda: _text_table(frame)}[
+        args.format]()
+
+
+def _cmd_sweep(args) -> str:
+    axes = {}
+    for f in fields(SizingInputs):
+        text = getattr(args, f.name)
+        if text is not None:
+            axes[f.name] = parse_range(text, OPTION_OF_INPUT[f.name][0])
+    frame = sweep(None, args.ground_power_form, **axes)
+    text = frame.to_csv(index=False) if args.format == "csv" else _json_records(frame)
+    if args.output:
+        Path(args.output).write_text(text)
+        return ""
+    return text
+
+
+def main(argv: list[str] | None = None) -> int:
+    try:
+        args = _build_parser().parse_args(argv)
+        text = {"table": _cmd_table, "fig204": _cmd_fig204, "sweep": _cmd_sweep}[args.command](
+            args)
+    except CliError as err:
+        message = str(err)
+        prefix = "python -m sizing"
+        print(message if message.startswith(prefix) else f"{prefix}: {message}", file=sys.stderr)
+        return 2
+    except SizingInputError as err:
+        option = OPTION_OF_INPUT.get(err.name, (err.name,))[0]
+        value = f"{err.value:g}" if isinstance(err.value, float) else err.value
+        print(f"python -m sizing: {option}={value} is not allowed: must be "
+              f"{err.allowed}", file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"python -m sizing: cannot write {err.filename}: {err.strerror}", file=sys.stderr)
+        return 2
+    if text:
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    return 0
+
