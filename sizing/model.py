@@ -69,24 +69,44 @@ class SizingResult:
 OUTPUT_NAMES = tuple(f.name for f in fields(SizingResult))
 
 
-def _power_and_slope(M, area, disc_area, lift, drag, climb, eff, rho, g):
-    """P_ob(M) by Eqs. (20.3), (20.6), (20.7) in sequence, and its slope dP_ob/dM [W, W/kg]."""
-    v = eq.takeoff_speed(M, area, lift, rho, g)
-    thrust = eq.climb_thrust(M, v, lift, drag, climb, g)
-    power = eq.onboard_power(thrust, v, disc_area, eff, rho)
-    # chain rule: dv/dM = v / (2M), d(M/v)/dM = 1 / (2v)
-    d_thrust = g * (drag / lift + 0.5 * climb / v)
-    two_rho_ap = 2.0 * rho * disc_area
-    induced = np.sqrt(thrust / two_rho_ap + 0.25 * v * v)
-    d_v = 0.5 * v / M
-    d_induced = (d_thrust / two_rho_ap + 0.5 * v * d_v) / (2.0 * induced)
-    slope = (d_thrust * (induced + 0.5 * v) + thrust * (d_induced + 0.5 * d_v)) / eff
-    return power, slope
+class _Design:
+    """Per-design constants of Eqs. (20.3), (20.6), (20.7), precomputed once for Newton's method.
 
+    With q0 = g / (rho A C_L): v* = sqrt(2 q0 M), F_T = M (g C_D/C_L) + g v_c M / v*, and
+    P_ob = F_T / eta (sqrt(F_T / (2 rho A_prop) + v*^2 / 4) + v* / 2).
+    """
 
-def _subset(a, index):
-    """``a[index]`` for a per-design array; a scalar (shared by all designs) as it is."""
-    return a[index] if np.ndim(a) else a
+    def __init__(self, area, disc_area, lift, drag, climb, eff, rho, g):
+        self.q0 = g / (rho * area * lift)
+        self.glide_g = g * drag / lift
+        self.climb_g = g * climb
+        self.inv_2rho_ap = 1.0 / (2.0 * rho * disc_area)
+        self.inv_eff = 1.0 / eff
+
+    def subset(self, index) -> _Design:
+        new = object.__new__(_Design)
+        new.__dict__ = {k: v[index] if np.ndim(v) else v for k, v in self.__dict__.items()}
+        return new
+
+    def power(self, M):
+        """P_ob(M) [W]."""
+        v = np.sqrt(2.0 * self.q0 * M)
+        thrust = M * (self.glide_g + self.climb_g / v)
+        induced = np.sqrt(thrust * self.inv_2rho_ap + 0.25 * v * v)
+        return thrust * (induced + 0.5 * v) * self.inv_eff
+
+    def power_and_slope(self, M):
+        """P_ob(M) and dP_ob/dM [W, W/kg]; dv/dM = v / (2M), v dv/dM = q0, d(M/v)/dM = 1/(2v)."""
+        v = np.sqrt(2.0 * self.q0 * M)
+        inv_v = 1.0 / v
+        thrust = M * (self.glide_g + self.climb_g * inv_v)
+        d_thrust = self.glide_g + 0.5 * self.climb_g * inv_v
+        induced = np.sqrt(thrust * self.inv_2rho_ap + 0.25 * v * v)
+        d_induced = (d_thrust * self.inv_2rho_ap + 0.5 * self.q0) / (2.0 * induced)
+        power = thrust * (induced + 0.5 * v) * self.inv_eff
+        slope = (d_thrust * (induced + 0.5 * v) + thrust * (d_induced + 0.25 * v / M)) \
+            * self.inv_eff
+        return power, slope
 
 
 def solve_added_mass(mass, k, area, disc_area, lift, drag, climb, eff, rho, g,
@@ -95,28 +115,28 @@ def solve_added_mass(mass, k, area, disc_area, lift, drag, climb, eff, rho, g,
 
     ``mass`` is a 1-D array of designs; every other argument is either an array of the same
     length or a scalar shared by all designs.  Returns ``(dm, feasible)``; dm is NaN where no
-    fixed point exists.  Converged designs satisfy |dm - k P_ob(m + dm)| <= rtol * dm.
+    fixed point exists.  Converged designs satisfy |dm - k P_ob(m + dm)| <= rtol * dm, checked
+    at the dm returned.
     """
-    args = (area, disc_area, lift, drag, climb, eff, rho, g)
-    power, _ = _power_and_slope(mass, *args)
-    dm = np.broadcast_to(k * power, mass.shape).copy()  # the single pass: left of the root
+    design = _Design(area, disc_area, lift, drag, climb, eff, rho, g)
+    dm = np.broadcast_to(k * design.power(mass), mass.shape).copy()  # single pass: left of root
     feasible = np.zeros(dm.shape, dtype=bool)
     active = np.flatnonzero(np.isfinite(dm))
     for _ in range(max_iter):
         if active.size == 0:
             break
-        whole = active.size == dm.size  # skip the gather while every design is still running
-        sub = args if whole else [_subset(a, active) for a in args]
+        whole = active.size == dm.size  # skip the gathers while every design is still running
+        sub = design if whole else design.subset(active)
         d = dm if whole else dm[active]
-        ka = k if whole else _subset(k, active)
+        ka = k if whole else (k[active] if np.ndim(k) else k)
         M = (mass if whole else mass[active]) + d
-        power, slope = _power_and_slope(M, *sub)
+        power, slope = sub.power_and_slope(M)
         resid = ka * power - d
         slope = ka * slope - 1.0
         done = np.abs(resid) <= rtol * np.maximum(d, np.finfo(float).tiny)
-        runaway = ~done & ((slope >= 0.0) | ~np.isfinite(resid) | (M > 1e6 * (M - d)))
-        # one more Newton step even on converged designs: quadratic convergence makes it free
-        step = np.where(runaway, 0.0, -resid / np.where(slope < 0.0, slope, -1.0))
+        # convex residual, positive and not falling: no fixed point ahead
+        runaway = ~done & ((slope >= 0.0) | ~np.isfinite(resid) | (d > 1e6 * (M - d)))
+        step = np.where(done | runaway, 0.0, -resid / np.where(slope < 0.0, slope, -1.0))
         if whole:
             dm += step
             feasible |= done
