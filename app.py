@@ -1,0 +1,99 @@
+"""The web app: a multi-page Dash dashboard for the linear take-off and landing of AWE aircraft.
+
+    python app.py                      # serves at $HOST:$PORT (default 127.0.0.1:8050)
+    gunicorn app:server                # the Flask server, built on first access
+
+The Bootstrap theme (Bootswatch Flatly 5.3.8, MIT) is served from ``assets/`` rather than a
+CDN, so the app works offline. Building the app does no physics: the pages' layouts are cheap
+and every figure is computed in a callback. ``create_app(job_backend=...)`` is where the job
+backend and its HTTP API get mounted.
+"""
+
+from __future__ import annotations
+
+import os
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import Dash, dcc, html
+
+__all__ = ["create_app", "mount_job_backend", "main", "JOB_STORE_ID"]
+
+#: app-level store of the ids of the background jobs this browser tab started (the job state
+#: itself lives in the job store; the page keeps only ids, so reloads find their jobs again)
+JOB_STORE_ID = "job-ids"
+BRAND = "AWE linear take-off & landing"
+
+
+def _navbar():
+    pages = sorted(dash.page_registry.values(), key=lambda p: p.get("order", 99))
+    return dbc.Navbar(dbc.Container([
+        dbc.NavbarBrand(BRAND, href="/"),
+        dbc.Nav([dbc.NavItem(dbc.NavLink(p["name"], href=p["relative_path"], active="exact",
+                                         id=f"nav-{p['module'].split('.')[-1]}"))
+                 for p in pages], navbar=True),
+    ], fluid=True), color="primary", dark=True, class_name="mb-0")
+
+
+def mount_job_backend(app: Dash, job_backend) -> None:
+    """Hook for the job layer: attach the backend and its HTTP API to ``app``.
+
+    The pages find the backend at ``app.server.extensions["job_backend"]``. The job HTTP API
+    blueprint (``jobs/``) is to be registered here too, e.g.
+    ``app.server.register_blueprint(jobs.http.blueprint(job_backend), url_prefix="/api")``.
+    """
+    app.server.extensions["job_backend"] = job_backend
+
+
+def create_app(job_backend=None) -> Dash:
+    """Build the Dash app (pages from ``pages/``); mount ``job_backend`` when one is given.
+
+    Each call builds a fresh app. Dash collects ``dash.callback`` registrations in a global list
+    that the first app served takes over; the page modules are executed again for each new app,
+    so the list is emptied first and every app gets exactly one copy of each page callback.
+    """
+    from dash import _callback  # the global registry of dash.callback, see the docstring
+
+    _callback.GLOBAL_CALLBACK_LIST.clear()
+    _callback.GLOBAL_CALLBACK_MAP.clear()
+    app = Dash(
+        __name__, use_pages=True, pages_folder="pages",
+        title="AWE linear take-off & landing",
+        update_title=None,
+    )
+    app.layout = html.Div([
+        _navbar(),
+        dcc.Store(id=JOB_STORE_ID, storage_type="session", data=[]),
+        html.Main(dash.page_container, id="page"),
+        html.Footer(
+            "Equations and reference values: Fagiano, Nguyen Van, Schnez, 'Linear Take-Off and "
+            "Landing of a Rigid Aircraft for Airborne Wind Energy Extraction', Airborne Wind "
+            "Energy (Springer, 2018), ch. 20.", className="footer small text-muted"),
+    ])
+    if job_backend is not None:
+        mount_job_backend(app, job_backend)
+    return app
+
+
+_APP: Dash | None = None
+
+
+def __getattr__(name: str):
+    """``app.app`` and ``app.server`` (for gunicorn ``app:server``), built on first access."""
+    global _APP
+    if name in ("app", "server"):
+        if _APP is None:
+            _APP = create_app()
+        return _APP if name == "app" else _APP.server
+    raise AttributeError(f"module 'app' has no attribute {name!r}")
+
+
+def main() -> None:
+    """Serve at HOST:PORT from the environment (127.0.0.1:8050); debug only if DASH_DEBUG=1."""
+    host = os.environ.get("HOST", "127.0.0.1")
+    port = int(os.environ.get("PORT", "8050"))
+    create_app().run(host=host, port=port, debug=os.environ.get("DASH_DEBUG") == "1")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,291 @@
+"""Figures and table data of the web app: pure functions, results in, plotly figures out.
+
+No Dash and no I/O here. Inputs are the sizing package's result types: ``sizing.sweep`` frames
+(one row a design, SI units in the column names), ``sizing.compare.table201_comparison()`` and
+``sizing.compare.fig204_frame``-shaped frames. Every axis and colour bar carries its unit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import plotly.graph_objects as go
+import plotly.io as pio
+
+from sizing.plots import fig204_figure
+
+# The app's figures use plotly_white. Made the process-wide default once, here: a new figure
+# then starts from the already validated template, whereas ``template="plotly_white"`` in
+# ``update_layout`` re-validates it on every figure (about 12 ms each, a tenth of the budget
+# of a design-space callback).
+pio.templates.default = "plotly_white"
+
+__all__ = [
+    "MAP_QUANTITIES", "AXIS_VARIABLES", "HOVER_OUTPUTS", "design_space_figure",
+    "fig204_lines", "table201_rows", "table201_figure", "ground_power_breakdown_figure",
+    "empty_figure", "INFEASIBLE_TEXT",
+]
+
+#: quantities a design-space map can show: column -> (label, unit shown, scale from SI)
+MAP_QUANTITIES: dict[str, tuple[str, str, float]] = {
+    "ground_power_W": ("Peak ground power P_g, Eq. (20.4)", "kW", 1e-3),
+    "onboard_power_W": ("Peak on-board power P_ob, Eq. (20.7)", "kW", 1e-3),
+    "added_mass_kg": ("Added on-board mass dm, Eq. (20.8)", "kg", 1.0),
+    "ground_area_m2": ("Ground area A_g, Eq. (20.5)", "m²", 1.0),
+    "takeoff_speed_ms": ("Take-off speed v* (with m + dm), Eq. (20.3)", "m/s", 1.0),
+    "ground_power_frac": ("Ground power as a fraction of the rated power, P_g / P_m", "%",
+                          100.0),
+    "onboard_power_frac": ("On-board power as a fraction of the rated power, P_ob / P_m", "%",
+                           100.0),
+    "added_mass_frac": ("Added mass as a fraction of the aircraft mass, dm / m", "%", 100.0),
+}
+
+#: the inputs a design-space map can put on an axis: column -> (label, unit)
+AXIS_VARIABLES: dict[str, tuple[str, str]] = {
+    "wing_loading_kg_m2": ("wing loading w_l", "kg/m²"),
+    "wingspan_m": ("wingspan d", "m"),
+    "rail_length_m": ("ground travel L", "m"),
+}
+
+#: every output shown when hovering a design: column -> (label, unit, scale, format)
+HOVER_OUTPUTS: dict[str, tuple[str, str, float, str]] = {
+    "wing_area_m2": ("wing area A", "m²", 1.0, ".3g"),
+    "chord_m": ("chord c", "m", 1.0, ".3g"),
+    "mass_kg": ("mass m", "kg", 1.0, ".4g"),
+    "added_mass_kg": ("added mass dm", "kg", 1.0, ".3g"),
+    "total_mass_kg": ("m + dm", "kg", 1.0, ".4g"),
+    "takeoff_speed_ms": ("v* (m + dm)", "m/s", 1.0, ".3g"),
+    "takeoff_speed_no_dm_ms": ("v* (m alone)", "m/s", 1.0, ".3g"),
+    "mech_power_W": ("rated power P_m", "kW", 1e-3, ".4g"),
+    "ground_power_W": ("ground power P_g", "kW", 1e-3, ".3g"),
+    "ground_power_frac": ("P_g / P_m", "%", 100.0, ".3g"),
+    "onboard_power_W": ("on-board power P_ob", "kW", 1e-3, ".3g"),
+    "onboard_power_frac": ("P_ob / P_m", "%", 100.0, ".3g"),
+    "thrust_N": ("climb thrust F_T", "N", 1.0, ".3g"),
+    "ground_area_m2": ("ground area A_g", "m²", 1.0, ".4g"),
+    "added_mass_frac": ("dm / m", "%", 100.0, ".3g"),
+}
+
+INFEASIBLE_TEXT = "infeasible: no added mass dm satisfies Eq. (20.8)"
+_INFEASIBLE_COLOUR = "rgb(150, 150, 150)"
+
+
+def _column(frame: pd.DataFrame, name: str) -> np.ndarray:
+    if name == "added_mass_frac":
+        return frame["added_mass_kg"].to_numpy() / frame["mass_kg"].to_numpy()
+    return frame[name].to_numpy(dtype=float)
+
+
+def empty_figure(message: str) -> go.Figure:
+    """A blank figure carrying one message (used before the first valid input)."""
+    fig = go.Figure()
+    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
+                       yref="paper", font=dict(size=14))
+    fig.update_layout(xaxis_visible=False, yaxis_visible=False,
+                      height=300)
+    return fig
+
+
+def _grid(frame: pd.DataFrame, x: str, y: str):
+    """The frame's rows as a (ny, nx) grid, y varying slowest; raises ValueError otherwise."""
+    xs = np.unique(frame[x].to_numpy())
+    ys = np.unique(frame[y].to_numpy())
+    if xs.size * ys.size != len(frame):
+        raise ValueError(f"the frame is not a full grid of {x} x {y}: {len(frame)} rows, "
+                         f"{xs.size} x {ys.size} values")
+    order = np.lexsort((frame[x].to_numpy(), frame[y].to_numpy()))
+    return xs, ys, order
+
+
+def _log_ticks(lo: float, hi: float) -> list[float]:
+    """1-2-5 ticks covering [lo, hi] (both > 0), at most about a dozen."""
+    ticks = []
+    for e in range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1):
+        ticks += [m * 10.0**e for m in (1, 2, 5)]
+    inside = [t for t in ticks if lo <= t <= hi]
+    if len(inside) > 12:
+        inside = [t for t in inside if f"{t:g}"[0] == "1"]
+    return inside or [lo, hi]
+
+
+def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
+                        kind: str = "heatmap", title: str | None = None,
+                        log_colour: bool = False) -> go.Figure:
+    """A map of ``quantity`` over the grid ``x`` x ``y`` of a ``sizing.sweep`` frame.
+
+    Infeasible designs (``feasible`` False) are masked in grey, labelled on the map and in the
+    legend; hovering any design shows every output of ``HOVER_OUTPUTS`` with its unit.
+    ``kind`` is "heatmap" or "contour"; ``log_colour`` spaces the colours logarithmically (the
+    colour bar is labelled in the quantity's unit).
+    """
+    if quantity not in MAP_QUANTITIES:
+        raise ValueError(f"quantity={quantity!r} is not allowed: must be one of "
+                         + ", ".join(MAP_QUANTITIES))
+    if kind not in ("heatmap", "contour"):
+        raise ValueError(f"kind={kind!r} is not allowed: must be 'heatmap' or 'contour'")
+    xs, ys, order = _grid(frame, x, y)
+    shape = (ys.size, xs.size)
+    label, unit, scale = MAP_QUANTITIES[quantity]
+    feasible = frame["feasible"].to_numpy()[order].reshape(shape).astype(bool)
+    z = (_column(frame, quantity)[order] * scale).reshape(shape)
+    z = np.where(feasible, z, np.nan)
+    colorbar = dict(title=dict(text=f"{label.split(',')[0]}<br>({unit})", side="right"))
+    positive = z[np.isfinite(z) & (z > 0)]
+    if log_colour and positive.size:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            z = np.where(z > 0, np.log10(z), np.nan)
+        ticks = _log_ticks(float(positive.min()), float(positive.max()))
+        colorbar = dict(title=dict(text=f"{label.split(',')[0]}<br>({unit}, log scale)",
+                                   side="right"),
+                        tickvals=np.log10(ticks).tolist(), ticktext=[f"{t:g}" for t in ticks])
+    hover_cols = list(HOVER_OUTPUTS)
+    custom = np.stack([_column(frame, c)[order].reshape(shape) * HOVER_OUTPUTS[c][2]
+                       for c in hover_cols], axis=-1).astype(np.float32)
+    (xl, xu), (yl, yu) = AXIS_VARIABLES[x], AXIS_VARIABLES[y]
+    lines = [f"{xl} = %{{x:.4g}} {xu}", f"{yl} = %{{y:.4g}} {yu}", "<b>feasible design</b>"]
+    lines += [f"{HOVER_OUTPUTS[c][0]} = %{{customdata[{i}]:{HOVER_OUTPUTS[c][3]}}} "
+              f"{HOVER_OUTPUTS[c][1]}" for i, c in enumerate(hover_cols)]
+    common = dict(
+        x=xs, y=ys, z=z, customdata=custom, colorscale="Viridis", colorbar=colorbar,
+        hovertemplate="<br>".join(lines) + "<extra></extra>", name=label,
+    )
+    if kind == "heatmap":
+        fig = go.Figure(go.Heatmap(**common, hoverongaps=False))
+    else:
+        # contour labels would show log10 values on a log colour scale: the bar says it all
+        fig = go.Figure(go.Contour(**common, connectgaps=False, ncontours=15,
+                                   contours=dict(showlabels=not log_colour,
+                                                 labelfont=dict(size=11, color="white"))))
+    n_bad = int((~feasible).sum())
+    if n_bad:
+        mask = np.where(feasible, np.nan, 1.0)
+        fig.add_trace(go.Heatmap(
+            x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
+            showscale=False, hoverongaps=False, name="infeasible",
+            hovertemplate=f"{xl} = %{{x:.4g}} {xu}<br>{yl} = %{{y:.4g}} {yu}<br>"
+            f"<b>{INFEASIBLE_TEXT}</b><br>(each added kilogram needs more than a kilogram of "
+            "batteries and motors)<extra></extra>",
+        ))
+        # legend entry for the mask, and a label at the middle of the infeasible cells
+        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="infeasible region",
+                                 marker=dict(symbol="square", size=14,
+                                             color=_INFEASIBLE_COLOUR)))
+        iy, ix = np.nonzero(~feasible)
+        cx, cy = xs[int(np.median(ix))], ys[int(np.median(iy))]
+        fig.add_annotation(x=cx, y=cy, text="infeasible<br>(no fixed point of Eq. 20.8)",
+                           showarrow=False, bgcolor="rgba(255,255,255,0.85)",
+                           bordercolor=_INFEASIBLE_COLOUR, font=dict(size=12))
+    share = 100.0 * n_bad / feasible.size
+    subtitle = (f"{feasible.size:,} designs, {share:.1f} % infeasible" if n_bad
+                else f"{feasible.size:,} designs, all feasible")
+    fig.update_layout(
+        title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
+        margin=dict(l=70, r=20, t=80, b=60),
+        legend=dict(orientation="h", x=0, y=-0.18), height=560,
+    )
+    fig.update_xaxes(title_text=f"{xl} ({xu})")
+    fig.update_yaxes(title_text=f"{yl} ({yu})")
+    return fig
+
+
+def fig204_lines(frame: pd.DataFrame, as_fraction: bool = False) -> go.Figure:
+    """Fig. 20.4 for any wingspans: P_g (solid) and P_ob (dashed) against wing loading.
+
+    ``frame`` has a ``panel`` column (one panel per wingspan), as ``sizing.compare.fig204_frame``;
+    stretches of infeasible wing loadings are named in a note under the panel.
+    """
+    fig = fig204_figure(frame, as_fraction)
+    panels = list(dict.fromkeys(frame["panel"]))
+    for col, panel in enumerate(panels, start=1):
+        part = frame[frame["panel"] == panel]
+        bad = part.loc[~part["feasible"].astype(bool), "wing_loading_kg_m2"]
+        if len(bad):
+            xref = "x domain" if col == 1 else f"x{col} domain"
+            yref = "y domain" if col == 1 else f"y{col} domain"
+            fig.add_annotation(
+                x=0.02, y=0.98, xref=xref, yref=yref, xanchor="left", yanchor="top",
+                showarrow=False, bgcolor="rgba(255,255,255,0.85)",
+                text=f"infeasible for w_l ≥ {bad.min():.3g} kg/m²<br>(no fixed point of "
+                "Eq. 20.8)" if bad.max() >= part["wing_loading_kg_m2"].max()
+                else f"infeasible for w_l in {bad.min():.3g}-{bad.max():.3g} kg/m²")
+    fig.update_layout(height=420, margin=dict(l=70, r=20, t=90, b=40))
+    return fig
+
+
+def _fmt(value: float | None, scale: float) -> str:
+    """Three significant digits, never in exponent notation (1200, not 1.2e+03)."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    v = value * scale
+    return f"{v:.0f}" if abs(v) >= 1000 else f"{v:.3g}"
+
+
+def _unit(unit: str) -> str:
+    return unit.replace("m2", "m²")
+
+
+def table201_rows(comparison: pd.DataFrame, units: dict) -> list[dict]:
+    """Table 20.1 for display: one row per quantity; ours, the chapter's and the difference.
+
+    ``comparison`` is ``sizing.compare.table201_comparison()``; ``units`` is
+    ``sizing.compare.QUANTITY_UNITS`` (quantity -> (label, unit, scale)).
+    """
+    rows = []
+    for quantity, (label, unit, scale) in units.items():
+        row = {"quantity": f"{label} ({_unit(unit)})"}
+        part = comparison[comparison["quantity"] == quantity]
+        for r in part.itertuples(index=False):
+            chapter = None if r.chapter is None or pd.isna(r.chapter) else float(r.chapter)
+            row[f"{r.aircraft}|ours"] = _fmt(float(r.ours), scale)
+            row[f"{r.aircraft}|chapter"] = "–" if chapter is None else _fmt(chapter, scale)
+            diff = r.relative_difference
+            row[f"{r.aircraft}|diff"] = "" if diff is None or pd.isna(diff) else f"{diff:+.1%}"
+        rows.append(row)
+    return rows
+
+
+def table201_figure(comparison: pd.DataFrame, units: dict) -> go.Figure:
+    """Relative difference of our Table 20.1 values from the chapter's, per quantity.
+
+    The grey band is the chapter's rounding to whole units (half a unit of the printed value):
+    a bar inside it is a rounding difference, not a disagreement.
+    """
+    fig = go.Figure()
+    known = comparison.dropna(subset=["chapter"])
+    labels = {q: f"{lab} ({_unit(u)})" for q, (lab, u, _) in units.items()}
+    for aircraft, part in known.groupby("aircraft", sort=False):
+        scale = part["quantity"].map(lambda q: units[q][2])
+        fig.add_trace(go.Bar(
+            y=part["quantity"].map(labels), x=100 * part["relative_difference"].astype(float),
+            orientation="h", name=aircraft,
+            customdata=np.stack([part["ours"] * scale, part["chapter"].astype(float) * scale],
+                                axis=-1),
+            hovertemplate="%{y}<br>ours %{customdata[0]:.3g}, chapter %{customdata[1]:g}"
+            "<br>difference %{x:+.1f} %<extra>" + aircraft + "</extra>",
+        ))
+    fig.update_layout(
+        barmode="group", height=420,
+        title="Our values against the chapter's printed Table 20.1",
+        xaxis_title="(ours − chapter) / chapter (%)", yaxis=dict(autorange="reversed"),
+        margin=dict(l=220, r=20, t=60, b=50), legend=dict(orientation="h", y=-0.15),
+    )
+    fig.add_vline(x=0, line_color="black", line_width=1)
+    return fig
+
+
+def ground_power_breakdown_figure(parts_W: dict[str, float], form: str) -> go.Figure:
+    """The three terms of Eq. (20.4) for one design: inertia, drag, viscous friction (kW)."""
+    names = list(parts_W)
+    values = [parts_W[n] / 1e3 for n in names]
+    fig = go.Figure(go.Bar(x=values, y=names, orientation="h", marker_color="#1f5fa8",
+                           text=[f"{v:.3g} kW" for v in values], textposition="auto",
+                           hovertemplate="%{y}: %{x:.4g} kW<extra></extra>"))
+    fig.update_layout(
+        height=220, margin=dict(l=200, r=20, t=50, b=45),
+        title=dict(text=f"Terms of the peak ground power P_g, Eq. (20.4), {form} form",
+                   font=dict(size=13)),
+        xaxis_title="power (kW)", yaxis=dict(autorange="reversed"),
+    )
+    return fig

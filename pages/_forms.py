@@ -1,0 +1,234 @@
+"""Input fields of the sizing pages: labels, symbols, units, equations, presets, parsing, URLs.
+
+No Dash here except the small component builders at the end; the parsing and URL functions are
+plain Python so that tests and benchmarks call them without a browser or a running app.
+A field's value travels as the text the user typed (or the link carried); ``parse_field`` turns
+it into a float or a message naming the input, the text and the allowed range.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+from urllib.parse import urlencode
+
+import dash_bootstrap_components as dbc
+from dash import html
+
+from sizing import SizingInputError, SizingInputs
+from sizing.reference import TABLE_20_1_INPUTS
+
+__all__ = [
+    "FieldSpec", "FIELDS", "FIELD_GROUPS", "PRESETS", "PRESET_NOTES", "DEFAULTS",
+    "format_value", "parse_number", "parse_field", "preset_texts", "parse_query_fields",
+    "encode_query", "field_row", "field_group_cards",
+]
+
+
+@dataclass(frozen=True)
+class FieldSpec:
+    """One sizing input as the interface shows it."""
+
+    name: str      # SizingInputs field name
+    label: str     # words
+    symbol: str    # the chapter's symbol
+    unit: str      # unit shown beside the input ("–" for dimensionless)
+    equations: str  # where it enters, e.g. "Eqs. (20.1), (20.3)"
+    note: str = ""  # extra tooltip text
+
+
+FIELDS: dict[str, FieldSpec] = {f.name: f for f in (
+    FieldSpec("wingspan_m", "Wingspan", "d", "m", "A = d²/AR and c = d/AR; Eqs. (20.1)-(20.5)"),
+    FieldSpec("aspect_ratio", "Aspect ratio", "AR", "–", "A = d²/AR, c = d/AR"),
+    FieldSpec("wing_loading_kg_m2", "Wing loading", "w_l", "kg/m²", "m = w_l A, Eq. (20.2)",
+              "aircraft without take-off equipment"),
+    FieldSpec("lift_coefficient", "Lift coefficient", "C_L", "–", "Eqs. (20.1), (20.3), (20.6)"),
+    FieldSpec("drag_coefficient", "Equivalent drag coefficient", "C_D,eq", "–",
+              "Eqs. (20.1), (20.4), (20.6)", "tether drag included"),
+    FieldSpec("rail_length_m", "Ground travel to take-off speed", "L", "m",
+              "Eqs. (20.4), (20.5)", "length of the rails used to accelerate"),
+    FieldSpec("viscous_friction_kg_s", "Viscous friction of the linear motion system", "c_v",
+              "kg/s", "F_v = c_v v*, Eq. (20.4)"),
+    FieldSpec("climb_rate_ms", "Climb rate", "v_c", "m/s", "Eqs. (20.6), (20.8)"),
+    FieldSpec("target_height_m", "Target height of the powered climb", "h", "m", "Eq. (20.8)",
+              "the batteries power a climb of duration h / v_c"),
+    FieldSpec("propeller_efficiency", "Propeller efficiency", "η", "–", "Eq. (20.7)",
+              "in (0, 1]"),
+    FieldSpec("battery_energy_density_Wh_kg", "Battery energy density (assumption)", "E_batt",
+              "Wh/kg", "Eq. (20.8)",
+              "not printed in the chapter; 150 Wh/kg (a lithium-polymer pack) reproduces "
+              "Table 20.1; inf = weightless batteries"),
+    FieldSpec("motor_power_density_W_kg", "Motor power density (assumption)", "E_mot", "W/kg",
+              "Eq. (20.8)", "not printed in the chapter; 2800 W/kg reproduces Table 20.1; "
+              "inf = weightless motors"),
+    FieldSpec("wind_speed_ms", "Wind speed for the rated power", "v_w", "m/s", "Eq. (20.1)"),
+    FieldSpec("air_density_kg_m3", "Air density", "ρ", "kg/m³",
+              "Eqs. (20.1), (20.3), (20.4), (20.7)"),
+    FieldSpec("gravity_ms2", "Gravitational acceleration", "g", "m/s²",
+              "Eqs. (20.3), (20.4), (20.6)"),
+)}
+assert set(FIELDS) == {f.name for f in fields(SizingInputs)}, "a sizing input has no field"
+
+FIELD_GROUPS: dict[str, tuple[str, ...]] = {
+    "Wing": ("wingspan_m", "aspect_ratio", "wing_loading_kg_m2", "lift_coefficient",
+             "drag_coefficient"),
+    "Linear motion system": ("rail_length_m", "viscous_friction_kg_s"),
+    "Climb": ("climb_rate_ms", "target_height_m", "propeller_efficiency"),
+    "Take-off equipment (assumed densities)": ("battery_energy_density_Wh_kg",
+                                               "motor_power_density_W_kg"),
+    "Environment": ("wind_speed_ms", "air_density_kg_m3", "gravity_ms2"),
+}
+
+DEFAULTS = SizingInputs()
+
+_SHARED = TABLE_20_1_INPUTS["Aircraft 2"]
+#: sizing-input presets: the three aircraft of Table 20.1 and the two of Table 20.2
+PRESETS: dict[str, tuple[str, SizingInputs]] = {
+    "table201-1": ("Table 20.1, aircraft 1 (d = 5 m)", TABLE_20_1_INPUTS["Aircraft 1"]),
+    "table201-2": ("Table 20.1, aircraft 2 (d = 10 m)", TABLE_20_1_INPUTS["Aircraft 2"]),
+    "table201-3": ("Table 20.1, aircraft 3 (d = 20 m)", TABLE_20_1_INPUTS["Aircraft 3"]),
+    # Table 20.2: span 1.68 m, AR 8.9, rails viscous friction 0.6 kg/s; the rest as Table 20.1
+    "table202-light": ("Table 20.2, light aircraft (3.8 kg/m²)", replace(
+        _SHARED, wingspan_m=1.68, aspect_ratio=8.9, wing_loading_kg_m2=3.8,
+        viscous_friction_kg_s=0.6)),
+    "table202-heavy": ("Table 20.2, heavy aircraft (8 kg/m²)", replace(
+        _SHARED, wingspan_m=1.68, aspect_ratio=8.9, wing_loading_kg_m2=8.0,
+        viscous_friction_kg_s=0.6)),
+}
+PRESET_NOTES = {
+    "table202-light": "Table 20.2 gives the span (1.68 m), aspect ratio (8.9), wing loading and "
+    "the rails' viscous friction (0.6 kg/s); every other input is the shared value of Table "
+    "20.1 (C_L = 1, C_D,eq = 0.1, L = 12 m, h = 100 m, ...). The simulated aircraft lifts off "
+    "after about 3 m of rail at C_L ≈ 0.77 (SPEC Sect. 5): set L and C_L to compare.",
+}
+PRESET_NOTES["table202-heavy"] = PRESET_NOTES["table202-light"]
+
+
+def format_value(value: float) -> str:
+    """The text a field shows for a number: short, exact enough to round-trip (``%.10g``)."""
+    if math.isinf(value):
+        return "inf"
+    return f"{value:.10g}"
+
+
+def preset_texts(preset: str) -> dict[str, str]:
+    """Field name -> text for one preset."""
+    inputs = PRESETS[preset][1]
+    return {name: format_value(float(getattr(inputs, name))) for name in FIELDS}
+
+
+DEFAULT_TEXTS = {name: format_value(float(getattr(DEFAULTS, name))) for name in FIELDS}
+
+
+def parse_number(text: object) -> float:
+    """A float from what a field holds; raises ValueError with a short reason."""
+    if text is None or (isinstance(text, str) and not text.strip()):
+        raise ValueError("is empty")
+    if isinstance(text, bool):
+        raise ValueError("is not a number")
+    if isinstance(text, int | float):
+        return float(text)
+    s = str(text).strip()
+    if "," in s and "." not in s:
+        raise ValueError("is not a number (use a dot as the decimal separator)")
+    try:
+        return float(s)
+    except ValueError:
+        raise ValueError("is not a number") from None
+
+
+def parse_field(name: str, text: object) -> tuple[float | None, str | None]:
+    """``(value, None)`` for a valid input, ``(None, message)`` otherwise.
+
+    The message names the input by its symbol, repeats what was given and states the range
+    the sizing model allows (``sizing.SizingInputError.allowed``).
+    """
+    spec = FIELDS[name]
+    shown = "" if text is None else str(text).strip()
+    try:
+        value = parse_number(text)
+    except ValueError as err:
+        return None, f"{spec.symbol} {err}" + ("" if not shown else f": {shown!r}")
+    try:
+        SizingInputs(**{name: value})
+    except SizingInputError as err:
+        return None, f"{spec.symbol} = {shown} is not allowed: must be {err.allowed}"
+    return value, None
+
+
+def inputs_from_values(values: dict[str, float], base: SizingInputs = DEFAULTS) -> SizingInputs:
+    """A ``SizingInputs`` from parsed field values (the others from ``base``)."""
+    return replace(base, **values)
+
+
+def parse_query_fields(query: dict[str, str]) -> tuple[dict[str, str], list[str]]:
+    """Field texts from a link's query (``preset`` first, then field names); unknown keys.
+
+    Returns ``(texts, notes)``: the text of every field (defaults where the link says nothing;
+    a bad value is kept as given, so the page shows it marked beside its input) and notes about
+    parts of the link that were ignored.
+    """
+    notes = []
+    texts = dict(DEFAULT_TEXTS)
+    preset = query.get("preset")
+    if preset:
+        if preset in PRESETS:
+            texts = preset_texts(preset)
+        else:
+            notes.append(f"preset={preset!r} in the link is not a known preset (known: "
+                         + ", ".join(PRESETS) + "); the defaults are used")
+    for name in FIELDS:
+        if name in query:
+            texts[name] = str(query[name])
+    return texts, notes
+
+
+def encode_query(params: dict[str, object]) -> str:
+    """``?a=1&b=2`` from the parameters that are set (empty string when none)."""
+    items = {k: v for k, v in params.items() if v is not None and v != ""}
+    return "?" + urlencode(items) if items else ""
+
+
+def field_query(texts: dict[str, str], base_texts: dict[str, str] | None = None) -> dict:
+    """The fields whose text differs from ``base_texts`` (the defaults), for the link."""
+    base_texts = base_texts or DEFAULT_TEXTS
+    return {name: str(texts.get(name, "")).strip() for name in FIELDS
+            if str(texts.get(name, "")).strip() != base_texts[name]}
+
+
+# ----------------------------------------------------------------------------- components
+
+
+def field_row(prefix: str, name: str, text: str):
+    """Label (with tooltip naming the symbol and equations), text input, unit, feedback."""
+    spec = FIELDS[name]
+    label_id = f"{prefix}-label-{name}"
+    tip = f"{spec.symbol}: {spec.label.lower()} [{spec.unit}]. Enters {spec.equations}."
+    if spec.note:
+        tip += f" {spec.note[0].upper()}{spec.note[1:]}."
+    return dbc.Row([
+        dbc.Label([spec.label, " ", html.Span(spec.symbol, className="symbol")],
+                  id=label_id, html_for=f"{prefix}-{name}", width=6,
+                  class_name="field-label"),
+        dbc.Col([
+            dbc.InputGroup([
+                dbc.Input(id=f"{prefix}-{name}", value=text, type="text", inputmode="decimal",
+                          debounce=0.4, size="sm", autocomplete="off"),
+                dbc.InputGroupText(spec.unit, class_name="unit"),
+                dbc.FormFeedback(id=f"{prefix}-{name}-feedback", type="invalid"),
+            ], size="sm", class_name="has-validation"),
+        ], width=6),
+        dbc.Tooltip(tip, target=label_id, placement="left"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def field_group_cards(prefix: str, texts: dict[str, str], groups=None):
+    """One small card per group of ``FIELD_GROUPS`` (or the given groups)."""
+    groups = groups or FIELD_GROUPS
+    return [
+        dbc.Card([
+            dbc.CardHeader(title, class_name="py-1 small fw-semibold"),
+            dbc.CardBody([field_row(prefix, n, texts[n]) for n in names], class_name="py-2"),
+        ], class_name="mb-2")
+        for title, names in groups.items()
+    ]

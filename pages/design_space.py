@@ -1,0 +1,297 @@
+"""Design space page: maps over wing loading, wingspan and rail length; Fig. 20.4; CSV."""
+
+from __future__ import annotations
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
+
+import figures
+
+from ._design_space_core import (
+    AXES_LABELS,
+    CHOICES,
+    CONTROL_DEFAULTS,
+    GRID_LIMITS,
+    MAX_SPANS,
+    design_space_frame,
+    design_space_view,
+    lines_figure,
+    parse_controls,
+    parse_query,
+)
+from ._forms import FIELDS, PRESETS, field_group_cards, preset_texts
+
+dash.register_page(__name__, path="/design-space", name="Design space", order=2,
+                   title="Design space · AWE take-off",
+                   description="Take-off power, added mass and ground area over the design space")
+
+P = "ds"
+FIELD_NAMES = list(FIELDS)
+TEXT_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny", "spans"]
+CHOICE_CONTROLS = list(CHOICES)  # axes, quantity, kind, scale, form, lines
+CONTROLS = CHOICE_CONTROLS + TEXT_CONTROLS
+LINE_CONTROLS = ["spans", "lines"]  # reported by the lines callback; the rest by the map's
+MAP_TEXT = [k for k in TEXT_CONTROLS if k not in LINE_CONTROLS]
+MAP_FEEDBACK = [k for k in CONTROLS if k not in LINE_CONTROLS]
+RANGE_ROWS = [("wing loading w_l", "kg/m²", "wl"), ("wingspan d", "m", "d"),
+              ("ground travel L", "m", "L")]
+
+
+def _text_input(key, value, unit):
+    return dbc.InputGroup([
+        dbc.Input(id=f"{P}-{key}", value=value, type="text", inputmode="decimal", debounce=0.4,
+                  size="sm", autocomplete="off"),
+        *([dbc.InputGroupText(unit, class_name="unit")] if unit else []),
+        dbc.FormFeedback(id=f"{P}-{key}-feedback", type="invalid"),
+    ], size="sm", class_name="has-validation")
+
+
+def _choice_feedback(key):
+    return html.Div(id=f"{P}-{key}-feedback", className="small text-danger")
+
+
+def _label(text, target, tip):
+    return [dbc.Label(text, id=f"{P}-label-{target}", class_name="field-label mb-0"),
+            dbc.Tooltip(tip, target=f"{P}-label-{target}", placement="right")]
+
+
+def _controls_card(v):
+    lo, hi = GRID_LIMITS
+    return dbc.Card(dbc.CardBody([
+        *_label("Axes", "axes", "Which two inputs span the map; the third (w_l, d or L) is held "
+                "at its value under 'Other inputs'."),
+        dcc.Dropdown(id=f"{P}-axes", value=v["axes"], clearable=False,
+                     options=[{"label": t, "value": k} for k, t in AXES_LABELS.items()]),
+        _choice_feedback("axes"),
+        *_label("Quantity", "quantity", "What the colours show. Fractions are of the rated "
+                "mechanical power P_m, Eq. (20.1)."),
+        dcc.Dropdown(id=f"{P}-quantity", value=v["quantity"], clearable=False,
+                     options=[{"label": t[0], "value": k}
+                              for k, t in figures.MAP_QUANTITIES.items()]),
+        _choice_feedback("quantity"),
+        dbc.RadioItems(id=f"{P}-kind", value=v["kind"], inline=True, class_name="small mt-1",
+                       options=[{"label": "heatmap", "value": "heatmap"},
+                                {"label": "contours", "value": "contour"}]),
+        _choice_feedback("kind"),
+        dbc.RadioItems(id=f"{P}-scale", value=v["scale"], inline=True, class_name="small",
+                       options=[{"label": "log colours", "value": "log"},
+                                {"label": "linear colours", "value": "linear"}]),
+        _choice_feedback("scale"),
+        html.Hr(className="my-2"),
+        *_label("Ranges (min, max)", "ranges", "Range of each input on an axis; the grid "
+                "spaces its points evenly, ends included."),
+        *[dbc.Row([
+            dbc.Col(html.Span([name], className="small"), width=4),
+            dbc.Col(_text_input(f"{key}_min", v[f"{key}_min"], None), width=3),
+            dbc.Col(_text_input(f"{key}_max", v[f"{key}_max"], unit), width=5),
+        ], class_name="g-1 mb-1 align-items-center") for name, unit, key in RANGE_ROWS],
+        *_label(f"Grid points (x, y; {lo} to {hi} each)", "grid",
+                f"Designs per axis, {lo} to {hi}; a 200 × 200 map sizes 40,000 designs."),
+        dbc.Row([
+            dbc.Col(_text_input("nx", v["nx"], "x"), width=6),
+            dbc.Col(_text_input("ny", v["ny"], "y"), width=6),
+        ], class_name="g-1 mb-1"),
+        html.Hr(className="my-2"),
+        *_label("Eq. (20.4) form", "form", "Expanded (default, as Table 20.1): drag term "
+                "ρ C_D,eq A v*³. Factored: v* F_D, half as large. The chapter prints both."),
+        dbc.RadioItems(id=f"{P}-form", value=v["form"], inline=True, class_name="small",
+                       options=[{"label": "expanded", "value": "expanded"},
+                                {"label": "factored", "value": "factored"}]),
+        _choice_feedback("form"),
+        html.Hr(className="my-2"),
+        dbc.Button("Download CSV", id=f"{P}-download-button", color="primary", size="sm"),
+        html.Div(id=f"{P}-download-status", className="small text-muted"),
+        dcc.Download(id=f"{P}-download"),
+    ], class_name="py-2"), class_name="mb-2")
+
+
+def layout(**query):
+    """The page for a link's query; cheap: the map is computed by the callback."""
+    v, notes = parse_query(query)
+    return dbc.Container([
+        html.H2("Design space of the take-off"),
+        html.P(
+            "Every design of the grid sized by Eqs. (20.1)-(20.8). Grey cells are infeasible: "
+            "there no added mass satisfies Eq. (20.8). Hover a design for all its outputs; the "
+            "link below reproduces this view.", className="lead-sm"),
+        html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes],
+                 id=f"{P}-link-notes"),
+        dbc.Row([
+            dbc.Col([
+                _controls_card(v),
+                dbc.Accordion([dbc.AccordionItem([
+                    html.P("The inputs held fixed over the map (the chapter's Table 20.1 values "
+                           "by default). The inputs on the axes take their values from the "
+                           "grid.", className="small"),
+                    dcc.Dropdown(id=f"{P}-preset", placeholder="Load a preset…",
+                                 options=[{"label": t, "value": k}
+                                          for k, (t, _) in PRESETS.items()],
+                                 className="mb-2"),
+                    *field_group_cards(P, {n: v[n] for n in FIELD_NAMES}),
+                ], title="Other inputs", item_id="other")], start_collapsed=True,
+                    id=f"{P}-other"),
+            ], lg=3),
+            dbc.Col([
+                html.Div(id=f"{P}-notice"),
+                html.Div(id=f"{P}-summary", className="small text-muted"),
+                dcc.Loading(dcc.Graph(id=f"{P}-map", figure=figures.empty_figure("…"),
+                                      config={"displaylogo": False}), delay_show=300),
+                html.Div([
+                    html.Span("Link to this view: ", className="small"),
+                    html.Code(id=f"{P}-link", className="small"),
+                    dcc.Clipboard(target_id=f"{P}-link", title="copy the link",
+                                  style={"display": "inline-block", "marginLeft": "0.5em"}),
+                ], className="mb-3"),
+                html.H4("Fig. 20.4: take-off power against wing loading"),
+                html.P(
+                    "Peak ground power P_g (solid) and on-board power P_ob (dashed) for the "
+                    "wingspans given, over the wing-loading range above and with the other "
+                    "inputs as set. The chapter's panels are d = 1.6 m (with c_v = 0.1 kg/s) "
+                    "and d = 10 m (c_v = 0.3 kg/s); here every wingspan uses the c_v set "
+                    "under 'Other inputs'.", className="small"),
+                dbc.Row([
+                    dbc.Col([
+                        *_label(f"Wingspans (m, up to {MAX_SPANS}, comma-separated)", "spans",
+                                "One panel per wingspan d."),
+                        _text_input("spans", v["spans"], "m"),
+                    ], md=6),
+                    dbc.Col([
+                        dbc.RadioItems(id=f"{P}-lines", value=v["lines"], inline=True,
+                                       class_name="small mt-4",
+                                       options=[{"label": "kW", "value": "absolute"},
+                                                {"label": "% of P_m", "value": "fraction"}]),
+                        _choice_feedback("lines"),
+                    ], md=6),
+                ], class_name="mb-1"),
+                dcc.Graph(id=f"{P}-lines-figure", figure=figures.empty_figure("…"),
+                          config={"displaylogo": False}),
+            ], lg=9),
+        ]),
+        dcc.Store(id=f"{P}-query"),
+        dcc.Store(id=f"{P}-query-sink"),
+    ], fluid=True, class_name="py-3")
+
+
+@callback(
+    [Output(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    Input(f"{P}-preset", "value"),
+    prevent_initial_call=True,
+)
+def apply_preset(preset):
+    if preset not in PRESETS:
+        return [no_update] * len(FIELD_NAMES)
+    texts = preset_texts(preset)
+    return [texts[n] for n in FIELD_NAMES]
+
+
+def update_view(values: dict[str, object], initial: bool) -> list:
+    """The body of the map's callback, without Dash (outputs in the callback's order)."""
+    view = design_space_view(values)
+    c = view.controls
+    text_invalid = [c.errors[k] is not None for k in MAP_TEXT]
+    feedback = [c.errors[k] or "" for k in MAP_FEEDBACK]
+    field_invalid = [c.errors[n] is not None for n in FIELD_NAMES]
+    field_feedback = [c.errors[n] or "" for n in FIELD_NAMES]
+    link = f"/design-space{view.query}"
+    if c.map_valid:
+        rest = [view.map_figure, None, view.summary]
+    else:
+        bad = [k for k in MAP_FEEDBACK + FIELD_NAMES if c.errors[k]]
+        names = ", ".join(FIELDS[k].symbol if k in FIELDS else k for k in bad)
+        if initial:
+            notice = dbc.Alert(f"No map yet: fix the marked input(s) ({names}).",
+                               color="warning", class_name="py-2", id=f"{P}-notice-alert")
+            rest = [figures.empty_figure("fix the marked inputs"), notice, ""]
+        else:
+            notice = dbc.Alert(f"The marked input(s) ({names}) are not valid; the figures "
+                               "show the last valid inputs.", color="warning",
+                               class_name="py-2", id=f"{P}-notice-alert")
+            rest = [no_update, notice, no_update]
+    return [*text_invalid, *feedback, *field_invalid, *field_feedback, *rest, view.query, link]
+
+
+@callback(
+    [Output(f"{P}-{k}", "invalid") for k in MAP_TEXT],
+    [Output(f"{P}-{k}-feedback", "children") for k in MAP_FEEDBACK],
+    [Output(f"{P}-{n}", "invalid") for n in FIELD_NAMES],
+    [Output(f"{P}-{n}-feedback", "children") for n in FIELD_NAMES],
+    Output(f"{P}-map", "figure"),
+    Output(f"{P}-notice", "children"),
+    Output(f"{P}-summary", "children"),
+    Output(f"{P}-query", "data"),
+    Output(f"{P}-link", "children"),
+    [Input(f"{P}-{k}", "value") for k in CONTROLS],
+    [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+)
+def update(*args):
+    values = dict(zip(CONTROLS + FIELD_NAMES, args, strict=True))
+    return update_view(values, dash.ctx.triggered_id is None)
+
+
+def update_lines_view(values: dict[str, object], initial: bool) -> list:
+    """The body of the Fig. 20.4 callback: the figure and the wingspans' message."""
+    c, fig = lines_figure(values)
+    out = [c.errors["spans"] is not None, c.errors["spans"] or "", c.errors["lines"] or ""]
+    if fig is None:
+        fig = figures.empty_figure("fix the marked inputs") if initial else no_update
+    return [fig, *out]
+
+
+LINE_INPUTS = ["spans", "lines", "wl_min", "wl_max", "form"]
+
+
+@callback(
+    Output(f"{P}-lines-figure", "figure"),
+    Output(f"{P}-spans", "invalid"),
+    Output(f"{P}-spans-feedback", "children"),
+    Output(f"{P}-lines-feedback", "children"),
+    [Input(f"{P}-{k}", "value") for k in LINE_INPUTS],
+    [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+)
+def update_lines(*args):
+    values = dict(zip(LINE_INPUTS + FIELD_NAMES, args, strict=True))
+    return update_lines_view(values, dash.ctx.triggered_id is None)
+
+
+def download_payload(values: dict[str, object]):
+    """``(dcc.send_data_frame result, status)`` for the CSV of the sweep as shown."""
+    c = parse_controls(values)
+    if not c.valid:
+        return None, "Fix the marked inputs first; nothing was downloaded."
+    frame = design_space_frame(c)
+    name = f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"
+    return dcc.send_data_frame(frame.to_csv, name, index=False), \
+        f"{name}: {len(frame):,} designs, {len(frame.columns)} columns."
+
+
+@callback(
+    Output(f"{P}-download", "data"),
+    Output(f"{P}-download-status", "children"),
+    Input(f"{P}-download-button", "n_clicks"),
+    [State(f"{P}-{k}", "value") for k in CONTROLS],
+    [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    prevent_initial_call=True,
+)
+def download(_n_clicks, *args):
+    values = dict(zip(CONTROLS + FIELD_NAMES, args, strict=True))
+    data, status = download_payload(values)
+    return (data if data is not None else no_update), status
+
+
+clientside_callback(
+    """
+    function(query) {
+        if (query === undefined || query === null) { return window.dash_clientside.no_update; }
+        const url = window.location.pathname + query;
+        if (window.location.pathname + window.location.search !== url) {
+            window.history.replaceState(window.history.state, "", url);
+        }
+        return window.dash_clientside.no_update;
+    }
+    """,
+    Output(f"{P}-query-sink", "data"),
+    Input(f"{P}-query", "data"),
+)
+
+assert set(CONTROLS) == set(CONTROL_DEFAULTS), "a control has no default"

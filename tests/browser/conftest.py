@@ -1,0 +1,83 @@
+"""Browser tests: dash[testing]'s ``dash_duo`` driving Debian's Chromium headless.
+
+Without chromium and chromedriver the tests skip with the reason printed (``-ra``); under
+``CI=true`` a missing browser is a failure instead, so CI cannot pass without running them.
+Screenshots of each page go to ``artifacts/screenshots/`` (git-ignored).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pytest
+from selenium.webdriver.chrome.options import Options
+
+CHROMIUM = next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome"))
+                 if p), None)
+CHROMEDRIVER = shutil.which("chromedriver")
+SCREENSHOTS = Path(__file__).resolve().parents[2] / "artifacts" / "screenshots"
+
+# the machine has no network: without the background-networking flags Chromium floods
+# refused connections (and logs them)
+CHROME_FLAGS = (
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+    "--disable-background-networking", "--disable-component-update", "--disable-sync",
+    "--no-first-run", "--disable-extensions", "--disable-default-apps",
+    "--window-size=1400,1000", "--lang=en-GB",
+)
+
+
+def pytest_setup_options():
+    """Chrome options for dash_duo (dash.testing's hook; called before the driver starts)."""
+    options = Options()
+    for flag in CHROME_FLAGS:
+        options.add_argument(flag)
+    if CHROMIUM:
+        options.binary_location = CHROMIUM
+    return options
+
+
+@pytest.fixture(autouse=True)
+def _require_browser():
+    """Skip (or, with CI=true, fail) when Chromium or ChromeDriver is missing."""
+    if CHROMIUM and CHROMEDRIVER:
+        return
+    missing = " and ".join(n for n, p in (("chromium", CHROMIUM), ("chromedriver", CHROMEDRIVER))
+                           if not p)
+    reason = (f"browser tests need {missing} (apt-get install chromium chromium-driver); "
+              "not found on PATH")
+    if os.environ.get("CI", "").lower() == "true":
+        pytest.fail(f"CI=true: {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+@pytest.fixture
+def app_duo(dash_duo):
+    """``dash_duo`` serving a fresh app; downloads go to ``dash_duo.download_path``."""
+    from app import create_app
+
+    dash_duo.start_server(create_app())
+    dash_duo.driver.execute_cdp_cmd(
+        "Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": dash_duo.download_path})
+    return dash_duo
+
+
+def screenshot(duo, name: str) -> Path:
+    """Save the whole page (the window grown to the page's height) as a PNG."""
+    SCREENSHOTS.mkdir(parents=True, exist_ok=True)
+    driver = duo.driver
+    height = driver.execute_script(
+        "return Math.max(document.body.scrollHeight, document.documentElement.scrollHeight)")
+    size = driver.get_window_size()
+    driver.set_window_size(size["width"], min(int(height) + 120, 6000))
+    path = SCREENSHOTS / f"{name}.png"
+    driver.save_screenshot(str(path))
+    driver.set_window_size(size["width"], size["height"])
+    return path
+
+
+def severe_logs(duo) -> list[dict]:
+    """Browser console entries at SEVERE level, minus known benign ones."""
+    return [e for e in duo.get_logs() or [] if "favicon.ico" not in e.get("message", "")]
