@@ -232,9 +232,11 @@ def design_space_view(values: dict[str, object]) -> DesignSpaceView:
     fixed_text = ", ".join(f"{FIELDS[n].symbol} = {float(getattr(c.base, n)):g} {FIELDS[n].unit}"
                            for n in fixed)
     label = figures.MAP_QUANTITIES[c.quantity][0]
+    form_text = f" · Eq. (20.4) in its {c.form} form" if c.quantity.startswith("ground_power") \
+        else ""
     view.map_figure = figures.design_space_figure(
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log",
-        title=f"{label} · {fixed_text} · Eq. (20.4) {c.form}")
+        title=f"{label} · {fixed_text} fixed{form_text}")
     n_bad = int((~frame["feasible"]).sum())
     view.summary = (f"{len(frame):,} designs ({c.nx} × {c.ny}); {fixed_text}; "
                     + (f"{n_bad:,} infeasible (grey)." if n_bad else "all feasible."))

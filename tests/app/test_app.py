@@ -1,0 +1,77 @@
+"""app.py: the pages, the navbar, the job hook, serving settings; no physics at build time."""
+
+from __future__ import annotations
+
+import importlib
+import sys
+
+import dash
+import pytest
+
+import app as app_module
+
+
+def test_pages_registered_in_order_with_the_navbar():
+    app = app_module.create_app()
+    pages = sorted(dash.page_registry.values(), key=lambda p: p["order"])
+    assert [(p["name"], p["path"]) for p in pages] == [
+        ("Overview", "/"), ("Sizing", "/sizing"), ("Design space", "/design-space")]
+    text = str(app.layout)
+    for p in pages:
+        assert f"'{p['relative_path']}'" in text
+    assert app_module.JOB_STORE_ID in text
+
+
+def test_every_page_renders_without_arguments_and_with_a_bad_link():
+    app_module.create_app()
+    for name in ("overview", "sizing", "design_space"):
+        module = sys.modules[f"pages.{name}"]
+        assert module.layout() is not None
+    bad = str(sys.modules["pages.sizing"].layout(wingspan_m="abc", form="x", zoom="2"))
+    assert "'abc'" in bad and "form='x'" in bad and "zoom" in bad
+    bad = str(sys.modules["pages.design_space"].layout(nx="abc", preset="nope"))
+    assert "'abc'" in bad and "nope" in bad
+
+
+def test_server_answers_and_each_callback_is_registered_once():
+    app = app_module.create_app()
+    app_module.create_app()  # a second app must not leak callbacks into the first
+    client = app.server.test_client()
+    for path in ("/", "/sizing", "/design-space", "/_dash-layout"):
+        assert client.get(path).status_code == 200
+    deps = client.get("/_dash-dependencies").get_json()
+    outputs = [d["output"] for d in deps]
+    assert len(outputs) == len(set(outputs))
+    assert any("ds-map.figure" in o for o in outputs)
+
+
+def test_job_backend_hook():
+    backend = object()
+    app = app_module.create_app(job_backend=backend)
+    assert app.server.extensions["job_backend"] is backend
+    assert "job_backend" not in app_module.create_app().server.extensions
+
+
+def test_module_server_is_built_lazily(monkeypatch):
+    module = importlib.reload(app_module)
+    assert module._APP is None
+    server = module.server
+    assert server is module.app.server
+    with pytest.raises(AttributeError):
+        module.nothing  # noqa: B018
+
+
+@pytest.mark.parametrize(("env", "expected"), [
+    ({}, ("127.0.0.1", 8050, False)),
+    ({"HOST": "0.0.0.0", "PORT": "9000", "DASH_DEBUG": "1"}, ("0.0.0.0", 9000, True)),
+])
+def test_main_reads_host_port_and_debug(monkeypatch, env, expected):
+    for key in ("HOST", "PORT", "DASH_DEBUG"):
+        monkeypatch.delenv(key, raising=False)
+    for key, value in env.items():
+        monkeypatch.setenv(key, value)
+    seen = {}
+    monkeypatch.setattr(dash.Dash, "run", lambda self, host, port, debug: seen.update(
+        host=host, port=port, debug=debug))
+    app_module.main()
+    assert (seen["host"], seen["port"], seen["debug"]) == expected
