@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 run: install
-	$(BIN)/python -m sizing table
+	$(BIN)/python app.py
 
 lint: install
 	$(BIN)/ruff check .

@@ -78,13 +78,12 @@ def _column(frame: pd.DataFrame, name: str) -> np.ndarray:
     return frame[name].to_numpy(dtype=float)
 
 
-def empty_figure(message: str) -> go.Figure:
+def empty_figure(message: str, height: int = 300) -> go.Figure:
     """A blank figure carrying one message (used before the first valid input)."""
     fig = go.Figure()
     fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
                        yref="paper", font=dict(size=14))
-    fig.update_layout(xaxis_visible=False, yaxis_visible=False,
-                      height=300)
+    fig.update_layout(xaxis_visible=False, yaxis_visible=False, height=height)
     return fig
 
 
@@ -205,7 +204,7 @@ def fig204_lines(frame: pd.DataFrame, as_fraction: bool = False) -> go.Figure:
             xref = "x domain" if col == 1 else f"x{col} domain"
             yref = "y domain" if col == 1 else f"y{col} domain"
             fig.add_annotation(
-                x=0.02, y=0.98, xref=xref, yref=yref, xanchor="left", yanchor="top",
+                x=0.98, y=0.98, xref=xref, yref=yref, xanchor="right", yanchor="top",
                 showarrow=False, bgcolor="rgba(255,255,255,0.85)",
                 text=f"infeasible for w_l ≥ {bad.min():.3g} kg/m²<br>(no fixed point of "
                 "Eq. 20.8)" if bad.max() >= part["wing_loading_kg_m2"].max()
@@ -246,24 +245,33 @@ def table201_rows(comparison: pd.DataFrame, units: dict) -> list[dict]:
     return rows
 
 
+def _rounding(printed: float) -> float:
+    """Half a unit of the last digit of a printed value (15.7 -> 0.05, 124 -> 0.5)."""
+    text = f"{printed:g}"
+    decimals = len(text.split(".")[1]) if "." in text else 0
+    return 0.5 * 10.0**-decimals
+
+
 def table201_figure(comparison: pd.DataFrame, units: dict) -> go.Figure:
     """Relative difference of our Table 20.1 values from the chapter's, per quantity.
 
-    The grey band is the chapter's rounding to whole units (half a unit of the printed value):
-    a bar inside it is a rounding difference, not a disagreement.
+    The hover names the chapter's rounding (half a unit of the last printed digit, relative to
+    the printed value): a difference within it is rounding, not disagreement.
     """
     fig = go.Figure()
     known = comparison.dropna(subset=["chapter"])
     labels = {q: f"{lab} ({_unit(u)})" for q, (lab, u, _) in units.items()}
     for aircraft, part in known.groupby("aircraft", sort=False):
         scale = part["quantity"].map(lambda q: units[q][2])
+        printed = part["chapter"].astype(float) * scale
+        rounding = [100 * _rounding(p) / abs(p) for p in printed]
         fig.add_trace(go.Bar(
             y=part["quantity"].map(labels), x=100 * part["relative_difference"].astype(float),
             orientation="h", name=aircraft,
-            customdata=np.stack([part["ours"] * scale, part["chapter"].astype(float) * scale],
-                                axis=-1),
+            customdata=np.stack([part["ours"] * scale, printed, rounding], axis=-1),
             hovertemplate="%{y}<br>ours %{customdata[0]:.3g}, chapter %{customdata[1]:g}"
-            "<br>difference %{x:+.1f} %<extra>" + aircraft + "</extra>",
+            "<br>difference %{x:+.1f} % (the chapter's rounding: ±%{customdata[2]:.2g} %)"
+            "<extra>" + aircraft + "</extra>",
         ))
     fig.update_layout(
         barmode="group", height=420,

@@ -173,13 +173,15 @@ def update_view(texts: dict[str, object], form: str, initial: bool):
                                "below are for the last valid inputs.", color="warning",
                                id=f"{P}-notice-alert", class_name="py-2")
         results = html.Em("No results for invalid inputs.") if initial else no_update
-        terms = figures.empty_figure("fix the marked inputs") if initial else no_update
+        terms = figures.empty_figure("fix the marked inputs", height=120) if initial \
+            else no_update
         return invalid, feedback, results, terms, notice, view.query, link, no_update
     results = results_table(view)
     if view.feasible:
         terms = figures.ground_power_breakdown_figure(view.ground_power_terms_W, form)
     else:
-        terms = figures.empty_figure("infeasible design: no take-off power to break down")
+        terms = figures.empty_figure("infeasible design: no take-off power to break down",
+                                     height=120)
     if view.preset:
         status = f"Inputs equal the preset '{PRESETS[view.preset][0]}'."
         if view.preset in PRESET_NOTES:

@@ -116,3 +116,9 @@ def test_added_mass_fraction_map():
     expected = (frame.added_mass_kg / frame.mass_kg * 100).to_numpy()
     assert np.nanmax(z) == pytest.approx(expected.max(), rel=1e-9)
     assert isinstance(frame, pd.DataFrame)
+
+
+def test_rounding_of_printed_values():
+    assert figures._rounding(15.7) == pytest.approx(0.05)
+    assert figures._rounding(124.0) == 0.5
+    assert figures._rounding(0.5) == pytest.approx(0.05)
