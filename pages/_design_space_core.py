@@ -26,8 +26,8 @@ from ._forms import (
     parse_number,
 )
 
-__all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "GRID_LIMITS", "MAX_SPANS",
-           "DesignSpaceView", "parse_controls", "design_space_view", "lines_figure",
+__all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "CONTROL_LABELS", "GRID_LIMITS",
+           "MAX_SPANS", "DesignSpaceView", "parse_controls", "design_space_view", "lines_figure",
            "design_space_frame", "control_query", "parse_query"]
 
 #: choices of the map's axes: key -> (x column, y column)
@@ -98,14 +98,27 @@ class Controls:
         return not any(self.errors.get(k) for k in keys)
 
 
-def _parse_grid(text) -> tuple[int | None, str | None]:
+#: words for each control in messages
+CONTROL_LABELS = {
+    "axes": "axes", "quantity": "quantity", "kind": "map kind", "scale": "colour scale",
+    "form": "Eq. (20.4) form", "lines": "Fig. 20.4 units", "spans": "wingspans",
+    "nx": "grid points along x", "ny": "grid points along y",
+    "wl_min": "minimum w_l", "wl_max": "maximum w_l", "d_min": "minimum d",
+    "d_max": "maximum d", "L_min": "minimum L", "L_max": "maximum L",
+}
+
+
+def _parse_grid(key: str, text) -> tuple[int | None, str | None]:
     lo, hi = GRID_LIMITS
+    name = CONTROL_LABELS[key]
+    allowed = f"must be a whole number from {lo} to {hi}"
     try:
         value = parse_number(text)
     except ValueError as err:
-        return None, f"grid size {err}"
+        return None, f"{name} {err}" + (f": {str(text).strip()!r}; {allowed}"
+                                        if str(text or "").strip() else f"; {allowed}")
     if value != int(value) or not lo <= value <= hi:
-        return None, f"grid size {text!s} is not allowed: must be a whole number from {lo} to {hi}"
+        return None, f"{name} = {str(text).strip()} is not allowed: {allowed}"
     return int(value), None
 
 
@@ -134,7 +147,7 @@ def parse_controls(values: dict[str, object]) -> Controls:
             setattr(c, key, get[key])
             c.errors[key] = None
         else:
-            c.errors[key] = f"{key}={get[key]!r} is not allowed: must be one of " \
+            c.errors[key] = f"{CONTROL_LABELS[key]} {get[key]!r} is not allowed: must be one of " \
                 + ", ".join(allowed)
     on_axes = AXES[c.axes]
     for column, (kmin, kmax) in RANGE_KEYS.items():
@@ -149,11 +162,12 @@ def parse_controls(values: dict[str, object]) -> Controls:
         c.errors[kmax] = e_hi and f"maximum: {e_hi}"
         if lo is not None and hi is not None:
             if not hi > lo:
-                c.errors[kmax] = f"maximum {get[kmax]} must be greater than the minimum {get[kmin]}"
+                c.errors[kmax] = (f"maximum {get[kmax]} must be greater than the minimum "
+                                  f"{get[kmin]}")
             else:
                 c.ranges[column] = (lo, hi)
     for key in ("nx", "ny"):
-        value, c.errors[key] = _parse_grid(get[key])
+        value, c.errors[key] = _parse_grid(key, get[key])
         if value is not None:
             setattr(c, key, value)
     spans, c.errors["spans"] = _parse_spans(get["spans"])
@@ -238,7 +252,12 @@ def design_space_view(values: dict[str, object]) -> DesignSpaceView:
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log",
         title=f"{label} · {fixed_text} fixed{form_text}")
     n_bad = int((~frame["feasible"]).sum())
-    view.summary = (f"{len(frame):,} designs ({c.nx} × {c.ny}); {fixed_text}; "
+    changed = [n for n in FIELDS if n not in (x, y) and n not in fixed
+               and float(getattr(c.base, n)) != float(getattr(DEFAULTS, n))]
+    other = "; other inputs as Table 20.1, aircraft 2" + (
+        " except " + ", ".join(f"{FIELDS[n].symbol} = {float(getattr(c.base, n)):g} "
+                               f"{FIELDS[n].unit}" for n in changed) if changed else "")
+    view.summary = (f"{len(frame):,} designs ({c.nx} × {c.ny}); {fixed_text}{other}; "
                     + (f"{n_bad:,} infeasible (grey)." if n_bad else "all feasible."))
     return view
 

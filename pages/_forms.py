@@ -156,11 +156,6 @@ def parse_field(name: str, text: object) -> tuple[float | None, str | None]:
     return value, None
 
 
-def inputs_from_values(values: dict[str, float], base: SizingInputs = DEFAULTS) -> SizingInputs:
-    """A ``SizingInputs`` from parsed field values (the others from ``base``)."""
-    return replace(base, **values)
-
-
 def parse_query_fields(query: dict[str, str]) -> tuple[dict[str, str], list[str]]:
     """Field texts from a link's query (``preset`` first, then field names); unknown keys.
 
@@ -218,7 +213,7 @@ def field_row(prefix: str, name: str, text: str):
                 dbc.FormFeedback(id=f"{prefix}-{name}-feedback", type="invalid"),
             ], size="sm", class_name="has-validation"),
         ], width=6),
-        dbc.Tooltip(tip, target=label_id, placement="left"),
+        dbc.Tooltip(tip, target=label_id, placement="top"),
     ], class_name="mb-1 g-1 align-items-center")
 
 

@@ -12,6 +12,7 @@ from ._design_space_core import (
     AXES_LABELS,
     CHOICES,
     CONTROL_DEFAULTS,
+    CONTROL_LABELS,
     GRID_LIMITS,
     MAX_SPANS,
     design_space_frame,
@@ -20,7 +21,7 @@ from ._design_space_core import (
     parse_controls,
     parse_query,
 )
-from ._forms import FIELDS, PRESETS, field_group_cards, preset_texts
+from ._forms import FIELDS, PRESETS, field_group_cards, field_query, preset_texts
 
 dash.register_page(__name__, path="/design-space", name="Design space", order=2,
                    title="Design space · AWE take-off",
@@ -129,7 +130,9 @@ def layout(**query):
                                           for k, (t, _) in PRESETS.items()],
                                  className="mb-2"),
                     *field_group_cards(P, {n: v[n] for n in FIELD_NAMES}),
-                ], title="Other inputs", item_id="other")], start_collapsed=True,
+                ], title="Other inputs", item_id="other")],
+                    # open when the link changes any of them, so the change is in view
+                    active_item="other" if field_query(v) else None,
                     id=f"{P}-other"),
             ], lg=3),
             dbc.Col([
@@ -198,7 +201,7 @@ def update_view(values: dict[str, object], initial: bool) -> list:
         rest = [view.map_figure, None, view.summary]
     else:
         bad = [k for k in MAP_FEEDBACK + FIELD_NAMES if c.errors[k]]
-        names = ", ".join(FIELDS[k].symbol if k in FIELDS else k for k in bad)
+        names = ", ".join(FIELDS[k].symbol if k in FIELDS else CONTROL_LABELS[k] for k in bad)
         if initial:
             notice = dbc.Alert(f"No map yet: fix the marked input(s) ({names}).",
                                color="warning", class_name="py-2", id=f"{P}-notice-alert")

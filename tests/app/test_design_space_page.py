@@ -44,13 +44,13 @@ def test_defaults_are_valid_and_give_a_map():
 
 
 @pytest.mark.parametrize(("key", "text", "words"), [
-    ("nx", "abc", "grid size is not a number"),
-    ("nx", "1", "whole number from 2 to 200"),
+    ("nx", "abc", "grid points along x is not a number: 'abc'; must be a whole number from 2"),
+    ("nx", "1", "grid points along x = 1 is not allowed: must be a whole number from 2 to 200"),
     ("ny", "201", "whole number from 2 to 200"),
     ("ny", "2.5", "whole number"),
     ("wl_min", "-1", "minimum: w_l = -1 is not allowed"),
     ("d_max", "0.5", "must be greater than the minimum 1"),
-    ("axes", "x-y", "axes='x-y' is not allowed"),
+    ("axes", "x-y", "axes 'x-y' is not allowed"),
     ("quantity", "speed", "must be one of"),
     ("spans", "1, 2, 3, 4, 5", "at most 4 wingspans"),
     ("spans", "1, -2", "d = -2 is not allowed"),

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 from urllib.parse import parse_qs, urlparse
 
+import pytest
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.keys import Keys
 
@@ -53,9 +54,13 @@ def test_sizing_input_changes_results_and_link(app_duo):
     assert severe_logs(app_duo) == []
 
 
-def test_sizing_preset_fills_every_field(app_duo):
+def test_sizing_preset_fills_every_field_and_tooltips_name_symbol_and_equation(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/sizing")
     app_duo.wait_for_element("#sz-results-table")
+    label = app_duo.find_element("#sz-label-viscous_friction_kg_s")
+    ActionChains(app_duo.driver).move_to_element(label).perform()
+    app_duo.wait_for_contains_text(".tooltip", "c_v: viscous friction of the linear motion "
+                                   "system [kg/s]. Enters F_v = c_v v*, Eq. (20.4).")
     app_duo.select_dcc_dropdown("#sz-preset", value="Table 20.2, heavy aircraft (8 kg/m²)")
     app_duo.wait_for_contains_text("#sz-preset-status", "heavy aircraft", timeout=10)
     assert app_duo.find_element("#sz-wing_loading_kg_m2").get_attribute("value") == "8"
@@ -92,7 +97,7 @@ def test_bad_link_values_are_reported_beside_their_inputs(app_duo):
     assert app_duo.find_element("#sz-table201-table")  # the rest of the page is there
     screenshot(app_duo, "sizing_bad_link")
     app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=abc&spans=1,x&axes=wl-L")
-    app_duo.wait_for_contains_text("#ds-nx-feedback", "grid size is not a number")
+    app_duo.wait_for_contains_text("#ds-nx-feedback", "grid points along x is not a number")
     app_duo.wait_for_contains_text("#ds-spans-feedback", "d is not a number")
     app_duo.wait_for_contains_text("#ds-notice", "No map yet")
     assert "is-invalid" in app_duo.find_element("#ds-nx").get_attribute("class")
@@ -120,8 +125,9 @@ def test_design_space_link_round_trip_and_input_changes_the_map(app_duo):
     assert severe_logs(app_duo) == []
 
 
-def test_design_space_hover_shows_every_output(app_duo):
-    app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=20&ny=20")
+@pytest.mark.parametrize("kind", ["heatmap", "contour"])
+def test_design_space_hover_shows_every_output(app_duo, kind):
+    app_duo.wait_for_page(url=app_duo.server_url + f"/design-space?nx=20&ny=20&kind={kind}")
     app_duo.wait_for_contains_text("#ds-summary", "400 designs")
     plot = app_duo.find_element("#ds-map .nsewdrag")
     ActionChains(app_duo.driver).move_to_element(plot).perform()

@@ -10,6 +10,8 @@ PAGES = [
     ("/", "#system-sketch", "overview"),
     ("/sizing", "#sz-results-table", "sizing"),
     ("/design-space", "#ds-map .heatmap, #ds-map .hm", "design_space"),
+    ("/design-space?kind=contour&quantity=ground_power_frac&battery_energy_density_Wh_kg=3.5"
+     "&spans=1.6,5,10", "#ds-map .contour", "design_space_contour"),
 ]
 
 
@@ -20,5 +22,7 @@ def test_page_loads_without_console_errors(app_duo, path, ready, name):
     app_duo.wait_for_no_elements("._dash-loading", timeout=20)
     screenshot(app_duo, name)
     assert severe_logs(app_duo) == []
+    if name.startswith("design_space"):
+        app_duo.wait_for_contains_text("#ds-summary", "designs")
     nav = app_duo.find_elements(".navbar .nav-link")
     assert [n.text for n in nav] == ["Overview", "Sizing", "Design space"]
