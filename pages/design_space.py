@@ -287,6 +287,7 @@ clientside_callback(
     function(query) {
         if (query === undefined || query === null) { return window.dash_clientside.no_update; }
         const url = window.location.pathname + query;
+        window.aweUrlSync = {path: window.location.pathname, query: query};
         if (window.location.pathname + window.location.search !== url) {
             window.history.replaceState(window.history.state, "", url);
         }

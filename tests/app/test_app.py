@@ -75,3 +75,19 @@ def test_main_reads_host_port_and_debug(monkeypatch, env, expected):
         host=host, port=port, debug=debug))
     app_module.main()
     assert (seen["host"], seen["port"], seen["debug"]) == expected
+
+
+def test_layouts_do_no_sizing(monkeypatch):
+    """Building a page (import, or a layout for a link) sizes nothing: callbacks do that."""
+    app_module.create_app()
+    import pages._design_space_core as ds_core
+    import pages._sizing_core as sz_core
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("sizing at layout time")
+
+    monkeypatch.setattr(sz_core, "size", forbidden)
+    monkeypatch.setattr(ds_core, "sweep", forbidden)
+    for name, query in (("sizing", {"wingspan_m": "3"}), ("design_space", {"nx": "200"}),
+                        ("overview", {})):
+        assert sys.modules[f"pages.{name}"].layout(**query) is not None

@@ -122,6 +122,11 @@ def test_design_space_link_round_trip_and_input_changes_the_map(app_duo):
     app_duo.driver.refresh()
     app_duo.wait_for_contains_text("#ds-summary", "750 designs (30 × 25)")
     assert app_duo.find_element("#ds-ny").get_attribute("value") == "25"
+    # following the navbar link to this very page keeps page and address bar in step
+    app_duo.find_element("#nav-design_space").click()
+    time.sleep(0.5)
+    assert search_params(app_duo)["ny"] == "25"
+    assert app_duo.find_element("#ds-ny").get_attribute("value") == "25"
     assert severe_logs(app_duo) == []
 
 
