@@ -132,7 +132,7 @@ def layout(**query):
                     *field_group_cards(P, {n: v[n] for n in FIELD_NAMES}),
                 ], title="Other inputs", item_id="other")],
                     # open when the link changes any of them, so the change is in view
-                    active_item="other" if field_query(v) else None,
+                    **({"active_item": "other"} if field_query(v) else {"start_collapsed": True}),
                     id=f"{P}-other"),
             ], lg=3),
             dbc.Col([

@@ -113,6 +113,8 @@ def test_design_space_link_round_trip_and_input_changes_the_map(app_duo):
     app_duo.wait_for_contains_text("#ds-summary", "infeasible (grey)")
     app_duo.wait_for_element("#ds-map .hm, #ds-map .heatmaplayer")
     assert "Added on-board mass" in app_duo.find_element("#ds-map .gtitle").text
+    # the link changed one of the 'Other inputs', so they are open and it is in view
+    assert app_duo.find_element("#ds-battery_energy_density_Wh_kg").is_displayed()
     screenshot(app_duo, "design_space_infeasible")
     type_into(app_duo, "#ds-ny", "25")
     app_duo.wait_for_contains_text("#ds-summary", "750 designs (30 × 25)")
@@ -147,6 +149,7 @@ def test_design_space_hover_shows_every_output(app_duo, kind):
 def test_design_space_csv_download_has_the_sweep_columns(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=12&ny=8&axes=L-d")
     app_duo.wait_for_contains_text("#ds-summary", "96 designs")
+    assert not app_duo.find_element("#ds-battery_energy_density_Wh_kg").is_displayed()
     app_duo.find_element("#ds-download-button").click()
     target = Path(app_duo.download_path) / "design_space_L-d_12x8.csv"
     deadline = time.time() + 15
