@@ -66,7 +66,10 @@ def main():
         "design_space_fig204_lines": timed(lambda: lines_callback(GRID)),
         "design_space_csv_200x200": timed(
             lambda: design_space_frame(parse_controls(GRID)).to_csv(index=False)),
+        "design_space_link": timed(lambda: design_space.link_view(GRID)),
         "sizing_results": timed(sizing_callback),
+        "sizing_table201": timed(lambda: [pio.to_json(o) if hasattr(o, "to_plotly_json") else o
+                                          for o in sizing.update_table201("expanded")]),
     }
     lines = lines_figure(GRID)[1]
     assert lines is not None

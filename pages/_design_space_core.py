@@ -229,7 +229,6 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str], list[str]]:
 @dataclass
 class DesignSpaceView:
     controls: Controls
-    query: str
     map_figure: go.Figure | None = None
     summary: str = ""
 
@@ -237,7 +236,7 @@ class DesignSpaceView:
 def design_space_view(values: dict[str, object]) -> DesignSpaceView:
     """Validate, sweep the grid, build the map (the Fig. 20.4 lines: ``lines_figure``)."""
     c = parse_controls(values)
-    view = DesignSpaceView(controls=c, query=control_query(values))
+    view = DesignSpaceView(controls=c)
     if not c.map_valid:
         return view
     x, y = AXES[c.axes]

@@ -15,6 +15,7 @@ from ._design_space_core import (
     CONTROL_LABELS,
     GRID_LIMITS,
     MAX_SPANS,
+    control_query,
     design_space_frame,
     design_space_view,
     lines_figure,
@@ -32,9 +33,10 @@ FIELD_NAMES = list(FIELDS)
 TEXT_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny", "spans"]
 CHOICE_CONTROLS = list(CHOICES)  # axes, quantity, kind, scale, form, lines
 CONTROLS = CHOICE_CONTROLS + TEXT_CONTROLS
-LINE_CONTROLS = ["spans", "lines"]  # reported by the lines callback; the rest by the map's
+LINE_CONTROLS = ["spans", "lines"]  # the lines callback's own; the map does not need them
+MAP_CONTROLS = [k for k in CONTROLS if k not in LINE_CONTROLS]
 MAP_TEXT = [k for k in TEXT_CONTROLS if k not in LINE_CONTROLS]
-MAP_FEEDBACK = [k for k in CONTROLS if k not in LINE_CONTROLS]
+MAP_FEEDBACK = MAP_CONTROLS
 RANGE_ROWS = [("wing loading w_l", "kg/m²", "wl"), ("wingspan d", "m", "d"),
               ("ground travel L", "m", "L")]
 
@@ -196,7 +198,6 @@ def update_view(values: dict[str, object], initial: bool) -> list:
     feedback = [c.errors[k] or "" for k in MAP_FEEDBACK]
     field_invalid = [c.errors[n] is not None for n in FIELD_NAMES]
     field_feedback = [c.errors[n] or "" for n in FIELD_NAMES]
-    link = f"/design-space{view.query}"
     if c.map_valid:
         rest = [view.map_figure, None, view.summary]
     else:
@@ -211,7 +212,7 @@ def update_view(values: dict[str, object], initial: bool) -> list:
                                "show the last valid inputs.", color="warning",
                                class_name="py-2", id=f"{P}-notice-alert")
             rest = [no_update, notice, no_update]
-    return [*text_invalid, *feedback, *field_invalid, *field_feedback, *rest, view.query, link]
+    return [*text_invalid, *feedback, *field_invalid, *field_feedback, *rest]
 
 
 @callback(
@@ -222,14 +223,28 @@ def update_view(values: dict[str, object], initial: bool) -> list:
     Output(f"{P}-map", "figure"),
     Output(f"{P}-notice", "children"),
     Output(f"{P}-summary", "children"),
+    [Input(f"{P}-{k}", "value") for k in MAP_CONTROLS],
+    [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+)
+def update(*args):
+    values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args, strict=True))
+    return update_view(values, dash.ctx.triggered_id is None)
+
+
+def link_view(values: dict[str, object]) -> tuple[str, str]:
+    """The query string of every control and input, and the link shown for it."""
+    query = control_query(values)
+    return query, f"/design-space{query}"
+
+
+@callback(
     Output(f"{P}-query", "data"),
     Output(f"{P}-link", "children"),
     [Input(f"{P}-{k}", "value") for k in CONTROLS],
     [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
 )
-def update(*args):
-    values = dict(zip(CONTROLS + FIELD_NAMES, args, strict=True))
-    return update_view(values, dash.ctx.triggered_id is None)
+def update_link(*args):
+    return link_view(dict(zip(CONTROLS + FIELD_NAMES, args, strict=True)))
 
 
 def update_lines_view(values: dict[str, object], initial: bool) -> list:
@@ -260,7 +275,7 @@ def update_lines(*args):
 def download_payload(values: dict[str, object]):
     """``(dcc.send_data_frame result, status)`` for the CSV of the sweep as shown."""
     c = parse_controls(values)
-    if not c.valid:
+    if not c.map_valid:
         return None, "Fix the marked inputs first; nothing was downloaded."
     frame = design_space_frame(c)
     name = f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"

@@ -37,7 +37,7 @@ def test_defaults_are_valid_and_give_a_map():
     c = parse_controls({})
     assert c.valid and (c.nx, c.ny) == (100, 100)
     view = design_space_view({})
-    assert view.map_figure is not None and view.query == ""
+    assert view.map_figure is not None and control_query({}) == ""
     heat = view.map_figure.data[0]
     assert np.shape(heat.z) == (100, 100)
     assert "10,000 designs" in view.summary and "all feasible" in view.summary
@@ -118,10 +118,12 @@ def test_callback_bodies():
     p = page()
     out = p.update_view({"nx": "abc"}, initial=False)
     assert out[p.MAP_TEXT.index("nx")] is True
-    fig, notice = out[-5], out[-4]
+    fig, notice = out[-3], out[-2]
     assert fig is no_update and "last valid inputs" in str(notice)
     out = p.update_view({"nx": "abc"}, initial=True)
-    assert "No map yet" in str(out[-4]) and out[-5] is not no_update
+    assert "No map yet" in str(out[-2]) and out[-3] is not no_update
+    assert p.link_view({"nx": "30", "spans": "5"}) == ("?nx=30&spans=5",
+                                                       "/design-space?nx=30&spans=5")
     fig, invalid, message, _ = p.update_lines_view({"spans": "1.6, 10, 20"}, True)
     assert not invalid and len([a for a in fig.layout.annotations if "d =" in a.text]) == 3
 
