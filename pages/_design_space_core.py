@@ -20,6 +20,7 @@ from ._forms import (
     DEFAULT_TEXTS,
     DEFAULTS,
     FIELDS,
+    as_text,
     encode_query,
     field_query,
     parse_field,
@@ -204,10 +205,9 @@ def fig204_frame_for(c: Controls) -> pd.DataFrame:
 
 def control_query(values: dict[str, object]) -> str:
     """The link's query for these control values: whatever differs from the defaults."""
-    link = {k: str(values[k]).strip() for k in CONTROL_DEFAULTS
-            if k in values and values[k] is not None
-            and str(values[k]).strip() != CONTROL_DEFAULTS[k]}
-    link.update(field_query({n: str(values.get(n, DEFAULT_TEXTS[n])) for n in FIELDS}))
+    link = {k: as_text(values[k]) for k in CONTROL_DEFAULTS
+            if k in values and as_text(values[k]) != CONTROL_DEFAULTS[k]}
+    link.update(field_query({n: values.get(n, DEFAULT_TEXTS[n]) for n in FIELDS}))
     return encode_query(link)
 
 

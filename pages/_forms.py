@@ -21,7 +21,7 @@ from sizing.reference import TABLE_20_1_INPUTS
 __all__ = [
     "FieldSpec", "FIELDS", "FIELD_GROUPS", "PRESETS", "PRESET_NOTES", "DEFAULTS",
     "format_value", "parse_number", "parse_field", "preset_texts", "parse_query_fields",
-    "encode_query", "field_row", "field_group_cards",
+    "encode_query", "field_query", "as_text", "DEFAULT_TEXTS", "field_row", "field_group_cards",
 ]
 
 
@@ -187,8 +187,13 @@ def encode_query(params: dict[str, object]) -> str:
 def field_query(texts: dict[str, str], base_texts: dict[str, str] | None = None) -> dict:
     """The fields whose text differs from ``base_texts`` (the defaults), for the link."""
     base_texts = base_texts or DEFAULT_TEXTS
-    return {name: str(texts.get(name, "")).strip() for name in FIELDS
-            if str(texts.get(name, "")).strip() != base_texts[name]}
+    shown = {name: as_text(texts.get(name)) for name in FIELDS}
+    return {name: text for name, text in shown.items() if text != base_texts[name]}
+
+
+def as_text(value: object) -> str:
+    """What a field holds, as the text a link carries (None, an emptied field, is "")."""
+    return "" if value is None else str(value).strip()
 
 
 # ----------------------------------------------------------------------------- components

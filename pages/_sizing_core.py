@@ -120,7 +120,7 @@ def sizing_view(texts: dict[str, object], form: str = "expanded") -> SizingView:
         errors[name] = message
         if message is None:
             values[name] = value
-    link = field_query({n: str(texts.get(n, "")) for n in FIELDS})
+    link = field_query(texts)
     if form != "expanded":
         link["form"] = form
     view = SizingView(errors=errors, query=encode_query(link))

@@ -110,5 +110,6 @@ def test_link_fields_preset_then_overrides_and_unknown_preset_noted():
 def test_query_holds_only_what_differs_from_the_defaults():
     assert field_query(DEFAULT_TEXTS) == {}
     assert field_query({**DEFAULT_TEXTS, "wingspan_m": " 20 "}) == {"wingspan_m": "20"}
+    assert field_query({**DEFAULT_TEXTS, "wingspan_m": None}) == {"wingspan_m": ""}
     assert encode_query({}) == ""
     assert encode_query({"a": "1 2", "b": None}) == "?a=1+2"
