@@ -11,6 +11,8 @@ import numpy as np
 import pandas as pd
 import pytest
 from dash import no_update
+from hypothesis import given
+from hypothesis import strategies as st
 
 import figures
 from pages._design_space_core import (
@@ -151,3 +153,23 @@ def test_every_quantity_maps():
             view = design_space_view({"quantity": quantity, "scale": scale, "nx": "4",
                                       "ny": "3", "kind": "contour"})
             assert view.map_figure.data[0].type == "contour"
+
+
+_number = st.floats(min_value=0.01, max_value=1e4, allow_nan=False).map(lambda v: f"{v:.6g}")
+
+
+@given(st.fixed_dictionaries({}, optional={
+    "axes": st.sampled_from(["wl-d", "wl-L", "L-d"]),
+    "quantity": st.sampled_from(list(figures.MAP_QUANTITIES)),
+    "kind": st.sampled_from(["heatmap", "contour"]),
+    "nx": st.integers(-5, 300).map(str), "ny": st.text(max_size=4),
+    "wl_min": _number, "d_max": _number, "spans": st.text(max_size=12),
+    "wingspan_m": _number | st.text(max_size=5), "target_height_m": _number,
+}))
+def test_any_link_round_trips_and_never_raises(values):
+    query = control_query(values)
+    parsed, notes = parse_query(dict(parse_qsl(query[1:], keep_blank_values=True)))
+    assert notes == []
+    assert control_query(parsed) == query
+    c = parse_controls(parsed)
+    assert all(isinstance(m, str) for m in c.errors.values() if m)
