@@ -211,19 +211,23 @@ def control_query(values: dict[str, object]) -> str:
     return encode_query(link)
 
 
-def parse_query(query: dict[str, str]) -> tuple[dict[str, str], list[str]]:
-    """Control texts for a link's query (defaults for the rest) and notes on what was ignored."""
+def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
+    """Control texts for a link's query (defaults for the rest), and what could not be used.
+
+    Returns ``(values, preset_error, notes)``: bad values stay in ``values`` as given (the
+    page marks them beside their inputs); ``preset_error`` is for beside the preset menu;
+    ``notes`` name parameters the page does not know.
+    """
     from ._forms import parse_query_fields
 
-    texts, notes = parse_query_fields(query)
+    texts, preset_error = parse_query_fields(query)
     values = {**CONTROL_DEFAULTS, **texts}
     for key in CONTROL_DEFAULTS:
         if key in query:
             values[key] = str(query[key])
     unknown = sorted(set(query) - set(CONTROL_DEFAULTS) - set(FIELDS) - {"preset"})
-    if unknown:
-        notes.append("Ignored unknown parameters in the link: " + ", ".join(unknown))
-    return values, notes
+    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
+    return values, preset_error, notes
 
 
 @dataclass

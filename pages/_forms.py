@@ -156,26 +156,25 @@ def parse_field(name: str, text: object) -> tuple[float | None, str | None]:
     return value, None
 
 
-def parse_query_fields(query: dict[str, str]) -> tuple[dict[str, str], list[str]]:
-    """Field texts from a link's query (``preset`` first, then field names); unknown keys.
+def parse_query_fields(query: dict[str, str]) -> tuple[dict[str, str], str | None]:
+    """Field texts from a link's query (``preset`` first, then field names).
 
-    Returns ``(texts, notes)``: the text of every field (defaults where the link says nothing;
-    a bad value is kept as given, so the page shows it marked beside its input) and notes about
-    parts of the link that were ignored.
+    Returns ``(texts, preset_error)``: the text of every field (defaults where the link says
+    nothing; a bad value is kept as given, so the page shows it marked beside its input), and
+    a message for beside the preset menu when the link names an unknown preset (else None).
     """
-    notes = []
     texts = dict(DEFAULT_TEXTS)
-    preset = query.get("preset")
+    preset, preset_error = query.get("preset"), None
     if preset:
         if preset in PRESETS:
             texts = preset_texts(preset)
         else:
-            notes.append(f"preset={preset!r} in the link is not a known preset (known: "
-                         + ", ".join(PRESETS) + "); the defaults are used")
+            preset_error = (f"preset={preset!r} in the link is not a known preset (known: "
+                            + ", ".join(PRESETS) + "); the defaults are used")
     for name in FIELDS:
         if name in query:
             texts[name] = str(query[name])
-    return texts, notes
+    return texts, preset_error
 
 
 def encode_query(params: dict[str, object]) -> str:

@@ -111,7 +111,7 @@ def _controls_card(v):
 
 def layout(**query):
     """The page for a link's query; cheap: the map is computed by the callback."""
-    v, notes = parse_query(query)
+    v, preset_error, notes = parse_query(query)
     return dbc.Container([
         html.H2("Design space of the take-off"),
         html.P(
@@ -130,11 +130,14 @@ def layout(**query):
                     dcc.Dropdown(id=f"{P}-preset", placeholder="Load a preset…",
                                  options=[{"label": t, "value": k}
                                           for k, (t, _) in PRESETS.items()],
-                                 className="mb-2"),
+                                 className="mb-1"),
+                    html.Div(preset_error, id=f"{P}-preset-feedback",
+                             className="small text-danger mb-2"),
                     *field_group_cards(P, {n: v[n] for n in FIELD_NAMES}),
                 ], title="Other inputs", item_id="other")],
                     # open when the link changes any of them, so the change is in view
-                    **({"active_item": "other"} if field_query(v) else {"start_collapsed": True}),
+                    **({"active_item": "other"} if field_query(v) or preset_error
+                       else {"start_collapsed": True}),
                     id=f"{P}-other"),
             ], lg=3),
             dbc.Col([

@@ -43,15 +43,14 @@ def _link_notes(notes: list[str]):
 
 def layout(**query):
     """The page for a link's query (``preset``, any field name, ``form``); cheap: no sizing."""
-    texts, notes = parse_query_fields(query)
-    form = query.get("form", "expanded")
+    texts, preset_error = parse_query_fields(query)
+    form, form_error = query.get("form", "expanded"), None
     if form not in GROUND_POWER_FORMS:
-        notes.append(f"form={form!r} in the link is not allowed: must be 'expanded' or "
-                     "'factored'; the expanded form is used")
+        form_error = (f"form={form!r} in the link is not allowed: must be 'expanded' or "
+                      "'factored'; the expanded form is used")
         form = "expanded"
     unknown = sorted(set(query) - set(FIELDS) - {"preset", "form"})
-    if unknown:
-        notes.append("Ignored unknown parameters in the link: " + ", ".join(unknown))
+    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
     return dbc.Container([
         html.H2("Sizing the take-off"),
         html.P([
@@ -73,6 +72,7 @@ def layout(**query):
                         value=query.get("preset") if query.get("preset") in PRESETS else None,
                     ), width=9),
                 ], class_name="mb-1 align-items-center"),
+                html.Div(preset_error, id=f"{P}-preset-feedback", className="small text-danger"),
                 html.Div(id=f"{P}-preset-status", className="small text-muted mb-2"),
                 dbc.Card([
                     dbc.CardHeader("Eq. (20.4): which printed form", class_name="py-1 small "
@@ -83,6 +83,8 @@ def layout(**query):
                             options=[{"label": t, "value": k}
                                      for k, t in GROUND_POWER_FORMS.items()],
                             class_name="small"),
+                        html.Div(form_error, id=f"{P}-form-feedback",
+                                 className="small text-danger"),
                         html.P(FORM_HELP, className="small text-muted mb-0 mt-1"),
                     ], class_name="py-2"),
                 ], class_name="mb-2"),

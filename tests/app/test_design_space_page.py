@@ -85,10 +85,10 @@ def test_link_round_trips():
     assert dict(parse_qsl(query[1:])) == {"axes": "wl-L", "nx": "30",
                                           "quantity": "added_mass_kg",
                                           "battery_energy_density_Wh_kg": "100"}
-    parsed, notes = parse_query(dict(parse_qsl(query[1:])))
-    assert notes == [] and control_query(parsed) == query
-    parsed, notes = parse_query({"nx": "abc", "zoom": "3"})
-    assert parsed["nx"] == "abc" and "zoom" in notes[0]
+    parsed, error, notes = parse_query(dict(parse_qsl(query[1:])))
+    assert error is None and notes == [] and control_query(parsed) == query
+    parsed, error, notes = parse_query({"nx": "abc", "zoom": "3", "preset": "x"})
+    assert parsed["nx"] == "abc" and "zoom" in notes[0] and "preset='x'" in error
 
 
 @pytest.mark.parametrize("axes", ["wl-d", "wl-L", "L-d"])
@@ -168,8 +168,8 @@ _number = st.floats(min_value=0.01, max_value=1e4, allow_nan=False).map(lambda v
 }))
 def test_any_link_round_trips_and_never_raises(values):
     query = control_query(values)
-    parsed, notes = parse_query(dict(parse_qsl(query[1:], keep_blank_values=True)))
-    assert notes == []
+    parsed, error, notes = parse_query(dict(parse_qsl(query[1:], keep_blank_values=True)))
+    assert error is None and notes == []
     assert control_query(parsed) == query
     c = parse_controls(parsed)
     assert all(isinstance(m, str) for m in c.errors.values() if m)

@@ -99,12 +99,12 @@ def test_presets_are_the_chapters_aircraft():
 
 
 def test_link_fields_preset_then_overrides_and_unknown_preset_noted():
-    texts, notes = parse_query_fields({"preset": "table201-1", "wingspan_m": "7"})
+    texts, error = parse_query_fields({"preset": "table201-1", "wingspan_m": "7"})
     assert texts["wingspan_m"] == "7" and texts["viscous_friction_kg_s"] == "0.1"
-    assert notes == []
-    texts, notes = parse_query_fields({"preset": "nope", "aspect_ratio": "abc"})
+    assert error is None
+    texts, error = parse_query_fields({"preset": "nope", "aspect_ratio": "abc"})
     assert texts["aspect_ratio"] == "abc"  # kept as given, shown marked beside its input
-    assert "nope" in notes[0]
+    assert "nope" in error
 
 
 def test_query_holds_only_what_differs_from_the_defaults():

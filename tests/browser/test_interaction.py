@@ -90,17 +90,21 @@ def test_sizing_link_round_trips_and_infeasible_is_explained(app_duo):
 
 
 def test_bad_link_values_are_reported_beside_their_inputs(app_duo):
-    app_duo.wait_for_page(url=app_duo.server_url + "/sizing?wingspan_m=abc&zoom=1")
+    app_duo.wait_for_page(url=app_duo.server_url + "/sizing?wingspan_m=abc&zoom=1&form=half")
     app_duo.wait_for_contains_text("#sz-wingspan_m-feedback", "d is not a number: 'abc'")
+    app_duo.wait_for_contains_text("#sz-form-feedback", "form='half' in the link is not")
     app_duo.wait_for_contains_text("#sz-notice", "No results yet")
     assert "zoom" in app_duo.find_element("#sz-link-notes").text
     assert app_duo.find_element("#sz-table201-table")  # the rest of the page is there
     screenshot(app_duo, "sizing_bad_link")
-    app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=abc&spans=1,x&axes=wl-L")
+    app_duo.wait_for_page(
+        url=app_duo.server_url + "/design-space?nx=abc&spans=1,x&axes=wl-L&preset=big")
     app_duo.wait_for_contains_text("#ds-nx-feedback", "grid points along x is not a number")
     app_duo.wait_for_contains_text("#ds-spans-feedback", "d is not a number")
     app_duo.wait_for_contains_text("#ds-notice", "No map yet")
     assert "is-invalid" in app_duo.find_element("#ds-nx").get_attribute("class")
+    app_duo.wait_for_contains_text("#ds-preset-feedback", "preset='big' in the link is not")
+    assert app_duo.find_element("#ds-preset-feedback").is_displayed()
     screenshot(app_duo, "design_space_bad_link")
     assert severe_logs(app_duo) == []
 
