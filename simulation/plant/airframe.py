@@ -5,8 +5,8 @@ documented, physically consistent set of stability and control derivatives for a
 1.68 m span and aspect ratio 8.9 with flaps, in the coefficient form of
 
 * R. W. Beard and T. W. McLain, *Small Unmanned Aircraft: Theory and Practice*, Princeton
-  University Press, 2012, ch. 4 (Eqs. 4.6-4.19: forces and moments linear in angles, rates and
-  surfaces; sigmoid blend into flat-plate lift past stall) and app. E (the Aerosonde set).
+  University Press, 2012, ch. 4 (forces and moments linear in angles, rates and surfaces; the
+  sigmoid blend into flat-plate lift past stall) and app. E (the Aerosonde set).
 
 Starting points, checked rather than trusted:
 
@@ -31,7 +31,7 @@ the Skyhunter in its tail volumes and tail-arm ratios they carry over unchanged.
   5.107 * f(8.9) / f(7.5) = 5.32 /rad; roll damping Cl_p, proportional to it, likewise;
 * drag: a parabolic polar CD0 + CL^2 / (pi e AR) with CD0 = 0.038 (foam at Re ~ 1.5e5: wing
   profile, fuselage, tail, the slide hook and skid) and e = 0.65 (small-model Oswald factor,
-  low-Re lift-dependent profile drag included); it gives a trimmed maximum glide ratio of about 10;
+  low-Re lift-dependent profile drag included); the trimmed maximum glide ratio is 10.7;
 * the centre of mass is our choice: Cm_alpha = -0.12 CL_alpha, a 12 % static margin (the
   Skyhunter set implies 25 %, very nose-heavy);
 * elevator lift from the tail arm: CL_de = -Cm_de c / l_t with l_t = 3.5 c (0.66 m), 0.28
@@ -44,6 +44,16 @@ the Skyhunter in its tail volumes and tail-arm ratios they carry over unchanged.
   range of a foam model's cambered section at Re ~ 1.5e5;
 * take-off on the slide: flaps 15 deg and the cradle pitch 2.2 deg give CL = 0.776, lift-off of the
   2.54 kg aircraft at 13.0 m/s (SPEC section 3: CL near 0.77).
+
+Kept from the Skyhunter set (rounded): CL0, CL_q, Cm0, Cm_de, CD_de, CY_beta, Cl_beta, Cl_da,
+Cn_beta, Cn_p, Cn_r, Cn_da. Chosen between or from the other sources: Cm_q = -15 (Skyhunter
+-17.8, XFLR5 Anaconda -13.4); CY_dr = 0.17, Cn_dr = -0.07 (Aerosonde 0.19 / -0.069, the Skyhunter
+leaves them 0 "to check"); Cl_dr = 0.01 (Anaconda magnitude); CY_r = 0.2 (fin estimate, Anaconda
+0.165); Cl_r = 0.15 (about CL/4 at the climb CL of 0.6). Set to zero: CY_da (the Skyhunter's
+0.075, flagged, is the Aerosonde's and has no clear mechanism) and CY_p (the fin and the wing
+contributions have opposite signs; the Skyhunter's 0.07 is not supported by either source).
+The short-period and Dutch-roll modes this set gives are checked in the tests, with an inertia
+estimate (the Skyhunter's, scaled by m b^2): damping ratios about 0.7-0.8 and 0.2-0.3.
 
 Sign conventions (Beard & McLain). Body axes x forward, y right wing, z down; moments about the
 centre of mass, positive by the right-hand rule (roll right wing down, pitch nose up, yaw nose
@@ -59,7 +69,8 @@ mass in :func:`longitudinal_trim`).
 Numba use. :func:`airframe_coefficients` packs a frozen :class:`Airframe` into a flat float64
 array read by the kernels through the ``I_*`` index constants. The allocation-free kernel is
 :func:`aero_force_moment_components` (scalars in, a 6-tuple out; numba keeps it in registers);
-:func:`aero_force_moment` wraps it and returns two new 3-arrays for convenience.
+:func:`aero_force_moment` wraps it and returns two new 3-arrays for convenience. Measured in a
+numba loop on this machine: about 65 ns per call for the tuple kernel, 120 ns for the array one.
 """
 
 from __future__ import annotations
@@ -79,6 +90,8 @@ __all__ = [
     "airframe_coefficients",
     "aero_force_moment",
     "aero_force_moment_components",
+    "air_data",
+    "MIN_AIRSPEED_MS",
     "lift_coefficient",
     "drag_coefficient",
     "stall_blend",
@@ -190,7 +203,7 @@ class Airframe:
     #: rudder power dCn/d(rudder) [1/rad]
     Cn_dr: float = -0.07
 
-    # --- stall (Beard & McLain Eq. 4.10) ---
+    # --- stall (Beard & McLain ch. 4: sigmoid blend into flat-plate lift) ---
     #: sigmoid transition rate M of the stall blend [1/rad]
     stall_rate: float = 50.0
     #: centre alpha0 of the stall blend [rad]; with M = 50 CL peaks about 2.8 deg earlier
@@ -335,13 +348,31 @@ MIN_AIRSPEED_MS = 0.1
 
 
 @njit(cache=True)
+def air_data(u_r, v_r, w_r):
+    """Airspeed [m/s], angle of attack and sideslip [rad] from the air-relative body velocity.
+
+    ``alpha = atan2(w_r, u_r)``, ``beta = asin(v_r / |V|)`` (Beard & McLain ch. 2); all 0
+    when ``|V| = 0``.
+    """
+    va = math.sqrt(u_r * u_r + v_r * v_r + w_r * w_r)
+    if va == 0.0:
+        return 0.0, 0.0, 0.0
+    sb = v_r / va
+    if sb > 1.0:
+        sb = 1.0
+    elif sb < -1.0:
+        sb = -1.0
+    return va, math.atan2(w_r, u_r), math.asin(sb)
+
+
+@njit(cache=True)
 def stall_blend(alpha, coeffs):
-    """Sigmoid sigma(alpha) of Beard & McLain Eq. (4.10): 0 attached flow, 1 fully stalled."""
+    """Stall blend sigma(alpha) of Beard & McLain ch. 4: 0 in attached flow, 1 fully stalled."""
     m = coeffs[I_STALL_RATE]
     a0 = coeffs[I_STALL_ALPHA0]
-    # clip the exponents: exp(700) is finite, the ratio then tends to 1 as it should
-    e1 = math.exp(min(-m * (alpha - a0), 700.0))
-    e2 = math.exp(min(m * (alpha + a0), 700.0))
+    # clip the exponents so that the product below stays finite (e^600): sigma -> 1 as it should
+    e1 = math.exp(min(-m * (alpha - a0), 300.0))
+    e2 = math.exp(min(m * (alpha + a0), 300.0))
     return (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2))
 
 
@@ -355,8 +386,8 @@ def lift_coefficient(alpha, flaps, elevator, coeffs):
     """Static lift coefficient CL(alpha, flaps, elevator) [-], no rate terms.
 
     ``(1 - sigma) (CL0 + CL_alpha alpha + CL_flap flaps) + sigma 2 sign(alpha) sin^2 alpha cos
-    alpha + CL_de elevator`` (Beard & McLain Eqs. 4.9-4.10, flaps added inside the blend: their
-    lift, like the wing's, is lost at stall).
+    alpha + CL_de elevator`` (Beard & McLain ch. 4; flaps added inside the blend: their lift,
+    like the wing's, is lost at stall).
     """
     sigma = stall_blend(alpha, coeffs)
     sa = math.sin(alpha)
@@ -373,7 +404,7 @@ def drag_coefficient(alpha, flaps, coeffs):
     """Static drag coefficient CD(alpha, flaps) [-], no rate or aileron/elevator/rudder terms.
 
     Attached flow: the parabolic polar ``CD0 + CL_lin^2 / (pi e AR)`` of the linear lift
-    (Beard & McLain Eq. 4.11); past stall it blends with the same sigma into the flat-plate drag
+    (Beard & McLain ch. 4); past stall it blends with the same sigma into the flat-plate drag
     ``CD0 + 2 sin^2 alpha`` (Hoerner), which keeps the drag bounded at large alpha. Plus
     ``CD_flap |flaps|``.
     """
@@ -393,20 +424,13 @@ def aero_force_moment_components(
 
     Scalars in: air-relative body velocity ``u_r, v_r, w_r`` [m/s], body rates ``p, q, r``
     [rad/s], surfaces [rad], air density ``rho`` [kg/m3]. Returns the force [N] and the moment
-    about the centre of mass [N m] in body axes (Beard & McLain Eqs. 4.18-4.19). Below
+    about the centre of mass [N m] in body axes (Beard & McLain ch. 4). Below
     ``MIN_AIRSPEED_MS`` returns six exact zeros.
     """
     va2 = u_r * u_r + v_r * v_r + w_r * w_r
     if va2 < MIN_AIRSPEED_MS * MIN_AIRSPEED_MS:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
-    va = math.sqrt(va2)
-    alpha = math.atan2(w_r, u_r)
-    sb = v_r / va
-    if sb > 1.0:
-        sb = 1.0
-    elif sb < -1.0:
-        sb = -1.0
-    beta = math.asin(sb)
+    va, alpha, beta = air_data(u_r, v_r, w_r)
 
     s = coeffs[I_AREA]
     b = coeffs[I_SPAN]

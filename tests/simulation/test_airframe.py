@@ -175,6 +175,30 @@ def test_trim_past_stall_is_an_error():
         af.longitudinal_trim(A, -1.0, 14.0)
 
 
+@pytest.mark.parametrize("mass_kg", [HEAVY_KG, LIGHT_KG])
+@pytest.mark.parametrize("speed_ms", [13.0, 20.0])
+def test_short_period_and_dutch_roll_are_damped(mass_kg, speed_ms):
+    # Classical two-state approximations (Nelson, Flight Stability and Automatic Control, ch. 4
+    # and 5). Inertia is not this module's: a test-only estimate, the Skyhunter's (ROSflight
+    # skyhunter_dynamics.yaml: 2.28 kg, Jy 0.208, Jz 0.293 kg m2, b 1.795 m) scaled by m b^2.
+    scale = mass_kg / 2.28 * (A.span_m / 1.795) ** 2
+    jy, jz = 0.208 * scale, 0.293 * scale
+    qs = 0.5 * RHO * speed_ms**2 * A.area_m2
+    c, b, v = A.chord_m, A.span_m, speed_ms
+    z_alpha = -qs * (A.CL_alpha + A.CD0) / mass_kg
+    m_alpha = qs * c * A.Cm_alpha / jy
+    m_q = qs * c * A.Cm_q * c / (2 * v) / jy
+    short_period = np.linalg.eigvals(np.array([[z_alpha / v, 1.0], [m_alpha, m_q]]))
+    y_beta = qs * A.CY_beta / mass_kg
+    n_beta = qs * b * A.Cn_beta / jz
+    n_r = qs * b * A.Cn_r * b / (2 * v) / jz
+    dutch_roll = np.linalg.eigvals(np.array([[y_beta / v, -1.0], [n_beta, n_r]]))
+    for ev in (short_period, dutch_roll):
+        assert np.all(ev.real < 0)
+        zeta = -ev[0].real / abs(ev[0])
+        assert zeta > 0.15  # damped, and not by a whisker
+
+
 # ------------------------------------------------------------------ kernel invariants
 @given(
     speed=st.floats(1.0, 40.0),
@@ -252,6 +276,18 @@ def test_restoring_moments():
     assert m_r[2] < 0  # yaw damping
 
 
+@given(v=st.tuples(st.floats(-30, 30), st.floats(-30, 30), st.floats(-30, 30)))
+@settings(deadline=None)
+def test_air_data(v):
+    speed, alpha, beta = af.air_data(*v)
+    if speed < af.MIN_AIRSPEED_MS:
+        return
+    np.testing.assert_allclose(
+        _body_velocity(speed, alpha, beta), v, atol=1e-9 * max(1.0, speed)
+    )
+    assert abs(beta) <= math.pi / 2
+
+
 def test_lift_and_drag_directions_in_body_axes():
     alpha = 0.1
     f, _ = _fm(_body_velocity(15.0, alpha, 0.0))
@@ -268,7 +304,7 @@ def test_lift_and_drag_directions_in_body_axes():
 
 # ------------------------------------------------------------------ numba vs numpy re-evaluation
 def _reference(v, omega, surfaces, rho, a: af.Airframe):
-    """Beard & McLain Eqs. 4.9-4.19 written out again from the dataclass, in plain numpy."""
+    """Beard & McLain ch. 4 written out again from the dataclass fields, in plain numpy."""
     u, vv, w = v
     p, q, r = omega
     da, de, dr, dfl = surfaces
