@@ -1,0 +1,186 @@
+"""High-level aircraft guidance: way points, altitude and heading laws (Eqs. 20.15-20.21).
+
+* path angle (chapter's sign, Z down: positive when descending) ``gamma = alpha - theta``
+  (20.15) with ``alpha = atan(w / u)`` (20.16);
+* path-angle reference towards the active way point
+  ``gamma_ref = atan((pZ_wp - p_Z) / d_h)`` (20.17), ``d_h`` the horizontal distance to the way
+  point (the chapter writes ``pX_wp - p_X``, the same when flying along X; ``d_h`` keeps the law
+  valid on every leg of a pattern);
+* pitch-rate reference ``q_ref = -k_gamma (gamma_ref - gamma)`` (20.18); the LQR tracks it and its
+  integral, the pitch reference (with anti-windup: the pitch reference stays within
+  ``max_pitch_lead_rad`` of the measured pitch and within the pitch limits);
+* heading reference ``psi_ref = atan2(pY_wp - p_Y, pX_wp - p_X)`` (20.19), low-pass filtered
+  with time constant ``heading_filter_s`` and limited to ``max_heading_error_rad`` from the
+  measured heading;
+* landing alignment (next issue): ``beta_y = atan(p_Y / p_X)`` (20.20), yaw-rate reference
+  ``dpsi_ref = k_beta (beta_y,ref - beta_y)`` (20.21), provided by :func:`alignment_yaw_rate`.
+
+Way points switch by proximity (:class:`WaypointList`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from simulation.errors import SimulationParameterError
+
+__all__ = [
+    "GuidanceGains",
+    "Waypoint",
+    "WaypointList",
+    "Guidance",
+    "GuidanceOutput",
+    "path_angle",
+    "path_angle_reference",
+    "pitch_rate_reference",
+    "heading_reference",
+    "alignment_yaw_rate",
+]
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def path_angle(u_air: float, w_air: float, theta: float) -> float:
+    """gamma = alpha - theta, Eqs. (20.15)-(20.16) (positive descending) [rad]."""
+    return math.atan2(w_air, u_air) - theta
+
+
+def path_angle_reference(pz_wp: float, pz: float, horizontal_distance_m: float) -> float:
+    """gamma_ref = atan((pZ_wp - p_Z) / d_h), Eq. (20.17) [rad]."""
+    return math.atan2(pz_wp - pz, max(horizontal_distance_m, 1e-6))
+
+
+def pitch_rate_reference(k_gamma: float, gamma_ref: float, gamma: float) -> float:
+    """q_ref = -k_gamma (gamma_ref - gamma), Eq. (20.18) [rad/s]."""
+    return -k_gamma * (gamma_ref - gamma)
+
+
+def heading_reference(px_wp: float, py_wp: float, px: float, py: float) -> float:
+    """psi_ref = atan2(pY_wp - p_Y, pX_wp - p_X), Eq. (20.19) [rad]."""
+    return math.atan2(py_wp - py, px_wp - px)
+
+
+def alignment_yaw_rate(k_beta: float, px: float, py: float, beta_y_ref: float = 0.0) -> float:
+    """dpsi_ref = k_beta (beta_y,ref - beta_y), beta_y = atan(p_Y / p_X), Eqs. (20.20)-(20.21)."""
+    beta_y = math.atan2(py, px) if px >= 0.0 else math.atan2(-py, -px)
+    return k_beta * (beta_y_ref - beta_y)
+
+
+@dataclass(frozen=True)
+class GuidanceGains:
+    """Gains and limits of the high-level laws."""
+
+    #: k_gamma of Eq. (20.18) [1/s]
+    k_gamma: float = 1.0
+    #: limit of |q_ref| [rad/s]
+    max_pitch_rate_rad_s: float = 0.3
+    #: pitch reference limits [rad]
+    min_pitch_rad: float = math.radians(-15.0)
+    max_pitch_rad: float = math.radians(20.0)
+    #: anti-windup: |theta_ref - theta| at most this [rad]
+    max_pitch_lead_rad: float = 0.15
+    #: time constant of the heading-reference low-pass filter [s]
+    heading_filter_s: float = 1.0
+    #: limit of |psi_ref - psi| passed to the LQR [rad]
+    max_heading_error_rad: float = 0.5
+    #: k_beta of Eq. (20.21) [1/s]
+    k_beta: float = 1.0
+
+    def __post_init__(self) -> None:
+        names = ("k_gamma", "max_pitch_rate_rad_s", "heading_filter_s", "max_heading_error_rad")
+        for name in names:
+            if not getattr(self, name) > 0.0:
+                raise SimulationParameterError(f"GuidanceGains.{name}", getattr(self, name), "> 0")
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A way point, inertial frame (Z down) [m], and its switching radius [m]."""
+
+    x_m: float
+    y_m: float
+    z_m: float
+    radius_m: float = 10.0
+
+
+@dataclass
+class WaypointList:
+    """Way points flown in order, switched when within the active one's radius."""
+
+    points: list[Waypoint]
+    index: int = 0
+
+    def __post_init__(self) -> None:
+        if not self.points:
+            raise SimulationParameterError("waypoints", self.points, "at least one way point")
+
+    @property
+    def active(self) -> Waypoint:
+        return self.points[min(self.index, len(self.points) - 1)]
+
+    @property
+    def finished(self) -> bool:
+        return self.index >= len(self.points)
+
+    def update(self, px: float, py: float, pz: float) -> bool:
+        """Advance past the active way point if within its radius; True if it switched."""
+        if self.finished:
+            return False
+        wp = self.active
+        if math.dist((px, py, pz), (wp.x_m, wp.y_m, wp.z_m)) <= wp.radius_m:
+            self.index += 1
+            return True
+        return False
+
+
+@dataclass
+class GuidanceOutput:
+    """References for the LQR and diagnostics of one guidance update."""
+
+    theta_ref: float
+    q_ref: float
+    psi_ref: float
+    gamma: float
+    gamma_ref: float
+
+
+@dataclass
+class Guidance:
+    """The altitude and heading laws with their two internal states (pitch ref, filtered psi)."""
+
+    gains: GuidanceGains = field(default_factory=GuidanceGains)
+    theta_ref: float = 0.0
+    psi_filtered: float = 0.0
+
+    def reset(self, theta: float, psi: float) -> None:
+        """Start the references from the measured attitude (bumpless)."""
+        self.theta_ref = theta
+        self.psi_filtered = psi
+
+    def update(self, x: np.ndarray, air_uvw: tuple[float, float, float], wp: Waypoint,
+               dt: float) -> GuidanceOutput:  # fmt: skip
+        """One update at the high-level rate ``1/dt`` from the plant state ``x``."""
+        from simulation.plant import hybrid as H
+
+        g = self.gains
+        px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
+        theta, psi = x[H.X_THETA], x[H.X_PSI]
+        gamma = path_angle(air_uvw[0], air_uvw[2], theta)
+        dh = math.hypot(wp.x_m - px, wp.y_m - py)
+        gamma_ref = path_angle_reference(wp.z_m, pz, dh)
+        q_ref = pitch_rate_reference(g.k_gamma, gamma_ref, gamma)
+        q_ref = min(max(q_ref, -g.max_pitch_rate_rad_s), g.max_pitch_rate_rad_s)
+        th = self.theta_ref + q_ref * dt
+        th = min(max(th, theta - g.max_pitch_lead_rad), theta + g.max_pitch_lead_rad)
+        self.theta_ref = min(max(th, g.min_pitch_rad), g.max_pitch_rad)
+        psi_ref = heading_reference(wp.x_m, wp.y_m, px, py)
+        a = dt / (g.heading_filter_s + dt)
+        self.psi_filtered = _wrap(self.psi_filtered + a * _wrap(psi_ref - self.psi_filtered))
+        err = _wrap(self.psi_filtered - psi)
+        err = min(max(err, -g.max_heading_error_rad), g.max_heading_error_rad)
+        return GuidanceOutput(self.theta_ref, q_ref, _wrap(psi + err), gamma, gamma_ref)

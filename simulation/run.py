@@ -1,0 +1,332 @@
+"""One simulated run: the take-off and the climb-out (Sect. 20.5).
+
+The high level (phase machine, guidance, ground-station set-points) runs here in Python at
+``high_level_hz``; between its updates the compiled kernel
+(:func:`simulation.plant.hybrid.advance`) integrates the plant with the low-level controllers at
+every step. The kernel returns early at the lift-off instant, so the propeller starts and the
+slide brakes exactly then, not at the next high-level tick.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import pandas as pd
+
+from simulation.control.ground_station import GroundStationDesign, design_ground_station
+from simulation.control.guidance import Guidance, GuidanceGains, Waypoint, WaypointList
+from simulation.control.linearize import linearize
+from simulation.control.lqr import DEFAULT_STATE_SCALES, LqrDesign, bryson_weights, lqr
+from simulation.control.phases import Phase, PhaseMachine
+from simulation.control.trim import Trim, find_trim
+from simulation.errors import SimulationParameterError
+from simulation.plant import hybrid as H
+from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
+from simulation.plant.params import PlantParams
+from simulation.plant.presets import plant_preset
+from simulation.plant.wind import Disturbance, WindField
+from simulation.result import Event, InvariantReport, Outcome, Result
+
+__all__ = ["RunSettings", "ControllerSetup", "design_controllers", "run_takeoff", "simulate"]
+
+
+@dataclass(frozen=True)
+class RunSettings:
+    """Numerical and high-level settings of a run."""
+
+    #: integration step of the fixed-step RK4 kernel (controllers sampled at the same rate) [s]
+    dt_s: float = 2e-3
+    #: rate of the high-level logic (phases, guidance, set-points) [Hz]
+    high_level_hz: float = 25.0
+    #: log every n-th step
+    log_every: int = 5
+    #: lift coefficient of the climb trim the LQR is designed on (chapter: about 0.6) [-]
+    climb_lift_coefficient: float = 0.6
+    #: flaps kept during the climb-out (None: the take-off setting) [rad]
+    climb_flaps_rad: float | None = None
+    #: first way point, ahead along the rails and up [m] (X, Z with Z down)
+    climb_waypoint_m: tuple[float, float] = (250.0, -30.0)
+    #: angle of attack beyond the stall for longer than this ends the run as a stall [s]
+    stall_time_s: float = 0.5
+    #: relative tolerance of the energy balance reported with the run [-]
+    energy_tolerance: float = 0.01
+
+    def __post_init__(self) -> None:
+        if not 1e-4 <= self.dt_s <= 0.01:
+            raise SimulationParameterError("dt_s", self.dt_s, "within [1e-4, 0.01] s")
+        if not 1.0 <= self.high_level_hz <= 200.0:
+            raise SimulationParameterError("high_level_hz", self.high_level_hz, "within [1, 200]")
+        if self.log_every < 1:
+            raise SimulationParameterError("log_every", self.log_every, "an integer >= 1")
+
+
+@dataclass(frozen=True)
+class ControllerSetup:
+    """Everything designed before a run: ground-station loops, trim, LQR, guidance gains."""
+
+    ground_station: GroundStationDesign
+    trim: Trim
+    lqr: LqrDesign
+    guidance: GuidanceGains = field(default_factory=GuidanceGains)
+
+
+def design_controllers(
+    plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168
+) -> ControllerSetup:
+    """Ground-station gains, climb trim and LQR for ``plant``."""
+    gsd = design_ground_station(plant)
+    p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
+    coeffs = airframe_coefficients(airframe)
+    flaps = airframe.takeoff_flaps_rad if settings.climb_flaps_rad is None else (
+        settings.climb_flaps_rad
+    )
+    env = plant.environment
+    v_climb = math.sqrt(
+        2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
+        / (env.air_density_kg_m3 * airframe.area_m2 * settings.climb_lift_coefficient)
+    )  # fmt: skip
+    trim = find_trim(p, coeffs, v_climb, flaps)
+    a, b = linearize(p, coeffs, trim)
+    q, r = bryson_weights(
+        DEFAULT_STATE_SCALES, (0.2, 0.2, 0.3, 0.5 * plant.aircraft.peak_thrust_N)
+    )
+    return ControllerSetup(ground_station=gsd, trim=trim, lqr=lqr(a, b, q, r))
+
+
+def _timeseries(log: np.ndarray, phases: np.ndarray) -> pd.DataFrame:
+    cols = ["t_s", *H.STATE_NAMES, *H.INPUT_NAMES, "tension_N", "tether_paid_out_m",
+            "tether_length_m", "slide_x_m", "slide_speed_ms", "power_M1_W", "power_M2_W",
+            "power_onboard_W", "mode", "airspeed_ms", "alpha_rad", "beta_rad",
+            "lift_minus_weight_N"]  # fmt: skip
+    df = pd.DataFrame(log, columns=cols)
+    df["mode"] = df["mode"].astype(int)
+    df["phase"] = pd.Categorical([Phase(v).value for v in phases],
+                                 categories=[ph.value for ph in Phase])  # fmt: skip
+    df["altitude_m"] = -df["pZ_m"]
+    return df.set_index("t_s")
+
+
+def simulate(
+    plant: PlantParams,
+    wind: WindField,
+    duration_s: float,
+    settings: RunSettings = RunSettings(),
+    seed: int | None = None,
+    airframe: Airframe = FOAM_168,
+    setup: ControllerSetup | None = None,
+) -> Result:
+    """Take-off and climb-out of ``plant`` in ``wind`` for ``duration_s``."""
+    if not (math.isfinite(duration_s) and 0.05 <= duration_s <= 600.0):
+        raise SimulationParameterError("duration", duration_s, "within [0.05, 600] s")
+    setup = setup or design_controllers(plant, settings, airframe)
+    gsd = setup.ground_station
+    gs = plant.ground_station
+    p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
+    coeffs = airframe_coefficients(airframe)
+    rng = np.random.default_rng(seed) if seed is not None else None
+    wind_t, wind_w = wind.table(duration_s + 1.0, rng)
+    _, alpha_stall = cl_max(airframe, airframe.takeoff_flaps_rad)
+
+    dt = settings.dt_s
+    n_total = int(round(duration_s / dt))
+    chunk = max(1, int(round(1.0 / (settings.high_level_hz * dt))))
+    dt_hl = chunk * dt
+    n_log = n_total // settings.log_every + 8
+    log = np.zeros((n_log, H.NLOG))
+    phase_of_row = np.zeros(n_log, dtype=object)
+
+    x = H.initial_state(p)
+    x0 = x.copy()
+    c = np.zeros(H.NC)
+    c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
+    c[H.C_SLIDE_REF] = gs.rear_end_x_m + gsd.takeoff_travel_m
+    c[H.C_SLIDE_KP], c[H.C_SLIDE_KD] = gsd.slide.kp_Nm_rad, gsd.slide.kd_Nms_rad
+    c[H.C_SLIDE_LIMIT], c[H.C_BRAKE_ON] = gsd.brake_limit_x_m, 1.0
+    c[H.C_WINCH_MODE] = H.WINCH_LATCHED
+    c[H.C_WINCH_KP], c[H.C_WINCH_KD] = gsd.winch.kp_Nm_rad, gsd.winch.kd_Nms_rad
+    c[H.C_T_REF], c[H.C_T_GAIN] = gsd.tension_ref_N, gsd.tension_gain
+    c[H.C_T_ZETA] = gsd.tension_damping_ratio
+    c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
+    c[H.C_FLAPS_CMD] = airframe.takeoff_flaps_rad
+    c[H.C_ELE_SLIDE] = 0.0
+    cs = np.zeros(H.NCS)
+    cs[H.CS_FLP] = airframe.takeoff_flaps_rad
+    gain = np.ascontiguousarray(setup.lqr.gain)
+    xref = setup.trim.aircraft_state.copy()
+    utrim = setup.trim.aircraft_input.copy()
+
+    machine = PhaseMachine()
+    guidance = Guidance(setup.guidance)
+    wps = WaypointList([
+        Waypoint(settings.climb_waypoint_m[0], 0.0, settings.climb_waypoint_m[1], 15.0),
+        Waypoint(settings.climb_waypoint_m[0] + 500.0, 0.0, settings.climb_waypoint_m[1], 15.0),
+    ])  # fmt: skip
+    events: list[Event] = []
+    outcome = Outcome.OK
+    t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
+    stall_time = 0.0
+    slide_stopped = False
+    rear = gs.rear_end_x_m
+    r2 = gs.drum_radius_m
+
+    while steps < n_total:
+        ph = machine.phase
+        # ---- high level, once per tick
+        if ph in (Phase.CLIMB, Phase.PATTERN):
+            ur, vr, wr = H.air_velocity_body(x, *H_wind(t, wind_t, wind_w))
+            out = guidance.update(x, (ur, vr, wr), wps.active, dt_hl)
+            xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
+            if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):
+                events.append(Event(t, "waypoint_reached", {"index": float(wps.index - 1)}))
+                if ph is Phase.CLIMB:
+                    machine.go(t, Phase.PATTERN, "first way point reached")
+            alpha = math.atan2(wr, ur)
+            stall_time = stall_time + dt_hl if alpha > alpha_stall else 0.0
+            if stall_time > settings.stall_time_s:
+                outcome = Outcome.STALL
+                events.append(Event(t, "stall", {"alpha_rad": alpha}))
+                break
+            if not slide_stopped and abs(x[H.X_DTH2]) * r2 < 0.01:
+                slide_stopped = True
+                c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
+                c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
+                events.append(Event(t, "slide_stop", {"slide_travel_m": c[H.C_SLIDE_REF] - rear}))
+        n_run = min(chunk, n_total - steps)
+        row0 = row
+        while n_run > 0:
+            s0 = steps
+            t, mode, ev, row, steps = H.advance(
+                x, t, mode, n_run, dt, p, coeffs, c, gain, xref, utrim, cs, wind_t, wind_w,
+                log, row, settings.log_every, steps,
+            )  # fmt: skip
+            n_run -= steps - s0
+            if ev == H.EV_NONE:
+                break
+            if ev == H.EV_LIFTOFF:
+                xs = rear + r2 * x[H.X_TH2]
+                events.append(Event(t, "liftoff", {
+                    "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2],
+                    "x_m": x[H.X_PX]}))  # fmt: skip
+                machine.go(t, Phase.CLIMB, "lift equals weight")
+                c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
+                c[H.C_WINCH_MODE] = H.WINCH_TENSION
+                c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_LQR, 1.0
+                guidance.reset(x[H.X_THETA], x[H.X_PSI])
+                xref[4], xref[5] = x[H.X_THETA], x[H.X_PSI]
+                events.append(Event(t, "propeller_start"))
+                events.append(Event(t, "slide_brake", {"x_m": xs}))
+                continue
+            kind = {
+                H.EV_TETHER_BREAK: (Outcome.TETHER_BREAK, "tether_break"),
+                H.EV_SLIDE_OVERRUN: (Outcome.SLIDE_OVERRUN, "slide_overrun"),
+                H.EV_GROUND: (Outcome.CRASH, "ground_contact"),
+                H.EV_NONFINITE: (Outcome.CRASH, "non_finite_state"),
+            }[ev]
+            outcome = kind[0]
+            events.append(Event(t, kind[1]))
+            n_total = steps  # stop
+            break
+        phase_of_row[row0:row] = machine.phase
+
+    machine.go(t, Phase.DONE, outcome.value)
+    log = log[:row]
+    df = _timeseries(log, phase_of_row[:row])
+    invariants = _invariants(x0, x, p, setup.trim.residual, settings.energy_tolerance)
+    metrics = _metrics(df, events, gs.rear_end_x_m, plant)
+    return Result(
+        timeseries=df,
+        events=events,
+        outcome=outcome,
+        metrics=metrics,
+        invariants=invariants,
+        settings={
+            "aircraft": plant.aircraft.name,
+            "wind_ms": wind.speed_ms,
+            "duration_s": duration_s,
+            "dt_s": dt,
+            "high_level_hz": settings.high_level_hz,
+            "seed": seed,
+            "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],
+        },
+    )
+
+
+def H_wind(t: float, wind_t: np.ndarray, wind_w: np.ndarray) -> tuple[float, float, float]:
+    """Wind vector at ``t`` from the table (the kernel's interpolation)."""
+    from simulation.plant.wind import wind_at
+
+    return wind_at(t, wind_t, wind_w)
+
+
+def _invariants(x0, x1, p, trim_residual, tol) -> InvariantReport:
+    de = H.mechanical_energy(x1, p) - H.mechanical_energy(x0, p)
+    works = x1[H.X_WM1 : H.X_WTLOAD + 1] - x0[H.X_WM1 : H.X_WTLOAD + 1]
+    w = float(np.sum(works))
+    scale = float(np.sum(np.abs(works)) + abs(de))
+    rel = abs(de - w) / scale if scale > 0 else 0.0
+    return InvariantReport(float(de), w, rel, tol, float(trim_residual))
+
+
+def _metrics(df: pd.DataFrame, events: list[Event], rear: float, plant: PlantParams):
+    lo = [e for e in events if e.kind == "liftoff"]
+    nan = float("nan")
+    t_lo = lo[0].t_s if lo else nan
+    after = df[df.index >= t_lo] if lo else df.iloc[0:0]
+    climb = df[df["phase"] == Phase.CLIMB.value]
+    climb_rate = nan
+    if len(climb) > 10:
+        tail = climb[climb.index >= climb.index[0] + 0.5 * (climb.index[-1] - climb.index[0])]
+        if len(tail) > 2:
+            climb_rate = float(
+                (tail["altitude_m"].iloc[-1] - tail["altitude_m"].iloc[0])
+                / (tail.index[-1] - tail.index[0])
+            )
+    return {
+        "liftoff_time_s": t_lo,
+        "liftoff_distance_m": lo[0].data["slide_travel_m"] if lo else nan,
+        "liftoff_speed_ms": lo[0].data["speed_ms"] if lo else nan,
+        "slide_travel_m": float(df["slide_x_m"].max() - rear),
+        "slide_stop_x_m": float(df["slide_x_m"].iloc[-1]),
+        "peak_slide_power_W": float(df["power_M2_W"].abs().max()),
+        "peak_slide_power_accelerating_W": float(df["power_M2_W"].max()),
+        "peak_slide_torque_Nm": float(df["torque_M2_Nm"].abs().max()),
+        "peak_onboard_power_W": float(after["power_onboard_W"].max()) if len(after) else 0.0,
+        "final_onboard_power_W": float(df["power_onboard_W"].iloc[-1]),
+        "peak_winch_power_W": float(df["power_M1_W"].abs().max()),
+        "max_tension_N": float(df["tension_N"].max()),
+        "mean_tension_after_liftoff_N": float(after["tension_N"].mean()) if len(after) else nan,
+        "breaking_tension_N": plant.tether.breaking_tension_N,
+        "climb_rate_ms": climb_rate,
+        "final_altitude_m": float(df["altitude_m"].iloc[-1]),
+        "final_airspeed_ms": float(df["airspeed_ms"].iloc[-1]),
+        "max_lateral_deviation_m": float(df["pY_m"].abs().max()),
+    }
+
+
+def run_takeoff(
+    aircraft: str = "heavy",
+    wind_ms: float = 0.0,
+    duration_s: float = 30.0,
+    seed: int | None = None,
+    disturbance: Disturbance | None = None,
+    settings: RunSettings | None = None,
+    plant: PlantParams | None = None,
+) -> Result:
+    """Take-off and climb-out of the ``aircraft`` preset (``"light"`` or ``"heavy"``).
+
+    ``wind_ms``: nominal wind along the rails, against the take-off [m/s]; ``disturbance``: an
+    optional random wind model drawing from ``numpy.random.default_rng(seed)``.
+    """
+    plant = plant or plant_preset(aircraft)
+    settings = settings or RunSettings()
+    wind = WindField(speed_ms=float(wind_ms), disturbance=disturbance)
+    if disturbance is not None and seed is None:
+        raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
+    return simulate(plant, wind, duration_s, settings, seed=seed)
+
+
+def with_settings(settings: RunSettings, **changes) -> RunSettings:
+    """``dataclasses.replace`` for :class:`RunSettings`."""
+    return replace(settings, **changes)
