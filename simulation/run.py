@@ -29,7 +29,14 @@ from simulation.plant.presets import plant_preset
 from simulation.plant.wind import Disturbance, WindField
 from simulation.result import Event, InvariantReport, Outcome, Result
 
-__all__ = ["RunSettings", "ControllerSetup", "design_controllers", "run_takeoff", "simulate"]
+__all__ = [
+    "RunSettings",
+    "ControllerSetup",
+    "controller_arrays",
+    "design_controllers",
+    "run_takeoff",
+    "simulate",
+]
 
 
 @dataclass(frozen=True)
@@ -108,6 +115,36 @@ def _timeseries(log: np.ndarray, phases: np.ndarray) -> pd.DataFrame:
     return df.set_index("t_s")
 
 
+def controller_arrays(
+    plant: PlantParams, setup: ControllerSetup, airframe: Airframe = FOAM_168
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Kernel arrays ``(c, cs, gain, xref, utrim)`` for the start of a take-off.
+
+    ``c``: controller set-points and gains (``C_*``), slide on its take-off step, winch latched,
+    surfaces held, propeller off; ``cs``: surface/thrust states (take-off flaps);
+    ``gain``, ``xref``, ``utrim``: the LQR about the climb trim.
+    """
+    gsd, gs = setup.ground_station, plant.ground_station
+    c = np.zeros(H.NC)
+    c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
+    c[H.C_SLIDE_REF] = gs.rear_end_x_m + gsd.takeoff_travel_m
+    c[H.C_SLIDE_KP], c[H.C_SLIDE_KD] = gsd.slide.kp_Nm_rad, gsd.slide.kd_Nms_rad
+    c[H.C_SLIDE_LIMIT], c[H.C_BRAKE_ON] = gsd.brake_limit_x_m, 1.0
+    c[H.C_WINCH_MODE] = H.WINCH_LATCHED
+    c[H.C_WINCH_KP], c[H.C_WINCH_KD] = gsd.winch.kp_Nm_rad, gsd.winch.kd_Nms_rad
+    c[H.C_T_REF], c[H.C_T_GAIN] = gsd.tension_ref_N, gsd.tension_gain
+    c[H.C_T_ZETA] = gsd.tension_damping_ratio
+    c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
+    c[H.C_FLAPS_CMD] = airframe.takeoff_flaps_rad
+    c[H.C_ELE_SLIDE] = 0.0
+    cs = np.zeros(H.NCS)
+    cs[H.CS_FLP] = airframe.takeoff_flaps_rad
+    gain = np.ascontiguousarray(setup.lqr.gain)
+    xref = setup.trim.aircraft_state.copy()
+    utrim = setup.trim.aircraft_input.copy()
+    return c, cs, gain, xref, utrim
+
+
 def simulate(
     plant: PlantParams,
     wind: WindField,
@@ -139,29 +176,13 @@ def simulate(
 
     x = H.initial_state(p)
     x0 = x.copy()
-    c = np.zeros(H.NC)
-    c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
-    c[H.C_SLIDE_REF] = gs.rear_end_x_m + gsd.takeoff_travel_m
-    c[H.C_SLIDE_KP], c[H.C_SLIDE_KD] = gsd.slide.kp_Nm_rad, gsd.slide.kd_Nms_rad
-    c[H.C_SLIDE_LIMIT], c[H.C_BRAKE_ON] = gsd.brake_limit_x_m, 1.0
-    c[H.C_WINCH_MODE] = H.WINCH_LATCHED
-    c[H.C_WINCH_KP], c[H.C_WINCH_KD] = gsd.winch.kp_Nm_rad, gsd.winch.kd_Nms_rad
-    c[H.C_T_REF], c[H.C_T_GAIN] = gsd.tension_ref_N, gsd.tension_gain
-    c[H.C_T_ZETA] = gsd.tension_damping_ratio
-    c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
-    c[H.C_FLAPS_CMD] = airframe.takeoff_flaps_rad
-    c[H.C_ELE_SLIDE] = 0.0
-    cs = np.zeros(H.NCS)
-    cs[H.CS_FLP] = airframe.takeoff_flaps_rad
-    gain = np.ascontiguousarray(setup.lqr.gain)
-    xref = setup.trim.aircraft_state.copy()
-    utrim = setup.trim.aircraft_input.copy()
+    c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
 
     machine = PhaseMachine()
     guidance = Guidance(setup.guidance)
     wps = WaypointList([
         Waypoint(settings.climb_waypoint_m[0], 0.0, settings.climb_waypoint_m[1], 15.0),
-        Waypoint(settings.climb_waypoint_m[0] + 500.0, 0.0, settings.climb_waypoint_m[1], 15.0),
+        Waypoint(settings.climb_waypoint_m[0] + 1000.0, 0.0, settings.climb_waypoint_m[1], 15.0),
     ])  # fmt: skip
     events: list[Event] = []
     outcome = Outcome.OK
@@ -176,7 +197,12 @@ def simulate(
         # ---- high level, once per tick
         if ph in (Phase.CLIMB, Phase.PATTERN):
             ur, vr, wr = H.air_velocity_body(x, *H_wind(t, wind_t, wind_w))
-            out = guidance.update(x, (ur, vr, wr), wps.active, dt_hl)
+            target = wps.active
+            if wps.finished:  # past the last way point: straight ahead at its altitude
+                psi = x[H.X_PSI]
+                target = Waypoint(x[H.X_PX] + 1000.0 * math.cos(psi),
+                                  x[H.X_PY] + 1000.0 * math.sin(psi), target.z_m)  # fmt: skip
+            out = guidance.update(x, (ur, vr, wr), target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
             if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):
                 events.append(Event(t, "waypoint_reached", {"index": float(wps.index - 1)}))

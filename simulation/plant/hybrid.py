@@ -579,7 +579,7 @@ def advance(
             event = EV_NONFINITE
             break
         length, unstretched, _, _, _, _ = tether_geometry(x, p)
-        if length > unstretched * (1.0 + p[P_EPS_BREAK]):
+        if p[P_EA] > 0.0 and length > unstretched * (1.0 + p[P_EPS_BREAK]):
             event = EV_TETHER_BREAK
             break
         if p[P_X_REAR] + p[P_R2] * x[X_TH2] > p[P_X_FRONT]:
