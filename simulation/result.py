@@ -21,6 +21,7 @@ class Outcome(Enum):
     STALL = "stall"  #: angle of attack past the stall for longer than the stated time
     CRASH = "crash"  #: ground contact in free flight, or a non-finite state
     SLIDE_OVERRUN = "slide_overrun"  #: the slide passed the rails' front end
+    NO_LIFTOFF = "no_liftoff"  #: the slide came to rest with the aircraft still on it (aborted)
 
 
 @dataclass(frozen=True)

@@ -219,6 +219,11 @@ def simulate(
                 c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
                 c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
                 events.append(Event(t, "slide_stop", {"slide_travel_m": c[H.C_SLIDE_REF] - rear}))
+        elif ph is Phase.ON_SLIDE and t > 0.1 and abs(x[H.X_DTH2]) * r2 < 0.01:
+            # the take-off step ended (or the supervisor braked) without lift-off: abort
+            outcome = Outcome.NO_LIFTOFF
+            events.append(Event(t, "takeoff_aborted", {"slide_travel_m": r2 * x[H.X_TH2]}))
+            break
         n_run = min(chunk, n_total - steps)
         row0 = row
         while n_run > 0:

@@ -228,3 +228,14 @@ def test_result_timeseries_columns(heavy_run):
     assert set(df["phase"].unique()) >= {"on_slide", "climb"}
     kinds = [e.kind for e in heavy_run.events]
     assert kinds[:2] == ["liftoff", "propeller_start"] and "slide_stop" in kinds
+
+
+def test_no_liftoff_is_reported_and_the_slide_stays_on_the_rails():
+    """Thin air (rho = 0.3): no lift-off within the rails; the take-off is aborted safely."""
+    base = plant_preset("heavy")
+    env = dataclasses.replace(base.environment, air_density_kg_m3=0.3)
+    setup = design_controllers(base, RunSettings())
+    run = simulate(dataclasses.replace(base, environment=env), WindField(), 5.0, setup=setup)
+    assert run.outcome is Outcome.NO_LIFTOFF
+    assert run.events_of("takeoff_aborted")
+    assert run.timeseries["slide_x_m"].max() < 2.5
