@@ -26,7 +26,7 @@ from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
 from simulation.plant.params import PlantParams
 from simulation.plant.presets import plant_preset
-from simulation.plant.wind import Disturbance, WindField
+from simulation.plant.wind import Disturbance, WindField, wind_at
 from simulation.result import Event, InvariantReport, Outcome, Result
 
 __all__ = [
@@ -109,8 +109,7 @@ def _timeseries(log: np.ndarray, phases: np.ndarray) -> pd.DataFrame:
             "lift_minus_weight_N"]  # fmt: skip
     df = pd.DataFrame(log, columns=cols)
     df["mode"] = df["mode"].astype(int)
-    df["phase"] = pd.Categorical([Phase(v).value for v in phases],
-                                 categories=[ph.value for ph in Phase])  # fmt: skip
+    df["phase"] = pd.Categorical.from_codes(phases, categories=[ph.value for ph in Phase])
     df["altitude_m"] = -df["pZ_m"]
     return df.set_index("t_s")
 
@@ -172,7 +171,8 @@ def simulate(
     dt_hl = chunk * dt
     n_log = n_total // settings.log_every + 8
     log = np.zeros((n_log, H.NLOG))
-    phase_of_row = np.zeros(n_log, dtype=object)
+    phase_codes = {ph: i for i, ph in enumerate(Phase)}
+    phase_of_row = np.zeros(n_log, dtype=np.int8)
 
     x = H.initial_state(p)
     x0 = x.copy()
@@ -196,7 +196,7 @@ def simulate(
         ph = machine.phase
         # ---- high level, once per tick
         if ph in (Phase.CLIMB, Phase.PATTERN):
-            ur, vr, wr = H.air_velocity_body(x, *H_wind(t, wind_t, wind_w))
+            ur, vr, wr = H.air_velocity_body(x, *wind_at(t, wind_t, wind_w))
             target = wps.active
             if wps.finished:  # past the last way point: straight ahead at its altitude
                 psi = x[H.X_PSI]
@@ -259,7 +259,7 @@ def simulate(
             events.append(Event(t, kind[1]))
             n_total = steps  # stop
             break
-        phase_of_row[row0:row] = machine.phase
+        phase_of_row[row0:row] = phase_codes[machine.phase]
 
     machine.go(t, Phase.DONE, outcome.value)
     log = log[:row]
@@ -282,13 +282,6 @@ def simulate(
             "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],
         },
     )
-
-
-def H_wind(t: float, wind_t: np.ndarray, wind_w: np.ndarray) -> tuple[float, float, float]:
-    """Wind vector at ``t`` from the table (the kernel's interpolation)."""
-    from simulation.plant.wind import wind_at
-
-    return wind_at(t, wind_t, wind_w)
 
 
 def _invariants(x0, x1, p, trim_residual, tol) -> InvariantReport:

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from simulation.errors import SimulationParameterError
+from simulation.plant import hybrid as H
 
 __all__ = [
     "GuidanceGains",
@@ -165,8 +166,6 @@ class Guidance:
     def update(self, x: np.ndarray, air_uvw: tuple[float, float, float], wp: Waypoint,
                dt: float) -> GuidanceOutput:  # fmt: skip
         """One update at the high-level rate ``1/dt`` from the plant state ``x``."""
-        from simulation.plant import hybrid as H
-
         g = self.gains
         px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
         theta, psi = x[H.X_THETA], x[H.X_PSI]

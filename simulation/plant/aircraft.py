@@ -22,6 +22,9 @@ __all__ = [
     "euler_rates",
     "body_to_inertial",
     "inertial_to_body",
+    "rotation",
+    "rotate",
+    "rotate_back",
     "rigid_body_accelerations",
     "propeller_power",
     "thrust_limit",
@@ -63,6 +66,39 @@ def inertial_to_body(phi, theta, psi, ix, iy, iz):
     y = (sph * sth * cps - cph * sps) * ix + (sph * sth * sps + cph * cps) * iy + sph * cth * iz
     z = (cph * sth * cps + sph * sps) * ix + (cph * sth * sps - sph * cps) * iy + cph * cth * iz
     return x, y, z
+
+
+@njit(cache=True)
+def rotation(phi, theta, psi):
+    """Body-to-inertial rotation R = R_z(psi) R_y(theta) R_x(phi) as a row-major 9-tuple."""
+    sph, cph = math.sin(phi), math.cos(phi)
+    sth, cth = math.sin(theta), math.cos(theta)
+    sps, cps = math.sin(psi), math.cos(psi)
+    return (
+        cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps,
+        cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps,
+        -sth, sph * cth, cph * cth,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def rotate(rm, bx, by, bz):
+    """R b: body-frame vector to the inertial frame, ``rm`` from :func:`rotation`."""
+    return (
+        rm[0] * bx + rm[1] * by + rm[2] * bz,
+        rm[3] * bx + rm[4] * by + rm[5] * bz,
+        rm[6] * bx + rm[7] * by + rm[8] * bz,
+    )
+
+
+@njit(cache=True)
+def rotate_back(rm, ix, iy, iz):
+    """R^T v: inertial vector to the body frame, ``rm`` from :func:`rotation`."""
+    return (
+        rm[0] * ix + rm[3] * iy + rm[6] * iz,
+        rm[1] * ix + rm[4] * iy + rm[7] * iz,
+        rm[2] * ix + rm[5] * iy + rm[8] * iz,
+    )
 
 
 @njit(cache=True)

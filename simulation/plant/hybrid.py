@@ -51,6 +51,9 @@ from simulation.plant.aircraft import (
     inertial_to_body,
     propeller_power,
     rigid_body_accelerations,
+    rotate,
+    rotate_back,
+    rotation,
     thrust_limit,
 )
 from simulation.plant.airframe import (
@@ -234,14 +237,15 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
     phi, theta, psi = x[X_PHI], x[X_THETA], x[X_PSI]
     ub, vb, wb = x[X_U], x[X_V], x[X_W]
     pr, qr, rr = x[X_P], x[X_Q], x[X_R]
-    vxi, vyi, vzi = body_to_inertial(phi, theta, psi, ub, vb, wb)
-    ur, vr, wr = inertial_to_body(phi, theta, psi, vxi - wx, vyi - wy, vzi - wz)
+    rm = rotation(phi, theta, psi)
+    vxi, vyi, vzi = rotate(rm, ub, vb, wb)
+    ur, vr, wr = rotate_back(rm, vxi - wx, vyi - wy, vzi - wz)
     fax, fay, faz, max_, may, maz = aero_force_moment_components(
         ur, vr, wr, pr, qr, rr, u[U_AIL], u[U_ELE], u[U_RUD], u[U_FLP], rho, coeffs
     )
-    fxi, fyi, fzi = body_to_inertial(phi, theta, psi, fax, fay, faz)
+    fxi, fyi, fzi = rotate(rm, fax, fay, faz)
     thrust = u[U_THR]
-    txi, tyi, tzi = body_to_inertial(phi, theta, psi, thrust, 0.0, 0.0)
+    txi = rm[0] * thrust
     lx, ly, lz = tether_lumped_loads(
         ex, ey, ez, free, vxi - wx, vyi - wy, vzi - wz, rho, p[P_TCD], p[P_TD],
         p[P_TDSHARE], p[P_MU], p[P_TWSHARE], g,
@@ -278,7 +282,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
         gx = -tension * ex + lx
         gy = -tension * ey + ly
         gz = -tension * ez + lz + m * g
-        gbx, gby, gbz = inertial_to_body(phi, theta, psi, gx, gy, gz)
+        gbx, gby, gbz = rotate_back(rm, gx, gy, gz)
         du, dv, dw, dp, dq, dr = rigid_body_accelerations(
             ub, vb, wb, pr, qr, rr,
             fax + thrust + gbx, fay + gby, faz + gbz, max_, may, maz,
@@ -378,6 +382,16 @@ def _wrap(a):
 
 
 @njit(cache=True)
+def _lqr_row(gain, utrim, j, d0, d1, d2, d3, d4, d5, d6, d7, d8):
+    """u_j = u_trim,j - K_j (x - x_ref), one row of the LQR law (allocation-free)."""
+    return utrim[j] - (
+        gain[j, 0] * d0 + gain[j, 1] * d1 + gain[j, 2] * d2 + gain[j, 3] * d3
+        + gain[j, 4] * d4 + gain[j, 5] * d5 + gain[j, 6] * d6 + gain[j, 7] * d7
+        + gain[j, 8] * d8
+    )  # fmt: skip
+
+
+@njit(cache=True)
 def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz, u):
     """Low-level controllers at one sample: ground-station loops and the aircraft LQR.
 
@@ -446,14 +460,10 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         dxa6 = x[X_P] - xref[6]
         dxa7 = x[X_Q] - xref[7]
         dxa8 = x[X_R] - xref[8]
-        cmd = np.empty(NUA)
-        for j in range(NUA):
-            cmd[j] = utrim[j] - (
-                gain[j, 0] * dxa0 + gain[j, 1] * dxa1 + gain[j, 2] * dxa2
-                + gain[j, 3] * dxa3 + gain[j, 4] * dxa4 + gain[j, 5] * dxa5
-                + gain[j, 6] * dxa6 + gain[j, 7] * dxa7 + gain[j, 8] * dxa8
-            )  # fmt: skip
-        a_cmd, e_cmd, r_cmd, t_cmd = cmd[0], cmd[1], cmd[2], cmd[3]
+        a_cmd = _lqr_row(gain, utrim, 0, dxa0, dxa1, dxa2, dxa3, dxa4, dxa5, dxa6, dxa7, dxa8)
+        e_cmd = _lqr_row(gain, utrim, 1, dxa0, dxa1, dxa2, dxa3, dxa4, dxa5, dxa6, dxa7, dxa8)
+        r_cmd = _lqr_row(gain, utrim, 2, dxa0, dxa1, dxa2, dxa3, dxa4, dxa5, dxa6, dxa7, dxa8)
+        t_cmd = _lqr_row(gain, utrim, 3, dxa0, dxa1, dxa2, dxa3, dxa4, dxa5, dxa6, dxa7, dxa8)
         axial = ur
     else:
         a_cmd, e_cmd, r_cmd, t_cmd = 0.0, c[C_ELE_SLIDE], 0.0, 0.0
