@@ -431,7 +431,9 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         k = p[P_EA] / unstretched
         m_w = p[P_J1] / (r1 * r1)
         g_d = 2.0 * c[C_T_ZETA] * math.sqrt((1.0 + gain_t) * m_w / k)
-        # measured tension rate (exact from the state: the load cell's filtered derivative)
+        # tension rate, as an ideal differentiator of the load cell would measure it; it is
+        # computed from the state only as a shortcut (a one-sample backward difference at 2 ms
+        # makes the re-tensioning snap 4 % step-size dependent)
         dten = 0.0
         if tension > 0.0:
             vxi, vyi, vzi = ground_velocity(x)
