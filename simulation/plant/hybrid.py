@@ -248,7 +248,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
     txi = rm[0] * thrust
     lx, ly, lz = tether_lumped_loads(
         ex, ey, ez, free, vxi - wx, vyi - wy, vzi - wz, rho, p[P_TCD], p[P_TD],
-        p[P_TDSHARE], p[P_MU], p[P_TWSHARE], g,
+        p[P_TDSHARE], p[P_MU], p[P_TWSHARE], g, -x[X_PZ], tension,
     )  # fmt: skip
     p_ob = propeller_power(thrust, ur, rho, p[P_AP], p[P_ETA])
 

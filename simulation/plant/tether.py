@@ -19,7 +19,12 @@ Distributed loads, lumped at the aircraft (the usual straight-tether approximati
   ``drag_share = 1/4`` of ``1/2 rho C_d d l |v_perp| v_perp`` at the aircraft, against
   ``v_perp``, the aircraft's air-relative velocity perpendicular to the tether;
 * weight: ``weight_share = 1/2`` of the free tether's weight ``mu l g`` at the aircraft, the
-  rest carried by the pulley (a uniform line supported at both ends).
+  rest carried by the pulley (a uniform line supported at both ends), but never more than the
+  weight of the tether hanging below the aircraft down to the lowest point of the catenary with
+  the present tension, ``mu g s``, ``s = sqrt(h^2 + 2 a h)``, ``a = T / (mu g)``, ``h`` the
+  aircraft's height above the ground. A long tether at low tension sags and lies on the ground;
+  without the cap a straight tether of 2 km would hang 30 N on a 25 N aircraft. With ``T = 0``
+  the cap is the weight of a tether hanging straight down from the aircraft.
 
 Both grow with the free length. Functions here are numba kernels called by the hybrid step.
 """
@@ -54,12 +59,14 @@ def tether_elastic_energy(length_m, unstretched_m, axial_stiffness_N):
 @njit(cache=True)
 def tether_lumped_loads(
     ex, ey, ez, free_length_m, vrx, vry, vrz, rho, drag_coefficient, diameter_m,
-    drag_share, mass_per_length, weight_share, g,
+    drag_share, mass_per_length, weight_share, g, height_m, tension_N,
 ):  # fmt: skip
     """Share of the tether's drag and weight lumped at the aircraft, inertial frame [N].
 
     ``(ex, ey, ez)``: unit vector from the pulley to the aircraft; ``(vrx, vry, vrz)``: the
-    aircraft's velocity relative to the air. Returns ``(Fx, Fy, Fz)``.
+    aircraft's velocity relative to the air; ``height_m``: the aircraft's height above the
+    ground; ``tension_N``: the tether tension (for the sag cap of the weight). Returns
+    ``(Fx, Fy, Fz)``.
     """
     vdot = vrx * ex + vry * ey + vrz * ez
     px = vrx - vdot * ex
@@ -67,5 +74,11 @@ def tether_lumped_loads(
     pz = vrz - vdot * ez
     vp = math.sqrt(px * px + py * py + pz * pz)
     k = 0.5 * rho * drag_coefficient * diameter_m * free_length_m * drag_share * vp
-    fw = weight_share * mass_per_length * free_length_m * g
+    mug = mass_per_length * g
+    fw = weight_share * mug * free_length_m
+    if mug > 0.0:
+        h = max(height_m, 0.0)
+        hanging = mug * math.sqrt(h * h + 2.0 * (tension_N / mug) * h)
+        if hanging < fw:
+            fw = hanging
     return -k * px, -k * py, -k * pz + fw

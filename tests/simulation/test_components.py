@@ -135,3 +135,35 @@ def test_propeller_power_and_limit():
     assert t_max < 16.6
     assert propeller_power(t_max, 20.0, 1.2, area, 0.7) == pytest.approx(600.0, rel=1e-6)
     assert thrust_limit(0.0, 1.2, area, 0.7, 16.6, 600.0) == 16.6
+
+
+def test_lumped_tether_weight_half_when_short_capped_by_the_sag_when_long():
+    from simulation.plant.tether import tether_lumped_loads
+
+    mu, g = 970 * math.pi * 1e-6, 9.81
+    # short, taut: half the weight of the free length
+    _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
+                                   0.25, mu, 0.5, g, 10.0, 50.0)  # fmt: skip
+    assert fz == pytest.approx(0.5 * mu * g * 20.0)
+    # 2 km at 3 N and 30 m up: only the hanging part down to the catenary's lowest point
+    _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 2000.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
+                                   0.25, mu, 0.5, g, 30.0, 3.0)  # fmt: skip
+    a = 3.0 / (mu * g)
+    assert fz == pytest.approx(mu * g * math.sqrt(30.0**2 + 2 * a * 30.0))
+    assert fz < 0.1 * 0.5 * mu * g * 2000.0
+    # slack: a tether hanging straight down
+    _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 2000.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
+                                   0.25, mu, 0.5, g, 30.0, 0.0)  # fmt: skip
+    assert fz == pytest.approx(mu * g * 30.0)
+
+
+def test_lumped_tether_drag_opposes_the_cross_flow_only():
+    from simulation.plant.tether import tether_lumped_loads
+
+    # motion along the tether: no drag; across it: 1/4 of 1/2 rho Cd d l v^2
+    assert tether_lumped_loads(1.0, 0.0, 0.0, 100.0, 10.0, 0.0, 0.0, 1.2, 1.0, 0.002, 0.25,
+                               0.0, 0.5, 9.81, 10.0, 0.0) == (0.0, 0.0, 0.0)  # fmt: skip
+    fx, fy, fz = tether_lumped_loads(1.0, 0.0, 0.0, 100.0, 0.0, 10.0, 0.0, 1.2, 1.0, 0.002,
+                                     0.25, 0.0, 0.5, 9.81, 10.0, 0.0)  # fmt: skip
+    assert (fx, fz) == (0.0, 0.0)
+    assert fy == pytest.approx(-0.25 * 0.5 * 1.2 * 0.002 * 100.0 * 100.0)
