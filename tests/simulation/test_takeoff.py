@@ -239,3 +239,19 @@ def test_no_liftoff_is_reported_and_the_slide_stays_on_the_rails():
     assert run.outcome is Outcome.NO_LIFTOFF
     assert run.events_of("takeoff_aborted")
     assert run.timeseries["slide_x_m"].max() < 2.5
+
+
+def test_disturbed_runs_are_reproducible_by_seed():
+    from simulation.errors import SimulationParameterError
+    from simulation.plant.wind import UniformHoldDisturbance
+    from simulation.run import run_takeoff
+
+    dist = UniformHoldDisturbance()
+    a = run_takeoff("light", wind_ms=2.0, duration_s=4.0, seed=11, disturbance=dist)
+    b = run_takeoff("light", wind_ms=2.0, duration_s=4.0, seed=11, disturbance=dist)
+    c = run_takeoff("light", wind_ms=2.0, duration_s=4.0, seed=12, disturbance=dist)
+    assert a.metrics == b.metrics
+    assert a.metrics["liftoff_distance_m"] != c.metrics["liftoff_distance_m"]
+    assert a.invariants.energy_balance_rel_error < 1e-3
+    with pytest.raises(SimulationParameterError, match="seed"):
+        run_takeoff("light", duration_s=1.0, disturbance=dist)
