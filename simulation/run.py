@@ -236,6 +236,8 @@ def simulate(
             if ev == H.EV_NONE:
                 break
             if ev == H.EV_LIFTOFF:
+                phase_of_row[row0:row] = phase_codes[machine.phase]  # rows before lift-off
+                row0 = row
                 xs = rear + r2 * x[H.X_TH2]
                 events.append(Event(t, "liftoff", {
                     "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2],

@@ -226,6 +226,8 @@ def test_result_timeseries_columns(heavy_run):
                 "phase", "pX_m", "thrust_N", "elevator_rad"):  # fmt: skip
         assert col in df.columns
     assert set(df["phase"].unique()) >= {"on_slide", "climb"}
+    assert (df.loc[df["phase"] == "on_slide", "mode"] == H.MODE_ON_SLIDE).all()
+    assert (df.loc[df["phase"] != "on_slide", "mode"] == H.MODE_FREE).all()
     kinds = [e.kind for e in heavy_run.events]
     assert kinds[:2] == ["liftoff", "propeller_start"] and "slide_stop" in kinds
 
