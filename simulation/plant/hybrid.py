@@ -256,14 +256,17 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
         out[i] = 0.0
     # winch
     out[X_TH1] = x[X_DTH1]
-    out[X_DTH1] = winch_acceleration(u[U_M1], tension, x[X_DTH1], r1, p[P_J1], p[P_B1])
+    # the motors cannot exceed their peak torques, whatever the input asks
+    tau1 = saturate(u[U_M1], p[P_TAU1])
+    tau2 = saturate(u[U_M2], p[P_TAU2])
+    out[X_DTH1] = winch_acceleration(tau1, tension, x[X_DTH1], r1, p[P_J1], p[P_B1])
     out[X_TH2] = x[X_DTH2]
 
     if mode == MODE_ON_SLIDE:
         # aircraft + slide + drum, one body along X; rails take Z and the pitching moment
         f_along = fxi + txi + lx - tension
         a_s = slide_acceleration(
-            u[U_M2], f_along, vs, r2, p[P_J2], p[P_B2], p[P_MS] + m, p[P_CR]
+            tau2, f_along, vs, r2, p[P_J2], p[P_B2], p[P_MS] + m, p[P_CR]
         )
         out[X_DTH2] = a_s / r2
         out[X_PX] = vs
@@ -274,7 +277,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
         out[X_WTLOAD] = lx * vs
     else:
         a_s = slide_acceleration(
-            u[U_M2], -tension + tension * ex, vs, r2, p[P_J2], p[P_B2], p[P_MS], p[P_CR]
+            tau2, -tension + tension * ex, vs, r2, p[P_J2], p[P_B2], p[P_MS], p[P_CR]
         )
         out[X_DTH2] = a_s / r2
         out[X_PX], out[X_PY], out[X_PZ] = vxi, vyi, vzi
@@ -296,8 +299,8 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
         out[X_WPROP] = thrust * ub
         out[X_WTLOAD] = lx * vxi + ly * vyi + lz * vzi
 
-    out[X_WM1] = u[U_M1] * x[X_DTH1]
-    out[X_WM2] = u[U_M2] * x[X_DTH2]
+    out[X_WM1] = tau1 * x[X_DTH1]
+    out[X_WM2] = tau2 * x[X_DTH2]
     out[X_WFRIC] = -(
         p[P_B1] * x[X_DTH1] ** 2 + p[P_B2] * x[X_DTH2] ** 2 + p[P_CR] * vs * vs
     )

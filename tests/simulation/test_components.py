@@ -167,3 +167,15 @@ def test_lumped_tether_drag_opposes_the_cross_flow_only():
                                      0.25, 0.0, 0.5, 9.81, 10.0, 0.0)  # fmt: skip
     assert (fx, fz) == (0.0, 0.0)
     assert fy == pytest.approx(-0.25 * 0.5 * 1.2 * 0.002 * 100.0 * 100.0)
+
+
+def test_motor_torques_saturate_in_the_plant():
+    p = H.pack_plant(plant_preset("heavy"), 0.1, FOAM_168.slide_pitch_rad)
+    coeffs = airframe_coefficients(FOAM_168)
+    x = H.initial_state(p)
+    u = np.zeros(H.NU)
+    u[H.U_M1], u[H.U_M2] = 1e4, -1e4
+    dx = H.rhs(0.0, x, u, np.zeros(3), p, coeffs, mode=H.MODE_ON_SLIDE)
+    assert dx[H.X_DTH1] == pytest.approx(220.0 / 0.08)
+    m_eq = 0.01 / 0.01 + 2.0 + 2.54
+    assert dx[H.X_DTH2] * 0.1 == pytest.approx(-220.0 / m_eq)
