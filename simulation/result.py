@@ -21,7 +21,8 @@ class Outcome(Enum):
     STALL = "stall"  #: angle of attack past the stall for longer than the stated time
     CRASH = "crash"  #: ground contact in free flight, or a non-finite state
     SLIDE_OVERRUN = "slide_overrun"  #: the slide passed the rails' front end
-    NO_LIFTOFF = "no_liftoff"  #: the slide came to rest with the aircraft still on it (aborted)
+    #: no lift-off: every take-off attempt was aborted, or the run ended on the slide
+    NO_LIFTOFF = "no_liftoff"
 
 
 @dataclass(frozen=True)

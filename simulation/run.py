@@ -23,7 +23,13 @@ from simulation.control.phases import Phase, PhaseMachine
 from simulation.control.trim import Trim, find_trim
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
-from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
+from simulation.plant.airframe import (
+    FOAM_168,
+    Airframe,
+    airframe_coefficients,
+    cl_max,
+    lift_coefficient,
+)
 from simulation.plant.params import PlantParams
 from simulation.plant.presets import plant_preset
 from simulation.plant.wind import Disturbance, WindField, wind_at
@@ -59,6 +65,13 @@ class RunSettings:
     stall_time_s: float = 0.5
     #: relative tolerance of the energy balance reported with the run [-]
     energy_tolerance: float = 0.01
+    #: the cradle's latch opens at this fraction of the still-air lift-off speed (0: no latch;
+    #: lift-off then happens whenever lift equals weight, even at rest in a gust) [-]
+    release_speed_fraction: float = 0.6
+    #: aborted take-offs (the slide stopped with the aircraft on it) retried this many times
+    takeoff_retries: int = 3
+    #: pause at the rear end before a retry [s]
+    retry_wait_s: float = 1.0
 
     def __post_init__(self) -> None:
         if not 1e-4 <= self.dt_s <= 0.01:
@@ -67,6 +80,12 @@ class RunSettings:
             raise SimulationParameterError("high_level_hz", self.high_level_hz, "within [1, 200]")
         if self.log_every < 1:
             raise SimulationParameterError("log_every", self.log_every, "an integer >= 1")
+        if not 0.0 <= self.release_speed_fraction < 1.0:
+            raise SimulationParameterError(
+                "release_speed_fraction", self.release_speed_fraction, "within [0, 1)"
+            )
+        if self.takeoff_retries < 0:
+            raise SimulationParameterError("takeoff_retries", self.takeoff_retries, ">= 0")
 
 
 @dataclass(frozen=True)
@@ -77,6 +96,14 @@ class ControllerSetup:
     trim: Trim
     lqr: LqrDesign
     guidance: GuidanceGains = field(default_factory=GuidanceGains)
+    #: slide speed at which the cradle's latch opens (0: no latch) [m/s]
+    release_speed_ms: float = 0.0
+
+
+#: speed of the slide's return to the rear end before a retried take-off [m/s]
+RETURN_SPEED_MS = 1.0
+#: the return stops this far ahead of the rear end (the loop's overshoot stays on the rails) [m]
+RETURN_CLEARANCE_M = 0.03
 
 
 def design_controllers(
@@ -99,7 +126,18 @@ def design_controllers(
     q, r = bryson_weights(
         DEFAULT_STATE_SCALES, (0.2, 0.2, 0.3, 0.5 * plant.aircraft.peak_thrust_N)
     )
-    return ControllerSetup(ground_station=gsd, trim=trim, lqr=lqr(a, b, q, r))
+    cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
+                                      coeffs))  # fmt: skip
+    v_liftoff = math.sqrt(
+        2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
+        / (env.air_density_kg_m3 * airframe.area_m2 * cl_slide)
+    ) if env.air_density_kg_m3 > 0.0 else 0.0  # fmt: skip
+    return ControllerSetup(
+        ground_station=gsd,
+        trim=trim,
+        lqr=lqr(a, b, q, r),
+        release_speed_ms=settings.release_speed_fraction * v_liftoff,
+    )
 
 
 def _timeseries(log: np.ndarray, phases: np.ndarray) -> pd.DataFrame:
@@ -136,6 +174,7 @@ def controller_arrays(
     c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
     c[H.C_FLAPS_CMD] = airframe.takeoff_flaps_rad
     c[H.C_ELE_SLIDE] = 0.0
+    c[H.C_V_RELEASE] = setup.release_speed_ms
     cs = np.zeros(H.NCS)
     cs[H.CS_FLP] = airframe.takeoff_flaps_rad
     gain = np.ascontiguousarray(setup.lqr.gain)
@@ -189,6 +228,7 @@ def simulate(
     t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
     stall_time = 0.0
     slide_stopped = False
+    run_state, run_start, retries, wait_until = "run", 0.0, 0, 0.0
     rear = gs.rear_end_x_m
     r2 = gs.drum_radius_m
 
@@ -202,7 +242,7 @@ def simulate(
                 psi = x[H.X_PSI]
                 target = Waypoint(x[H.X_PX] + 1000.0 * math.cos(psi),
                                   x[H.X_PY] + 1000.0 * math.sin(psi), target.z_m)  # fmt: skip
-            out = guidance.update(x, (ur, vr, wr), target, dt_hl)
+            out = guidance.update(x, target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
             if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):
                 events.append(Event(t, "waypoint_reached", {"index": float(wps.index - 1)}))
@@ -219,11 +259,28 @@ def simulate(
                 c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
                 c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
                 events.append(Event(t, "slide_stop", {"slide_travel_m": c[H.C_SLIDE_REF] - rear}))
-        elif ph is Phase.ON_SLIDE and t > 0.1 and abs(x[H.X_DTH2]) * r2 < 0.01:
-            # the take-off step ended (or the supervisor braked) without lift-off: abort
-            outcome = Outcome.NO_LIFTOFF
-            events.append(Event(t, "takeoff_aborted", {"slide_travel_m": r2 * x[H.X_TH2]}))
-            break
+        elif ph is Phase.ON_SLIDE:
+            at_rest = abs(x[H.X_DTH2]) * r2 < 0.01
+            travel = r2 * x[H.X_TH2]
+            if run_state == "run" and t > run_start + 0.1 and at_rest:
+                # the take-off step ended (or the supervisor braked) without lift-off
+                events.append(Event(t, "takeoff_aborted", {"slide_travel_m": travel}))
+                if retries >= settings.takeoff_retries:
+                    outcome = Outcome.NO_LIFTOFF
+                    break
+                retries += 1
+                run_state = "return"
+                c[H.C_SLIDE_REF] = rear + travel
+            elif run_state == "return":
+                # back to the rear end on a reference ramp; the winch stays latched and reels in
+                home = rear + RETURN_CLEARANCE_M
+                c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
+                if c[H.C_SLIDE_REF] == home and at_rest and travel < 2 * RETURN_CLEARANCE_M:
+                    run_state, wait_until = "wait", t + settings.retry_wait_s
+            elif run_state == "wait" and t >= wait_until:
+                run_state, run_start = "run", t
+                c[H.C_SLIDE_REF] = rear + gsd.takeoff_travel_m
+                events.append(Event(t, "takeoff_retry", {"attempt": float(retries + 1)}))
         n_run = min(chunk, n_total - steps)
         row0 = row
         while n_run > 0:
@@ -263,6 +320,8 @@ def simulate(
             break
         phase_of_row[row0:row] = phase_codes[machine.phase]
 
+    if outcome is Outcome.OK and machine.phase is Phase.ON_SLIDE:
+        outcome = Outcome.NO_LIFTOFF  # the run ended with the aircraft still on the slide
     machine.go(t, Phase.DONE, outcome.value)
     log = log[:row]
     df = _timeseries(log, phase_of_row[:row])

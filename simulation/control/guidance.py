@@ -1,7 +1,8 @@
 """High-level aircraft guidance: way points, altitude and heading laws (Eqs. 20.15-20.21).
 
 * path angle (chapter's sign, Z down: positive when descending) ``gamma = alpha - theta``
-  (20.15) with ``alpha = atan(w / u)`` (20.16);
+  (20.15) with ``alpha = atan(w / u)`` (20.16), ``u, w`` the ground-relative body velocities
+  of the state (for wings level this is the path angle over the ground);
 * path-angle reference towards the active way point
   ``gamma_ref = atan((pZ_wp - p_Z) / d_h)`` (20.17), ``d_h`` the horizontal distance to the way
   point (the chapter writes ``pX_wp - p_X``, the same when flying along X; ``d_h`` keeps the law
@@ -163,13 +164,17 @@ class Guidance:
         self.theta_ref = theta
         self.psi_filtered = psi
 
-    def update(self, x: np.ndarray, air_uvw: tuple[float, float, float], wp: Waypoint,
-               dt: float) -> GuidanceOutput:  # fmt: skip
-        """One update at the high-level rate ``1/dt`` from the plant state ``x``."""
+    def update(self, x: np.ndarray, wp: Waypoint, dt: float) -> GuidanceOutput:
+        """One update at the high-level rate ``1/dt`` from the plant state ``x``.
+
+        ``u, w`` in Eq. (20.16) are the state's body-frame velocities, relative to the ground
+        (as in the chapter's state ``x_g``): the path angle is the one over the ground, so a
+        vertical gust does not look like a climb.
+        """
         g = self.gains
         px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
         theta, psi = x[H.X_THETA], x[H.X_PSI]
-        gamma = path_angle(air_uvw[0], air_uvw[2], theta)
+        gamma = path_angle(x[H.X_U], x[H.X_W], theta)
         dh = math.hypot(wp.x_m - px, wp.y_m - py)
         gamma_ref = path_angle_reference(wp.z_m, pz, dh)
         q_ref = pitch_rate_reference(g.k_gamma, gamma_ref, gamma)

@@ -30,8 +30,9 @@ pitch; aircraft, slide and drum are one rigid body along the rails, driven throu
 the aircraft's states are slaved to the slide (``p_X = x_s + dx``, ``u = v_s cos theta``,
 ``w = v_s sin theta``), the rails carry the aerodynamic lift and pitching moment. Mode 2
 (``MODE_FREE``): separate bodies, the aircraft a 6-DOF rigid body pulled by the tether. The switch
-happens when the lift equals the weight (:func:`lift_minus_weight` crosses zero); the kernel
-locates that instant inside the step by bisection on the step length.
+happens when the lift equals the weight (:func:`lift_minus_weight` crosses zero; optionally not
+before the slide reaches a release speed, :func:`liftoff_residual`); the kernel locates that
+instant inside the step by bisection on the step length.
 
 Energy balance (checked on every run): ``E(t) - E(0) = W_M1 + W_M2 + W_fric + W_aero + W_prop +
 W_tload``, ``E`` the kinetic energy of drums, slide and aircraft (rotation included), the
@@ -204,6 +205,20 @@ def lift_minus_weight(x, u, wx, wy, wz, p, coeffs):
 
 
 @njit(cache=True)
+def liftoff_residual(x, u, wx, wy, wz, p, coeffs, release_speed):
+    """Lift-off when this turns >= 0: lift >= weight and the cradle's latch open.
+
+    ``min(lift - weight, 10 m (v_s - v_release))`` [N]; the latch opens at the slide speed
+    ``release_speed`` (0 = no latch: the chapter's condition, lift equals weight, alone).
+    """
+    lmw = lift_minus_weight(x, u, wx, wy, wz, p, coeffs)
+    if release_speed <= 0.0:
+        return lmw
+    latch = 10.0 * p[P_M] * (p[P_R2] * x[X_DTH2] - release_speed)
+    return min(lmw, latch)
+
+
+@njit(cache=True)
 def mechanical_energy(x, p):
     """Kinetic + potential + elastic energy of the plant [J] (see the module docstring)."""
     vs = p[P_R2] * x[X_DTH2]
@@ -346,8 +361,8 @@ def _rk4(t, x, u, mode, h, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, out):
 # controller parameters c[...] (set by the high level between chunks)
 C_SLIDE_MODE, C_SLIDE_REF, C_SLIDE_KP, C_SLIDE_KD, C_SLIDE_LIMIT, C_BRAKE_ON = range(6)
 C_WINCH_MODE, C_WINCH_KP, C_WINCH_KD, C_T_REF, C_T_GAIN, C_T_ZETA = range(6, 12)
-C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE = range(12, 16)
-NC = 16
+C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
+NC = 17
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE = 0, 1, 2
 #: winch loop modes: torque off / position latched to the slide / tension feedback
@@ -563,14 +578,15 @@ def advance(
         h_done = dt
         if mode == MODE_ON_SLIDE:
             wx1, wy1, wz1 = wind_at(t + dt, wind_t, wind_w)
-            if lift_minus_weight(xn, u, wx1, wy1, wz1, p, coeffs) >= 0.0:
+            v_rel = c[C_V_RELEASE]
+            if liftoff_residual(xn, u, wx1, wy1, wz1, p, coeffs, v_rel) >= 0.0:
                 # bisection on the step length for the zero of lift - weight
                 lo, hi = 0.0, dt
                 for _it in range(60):
                     mid = 0.5 * (lo + hi)
                     _rk4(t, x, u, mode, mid, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xh)
                     wxm, wym, wzm = wind_at(t + mid, wind_t, wind_w)
-                    if lift_minus_weight(xh, u, wxm, wym, wzm, p, coeffs) >= 0.0:
+                    if liftoff_residual(xh, u, wxm, wym, wzm, p, coeffs, v_rel) >= 0.0:
                         hi = mid
                     else:
                         lo = mid
@@ -597,7 +613,8 @@ def advance(
         if p[P_EA] > 0.0 and length > unstretched * (1.0 + p[P_EPS_BREAK]):
             event = EV_TETHER_BREAK
             break
-        if p[P_X_REAR] + p[P_R2] * x[X_TH2] > p[P_X_FRONT]:
+        xs_new = p[P_X_REAR] + p[P_R2] * x[X_TH2]
+        if xs_new > p[P_X_FRONT] or xs_new < p[P_X_REAR] - 0.05:
             event = EV_SLIDE_OVERRUN
             break
         if mode == MODE_FREE and x[X_PZ] > 0.0:

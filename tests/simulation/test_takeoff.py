@@ -257,3 +257,36 @@ def test_disturbed_runs_are_reproducible_by_seed():
     assert a.invariants.energy_balance_rel_error < 1e-3
     with pytest.raises(SimulationParameterError, match="seed"):
         run_takeoff("light", duration_s=1.0, disturbance=dist)
+
+
+def test_cradle_latch_holds_the_aircraft_until_the_release_speed():
+    """6 m/s head wind: the light aircraft would float off at 2.9 m/s; the latch holds it."""
+    from simulation.run import run_takeoff
+
+    latched = run_takeoff("light", wind_ms=6.0, duration_s=2.0)
+    free = run_takeoff("light", wind_ms=6.0, duration_s=2.0,
+                       settings=RunSettings(release_speed_fraction=0.0))  # fmt: skip
+    setup = design_controllers(plant_preset("light"), RunSettings())
+    assert latched.metrics["liftoff_speed_ms"] == pytest.approx(setup.release_speed_ms, abs=1e-6)
+    assert setup.release_speed_ms == pytest.approx(0.6 * 8.93, abs=0.02)
+    assert free.metrics["liftoff_speed_ms"] == pytest.approx(13.0 * 8.93 / 13.0 - 6.0, abs=0.05)
+    # still air: the latch opens before lift = weight, so the chapter's condition decides
+    heavy = run_takeoff("heavy", duration_s=1.0)
+    unlatched = run_takeoff("heavy", duration_s=1.0, settings=RunSettings(release_speed_fraction=0))
+    assert heavy.metrics["liftoff_distance_m"] == unlatched.metrics["liftoff_distance_m"]
+
+
+def test_aborted_takeoff_is_retried_on_the_rails():
+    from simulation.plant.wind import UniformHoldDisturbance
+    from simulation.run import run_takeoff
+
+    dist = UniformHoldDisturbance()
+    run = run_takeoff("heavy", duration_s=30.0, seed=3, disturbance=dist)  # a downdraft seed
+    assert len(run.events_of("takeoff_aborted")) == len(run.events_of("takeoff_retry")) >= 1
+    assert run.outcome is Outcome.OK and run.events_of("liftoff")
+    x = run.timeseries["slide_x_m"]
+    assert x.min() >= -2.5 - 1e-9 and x.max() < 2.5
+    assert run.invariants.energy_balance_rel_error < 1e-4
+    never = run_takeoff("heavy", duration_s=5.0, seed=3, disturbance=dist,
+                        settings=RunSettings(takeoff_retries=0))  # fmt: skip
+    assert never.outcome is Outcome.NO_LIFTOFF
