@@ -290,3 +290,18 @@ def test_aborted_takeoff_is_retried_on_the_rails():
     never = run_takeoff("heavy", duration_s=5.0, seed=3, disturbance=dist,
                         settings=RunSettings(takeoff_retries=0))  # fmt: skip
     assert never.outcome is Outcome.NO_LIFTOFF
+
+
+@pytest.mark.parametrize("name,wind", [("heavy", 0.0), ("light", 6.0)])
+def test_takeoff_survives_the_campaign_gusts(name, wind):
+    """The hardest cases of the chapter's disturbance (+/-1 m/s at zero wind for the heavy
+    aircraft, +/-1.8 m/s on 6 m/s for the light one), five seeds each."""
+    from simulation.plant.wind import UniformHoldDisturbance
+    from simulation.run import run_takeoff
+
+    for seed in range(5):
+        run = run_takeoff(name, wind_ms=wind, duration_s=30.0, seed=seed,
+                          disturbance=UniformHoldDisturbance())  # fmt: skip
+        assert run.outcome is Outcome.OK, seed
+        assert run.metrics["max_tension_N"] < 0.5 * run.metrics["breaking_tension_N"]
+        assert run.invariants.passed
