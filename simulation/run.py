@@ -10,7 +10,7 @@ slide brakes exactly then, not at the next high-level tick.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -110,6 +110,10 @@ def design_controllers(
     plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168
 ) -> ControllerSetup:
     """Ground-station gains, climb trim and LQR for ``plant``."""
+    if not plant.environment.air_density_kg_m3 > 0.0:
+        raise SimulationParameterError(
+            "air_density_kg_m3", plant.environment.air_density_kg_m3, "> 0 to design the LQR"
+        )
     gsd = design_ground_station(plant)
     p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
     coeffs = airframe_coefficients(airframe)
@@ -131,7 +135,7 @@ def design_controllers(
     v_liftoff = math.sqrt(
         2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
         / (env.air_density_kg_m3 * airframe.area_m2 * cl_slide)
-    ) if env.air_density_kg_m3 > 0.0 else 0.0  # fmt: skip
+    )  # fmt: skip
     return ControllerSetup(
         ground_station=gsd,
         trim=trim,
@@ -410,8 +414,3 @@ def run_takeoff(
     if disturbance is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     return simulate(plant, wind, duration_s, settings, seed=seed)
-
-
-def with_settings(settings: RunSettings, **changes) -> RunSettings:
-    """``dataclasses.replace`` for :class:`RunSettings`."""
-    return replace(settings, **changes)
