@@ -18,6 +18,7 @@ from scipy.optimize import root
 
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
+from simulation.plant.airframe import I_AREA, I_CL0, I_CL_ALPHA, I_CL_FLAP
 
 __all__ = ["Trim", "TrimError", "find_trim", "without_tether"]
 
@@ -94,9 +95,9 @@ def find_trim(
     pn = without_tether(p)
     wind = np.zeros(3)
     m, g, rho = p[H.P_M], p[H.P_G], p[H.P_RHO]
-    qs = 0.5 * rho * airspeed_ms**2 * coeffs[45]  # I_AREA
+    qs = 0.5 * rho * airspeed_ms**2 * coeffs[I_AREA]
     cl = m * g / qs
-    alpha0 = (cl - coeffs[0] - coeffs[4] * flaps_rad) / coeffs[1]
+    alpha0 = (cl - coeffs[I_CL0] - coeffs[I_CL_FLAP] * flaps_rad) / coeffs[I_CL_ALPHA]
 
     def fun(z: np.ndarray) -> np.ndarray:
         x, u = _state_input(z, airspeed_ms, flaps_rad)
