@@ -179,3 +179,24 @@ def test_motor_torques_saturate_in_the_plant():
     assert dx[H.X_DTH1] == pytest.approx(220.0 / 0.08)
     m_eq = 0.01 / 0.01 + 2.0 + 2.54
     assert dx[H.X_DTH2] * 0.1 == pytest.approx(-220.0 / m_eq)
+
+
+def test_free_fall_in_vacuum():
+    """No air, no tether, no thrust: the aircraft falls at g whatever its attitude."""
+    p = H.pack_plant(plant_preset("heavy"), 0.1, FOAM_168.slide_pitch_rad)
+    p[H.P_RHO] = 0.0
+    p[H.P_EA] = 0.0
+    p[H.P_MU] = 0.0
+    coeffs = airframe_coefficients(FOAM_168)
+    x = H.initial_state(p)
+    x[H.X_PX], x[H.X_PZ] = 50.0, -100.0
+    x[H.X_PHI], x[H.X_THETA], x[H.X_PSI] = 0.3, -0.2, 1.0
+    x[H.X_U], x[H.X_V], x[H.X_W] = 10.0, 1.0, -2.0
+    dx = H.rhs(0.0, x, np.zeros(H.NU), np.zeros(3), p, coeffs)
+    # inertial acceleration = R (v_b' + omega x v_b); with omega = 0 it is R v_b'
+    from simulation.plant.aircraft import body_to_inertial
+
+    acc = body_to_inertial(x[H.X_PHI], x[H.X_THETA], x[H.X_PSI], dx[H.X_U], dx[H.X_V], dx[H.X_W])
+    np.testing.assert_allclose(acc, (0.0, 0.0, 9.81), atol=1e-12)
+    vel = body_to_inertial(x[H.X_PHI], x[H.X_THETA], x[H.X_PSI], 10.0, 1.0, -2.0)
+    np.testing.assert_allclose(dx[H.X_PX : H.X_PZ + 1], vel, atol=1e-12)

@@ -6,6 +6,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from simulation.analytic import ground_power_eq_20_4, takeoff_comparison
 from simulation.control.phases import Phase
@@ -305,3 +307,22 @@ def test_takeoff_survives_the_campaign_gusts(name, wind):
         assert run.outcome is Outcome.OK, seed
         assert run.metrics["max_tension_N"] < 0.5 * run.metrics["breaking_tension_N"]
         assert run.invariants.passed
+
+
+@settings(max_examples=12, deadline=None)
+@given(wind=st.floats(min_value=0.0, max_value=8.0), name=st.sampled_from(["light", "heavy"]))
+def test_property_steady_head_wind_takeoffs(wind, name):
+    """Any steady head wind up to 8 m/s: lift-off at the same airspeed, no lateral motion,
+    the slide on the rails, the tether intact, the invariants within tolerance."""
+    from simulation.run import run_takeoff
+
+    run = run_takeoff(name, wind_ms=wind, duration_s=8.0)
+    m = run.metrics
+    assert run.outcome is Outcome.OK
+    v_still = 12.99 if name == "heavy" else 8.929
+    release = 0.6 * v_still
+    assert m["liftoff_speed_ms"] == pytest.approx(max(v_still - wind, release), abs=0.05)
+    assert run.timeseries["slide_x_m"].max() < 2.5
+    assert m["max_lateral_deviation_m"] < 1e-9
+    assert m["max_tension_N"] < 0.5 * m["breaking_tension_N"]
+    assert run.invariants.passed
