@@ -17,7 +17,8 @@ from simulation.errors import SimulationParameterError
 AIRCRAFT = ("heavy", "light")
 JSON_KEYS = (
     "liftoff_distance_m", "liftoff_speed_ms", "liftoff_time_s", "slide_travel_m",
-    "peak_slide_power_W", "peak_slide_torque_Nm", "peak_onboard_power_W", "final_onboard_power_W",
+    "peak_slide_power_W", "peak_slide_power_accelerating_W", "peak_slide_torque_Nm",
+    "peak_onboard_power_W", "final_onboard_power_W",
     "peak_winch_power_W", "max_tension_N", "mean_tension_after_liftoff_N", "climb_rate_ms",
     "final_altitude_m", "final_airspeed_ms",
 )  # fmt: skip

@@ -2,7 +2,8 @@
 
 * path angle (chapter's sign, Z down: positive when descending) ``gamma = alpha - theta``
   (20.15) with ``alpha = atan(w / u)`` (20.16), ``u, w`` the ground-relative body velocities
-  of the state (for wings level this is the path angle over the ground);
+  of the state; for wings level this is the path angle over the ground, computed as such by
+  :func:`ground_path_angle` (horizontal ground speed floored for strong head winds);
 * path-angle reference towards the active way point
   ``gamma_ref = atan((pZ_wp - p_Z) / d_h)`` (20.17), ``d_h`` the horizontal distance to the way
   point (the chapter writes ``pX_wp - p_X``, the same when flying along X; ``d_h`` keeps the law
@@ -36,6 +37,7 @@ __all__ = [
     "Guidance",
     "GuidanceOutput",
     "path_angle",
+    "ground_path_angle",
     "path_angle_reference",
     "pitch_rate_reference",
     "heading_reference",
@@ -50,6 +52,17 @@ def _wrap(a: float) -> float:
 def path_angle(u_air: float, w_air: float, theta: float) -> float:
     """gamma = alpha - theta, Eqs. (20.15)-(20.16) (positive descending) [rad]."""
     return math.atan2(w_air, u_air) - theta
+
+
+def ground_path_angle(vx: float, vy: float, vz: float, min_ground_speed_ms: float) -> float:
+    """Path angle over the ground, chapter's sign (positive descending) [rad].
+
+    For wings-level flight without sideslip, Eqs. (20.15)-(20.16) with the ground-relative
+    ``u, w`` equal ``atan2(dZ/dt, v_h)``, ``v_h`` the horizontal ground speed; computed here in
+    that form with ``v_h`` floored at ``min_ground_speed_ms``, so the law stays defined (and
+    becomes a climb-rate law) when a head wind nearly cancels the airspeed.
+    """
+    return math.atan2(vz, max(math.hypot(vx, vy), min_ground_speed_ms))
 
 
 def path_angle_reference(pz_wp: float, pz: float, horizontal_distance_m: float) -> float:
@@ -92,6 +105,8 @@ class GuidanceGains:
     max_heading_error_rad: float = 0.5
     #: k_beta of Eq. (20.21) [1/s]
     k_beta: float = 1.0
+    #: floor of the horizontal ground speed in the path angle (strong head winds) [m/s]
+    min_ground_speed_ms: float = 5.0
 
     def __post_init__(self) -> None:
         names = ("k_gamma", "max_pitch_rate_rad_s", "heading_filter_s", "max_heading_error_rad")
@@ -167,14 +182,15 @@ class Guidance:
     def update(self, x: np.ndarray, wp: Waypoint, dt: float) -> GuidanceOutput:
         """One update at the high-level rate ``1/dt`` from the plant state ``x``.
 
-        ``u, w`` in Eq. (20.16) are the state's body-frame velocities, relative to the ground
-        (as in the chapter's state ``x_g``): the path angle is the one over the ground, so a
-        vertical gust does not look like a climb.
+        The path angle is taken over the ground (the chapter's ``u, w`` in Eq. 20.16 are the
+        state's ground-relative body velocities), so a vertical gust does not look like a
+        climb; see :func:`ground_path_angle`.
         """
         g = self.gains
         px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
         theta, psi = x[H.X_THETA], x[H.X_PSI]
-        gamma = path_angle(x[H.X_U], x[H.X_W], theta)
+        vx, vy, vz = H.ground_velocity(x)
+        gamma = ground_path_angle(vx, vy, vz, g.min_ground_speed_ms)
         dh = math.hypot(wp.x_m - px, wp.y_m - py)
         gamma_ref = path_angle_reference(wp.z_m, pz, dh)
         q_ref = pitch_rate_reference(g.k_gamma, gamma_ref, gamma)
