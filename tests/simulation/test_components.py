@@ -200,3 +200,30 @@ def test_free_fall_in_vacuum():
     np.testing.assert_allclose(acc, (0.0, 0.0, 9.81), atol=1e-12)
     vel = body_to_inertial(x[H.X_PHI], x[H.X_THETA], x[H.X_PSI], 10.0, 1.0, -2.0)
     np.testing.assert_allclose(dx[H.X_PX : H.X_PZ + 1], vel, atol=1e-12)
+
+
+def test_torque_free_rotation_conserves_energy_and_momentum_with_jxz():
+    """Vacuum, no tether: a tumbling body with J_xz != 0 keeps its kinetic energy and its
+    inertial angular momentum (checks Euler's equations and the energy of the balance)."""
+    from simulation.plant.aircraft import rigid_body_accelerations
+
+    m, jx, jy, jz, jxz = 2.0, 0.05, 0.06, 0.09, 0.01
+    w = np.array([1.0, -2.0, 0.5])
+
+    def f(w):
+        _, _, _, dp, dq, dr = rigid_body_accelerations(0, 0, 0, *w, 0, 0, 0, 0, 0, 0, m, jx, jy,
+                                                       jz, jxz)  # fmt: skip
+        return np.array([dp, dq, dr])
+
+    j = np.array([[jx, 0, -jxz], [0, jy, 0], [-jxz, 0, jz]])
+    e0 = 0.5 * w @ j @ w
+    h0 = np.linalg.norm(j @ w)  # |h| is frame-independent
+    h = 1e-3
+    for _ in range(5000):
+        k1 = f(w)
+        k2 = f(w + 0.5 * h * k1)
+        k3 = f(w + 0.5 * h * k2)
+        k4 = f(w + h * k3)
+        w = w + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    assert 0.5 * w @ j @ w == pytest.approx(e0, rel=1e-9)
+    assert np.linalg.norm(j @ w) == pytest.approx(h0, rel=1e-9)
