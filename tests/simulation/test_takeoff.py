@@ -232,6 +232,11 @@ def test_result_timeseries_columns(heavy_run):
     assert (df.loc[df["phase"] != "on_slide", "mode"] == H.MODE_FREE).all()
     kinds = [e.kind for e in heavy_run.events]
     assert kinds[:2] == ["liftoff", "propeller_start"] and "slide_stop" in kinds
+    import json
+
+    summary = json.loads(heavy_run.to_json())
+    assert summary["outcome"] == "ok" and summary["invariants"]["passed"] is True
+    assert summary["settings"]["phases"][0][1:3] == ["on_slide", "climb"]
 
 
 def test_no_liftoff_is_reported_and_the_slide_stays_on_the_rails():
