@@ -10,13 +10,21 @@ Low level (compiled, in :func:`simulation.plant.hybrid.controllers`):
   in closed form (:func:`pd_for_crossover`) and :func:`loop_margins` checks them numerically on
   the loop transfer function. The torque saturates at 22 N m, so a step of the whole take-off
   travel runs the motor at its limit while accelerating and braking.
+  Designed on drum + slide (J = 0.03 kg m^2): crossover 25 rad/s, phase margin 60 deg
+  (K_p = 9.72 N m/rad, K_d = 0.642 N m s/rad); with the heavy aircraft on the slide
+  (J = 0.055 kg m^2) the same gains give 16 rad/s and 48 deg, with the light one 19 rad/s and
+  53 deg; the gain margin is infinite (second-order loop, no delay modelled). After lift-off
+  the slide brakes to rest (``SLIDE_BRAKE``: ``u = -K_d theta'``, saturated, i.e. full torque
+  down to 3.4 m/s) and then holds its position.
 * **Brake supervisor** (high-level guarantee, evaluated every step): when the stopping distance
   at full brake torque plus one step of travel reaches the brake limit (the front end minus a
   margin), the full brake torque is applied. The slide never passes the front end unless the
   physics cannot stop it, which the kernel reports as ``slide_overrun``.
 * **Winch M1.** Mode 1: position loop (PD with the reference speed) whose reference is *latched*
   to the slide, ``theta_1,ref = (x_s - x_rear) / r_1``, so the tether keeps its initial slack
-  while the slide runs. After lift-off: tension feedback,
+  while the slide runs (crossover 60 rad/s, 60 deg: K_p = 146 N m/rad, K_d = 4.14 N m s/rad;
+  it lags a 40 m/s^2 slide by about 2 cm, inside the 0.1 m slack). After lift-off: tension
+  feedback,
   ``u_M1 = -r_1 T_ref + r_1 G (T - T_ref) + r_1 G_d dT/dt + b_1 theta_1'``, which gives
   ``J_1 theta_1'' = r_1 (1 + G)(T - T_ref) + r_1 G_d dT/dt``: the tether pulls the winch out
   whenever the tension exceeds ``T_ref``, and a slack tether is reeled in gently. ``G_d`` is
