@@ -351,18 +351,14 @@ MIN_AIRSPEED_MS = 0.1
 def air_data(u_r, v_r, w_r):
     """Airspeed [m/s], angle of attack and sideslip [rad] from the air-relative body velocity.
 
-    ``alpha = atan2(w_r, u_r)``, ``beta = asin(v_r / |V|)`` (Beard & McLain ch. 2); all 0
-    when ``|V| = 0``.
+    ``alpha = atan2(w_r, u_r)``, ``beta = asin(v_r / |V|)`` (Beard & McLain ch. 2), evaluated
+    as ``atan2(v_r, sqrt(u_r^2 + w_r^2))``, the same angle but well conditioned near +/-90 deg
+    where asin loses digits; all 0 when ``|V| = 0``.
     """
     va = math.sqrt(u_r * u_r + v_r * v_r + w_r * w_r)
     if va == 0.0:
         return 0.0, 0.0, 0.0
-    sb = v_r / va
-    if sb > 1.0:
-        sb = 1.0
-    elif sb < -1.0:
-        sb = -1.0
-    return va, math.atan2(w_r, u_r), math.asin(sb)
+    return va, math.atan2(w_r, u_r), math.atan2(v_r, math.sqrt(u_r * u_r + w_r * w_r))
 
 
 @njit(cache=True)
