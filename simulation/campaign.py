@@ -1,0 +1,185 @@
+"""Monte Carlo landing campaigns (Sect. 20.5, Table 20.3).
+
+A campaign flies N full cycles per (aircraft, nominal wind) with independent seeds derived from
+one master seed, in parallel over processes, and summarises the touch-downs in the layout of
+Table 20.3.  The flight itself is a function ``flight(task) -> dict`` (one row of metrics); the
+default is :func:`simulation.run.flight_row`, and tests or other layers may pass their own, so the
+bookkeeping here (seeds, order, parallelism, cancellation, summary) is independent of the plant.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "FlightTask",
+    "campaign_tasks",
+    "run_campaign",
+    "summarise",
+    "CampaignResult",
+    "TOUCHED_DOWN",
+    "FAILURES",
+]
+
+#: outcomes of a flight that touched the ground at a known point
+TOUCHED_DOWN = ("landed", "off_rails")
+#: outcomes counted as failures in Table 20.3
+FAILURES = ("stall", "crash", "tether_break", "timeout")
+
+
+@dataclass(frozen=True)
+class FlightTask:
+    """One flight of a campaign: everything needed to run it in another process."""
+
+    #: position of the flight in the campaign (rows come back in this order)
+    index: int
+    #: aircraft preset name ("light" or "heavy")
+    aircraft: str
+    #: nominal wind speed along the rails [m/s]
+    wind_ms: float
+    #: seed of this flight's random wind, derived from the master seed
+    seed: int
+    #: controller variant ("chapter", "scheduled", "scheduled+go-around")
+    controller: str
+
+
+def derive_seeds(master_seed: int, count: int) -> list[int]:
+    """``count`` independent 63-bit seeds from one master seed (numpy SeedSequence spawning)."""
+    children = np.random.SeedSequence(master_seed).spawn(count)
+    return [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in children]
+
+
+def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: int,
+                   master_seed: int, controller: str = "chapter") -> list[FlightTask]:
+    """The flights of a campaign, aircraft-major then wind then flight, each with its own seed.
+
+    Seeds depend only on the master seed and the flight's position, so a campaign re-run with
+    the same arguments flies exactly the same winds, in any number of processes.
+    """
+    combos = [(a, float(w)) for a in aircraft for w in winds_ms]
+    seeds = derive_seeds(master_seed, len(combos) * flights)
+    return [
+        FlightTask(i, a, w, seeds[i], controller)
+        for i, (a, w) in enumerate((a, w) for a, w in combos for _ in range(flights))
+    ]
+
+
+def _default_flight(task: FlightTask) -> dict:
+    from simulation.run import flight_row
+
+    return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller)
+
+
+def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:
+    row = flight(task)
+    return {**asdict(task), **row}
+
+
+@dataclass
+class CampaignResult:
+    """Per-flight rows (one per flight, in task order) and the Table 20.3-style summary."""
+
+    flights: pd.DataFrame
+    summary: pd.DataFrame
+    #: True when the campaign was cancelled before every flight was flown
+    partial: bool = False
+
+
+def run_campaign(
+    tasks: Iterable[FlightTask],
+    workers: int | None = None,
+    flight: Callable[[FlightTask], dict] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    should_cancel: Callable[[], bool] | None = None,
+) -> CampaignResult:
+    """Fly every task, in parallel over ``workers`` processes (default: one per core).
+
+    ``progress(done, total)`` is called after each flight; ``should_cancel()`` is checked between
+    flights, and when it says yes no new flight starts, the running ones finish, and the result
+    holds the flights done so far with ``partial=True``.
+    """
+    tasks = list(tasks)
+    flight = flight or _default_flight
+    workers = max(1, min(workers or os.cpu_count() or 1, len(tasks) or 1))
+    rows: list[dict] = []
+    cancelled = False
+    if workers == 1:
+        for task in tasks:
+            if should_cancel and should_cancel():
+                cancelled = True
+                break
+            rows.append(_run_one(flight, task))
+            if progress:
+                progress(len(rows), len(tasks))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            queue = iter(tasks)
+            running = set()
+            # keep at most two flights per worker in flight, so a cancel stops quickly
+            for task in queue:
+                running.add(pool.submit(_run_one, flight, task))
+                if len(running) >= 2 * workers:
+                    break
+            while running:
+                finished, running = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    rows.append(future.result())
+                    if progress:
+                        progress(len(rows), len(tasks))
+                if should_cancel and should_cancel():
+                    cancelled = True
+                    continue
+                for task in queue:
+                    running.add(pool.submit(_run_one, flight, task))
+                    if len(running) >= 2 * workers:
+                        break
+    frame = pd.DataFrame(rows)
+    if len(frame):
+        frame = frame.sort_values("index", kind="stable").reset_index(drop=True)
+    return CampaignResult(frame, summarise(frame), partial=cancelled and len(rows) < len(tasks))
+
+
+def _stat(values: pd.Series, fn: str) -> float:
+    values = values.dropna()
+    if len(values) == 0:
+        return math.nan
+    return float(values.mean() if fn == "mean" else values.std(ddof=1) if len(values) > 1 else 0.0)
+
+
+def summarise(flights: pd.DataFrame) -> pd.DataFrame:
+    """Table 20.3 layout, one row per (aircraft, nominal wind).
+
+    Mean and standard deviation of the touch-down point X, Y and the horizontal landing speed V
+    over the flights that touched down (on or off the rails); % landed on the rails; % off the
+    rails; % failures (stall, crash, tether break, timeout).
+    """
+    columns = ["aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct", "failure_pct",
+               "mean_x_m", "std_x_m", "mean_y_m", "std_y_m", "mean_speed_ms", "std_speed_ms"]
+    if len(flights) == 0:
+        return pd.DataFrame(columns=columns)
+    rows = []
+    for (aircraft, wind), group in flights.groupby(["aircraft", "wind_ms"], sort=False):
+        n = len(group)
+        down = group[group["outcome"].isin(TOUCHED_DOWN)]
+        rows.append({
+            "aircraft": aircraft,
+            "wind_ms": float(wind),
+            "flights": n,
+            "landed_pct": 100.0 * float((group["outcome"] == "landed").sum()) / n,
+            "off_rails_pct": 100.0 * float((group["outcome"] == "off_rails").sum()) / n,
+            "failure_pct": 100.0 * float(group["outcome"].isin(FAILURES).sum()) / n,
+            "mean_x_m": _stat(down["touchdown_x_m"], "mean"),
+            "std_x_m": _stat(down["touchdown_x_m"], "std"),
+            "mean_y_m": _stat(down["touchdown_y_m"], "mean"),
+            "std_y_m": _stat(down["touchdown_y_m"], "std"),
+            "mean_speed_ms": _stat(down["landing_speed_ms"], "mean"),
+            "std_speed_ms": _stat(down["landing_speed_ms"], "std"),
+        })
+    return pd.DataFrame(rows, columns=columns)
