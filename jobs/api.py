@@ -1,0 +1,194 @@
+"""The job API: submit, status, cancel, result, list_runs.
+
+:class:`JobService` binds a :class:`~jobs.store.Store` and a backend. The module-level functions
+use one service built from the environment on first use (``DATABASE_URL`` / ``AWE_DATA_DIR`` for
+the store, ``JOBS_BACKEND`` for the backend).
+
+States: ``queued`` -> ``running`` -> ``succeeded`` | ``failed`` | ``cancelled``. A cancelled run
+keeps the work finished before the cancel took effect and is then marked ``partial``.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from datetime import datetime
+from typing import Any
+
+import pandas as pd
+
+from . import kinds as kinds_module
+from .kinds import JobParamsError
+from .store import STATES, RunRecord, Store
+from .worker import try_finish
+
+__all__ = ["JobService", "JobNotFound", "ResultNotReady", "RunResult", "JobParamsError",
+           "submit", "status", "cancel", "result", "list_runs", "default_service",
+           "set_default_service"]
+
+
+class JobNotFound(LookupError):
+    """No run has this id."""
+
+    def __init__(self, job_id: object):
+        self.job_id = job_id
+        super().__init__(f"no job with id {job_id!r}")
+
+
+class ResultNotReady(Exception):
+    """The run has no result (yet): it is queued, running, or failed."""
+
+    def __init__(self, run: RunRecord):
+        self.status, self.error = run.status, run.error
+        text = f"job {run.id} is {run.status}"
+        super().__init__(text + (f": {run.error}" if run.error else ""))
+
+
+@dataclass
+class RunResult:
+    """A finished run: its summary metrics and its tables (one DataFrame each)."""
+
+    id: str
+    kind: str
+    status: str
+    partial: bool
+    summary: dict
+    params: dict
+    seed: int | None
+    code_version: str
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+
+
+def _iso(t: datetime | None) -> str | None:
+    return None if t is None else t.isoformat(timespec="milliseconds") + "Z"
+
+
+def run_status(run: RunRecord) -> dict[str, Any]:
+    """A run as a JSON-serialisable dict (what ``GET /api/jobs/<id>`` returns)."""
+    return {
+        "id": run.id, "kind": run.kind, "status": run.status,
+        "progress": round(run.progress, 6), "message": run.message,
+        "units_done": run.units_done, "units_total": run.units_total, "unit": run.unit_name,
+        "params": run.params, "seed": run.seed, "code_version": run.code_version,
+        "created_at": _iso(run.created_at), "started_at": _iso(run.started_at),
+        "finished_at": _iso(run.finished_at), "updated_at": _iso(run.updated_at),
+        "error": run.error, "partial": bool(run.partial),
+        "cancel_requested": bool(run.cancel_requested), "summary": run.summary,
+        "backend": run.backend,
+    }
+
+
+class JobService:
+    """The job API over one store and one backend."""
+
+    def __init__(self, store: Store | None = None, backend=None):
+        self.store = store or Store()
+        if backend is None:
+            from .backends import backend_from_env
+
+            backend = backend_from_env(self.store)
+        self.backend = backend
+
+    def validate(self, kind: str, params: Mapping[str, Any] | None) -> tuple[Any, dict]:
+        """The kind and the normalised params; raises JobParamsError naming the field."""
+        job_kind = kinds_module.get(kind)
+        if params is None:
+            params = {}
+        if not isinstance(params, Mapping):
+            raise JobParamsError("params", "params must be a JSON object")
+        return job_kind, job_kind.validate(params)
+
+    def submit(self, kind: str, params: Mapping[str, Any] | None = None) -> str:
+        """Validate, store a queued run, hand its chunks to the backend; returns the job id."""
+        job_kind, normal = self.validate(kind, params)
+        plan = job_kind.plan(normal)
+        units = int(sum(job_kind.units(normal, c) for c in plan))
+        run_id = self.store.create_run(job_kind.name, normal, seed=job_kind.seed_of(normal),
+                                       n_chunks=len(plan), units_total=units,
+                                       unit_name=job_kind.unit_name, backend=self.backend.name)
+        self.backend.enqueue(run_id, range(len(plan)))
+        return run_id
+
+    def _run(self, job_id: str) -> RunRecord:
+        run = self.store.get_run(job_id) if isinstance(job_id, str) and job_id else None
+        if run is None:
+            raise JobNotFound(job_id)
+        return run
+
+    def status(self, job_id: str) -> dict[str, Any]:
+        return run_status(self._run(job_id))
+
+    def cancel(self, job_id: str) -> dict[str, Any]:
+        """Ask the run to stop; chunks not started are skipped at once, running ones stop at
+        their next check (between flights or blocks of designs). Idempotent."""
+        run = self._run(job_id)
+        if self.store.request_cancel(job_id):
+            self.store.skip_unstarted_chunks(job_id, run.n_chunks)
+            try_finish(self.store, job_id)
+        return self.status(job_id)
+
+    def result(self, job_id: str, tables: list[str] | None = None) -> RunResult:
+        """The result of a finished (succeeded or cancelled) run, with all or some tables."""
+        run = self._run(job_id)
+        if run.status not in ("succeeded", "cancelled"):
+            raise ResultNotReady(run)
+        names = self.store.table_names(job_id) if tables is None else tables
+        return RunResult(id=run.id, kind=run.kind, status=run.status, partial=bool(run.partial),
+                         summary=run.summary or {}, params=run.params, seed=run.seed,
+                         code_version=run.code_version,
+                         tables={n: self.store.load_table(job_id, n) for n in names})
+
+    def list_runs(self, kind: str | None = None, status: str | None = None, limit: int = 50,
+                  offset: int = 0) -> list[dict[str, Any]]:
+        """Runs, newest first, as status dicts."""
+        if status is not None and status not in STATES:
+            raise JobParamsError("status", f"status={status!r} is not allowed: must be one of "
+                                 + ", ".join(STATES))
+        return [run_status(r) for r in self.store.list_runs(kind, status, limit, offset)]
+
+    def close(self) -> None:
+        shutdown = getattr(self.backend, "shutdown", None)
+        if shutdown:
+            shutdown()
+        self.store.dispose()
+
+
+_DEFAULT: JobService | None = None
+_DEFAULT_LOCK = threading.Lock()
+
+
+def default_service() -> JobService:
+    """The service of this process, built from the environment on first use."""
+    global _DEFAULT
+    with _DEFAULT_LOCK:
+        if _DEFAULT is None:
+            _DEFAULT = JobService()
+        return _DEFAULT
+
+
+def set_default_service(service: JobService | None) -> None:
+    global _DEFAULT
+    with _DEFAULT_LOCK:
+        _DEFAULT = service
+
+
+def submit(kind: str, params: Mapping[str, Any] | None = None) -> str:
+    return default_service().submit(kind, params)
+
+
+def status(job_id: str) -> dict[str, Any]:
+    return default_service().status(job_id)
+
+
+def cancel(job_id: str) -> dict[str, Any]:
+    return default_service().cancel(job_id)
+
+
+def result(job_id: str, tables: list[str] | None = None) -> RunResult:
+    return default_service().result(job_id, tables)
+
+
+def list_runs(kind: str | None = None, status: str | None = None, limit: int = 50,
+              offset: int = 0) -> list[dict[str, Any]]:
+    return default_service().list_runs(kind, status, limit, offset)

@@ -1,0 +1,202 @@
+"""Where chunks run: the embedded process pool, Celery, or inline (tests and scripts).
+
+A backend has a ``name`` and ``enqueue(run_id, chunk_indices)``; chunks are handed over in
+submission order, and each backend runs them first in, first out:
+
+- **embedded** (``JOBS_BACKEND=embedded``, the default): a ``ProcessPoolExecutor`` with the spawn
+  start method and at most one process per core (``JOBS_WORKERS`` caps it lower). Chunks are
+  queued in the app process; a run interrupted by an app restart (its owner process is gone) is
+  resumed by the next app's backend (:meth:`EmbeddedBackend.recover`), and a pool broken by a
+  killed worker process is rebuilt and its runs' unfinished chunks queued again.
+- **celery** (``JOBS_BACKEND=celery``): one Celery task per chunk on one Redis queue
+  (:mod:`jobs.celery_app`); any number of workers on any machines share the run store.
+- **inline**: runs each chunk in the calling thread at submission (``run=True``), or only records
+  it (``run=False``; :meth:`InlineBackend.drain` runs what was recorded).
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import socket
+import threading
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+
+from .store import CHUNK_FINAL, Store
+from .worker import execute_chunk, store_for
+
+__all__ = ["EmbeddedBackend", "CeleryBackend", "InlineBackend", "backend_from_env"]
+
+log = logging.getLogger("jobs.backends")
+
+
+def _init_embedded_worker(kind_names: list[str]) -> None:
+    from . import kinds
+
+    if "selftest_campaign" in kind_names:
+        kinds.register_selftest_kinds()
+
+
+def _embedded_chunk(url: str, schema: str | None, run_id: str, index: int) -> str:
+    return execute_chunk(store_for(url, schema), run_id, index)
+
+
+def _owner_alive(owner: str) -> bool:
+    host, _, pid = owner.rpartition(":")
+    if host != socket.gethostname() or not pid.isdigit():
+        return True  # another machine's process: not ours to judge
+    try:
+        os.kill(int(pid), 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class EmbeddedBackend:
+    """Worker processes the app starts itself: at most one per core."""
+
+    name = "embedded"
+
+    def __init__(self, store: Store, workers: int | None = None, recover: bool = True):
+        cores = os.cpu_count() or 1
+        wanted = workers or int(os.environ.get("JOBS_WORKERS") or cores)
+        self.workers = max(1, min(wanted, cores))
+        self.store = store
+        self.owner = f"{socket.gethostname()}:{os.getpid()}"
+        self._pool: ProcessPoolExecutor | None = None
+        self._lock = threading.Lock()
+        self._closed = False
+        if recover:
+            self.recover()
+
+    def _get_pool(self) -> ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is None:
+                from . import kinds
+
+                self._pool = ProcessPoolExecutor(
+                    max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
+                    initializer=_init_embedded_worker, initargs=(sorted(kinds.KINDS),))
+            return self._pool
+
+    def enqueue(self, run_id: str, indices) -> None:
+        pool = self._get_pool()
+        for i in indices:
+            try:
+                future = pool.submit(_embedded_chunk, self.store.url, self.store.schema,
+                                     run_id, int(i))
+            except BrokenProcessPool:
+                self._rebuild(pool)
+                return
+            future.add_done_callback(lambda f, p=pool: self._done(f, p))
+
+    def _done(self, future, pool) -> None:
+        if future.cancelled():
+            return
+        err = future.exception()
+        if isinstance(err, BrokenProcessPool):
+            threading.Thread(target=self._rebuild, args=(pool,), daemon=True).start()
+        elif err is not None:
+            log.error("embedded chunk raised: %r", err)
+
+    def _rebuild(self, broken: ProcessPoolExecutor) -> None:
+        """A worker process died: start a new pool and queue again every unfinished chunk."""
+        with self._lock:
+            if self._closed or self._pool is not broken:
+                return
+            self._pool = None
+        log.warning("embedded worker pool broken (a worker process died); rebuilding")
+        broken.shutdown(wait=False, cancel_futures=True)
+        self.recover(own=True)
+
+    def recover(self, own: bool = False) -> list[str]:
+        """Queue again the unfinished chunks of embedded runs whose owner process is gone (an
+        app restart) or, with ``own``, of this process's runs. Returns the runs resumed."""
+        resumed = []
+        for run in self.store.unfinished_runs("embedded"):
+            if own and run.owner != self.owner:
+                continue
+            if not own and (run.owner == self.owner or _owner_alive(run.owner)):
+                continue
+            self.store.set_owner(run.id, self.owner)
+            final = {r["chunk_index"] for r in self.store.chunk_rows(run.id)
+                     if r["state"] in CHUNK_FINAL}
+            missing = [i for i in range(run.n_chunks) if i not in final]
+            log.info("resuming run %s: %d chunks", run.id, len(missing))
+            self.enqueue(run.id, missing)
+            resumed.append(run.id)
+        return resumed
+
+    def shutdown(self, wait: bool = True) -> None:
+        with self._lock:
+            self._closed = True
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=wait, cancel_futures=True)
+
+
+class CeleryBackend:
+    """One Celery task per chunk, on the queue of :mod:`jobs.celery_app`."""
+
+    name = "celery"
+
+    def __init__(self, app=None):
+        if app is None:
+            from .celery_app import app
+        self.app = app
+        from .celery_app import run_chunk
+
+        self.task = run_chunk
+
+    def enqueue(self, run_id: str, indices) -> None:
+        queue = self.app.conf.task_default_queue
+        with self.app.producer_or_acquire() as producer:
+            for i in indices:
+                self.task.apply_async(args=(run_id, int(i)), queue=queue, producer=producer)
+
+    def shutdown(self, wait: bool = True) -> None:
+        pass
+
+
+class InlineBackend:
+    """Runs chunks in the calling thread (``run=True``) or only records them (``run=False``)."""
+
+    name = "inline"
+
+    def __init__(self, store: Store, run: bool = True):
+        self.store, self.run = store, run
+        self.pending: list[tuple[str, int]] = []
+
+    def enqueue(self, run_id: str, indices) -> None:
+        for i in indices:
+            if self.run:
+                execute_chunk(self.store, run_id, int(i))
+            else:
+                self.pending.append((run_id, int(i)))
+
+    def drain(self) -> int:
+        done = 0
+        while self.pending:
+            run_id, i = self.pending.pop(0)
+            execute_chunk(self.store, run_id, i)
+            done += 1
+        return done
+
+    def shutdown(self, wait: bool = True) -> None:
+        pass
+
+
+def backend_from_env(store: Store):
+    """The backend ``JOBS_BACKEND`` names: ``embedded`` (default), ``celery`` or ``inline``."""
+    name = (os.environ.get("JOBS_BACKEND") or "embedded").strip().lower()
+    if name == "embedded":
+        return EmbeddedBackend(store)
+    if name == "celery":
+        return CeleryBackend()
+    if name == "inline":
+        return InlineBackend(store)
+    raise ValueError(f"JOBS_BACKEND={name!r} is not allowed: must be embedded, celery or inline")

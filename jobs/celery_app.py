@@ -1,0 +1,74 @@
+"""The Celery app of the distributed backend: ``celery -A jobs.celery_app worker ...``.
+
+Configured from the environment (the web app and every worker must agree):
+
+- ``REDIS_URL`` (default ``redis://127.0.0.1:6379/0``): broker and result backend.
+- ``JOBS_QUEUE`` (default ``awe-jobs``): the one queue chunks go to.
+- ``JOBS_VISIBILITY_TIMEOUT`` (seconds, default 120): a chunk taken by a worker that dies is
+  given to another worker this long after it was taken. Keep it well above the longest chunk
+  (a chunk still running when it expires is delivered a second time: harmless, since results are
+  stored once, but wasted work), and short enough that a lost worker costs little.
+- ``JOBS_REDIS_PREFIX`` (default empty): a prefix for every Redis key (shared Redis servers,
+  tests).
+- ``DATABASE_URL`` / ``AWE_DB_SCHEMA`` / ``AWE_DATA_DIR``: the run store (:mod:`jobs.store`);
+  with workers on several machines it must be PostgreSQL.
+
+Tasks acknowledge late (after the chunk is stored), are rejected and requeued when their worker
+process is lost, and each worker process reserves one task at a time (prefetch multiplier 1).
+"""
+
+from __future__ import annotations
+
+import os
+
+from celery import Celery
+from sqlalchemy.exc import OperationalError
+
+from . import kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
+from .worker import execute_chunk, store_for
+
+__all__ = ["app", "run_chunk", "make_app"]
+
+
+def make_app() -> Celery:
+    redis_url = os.environ.get("REDIS_URL", "redis://127.0.0.1:6379/0")
+    queue = os.environ.get("JOBS_QUEUE", "awe-jobs")
+    visibility = float(os.environ.get("JOBS_VISIBILITY_TIMEOUT", "120"))
+    prefix = os.environ.get("JOBS_REDIS_PREFIX", "")
+    transport = {
+        "visibility_timeout": visibility,
+        # look for abandoned (unacknowledged, expired) tasks every few seconds, not every 100 s
+        "unacked_restore_interval": max(1, min(10, int(visibility // 4))),
+        "unacked_restore_throttle": 1,
+    }
+    if prefix:
+        transport["global_keyprefix"] = prefix
+    celery = Celery("jobs")
+    celery.conf.update(
+        broker_url=redis_url,
+        result_backend=redis_url,
+        result_expires=3600,
+        broker_transport_options=transport,
+        result_backend_transport_options={"global_keyprefix": prefix} if prefix else {},
+        task_default_queue=queue,
+        task_acks_late=True,
+        task_reject_on_worker_lost=True,
+        worker_prefetch_multiplier=1,
+        task_serializer="json",
+        result_serializer="json",
+        accept_content=["json"],
+        broker_connection_retry_on_startup=True,
+        worker_hijack_root_logger=False,
+        worker_send_task_events=False,
+    )
+    return celery
+
+
+app = make_app()
+
+
+@app.task(name="jobs.run_chunk", bind=True, autoretry_for=(OperationalError,),
+          retry_backoff=True, max_retries=8)
+def run_chunk(self, run_id: str, index: int) -> str:
+    """Run one chunk of a run and store it (idempotent: a redelivered chunk is stored once)."""
+    return execute_chunk(store_for(), run_id, index)

@@ -1,0 +1,336 @@
+"""HTTP API for jobs: a Flask Blueprint to mount on the Dash server (``app.server``).
+
+::
+
+    POST /api/jobs                      {"kind": ..., "params": {...}} -> 202 {"id": ...}
+    GET  /api/jobs/<id>                 status
+    POST /api/jobs/<id>/cancel          status after the cancel request
+    GET  /api/jobs/<id>/result.json     summary and tables (?table=NAME, ?limit=ROWS)
+    GET  /api/jobs/<id>/result.csv      one table as CSV (?table=NAME, default the kind's main)
+    GET  /api/runs                      ?kind=&status=&limit=&offset=, newest first
+    GET  /api/kinds                     the job kinds and their parameters (JSON schema)
+    GET  /api/openapi.json              the OpenAPI 3.1 document of all of it
+
+Every error is JSON ``{"error": "...", "field": "..." or null}``: 400 for bad input (the field is
+named), 404 for an unknown id, 409 for a result that does not exist yet (queued, running, failed),
+413 for a body over :data:`MAX_BODY_BYTES`. Bad input never gives a 500.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Iterator
+
+from flask import Blueprint, Response, jsonify, request, stream_with_context
+
+from . import kinds as kinds_module
+from .api import JobNotFound, JobService, ResultNotReady, default_service
+from .kinds import JobParamsError
+from .store import STATES
+
+__all__ = ["create_blueprint", "blueprint", "openapi_document", "MAX_BODY_BYTES"]
+
+#: the largest request body accepted
+MAX_BODY_BYTES = 1_000_000
+MAX_LIST_LIMIT = 1000
+_ID = re.compile(r"^[0-9a-f]{32}$")
+
+
+def _error(status: int, message: str, field: str | None = None) -> tuple[Response, int]:
+    return jsonify({"error": message, "field": field}), status
+
+
+def _int_arg(name: str, default: int, lo: int, hi: int) -> int:
+    text = request.args.get(name)
+    if text is None:
+        return default
+    if not re.fullmatch(r"\d{1,9}", text) or not lo <= int(text) <= hi:
+        raise JobParamsError(name, f"{name}={text!r} is not allowed: must be an integer from "
+                             f"{lo} to {hi}")
+    return int(text)
+
+
+def create_blueprint(service: JobService | None = None, url_prefix: str = "/api") -> Blueprint:
+    """The blueprint; ``service`` defaults to :func:`jobs.api.default_service` (at request)."""
+    bp = Blueprint("jobs_api", __name__, url_prefix=url_prefix)
+
+    def svc() -> JobService:
+        return service or default_service()
+
+    def known_id(job_id: str) -> str:
+        if not _ID.fullmatch(job_id):
+            raise JobNotFound(job_id)
+        return job_id
+
+    @bp.errorhandler(JobParamsError)
+    def _bad_params(err: JobParamsError):
+        return _error(400, str(err), err.field)
+
+    @bp.errorhandler(JobNotFound)
+    def _not_found(err: JobNotFound):
+        return _error(404, str(err), "id")
+
+    @bp.errorhandler(ResultNotReady)
+    def _not_ready(err: ResultNotReady):
+        return _error(409, str(err), None)
+
+    @bp.post("/jobs")
+    def submit_job():
+        if request.content_length is not None and request.content_length > MAX_BODY_BYTES:
+            return _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
+        data = request.stream.read(MAX_BODY_BYTES + 1)
+        if len(data) > MAX_BODY_BYTES:
+            return _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
+        try:
+            body = json.loads(data, parse_constant=_reject_constant)
+        except (ValueError, UnicodeDecodeError, RecursionError) as err:
+            return _error(400, f"the body is not valid JSON: {err}", "body")
+        if not isinstance(body, dict):
+            return _error(400, "the body must be a JSON object {\"kind\": ..., \"params\": "
+                          "{...}}", "body")
+        for key in body:
+            if key not in ("kind", "params"):
+                return _error(400, f"unknown key {key!r}: allowed are kind, params", key)
+        if "kind" not in body:
+            return _error(400, "kind is required: one of " + ", ".join(kinds_module.names()),
+                          "kind")
+        params = body.get("params", {})
+        if params is not None and not isinstance(params, dict):
+            return _error(400, "params must be a JSON object", "params")
+        job_id = svc().submit(body["kind"], params)
+        response = jsonify({"id": job_id, "status": "queued",
+                            "status_url": f"{bp.url_prefix}/jobs/{job_id}"})
+        response.headers["Location"] = f"{bp.url_prefix}/jobs/{job_id}"
+        return response, 202
+
+    @bp.get("/jobs/<job_id>")
+    def job_status(job_id: str):
+        return jsonify(svc().status(known_id(job_id)))
+
+    @bp.post("/jobs/<job_id>/cancel")
+    def job_cancel(job_id: str):
+        return jsonify(svc().cancel(known_id(job_id))), 202
+
+    def _table(job_id: str, default_primary: bool) -> tuple[dict, list[str]]:
+        service_ = svc()
+        status = service_.status(known_id(job_id))
+        if status["status"] not in ("succeeded", "cancelled"):
+            raise ResultNotReady(service_.store.get_run(job_id))
+        names = service_.store.table_names(job_id)
+        wanted = request.args.get("table")
+        if wanted is None:
+            if not default_primary:
+                return status, names
+            primary = kinds_module.KINDS.get(status["kind"])
+            wanted = primary.primary_table if primary and primary.primary_table in names \
+                else (names[0] if names else "")
+            if not wanted:
+                return status, []
+        if wanted not in names:
+            raise JobParamsError("table", f"table={wanted!r} is not allowed: this run has "
+                                 + (", ".join(names) or "no tables"))
+        return status, [wanted]
+
+    @bp.get("/jobs/<job_id>/result.json")
+    def job_result_json(job_id: str):
+        limit = _int_arg("limit", 0, 0, 10**9)
+        status, names = _table(job_id, default_primary=False)
+        store = svc().store
+        head = {k: status[k] for k in ("id", "kind", "status", "partial", "summary", "params",
+                                       "seed", "code_version", "message", "finished_at")}
+
+        def generate() -> Iterator[str]:
+            yield json.dumps(head)[:-1] + ', "tables": {'
+            for n, name in enumerate(names):
+                yield ("" if n == 0 else ", ") + json.dumps(name) + ": ["
+                left, first = limit or None, True
+                for frame in store.iter_table(job_id, name):
+                    if left is not None:
+                        frame = frame.iloc[:left]
+                        left -= len(frame)
+                    if len(frame):
+                        text = frame.to_json(orient="records", double_precision=15)
+                        yield ("" if first else ", ") + text[1:-1]
+                        first = False
+                    if left is not None and left <= 0:
+                        break
+                yield "]"
+            yield "}}"
+
+        return Response(stream_with_context(generate()), mimetype="application/json")
+
+    @bp.get("/jobs/<job_id>/result.csv")
+    def job_result_csv(job_id: str):
+        status, names = _table(job_id, default_primary=True)
+        store = svc().store
+        name = names[0] if names else None
+
+        def generate() -> Iterator[str]:
+            if name is None:
+                return
+            header = True
+            for frame in store.iter_table(job_id, name):
+                if len(frame.columns):
+                    yield frame.to_csv(index=False, header=header)
+                    header = False
+
+        filename = f"{status['kind']}-{job_id}-{name or 'empty'}.csv"
+        return Response(stream_with_context(generate()), mimetype="text/csv",
+                        headers={"Content-Disposition": f'attachment; filename="{filename}"'})
+
+    @bp.get("/runs")
+    def runs():
+        kind = request.args.get("kind")
+        status = request.args.get("status")
+        if kind is not None and kind not in kinds_module.KINDS:
+            raise JobParamsError("kind", f"kind={kind!r} is not allowed: must be one of "
+                                 + ", ".join(kinds_module.names()))
+        if status is not None and status not in STATES:
+            raise JobParamsError("status", f"status={status!r} is not allowed: must be one of "
+                                 + ", ".join(STATES))
+        limit = _int_arg("limit", 50, 1, MAX_LIST_LIMIT)
+        offset = _int_arg("offset", 0, 0, 10**9)
+        service_ = svc()
+        return jsonify({"runs": service_.list_runs(kind, status, limit, offset),
+                        "total": service_.store.count_runs(kind, status),
+                        "limit": limit, "offset": offset})
+
+    @bp.get("/kinds")
+    def list_kinds():
+        return jsonify({"kinds": [{"name": k.name, "description": k.description,
+                                   "unit": k.unit_name, "primary_table": k.primary_table,
+                                   "params": k.params_schema}
+                                  for k in (kinds_module.KINDS[n] for n in kinds_module.names())]})
+
+    @bp.get("/openapi.json")
+    def openapi():
+        return jsonify(openapi_document(bp.url_prefix))
+
+    return bp
+
+
+def _reject_constant(name: str):
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def openapi_document(prefix: str = "/api") -> dict:
+    """The OpenAPI 3.1 document of the job API, with the params schema of every kind."""
+    nullable_str = {"type": ["string", "null"]}
+    error = {"type": "object", "required": ["error", "field"], "properties": {
+        "error": {"type": "string"}, "field": nullable_str}}
+    status_schema = {"type": "object", "required": [
+        "id", "kind", "status", "progress", "message", "params", "created_at", "partial"],
+        "properties": {
+            "id": {"type": "string", "pattern": "^[0-9a-f]{32}$"},
+            "kind": {"type": "string"}, "status": {"type": "string", "enum": list(STATES)},
+            "progress": {"type": "number", "minimum": 0, "maximum": 1},
+            "message": {"type": "string"}, "units_done": {"type": "number"},
+            "units_total": {"type": "integer"}, "unit": {"type": "string"},
+            "params": {"type": "object"}, "seed": {"type": ["integer", "null"]},
+            "code_version": {"type": "string"},
+            "created_at": {"type": "string"}, "started_at": nullable_str,
+            "finished_at": nullable_str, "updated_at": nullable_str, "error": nullable_str,
+            "partial": {"type": "boolean"}, "cancel_requested": {"type": "boolean"},
+            "summary": {"type": ["object", "null"]}, "backend": {"type": "string"}}}
+    requests_ = []
+    for name in kinds_module.names():
+        kind = kinds_module.KINDS[name]
+        requests_.append({"type": "object", "required": ["kind"], "additionalProperties": False,
+                          "title": name, "description": kind.description, "properties": {
+                              "kind": {"type": "string", "const": name},
+                              "params": kind.params_schema or {"type": "object"}}})
+
+    def err(description: str) -> dict:
+        return {"description": description, "content": {"application/json": {
+            "schema": {"$ref": "#/components/schemas/Error"}}}}
+
+    job_id = {"name": "job_id", "in": "path", "required": True,
+              "schema": {"type": "string"}, "description": "the id POST /jobs returned"}
+    table = {"name": "table", "in": "query", "required": False, "schema": {"type": "string"},
+             "description": "one table of the run (default: all for JSON, the kind's main "
+                            "table for CSV)"}
+    ok_status = {"description": "the job's status", "content": {"application/json": {
+        "schema": {"$ref": "#/components/schemas/JobStatus"}}}}
+    return {
+        "openapi": "3.1.0",
+        "info": {"title": "awe-ltol jobs", "version": "1",
+                 "description": "Background sizing sweeps, simulations and campaigns."},
+        "paths": {
+            f"{prefix}/jobs": {"post": {
+                "operationId": "submitJob", "summary": "submit a job",
+                "requestBody": {"required": True, "content": {"application/json": {
+                    "schema": {"$ref": "#/components/schemas/JobRequest"}}}},
+                "responses": {
+                    "202": {"description": "queued", "headers": {"Location": {
+                        "schema": {"type": "string"}}}, "content": {"application/json": {
+                            "schema": {"type": "object", "required": ["id", "status"],
+                                       "properties": {
+                                           "id": {"type": "string"},
+                                           "status": {"type": "string", "enum": ["queued"]},
+                                           "status_url": {"type": "string"}}}}}},
+                    "400": err("bad request: the field is named"),
+                    "413": err("request body too large")}}},
+            f"{prefix}/jobs/{{job_id}}": {"get": {
+                "operationId": "getJob", "summary": "a job's status", "parameters": [job_id],
+                "responses": {"200": ok_status, "404": err("unknown id")}}},
+            f"{prefix}/jobs/{{job_id}}/cancel": {"post": {
+                "operationId": "cancelJob", "summary": "cancel a job (idempotent)",
+                "parameters": [job_id],
+                "responses": {"202": ok_status, "404": err("unknown id")}}},
+            f"{prefix}/jobs/{{job_id}}/result.json": {"get": {
+                "operationId": "getResultJson", "summary": "summary and tables as JSON",
+                "parameters": [job_id, table, {
+                    "name": "limit", "in": "query", "required": False,
+                    "schema": {"type": "integer", "minimum": 0, "maximum": 10**9},
+                    "description": "at most this many rows per table (0: all)"}],
+                "responses": {
+                    "200": {"description": "the result", "content": {"application/json": {
+                        "schema": {"type": "object", "required": ["id", "summary", "tables"],
+                                   "properties": {"tables": {"type": "object"},
+                                                  "summary": {"type": ["object", "null"]}}}}}},
+                    "400": err("unknown table or bad limit"), "404": err("unknown id"),
+                    "409": err("no result: queued, running or failed")}}},
+            f"{prefix}/jobs/{{job_id}}/result.csv": {"get": {
+                "operationId": "getResultCsv", "summary": "one table as CSV",
+                "parameters": [job_id, table],
+                "responses": {
+                    "200": {"description": "CSV", "content": {"text/csv": {
+                        "schema": {"type": "string"}}}},
+                    "400": err("unknown table"), "404": err("unknown id"),
+                    "409": err("no result: queued, running or failed")}}},
+            f"{prefix}/runs": {"get": {
+                "operationId": "listRuns", "summary": "runs, newest first",
+                "parameters": [
+                    {"name": "kind", "in": "query", "required": False,
+                     "schema": {"type": "string", "enum": kinds_module.names()}},
+                    {"name": "status", "in": "query", "required": False,
+                     "schema": {"type": "string", "enum": list(STATES)}},
+                    {"name": "limit", "in": "query", "required": False,
+                     "schema": {"type": "integer", "minimum": 1, "maximum": MAX_LIST_LIMIT}},
+                    {"name": "offset", "in": "query", "required": False,
+                     "schema": {"type": "integer", "minimum": 0, "maximum": 10**9}}],
+                "responses": {
+                    "200": {"description": "runs", "content": {"application/json": {"schema": {
+                        "type": "object", "required": ["runs", "total"], "properties": {
+                            "runs": {"type": "array", "items": {
+                                "$ref": "#/components/schemas/JobStatus"}},
+                            "total": {"type": "integer"}, "limit": {"type": "integer"},
+                            "offset": {"type": "integer"}}}}}},
+                    "400": err("bad filter")}}},
+            f"{prefix}/kinds": {"get": {
+                "operationId": "listKinds", "summary": "job kinds and their parameters",
+                "responses": {"200": {"description": "kinds", "content": {"application/json": {
+                    "schema": {"type": "object", "required": ["kinds"]}}}}}}},
+            f"{prefix}/openapi.json": {"get": {
+                "operationId": "openapi", "summary": "this document",
+                "responses": {"200": {"description": "OpenAPI 3.1", "content": {
+                    "application/json": {"schema": {"type": "object"}}}}}}},
+        },
+        "components": {"schemas": {"Error": error, "JobStatus": status_schema,
+                                   "JobRequest": {"oneOf": requests_}}},
+    }
+
+
+#: the blueprint over the default service (mount it: ``app.server.register_blueprint(...)``)
+blueprint = create_blueprint()

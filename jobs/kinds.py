@@ -1,0 +1,652 @@
+"""The job kinds: what each kind accepts, how it is split into chunks, how a chunk runs.
+
+A kind is a :class:`JobKind`:
+
+- ``validate(params) -> params``: the same checks as the command line (it reuses the packages'
+  own validation), returning normalised, JSON-serialisable parameters; a bad value raises
+  :class:`JobParamsError` naming the parameter. Job size limits are enforced here.
+- ``plan(params) -> list``: the chunks (JSON-serialisable specs), a pure function of the
+  parameters, so every worker recomputes the same plan. A backend runs chunks anywhere, in any
+  order, possibly twice; the store keeps each chunk once.
+- ``run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput``: the work. ``progress(done)``
+  reports units done in this chunk; ``should_cancel()`` is polled between units (flights, blocks of
+  designs); a cancelled chunk returns what it finished with ``partial=True``.
+- ``summarize(params, chunk_summaries, load_table) -> dict``: the run's summary metrics.
+
+Kinds that are one piece of work (``takeoff``, ``flight``) are built with :func:`single_chunk`
+from a plain ``run(params, progress, should_cancel) -> ChunkOutput``.
+
+``takeoff``, ``flight`` and ``campaign`` import :mod:`simulation` lazily and are registered only
+when it is importable (see :func:`register_simulation_kinds`); ``selftest_campaign`` (fake flights,
+for the tests of the fan-out, kill and cancel machinery) is registered by
+:func:`register_selftest_kinds`, or at import when ``AWE_JOBS_SELFTEST=1``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+import math
+import os
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "JobKind", "ChunkOutput", "JobParamsError", "JobFailed", "KINDS", "get", "register",
+    "names", "MAX_FLIGHTS", "MAX_FLIGHT_DURATION_S", "MAX_DESIGNS", "derive_seeds",
+    "register_simulation_kinds", "register_selftest_kinds",
+]
+
+#: at most this many flights in one campaign job
+MAX_FLIGHTS = 2_000
+#: at most this many simulated seconds per flight (take-off or full cycle)
+MAX_FLIGHT_DURATION_S = 3_600.0
+#: at most this many designs in one sweep job (the sizing package's own limit)
+MAX_DESIGNS = 4_000_000
+#: designs sized per sweep chunk (and per cancel check inside a chunk)
+SWEEP_CHUNK_DESIGNS = 200_000
+SWEEP_BLOCK_DESIGNS = 50_000
+#: the largest master seed (seeds are stored as signed 64-bit integers)
+MAX_SEED = 2**63 - 1
+
+Progress = Callable[[float], None]
+ShouldCancel = Callable[[], bool]
+TableLoader = Callable[[str], pd.DataFrame]
+
+
+class JobParamsError(ValueError):
+    """Bad job parameters; names the parameter (``field``), the value and what is allowed."""
+
+    def __init__(self, field: str, message: str):
+        self.field = field
+        super().__init__(message)
+
+
+class JobFailed(Exception):
+    """A job that cannot complete; its message is shown to the user as the run's error."""
+
+
+@dataclass
+class ChunkOutput:
+    """What one chunk produced: tables (stored as Parquet), a summary, units of work done."""
+
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    summary: dict[str, Any] = field(default_factory=dict)
+    units: int = 0
+    partial: bool = False
+
+
+@dataclass(frozen=True)
+class JobKind:
+    """One kind of job; see the module docstring for the contract of each function."""
+
+    name: str
+    description: str
+    validate: Callable[[Mapping[str, Any]], dict]
+    plan: Callable[[dict], list]
+    run_chunk: Callable[[dict, Any, Progress, ShouldCancel], ChunkOutput]
+    summarize: Callable[[dict, list[dict], TableLoader], dict]
+    #: units of work of one chunk spec, ``units(params, chunk)`` (designs, flights, runs)
+    units: Callable[[dict, Any], int]
+    unit_name: str
+    #: the table that result.csv returns by default
+    primary_table: str
+    #: JSON schema of ``params`` (used in the OpenAPI document)
+    params_schema: dict = field(default_factory=dict)
+    #: the master seed of normalised params, or None for deterministic kinds
+    seed_of: Callable[[dict], int | None] = lambda params: None
+
+
+#: the registry: kind name -> JobKind
+KINDS: dict[str, JobKind] = {}
+
+
+def register(kind: JobKind) -> JobKind:
+    """Add (or replace) a kind in the registry."""
+    KINDS[kind.name] = kind
+    return kind
+
+
+def names() -> list[str]:
+    return sorted(KINDS)
+
+
+def get(name: object) -> JobKind:
+    """The kind called ``name``; an unknown name raises JobParamsError on ``kind``."""
+    if not isinstance(name, str) or name not in KINDS:
+        raise JobParamsError("kind", f"kind={name!r} is not allowed: must be one of "
+                             + ", ".join(names()))
+    return KINDS[name]
+
+
+def single_chunk(name: str, description: str, validate, run, summarize=None, *, units,
+                 unit_name: str, primary_table: str, params_schema=None, seed_of=None) -> JobKind:
+    """A kind that is one chunk: ``run(params, progress, should_cancel) -> ChunkOutput``."""
+
+    def run_chunk(params, chunk, progress, should_cancel):
+        return run(params, progress, should_cancel)
+
+    def default_summary(params, summaries, load_table):
+        return dict(summaries[0]) if summaries else {}
+
+    return JobKind(name=name, description=description, validate=validate,
+                   plan=lambda params: [0], run_chunk=run_chunk,
+                   summarize=summarize or default_summary,
+                   units=lambda params, chunk, _u=units: _u, unit_name=unit_name,
+                   primary_table=primary_table, params_schema=params_schema or {},
+                   seed_of=seed_of or (lambda params: None))
+
+
+# ---------------------------------------------------------------------------------------------
+# parameter helpers shared by the kinds
+
+
+def _check_keys(params: Mapping[str, Any], allowed: Sequence[str]) -> None:
+    if not isinstance(params, Mapping):
+        raise JobParamsError("params", "params must be a JSON object")
+    for key in params:
+        if key not in allowed:
+            raise JobParamsError(str(key), f"unknown parameter {key!r}: allowed are "
+                                 + ", ".join(allowed))
+
+
+def _number(name: str, value: object, *, lo: float | None = None, hi: float | None = None,
+            lo_open: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: must be a number")
+    x = float(value)
+    bad = not math.isfinite(x) or (lo is not None and (x <= lo if lo_open else x < lo)) or (
+        hi is not None and x > hi)
+    if bad:
+        rng = []
+        if lo is not None:
+            rng.append(f"{'>' if lo_open else '>='} {lo:g}")
+        if hi is not None:
+            rng.append(f"<= {hi:g}")
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: must be a finite number "
+                             + " and ".join(rng))
+    return x
+
+
+def _integer(name: str, value: object, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | float) or (
+            isinstance(value, float) and not value.is_integer()) or not lo <= value <= hi:
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: must be an integer "
+                             f"from {lo:,} to {hi:,}")
+    return int(value)
+
+
+def _choice(name: str, value: object, allowed: Sequence[str]) -> str:
+    if value not in allowed:
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: must be one of "
+                             + ", ".join(map(str, allowed)))
+    return str(value)
+
+
+def _seed(params: Mapping[str, Any]) -> int:
+    """The master seed; a missing one is drawn once and stored, so the run can be repeated."""
+    if params.get("seed") is None:
+        return int(np.random.SeedSequence().entropy % (MAX_SEED + 1))
+    return _integer("seed", params["seed"], 0, MAX_SEED)
+
+
+def derive_seeds(master_seed: int, n: int) -> list[int]:
+    """The per-flight seeds of a campaign: flight i always gets the same seed for one master."""
+    state = np.random.SeedSequence(master_seed).generate_state(2 * n, dtype=np.uint32)
+    pairs = state.reshape(n, 2).astype(np.uint64)
+    return [int((hi << np.uint64(31)) ^ lo) for hi, lo in pairs]
+
+
+def _flight_chunks(total: int, chunk_flights: int) -> list[list[int]]:
+    """Flight indices [start, stop) of each chunk."""
+    return [[s, min(s + chunk_flights, total)] for s in range(0, total, chunk_flights)]
+
+
+# ---------------------------------------------------------------------------------------------
+# sweep: a large sizing grid
+
+
+def _sizing_options() -> dict[str, str]:
+    """Job parameter name -> SizingInputs field: the CLI option without '--', '-' -> '_'."""
+    from sizing.cli import OPTION_OF_INPUT
+
+    return {option.lstrip("-").replace("-", "_"): name
+            for name, (option, _unit) in OPTION_OF_INPUT.items()}
+
+
+def _sweep_axis(param: str, field_name: str, value: object) -> tuple[object, np.ndarray]:
+    """One sweep parameter -> (normalised JSON value, values)."""
+    from sizing import SizingInputError, SizingInputs
+    from sizing.cli import CliError, parse_range
+
+    if isinstance(value, str):
+        try:
+            values = parse_range(value.strip(), param)
+        except CliError as err:
+            raise JobParamsError(param, str(err)) from None
+        normal: object = value.strip()
+    elif isinstance(value, list):
+        if not value or len(value) > 100_000:
+            raise JobParamsError(param, f"{param} is not allowed: a list must hold 1 to "
+                                 "100,000 numbers")
+        for v in value:
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise JobParamsError(param, f"{param}={v!r} is not allowed: list items must "
+                                     "be numbers")
+        values = np.asarray(value, dtype=float)
+        normal = [float(v) for v in value]
+    elif isinstance(value, int | float) and not isinstance(value, bool):
+        values = np.asarray([float(value)])
+        normal = float(value)
+    else:
+        raise JobParamsError(param, f"{param}={value!r} is not allowed: must be a number, a "
+                             "'START:STOP:STEP' string or a list of numbers")
+    try:
+        SizingInputs(**{field_name: values})
+    except SizingInputError as err:
+        shown = f"{err.value:g}" if isinstance(err.value, float) else repr(err.value)
+        raise JobParamsError(param, f"{param}={shown} is not allowed: must be {err.allowed}") \
+            from None
+    return normal, values
+
+
+def _sweep_validate(params: Mapping[str, Any]) -> dict:
+    options = _sizing_options()
+    _check_keys(params, [*options, "ground_power_form"])
+    out: dict[str, Any] = {}
+    n = 1
+    for param, field_name in options.items():
+        if param in params and params[param] is not None:
+            out[param], values = _sweep_axis(param, field_name, params[param])
+            n *= values.size
+            if n > MAX_DESIGNS:
+                raise JobParamsError(param, f"the sweep grid is too large with {param}: more "
+                                     f"than {MAX_DESIGNS:,} designs")
+    out["ground_power_form"] = _choice("ground_power_form",
+                                       params.get("ground_power_form", "expanded"),
+                                       ["expanded", "factored"])
+    return out
+
+
+def _sweep_axes(params: dict) -> dict[str, np.ndarray]:
+    options = _sizing_options()
+    axes = {}
+    for param, field_name in options.items():
+        if param in params:
+            _, axes[field_name] = _sweep_axis(param, field_name, params[param])
+    return axes
+
+
+def _sweep_size(params: dict) -> int:
+    return int(np.prod([v.size for v in _sweep_axes(params).values()], dtype=np.int64))
+
+
+def _sweep_plan(params: dict) -> list:
+    n = _sweep_size(params)
+    return [[s, min(s + SWEEP_CHUNK_DESIGNS, n)] for s in range(0, n, SWEEP_CHUNK_DESIGNS)]
+
+
+def sweep_designs(params: dict, start: int, stop: int) -> pd.DataFrame:
+    """Rows ``start:stop`` of the full grid of ``params`` (first axis slowest), as ``sweep``."""
+    from sizing import SizingInputs, sweep
+
+    axes = _sweep_axes(params)
+    shape = tuple(v.size for v in axes.values())
+    index = np.unravel_index(np.arange(start, stop), shape) if axes else ()
+    designs = {name: values[i] for (name, values), i in zip(axes.items(), index, strict=True)}
+    return sweep(SizingInputs(**designs), params["ground_power_form"])
+
+
+_SWEEP_SUMMARY = ("ground_power_W", "onboard_power_W", "added_mass_kg", "takeoff_speed_ms",
+                  "ground_area_m2")
+
+
+def _sweep_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
+    start, stop = chunk
+    frames = []
+    done = 0
+    for s in range(start, stop, SWEEP_BLOCK_DESIGNS):
+        if should_cancel():
+            break
+        frame = sweep_designs(params, s, min(s + SWEEP_BLOCK_DESIGNS, stop))
+        frames.append(frame)
+        done += len(frame)
+        progress(done)
+    designs = pd.concat(frames, ignore_index=True) if frames else sweep_designs(
+        params, start, start + 1).iloc[:0]
+    feasible = designs[designs["feasible"]]
+    summary: dict[str, Any] = {"designs": len(designs), "feasible_designs": len(feasible)}
+    for col in _SWEEP_SUMMARY:
+        summary[f"{col}_min"] = float(feasible[col].min()) if len(feasible) else None
+        summary[f"{col}_max"] = float(feasible[col].max()) if len(feasible) else None
+    return ChunkOutput(tables={"designs": designs}, summary=summary, units=len(designs),
+                       partial=done < stop - start)
+
+
+def _sweep_summarize(params, summaries, load_table) -> dict:
+    out: dict[str, Any] = {"designs": sum(s["designs"] for s in summaries),
+                           "feasible_designs": sum(s["feasible_designs"] for s in summaries)}
+    out["infeasible_designs"] = out["designs"] - out["feasible_designs"]
+    for col in _SWEEP_SUMMARY:
+        lows = [s[f"{col}_min"] for s in summaries if s.get(f"{col}_min") is not None]
+        highs = [s[f"{col}_max"] for s in summaries if s.get(f"{col}_max") is not None]
+        out[f"{col}_min"] = min(lows) if lows else None
+        out[f"{col}_max"] = max(highs) if highs else None
+    return out
+
+
+def _sweep_schema() -> dict:
+    from sizing.cli import OPTION_OF_INPUT
+
+    axis = {"oneOf": [{"type": "number"},
+                      {"type": "string", "pattern": r"^\s*[^:]+(:[^:]+:[^:]+)?\s*$"},
+                      {"type": "array", "items": {"type": "number"}, "minItems": 1}]}
+    props = {option.lstrip("-").replace("-", "_"): {**axis, "description": f"[{unit}] "
+             "VALUE, 'START:STOP:STEP' (STOP included on the grid) or a list"}
+             for option, unit in OPTION_OF_INPUT.values()}
+    props["ground_power_form"] = {"type": "string", "enum": ["expanded", "factored"]}
+    return {"type": "object", "properties": props, "additionalProperties": False}
+
+
+SWEEP = JobKind(
+    name="sweep", description="full grid of sizing inputs, Eqs. (20.1)-(20.8); one row a design",
+    validate=_sweep_validate, plan=_sweep_plan, run_chunk=_sweep_run_chunk,
+    summarize=_sweep_summarize, units=lambda params, chunk: chunk[1] - chunk[0],
+    unit_name="designs", primary_table="designs", params_schema=_sweep_schema())
+
+
+# ---------------------------------------------------------------------------------------------
+# campaigns: shared plan (flights x winds, seeds from the master seed, chunks of flights)
+
+AIRCRAFT = ("heavy", "light")
+
+
+def _winds(params: Mapping[str, Any]) -> list[float]:
+    value = params.get("wind", 0.0)
+    if isinstance(value, str):  # the CLI's comma list
+        try:
+            value = [float(v) for v in value.split(",")]
+        except ValueError:
+            raise JobParamsError("wind", f"wind={value!r} is not allowed: must be a number "
+                                 "or a list of numbers") from None
+    values = value if isinstance(value, list) else [value]
+    if not values or len(values) > MAX_FLIGHTS:
+        raise JobParamsError("wind", f"wind is not allowed: 1 to {MAX_FLIGHTS:,} wind speeds")
+    return [_number("wind", v, lo=0.0, hi=30.0) for v in values]
+
+
+def campaign_flights(params: dict) -> list[dict]:
+    """Every flight of a campaign: index, wind and seed (derived from the master seed)."""
+    winds = params["wind"]
+    per_wind = params["flights"]
+    seeds = derive_seeds(params["seed"], per_wind * len(winds))
+    return [{"flight_index": i, "wind_ms": winds[i // per_wind], "seed": seeds[i]}
+            for i in range(per_wind * len(winds))]
+
+
+def _campaign_validate_common(params: Mapping[str, Any], extra: Sequence[str]) -> dict:
+    _check_keys(params, ["wind", "flights", "seed", "chunk_flights", *extra])
+    out: dict[str, Any] = {"wind": _winds(params)}
+    out["flights"] = _integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
+    total = out["flights"] * len(out["wind"])
+    if total > MAX_FLIGHTS:
+        raise JobParamsError("flights", f"flights={out['flights']} with {len(out['wind'])} "
+                             f"winds is {total:,} flights: at most {MAX_FLIGHTS:,} per job")
+    out["seed"] = _seed(params)
+    out["chunk_flights"] = _integer("chunk_flights", params.get("chunk_flights", 5), 1,
+                                    MAX_FLIGHTS)
+    return out
+
+
+def _campaign_plan(params: dict) -> list:
+    return _flight_chunks(params["flights"] * len(params["wind"]), params["chunk_flights"])
+
+
+def _run_flights(params, chunk, progress, should_cancel, fly) -> ChunkOutput:
+    """Fly flights ``chunk = [start, stop)`` one by one with ``fly(params, flight) -> row``."""
+    start, stop = chunk
+    rows = []
+    for flight in campaign_flights(params)[start:stop]:
+        if should_cancel():
+            break
+        try:
+            rows.append({**flight, **fly(params, flight)})
+        except JobFailed:
+            raise
+        except Exception as err:  # the simulation's own error, with the flight named
+            raise JobFailed(f"flight {flight['flight_index']} (wind {flight['wind_ms']:g} m/s, "
+                            f"seed {flight['seed']}): {type(err).__name__}: {err}") from err
+        progress(len(rows))
+    return ChunkOutput(tables={"flights": pd.DataFrame(rows)}, summary={"flights": len(rows)},
+                       units=len(rows), partial=len(rows) < stop - start)
+
+
+def _campaign_summarize(params, summaries, load_table) -> dict:
+    flights = load_table("flights")
+    out: dict[str, Any] = {"flights": int(len(flights)),
+                           "flights_planned": params["flights"] * len(params["wind"])}
+    if len(flights) and "outcome" in flights:
+        by_wind = flights.groupby("wind_ms")["outcome"]
+        out["outcomes"] = {str(k): int(v) for k, v in flights["outcome"].value_counts().items()}
+        out["outcomes_by_wind"] = {f"{w:g}": {str(k): int(v) for k, v in s.value_counts().items()}
+                                   for w, s in by_wind}
+    numeric = flights.select_dtypes("number").drop(columns=["flight_index", "seed", "wind_ms"],
+                                                   errors="ignore")
+    for col in numeric:
+        values = numeric[col].to_numpy(dtype=float)
+        values = values[np.isfinite(values)]
+        out[f"{col}_mean"] = float(values.mean()) if values.size else None
+        out[f"{col}_std"] = float(values.std()) if values.size else None
+    return out
+
+
+_CAMPAIGN_SCHEMA_PROPS = {
+    "wind": {"oneOf": [{"type": "number", "minimum": 0, "maximum": 30},
+                       {"type": "array", "items": {"type": "number", "minimum": 0,
+                                                   "maximum": 30}, "minItems": 1}],
+             "description": "[m/s] wind speed, or a list of them (flights per wind each)"},
+    "flights": {"type": "integer", "minimum": 1, "maximum": MAX_FLIGHTS,
+                "description": f"flights per wind; at most {MAX_FLIGHTS} flights in all"},
+    "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED,
+             "description": "master seed; each flight's seed is derived from it"},
+    "chunk_flights": {"type": "integer", "minimum": 1, "maximum": MAX_FLIGHTS,
+                      "description": "flights per chunk (a unit of fan-out and of progress)"},
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# selftest_campaign: fake flights, for testing the fan-out, kill and cancel machinery
+
+
+def _selftest_validate(params: Mapping[str, Any]) -> dict:
+    out = _campaign_validate_common(params, ["sleep_ms", "fail_flight", "fail_message"])
+    out["sleep_ms"] = _number("sleep_ms", params.get("sleep_ms", 5), lo=0, hi=10_000)
+    fail = params.get("fail_flight")
+    out["fail_flight"] = None if fail is None else _integer("fail_flight", fail, 0, MAX_FLIGHTS)
+    message = params.get("fail_message", "the selftest flight was told to fail")
+    if not isinstance(message, str) or len(message) > 500:
+        raise JobParamsError("fail_message", "fail_message must be a string of at most 500 "
+                             "characters")
+    out["fail_message"] = message
+    return out
+
+
+def _selftest_fly(params: dict, flight: dict) -> dict:
+    time.sleep(params["sleep_ms"] / 1000.0)
+    if params["fail_flight"] == flight["flight_index"]:
+        raise JobFailed(f"flight {flight['flight_index']}: {params['fail_message']}")
+    rng = np.random.default_rng(flight["seed"])
+    x, y = rng.normal(0.0, 1.5), rng.normal(0.0, 0.3)
+    landed = abs(x) < 3.0 and abs(y) < 0.5
+    return {"outcome": "landed" if landed else "off_rails", "touchdown_x_m": float(x),
+            "touchdown_y_m": float(y)}
+
+
+def _selftest_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
+    return _run_flights(params, chunk, progress, should_cancel, _selftest_fly)
+
+
+SELFTEST_CAMPAIGN = JobKind(
+    name="selftest_campaign",
+    description="test-only: fake flights that sleep sleep_ms and return per-seed numbers",
+    validate=_selftest_validate, plan=_campaign_plan, run_chunk=_selftest_run_chunk,
+    summarize=_campaign_summarize, units=lambda params, chunk: chunk[1] - chunk[0],
+    unit_name="flights", primary_table="flights",
+    params_schema={"type": "object", "additionalProperties": False, "properties": {
+        **_CAMPAIGN_SCHEMA_PROPS,
+        "sleep_ms": {"type": "number", "minimum": 0, "maximum": 10_000},
+        "fail_flight": {"type": ["integer", "null"], "minimum": 0},
+        "fail_message": {"type": "string", "maxLength": 500}}},
+    seed_of=lambda params: params["seed"])
+
+
+def register_selftest_kinds() -> None:
+    register(SELFTEST_CAMPAIGN)
+
+
+# ---------------------------------------------------------------------------------------------
+# simulation kinds: takeoff, flight, campaign (simulation is imported lazily, inside the runners)
+#
+# Written against the interface of issue 3/4: simulation.run.run_takeoff(aircraft=..., wind_ms=...,
+# duration_s=..., seed=..., controller=...) -> Result with .timeseries (DataFrame), .events,
+# .outcome, .metrics (dict); simulation.run.run_flight(...) likewise for one full cycle. Keyword
+# arguments the function does not accept are left out; `progress` / `should_cancel` are passed when
+# it accepts them.
+
+
+def _sim_validate(params: Mapping[str, Any], default_duration: float) -> dict:
+    _check_keys(params, ["aircraft", "wind", "duration", "seed", "controller"])
+    out: dict[str, Any] = {
+        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
+        "wind": _number("wind", params.get("wind", 0.0), lo=0.0, hi=30.0),
+        "duration": _number("duration", params.get("duration", default_duration), lo=0.0,
+                            hi=MAX_FLIGHT_DURATION_S, lo_open=True),
+        "seed": _seed(params),
+    }
+    controller = params.get("controller")
+    if controller is not None and (not isinstance(controller, str) or len(controller) > 64):
+        raise JobParamsError("controller", "controller must be a controller name")
+    out["controller"] = controller
+    return out
+
+
+def _call_simulation(func_name: str, params: dict, wind_ms: float, seed: int,
+                     progress: Progress | None = None, should_cancel: ShouldCancel | None = None):
+    run_module = importlib.import_module("simulation.run")
+    func = getattr(run_module, func_name)
+    wanted = {"aircraft": params["aircraft"], "wind_ms": wind_ms,
+              "duration_s": params["duration"], "seed": seed,
+              "controller": params.get("controller"), "progress": progress,
+              "should_cancel": should_cancel}
+    accepted = inspect.signature(func).parameters
+    takes_all = any(p.kind is p.VAR_KEYWORD for p in accepted.values())
+    kwargs = {k: v for k, v in wanted.items()
+              if v is not None and (takes_all and k not in ("progress", "should_cancel")
+                                    or k in accepted)}
+    return func(**kwargs)
+
+
+def _frame(value: object) -> pd.DataFrame:
+    if value is None:
+        return pd.DataFrame()
+    if isinstance(value, pd.DataFrame):
+        return value.reset_index() if value.index.name else value
+    if isinstance(value, Mapping):
+        return pd.DataFrame([dict(value)])
+    return pd.DataFrame([e if isinstance(e, Mapping) else getattr(e, "__dict__", {"event": str(e)})
+                         for e in value])
+
+
+def _result_output(result) -> ChunkOutput:
+    summary = {"outcome": str(getattr(getattr(result, "outcome", None), "value",
+                                      getattr(result, "outcome", None)))}
+    summary.update(dict(getattr(result, "metrics", {}) or {}))
+    tables = {"timeseries": _frame(getattr(result, "timeseries", None)),
+              "events": _frame(getattr(result, "events", None))}
+    return ChunkOutput(tables=tables, summary=summary)
+
+
+def _sim_run(func_name: str):
+    def run(params, progress, should_cancel) -> ChunkOutput:
+        try:
+            result = _call_simulation(func_name, params, params["wind"], params["seed"],
+                                      progress, should_cancel)
+        except (ValueError, RuntimeError, ArithmeticError) as err:
+            raise JobFailed(f"{type(err).__name__}: {err}") from err
+        out = _result_output(result)
+        out.units = 1
+        return out
+    return run
+
+
+_SIM_SCHEMA = {"type": "object", "additionalProperties": False, "properties": {
+    "aircraft": {"type": "string", "enum": list(AIRCRAFT)},
+    "wind": {"type": "number", "minimum": 0, "maximum": 30, "description": "[m/s]"},
+    "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FLIGHT_DURATION_S,
+                 "description": "[s] simulated time"},
+    "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED},
+    "controller": {"type": ["string", "null"], "maxLength": 64}}}
+
+
+def _flight_row(params: dict, flight: dict) -> dict:
+    result = _call_simulation("run_flight", params, flight["wind_ms"], flight["seed"])
+    out = _result_output(result)
+    return {k: v for k, v in out.summary.items() if isinstance(v, int | float | str | bool)
+            or v is None}
+
+
+def _sim_campaign_validate(params: Mapping[str, Any]) -> dict:
+    out = _campaign_validate_common(params, ["aircraft", "duration", "controller"])
+    sim = _sim_validate({k: params[k] for k in ("aircraft", "duration", "controller")
+                         if k in params} | {"seed": out["seed"]}, 600.0)
+    return {**out, "aircraft": sim["aircraft"], "duration": sim["duration"],
+            "controller": sim["controller"]}
+
+
+def _importable(module: str) -> bool:
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def register_simulation_kinds(force: bool = False) -> list[str]:
+    """Register takeoff / flight / campaign when simulation (and its campaign module) imports."""
+    added = []
+    if force or _importable("simulation.run"):
+        register(single_chunk(
+            "takeoff", "one take-off: slide, lift-off, climb (simulation.run.run_takeoff)",
+            lambda p: _sim_validate(p, 60.0), _sim_run("run_takeoff"),
+            units=1, unit_name="simulations", primary_table="timeseries",
+            params_schema=_SIM_SCHEMA, seed_of=lambda p: p["seed"]))
+        added.append("takeoff")
+        if force or _importable("simulation.campaign"):
+            register(single_chunk(
+                "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
+                lambda p: _sim_validate(p, 600.0), _sim_run("run_flight"),
+                units=1, unit_name="simulations", primary_table="timeseries",
+                params_schema=_SIM_SCHEMA, seed_of=lambda p: p["seed"]))
+            register(JobKind(
+                name="campaign", description="Monte Carlo landing campaign: flights per wind",
+                validate=_sim_campaign_validate, plan=_campaign_plan,
+                run_chunk=lambda p, c, pr, sc: _run_flights(p, c, pr, sc, _flight_row),
+                summarize=_campaign_summarize, units=lambda params, chunk: chunk[1] - chunk[0],
+                unit_name="flights", primary_table="flights",
+                params_schema={"type": "object", "additionalProperties": False, "properties": {
+                    **_CAMPAIGN_SCHEMA_PROPS, **{k: _SIM_SCHEMA["properties"][k]
+                                                 for k in ("aircraft", "duration", "controller")}}},
+                seed_of=lambda p: p["seed"]))
+            added += ["flight", "campaign"]
+    return added
+
+
+register(SWEEP)
+register_simulation_kinds()
+if os.environ.get("AWE_JOBS_SELFTEST") == "1":
+    register_selftest_kinds()

@@ -1,0 +1,147 @@
+"""Running one chunk of a run, the same code under every backend.
+
+:func:`execute_chunk` is what an embedded worker process and a Celery task both call. It is safe
+to call twice for the same chunk (a redelivery): a final chunk is not run again, and the store keeps
+the first result. After each chunk it tries to finish the run (:func:`try_finish`), which only
+succeeds once every chunk is final, and only once.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import socket
+import time
+import traceback
+
+from . import kinds as kinds_module
+from .kinds import ChunkOutput, JobFailed
+from .store import FINAL_STATES, Store
+
+__all__ = ["execute_chunk", "try_finish", "store_for"]
+
+log = logging.getLogger("jobs.worker")
+
+#: seconds between two looks at the cancel flag in the store, and between progress writes
+CANCEL_POLL_S = 0.2
+PROGRESS_WRITE_S = 0.5
+
+_STORES: dict[tuple[str, str | None], Store] = {}
+
+
+def store_for(url: str | None = None, schema: str | None = None) -> Store:
+    """One Store per (url, schema) per process."""
+    store = Store(url, schema) if (url, schema) not in _STORES else _STORES[(url, schema)]
+    _STORES[(url, schema)] = store
+    return store
+
+
+def _worker_name() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def _message(done: float, total: int, unit: str, suffix: str = "") -> str:
+    text = f"{int(done):,} / {total:,} {unit}"
+    return f"{text}, {suffix}" if suffix else text
+
+
+def execute_chunk(store: Store, run_id: str, index: int) -> str:
+    """Run chunk ``index`` of run ``run_id`` and store its results; returns what happened."""
+    run = store.get_run(run_id)
+    if run is None:
+        return "unknown run"
+    if run.status in FINAL_STATES:
+        return f"run {run.status}"
+    if run.cancel_requested:
+        store.skip_unstarted_chunks(run_id, run.n_chunks)
+        store.skip_chunk(run_id, index)  # a redelivered chunk whose worker died
+        try_finish(store, run_id)
+        return "cancelled before start"
+    if not store.claim_chunk(run_id, index, _worker_name()):
+        try_finish(store, run_id)
+        return "already final"
+    try:
+        kind = kinds_module.get(run.kind)
+        chunk = kind.plan(run.params)[index]
+    except Exception as err:  # a kind this worker does not know, or a stale plan
+        store.fail(run_id, f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
+        return "failed"
+    store.mark_running(run_id)
+
+    last_check = [0.0, False]
+
+    def should_cancel() -> bool:
+        t = time.monotonic()
+        if t - last_check[0] >= CANCEL_POLL_S:
+            last_check[0] = t
+            current = store.get_run(run_id)
+            last_check[1] = current is None or current.cancel_requested or current.finished
+        return last_check[1]
+
+    last_progress = [0.0]
+
+    def progress(done: float) -> None:
+        # one-chunk runs report progress inside the chunk; many-chunk runs count whole chunks
+        if run.n_chunks != 1:
+            return
+        t = time.monotonic()
+        if t - last_progress[0] >= PROGRESS_WRITE_S:
+            last_progress[0] = t
+            store.set_progress(run_id, float(done), _message(done, run.units_total,
+                                                             run.unit_name))
+
+    try:
+        output = kind.run_chunk(run.params, chunk, progress, should_cancel)
+    except JobFailed as err:
+        store.fail(run_id, str(err))
+        store.skip_chunk(run_id, index)
+        return "failed"
+    except Exception as err:
+        log.error("run %s chunk %d raised:\n%s", run_id, index, traceback.format_exc())
+        store.fail(run_id, f"chunk {index}: {type(err).__name__}: {err}")
+        store.skip_chunk(run_id, index)
+        return "failed"
+    if not isinstance(output, ChunkOutput):
+        store.fail(run_id, f"chunk {index}: the {run.kind!r} runner returned {type(output)!r}")
+        return "failed"
+    stored = store.complete_chunk(run_id, index, tables=output.tables, summary=output.summary,
+                                  units=output.units, partial=output.partial)
+    try_finish(store, run_id)
+    return "stored" if stored else "duplicate"
+
+
+def try_finish(store: Store, run_id: str) -> str | None:
+    """Finish the run if every chunk is final: succeeded, or cancelled (partial when some units
+    were done). Returns the new status, or None when the run is not ready or already finished."""
+    run = store.get_run(run_id)
+    if run is None or run.finished:
+        return None
+    counts = store.chunk_counts(run_id)
+    final = sum(counts.get(s, 0) for s in ("done", "partial", "skipped"))
+    if final < run.n_chunks:
+        if run.n_chunks > 1:  # many-chunk progress: whole chunks
+            store.set_progress(run_id, run.units_done, _message(run.units_done, run.units_total,
+                                                                run.unit_name))
+        return None
+    kind = kinds_module.get(run.kind)
+    rows = store.chunk_rows(run_id)
+    summaries = [r["summary"] or {} for r in rows if r["state"] in ("done", "partial")]
+    complete = counts.get("done", 0) == run.n_chunks
+    run = store.get_run(run_id)  # units_done as of every chunk
+    try:
+        summary = kind.summarize(run.params, summaries,
+                                 lambda name: store.load_table(run_id, name))
+    except Exception as err:
+        log.error("run %s summary raised:\n%s", run_id, traceback.format_exc())
+        store.fail(run_id, f"summary: {type(err).__name__}: {err}")
+        return "failed"
+    if complete:
+        status, partial = "succeeded", False
+        message = _message(run.units_total, run.units_total, run.unit_name)
+    else:
+        status, partial = "cancelled", run.units_done > 0
+        message = _message(run.units_done, run.units_total, run.unit_name,
+                           "cancelled" + (", partial results kept" if partial else ""))
+    if store.finish(run_id, status, summary, partial, message):
+        return status
+    return None
