@@ -148,15 +148,13 @@ class CeleryBackend:
         if app is None:
             from .celery_app import app
         self.app = app
-        from .celery_app import run_chunk
-
-        self.task = run_chunk
 
     def enqueue(self, run_id: str, indices) -> None:
         queue = self.app.conf.task_default_queue
         with self.app.producer_or_acquire() as producer:
             for i in indices:
-                self.task.apply_async(args=(run_id, int(i)), queue=queue, producer=producer)
+                self.app.send_task("jobs.run_chunk", args=(run_id, int(i)), queue=queue,
+                                   producer=producer)
 
     def shutdown(self, wait: bool = True) -> None:
         pass
