@@ -1,0 +1,105 @@
+"""Faults: a worker killed with SIGKILL mid-campaign, an app restart with a campaign running."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+from jobs import JobService
+from jobs.backends import EmbeddedBackend
+from jobs.store import Store
+
+from .conftest import ROOT, VISIBILITY_TIMEOUT_S, wait_finished, wait_for
+
+CAMPAIGN = {"flights": 60, "seed": 2024, "chunk_flights": 2, "sleep_ms": 40}
+
+
+def _check_every_flight_once(service: JobService, job: str, n: int) -> None:
+    status = service.status(job)
+    assert status["status"] == "succeeded" and not status["partial"], status
+    flights = service.result(job).tables["flights"]
+    assert sorted(flights["flight_index"]) == list(range(n))
+    rows = service.store.chunk_rows(job)
+    assert [r["chunk_index"] for r in rows] == list(range(len(rows)))
+    assert all(r["state"] == "done" for r in rows)
+
+
+def test_celery_worker_killed_mid_campaign_loses_nothing(celery_cluster, celery_service):
+    service = celery_service
+    job = service.submit("selftest_campaign", CAMPAIGN)
+    wait_for(lambda: service.status(job)["units_done"] >= 10, 60, what="campaign under way")
+    victim = next(iter(celery_cluster.workers))
+    celery_cluster.kill(victim)  # SIGKILL: the chunk it held is neither acked nor stored
+    celery_cluster.start()       # a replacement joins
+    status = wait_finished(service, job, 60 + 4 * VISIBILITY_TIMEOUT_S)
+    assert status["status"] == "succeeded", status
+    _check_every_flight_once(service, job, 60)
+    # the chunk the killed worker held was delivered again and stored once
+    assert max(r["attempts"] for r in service.store.chunk_rows(job)) >= 2
+    workers = {r["worker"] for r in service.store.chunk_rows(job)}
+    assert len(workers) >= 2  # fanned out over more than one worker process
+
+
+def test_embedded_worker_process_killed_mid_campaign(tmp_path):
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    backend = EmbeddedBackend(store, workers=2)
+    service = JobService(store, backend)
+    try:
+        job = service.submit("selftest_campaign", CAMPAIGN)
+        wait_for(lambda: service.status(job)["units_done"] >= 10, 60, what="campaign under way")
+        running = wait_for(lambda: [r["worker"] for r in store.chunk_rows(job)
+                                    if r["state"] == "running"], 10, what="a running chunk")
+        pid = int(running[0].rpartition(":")[2])
+        os.kill(pid, signal.SIGKILL)  # the pool breaks; the backend rebuilds it and resumes
+        status = wait_finished(service, job, 60)
+        assert status["status"] == "succeeded", status
+        _check_every_flight_once(service, job, 60)
+    finally:
+        service.close()
+
+
+APP = textwrap.dedent("""
+    import sys, time
+    from jobs import JobService, kinds
+    from jobs.backends import EmbeddedBackend
+    from jobs.store import Store
+    if __name__ == "__main__":
+        kinds.register_selftest_kinds()
+        store = Store(sys.argv[1])
+        service = JobService(store, EmbeddedBackend(store, workers=2))
+        print(service.submit("selftest_campaign", eval(sys.argv[2])), flush=True)
+        time.sleep(600)
+""")
+
+
+def test_embedded_app_restart_resumes_the_campaign(tmp_path):
+    """Kill the app (and its worker processes) mid-campaign; the next app finishes the run."""
+    url = f"sqlite:///{tmp_path}/runs.sqlite"
+    script = tmp_path / "app.py"
+    script.write_text(APP)
+    app = subprocess.Popen([sys.executable, str(script), url, repr(CAMPAIGN)], cwd=ROOT,
+                           stdout=subprocess.PIPE, text=True, start_new_session=True,
+                           env={**os.environ, "PYTHONPATH": str(ROOT)})
+    job = app.stdout.readline().strip()
+    store = Store(url)
+    try:
+        wait_for(lambda: store.get_run(job).units_done >= 10, 60, what="campaign under way")
+        os.killpg(app.pid, signal.SIGKILL)  # every process of the app
+        app.wait(10)
+        time.sleep(0.2)
+        assert store.get_run(job).status == "running"
+        service = JobService(store, EmbeddedBackend(store, workers=2))  # the restarted app
+        try:
+            status = wait_finished(service, job, 60)
+            assert status["status"] == "succeeded", status
+            _check_every_flight_once(service, job, 60)
+        finally:
+            service.close()
+    finally:
+        if app.poll() is None:
+            os.killpg(app.pid, signal.SIGKILL)
+        store.dispose()
