@@ -89,6 +89,8 @@ class JobService:
 
             backend = backend_from_env(self.store)
         self.backend = backend
+        # creation and hand-over under one lock: the backend's queue order is creation order
+        self._submit_lock = threading.Lock()
 
     def validate(self, kind: str, params: Mapping[str, Any] | None) -> tuple[Any, dict]:
         """The kind and the normalised params; raises JobParamsError naming the field."""
@@ -104,10 +106,11 @@ class JobService:
         job_kind, normal = self.validate(kind, params)
         plan = job_kind.plan(normal)
         units = int(sum(job_kind.units(normal, c) for c in plan))
-        run_id = self.store.create_run(job_kind.name, normal, seed=job_kind.seed_of(normal),
-                                       n_chunks=len(plan), units_total=units,
-                                       unit_name=job_kind.unit_name, backend=self.backend.name)
-        self.backend.enqueue(run_id, range(len(plan)))
+        with self._submit_lock:
+            run_id = self.store.create_run(
+                job_kind.name, normal, seed=job_kind.seed_of(normal), n_chunks=len(plan),
+                units_total=units, unit_name=job_kind.unit_name, backend=self.backend.name)
+            self.backend.enqueue(run_id, range(len(plan)))
         return run_id
 
     def _run(self, job_id: str) -> RunRecord:

@@ -343,13 +343,20 @@ def _sweep_summarize(params, summaries, load_table) -> dict:
 
 def _sweep_schema() -> dict:
     from sizing.cli import OPTION_OF_INPUT
+    from sizing.inputs import INPUT_RULES
 
-    axis = {"oneOf": [{"type": "number"},
-                      {"type": "string", "pattern": r"^\s*[^:]+(:[^:]+:[^:]+)?\s*$"},
-                      {"type": "array", "items": {"type": "number"}, "minItems": 1}]}
-    props = {option.lstrip("-").replace("-", "_"): {**axis, "description": f"[{unit}] "
-             "VALUE, 'START:STOP:STEP' (STOP included on the grid) or a list"}
-             for option, unit in OPTION_OF_INPUT.values()}
+    props = {}
+    for name, (option, unit) in OPTION_OF_INPUT.items():
+        lo, lo_in, hi, hi_in, _inf_ok = INPUT_RULES[name]
+        number: dict[str, Any] = {"type": "number", ("minimum" if lo_in else "exclusiveMinimum"):
+                                  lo}
+        if math.isfinite(hi):
+            number["maximum" if hi_in else "exclusiveMaximum"] = hi
+        props[option.lstrip("-").replace("-", "_")] = {
+            "oneOf": [number, {"type": "string", "pattern": r"^\s*[^:]+(:[^:]+:[^:]+)?\s*$"},
+                      {"type": "array", "items": number, "minItems": 1}],
+            "description": f"[{unit}] VALUE, 'START:STOP:STEP' (STOP included on the grid) "
+                           "or a list of values"}
     props["ground_power_form"] = {"type": "string", "enum": ["expanded", "factored"]}
     return {"type": "object", "properties": props, "additionalProperties": False}
 

@@ -1,0 +1,165 @@
+"""The HTTP API: errors, results, and 20 jobs at once through a real HTTP server."""
+
+from __future__ import annotations
+
+import io
+import statistics
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import flask
+import pandas as pd
+import pytest
+import requests
+from werkzeug.serving import WSGIRequestHandler, make_server
+
+from jobs.http import MAX_BODY_BYTES, create_blueprint
+
+from .conftest import wait_for
+
+
+@pytest.fixture
+def client(inline_service):
+    app = flask.Flask("jobs-test")
+    app.register_blueprint(create_blueprint(inline_service))
+    return app.test_client()
+
+
+@pytest.mark.parametrize(("body", "status", "field"), [
+    ({"kind": "nope"}, 400, "kind"),
+    ({"params": {}}, 400, "kind"),
+    ({"kind": "sweep", "extra": 1}, 400, "extra"),
+    ({"kind": "sweep", "params": []}, 400, "params"),
+    ({"kind": "sweep", "params": {"wing_loading": -1}}, 400, "wing_loading"),
+    ({"kind": "sweep", "params": {"wing_loading": "5:1:1"}}, 400, "wing_loading"),
+    ({"kind": "sweep", "params": {"wingspan": "abc"}}, 400, "wingspan"),
+    ({"kind": "sweep", "params": {"propeller_efficiency": 1.5}}, 400, "propeller_efficiency"),
+    ({"kind": "sweep", "params": {"span": 3}}, 400, "span"),
+    ({"kind": "selftest_campaign", "params": {"flights": 2001}}, 400, "flights"),
+    ({"kind": "selftest_campaign", "params": {"flights": 500, "wind": [1, 2, 3, 4, 5]}}, 400,
+     "flights"),
+    ({"kind": "selftest_campaign", "params": {"seed": -1}}, 400, "seed"),
+    ([1, 2], 400, "body"),
+])
+def test_bad_requests_name_the_field(client, body, status, field):
+    response = client.post("/api/jobs", json=body)
+    assert response.status_code == status
+    assert response.json["field"] == field and response.json["error"]
+
+
+def test_malformed_and_oversized_bodies(client):
+    assert client.post("/api/jobs", data="{nope", content_type="application/json").json[
+        "field"] == "body"
+    assert client.post("/api/jobs", data='{"kind": NaN}').status_code == 400
+    big = client.post("/api/jobs", data=b"[" + b"1," * MAX_BODY_BYTES + b"1]",
+                      content_type="application/json")
+    assert big.status_code == 413 and big.json["field"] == "body"
+
+
+def test_unknown_ids_are_404(client):
+    for path in ("/api/jobs/0123", "/api/jobs/" + "a" * 32, "/api/jobs/" + "a" * 32 + "/cancel",
+                 "/api/jobs/" + "b" * 32 + "/result.csv", "/api/jobs/x%00y/result.json"):
+        method = client.post if path.endswith("cancel") else client.get
+        response = method(path)
+        assert response.status_code == 404 and response.json["field"] == "id", path
+
+
+def test_results_as_csv_and_json(client, inline_service):
+    job = client.post("/api/jobs", json={"kind": "sweep", "params": {
+        "wingspan": [5, 10, 20], "wing_loading": 15, "viscous_friction": [0.1, 0.3, 1]}}).json[
+        "id"]
+    status = client.get(f"/api/jobs/{job}").json
+    assert status["status"] == "succeeded" and status["progress"] == 1.0
+    csv = client.get(f"/api/jobs/{job}/result.csv")
+    assert csv.status_code == 200 and csv.mimetype == "text/csv"
+    frame = pd.read_csv(io.BytesIO(csv.data))
+    pd.testing.assert_frame_equal(frame, inline_service.result(job).tables["designs"],
+                                  check_dtype=False)
+    full = client.get(f"/api/jobs/{job}/result.json").json
+    assert full["summary"]["designs"] == 9 and len(full["tables"]["designs"]) == 9
+    assert len(client.get(f"/api/jobs/{job}/result.json?limit=2").json["tables"]["designs"]) == 2
+    assert client.get(f"/api/jobs/{job}/result.csv?table=nope").json["field"] == "table"
+    runs = client.get("/api/runs?kind=sweep&status=succeeded").json
+    assert runs["total"] == 1 and runs["runs"][0]["id"] == job
+    assert client.get("/api/runs?status=bogus").json["field"] == "status"
+    assert client.get("/api/runs?limit=abc").json["field"] == "limit"
+
+
+def test_result_of_a_failed_job_is_409(client):
+    job = client.post("/api/jobs", json={"kind": "selftest_campaign", "params": {
+        "flights": 2, "fail_flight": 1, "fail_message": "motor stalled"}}).json["id"]
+    assert client.get(f"/api/jobs/{job}").json["error"] == "flight 1: motor stalled"
+    response = client.get(f"/api/jobs/{job}/result.json")
+    assert response.status_code == 409 and "motor stalled" in response.json["error"]
+
+
+def test_openapi_document(client):
+    doc = client.get("/api/openapi.json").json
+    assert doc["openapi"].startswith("3.")
+    assert {"/api/jobs", "/api/jobs/{job_id}", "/api/jobs/{job_id}/cancel",
+            "/api/jobs/{job_id}/result.csv", "/api/jobs/{job_id}/result.json",
+            "/api/runs"} <= set(doc["paths"])
+    kinds = [s["properties"]["kind"]["const"]
+             for s in doc["components"]["schemas"]["JobRequest"]["oneOf"]]
+    assert "sweep" in kinds and "selftest_campaign" in kinds
+
+
+class _QuietHandler(WSGIRequestHandler):
+    def log_request(self, *args, **kwargs):
+        pass
+
+
+@pytest.fixture
+def http_server(service):
+    app = flask.Flask("jobs-load")
+    app.register_blueprint(create_blueprint(service))
+    server = make_server("127.0.0.1", 0, app, threaded=True,
+                         request_handler=_QuietHandler)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{server.server_port}", service
+    server.shutdown()
+
+
+def test_twenty_jobs_at_once_all_complete_in_order(http_server):
+    """Promise: first in, first out: jobs start in the order they were created (at most one per
+    worker at a time); they may finish out of order."""
+    base, service = http_server
+    bodies = [{"kind": "selftest_campaign", "params": {"flights": 4, "chunk_flights": 4,
+                                                        "sleep_ms": 25, "seed": i}}
+              if i % 2 else {"kind": "sweep", "params": {"wingspan": "1:20:1",
+                                                         "wing_loading": "2:25:1"}}
+              for i in range(20)]
+    session = requests.Session()
+    t0 = time.monotonic()
+    with ThreadPoolExecutor(20) as pool:
+        responses = list(pool.map(lambda b: requests.post(f"{base}/api/jobs", json=b,
+                                                          timeout=10), bodies))
+    submit_s = time.monotonic() - t0
+    assert [r.status_code for r in responses] == [202] * 20
+    ids = [r.json()["id"] for r in responses]
+    assert len(set(ids)) == 20
+    latencies = []
+
+    def all_done():
+        t = time.monotonic()
+        runs = session.get(f"{base}/api/runs?limit=1000", timeout=10).json()["runs"]
+        session.get(f"{base}/api/jobs/{ids[-1]}", timeout=10).raise_for_status()
+        latencies.append(time.monotonic() - t)
+        mine = [r for r in runs if r["id"] in ids]
+        return len(mine) == 20 and all(r["status"] == "succeeded" for r in mine) and mine
+
+    runs = wait_for(all_done, 120, interval=0.05, what="20 jobs")
+    total_s = time.monotonic() - t0
+    by_created = sorted(runs, key=lambda r: (r["created_at"], r["id"]))
+    started = [pd.Timestamp(r["started_at"]) for r in by_created]
+    # FIFO: no job starts noticeably before one created earlier (two workers race by ms)
+    late = [(i, j) for i in range(20) for j in range(i + 1, 20)
+            if started[j] < started[i] - pd.Timedelta(milliseconds=300)]
+    assert not late, late
+    assert max(latencies) < 1.0, f"slowest poll {max(latencies):.3f} s"
+    print(f"\n20 jobs ({service.backend.name}): submitted in {submit_s:.2f} s, all done in "
+          f"{total_s:.2f} s; status polls while busy: median "
+          f"{statistics.median(latencies) * 1000:.0f} ms, max {max(latencies) * 1000:.0f} ms "
+          f"over {len(latencies)} polls")
