@@ -47,6 +47,7 @@ from sqlalchemy import (
     String,
     Table,
     Text,
+    case,
     create_engine,
     event,
     func,
@@ -332,11 +333,15 @@ class Store:
                                                  self.runs.c.status == "queued")
                          .values(status="running", started_at=t, updated_at=t))
 
-    def set_progress(self, run_id: str, units_done: float, message: str) -> None:
+    def set_progress(self, run_id: str, units_done: float | None, message: str) -> None:
+        """The progress message, and units done when a one-chunk run reports them."""
+        values = {"message": message, "updated_at": now()}
+        if units_done is not None:
+            values["units_done"] = units_done
         with self.engine.begin() as conn:
             conn.execute(update(self.runs).where(self.runs.c.id == run_id,
                                                  self.runs.c.status == "running")
-                         .values(units_done=units_done, message=message, updated_at=now()))
+                         .values(**values))
 
     def request_cancel(self, run_id: str) -> bool:
         """Flag the run for cancellation; False when it is unknown or already finished."""
@@ -357,15 +362,16 @@ class Store:
         return res.rowcount > 0
 
     def finish(self, run_id: str, status: str, summary: dict, partial: bool,
-               message: str) -> bool:
+               message: str, units_done: float | None = None) -> bool:
         """Mark the run finished (succeeded or cancelled) with its summary, once."""
         t = now()
+        extra = {} if units_done is None else {"units_done": units_done}
         with self.engine.begin() as conn:
             res = conn.execute(update(self.runs).where(
                 self.runs.c.id == run_id, self.runs.c.status.in_(("queued", "running")))
                 .values(status=status, summary=_clean_json(summary), partial=partial,
                         finished_at=t, updated_at=t, message=message,
-                        started_at=func.coalesce(self.runs.c.started_at, t)))
+                        started_at=func.coalesce(self.runs.c.started_at, t), **extra))
         return res.rowcount > 0
 
     # -- chunks --------------------------------------------------------------------------------
@@ -414,14 +420,19 @@ class Store:
                 conn.execute(insert(self.tables), [
                     {"run_id": run_id, "chunk_index": index, "name": name, "rows": rows,
                      "data": data} for name, (rows, data) in blobs.items()])
+            # an atomic increment (a SUM here would lose concurrent chunks under READ COMMITTED)
             conn.execute(update(self.runs).where(self.runs.c.id == run_id).values(
-                units_done=self._units_done_expr(run_id), updated_at=now()))
+                units_done=case((self.runs.c.n_chunks == 1, units),  # in-chunk progress
+                                else_=self.runs.c.units_done + units), updated_at=now()))
         return True
 
-    def _units_done_expr(self, run_id: str):
-        return select(func.coalesce(func.sum(self.chunks.c.units), 0.0)).where(
-            self.chunks.c.run_id == run_id, self.chunks.c.state.in_(("done", "partial"))) \
-            .scalar_subquery()
+    def units_done(self, run_id: str) -> float:
+        """Units of the run's stored chunks (exact once every chunk is final)."""
+        with self.engine.connect() as conn:
+            return float(conn.execute(select(func.coalesce(func.sum(self.chunks.c.units), 0.0))
+                                      .where(self.chunks.c.run_id == run_id,
+                                             self.chunks.c.state.in_(("done", "partial"))))
+                         .scalar_one())
 
     def skip_unstarted_chunks(self, run_id: str, n_chunks: int) -> int:
         """Mark every chunk without a row ``skipped`` (a cancel before they ran)."""

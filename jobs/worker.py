@@ -120,14 +120,14 @@ def try_finish(store: Store, run_id: str) -> str | None:
     final = sum(counts.get(s, 0) for s in ("done", "partial", "skipped"))
     if final < run.n_chunks:
         if run.n_chunks > 1:  # many-chunk progress: whole chunks
-            store.set_progress(run_id, run.units_done, _message(run.units_done, run.units_total,
-                                                                run.unit_name))
+            done = store.units_done(run_id)
+            store.set_progress(run_id, None, _message(done, run.units_total, run.unit_name))
         return None
     kind = kinds_module.get(run.kind)
     rows = store.chunk_rows(run_id)
     summaries = [r["summary"] or {} for r in rows if r["state"] in ("done", "partial")]
     complete = counts.get("done", 0) == run.n_chunks
-    run = store.get_run(run_id)  # units_done as of every chunk
+    units_done = store.units_done(run_id)
     try:
         summary = kind.summarize(run.params, summaries,
                                  lambda name: store.load_table(run_id, name))
@@ -139,9 +139,9 @@ def try_finish(store: Store, run_id: str) -> str | None:
         status, partial = "succeeded", False
         message = _message(run.units_total, run.units_total, run.unit_name)
     else:
-        status, partial = "cancelled", run.units_done > 0
-        message = _message(run.units_done, run.units_total, run.unit_name,
+        status, partial = "cancelled", units_done > 0
+        message = _message(units_done, run.units_total, run.unit_name,
                            "cancelled" + (", partial results kept" if partial else ""))
-    if store.finish(run_id, status, summary, partial, message):
+    if store.finish(run_id, status, summary, partial, message, units_done):
         return status
     return None
