@@ -435,22 +435,23 @@ class Store:
                          .scalar_one())
 
     def skip_unstarted_chunks(self, run_id: str, n_chunks: int) -> int:
-        """Mark every chunk without a row ``skipped`` (a cancel before they ran)."""
+        """Mark every chunk without a row ``skipped`` (a cancel before they ran), in one
+        statement; a chunk claimed meanwhile keeps its row and stops by itself."""
+        if self.is_sqlite:
+            from sqlalchemy.dialects.sqlite import insert as dialect_insert
+        else:
+            from sqlalchemy.dialects.postgresql import insert as dialect_insert
         with self.engine.begin() as conn:
             have = set(conn.execute(select(self.chunks.c.chunk_index).where(
                 self.chunks.c.run_id == run_id)).scalars())
-        added = 0
-        missing = [i for i in range(n_chunks) if i not in have]
-        for i in missing:
-            try:
-                with self.engine.begin() as conn:
-                    conn.execute(insert(self.chunks).values(
-                        run_id=run_id, chunk_index=i, state="skipped", units=0.0, attempts=0,
-                        worker="", finished_at=now()))
-                added += 1
-            except IntegrityError:  # claimed meanwhile: that chunk will stop by itself
-                pass
-        return added
+            missing = [i for i in range(n_chunks) if i not in have]
+            if not missing:
+                return 0
+            t = now()
+            conn.execute(dialect_insert(self.chunks).on_conflict_do_nothing(), [
+                {"run_id": run_id, "chunk_index": i, "state": "skipped", "units": 0.0,
+                 "attempts": 0, "worker": "", "finished_at": t} for i in missing])
+        return len(missing)
 
     def skip_chunk(self, run_id: str, index: int) -> None:
         """A claimed chunk that did not run (its run was cancelled or failed meanwhile)."""

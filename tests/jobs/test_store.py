@@ -99,3 +99,17 @@ def test_partial_chunk_and_skipped_chunks_make_a_partial_cancel(any_store, fligh
     assert try_finish(store, run) == "cancelled"
     record = store.get_run(run)
     assert record.partial and record.units_done == 2 and record.summary["flights"] == 2
+
+
+def test_missing_service_skips_locally_and_fails_under_ci(monkeypatch):
+    from _pytest.outcomes import Failed, Skipped
+
+    from .conftest import require
+
+    monkeypatch.setenv("CI", "false")
+    with pytest.raises(Skipped):
+        require(False, "Redis is down")
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(Failed, match="CI=true and Redis is down"):
+        require(False, "Redis is down")
+    require(True, "unused")
