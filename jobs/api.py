@@ -150,6 +150,25 @@ class JobService:
                                  + ", ".join(STATES))
         return [run_status(r) for r in self.store.list_runs(kind, status, limit, offset)]
 
+    def health(self) -> dict[str, Any]:
+        """``{"ok": bool, "store": "ok" | error, "broker": "ok" | error | None}`` for /healthz."""
+        out: dict[str, Any] = {"backend": self.backend.name, "broker": None}
+        try:
+            self.store.count_runs()
+            out["store"] = "ok"
+        except Exception as err:  # a health check reports, it does not raise
+            out["store"] = f"{type(err).__name__}: {err}"
+        app = getattr(self.backend, "app", None)
+        if app is not None:
+            try:
+                with app.connection_for_write() as conn:
+                    conn.ensure_connection(max_retries=1, timeout=2)
+                out["broker"] = "ok"
+            except Exception as err:
+                out["broker"] = f"{type(err).__name__}: {err}"
+        out["ok"] = out["store"] == "ok" and out["broker"] in (None, "ok")
+        return out
+
     def close(self) -> None:
         shutdown = getattr(self.backend, "shutdown", None)
         if shutdown:

@@ -122,3 +122,9 @@ def test_reopened_store_holds_everything(service):
         assert job in [r.id for r in reopened.list_runs(kind="selftest_campaign", limit=1000)]
     finally:
         reopened.dispose()
+
+
+def test_health_reports_store_and_broker(service):
+    health = service.health()
+    assert health["ok"] and health["store"] == "ok"
+    assert health["broker"] == ("ok" if service.backend.name == "celery" else None)
