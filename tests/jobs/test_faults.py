@@ -30,18 +30,25 @@ def _check_every_flight_once(service: JobService, job: str, n: int) -> None:
 
 def test_celery_worker_killed_mid_campaign_loses_nothing(celery_cluster, celery_service):
     service = celery_service
-    job = service.submit("selftest_campaign", CAMPAIGN)
-    wait_for(lambda: service.status(job)["units_done"] >= 10, 60, what="campaign under way")
-    victim = next(iter(celery_cluster.workers))
-    celery_cluster.kill(victim)  # SIGKILL: the chunk it held is neither acked nor stored
+    params = {**CAMPAIGN, "flights": 40, "sleep_ms": 150}  # 0.3 s chunks: easy to catch one
+    job = service.submit("selftest_campaign", params)
+    wait_for(lambda: service.status(job)["units_done"] >= 6, 60, what="campaign under way")
+    pids = {str(p.pid): name for name, p in celery_cluster.workers.items()}
+
+    def chunk_on_a_worker():
+        return [(r["chunk_index"], pids[pid]) for r in service.store.chunk_rows(job)
+                if r["state"] == "running" and (pid := r["worker"].rpartition(":")[2]) in pids]
+
+    index, victim = wait_for(chunk_on_a_worker, 10, interval=0.01, what="a running chunk")[0]
+    celery_cluster.kill(victim)  # SIGKILL mid-chunk: the chunk is neither acked nor stored
     celery_cluster.start()       # a replacement joins
     status = wait_finished(service, job, 60 + 4 * VISIBILITY_TIMEOUT_S)
     assert status["status"] == "succeeded", status
-    _check_every_flight_once(service, job, 60)
+    _check_every_flight_once(service, job, 40)
+    rows = service.store.chunk_rows(job)
     # the chunk the killed worker held was delivered again and stored once
-    assert max(r["attempts"] for r in service.store.chunk_rows(job)) >= 2
-    workers = {r["worker"] for r in service.store.chunk_rows(job)}
-    assert len(workers) >= 2  # fanned out over more than one worker process
+    assert rows[index]["attempts"] >= 2 and rows[index]["state"] == "done"
+    assert len({r["worker"] for r in rows}) >= 2  # fanned out over more than one worker
 
 
 def test_embedded_worker_process_killed_mid_campaign(tmp_path):
