@@ -255,6 +255,8 @@ class Store:
     def create(self) -> None:
         """Create the schema (PostgreSQL) and the tables if they do not exist."""
         with self.engine.begin() as conn:
+            if not self.is_sqlite:  # web and workers may start at once on a fresh database
+                conn.exec_driver_sql("SELECT pg_advisory_xact_lock(7305481)")
             if self.schema:
                 conn.execute(CreateSchema(self.schema, if_not_exists=True))
             self.metadata.create_all(conn)

@@ -113,3 +113,24 @@ def test_missing_service_skips_locally_and_fails_under_ci(monkeypatch):
     with pytest.raises(Failed, match="CI=true and Redis is down"):
         require(False, "Redis is down")
     require(True, "unused")
+
+
+def _open_store(url: str, schema: str) -> None:
+    Store(url, schema).dispose()
+
+
+def test_processes_creating_a_fresh_postgresql_store_at_once(pg_schema_factory):
+    """docker compose starts web and workers together on an empty database."""
+    import multiprocessing
+
+    from .conftest import PG_URL, SESSION
+
+    schema = f"awe_test_{SESSION}_race"
+    ctx = multiprocessing.get_context("spawn")
+    procs = [ctx.Process(target=_open_store, args=(PG_URL, schema)) for _ in range(4)]
+    for p in procs:
+        p.start()
+    for p in procs:
+        p.join(60)
+    pg_schema_factory("race")  # the same schema: checked, then dropped at the end
+    assert [p.exitcode for p in procs] == [0, 0, 0, 0]
