@@ -130,14 +130,15 @@ class CeleryCluster:
         self.workers: dict[str, subprocess.Popen] = {}
         self.count = 0
 
-    def start(self) -> str:
+    def start(self, pool: str = "solo") -> str:
         self.count += 1
         name = f"w{self.count}-{SESSION}"
         log = self.log_dir / f"{name}.log"
+        concurrency = ["-c", "1"] if pool == "prefork" else []
         proc = subprocess.Popen(
-            [sys.executable, "-m", "celery", "-A", "jobs.celery_app", "worker", "--pool=solo",
-             "-Q", self.queue, "-n", f"{name}@%h", "--without-gossip", "--without-mingle",
-             "--without-heartbeat", "-l", "info"],
+            [sys.executable, "-m", "celery", "-A", "jobs.celery_app", "worker", f"--pool={pool}",
+             *concurrency, "-Q", self.queue, "-n", f"{name}@%h", "--without-gossip",
+             "--without-mingle", "--without-heartbeat", "-l", "info"],
             cwd=ROOT, env=self.env, stdout=log.open("w"), stderr=subprocess.STDOUT)
         self.workers[name] = proc
         wait_for(lambda: "ready." in log.read_text() or proc.poll() is not None, 60,

@@ -51,6 +51,42 @@ def test_celery_worker_killed_mid_campaign_loses_nothing(celery_cluster, celery_
     assert len({r["worker"] for r in rows}) >= 2  # fanned out over more than one worker
 
 
+def _parent_pid(pid: str) -> str | None:
+    try:
+        status = open(f"/proc/{pid}/status").read()
+    except OSError:
+        return None
+    return next((line.split()[1] for line in status.splitlines() if line.startswith("PPid:")),
+                None)
+
+
+def test_celery_prefork_child_killed_is_requeued(celery_cluster, celery_service):
+    """A prefork worker's child dies mid-chunk: the task is rejected and requeued at once
+    (task_reject_on_worker_lost), the worker starts a new child, the campaign completes."""
+    service = celery_service
+    name = celery_cluster.start(pool="prefork")
+    main_pid = str(celery_cluster.workers[name].pid)
+    try:
+        job = service.submit("selftest_campaign", {**CAMPAIGN, "flights": 40, "sleep_ms": 150,
+                                                   "seed": 99})
+
+        def chunk_on_the_child():
+            return [(r["chunk_index"], pid) for r in service.store.chunk_rows(job)
+                    if r["state"] == "running"
+                    and _parent_pid(pid := r["worker"].rpartition(":")[2]) == main_pid]
+
+        index, child = wait_for(chunk_on_the_child, 30, interval=0.01, what="a prefork chunk")[0]
+        os.kill(int(child), signal.SIGKILL)
+        status = wait_finished(service, job, 60)
+        assert status["status"] == "succeeded", status
+        _check_every_flight_once(service, job, 40)
+        assert service.store.chunk_rows(job)[index]["attempts"] >= 2
+    finally:
+        proc = celery_cluster.workers.pop(name)
+        proc.terminate()
+        proc.wait(20)
+
+
 def test_embedded_worker_process_killed_mid_campaign(tmp_path):
     store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
     backend = EmbeddedBackend(store, workers=2)
