@@ -23,8 +23,8 @@ from .kinds import JobParamsError
 from .store import STATES, RunRecord, Store
 from .worker import try_finish
 
-__all__ = ["JobService", "JobNotFound", "ResultNotReady", "RunResult", "JobParamsError",
-           "submit", "status", "cancel", "result", "list_runs", "default_service",
+__all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "RunResult",
+           "JobParamsError", "submit", "status", "cancel", "result", "list_runs", "default_service",
            "set_default_service"]
 
 
@@ -34,6 +34,10 @@ class JobNotFound(LookupError):
     def __init__(self, job_id: object):
         self.job_id = job_id
         super().__init__(f"no job with id {job_id!r}")
+
+
+class BackendUnavailable(RuntimeError):
+    """The job could not be handed to the backend (e.g. the broker is down); it is failed."""
 
 
 class ResultNotReady(Exception):
@@ -110,7 +114,12 @@ class JobService:
             run_id = self.store.create_run(
                 job_kind.name, normal, seed=job_kind.seed_of(normal), n_chunks=len(plan),
                 units_total=units, unit_name=job_kind.unit_name, backend=self.backend.name)
-            self.backend.enqueue(run_id, range(len(plan)))
+            try:
+                self.backend.enqueue(run_id, range(len(plan)))
+            except Exception as err:  # a broker that is down must not leave a queued ghost
+                message = f"could not queue the job: {type(err).__name__}: {err}"
+                self.store.fail(run_id, message)
+                raise BackendUnavailable(message) from err
         return run_id
 
     def _run(self, job_id: str) -> RunRecord:

@@ -154,7 +154,7 @@ class CeleryBackend:
         with self.app.producer_or_acquire() as producer:
             for i in indices:
                 self.app.send_task("jobs.run_chunk", args=(run_id, int(i)), queue=queue,
-                                   producer=producer)
+                                   producer=producer, ignore_result=True)
 
     def shutdown(self, wait: bool = True) -> None:
         pass

@@ -48,6 +48,8 @@ def make_app() -> Celery:
         broker_url=redis_url,
         result_backend=redis_url,
         result_expires=3600,
+        # results live in the run store; the result backend only holds task states
+        task_ignore_result=True,
         broker_transport_options=transport,
         result_backend_transport_options={"global_keyprefix": prefix} if prefix else {},
         task_default_queue=queue,

@@ -13,7 +13,8 @@
 
 Every error is JSON ``{"error": "...", "field": "..." or null}``: 400 for bad input (the field is
 named), 404 for an unknown id, 409 for a result that does not exist yet (queued, running, failed),
-413 for a body over :data:`MAX_BODY_BYTES`. Bad input never gives a 500.
+413 for a body over :data:`MAX_BODY_BYTES`, 503 when the store or the broker is down. Bad input
+never gives a 500.
 """
 
 from __future__ import annotations
@@ -23,9 +24,10 @@ import re
 from collections.abc import Iterator
 
 from flask import Blueprint, Response, jsonify, request, stream_with_context
+from sqlalchemy.exc import OperationalError
 
 from . import kinds as kinds_module
-from .api import JobNotFound, JobService, ResultNotReady, default_service
+from .api import BackendUnavailable, JobNotFound, JobService, ResultNotReady, default_service
 from .kinds import JobParamsError
 from .store import STATES
 
@@ -74,6 +76,14 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     @bp.errorhandler(ResultNotReady)
     def _not_ready(err: ResultNotReady):
         return _error(409, str(err), None)
+
+    @bp.errorhandler(BackendUnavailable)
+    def _no_backend(err: BackendUnavailable):
+        return _error(503, str(err), None)
+
+    @bp.errorhandler(OperationalError)
+    def _no_store(err: OperationalError):
+        return _error(503, "the run store is unavailable: " + str(err.orig or err)[:300], None)
 
     @bp.post("/jobs")
     def submit_job():

@@ -327,13 +327,14 @@ class Store:
             conn.execute(update(self.runs).where(self.runs.c.id == run_id).values(
                 owner=owner or _owner()))
 
-    def mark_running(self, run_id: str) -> None:
+    def mark_running(self, run_id: str, message: str) -> None:
         """queued -> running (once; the first chunk to start does it)."""
         t = now()
         with self.engine.begin() as conn:
             conn.execute(update(self.runs).where(self.runs.c.id == run_id,
                                                  self.runs.c.status == "queued")
-                         .values(status="running", started_at=t, updated_at=t))
+                         .values(status="running", started_at=t, updated_at=t,
+                                 message=message))
 
     def set_progress(self, run_id: str, units_done: float | None, message: str) -> None:
         """The progress message, and units done when a one-chunk run reports them."""

@@ -66,7 +66,7 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     except Exception as err:  # a kind this worker does not know, or a stale plan
         store.fail(run_id, f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
         return "failed"
-    store.mark_running(run_id)
+    store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
 
     last_check = [0.0, False]
 

@@ -163,3 +163,20 @@ def test_twenty_jobs_at_once_all_complete_in_order(http_server):
           f"{total_s:.2f} s; status polls while busy: median "
           f"{statistics.median(latencies) * 1000:.0f} ms, max {max(latencies) * 1000:.0f} ms "
           f"over {len(latencies)} polls")
+
+
+def test_broker_down_is_503_and_the_run_is_failed(inline_service, monkeypatch):
+    from jobs import JobService
+    from jobs.backends import CeleryBackend
+    from jobs.celery_app import make_app
+
+    monkeypatch.setenv("REDIS_URL", "redis://127.0.0.1:1/0")  # nothing listens there
+    service = JobService(inline_service.store, CeleryBackend(make_app()))
+    flask_app = flask.Flask("jobs-down")
+    flask_app.register_blueprint(create_blueprint(service))
+    response = flask_app.test_client().post("/api/jobs", json={"kind": "sweep"})
+    assert response.status_code == 503 and "could not queue" in response.json["error"]
+    [run] = service.list_runs()
+    assert run["status"] == "failed" and "could not queue" in run["error"]
+    health = service.health()
+    assert health["ok"] is False and health["store"] == "ok" and health["broker"] != "ok"
