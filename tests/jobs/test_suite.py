@@ -3,6 +3,7 @@ real ``celery worker`` processes, PostgreSQL)."""
 
 from __future__ import annotations
 
+import re
 import time
 
 import numpy as np
@@ -56,7 +57,10 @@ def test_campaign_every_flight_once_and_repeatable(service):
 def test_cancel_mid_campaign_keeps_the_finished_flights(service):
     params = {"flights": 400, "seed": 7, "chunk_flights": 4, "sleep_ms": 20}
     job = service.submit("selftest_campaign", params)
-    wait_for(lambda: service.status(job)["units_done"] >= 8, 60, what="some flights done")
+    running = wait_for(lambda: (s := service.status(job))["units_done"] >= 8 and s, 60,
+                       what="some flights done")
+    assert running["status"] == "running" and 0 < running["progress"] < 1
+    assert re.fullmatch(r"\d+ / 400 flights", running["message"]), running["message"]
     t0 = time.monotonic()
     service.cancel(job)
     status = wait_finished(service, job, 10)
