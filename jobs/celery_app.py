@@ -19,9 +19,10 @@ process is lost, and each worker process reserves one task at a time (prefetch m
 
 from __future__ import annotations
 
+import logging
 import os
 
-from celery import Celery
+from celery import Celery, Task
 from sqlalchemy.exc import OperationalError
 
 from . import kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
@@ -67,10 +68,20 @@ def make_app() -> Celery:
 
 
 app = make_app()
+log = logging.getLogger("jobs.celery")
 
 
-@app.task(name="jobs.run_chunk", bind=True, autoretry_for=(OperationalError,),
-          retry_backoff=True, max_retries=8)
+class _ChunkTask(Task):
+    def on_failure(self, exc, task_id, args, kwargs, einfo):
+        """Out of retries (the store kept failing): fail the run rather than leave it running."""
+        try:
+            store_for().fail(args[0], f"chunk {args[1]}: {type(exc).__name__}: {exc}")
+        except Exception:  # the store is still down: nothing more to do here
+            log.exception("could not mark run %s failed", args[0])
+
+
+@app.task(name="jobs.run_chunk", bind=True, base=_ChunkTask, autoretry_for=(OperationalError,),
+          retry_backoff=True, retry_backoff_max=60, max_retries=8)
 def run_chunk(self, run_id: str, index: int) -> str:
     """Run one chunk of a run and store it (idempotent: a redelivered chunk is stored once)."""
     return execute_chunk(store_for(), run_id, index)

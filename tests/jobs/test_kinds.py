@@ -148,3 +148,13 @@ def test_simulation_params_name_the_field(fake_simulation, params, field):
     with pytest.raises(JobParamsError) as err:
         _validate("takeoff", params)
     assert err.value.field == field
+
+
+def test_campaign_numbers_do_not_depend_on_the_chunking(inline_service):
+    base = {"flights": 9, "wind": [3, 6], "seed": 77, "sleep_ms": 0}
+    tables = []
+    for chunk_flights in (1, 4, 18):
+        job = inline_service.submit("selftest_campaign", {**base, "chunk_flights": chunk_flights})
+        tables.append(inline_service.result(job).tables["flights"])
+    pd.testing.assert_frame_equal(tables[0], tables[1])
+    pd.testing.assert_frame_equal(tables[0], tables[2])
