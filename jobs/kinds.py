@@ -27,6 +27,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import inspect
+import json
 import math
 import os
 import time
@@ -518,102 +519,194 @@ def register_selftest_kinds() -> None:
 
 
 # ---------------------------------------------------------------------------------------------
-# simulation kinds: takeoff, flight, campaign (simulation is imported lazily, inside the runners)
+# simulation kinds: takeoff, flight, campaign (simulation is imported lazily, inside the functions)
 #
-# Written against the interface of issue 3/4: simulation.run.run_takeoff(aircraft=..., wind_ms=...,
-# duration_s=..., seed=..., controller=...) -> Result with .timeseries (DataFrame), .events,
-# .outcome, .metrics (dict); simulation.run.run_flight(...) likewise for one full cycle. Keyword
-# arguments the function does not accept are left out; `progress` / `should_cancel` are passed when
-# it accepts them.
+# Written against simulation/ on main (issues 3 and 4):
+# - simulation.run.run_takeoff(aircraft, wind_ms, duration_s, seed, ...) -> Result with
+#   .timeseries (indexed by t_s), .events (Event.as_dict()), .outcome (Enum), .metrics,
+#   .invariants, .summary(); the CLI's checks in simulation.__main__ (_speed, _duration).
+# - simulation.campaign: campaign_tasks(aircraft, winds_ms, flights, master_seed, controller),
+#   run_campaign(tasks, workers, progress, should_cancel) -> CampaignResult, summarise(flights)
+#   (Table 20.3); its default flight is simulation.run.flight_row (issue 4).
+# - simulation.run.run_flight(...) -> Result for one full cycle (issue 4).
+# A kind whose simulation function is not there yet refuses submission with a clear message.
+
+#: controller variants of the full cycle (simulation.campaign.FlightTask.controller)
+CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
 
 
-def _sim_validate(params: Mapping[str, Any], default_duration: float) -> dict:
-    _check_keys(params, ["aircraft", "wind", "duration", "seed", "controller"])
-    out: dict[str, Any] = {
+def _cli_check(name: str, value: object, check_name: str, fallback_hi: float,
+               positive: bool = False) -> float:
+    """A number checked by the simulation CLI's own argparse type (``_speed``, ``_duration``);
+    without it (an older simulation), a finite number in [0, fallback_hi] (or (0, ...])."""
+    x = _number(name, value)
+    try:
+        import argparse
+
+        check = getattr(importlib.import_module("simulation.__main__"), check_name)
+    except (ImportError, AttributeError):
+        return _number(name, x, lo=0.0, hi=fallback_hi, lo_open=positive)
+    try:
+        return float(check(repr(x)))
+    except argparse.ArgumentTypeError as err:
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: {err}") from None
+
+
+def _needs(module: str, attr: str, kind: str) -> Any:
+    try:
+        return getattr(importlib.import_module(module), attr)
+    except (ImportError, AttributeError):
+        raise JobParamsError("kind", f"kind={kind!r} is not available in this build: it needs "
+                             f"{module}.{attr}") from None
+
+
+def _takeoff_validate(params: Mapping[str, Any]) -> dict:
+    _check_keys(params, ["aircraft", "wind", "duration", "seed"])
+    _needs("simulation.run", "run_takeoff", "takeoff")
+    return {
         "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
-        "wind": _number("wind", params.get("wind", 0.0), lo=0.0, hi=30.0),
-        "duration": _number("duration", params.get("duration", default_duration), lo=0.0,
-                            hi=MAX_FLIGHT_DURATION_S, lo_open=True),
+        "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
+        "duration": min(_cli_check("duration", params.get("duration", 30.0), "_duration",
+                                   MAX_FLIGHT_DURATION_S, positive=True), MAX_FLIGHT_DURATION_S),
         "seed": _seed(params),
     }
-    controller = params.get("controller")
-    if controller is not None and (not isinstance(controller, str) or len(controller) > 64):
-        raise JobParamsError("controller", "controller must be a controller name")
-    out["controller"] = controller
-    return out
 
 
-def _call_simulation(func_name: str, params: dict, wind_ms: float, seed: int,
-                     progress: Progress | None = None, should_cancel: ShouldCancel | None = None):
-    run_module = importlib.import_module("simulation.run")
-    func = getattr(run_module, func_name)
-    wanted = {"aircraft": params["aircraft"], "wind_ms": wind_ms,
-              "duration_s": params["duration"], "seed": seed,
-              "controller": params.get("controller"), "progress": progress,
-              "should_cancel": should_cancel}
-    accepted = inspect.signature(func).parameters
-    takes_all = any(p.kind is p.VAR_KEYWORD for p in accepted.values())
-    kwargs = {k: v for k, v in wanted.items()
-              if v is not None and (takes_all and k not in ("progress", "should_cancel")
-                                    or k in accepted)}
-    return func(**kwargs)
-
-
-def _frame(value: object) -> pd.DataFrame:
-    if value is None:
-        return pd.DataFrame()
-    if isinstance(value, pd.DataFrame):
-        return value.reset_index() if value.index.name else value
-    if isinstance(value, Mapping):
-        return pd.DataFrame([dict(value)])
-    return pd.DataFrame([e if isinstance(e, Mapping) else getattr(e, "__dict__", {"event": str(e)})
-                         for e in value])
+def _events_frame(events) -> pd.DataFrame:
+    rows = [e.as_dict() if hasattr(e, "as_dict") else dict(e) for e in events or []]
+    return pd.DataFrame(rows)
 
 
 def _result_output(result) -> ChunkOutput:
-    summary = {"outcome": str(getattr(getattr(result, "outcome", None), "value",
-                                      getattr(result, "outcome", None)))}
-    summary.update(dict(getattr(result, "metrics", {}) or {}))
-    tables = {"timeseries": _frame(getattr(result, "timeseries", None)),
-              "events": _frame(getattr(result, "events", None))}
-    return ChunkOutput(tables=tables, summary=summary)
+    """A simulation Result -> tables ``timeseries`` (t_s a column) and ``events``, summary."""
+    summary = result.summary() if hasattr(result, "summary") else {
+        **dict(result.metrics), "outcome": getattr(result.outcome, "value", result.outcome)}
+    summary.pop("events", None)
+    series = result.timeseries
+    if series.index.name:
+        series = series.reset_index()
+    return ChunkOutput(tables={"timeseries": series, "events": _events_frame(result.events)},
+                       summary=summary, units=1)
 
 
-def _sim_run(func_name: str):
-    def run(params, progress, should_cancel) -> ChunkOutput:
-        try:
-            result = _call_simulation(func_name, params, params["wind"], params["seed"],
-                                      progress, should_cancel)
-        except (ValueError, RuntimeError, ArithmeticError) as err:
-            raise JobFailed(f"{type(err).__name__}: {err}") from err
-        out = _result_output(result)
-        out.units = 1
-        return out
-    return run
+def _wrap_simulation_error(func, *args, **kwargs):
+    try:
+        return func(*args, **kwargs)
+    except ValueError as err:  # SimulationParameterError is a ValueError naming the parameter
+        raise JobFailed(f"{type(err).__name__}: {err}") from err
 
 
-_SIM_SCHEMA = {"type": "object", "additionalProperties": False, "properties": {
-    "aircraft": {"type": "string", "enum": list(AIRCRAFT)},
-    "wind": {"type": "number", "minimum": 0, "maximum": 30, "description": "[m/s]"},
+def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
+    run_takeoff = _needs("simulation.run", "run_takeoff", "takeoff")
+    result = _wrap_simulation_error(run_takeoff, params["aircraft"], wind_ms=params["wind"],
+                                    duration_s=params["duration"], seed=params["seed"])
+    out = _result_output(result)
+    try:
+        from simulation.analytic import takeoff_comparison
+        from simulation.plant.presets import plant_preset
+
+        out.summary["eq20_4"] = takeoff_comparison(result.metrics,
+                                                   plant_preset(params["aircraft"]))
+    except ImportError:
+        pass
+    return out
+
+
+def _flight_validate(params: Mapping[str, Any]) -> dict:
+    _check_keys(params, ["aircraft", "wind", "duration", "seed", "controller"])
+    _needs("simulation.run", "run_flight", "flight")
+    return {
+        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
+        "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
+        "duration": _number("duration", params.get("duration", 600.0), lo=0.0,
+                            hi=MAX_FLIGHT_DURATION_S, lo_open=True),
+        "seed": _seed(params),
+        "controller": _choice("controller", params.get("controller", "chapter"), CONTROLLERS),
+    }
+
+
+def _flight_run(params, progress, should_cancel) -> ChunkOutput:
+    run_flight = _needs("simulation.run", "run_flight", "flight")
+    accepted = inspect.signature(run_flight).parameters
+    extra = {k: v for k, v in (("controller", params["controller"]), ("progress", progress),
+                               ("should_cancel", should_cancel)) if k in accepted}
+    result = _wrap_simulation_error(run_flight, params["aircraft"], wind_ms=params["wind"],
+                                    duration_s=params["duration"], seed=params["seed"], **extra)
+    return _result_output(result)
+
+
+def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
+    values = value.split(",") if isinstance(value, str) else value
+    if not isinstance(values, list) or not values:
+        raise JobParamsError(name, f"{name}={value!r} is not allowed: one of "
+                             + ", ".join(allowed) + ", or a list of them")
+    return [_choice(name, v.strip() if isinstance(v, str) else v, allowed) for v in values]
+
+
+def _campaign_validate(params: Mapping[str, Any]) -> dict:
+    _check_keys(params, ["aircraft", "wind", "flights", "seed", "controller", "chunk_flights"])
+    _needs("simulation.campaign", "campaign_tasks", "campaign")
+    _needs("simulation.run", "flight_row", "campaign")
+    aircraft = _names_list("aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
+    winds = [_cli_check("wind", w, "_speed", 20.0) for w in _winds(params)]
+    flights = _integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
+    total = flights * len(winds) * len(aircraft)
+    if total > MAX_FLIGHTS:
+        raise JobParamsError("flights", f"flights={flights} for {len(aircraft)} aircraft x "
+                             f"{len(winds)} winds is {total:,} flights: at most "
+                             f"{MAX_FLIGHTS:,} per job")
+    return {"aircraft": aircraft, "wind": winds, "flights": flights, "seed": _seed(params),
+            "controller": _choice("controller", params.get("controller", "chapter"),
+                                  CONTROLLERS),
+            "chunk_flights": _integer("chunk_flights", params.get("chunk_flights", 5), 1,
+                                      MAX_FLIGHTS)}
+
+
+def _campaign_total(params: dict) -> int:
+    return params["flights"] * len(params["wind"]) * len(params["aircraft"])
+
+
+def _campaign_tasks(params: dict):
+    from simulation.campaign import campaign_tasks
+
+    return campaign_tasks(params["aircraft"], params["wind"], params["flights"],
+                          params["seed"], params["controller"])
+
+
+def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
+    from simulation.campaign import run_campaign
+
+    start, stop = chunk
+    tasks = _campaign_tasks(params)[start:stop]
+    try:
+        res = run_campaign(tasks, workers=1, progress=lambda done, total: progress(done),
+                           should_cancel=should_cancel)
+    except Exception as err:  # the simulation's own error: the run fails with it
+        raise JobFailed(f"flights {start}-{stop - 1}: {type(err).__name__}: {err}") from err
+    return ChunkOutput(tables={"flights": res.flights}, summary={"flights": len(res.flights)},
+                       units=len(res.flights), partial=bool(res.partial))
+
+
+def _sim_campaign_summarize(params, summaries, load_table) -> dict:
+    from simulation.campaign import summarise
+
+    flights = load_table("flights")
+    out: dict[str, Any] = {"flights": int(len(flights)), "flights_planned": _campaign_total(params)}
+    if len(flights) and "outcome" in flights:
+        out["outcomes"] = {str(k): int(v) for k, v in flights["outcome"].value_counts().items()}
+        out["table_20_3"] = json.loads(summarise(flights).to_json(orient="records"))
+    return out
+
+
+_SIM_PROPS = {
+    "aircraft": {"type": "string", "enum": list(AIRCRAFT), "description": "Table 20.2 preset"},
+    "wind": {"type": "number", "minimum": 0, "maximum": 20,
+             "description": "[m/s] wind along the rails, against the take-off"},
     "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FLIGHT_DURATION_S,
                  "description": "[s] simulated time"},
     "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED},
-    "controller": {"type": ["string", "null"], "maxLength": 64}}}
-
-
-def _flight_row(params: dict, flight: dict) -> dict:
-    result = _call_simulation("run_flight", params, flight["wind_ms"], flight["seed"])
-    out = _result_output(result)
-    return {k: v for k, v in out.summary.items() if isinstance(v, int | float | str | bool)
-            or v is None}
-
-
-def _sim_campaign_validate(params: Mapping[str, Any]) -> dict:
-    out = _campaign_validate_common(params, ["aircraft", "duration", "controller"])
-    sim = _sim_validate({k: params[k] for k in ("aircraft", "duration", "controller")
-                         if k in params} | {"seed": out["seed"]}, 600.0)
-    return {**out, "aircraft": sim["aircraft"], "duration": sim["duration"],
-            "controller": sim["controller"]}
+    "controller": {"type": "string", "enum": list(CONTROLLERS)},
+}
 
 
 def _importable(module: str) -> bool:
@@ -624,32 +717,43 @@ def _importable(module: str) -> bool:
 
 
 def register_simulation_kinds(force: bool = False) -> list[str]:
-    """Register takeoff / flight / campaign when simulation (and its campaign module) imports."""
+    """Register takeoff / flight / campaign when simulation (and its campaign module) is there.
+
+    Only the modules' presence is checked here (importing simulation.run loads numba); a kind
+    whose function is missing refuses submission with a JobParamsError on ``kind``."""
     added = []
     if force or _importable("simulation.run"):
         register(single_chunk(
-            "takeoff", "one take-off: slide, lift-off, climb (simulation.run.run_takeoff)",
-            lambda p: _sim_validate(p, 60.0), _sim_run("run_takeoff"),
-            units=1, unit_name="simulations", primary_table="timeseries",
-            params_schema=_SIM_SCHEMA, seed_of=lambda p: p["seed"]))
-        added.append("takeoff")
-        if force or _importable("simulation.campaign"):
-            register(single_chunk(
-                "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
-                lambda p: _sim_validate(p, 600.0), _sim_run("run_flight"),
-                units=1, unit_name="simulations", primary_table="timeseries",
-                params_schema=_SIM_SCHEMA, seed_of=lambda p: p["seed"]))
-            register(JobKind(
-                name="campaign", description="Monte Carlo landing campaign: flights per wind",
-                validate=_sim_campaign_validate, plan=_campaign_plan,
-                run_chunk=lambda p, c, pr, sc: _run_flights(p, c, pr, sc, _flight_row),
-                summarize=_campaign_summarize, units=lambda params, chunk: chunk[1] - chunk[0],
-                unit_name="flights", primary_table="flights",
-                params_schema={"type": "object", "additionalProperties": False, "properties": {
-                    **_CAMPAIGN_SCHEMA_PROPS, **{k: _SIM_SCHEMA["properties"][k]
-                                                 for k in ("aircraft", "duration", "controller")}}},
-                seed_of=lambda p: p["seed"]))
-            added += ["flight", "campaign"]
+            "takeoff", "one take-off and climb-out (simulation.run.run_takeoff)",
+            _takeoff_validate, _takeoff_run, units=1, unit_name="simulations",
+            primary_table="timeseries", seed_of=lambda p: p["seed"],
+            params_schema={"type": "object", "additionalProperties": False, "properties": {
+                k: {**_SIM_PROPS[k], **({"minimum": 0.05, "maximum": 600}
+                                        if k == "duration" else {})}
+                for k in ("aircraft", "wind", "duration", "seed")}}))
+        register(single_chunk(
+            "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
+            _flight_validate, _flight_run, units=1, unit_name="simulations",
+            primary_table="timeseries", seed_of=lambda p: p["seed"],
+            params_schema={"type": "object", "additionalProperties": False,
+                           "properties": dict(_SIM_PROPS)}))
+        added += ["takeoff", "flight"]
+    if force or _importable("simulation.campaign"):
+        list_of = {"aircraft": {"oneOf": [_SIM_PROPS["aircraft"], {
+            "type": "array", "items": _SIM_PROPS["aircraft"], "minItems": 1}]},
+            "wind": {"oneOf": [_SIM_PROPS["wind"], {"type": "array", "items": _SIM_PROPS["wind"],
+                                                    "minItems": 1}]}}
+        register(JobKind(
+            name="campaign", description="Monte Carlo landing campaign (Table 20.3): flights "
+            "per aircraft and wind, seeds from the master seed",
+            validate=_campaign_validate,
+            plan=lambda p: _flight_chunks(_campaign_total(p), p["chunk_flights"]),
+            run_chunk=_sim_campaign_run_chunk, summarize=_sim_campaign_summarize,
+            units=lambda params, chunk: chunk[1] - chunk[0], unit_name="flights",
+            primary_table="flights", seed_of=lambda p: p["seed"],
+            params_schema={"type": "object", "additionalProperties": False, "properties": {
+                **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"]}}))
+        added.append("campaign")
     return added
 
 

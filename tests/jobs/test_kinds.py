@@ -87,32 +87,65 @@ def test_seeds_are_derived_from_the_master_seed():
 
 @pytest.fixture
 def fake_simulation(monkeypatch):
-    """A stand-in ``simulation`` package with the interface of issues 3 and 4."""
+    """A stand-in ``simulation`` package with the interface of simulation/ on main."""
     pkg = types.ModuleType("simulation")
     pkg.__path__ = []
     run = types.ModuleType("simulation.run")
     campaign = types.ModuleType("simulation.campaign")
 
+    class Event:
+        def __init__(self, t_s, kind):
+            self.t_s, self.kind = t_s, kind
+
+        def as_dict(self):
+            return {"t_s": self.t_s, "kind": self.kind}
+
     class Result:
         def __init__(self, wind_ms, seed):
-            t = np.linspace(0, 1, 5)
-            self.timeseries = pd.DataFrame({"t_s": t, "height_m": wind_ms * t})
-            self.events = [{"t_s": 0.4, "event": "lift_off"}]
-            self.outcome = "landed" if seed % 2 else "crashed"
+            t = pd.Index(np.linspace(0, 1, 5), name="t_s")
+            self.timeseries = pd.DataFrame({"altitude_m": wind_ms * t}, index=t)
+            self.events = [Event(0.4, "liftoff")]
+            self.outcome = types.SimpleNamespace(value="ok")
             self.metrics = {"liftoff_distance_m": 3.0 + wind_ms, "seed_echo": seed}
 
-    def run_takeoff(aircraft, wind_ms, duration_s, seed=0):
-        if wind_ms > 25:
-            raise ValueError("wind_ms=26 is not allowed: must be <= 25")
+        def summary(self):
+            return {**self.metrics, "outcome": "ok", "events": [e.as_dict() for e in self.events]}
+
+    def run_takeoff(aircraft="heavy", wind_ms=0.0, duration_s=30.0, seed=None):
+        if duration_s > 100:
+            raise ValueError("duration_s=101 is not allowed: must be <= 100")
+        return Result(wind_ms, seed or 0)
+
+    def run_flight(aircraft, wind_ms, duration_s, seed=None, controller="chapter"):
         return Result(wind_ms, seed)
 
-    def run_flight(aircraft, wind_ms, duration_s, seed=0, controller=None):
-        return Result(wind_ms, seed)
+    def flight_row(aircraft, wind_ms, seed, controller):
+        return {"outcome": "landed" if seed % 2 else "off_rails", "touchdown_x_m": seed % 7}
 
-    run.run_takeoff, run.run_flight = run_takeoff, run_flight
+    def campaign_tasks(aircraft, winds_ms, flights, master_seed, controller="chapter"):
+        combos = [(a, float(w)) for a in aircraft for w in winds_ms]
+        seeds = kinds.derive_seeds(master_seed, len(combos) * flights)
+        return [types.SimpleNamespace(index=i, aircraft=a, wind_ms=w, seed=seeds[i],
+                                      controller=controller)
+                for i, (a, w) in enumerate(c for c in combos for _ in range(flights))]
+
+    def run_campaign(tasks, workers=None, progress=None, should_cancel=None):
+        rows = [{**vars(t), **flight_row(t.aircraft, t.wind_ms, t.seed, t.controller)}
+                for t in tasks]
+        return types.SimpleNamespace(flights=pd.DataFrame(rows), partial=False)
+
+    def summarise(flights):
+        return flights.groupby(["aircraft", "wind_ms"], sort=False).size().rename(
+            "flights").reset_index()
+
+    run.run_takeoff, run.run_flight, run.flight_row = run_takeoff, run_flight, flight_row
+    campaign.campaign_tasks, campaign.run_campaign = campaign_tasks, run_campaign
+    campaign.summarise = summarise
     for name, mod in {"simulation": pkg, "simulation.run": run,
                       "simulation.campaign": campaign}.items():
         monkeypatch.setitem(sys.modules, name, mod)
+    monkeypatch.delitem(sys.modules, "simulation.__main__", raising=False)
+    monkeypatch.delitem(sys.modules, "simulation.analytic", raising=False)
     saved = dict(kinds.KINDS)
     yield kinds.register_simulation_kinds(force=True)
     kinds.KINDS.clear()
@@ -123,30 +156,40 @@ def test_simulation_kinds_run_against_the_interface(fake_simulation):
     assert fake_simulation == ["takeoff", "flight", "campaign"]
     params = _validate("takeoff", {"aircraft": "light", "wind": 5, "seed": 3})
     out = kinds.get("takeoff").run_chunk(params, 0, lambda d: None, lambda: False)
-    assert isinstance(out, ChunkOutput) and out.summary["outcome"] == "landed"
-    assert out.summary["liftoff_distance_m"] == 8.0 and len(out.tables["timeseries"]) == 5
-    assert out.tables["events"]["event"].tolist() == ["lift_off"]
-    with pytest.raises(kinds.JobFailed, match="must be <= 25"):
-        bad = _validate("takeoff", {"wind": 26, "seed": 1})
+    assert isinstance(out, ChunkOutput) and out.summary["outcome"] == "ok"
+    assert out.summary["liftoff_distance_m"] == 8.0 and "events" not in out.summary
+    assert list(out.tables["timeseries"].columns) == ["t_s", "altitude_m"]
+    assert out.tables["events"]["kind"].tolist() == ["liftoff"]
+    with pytest.raises(kinds.JobFailed, match="must be <= 100"):
+        bad = _validate("takeoff", {"duration": 101, "seed": 1})
         kinds.get("takeoff").run_chunk(bad, 0, lambda d: None, lambda: False)
-    camp = _validate("campaign", {"aircraft": "heavy", "wind": "4,8", "flights": 3, "seed": 9,
-                                  "chunk_flights": 2})
+    flight = _validate("flight", {"wind": 2, "seed": 4, "controller": "scheduled"})
+    assert kinds.get("flight").run_chunk(flight, 0, lambda d: None,
+                                         lambda: False).summary["seed_echo"] == 4
+    camp = _validate("campaign", {"aircraft": "heavy,light", "wind": [4, 8], "flights": 3,
+                                  "seed": 9, "chunk_flights": 5})
     plan = kinds.get("campaign").plan(camp)
-    assert plan == [[0, 2], [2, 4], [4, 6]]
+    assert plan == [[0, 5], [5, 10], [10, 12]]
     rows = pd.concat([kinds.get("campaign").run_chunk(camp, c, lambda d: None,
                                                       lambda: False).tables["flights"]
                       for c in plan], ignore_index=True)
-    assert rows["wind_ms"].tolist() == [4, 4, 4, 8, 8, 8]
-    assert rows["seed_echo"].tolist() == kinds.derive_seeds(9, 6)
+    assert rows["index"].tolist() == list(range(12))
+    assert rows["aircraft"].tolist() == ["heavy"] * 6 + ["light"] * 6
+    summary = kinds.get("campaign").summarize(camp, [], lambda name: rows)
+    assert summary["flights"] == 12 and len(summary["table_20_3"]) == 4
 
 
-@pytest.mark.parametrize(("params", "field"), [
-    ({"duration": 3601}, "duration"), ({"duration": 0}, "duration"),
-    ({"aircraft": "medium"}, "aircraft"), ({"wind": -1}, "wind"), ({"seed": 1.5}, "seed"),
-    ({"controller": 3}, "controller"), ({"rails": 1}, "rails")])
-def test_simulation_params_name_the_field(fake_simulation, params, field):
+@pytest.mark.parametrize(("kind", "params", "field"), [
+    ("takeoff", {"duration": 3601}, "duration"), ("takeoff", {"duration": 0}, "duration"),
+    ("takeoff", {"aircraft": "medium"}, "aircraft"), ("takeoff", {"wind": -1}, "wind"),
+    ("takeoff", {"seed": 1.5}, "seed"), ("takeoff", {"controller": "chapter"}, "controller"),
+    ("flight", {"controller": "pid"}, "controller"), ("flight", {"rails": 1}, "rails"),
+    ("campaign", {"aircraft": ["heavy", "big"]}, "aircraft"),
+    ("campaign", {"flights": 501, "wind": [0, 2, 4, 6]}, "flights"),
+    ("campaign", {"flights": 1000, "aircraft": "heavy,light", "wind": [0, 2]}, "flights")])
+def test_simulation_params_name_the_field(fake_simulation, kind, params, field):
     with pytest.raises(JobParamsError) as err:
-        _validate("takeoff", params)
+        _validate(kind, params)
     assert err.value.field == field
 
 
