@@ -10,6 +10,8 @@ keeps the work finished before the cancel took effect and is then marked ``parti
 
 from __future__ import annotations
 
+import logging
+import os
 import threading
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -20,12 +22,15 @@ import pandas as pd
 
 from . import kinds as kinds_module
 from .kinds import JobParamsError
-from .store import STATES, RunRecord, Store
+from .store import STATES, RunRecord, Store, now
 from .worker import try_finish
 
 __all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "RunResult",
            "JobParamsError", "submit", "status", "cancel", "result", "list_runs", "default_service",
            "set_default_service"]
+
+
+log = logging.getLogger("jobs.api")
 
 
 class JobNotFound(LookupError):
@@ -86,8 +91,12 @@ def run_status(run: RunRecord) -> dict[str, Any]:
 class JobService:
     """The job API over one store and one backend."""
 
-    def __init__(self, store: Store | None = None, backend=None):
+    def __init__(self, store: Store | None = None, backend=None,
+                 stale_after_s: float | None = None):
         self.store = store or Store()
+        #: a Celery run with no sign of life for this long has its lost chunks sent again
+        self.stale_after_s = float(stale_after_s if stale_after_s is not None else
+                                   os.environ.get("JOBS_STALE_AFTER", "600"))
         if backend is None:
             from .backends import backend_from_env
 
@@ -129,7 +138,43 @@ class JobService:
         return run
 
     def status(self, job_id: str) -> dict[str, Any]:
-        return run_status(self._run(job_id))
+        run = self._run(job_id)
+        if not run.finished and self._stale(run):
+            try:
+                if self.reap(job_id):
+                    run = self._run(job_id)
+            except Exception:  # a status request must answer even when the broker does not
+                log.exception("reaping run %s failed", job_id)
+        return run_status(run)
+
+    def _stale(self, run: RunRecord) -> bool:
+        return (run.backend == "celery" == self.backend.name
+                and (now() - run.updated_at).total_seconds() > self.stale_after_s)
+
+    def reap(self, job_id: str) -> list[int]:
+        """Send again the chunks of a stale Celery run that no worker holds any more.
+
+        A run is stale when nothing happened to it for ``stale_after_s``. Its chunks sent
+        again are the claimed ones whose worker stopped beating for that long (their message
+        was lost, e.g. Redis restarted without persistence) and, when the queue is empty, the
+        ones never started (their messages are gone: nothing is waiting). A chunk sent twice is
+        harmless: the store keeps one result. Returns the chunk indices sent."""
+        run = self._run(job_id)
+        if run.finished or not self._stale(run):
+            return []
+        rows = {r["chunk_index"]: r for r in self.store.chunk_rows(job_id)}
+        stale = [i for i, r in rows.items() if r["state"] == "running" and (
+            now() - (r["heartbeat_at"] or r["started_at"] or run.created_at)).total_seconds()
+            > self.stale_after_s]
+        missing = [i for i in range(run.n_chunks) if i not in rows]
+        if missing and getattr(self.backend, "queue_length", lambda: None)() != 0:
+            missing = []  # messages are waiting (or the broker cannot say): they will come
+        todo = sorted(stale + missing)
+        self.store.touch(job_id)
+        if todo:
+            log.warning("run %s stale: sending chunks %s again", job_id, todo)
+            self.backend.enqueue(job_id, todo)
+        return todo
 
     def cancel(self, job_id: str) -> dict[str, Any]:
         """Ask the run to stop; chunks not started are skipped at once, running ones stop at

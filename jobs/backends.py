@@ -156,6 +156,18 @@ class CeleryBackend:
                 self.app.send_task("jobs.run_chunk", args=(run_id, int(i)), queue=queue,
                                    producer=producer, ignore_result=True)
 
+    def queue_length(self) -> int | None:
+        """Messages waiting in the queue (not the ones workers hold), or None if unknown."""
+        try:
+            with self.app.connection_for_read() as conn:
+                # not passive: kombu's passive check misses queues under a global key prefix;
+                # declaring the queue the workers consume is harmless
+                return int(conn.default_channel.queue_declare(
+                    queue=self.app.conf.task_default_queue, durable=True,
+                    auto_delete=False).message_count)
+        except Exception:  # the broker is down or does not say
+            return None
+
     def shutdown(self, wait: bool = True) -> None:
         pass
 

@@ -235,6 +235,8 @@ class Store:
             Column("attempts", Integer, nullable=False, default=1),
             Column("worker", String(255), nullable=False, default=""),
             Column("started_at", DateTime),
+            #: last sign of life of the worker running the chunk (claim, then every few s)
+            Column("heartbeat_at", DateTime),
             Column("finished_at", DateTime),
             PrimaryKeyConstraint("run_id", "chunk_index"),
         )
@@ -387,18 +389,31 @@ class Store:
             res = conn.execute(update(self.chunks).where(
                 self.chunks.c.run_id == run_id, self.chunks.c.chunk_index == index,
                 self.chunks.c.state == "running").values(
-                attempts=self.chunks.c.attempts + 1, worker=worker, started_at=t))
+                attempts=self.chunks.c.attempts + 1, worker=worker, started_at=t,
+                heartbeat_at=t))
             if res.rowcount:
                 return True
         try:
             with self.engine.begin() as conn:
                 conn.execute(insert(self.chunks).values(
                     run_id=run_id, chunk_index=index, state="running", units=0.0, attempts=1,
-                    worker=worker, started_at=t))
+                    worker=worker, started_at=t, heartbeat_at=t))
             return True
         except IntegrityError:  # it exists and is final (or a concurrent claim won the insert)
             state = self.chunk_state(run_id, index)
             return state == "running"
+
+    def heartbeat(self, run_id: str, index: int) -> None:
+        """The worker running this chunk is alive."""
+        with self.engine.begin() as conn:
+            conn.execute(update(self.chunks).where(
+                self.chunks.c.run_id == run_id, self.chunks.c.chunk_index == index,
+                self.chunks.c.state == "running").values(heartbeat_at=now()))
+
+    def touch(self, run_id: str) -> None:
+        with self.engine.begin() as conn:
+            conn.execute(update(self.runs).where(self.runs.c.id == run_id).values(
+                updated_at=now()))
 
     def chunk_state(self, run_id: str, index: int) -> str | None:
         with self.engine.connect() as conn:

@@ -22,9 +22,11 @@ __all__ = ["execute_chunk", "try_finish", "store_for"]
 
 log = logging.getLogger("jobs.worker")
 
-#: seconds between two looks at the cancel flag in the store, and between progress writes
+#: seconds between two looks at the cancel flag in the store, between progress writes, and
+#: between two heartbeats of a running chunk
 CANCEL_POLL_S = 0.2
 PROGRESS_WRITE_S = 0.5
+HEARTBEAT_S = 5.0
 
 _STORES: dict[tuple[str, str | None], Store] = {}
 
@@ -69,9 +71,13 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
 
     last_check = [0.0, False]
+    last_beat = [time.monotonic()]
 
     def should_cancel() -> bool:
         t = time.monotonic()
+        if t - last_beat[0] >= HEARTBEAT_S:
+            last_beat[0] = t
+            store.heartbeat(run_id, index)
         if t - last_check[0] >= CANCEL_POLL_S:
             last_check[0] = t
             current = store.get_run(run_id)

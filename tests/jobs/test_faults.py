@@ -146,3 +146,33 @@ def test_embedded_app_restart_resumes_the_campaign(tmp_path):
         if app.poll() is None:
             os.killpg(app.pid, signal.SIGKILL)
         store.dispose()
+
+
+def test_celery_run_whose_messages_were_lost_is_resent(celery_cluster, redis_db):
+    """Redis loses its data mid-campaign (restarted without persistence): every worker is gone
+    and so are the messages. A status request on the stale run sends its lost chunks again."""
+    import redis
+
+    from jobs.backends import CeleryBackend
+
+    service = JobService(celery_cluster.store, CeleryBackend(celery_cluster.app()),
+                         stale_after_s=2.0)
+    job = service.submit("selftest_campaign", {**CAMPAIGN, "flights": 30, "sleep_ms": 100,
+                                               "seed": 5})
+    wait_for(lambda: service.status(job)["units_done"] >= 4, 60, what="campaign under way")
+    for name in list(celery_cluster.workers):
+        celery_cluster.kill(name)
+    client = redis.Redis.from_url(redis_db["url"])
+    prefix = redis_db["prefix"]
+    lost = [k for k in client.scan_iter(match=f"{prefix}*")
+            if not k.decode().startswith(f"{prefix}_kombu.binding")]
+    assert lost
+    client.delete(*lost)  # the queue and the unacknowledged messages: gone
+    celery_cluster.start()
+    celery_cluster.start()
+    done = service.store.get_run(job).units_done
+    time.sleep(1.0)
+    assert service.store.get_run(job).units_done == done  # nothing runs: the run is stuck
+    status = wait_finished(service, job, 60)  # polling status reaps it after 2 s
+    assert status["status"] == "succeeded", status
+    _check_every_flight_once(service, job, 30)
