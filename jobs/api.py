@@ -1,0 +1,270 @@
+"""The job API: submit, status, cancel, result, list_runs.
+
+:class:`JobService` binds a :class:`~jobs.store.Store` and a backend. The module-level functions
+use one service built from the environment on first use (``DATABASE_URL`` / ``AWE_DATA_DIR`` for
+the store, ``JOBS_BACKEND`` for the backend).
+
+States: ``queued`` -> ``running`` -> ``succeeded`` | ``failed`` | ``cancelled``. A cancelled run
+keeps the work finished before the cancel took effect and is then marked ``partial``.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import threading
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from datetime import datetime
+from typing import Any
+
+import pandas as pd
+
+from . import kinds as kinds_module
+from .kinds import JobParamsError
+from .store import STATES, RunRecord, Store, now
+from .worker import try_finish
+
+__all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "RunResult",
+           "JobParamsError", "submit", "status", "cancel", "result", "list_runs", "default_service",
+           "set_default_service"]
+
+
+log = logging.getLogger("jobs.api")
+
+
+class JobNotFound(LookupError):
+    """No run has this id."""
+
+    def __init__(self, job_id: object):
+        self.job_id = job_id
+        super().__init__(f"no job with id {job_id!r}")
+
+
+class BackendUnavailable(RuntimeError):
+    """The job could not be handed to the backend (e.g. the broker is down); it is failed."""
+
+
+class ResultNotReady(Exception):
+    """The run has no result (yet): it is queued, running, or failed."""
+
+    def __init__(self, run: RunRecord):
+        self.status, self.error = run.status, run.error
+        text = f"job {run.id} is {run.status}"
+        super().__init__(text + (f": {run.error}" if run.error else ""))
+
+
+@dataclass
+class RunResult:
+    """A finished run: its summary metrics and its tables (one DataFrame each)."""
+
+    id: str
+    kind: str
+    status: str
+    partial: bool
+    summary: dict
+    params: dict
+    seed: int | None
+    code_version: str
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+
+
+def _iso(t: datetime | None) -> str | None:
+    return None if t is None else t.isoformat(timespec="milliseconds") + "Z"
+
+
+def run_status(run: RunRecord) -> dict[str, Any]:
+    """A run as a JSON-serialisable dict (what ``GET /api/jobs/<id>`` returns)."""
+    return {
+        "id": run.id, "kind": run.kind, "status": run.status,
+        "progress": round(run.progress, 6), "message": run.message,
+        "units_done": run.units_done, "units_total": run.units_total, "unit": run.unit_name,
+        "params": run.params, "seed": run.seed, "code_version": run.code_version,
+        "created_at": _iso(run.created_at), "started_at": _iso(run.started_at),
+        "finished_at": _iso(run.finished_at), "updated_at": _iso(run.updated_at),
+        "error": run.error, "partial": bool(run.partial),
+        "cancel_requested": bool(run.cancel_requested), "summary": run.summary,
+        "backend": run.backend,
+    }
+
+
+class JobService:
+    """The job API over one store and one backend."""
+
+    def __init__(self, store: Store | None = None, backend=None,
+                 stale_after_s: float | None = None):
+        self.store = store or Store()
+        #: a Celery run with no sign of life for this long has its lost chunks sent again
+        self.stale_after_s = float(stale_after_s if stale_after_s is not None else
+                                   os.environ.get("JOBS_STALE_AFTER", "600"))
+        if backend is None:
+            from .backends import backend_from_env
+
+            backend = backend_from_env(self.store)
+        self.backend = backend
+        # creation and hand-over under one lock: the backend's queue order is creation order
+        self._submit_lock = threading.Lock()
+
+    def validate(self, kind: str, params: Mapping[str, Any] | None) -> tuple[Any, dict]:
+        """The kind and the normalised params; raises JobParamsError naming the field."""
+        job_kind = kinds_module.get(kind)
+        if params is None:
+            params = {}
+        if not isinstance(params, Mapping):
+            raise JobParamsError("params", "params must be a JSON object")
+        return job_kind, job_kind.validate(params)
+
+    def submit(self, kind: str, params: Mapping[str, Any] | None = None) -> str:
+        """Validate, store a queued run, hand its chunks to the backend; returns the job id."""
+        job_kind, normal = self.validate(kind, params)
+        plan = job_kind.plan(normal)
+        units = int(sum(job_kind.units(normal, c) for c in plan))
+        with self._submit_lock:
+            run_id = self.store.create_run(
+                job_kind.name, normal, seed=job_kind.seed_of(normal), n_chunks=len(plan),
+                units_total=units, unit_name=job_kind.unit_name, backend=self.backend.name)
+            try:
+                self.backend.enqueue(run_id, range(len(plan)))
+            except Exception as err:  # a broker that is down must not leave a queued ghost
+                message = f"could not queue the job: {type(err).__name__}: {err}"
+                self.store.fail(run_id, message)
+                raise BackendUnavailable(message) from err
+        return run_id
+
+    def _run(self, job_id: str) -> RunRecord:
+        run = self.store.get_run(job_id) if isinstance(job_id, str) and job_id else None
+        if run is None:
+            raise JobNotFound(job_id)
+        return run
+
+    def status(self, job_id: str) -> dict[str, Any]:
+        run = self._run(job_id)
+        if not run.finished and self._stale(run):
+            try:
+                if self.reap(job_id):
+                    run = self._run(job_id)
+            except Exception:  # a status request must answer even when the broker does not
+                log.exception("reaping run %s failed", job_id)
+        return run_status(run)
+
+    def _stale(self, run: RunRecord) -> bool:
+        return (run.backend == "celery" == self.backend.name
+                and (now() - run.updated_at).total_seconds() > self.stale_after_s)
+
+    def reap(self, job_id: str) -> list[int]:
+        """Send again the chunks of a stale Celery run that no worker holds any more.
+
+        A run is stale when nothing happened to it for ``stale_after_s``. Its chunks sent
+        again are the claimed ones whose worker stopped beating for that long (their message
+        was lost, e.g. Redis restarted without persistence) and, when the queue is empty, the
+        ones never started (their messages are gone: nothing is waiting). A chunk sent twice is
+        harmless: the store keeps one result. Returns the chunk indices sent."""
+        run = self._run(job_id)
+        if run.finished or not self._stale(run):
+            return []
+        rows = {r["chunk_index"]: r for r in self.store.chunk_rows(job_id)}
+        stale = [i for i, r in rows.items() if r["state"] == "running" and (
+            now() - (r["heartbeat_at"] or r["started_at"] or run.created_at)).total_seconds()
+            > self.stale_after_s]
+        missing = [i for i in range(run.n_chunks) if i not in rows]
+        if missing and getattr(self.backend, "queue_length", lambda: None)() != 0:
+            missing = []  # messages are waiting (or the broker cannot say): they will come
+        todo = sorted(stale + missing)
+        self.store.touch(job_id)
+        if todo:
+            log.warning("run %s stale: sending chunks %s again", job_id, todo)
+            self.backend.enqueue(job_id, todo)
+        return todo
+
+    def cancel(self, job_id: str) -> dict[str, Any]:
+        """Ask the run to stop; chunks not started are skipped at once, running ones stop at
+        their next check (between flights or blocks of designs). Idempotent."""
+        run = self._run(job_id)
+        if self.store.request_cancel(job_id):
+            self.store.skip_unstarted_chunks(job_id, run.n_chunks)
+            try_finish(self.store, job_id)
+        return self.status(job_id)
+
+    def result(self, job_id: str, tables: list[str] | None = None) -> RunResult:
+        """The result of a finished (succeeded or cancelled) run, with all or some tables."""
+        run = self._run(job_id)
+        if run.status not in ("succeeded", "cancelled"):
+            raise ResultNotReady(run)
+        names = self.store.table_names(job_id) if tables is None else tables
+        return RunResult(id=run.id, kind=run.kind, status=run.status, partial=bool(run.partial),
+                         summary=run.summary or {}, params=run.params, seed=run.seed,
+                         code_version=run.code_version,
+                         tables={n: self.store.load_table(job_id, n) for n in names})
+
+    def list_runs(self, kind: str | None = None, status: str | None = None, limit: int = 50,
+                  offset: int = 0) -> list[dict[str, Any]]:
+        """Runs, newest first, as status dicts."""
+        if status is not None and status not in STATES:
+            raise JobParamsError("status", f"status={status!r} is not allowed: must be one of "
+                                 + ", ".join(STATES))
+        return [run_status(r) for r in self.store.list_runs(kind, status, limit, offset)]
+
+    def health(self) -> dict[str, Any]:
+        """``{"ok": bool, "store": "ok" | error, "broker": "ok" | error | None}`` for /healthz."""
+        out: dict[str, Any] = {"backend": self.backend.name, "broker": None}
+        try:
+            self.store.count_runs()
+            out["store"] = "ok"
+        except Exception as err:  # a health check reports, it does not raise
+            out["store"] = f"{type(err).__name__}: {err}"
+        app = getattr(self.backend, "app", None)
+        if app is not None:
+            try:
+                with app.connection_for_write() as conn:
+                    conn.ensure_connection(max_retries=1, timeout=2)
+                out["broker"] = "ok"
+            except Exception as err:
+                out["broker"] = f"{type(err).__name__}: {err}"
+        out["ok"] = out["store"] == "ok" and out["broker"] in (None, "ok")
+        return out
+
+    def close(self) -> None:
+        shutdown = getattr(self.backend, "shutdown", None)
+        if shutdown:
+            shutdown()
+        self.store.dispose()
+
+
+_DEFAULT: JobService | None = None
+_DEFAULT_LOCK = threading.Lock()
+
+
+def default_service() -> JobService:
+    """The service of this process, built from the environment on first use."""
+    global _DEFAULT
+    with _DEFAULT_LOCK:
+        if _DEFAULT is None:
+            _DEFAULT = JobService()
+        return _DEFAULT
+
+
+def set_default_service(service: JobService | None) -> None:
+    global _DEFAULT
+    with _DEFAULT_LOCK:
+        _DEFAULT = service
+
+
+def submit(kind: str, params: Mapping[str, Any] | None = None) -> str:
+    return default_service().submit(kind, params)
+
+
+def status(job_id: str) -> dict[str, Any]:
+    return default_service().status(job_id)
+
+
+def cancel(job_id: str) -> dict[str, Any]:
+    return default_service().cancel(job_id)
+
+
+def result(job_id: str, tables: list[str] | None = None) -> RunResult:
+    return default_service().result(job_id, tables)
+
+
+def list_runs(kind: str | None = None, status: str | None = None, limit: int = 50,
+              offset: int = 0) -> list[dict[str, Any]]:
+    return default_service().list_runs(kind, status, limit, offset)
