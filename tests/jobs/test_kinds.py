@@ -145,7 +145,8 @@ def fake_simulation(monkeypatch):
                       "simulation.campaign": campaign}.items():
         monkeypatch.setitem(sys.modules, name, mod)
     monkeypatch.delitem(sys.modules, "simulation.__main__", raising=False)
-    monkeypatch.delitem(sys.modules, "simulation.analytic", raising=False)
+    # None in sys.modules makes the import fail: the fake has no Eq. (20.4) comparison
+    monkeypatch.setitem(sys.modules, "simulation.analytic", None)
     saved = dict(kinds.KINDS)
     yield kinds.register_simulation_kinds(force=True)
     kinds.KINDS.clear()
