@@ -35,14 +35,16 @@ def _navbar():
     ], fluid=True), color="primary", dark=True, class_name="mb-0")
 
 
-def mount_job_backend(app: Dash, job_backend) -> None:
-    """Hook for the job layer: attach the backend and its HTTP API to ``app``.
+def mount_job_backend(app: Dash, job_service) -> None:
+    """Attach the job layer to ``app``: the service for the pages and its HTTP API under /api.
 
-    The pages find the backend at ``app.server.extensions["job_backend"]``. The job HTTP API
-    blueprint (``jobs/``) is to be registered here too, e.g.
-    ``app.server.register_blueprint(jobs.http.blueprint(job_backend), url_prefix="/api")``.
+    The pages find the service at ``app.server.extensions["job_backend"]``; scripts reach the
+    same jobs over ``/api/jobs`` (``jobs.http``, OpenAPI document at ``/api/openapi.json``).
     """
-    app.server.extensions["job_backend"] = job_backend
+    from jobs.http import create_blueprint
+
+    app.server.extensions["job_backend"] = job_service
+    app.server.register_blueprint(create_blueprint(job_service))
 
 
 def create_app(job_backend=None) -> Dash:
@@ -83,16 +85,24 @@ def __getattr__(name: str):
     global _APP
     if name in ("app", "server"):
         if _APP is None:
-            _APP = create_app()
+            _APP = create_app(_default_job_service())
         return _APP if name == "app" else _APP.server
     raise AttributeError(f"module 'app' has no attribute {name!r}")
+
+
+def _default_job_service():
+    """The job service configured by the environment (embedded backend unless JOBS_BACKEND)."""
+    import jobs
+
+    return jobs.default_service()
 
 
 def main() -> None:
     """Serve at HOST:PORT from the environment (127.0.0.1:8050); debug only if DASH_DEBUG=1."""
     host = os.environ.get("HOST", "127.0.0.1")
     port = int(os.environ.get("PORT", "8050"))
-    create_app().run(host=host, port=port, debug=os.environ.get("DASH_DEBUG") == "1")
+    app = create_app(_default_job_service())
+    app.run(host=host, port=port, debug=os.environ.get("DASH_DEBUG") == "1")
 
 
 if __name__ == "__main__":
