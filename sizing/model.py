@@ -5,14 +5,17 @@ depend on ``M = m + dm`` and dm = k P_ob(M) (20.8).  The residual g(dm) = k P_ob
 convex and positive at dm = 0 (P_ob grows faster than linearly in M), so it has either a smallest
 root, the physical design, or none: each added kilogram then needs more than a kilogram of
 equipment and the design is infeasible.  Newton's method started left of the root climbs to it
-monotonically; meeting a point with g > 0 and g' >= 0 proves that no root lies ahead.
+monotonically; meeting a point with g > 0 and g' >= 0 proves that no root lies ahead. The
+Newton loop is one compiled kernel (numba), run over every design of the (flattened) grid.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
+from numba import njit
 
 from . import equations as eq
 from .inputs import GroundPowerForm, SizingInputs
@@ -69,44 +72,43 @@ class SizingResult:
 OUTPUT_NAMES = tuple(f.name for f in fields(SizingResult))
 
 
-class _Design:
-    """Per-design constants of Eqs. (20.3), (20.6), (20.7), precomputed once for Newton's method.
+@njit(cache=True)
+def _newton(mass, k, q0, glide_g, climb_g, inv_2rho_ap, inv_eff, rtol, max_iter, dm, feasible):
+    """Newton's method on g(dm) = k P_ob(m + dm) - dm, one design at a time (compiled loop).
 
-    With q0 = g / (rho A C_L): v* = sqrt(2 q0 M), F_T = M (g C_D/C_L) + g v_c M / v*, and
-    P_ob = F_T / eta (sqrt(F_T / (2 rho A_prop) + v*^2 / 4) + v* / 2).
+    With q0 = g / (rho A C_L): v* = sqrt(2 q0 M) (20.3), F_T = M (g C_D/C_L + g v_c / v*)
+    (20.6), P_ob = F_T / eta (sqrt(F_T / (2 rho A_prop) + v*^2 / 4) + v*/2) (20.7); the slope
+    uses dv/dM = v / (2M), v dv/dM = q0 and d(M/v)/dM = 1/(2v).  Every argument but the two
+    outputs is an array of the designs' length (scalars come in broadcast, zero-stride).
     """
-
-    def __init__(self, area, disc_area, lift, drag, climb, eff, rho, g):
-        self.q0 = g / (rho * area * lift)
-        self.glide_g = g * drag / lift
-        self.climb_g = g * climb
-        self.inv_2rho_ap = 1.0 / (2.0 * rho * disc_area)
-        self.inv_eff = 1.0 / eff
-
-    def subset(self, index) -> _Design:
-        new = object.__new__(_Design)
-        new.__dict__ = {k: v[index] if np.ndim(v) else v for k, v in self.__dict__.items()}
-        return new
-
-    def power(self, M):
-        """P_ob(M) [W]."""
-        v = np.sqrt(2.0 * self.q0 * M)
-        thrust = M * (self.glide_g + self.climb_g / v)
-        induced = np.sqrt(thrust * self.inv_2rho_ap + 0.25 * v * v)
-        return thrust * (induced + 0.5 * v) * self.inv_eff
-
-    def power_and_slope(self, M):
-        """P_ob(M) and dP_ob/dM [W, W/kg]; dv/dM = v / (2M), v dv/dM = q0, d(M/v)/dM = 1/(2v)."""
-        v = np.sqrt(2.0 * self.q0 * M)
-        inv_v = 1.0 / v
-        thrust = M * (self.glide_g + self.climb_g * inv_v)
-        d_thrust = self.glide_g + 0.5 * self.climb_g * inv_v
-        induced = np.sqrt(thrust * self.inv_2rho_ap + 0.25 * v * v)
-        d_induced = (d_thrust * self.inv_2rho_ap + 0.5 * self.q0) / (2.0 * induced)
-        power = thrust * (induced + 0.5 * v) * self.inv_eff
-        slope = (d_thrust * (induced + 0.5 * v) + thrust * (d_induced + 0.25 * v / M)) \
-            * self.inv_eff
-        return power, slope
+    for i in range(mass.shape[0]):
+        m, ki, gg, cg, ia, ie = mass[i], k[i], glide_g[i], climb_g[i], inv_2rho_ap[i], inv_eff[i]
+        two_q0 = 2.0 * q0[i]
+        d = 0.0
+        for it in range(max_iter + 1):
+            M = m + d
+            v = math.sqrt(two_q0 * M)
+            thrust = M * (gg + cg / v)
+            induced = math.sqrt(thrust * ia + 0.25 * v * v)
+            power = thrust * (induced + 0.5 * v) * ie
+            if it == 0:  # the single pass, left of the root: start Newton there
+                d = ki * power
+                continue
+            resid = ki * power - d
+            if not math.isfinite(resid):
+                break
+            if abs(resid) <= rtol * max(d, 1e-300):
+                dm[i] = d
+                feasible[i] = True
+                break
+            d_thrust = gg + 0.5 * cg / v
+            d_induced = (d_thrust * ia + 0.25 * two_q0) / (2.0 * induced)
+            slope = ki * (d_thrust * (induced + 0.5 * v) + thrust * (d_induced + 0.25 * v / M)) \
+                * ie - 1.0
+            # convex residual, positive and not falling: no fixed point ahead
+            if slope >= 0.0 or d > 1e6 * m:
+                break
+            d -= resid / slope
 
 
 def solve_added_mass(mass, k, area, disc_area, lift, drag, climb, eff, rho, g,
@@ -118,33 +120,17 @@ def solve_added_mass(mass, k, area, disc_area, lift, drag, climb, eff, rho, g,
     fixed point exists.  Converged designs satisfy |dm - k P_ob(m + dm)| <= rtol * dm, checked
     at the dm returned.
     """
-    design = _Design(area, disc_area, lift, drag, climb, eff, rho, g)
-    dm = np.broadcast_to(k * design.power(mass), mass.shape).copy()  # single pass: left of root
-    feasible = np.zeros(dm.shape, dtype=bool)
-    active = np.flatnonzero(np.isfinite(dm))
-    for _ in range(max_iter):
-        if active.size == 0:
-            break
-        whole = active.size == dm.size  # skip the gathers while every design is still running
-        sub = design if whole else design.subset(active)
-        d = dm if whole else dm[active]
-        ka = k if whole else (k[active] if np.ndim(k) else k)
-        M = (mass if whole else mass[active]) + d
-        power, slope = sub.power_and_slope(M)
-        resid = ka * power - d
-        slope = ka * slope - 1.0
-        done = np.abs(resid) <= rtol * np.maximum(d, np.finfo(float).tiny)
-        # convex residual, positive and not falling: no fixed point ahead
-        runaway = ~done & ((slope >= 0.0) | ~np.isfinite(resid) | (d > 1e6 * (M - d)))
-        step = np.where(done | runaway, 0.0, -resid / np.where(slope < 0.0, slope, -1.0))
-        if whole:
-            dm += step
-            feasible |= done
-        else:
-            dm[active] = d + step
-            feasible[active[done]] = True
-        active = active[~(done | runaway)]
-    dm[~feasible] = np.nan
+    n = mass.shape[0]
+
+    def per_design(a):
+        return np.broadcast_to(np.asarray(a, dtype=float), (n,))
+
+    dm = np.full(n, np.nan)
+    feasible = np.zeros(n, dtype=bool)
+    _newton(per_design(mass), per_design(k), per_design(g / (rho * area * lift)),
+            per_design(g * drag / lift), per_design(g * climb),
+            per_design(1.0 / (2.0 * rho * disc_area)), per_design(1.0 / eff),
+            float(rtol), int(max_iter), dm, feasible)
     return dm, feasible
 
 
