@@ -11,11 +11,16 @@ import time
 
 from jobs import JobService
 from jobs.backends import EmbeddedBackend
-from jobs.store import Store
+from jobs.store import Store, now
 
 from .conftest import ROOT, VISIBILITY_TIMEOUT_S, wait_finished, wait_for
 
 CAMPAIGN = {"flights": 60, "seed": 2024, "chunk_flights": 2, "sleep_ms": 40}
+
+
+def _just_started(row: dict) -> bool:
+    """A chunk claimed less than 0.1 s ago: a 0.3 s chunk is then surely still running."""
+    return (now() - row["started_at"]).total_seconds() < 0.1
 
 
 def _check_every_flight_once(service: JobService, job: str, n: int) -> None:
@@ -37,7 +42,8 @@ def test_celery_worker_killed_mid_campaign_loses_nothing(celery_cluster, celery_
 
     def chunk_on_a_worker():
         return [(r["chunk_index"], pids[pid]) for r in service.store.chunk_rows(job)
-                if r["state"] == "running" and (pid := r["worker"].rpartition(":")[2]) in pids]
+                if r["state"] == "running" and _just_started(r)
+                and (pid := r["worker"].rpartition(":")[2]) in pids]
 
     index, victim = wait_for(chunk_on_a_worker, 10, interval=0.01, what="a running chunk")[0]
     celery_cluster.kill(victim)  # SIGKILL mid-chunk: the chunk is neither acked nor stored
@@ -72,7 +78,7 @@ def test_celery_prefork_child_killed_is_requeued(celery_cluster, celery_service)
 
         def chunk_on_the_child():
             return [(r["chunk_index"], pid) for r in service.store.chunk_rows(job)
-                    if r["state"] == "running"
+                    if r["state"] == "running" and _just_started(r)
                     and _parent_pid(pid := r["worker"].rpartition(":")[2]) == main_pid]
 
         index, child = wait_for(chunk_on_the_child, 30, interval=0.01, what="a prefork chunk")[0]
@@ -109,7 +115,7 @@ APP = textwrap.dedent("""
     import sys, time
     from jobs import JobService, kinds
     from jobs.backends import EmbeddedBackend
-    from jobs.store import Store
+    from jobs.store import Store, now
     if __name__ == "__main__":
         kinds.register_selftest_kinds()
         store = Store(sys.argv[1])
