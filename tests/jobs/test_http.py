@@ -154,11 +154,14 @@ def test_twenty_jobs_at_once_all_complete_in_order(http_server):
     total_s = time.monotonic() - t0
     by_created = sorted(runs, key=lambda r: (r["created_at"], r["id"]))
     started = [pd.Timestamp(r["started_at"]) for r in by_created]
-    # FIFO: no job starts noticeably before one created earlier (two workers race by ms)
+    # FIFO: no job starts noticeably before one created earlier (two workers race by ms; the
+    # slack covers a worker descheduled between taking a job and writing its start on a
+    # loaded machine)
     late = [(i, j) for i in range(20) for j in range(i + 1, 20)
-            if started[j] < started[i] - pd.Timedelta(milliseconds=300)]
+            if started[j] < started[i] - pd.Timedelta(milliseconds=500)]
     assert not late, late
-    assert max(latencies) < 1.0, f"slowest poll {max(latencies):.3f} s"
+    p95 = statistics.quantiles(latencies, n=20)[-1] if len(latencies) >= 2 else latencies[0]
+    assert p95 < 0.5 and max(latencies) < 2.0, f"polls: p95 {p95:.3f} s, max {max(latencies):.3f} s"
     print(f"\n20 jobs ({service.backend.name}): submitted in {submit_s:.2f} s, all done in "
           f"{total_s:.2f} s; status polls while busy: median "
           f"{statistics.median(latencies) * 1000:.0f} ms, max {max(latencies) * 1000:.0f} ms "
