@@ -1,0 +1,222 @@
+"""The background-job UX shared by the Simulate and Landing campaign pages, as plain Python.
+
+A page keeps only a job id: in its own ``dcc.Store`` (``<prefix>-job``), in the address bar
+(``?run=<id>``) and in the app-level store ``job-ids`` (the ids this browser tab started, newest
+last). Everything else (status, progress, results) lives in the job store and is read back by
+id, so reloading or navigating away and back finds the job again. Polling sends the id only.
+
+The functions here take a job service (``jobs.JobService``) so tests call them without Dash or
+a browser; :func:`service` finds the app's one (``app.server.extensions["job_backend"]``).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import dash_bootstrap_components as dbc
+from dash import dcc, html
+
+__all__ = [
+    "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
+    "check_run_id", "job_panel", "panel_state", "register_url_sync", "JOB_STORE", "FINAL",
+    "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
+]
+
+#: the app-level store of this tab's job ids (app.JOB_STORE_ID; not imported: pages stay
+#: importable without the app)
+JOB_STORE = "job-ids"
+FINAL = ("succeeded", "failed", "cancelled")
+#: a run id as the job store makes them (hex), checked before any look-up
+RUN_ID_RE = re.compile(r"^[0-9a-f]{8,64}$")
+#: the progress poll's period [ms]
+POLL_MS = 400
+#: ids kept in the app-level store (oldest dropped first)
+MAX_REMEMBERED = 50
+
+_COLOURS = {"queued": "secondary", "running": "info", "succeeded": "success",
+            "failed": "danger", "cancelled": "warning"}
+
+
+def service():
+    """The job service the app mounted, else the process default (``jobs.default_service``)."""
+    import flask
+
+    import jobs
+
+    try:
+        found = flask.current_app.extensions.get("job_backend")
+    except RuntimeError:  # outside a request (scripts, tests)
+        found = None
+    return found if found is not None else jobs.default_service()
+
+
+def kind_problem(kind: str,
+                 params: Mapping[str, Any] | None = None) -> tuple[str | None, str | None]:
+    """``(field, message)`` when ``kind`` cannot run these params, ``(None, None)`` when it can.
+
+    Uses the job layer's own registry and validation: an unregistered kind, or one whose
+    simulation function is not in this build (``JobParamsError`` on ``kind``), or a bad
+    parameter (``JobParamsError`` naming it)."""
+    from jobs import kinds
+
+    if kind not in kinds.KINDS:
+        return "kind", (f"The '{kind}' job kind is not available in this build "
+                        f"(known kinds: {', '.join(kinds.names())}).")
+    try:
+        kinds.get(kind).validate(dict(params or {}))
+    except kinds.JobParamsError as err:
+        return err.field, str(err)
+    return None, None
+
+
+@dataclass
+class JobView:
+    """What the job panel shows for one status."""
+
+    status: str | None            # None: no job
+    progress_pct: float = 0.0
+    label: str = ""
+    message: Any = ""
+    colour: str = "secondary"
+    finished: bool = False
+    has_result: bool = False      # succeeded, or cancelled with finished work
+    animated: bool = False
+
+
+def check_run_id(run_id: object) -> str | None:
+    """The id if it looks like one of the store's, else None (never looked up)."""
+    return run_id if isinstance(run_id, str) and RUN_ID_RE.match(run_id) else None
+
+
+def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) -> JobView:
+    """The panel for a status dict (``jobs.status``); ``unknown_id`` when the id was not found."""
+    if unknown_id is not None:
+        return JobView(None, message=dbc.Alert(
+            f"No run with id {unknown_id!r} in the run store (it may belong to another "
+            "installation, or the store was reset).", color="warning", class_name="py-2 small"))
+    if status is None:
+        return JobView(None, label="", message="No run yet: set the inputs and press Run.")
+    state = status["status"]
+    pct = 100.0 * float(status.get("progress") or 0.0)
+    done, total = status.get("units_done"), status.get("units_total")
+    unit = status.get("unit") or ""
+    count = f"{done:g} / {total:g} {unit}" if isinstance(total, int | float) and total else ""
+    words = {
+        "queued": "Queued: waiting for a worker.",
+        "running": "Running" + (f": {status['message']}" if status.get("message") else "") + ".",
+        "succeeded": "Finished.",
+        "cancelled": "Cancelled" + (": the results below are the part finished before the "
+                                    "cancel." if status.get("partial") else
+                                    ", before any result was finished."),
+        "failed": "Failed.",
+    }[state]
+    message: Any = f"Run {status['id']} ({status['kind']}): {words}"
+    if state == "failed":
+        message = dbc.Alert([html.Strong(f"Run {status['id']} failed: "),
+                             status.get("error") or "no message"], color="danger",
+                            class_name="py-2 small mb-0", id="job-error")
+    return JobView(
+        status=state, progress_pct=pct if state != "succeeded" else 100.0,
+        label=f"{pct:.0f} %" + (f" ({count})" if count else ""), message=message,
+        colour=_COLOURS[state], finished=state in FINAL,
+        has_result=state == "succeeded" or (state == "cancelled" and bool(status.get("partial"))),
+        animated=state in ("queued", "running"))
+
+
+def remember(ids: Sequence[str] | None, run_id: str) -> list[str]:
+    """The app-level list of job ids with ``run_id`` last (once), at most MAX_REMEMBERED."""
+    out = [i for i in (ids or []) if isinstance(i, str) and i != run_id] + [run_id]
+    return out[-MAX_REMEMBERED:]
+
+
+def latest_job(svc, ids: Iterable[str] | None, kinds: Sequence[str]) -> dict | None:
+    """The status of the newest remembered job of one of ``kinds`` (None when there is none)."""
+    from jobs.api import JobNotFound
+
+    for run_id in reversed(list(ids or [])):
+        if not check_run_id(run_id):
+            continue
+        try:
+            status = svc.status(run_id)
+        except JobNotFound:
+            continue
+        if status["kind"] in kinds:
+            return status
+    return None
+
+
+# ----------------------------------------------------------------------------- components
+
+
+def job_panel(prefix: str, run_id: str | None, what: str = "Run"):
+    """Run and Cancel buttons, progress bar, status line, poll interval, the job-id store."""
+    return html.Div([
+        html.Div([
+            dbc.Button(what, id=f"{prefix}-run", color="primary", size="sm", class_name="me-2"),
+            dbc.Button("Cancel", id=f"{prefix}-cancel", color="outline-danger", size="sm",
+                       disabled=True),
+        ], className="d-flex align-items-center mb-1"),
+        html.Div(id=f"{prefix}-run-feedback", className="small text-danger mb-1"),
+        dbc.Progress(id=f"{prefix}-progress", value=0, label="", striped=True,
+                     class_name="mb-1 job-progress"),
+        html.Div(id=f"{prefix}-job-status", className="small text-muted mb-1"),
+        dcc.Interval(id=f"{prefix}-poll", interval=POLL_MS, disabled=run_id is None),
+        dcc.Store(id=f"{prefix}-job", data=run_id),
+        dcc.Store(id=f"{prefix}-done"),
+    ], id=f"{prefix}-job-panel")
+
+
+def panel_state(svc, run_id: object, done: object) -> list:
+    """The poll callback's outputs for ``run_id``: progress value, label, colour, animated,
+    status line, poll disabled, Cancel disabled, the ``done`` store (``{"id", "status",
+    "has_result"}`` once finished, so the results are built once)."""
+    from dash import no_update
+
+    from jobs.api import JobNotFound
+
+    rid = check_run_id(run_id)
+    if run_id and rid is None:
+        view = job_view(None, unknown_id=str(run_id))
+    elif rid is None:
+        view = job_view(None)
+    else:
+        try:
+            view = job_view(svc.status(rid))
+        except JobNotFound:
+            view = job_view(None, unknown_id=rid)
+    value, label = view.progress_pct, view.label
+    if view.status == "running" and value == 0.0:
+        value, label = 100.0, "running (this kind reports no progress until it ends)"
+    if view.status == "queued":
+        value, label = 100.0, "queued"
+    new_done = ({"id": rid, "status": view.status, "has_result": view.has_result}
+                if view.finished else None)
+    idle = view.status not in ("queued", "running")
+    return [value, label, view.colour, view.animated, view.message, idle, idle,
+            no_update if new_done == done else new_done]
+
+
+def register_url_sync(prefix: str) -> None:
+    """The page's query store -> the address bar (``history.replaceState``), as design_space."""
+    from dash import Input, Output, clientside_callback
+
+    clientside_callback(
+        """
+        function(query) {
+            if (query === undefined || query === null) {
+                return window.dash_clientside.no_update;
+            }
+            const url = window.location.pathname + query;
+            window.aweUrlSync = {path: window.location.pathname, query: query};
+            if (window.location.pathname + window.location.search !== url) {
+                window.history.replaceState(window.history.state, "", url);
+            }
+            return window.dash_clientside.no_update;
+        }
+        """,
+        Output(f"{prefix}-query-sink", "data"),
+        Input(f"{prefix}-query", "data"),
+    )

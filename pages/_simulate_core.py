@@ -1,0 +1,245 @@
+"""What the Simulate page shows, as plain Python: field texts in, job params or messages out;
+a finished run in, figures and tables out.
+
+Two modes: ``takeoff`` (take-off and climb-out, the ``takeoff`` job kind) and ``flight`` (the
+full cycle, the ``flight`` kind, which needs ``simulation.run.run_flight``; until that exists the
+page says so beside the Run button, from the job layer's own check).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ._forms import parse_number
+
+__all__ = [
+    "MODES", "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "FIELD_LABELS", "SimulateInputs",
+    "parse_inputs", "parse_query", "query_of", "waypoints_of", "comparison_frame",
+    "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
+    "eq20_4_inputs_text",
+]
+
+MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
+AIRCRAFT = {"heavy": "heavy aircraft (8 kg/m², Table 20.2)",
+            "light": "light aircraft (3.8 kg/m², Table 20.2)"}
+CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
+               "scheduled+go-around": "gain-scheduled with go-around"}
+#: the job kinds this page shows (a Runs link to either opens here)
+PAGE_KINDS = ("takeoff", "flight")
+DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "20",
+            "controller": "chapter"}
+#: input -> (label with symbol and unit, allowed range in words)
+FIELD_LABELS = {
+    "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
+    "seed": ("seed", "an integer from 0 to 2⁶³ − 1 (the random wind draws from it)"),
+    "duration": ("simulated time [s]", "0.05 to 600 s for a take-off, up to 3600 s for a "
+                 "full cycle"),
+}
+TEXT_FIELDS = ("wind", "seed", "duration")
+CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS}
+
+
+@dataclass
+class SimulateInputs:
+    """The page's inputs checked: ``kind`` and ``params`` for ``jobs.submit``, or messages."""
+
+    texts: dict[str, str]
+    errors: dict[str, str | None] = field(default_factory=dict)
+    kind: str = "takeoff"
+    params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return not any(self.errors.values())
+
+
+def _text(value: object) -> str:
+    return "" if value is None else str(value).strip()
+
+
+def parse_inputs(values: dict[str, object]) -> SimulateInputs:
+    """Check each input on its own (numbers, integer seed, known choices); the job layer's
+    own validation (ranges, availability of the kind) is applied by the page on top."""
+    texts = {k: _text(values.get(k, DEFAULTS[k])) for k in DEFAULTS}
+    errors: dict[str, str | None] = {k: None for k in DEFAULTS}
+    for name, choices in CHOICE_FIELDS.items():
+        if texts[name] not in choices:
+            errors[name] = (f"{name}={texts[name]!r} is not allowed: must be one of "
+                            + ", ".join(choices))
+    numbers: dict[str, float] = {}
+    for name in TEXT_FIELDS:
+        label, allowed = FIELD_LABELS[name]
+        try:
+            numbers[name] = parse_number(texts[name])
+        except ValueError as err:
+            errors[name] = f"{label.split(' [')[0]} {err}" + (
+                f": {texts[name]!r}" if texts[name] else "") + f"; allowed: {allowed}"
+    if "seed" in numbers and not (numbers["seed"].is_integer() and numbers["seed"] >= 0):
+        errors["seed"] = f"seed = {texts['seed']} is not allowed: must be {FIELD_LABELS['seed'][1]}"
+    out = SimulateInputs(texts=texts, errors=errors)
+    out.kind = texts["mode"] if errors["mode"] is None else "takeoff"
+    if out.valid:
+        out.params = {"aircraft": texts["aircraft"], "wind": numbers["wind"],
+                      "duration": numbers["duration"], "seed": int(numbers["seed"])}
+        if out.kind == "flight":
+            out.params["controller"] = texts["controller"]
+    return out
+
+
+def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
+    """Field texts from a link (defaults where it says nothing), the run id it names (or None),
+    and notes about what was ignored."""
+    texts = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
+    unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
+    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
+    return texts, query.get("run") or None, notes
+
+
+def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
+    """The link's parameters: the inputs that differ from the defaults, then the run id."""
+    out = {k: _text(texts.get(k)) for k in DEFAULTS if _text(texts.get(k)) != DEFAULTS[k]}
+    if run_id:
+        out["run"] = run_id
+    return out
+
+
+def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
+    """The field texts that reproduce a run's parameters (reopening a run)."""
+    from ._forms import format_value
+
+    texts = dict(DEFAULTS, mode=kind if kind in MODES else "takeoff")
+    for name in ("aircraft", "controller"):
+        if isinstance(params.get(name), str):
+            texts[name] = params[name]
+    for name in TEXT_FIELDS:
+        if isinstance(params.get(name), int | float):
+            texts[name] = format_value(float(params[name]))
+    return texts
+
+
+def waypoints_of(summary: dict[str, Any]) -> np.ndarray | None:
+    """The run's way points (n, 3) [m], Z down: from its settings if it reports them, else the
+    take-off's climb way points (``simulation.run.RunSettings.climb_waypoint_m``, and the second
+    1000 m further along X, as ``simulation.run.simulate`` builds them)."""
+    settings = summary.get("settings") or {}
+    for key in ("waypoints_m", "waypoints"):
+        points = settings.get(key)
+        if points:
+            try:
+                arr = np.asarray(points, dtype=float)
+            except (TypeError, ValueError):
+                continue
+            if arr.ndim == 2 and arr.shape[1] >= 3:
+                return arr[:, :3]
+    from simulation.run import RunSettings  # light: the module loads numba lazily
+
+    x, z = RunSettings.climb_waypoint_m
+    return np.array([[x, 0.0, z], [x + 1000.0, 0.0, z]])
+
+
+def _num(value: object) -> float:
+    try:
+        out = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return math.nan
+    return out
+
+
+def comparison_frame(summary: dict[str, Any], aircraft: str) -> pd.DataFrame:
+    """Analytic (Eq. 20.4 with the simulated lift-off) beside simulated, beside the chapter.
+
+    One row per quantity; columns ``quantity``, ``unit``, ``analytic``, ``simulated``,
+    ``chapter_analytic``, ``chapter_simulated`` (NaN where a source has no value)."""
+    from simulation.reference import TAKEOFF_HEAVY
+
+    eq = summary.get("eq20_4") or {}
+    chapter = TAKEOFF_HEAVY if aircraft == "heavy" else {}
+    nan = math.nan
+    rows = [
+        ("Peak ground (slide-motor) power P_g, Eq. (20.4) expanded", "kW",
+         _num(eq.get("eq20_4_ground_power_W")) / 1e3,
+         _num(summary.get("peak_slide_power_accelerating_W")) / 1e3,
+         _num(chapter.get("analytic_ground_power_W", nan)) / 1e3,
+         _num(chapter.get("peak_slide_power_W", nan)) / 1e3),
+        ("Peak ground power P_g, Eq. (20.4) factored (v* F)", "kW",
+         _num(eq.get("eq20_4_ground_power_factored_W")) / 1e3, nan, nan, nan),
+        ("P_g, Eq. (20.4) with the aircraft's mass only (m + dm)", "kW",
+         _num(eq.get("eq20_4_ground_power_aircraft_mass_only_W")) / 1e3, nan, nan, nan),
+        ("Lift-off speed v*", "m/s", nan, _num(summary.get("liftoff_speed_ms")), nan,
+         _num(chapter.get("liftoff_speed_ms", nan))),
+        ("Ground travel to lift-off L", "m", nan, _num(summary.get("liftoff_distance_m")), nan,
+         _num(chapter.get("liftoff_distance_m", nan))),
+        ("Slide travel (acceleration and braking)", "m", nan, _num(summary.get("slide_travel_m")),
+         nan, _num(chapter.get("slide_travel_m", nan))),
+        ("Peak on-board (propeller) power P_ob", "kW", nan,
+         _num(summary.get("peak_onboard_power_W")) / 1e3, nan,
+         _num(chapter.get("peak_onboard_power_W", nan)) / 1e3),
+    ]
+    return pd.DataFrame(rows, columns=["quantity", "unit", "analytic", "simulated",
+                                       "chapter_analytic", "chapter_simulated"])
+
+
+def eq20_4_inputs_text(summary: dict[str, Any]) -> str:
+    """The values Eq. (20.4) was evaluated with, in words (empty when the run has none)."""
+    eq = summary.get("eq20_4") or {}
+    parts = [("M", "eq20_4_moving_mass_kg", "kg"), ("L", "eq20_4_travel_m", "m"),
+             ("v*", "eq20_4_speed_ms", "m/s"), ("C_D", "eq20_4_drag_coefficient", ""),
+             ("c_v", "eq20_4_viscous_friction_kg_s", "kg/s")]
+    shown = [f"{sym} = {_num(eq[key]):.3g}" + (f" {unit}" if unit else "")
+             for sym, key, unit in parts if key in eq and math.isfinite(_num(eq[key]))]
+    return ("Eq. (20.4) evaluated with " + ", ".join(shown) + ".") if shown else ""
+
+
+#: summary metrics shown under the outcome: key -> (label, unit, scale)
+OUTCOME_METRICS = {
+    "liftoff_time_s": ("lift-off at", "s", 1.0),
+    "liftoff_distance_m": ("lift-off after a ground travel of", "m", 1.0),
+    "liftoff_speed_ms": ("lift-off speed", "m/s", 1.0),
+    "climb_rate_ms": ("climb rate", "m/s", 1.0),
+    "final_altitude_m": ("final height", "m", 1.0),
+    "max_tension_N": ("peak tether tension", "N", 1.0),
+    "breaking_tension_N": ("tether breaking tension", "N", 1.0),
+    "touchdown_x_m": ("touch-down X", "m", 1.0),
+    "touchdown_y_m": ("touch-down Y", "m", 1.0),
+    "landing_speed_ms": ("horizontal landing speed", "m/s", 1.0),
+}
+
+
+def outcome_rows(summary: dict[str, Any]) -> list[tuple[str, str]]:
+    """(label, value with unit) for the metrics the run reports, in a fixed order."""
+    out = []
+    for key, (label, unit, scale) in OUTCOME_METRICS.items():
+        value = _num(summary.get(key))
+        if math.isfinite(value):
+            out.append((label, f"{value * scale:.4g} {unit}"))
+    inv = summary.get("invariants") or {}
+    if "energy_balance_rel_error" in inv:
+        out.append(("energy balance (relative error; tolerance "
+                    f"{_num(inv.get('energy_balance_tolerance')):.2g})",
+                    f"{_num(inv['energy_balance_rel_error']):.2g} "
+                    + ("passed" if inv.get("passed") else "FAILED")))
+    return out
+
+
+def timeseries_csv_name(kind: str, params: dict[str, Any], run_id: str) -> str:
+    wind = params.get("wind", 0)
+    return (f"{kind}_{params.get('aircraft', 'aircraft')}_wind{wind:g}ms_seed"
+            f"{params.get('seed', 0)}_{run_id[:8]}.csv")
+
+
+#: at most this many samples per trace in the figures (the CSV keeps every sample)
+MAX_PLOT_POINTS = 4000
+
+
+def thin(ts: pd.DataFrame, max_points: int = MAX_PLOT_POINTS) -> pd.DataFrame:
+    """Every k-th row (and the last) so that a long run plots quickly."""
+    if len(ts) <= max_points:
+        return ts
+    step = math.ceil(len(ts) / max_points)
+    keep = np.r_[np.arange(0, len(ts), step), len(ts) - 1]
+    return ts.iloc[np.unique(keep)]

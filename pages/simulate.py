@@ -1,0 +1,381 @@
+"""Simulate page: one take-off (or full cycle) in the background; path, time series, Eq. (20.4)."""
+
+from __future__ import annotations
+
+import math
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import Input, Output, State, callback, dcc, html, no_update
+
+import figures
+import flight_figures
+
+from . import _jobs_ui as jui
+from ._forms import encode_query
+from ._simulate_core import (
+    AIRCRAFT,
+    CONTROLLERS,
+    DEFAULTS,
+    FIELD_LABELS,
+    MODES,
+    PAGE_KINDS,
+    comparison_frame,
+    eq20_4_inputs_text,
+    outcome_rows,
+    parse_inputs,
+    parse_query,
+    query_of,
+    texts_of_params,
+    thin,
+    timeseries_csv_name,
+    waypoints_of,
+)
+
+dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
+                   title="Simulate · AWE take-off",
+                   description="Simulate the take-off (or a full cycle) of a Table 20.2 aircraft")
+
+P = "sim"
+TEXTS = ["wind", "seed", "duration"]
+CHOICES = ["mode", "aircraft", "controller"]
+INPUTS = CHOICES + TEXTS
+GRAPH_CONFIG = {"displaylogo": False}
+
+
+def _text_row(name, value, unit):
+    label, allowed = FIELD_LABELS[name]
+    return dbc.Row([
+        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=5,
+                  class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            *([dbc.InputGroupText(unit, class_name="unit")] if unit else []),
+            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=7),
+        dbc.Tooltip(f"{label}: {allowed}.", target=f"{P}-label-{name}", placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def _choice_feedback(name):
+    return html.Div(id=f"{P}-{name}-feedback", className="small text-danger")
+
+
+def layout(**query):
+    """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
+    texts, run_id, notes = parse_query(query)
+    # reopening a run by its id alone: fill the inputs from the run's own parameters
+    fill = bool(run_id) and not (set(query) & set(DEFAULTS))
+    return dbc.Container([
+        html.H2("Simulate a take-off"),
+        html.P(
+            "The hybrid model of the chapter's Sect. 20.4 (aircraft, tether, winch M1, slide "
+            "and rails with motor M2, wind) flown by its controllers, in the background: the "
+            "page keeps only the run's id (in the link too), so it can be closed, reloaded or "
+            "shared while the simulation runs. Presets are the Table 20.2 aircraft.",
+            className="lead-sm"),
+        html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes],
+                 id=f"{P}-link-notes"),
+        dbc.Row([
+            dbc.Col([
+                dbc.Card(dbc.CardBody([
+                    dbc.Label("What to simulate", class_name="field-label mb-0"),
+                    dbc.RadioItems(id=f"{P}-mode", value=texts["mode"], class_name="small",
+                                   options=[{"label": t, "value": k} for k, t in MODES.items()]),
+                    _choice_feedback("mode"),
+                    dbc.Label("Aircraft", class_name="field-label mb-0 mt-1"),
+                    dbc.RadioItems(id=f"{P}-aircraft", value=texts["aircraft"],
+                                   class_name="small",
+                                   options=[{"label": t, "value": k}
+                                            for k, t in AIRCRAFT.items()]),
+                    _choice_feedback("aircraft"),
+                    html.Hr(className="my-2"),
+                    _text_row("wind", texts["wind"], "m/s"),
+                    _text_row("seed", texts["seed"], None),
+                    _text_row("duration", texts["duration"], "s"),
+                    dbc.Label("Controller (full cycle only)", id=f"{P}-label-controller",
+                              class_name="field-label mb-0 mt-1"),
+                    dbc.Tooltip("The landing controller of a full cycle: the chapter's, or "
+                                "gain-scheduled (with a go-around when the approach is off). "
+                                "The take-off uses the same controller in each.",
+                                target=f"{P}-label-controller"),
+                    dcc.Dropdown(id=f"{P}-controller", value=texts["controller"],
+                                 clearable=False,
+                                 options=[{"label": t, "value": k}
+                                          for k, t in CONTROLLERS.items()]),
+                    _choice_feedback("controller"),
+                    html.Hr(className="my-2"),
+                    html.Div(id=f"{P}-availability", className="small mb-1"),
+                    jui.job_panel(P, jui.check_run_id(run_id) or run_id),
+                    html.Hr(className="my-2"),
+                    dbc.Button("Download time series (CSV)", id=f"{P}-download-button",
+                               color="secondary", size="sm", disabled=True),
+                    html.Div(id=f"{P}-download-status", className="small text-muted"),
+                    dcc.Download(id=f"{P}-download"),
+                ], class_name="py-2"), class_name="mb-2"),
+                html.Div([
+                    html.Span("Link to this view: ", className="small"),
+                    html.Code(id=f"{P}-link", className="small text-break"),
+                ]),
+            ], lg=3),
+            dbc.Col([
+                html.Div(id=f"{P}-outcome"),
+                dbc.Row([
+                    dbc.Col(dcc.Graph(id=f"{P}-path", config=GRAPH_CONFIG,
+                                      figure=figures.empty_figure("no run yet", 420)), md=6),
+                    dbc.Col(dcc.Graph(id=f"{P}-tension", config=GRAPH_CONFIG,
+                                      figure=figures.empty_figure("no run yet", 420)), md=6),
+                ], class_name="g-2"),
+                html.H4("Analytic against simulated", className="mt-2"),
+                html.P([
+                    "Eq. (20.4) evaluated with the simulated lift-off (its speed v*, its ground "
+                    "travel L, everything the slide motor accelerates as M), beside the "
+                    "simulated peak power of the slide motor M2 and the chapter's numbers for "
+                    "the heavy aircraft (Sect. 20.5). The Sizing page holds the same aircraft "
+                    "with the chapter's design inputs: ",
+                    dcc.Link("heavy", href="/sizing?preset=table202-heavy"), ", ",
+                    dcc.Link("light", href="/sizing?preset=table202-light"), "."],
+                    className="small"),
+                html.Div(id=f"{P}-comparison"),
+                dcc.Graph(id=f"{P}-takeoff", config=GRAPH_CONFIG,
+                          figure=figures.empty_figure("no run yet", 300)),
+            ], lg=9),
+        ]),
+        dcc.Store(id=f"{P}-fill", data=fill),
+        dcc.Store(id=f"{P}-query"),
+        dcc.Store(id=f"{P}-query-sink"),
+    ], fluid=True, class_name="py-3")
+
+
+def check_view(values: dict[str, object], run_id: object) -> list:
+    """The validation callback's body: invalid flags and messages, availability, link."""
+    inputs = parse_inputs(values)
+    errors = dict(inputs.errors)
+    note, ready = "", inputs.valid
+    if inputs.valid:
+        bad_field, message = jui.kind_problem(inputs.kind, inputs.params)
+        if bad_field in errors:
+            errors[bad_field] = message
+            ready = False
+        elif bad_field is not None:
+            what = MODES.get(inputs.kind, inputs.kind)
+            note = dbc.Alert([html.Strong(f"Not available yet: {what}. "),
+                              f"The job layer says: {message}. ",
+                              "The take-off and climb-out runs now."
+                              if inputs.kind != "takeoff" else ""],
+                             color="warning", class_name="py-2 small mb-1",
+                             id=f"{P}-unavailable")
+            ready = False
+    query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
+    return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
+            *[errors[k] or "" for k in CHOICES], note, not ready, query, f"/simulate{query}"]
+
+
+@callback(
+    [Output(f"{P}-{k}", "invalid") for k in TEXTS],
+    [Output(f"{P}-{k}-feedback", "children") for k in TEXTS],
+    [Output(f"{P}-{k}-feedback", "children") for k in CHOICES],
+    Output(f"{P}-availability", "children"),
+    Output(f"{P}-run", "disabled"),
+    Output(f"{P}-query", "data"),
+    Output(f"{P}-link", "children"),
+    [Input(f"{P}-{k}", "value") for k in INPUTS],
+    Input(f"{P}-job", "data"),
+)
+def check(*args):
+    return check_view(dict(zip(INPUTS, args[:-1], strict=True)), args[-1])
+
+
+def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
+    """Submit on Run; on page load, the run of the link or the newest of this tab's runs.
+
+    Returns the job id, the app-level id list, the message beside Run, and the inputs' values
+    (filled from the run's parameters when it is reopened without them)."""
+    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError
+
+    keep = [no_update] * len(INPUTS)
+    if n_clicks:  # Run
+        inputs = parse_inputs(values)
+        if not inputs.valid:
+            return [no_update, no_update, "Fix the marked inputs first.", *keep]
+        try:
+            run_id = svc.submit(inputs.kind, inputs.params)
+        except JobParamsError as err:
+            return [no_update, no_update, str(err), *keep]
+        except BackendUnavailable as err:
+            return [no_update, no_update, f"The job could not be started: {err}", *keep]
+        return [run_id, jui.remember(ids, run_id), "", *keep]
+    status = None
+    if current:
+        rid = jui.check_run_id(current)
+        if rid is None:
+            return [no_update, no_update, "", *keep]  # the poll reports the bad id
+        try:
+            status = svc.status(rid)
+        except JobNotFound:
+            return [no_update, no_update, "", *keep]
+        if status["kind"] not in PAGE_KINDS:
+            return [None, no_update, f"Run {rid} is a {status['kind']!r} run, not a "
+                    "simulation; open it from the Runs page.", *keep]
+        out_id = no_update
+    else:
+        status = jui.latest_job(svc, ids, PAGE_KINDS)
+        if status is None:
+            return [no_update, no_update, "", *keep]
+        out_id, fill = status["id"], True
+    if fill:
+        texts = texts_of_params(status["kind"], status.get("params") or {})
+        keep = [texts[k] for k in INPUTS]
+    return [out_id, no_update, "", *keep]
+
+
+@callback(
+    Output(f"{P}-job", "data"),
+    Output(jui.JOB_STORE, "data"),
+    Output(f"{P}-run-feedback", "children"),
+    [Output(f"{P}-{k}", "value") for k in INPUTS],
+    Input(f"{P}-run", "n_clicks"),
+    [State(f"{P}-{k}", "value") for k in INPUTS],
+    State(jui.JOB_STORE, "data"),
+    State(f"{P}-job", "data"),
+    State(f"{P}-fill", "data"),
+)
+def choose(n_clicks, *args):
+    values = dict(zip(INPUTS, args[:len(INPUTS)], strict=True))
+    ids, current, fill = args[len(INPUTS):]
+    return choose_job(jui.service(), n_clicks, values, ids, current, fill)
+
+
+@callback(
+    Output(f"{P}-progress", "value"),
+    Output(f"{P}-progress", "label"),
+    Output(f"{P}-progress", "color"),
+    Output(f"{P}-progress", "animated"),
+    Output(f"{P}-job-status", "children"),
+    Output(f"{P}-poll", "disabled"),
+    Output(f"{P}-cancel", "disabled"),
+    Output(f"{P}-done", "data"),
+    Input(f"{P}-job", "data"),
+    Input(f"{P}-poll", "n_intervals"),
+    State(f"{P}-done", "data"),
+)
+def poll(run_id, _n, done):
+    return jui.panel_state(jui.service(), run_id, done)
+
+
+@callback(
+    Output(f"{P}-cancel", "children"),
+    Input(f"{P}-cancel", "n_clicks"),
+    State(f"{P}-job", "data"),
+    prevent_initial_call=True,
+)
+def cancel(_n, run_id):
+    rid = jui.check_run_id(run_id)
+    if rid:
+        jui.service().cancel(rid)
+    return "Cancel"
+
+
+def _cell(value: float) -> str:
+    return "–" if not math.isfinite(value) else f"{value:.3g}"
+
+
+def comparison_table(summary: dict, aircraft: str):
+    frame = comparison_frame(summary, aircraft)
+    head = html.Thead(html.Tr([html.Th("quantity"), html.Th("unit"),
+                               html.Th("analytic (Eq. 20.4, simulated lift-off)"),
+                               html.Th("simulated"), html.Th("chapter: analytic"),
+                               html.Th("chapter: simulated")]))
+    body = html.Tbody([html.Tr([html.Td(r.quantity), html.Td(r.unit),
+                                *[html.Td(_cell(v), className="num") for v in
+                                  (r.analytic, r.simulated, r.chapter_analytic,
+                                   r.chapter_simulated)]])
+                       for r in frame.itertuples()])
+    return html.Div([
+        dbc.Table([head, body], size="sm", striped=True, bordered=False, hover=True,
+                  class_name="small mb-1", id=f"{P}-comparison-table"),
+        html.P(eq20_4_inputs_text(summary), className="small text-muted"),
+    ])
+
+
+def results_view(svc, done: dict | None) -> list:
+    """The results callback's body: outcome, path, tension, comparison, take-off figure,
+    download button disabled."""
+    empty = [figures.empty_figure("no run yet", 420), figures.empty_figure("no run yet", 420),
+             "", figures.empty_figure("no run yet", 300), True]
+    if not done:
+        return ["", *empty]
+    if not done.get("has_result"):
+        return [dbc.Alert(f"Run {done['id']} {done['status']} without a result to show.",
+                          color="secondary", class_name="py-2 small"), *empty]
+    res = svc.result(done["id"], tables=["timeseries"])
+    ts = res.tables["timeseries"]
+    if "t_s" in ts:
+        ts = ts.set_index("t_s")
+    shown = thin(ts)
+    summary, params = res.summary, res.params
+    outcome = summary.get("outcome", "?")
+    rows = outcome_rows(summary)
+    colour = "success" if outcome in ("ok", "landed") else "warning"
+    header = dbc.Alert([
+        html.Strong(f"Outcome: {outcome}"),
+        f" · {params.get('aircraft')} aircraft, wind {params.get('wind', 0):g} m/s, "
+        f"seed {params.get('seed')}, {params.get('duration', 0):g} s simulated"
+        + (" (cancelled: partial)" if res.partial else ""),
+    ], color=colour, class_name="py-2 mb-1", id=f"{P}-outcome-alert")
+    metrics = html.Ul([html.Li([f"{label}: ", html.Span(value, className="num")])
+                       for label, value in rows], className="small columns-3 mb-2",
+                      id=f"{P}-metrics")
+    liftoff = summary.get("liftoff_time_s")
+    until = None
+    if res.kind == "flight" and isinstance(liftoff, int | float):
+        until = float(liftoff) + 15.0
+    return [
+        html.Div([header, metrics]),
+        flight_figures.flight_path_figure(shown, waypoints_of(summary),
+                                          title="Flight path, way points and the rails"),
+        flight_figures.tension_figure(shown),
+        comparison_table(summary, str(params.get("aircraft"))),
+        flight_figures.takeoff_figure(shown, until_s=until,
+                                      title="Take-off: positions, torques and thrust, powers"),
+        False,
+    ]
+
+
+@callback(
+    Output(f"{P}-outcome", "children"),
+    Output(f"{P}-path", "figure"),
+    Output(f"{P}-tension", "figure"),
+    Output(f"{P}-comparison", "children"),
+    Output(f"{P}-takeoff", "figure"),
+    Output(f"{P}-download-button", "disabled"),
+    Input(f"{P}-done", "data"),
+)
+def results(done):
+    return results_view(jui.service(), done)
+
+
+def download_payload(svc, done: dict | None):
+    if not done or not done.get("has_result"):
+        return None, "No finished run to download."
+    res = svc.result(done["id"], tables=["timeseries"])
+    frame = res.tables["timeseries"]
+    name = timeseries_csv_name(res.kind, res.params, res.id)
+    return (dcc.send_data_frame(frame.to_csv, name, index=False),
+            f"{name}: {len(frame):,} rows, {len(frame.columns)} columns.")
+
+
+@callback(
+    Output(f"{P}-download", "data"),
+    Output(f"{P}-download-status", "children"),
+    Input(f"{P}-download-button", "n_clicks"),
+    State(f"{P}-done", "data"),
+    prevent_initial_call=True,
+)
+def download(_n, done):
+    data, status = download_payload(jui.service(), done)
+    return (data if data is not None else no_update), status
+
+
+jui.register_url_sync(P)
