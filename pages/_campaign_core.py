@@ -1,0 +1,246 @@
+"""What the Landing campaign page shows, as plain Python: inputs in, job params or messages out;
+a finished campaign's flights in, the Table 20.3 comparison and the touch-down figure out.
+
+The page submits the ``campaign`` job kind (needs ``simulation.run.flight_row``; until it exists
+the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the
+job layer's test-only fake campaign instead, when that kind is registered
+(``AWE_JOBS_SELFTEST=1``): it exercises progress and cancel with flights of ``sleep_ms`` each.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import dash_bootstrap_components as dbc
+import pandas as pd
+from dash import html
+
+from ._forms import format_value, parse_number
+
+__all__ = [
+    "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "KINDS", "PAGE_KINDS", "CampaignInputs",
+    "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
+    "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
+]
+
+AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)"}
+CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
+               "scheduled+go-around": "gain-scheduled with go-around"}
+KINDS = ("campaign", "selftest_campaign")
+PAGE_KINDS = KINDS
+DEFAULTS = {"aircraft": "heavy,light", "winds": "0,2,4,6", "flights": "10", "seed": "1",
+            "controller": "chapter", "kind": "campaign", "sleep_ms": "5"}
+MAX_FLIGHTS = 2000
+#: the columns simulation.campaign.summarise needs, filled with NaN when a kind lacks them
+FLIGHT_COLUMNS = ("aircraft", "wind_ms", "outcome", "touchdown_x_m", "touchdown_y_m",
+                  "landing_speed_ms")
+
+
+@dataclass
+class CampaignInputs:
+    texts: dict[str, Any]
+    errors: dict[str, str | None] = field(default_factory=dict)
+    kind: str = "campaign"
+    params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return not any(self.errors.values())
+
+
+def _text(value: object) -> str:
+    return "" if value is None else str(value).strip()
+
+
+def _aircraft_list(value: object) -> list[str]:
+    if isinstance(value, list | tuple):
+        return [str(v) for v in value]
+    return [v.strip() for v in _text(value).split(",") if v.strip()]
+
+
+def parse_inputs(values: dict[str, object]) -> CampaignInputs:
+    """Check each input: aircraft (one or both), winds (a comma list in m/s), flights per wind
+    (an integer), seed, controller; the job layer's own checks are applied on top."""
+    texts = {k: values.get(k, DEFAULTS[k]) for k in DEFAULTS}
+    aircraft = _aircraft_list(texts["aircraft"])
+    texts["aircraft"] = aircraft
+    for k in DEFAULTS:
+        if k != "aircraft":
+            texts[k] = _text(texts[k])
+    errors: dict[str, str | None] = {k: None for k in DEFAULTS}
+    if not aircraft:
+        errors["aircraft"] = "choose at least one aircraft"
+    elif any(a not in AIRCRAFT for a in aircraft):
+        errors["aircraft"] = ("aircraft=" + ",".join(aircraft) + " is not allowed: heavy, "
+                              "light or both")
+    winds: list[float] = []
+    for part in texts["winds"].split(","):
+        try:
+            w = parse_number(part)
+        except ValueError as err:
+            errors["winds"] = (f"v_w {err}" + (f": {part.strip()!r}" if part.strip() else "")
+                               + "; give wind speeds in m/s separated by commas, e.g. 0,2,4,6")
+            break
+        if not (math.isfinite(w) and 0.0 <= w <= 20.0):
+            errors["winds"] = f"v_w = {part.strip()} m/s is not allowed: must be within [0, 20]"
+            break
+        winds.append(w)
+    counts = {}
+    for name, label, lo in (("flights", "flights per wind", 1), ("seed", "seed", 0),
+                            ("sleep_ms", "sleep per fake flight", 0)):
+        try:
+            x = parse_number(texts[name])
+        except ValueError as err:
+            errors[name] = f"{label} {err}" + (f": {texts[name]!r}" if texts[name] else "")
+            continue
+        if not (x.is_integer() and x >= lo):
+            errors[name] = f"{label} = {texts[name]} is not allowed: must be an integer ≥ {lo}"
+            continue
+        counts[name] = int(x)
+    if "flights" in counts and winds and aircraft and errors["aircraft"] is None:
+        total = counts["flights"] * len(winds) * len(aircraft)
+        if total > MAX_FLIGHTS:
+            errors["flights"] = (f"{counts['flights']} flights × {len(winds)} winds × "
+                                 f"{len(aircraft)} aircraft is {total:,} flights: at most "
+                                 f"{MAX_FLIGHTS:,} per campaign")
+    if texts["controller"] not in CONTROLLERS:
+        errors["controller"] = (f"controller={texts['controller']!r} is not allowed: must be one "
+                                "of " + ", ".join(CONTROLLERS))
+    if texts["kind"] not in KINDS:
+        errors["kind"] = f"kind={texts['kind']!r} is not allowed: must be one of " + ", ".join(
+            KINDS)
+    out = CampaignInputs(texts=texts, errors=errors,
+                         kind=texts["kind"] if texts["kind"] in KINDS else "campaign")
+    if out.valid:
+        if out.kind == "campaign":
+            out.params = {"aircraft": aircraft, "wind": winds, "flights": counts["flights"],
+                          "seed": counts["seed"], "controller": texts["controller"]}
+        else:  # the fake campaign has no aircraft or controller; one flight a chunk
+            out.params = {"wind": winds, "flights": counts["flights"] * len(aircraft),
+                          "seed": counts["seed"], "sleep_ms": counts["sleep_ms"],
+                          "chunk_flights": 1}
+    return out
+
+
+def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list[str]]:
+    texts: dict[str, Any] = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
+    texts["aircraft"] = _aircraft_list(texts["aircraft"])
+    unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
+    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
+    return texts, query.get("run") or None, notes
+
+
+def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
+    out = {}
+    for k, default in DEFAULTS.items():
+        value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else _text(texts.get(k))
+        if value != default:
+            out[k] = value
+    if run_id:
+        out["run"] = run_id
+    return out
+
+
+def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
+    """The inputs that reproduce a campaign's parameters (reopening it)."""
+    texts: dict[str, Any] = dict(DEFAULTS, kind=kind if kind in KINDS else "campaign")
+    texts["aircraft"] = _aircraft_list(DEFAULTS["aircraft"])
+    wind = params.get("wind")
+    winds = wind if isinstance(wind, list) else [wind] if wind is not None else []
+    if winds:
+        texts["winds"] = ",".join(format_value(float(w)) for w in winds)
+    if kind == "campaign":
+        if params.get("aircraft"):
+            texts["aircraft"] = _aircraft_list(params["aircraft"])
+        if isinstance(params.get("controller"), str):
+            texts["controller"] = params["controller"]
+        n = params.get("flights")
+    else:
+        n = params.get("flights")
+        if isinstance(n, int) and n % len(texts["aircraft"]) == 0:
+            n //= len(texts["aircraft"])
+        if isinstance(params.get("sleep_ms"), int | float):
+            texts["sleep_ms"] = format_value(float(params["sleep_ms"]))
+    if isinstance(n, int):
+        texts["flights"] = str(n)
+    if isinstance(params.get("seed"), int):
+        texts["seed"] = str(params["seed"])
+    return texts
+
+
+def flights_frame(flights: pd.DataFrame) -> pd.DataFrame:
+    """The flights table with every column the summary and the figure need (a fake campaign
+    has no aircraft: it is called 'selftest')."""
+    out = flights.copy()
+    for col in FLIGHT_COLUMNS:
+        if col not in out:
+            out[col] = "selftest" if col == "aircraft" else math.nan
+    return out
+
+
+def summary_frame(flights: pd.DataFrame) -> pd.DataFrame:
+    """Table 20.3 layout of the flights (``simulation.campaign.summarise``)."""
+    from simulation.campaign import summarise
+
+    return summarise(flights_frame(flights))
+
+
+#: compared columns: ours -> (label, unit)
+COMPARED = {
+    "mean_x_m": ("X mean", "m"), "std_x_m": ("X std", "m"),
+    "mean_y_m": ("Y mean", "m"), "std_y_m": ("Y std", "m"),
+    "mean_speed_ms": ("V mean", "m/s"), "std_speed_ms": ("V std", "m/s"),
+    "failure_pct": ("failures", "%"),
+}
+
+
+def comparison_frame(ours: pd.DataFrame) -> pd.DataFrame:
+    """Our Table 20.3 rows with the chapter's beside them (``<col>`` and ``<col>_chapter``),
+    rows of the chapter we did not fly left out; ``landed_pct`` and ``off_rails_pct`` ours."""
+    from simulation.reference import table_20_3
+
+    chapter = table_20_3().rename(columns={c: f"{c}_chapter" for c in COMPARED})
+    merged = ours.merge(chapter, on=["aircraft", "wind_ms"], how="left")
+    cols = ["aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct"]
+    for c in COMPARED:
+        cols += [c, f"{c}_chapter"]
+    return merged[cols]
+
+
+def csv_name(kind: str, run_id: str) -> str:
+    return f"{kind}_flights_{run_id[:8]}.csv"
+
+
+# ----------------------------------------------------------------------------- components
+
+
+def _fmt(value: object, digits: int = 3) -> str:
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return str(value)
+    return "–" if not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def table_203(summary, table_id: str):
+    """Our Table 20.3 beside the chapter's, as an HTML table."""
+    frame = comparison_frame(summary)
+    head = html.Thead([
+        html.Tr([html.Th("aircraft", rowSpan=2), html.Th("v_w [m/s]", rowSpan=2),
+                 html.Th("flights", rowSpan=2), html.Th("landed [%]", rowSpan=2),
+                 html.Th("off rails [%]", rowSpan=2),
+                 *[html.Th(f"{label} [{unit}]", colSpan=2, className="text-center")
+                   for label, unit in COMPARED.values()]]),
+        html.Tr([html.Th(t, className="small") for _ in COMPARED for t in ("ours", "ch.")]),
+    ])
+    body = html.Tbody([html.Tr([
+        html.Td(r["aircraft"]), html.Td(_fmt(r["wind_ms"])), html.Td(int(r["flights"])),
+        html.Td(_fmt(r["landed_pct"])), html.Td(_fmt(r["off_rails_pct"])),
+        *[cell for c in COMPARED for cell in (
+            html.Td(_fmt(r[c]), className="num"),
+            html.Td(_fmt(r[f"{c}_chapter"]), className="num text-muted"))],
+    ]) for _, r in frame.iterrows()])
+    return dbc.Table([head, body], size="sm", bordered=True, hover=True,
+                     class_name="small table-203", id=table_id)

@@ -1,0 +1,332 @@
+"""Landing campaign page: Monte Carlo landings in the background; Table 20.3; Fig. 20.11; CSV."""
+
+from __future__ import annotations
+
+import dash
+import dash_bootstrap_components as dbc
+from dash import Input, Output, State, callback, dcc, html, no_update
+
+import figures
+import flight_figures
+
+from . import _jobs_ui as jui
+from ._campaign_core import (
+    AIRCRAFT,
+    CONTROLLERS,
+    DEFAULTS,
+    PAGE_KINDS,
+    csv_name,
+    flights_frame,
+    parse_inputs,
+    parse_query,
+    query_of,
+    summary_frame,
+    table_203,
+    texts_of_params,
+)
+from ._forms import encode_query
+
+dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
+                   title="Landing campaign · AWE take-off",
+                   description="Monte Carlo landing campaigns against the chapter's Table 20.3")
+
+P = "cmp"
+TEXTS = ["winds", "flights", "seed"]
+INPUTS = ["aircraft", "winds", "flights", "seed", "controller"]
+HIDDEN = ["kind", "sleep_ms"]  # from the link only (the test-only fake campaign)
+GRAPH_CONFIG = {"displaylogo": False}
+LABELS = {
+    "winds": ("wind speeds v_w [m/s]", "m/s", "Nominal winds along the rails, comma-separated "
+              "(Table 20.3: 0, 2, 4, 6 m/s); each gets its flights."),
+    "flights": ("flights per wind", None, "Flights per aircraft and wind, each with its own "
+                "random wind (seeds derived from the master seed); the chapter flew 50. At "
+                "most 2,000 flights per campaign."),
+    "seed": ("master seed", None, "Every flight's seed is derived from this one, so a "
+             "campaign re-run with the same inputs flies the same winds."),
+}
+
+
+def _text_row(name, value):
+    label, unit, tip = LABELS[name]
+    return dbc.Row([
+        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=5,
+                  class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            *([dbc.InputGroupText(unit, class_name="unit")] if unit else []),
+            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=7),
+        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def layout(**query):
+    """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
+    texts, run_id, notes = parse_query(query)
+    fill = bool(run_id) and not (set(query) & set(DEFAULTS))
+    test_note = ([dbc.Alert(f"Test mode: this link runs the job layer's fake campaign "
+                            f"(kind={texts['kind']}, {texts['sleep_ms']} ms a flight), not "
+                            "the simulation.", color="info", class_name="py-2 small")]
+                 if texts["kind"] != "campaign" else [])
+    return dbc.Container([
+        html.H2("Landing campaign"),
+        html.P(
+            "Many full cycles (take-off, low-tension pattern, landing on the rails) per aircraft "
+            "and wind, each in its own random wind, flown in the background; summarised as the "
+            "chapter's Table 20.3 (touch-down point X, Y and horizontal landing speed V) beside "
+            "the printed values, and drawn on the rails' rectangle as in Fig. 20.11.",
+            className="lead-sm"),
+        html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes]
+                 + test_note, id=f"{P}-link-notes"),
+        dbc.Row([
+            dbc.Col([
+                dbc.Card(dbc.CardBody([
+                    dbc.Label("Aircraft (Table 20.2)", class_name="field-label mb-0"),
+                    dbc.Checklist(id=f"{P}-aircraft", value=texts["aircraft"], inline=True,
+                                  class_name="small",
+                                  options=[{"label": t, "value": k}
+                                           for k, t in AIRCRAFT.items()]),
+                    html.Div(id=f"{P}-aircraft-feedback", className="small text-danger"),
+                    html.Hr(className="my-2"),
+                    *[_text_row(n, texts[n]) for n in TEXTS],
+                    dbc.Label("Landing controller", id=f"{P}-label-controller",
+                              class_name="field-label mb-0 mt-1"),
+                    dbc.Tooltip("The chapter's controller, or gain-scheduled (with a go-around "
+                                "when the approach is off).", target=f"{P}-label-controller"),
+                    dcc.Dropdown(id=f"{P}-controller", value=texts["controller"],
+                                 clearable=False,
+                                 options=[{"label": t, "value": k}
+                                          for k, t in CONTROLLERS.items()]),
+                    html.Div(id=f"{P}-controller-feedback", className="small text-danger"),
+                    html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
+                    html.Div(id=f"{P}-sleep_ms-feedback", className="small text-danger"),
+                    html.Hr(className="my-2"),
+                    html.Div(id=f"{P}-availability", className="small mb-1"),
+                    jui.job_panel(P, jui.check_run_id(run_id) or run_id),
+                    html.Hr(className="my-2"),
+                    dbc.Button("Download all flights (CSV)", id=f"{P}-download-button",
+                               color="secondary", size="sm", disabled=True),
+                    html.Div(id=f"{P}-download-status", className="small text-muted"),
+                    dcc.Download(id=f"{P}-download"),
+                ], class_name="py-2"), class_name="mb-2"),
+                html.Div([
+                    html.Span("Link to this view: ", className="small"),
+                    html.Code(id=f"{P}-link", className="small text-break"),
+                ]),
+            ], lg=3),
+            dbc.Col([
+                html.Div(id=f"{P}-outcome"),
+                html.H4("Table 20.3: ours beside the chapter's"),
+                html.P("Mean and standard deviation over the flights that touched down (on or "
+                       "off the rails); the chapter's value after each of ours ('ch.'). Its "
+                       "failures are stalls; ours count stall, crash, tether break and "
+                       "timeout.", className="small"),
+                html.Div(id=f"{P}-table", children=html.P("No campaign yet.",
+                                                          className="small text-muted")),
+                dcc.Graph(id=f"{P}-touchdown", config=GRAPH_CONFIG,
+                          figure=figures.empty_figure("no campaign yet", 360)),
+            ], lg=9),
+        ]),
+        dcc.Store(id=f"{P}-kind", data=texts["kind"]),
+        dcc.Store(id=f"{P}-sleep_ms", data=texts["sleep_ms"]),
+        dcc.Store(id=f"{P}-fill", data=fill),
+        dcc.Store(id=f"{P}-query"),
+        dcc.Store(id=f"{P}-query-sink"),
+    ], fluid=True, class_name="py-3")
+
+
+ALL = INPUTS + HIDDEN
+
+
+def check_view(values: dict[str, object], run_id: object) -> list:
+    """The validation callback's body: invalid flags, messages, availability, link."""
+    inputs = parse_inputs(values)
+    errors = dict(inputs.errors)
+    note, ready = "", inputs.valid
+    if inputs.valid:
+        bad_field, message = jui.kind_problem(inputs.kind, inputs.params)
+        bad_field = {"wind": "winds"}.get(bad_field, bad_field)
+        if bad_field in errors and bad_field != "kind":
+            errors[bad_field] = message
+            ready = False
+        elif bad_field is not None:
+            note = dbc.Alert([html.Strong("Landing campaigns are not available yet. "),
+                              f"The job layer says: {message}. The full-cycle simulation "
+                              "(simulation.run.flight_row) is being built; once it is merged "
+                              "this button runs the campaign."],
+                             color="warning", class_name="py-2 small mb-1",
+                             id=f"{P}-unavailable")
+            ready = False
+    query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
+    return [*[errors[k] is not None for k in TEXTS],
+            *[errors[k] or "" for k in TEXTS + ["aircraft", "controller", "kind", "sleep_ms"]],
+            note, not ready, query, f"/campaign{query}"]
+
+
+@callback(
+    [Output(f"{P}-{k}", "invalid") for k in TEXTS],
+    [Output(f"{P}-{k}-feedback", "children")
+     for k in TEXTS + ["aircraft", "controller", "kind", "sleep_ms"]],
+    Output(f"{P}-availability", "children"),
+    Output(f"{P}-run", "disabled"),
+    Output(f"{P}-query", "data"),
+    Output(f"{P}-link", "children"),
+    [Input(f"{P}-{k}", "value") for k in INPUTS],
+    [Input(f"{P}-{k}", "data") for k in HIDDEN],
+    Input(f"{P}-job", "data"),
+)
+def check(*args):
+    return check_view(dict(zip(ALL, args[:-1], strict=True)), args[-1])
+
+
+def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
+    """As the Simulate page's: submit on Run; on load, the link's run or this tab's newest."""
+    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError
+
+    keep = [no_update] * len(INPUTS)
+    if n_clicks:
+        inputs = parse_inputs(values)
+        if not inputs.valid:
+            return [no_update, no_update, "Fix the marked inputs first.", *keep]
+        try:
+            run_id = svc.submit(inputs.kind, inputs.params)
+        except JobParamsError as err:
+            return [no_update, no_update, str(err), *keep]
+        except BackendUnavailable as err:
+            return [no_update, no_update, f"The job could not be started: {err}", *keep]
+        return [run_id, jui.remember(ids, run_id), "", *keep]
+    if current:
+        rid = jui.check_run_id(current)
+        if rid is None:
+            return [no_update, no_update, "", *keep]
+        try:
+            status = svc.status(rid)
+        except JobNotFound:
+            return [no_update, no_update, "", *keep]
+        if status["kind"] not in PAGE_KINDS:
+            return [None, no_update, f"Run {rid} is a {status['kind']!r} run, not a "
+                    "campaign; open it from the Runs page.", *keep]
+        out_id = no_update
+    else:
+        status = jui.latest_job(svc, ids, PAGE_KINDS)
+        if status is None:
+            return [no_update, no_update, "", *keep]
+        out_id, fill = status["id"], True
+    if fill:
+        texts = texts_of_params(status["kind"], status.get("params") or {})
+        keep = [texts[k] for k in INPUTS]
+    return [out_id, no_update, "", *keep]
+
+
+@callback(
+    Output(f"{P}-job", "data"),
+    Output(jui.JOB_STORE, "data"),
+    Output(f"{P}-run-feedback", "children"),
+    [Output(f"{P}-{k}", "value") for k in INPUTS],
+    Input(f"{P}-run", "n_clicks"),
+    [State(f"{P}-{k}", "value") for k in INPUTS],
+    [State(f"{P}-{k}", "data") for k in HIDDEN],
+    State(jui.JOB_STORE, "data"),
+    State(f"{P}-job", "data"),
+    State(f"{P}-fill", "data"),
+)
+def choose(n_clicks, *args):
+    values = dict(zip(ALL, args[:len(ALL)], strict=True))
+    ids, current, fill = args[len(ALL):]
+    return choose_job(jui.service(), n_clicks, values, ids, current, fill)
+
+
+@callback(
+    Output(f"{P}-progress", "value"),
+    Output(f"{P}-progress", "label"),
+    Output(f"{P}-progress", "color"),
+    Output(f"{P}-progress", "animated"),
+    Output(f"{P}-job-status", "children"),
+    Output(f"{P}-poll", "disabled"),
+    Output(f"{P}-cancel", "disabled"),
+    Output(f"{P}-done", "data"),
+    Input(f"{P}-job", "data"),
+    Input(f"{P}-poll", "n_intervals"),
+    State(f"{P}-done", "data"),
+)
+def poll(run_id, _n, done):
+    return jui.panel_state(jui.service(), run_id, done)
+
+
+@callback(
+    Output(f"{P}-cancel", "children"),
+    Input(f"{P}-cancel", "n_clicks"),
+    State(f"{P}-job", "data"),
+    prevent_initial_call=True,
+)
+def cancel(_n, run_id):
+    rid = jui.check_run_id(run_id)
+    if rid:
+        jui.service().cancel(rid)
+    return "Cancel"
+
+
+def results_view(svc, done: dict | None) -> list:
+    """The results callback's body: outcome, Table 20.3 comparison, touch-down figure,
+    download button disabled."""
+    empty = [html.P("No campaign yet.", className="small text-muted"),
+             figures.empty_figure("no campaign yet", 360), True]
+    if not done:
+        return ["", *empty]
+    if not done.get("has_result"):
+        return [dbc.Alert(f"Run {done['id']} {done['status']} without flights to show.",
+                          color="secondary", class_name="py-2 small"), *empty]
+    res = svc.result(done["id"], tables=["flights"])
+    flights = flights_frame(res.tables["flights"])
+    summary = summary_frame(flights)
+    counts = flights["outcome"].value_counts().to_dict() if len(flights) else {}
+    words = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in counts.items())
+    planned = res.summary.get("flights_planned", len(flights))
+    header = dbc.Alert([
+        html.Strong(f"{len(flights)} of {planned} flights"
+                    + (" (cancelled: the flights finished before the cancel)" if res.partial
+                       else "")),
+        f": {words}." if words else ".",
+    ], color="warning" if res.partial else "success", class_name="py-2 mb-1",
+        id=f"{P}-outcome-alert")
+    fig = (flight_figures.touchdown_figure(flights, title="Fig. 20.11: touch-down points on "
+                                           "the rails (○ on the rails, × off)")
+           if len(flights) else figures.empty_figure("no flights finished", 360))
+    return [header, table_203(summary, f"{P}-table-203"), fig, False]
+
+
+@callback(
+    Output(f"{P}-outcome", "children"),
+    Output(f"{P}-table", "children"),
+    Output(f"{P}-touchdown", "figure"),
+    Output(f"{P}-download-button", "disabled"),
+    Input(f"{P}-done", "data"),
+)
+def results(done):
+    return results_view(jui.service(), done)
+
+
+def download_payload(svc, done: dict | None):
+    if not done or not done.get("has_result"):
+        return None, "No finished campaign to download."
+    res = svc.result(done["id"], tables=["flights"])
+    frame = res.tables["flights"]
+    name = csv_name(res.kind, res.id)
+    return (dcc.send_data_frame(frame.to_csv, name, index=False),
+            f"{name}: {len(frame):,} flights, {len(frame.columns)} columns.")
+
+
+@callback(
+    Output(f"{P}-download", "data"),
+    Output(f"{P}-download-status", "children"),
+    Input(f"{P}-download-button", "n_clicks"),
+    State(f"{P}-done", "data"),
+    prevent_initial_call=True,
+)
+def download(_n, done):
+    data, status = download_payload(jui.service(), done)
+    return (data if data is not None else no_update), status
+
+
+jui.register_url_sync(P)
