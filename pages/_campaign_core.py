@@ -158,9 +158,8 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
             texts["controller"] = params["controller"]
         n = params.get("flights")
     else:
+        texts["aircraft"] = ["heavy"]  # one stand-in aircraft: flights per wind as submitted
         n = params.get("flights")
-        if isinstance(n, int) and n % len(texts["aircraft"]) == 0:
-            n //= len(texts["aircraft"])
         if isinstance(params.get("sleep_ms"), int | float):
             texts["sleep_ms"] = format_value(float(params["sleep_ms"]))
     if isinstance(n, int):

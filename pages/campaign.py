@@ -64,7 +64,8 @@ def _text_row(name, value):
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
-    fill = bool(run_id) and not (set(query) & set(DEFAULTS))
+    # reopening a run by its id (and kind) alone: fill the inputs from the run's parameters
+    fill = bool(run_id) and not (set(query) & (set(DEFAULTS) - {"kind"}))
     test_note = ([dbc.Alert(f"Test mode: this link runs the job layer's fake campaign "
                             f"(kind={texts['kind']}, {texts['sleep_ms']} ms a flight), not "
                             "the simulation.", color="info", class_name="py-2 small")]

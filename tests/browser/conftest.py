@@ -53,12 +53,34 @@ def _require_browser():
     pytest.skip(reason)
 
 
+@pytest.fixture(scope="session")
+def job_service(tmp_path_factory):
+    """The job service of the browser tests: the embedded backend (two worker processes, as
+    the app runs it) over a SQLite run store in a temporary directory; the test-only
+    ``selftest_campaign`` kind registered. Two tiny take-offs warm the workers up (numba's
+    compiled step loads from its cache, or is compiled, once per process)."""
+    from jobs import JobService, kinds, set_default_service
+    from jobs.backends import EmbeddedBackend
+    from jobs.store import Store
+
+    kinds.register_selftest_kinds()
+    store = Store(f"sqlite:///{tmp_path_factory.mktemp('browser-jobs')}/runs.sqlite")
+    service = JobService(store, EmbeddedBackend(store, workers=2))
+    set_default_service(service)
+    for seed in (1, 2):
+        service.submit("takeoff", {"aircraft": "heavy", "duration": 0.1, "seed": seed})
+    yield service
+    set_default_service(None)
+    service.close()
+
+
 @pytest.fixture
-def app_duo(dash_duo):
-    """``dash_duo`` serving a fresh app; downloads go to ``dash_duo.download_path``."""
+def app_duo(dash_duo, job_service):
+    """``dash_duo`` serving a fresh app with the session's job service; downloads go to
+    ``dash_duo.download_path``."""
     from app import create_app
 
-    dash_duo.start_server(create_app())
+    dash_duo.start_server(create_app(job_backend=job_service))
     dash_duo.driver.execute_cdp_cmd(
         "Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": dash_duo.download_path})
     return dash_duo

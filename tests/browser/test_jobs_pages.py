@@ -1,0 +1,245 @@
+"""Simulate, Landing campaign and Runs in headless Chromium, through the embedded job backend.
+
+A take-off of 5 s and fake campaigns (``selftest_campaign``: the job layer's test kind) run
+through the real background machinery; a real campaign runs once the ``campaign`` kind can
+(issue 4's ``simulation.run.flight_row``), and skips with that reason until then, except under
+CI=true.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import time
+from pathlib import Path
+from urllib.parse import parse_qs, urlparse
+
+import pytest
+from selenium.webdriver.common.keys import Keys
+
+from jobs.store import FINAL_STATES
+from pages._jobs_ui import kind_problem
+
+from .conftest import screenshot, severe_logs
+
+PAGES = [
+    ("/simulate", "#sim-job-status", "simulate"),
+    ("/campaign", "#cmp-job-status", "campaign"),
+    ("/runs", "#runs-list table, #runs-empty", "runs"),
+]
+
+
+def type_into(duo, selector, text):
+    elem = duo.find_element(selector)
+    elem.send_keys(Keys.CONTROL, "a")
+    elem.send_keys(Keys.DELETE)
+    elem.send_keys(text, Keys.ENTER)
+
+
+def query(duo) -> dict[str, str]:
+    return {k: v[0] for k, v in parse_qs(urlparse(duo.driver.current_url).query).items()}
+
+
+def wait_until(predicate, timeout: float, what: str):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.1)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+def wait_download(duo, name: str, timeout: float = 15) -> list[dict]:
+    target = Path(duo.download_path) / name
+    wait_until(lambda: target.exists() and target.stat().st_size > 0, timeout,
+               f"{name} in {list(Path(duo.download_path).iterdir())}")
+    time.sleep(0.2)
+    with target.open() as f:
+        return list(csv.DictReader(f))
+
+
+def finish(service, run_id: str, timeout: float = 60) -> dict:
+    return wait_until(lambda: (s := service.status(run_id))["status"] in FINAL_STATES and s,
+                      timeout, f"job {run_id}")
+
+
+@pytest.mark.parametrize(("path", "ready", "name"), PAGES, ids=[p[2] for p in PAGES])
+def test_job_pages_load_without_console_errors(app_duo, path, ready, name):
+    app_duo.wait_for_page(url=app_duo.server_url + path)
+    app_duo.wait_for_element(ready, timeout=20)
+    time.sleep(0.5)
+    screenshot(app_duo, name)
+    assert severe_logs(app_duo) == []
+
+
+def test_simulate_takeoff_runs_in_background_and_downloads(app_duo, job_service):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?duration=5")
+    duo.wait_for_contains_text("#sim-job-status", "No run yet")
+    # an input changes what is shown: the link, and a bad value is reported beside it
+    type_into(duo, "#sim-wind", "2")
+    duo.wait_for_text_to_equal("#sim-link", "/simulate?wind=2&duration=5")
+    assert query(duo) == {"wind": "2", "duration": "5"}
+    type_into(duo, "#sim-wind", "25")
+    duo.wait_for_contains_text("#sim-wind-feedback", "within [0, 20] m/s")
+    assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+    type_into(duo, "#sim-wind", "2")
+    duo.wait_for_text_to_equal("#sim-wind-feedback", "")
+    duo.find_element("#sim-run").click()
+    duo.wait_for_contains_text("#sim-job-status", "(takeoff)", timeout=10)
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    duo.wait_for_contains_text("#sim-job-status", "Finished", timeout=60)
+    duo.wait_for_contains_text("#sim-outcome-alert", "Outcome: ok", timeout=20)
+    assert "100 %" in duo.find_element("#sim-progress").text
+    duo.wait_for_element("#sim-path .gl-container, #sim-path canvas", timeout=20)
+    duo.wait_for_contains_text("#sim-takeoff .gtitle", "Take-off", timeout=10)
+    duo.wait_for_contains_text("#sim-comparison-table", "Eq. (20.4) expanded")
+    assert "tension" in duo.find_element("#sim-tension").text
+    assert job_service.status(run_id)["params"]["wind"] == 2.0
+    time.sleep(0.5)
+    screenshot(duo, "simulate_takeoff_finished")
+    # the CSV of the time series
+    duo.find_element("#sim-download-button").click()
+    rows = wait_download(duo, f"takeoff_heavy_wind2ms_seed1_{run_id[:8]}.csv")
+    for column in ("t_s", "pX_m", "pZ_m", "altitude_m", "slide_x_m", "tension_N",
+                   "tether_length_m", "torque_M2_Nm", "thrust_N", "power_M2_W", "phase"):
+        assert column in rows[0]
+    assert len(rows) > 100 and float(rows[-1]["t_s"]) == pytest.approx(5.0, abs=0.05)
+    # away and back by the navbar (no run in the link): the tab's job store brings it back
+    duo.find_element("#nav-sizing").click()
+    duo.wait_for_element("#sz-results-table")
+    duo.find_element("#nav-simulate").click()
+    duo.wait_for_contains_text("#sim-outcome-alert", "Outcome: ok", timeout=20)
+    assert duo.find_element("#sim-wind").get_attribute("value") == "2"
+    assert severe_logs(duo) == []
+
+
+def test_simulate_full_cycle_is_offered_only_when_its_kind_can_run(app_duo):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?mode=flight")
+    field, _ = kind_problem("flight", {"aircraft": "heavy"})
+    if field == "kind":
+        duo.wait_for_contains_text("#sim-availability", "Not available yet: full cycle")
+        assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+        screenshot(duo, "simulate_full_cycle_unavailable")
+    else:
+        duo.wait_for_text_to_equal("#sim-availability", "")
+        assert duo.find_element("#sim-run").get_attribute("disabled") is None
+    duo.find_element("#sim-mode input[value='takeoff']").click()
+    duo.wait_for_text_to_equal("#sim-availability", "")
+    assert severe_logs(duo) == []
+
+
+SELFTEST = "/campaign?kind=selftest_campaign&aircraft=heavy&winds=0,2"
+
+
+def test_campaign_progress_reload_and_cancel(app_duo, job_service):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + SELFTEST + "&flights=40&sleep_ms=250")
+    duo.wait_for_contains_text("#cmp-link-notes", "Test mode")
+    duo.find_element("#cmp-run").click()
+    duo.wait_for_contains_text("#cmp-job-status", "Running", timeout=15)
+    wait_until(lambda: "flights)" in duo.find_element("#cmp-progress").text
+               and not duo.find_element("#cmp-progress").text.startswith("0 %"), 15,
+               "progress above 0 %")
+    run_id = query(duo)["run"]
+    screenshot(duo, "campaign_running")
+    duo.driver.refresh()  # the link holds the run: still running after a reload
+    duo.wait_for_contains_text("#cmp-job-status", "Running", timeout=15)
+    assert job_service.status(run_id)["status"] == "running"
+    assert duo.find_element("#cmp-cancel").get_attribute("disabled") is None
+    duo.find_element("#cmp-cancel").click()
+    duo.wait_for_contains_text("#cmp-job-status", "Cancelled", timeout=15)
+    status = job_service.status(run_id)
+    assert status["status"] == "cancelled" and status["partial"]
+    duo.wait_for_contains_text("#cmp-outcome-alert", "cancelled", timeout=10)
+    duo.wait_for_element("#cmp-table-203")
+    assert severe_logs(duo) == []
+
+
+def test_campaign_finishes_with_table_figure_and_csv(app_duo):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + SELFTEST + "&flights=6&sleep_ms=5")
+    duo.find_element("#cmp-run").click()
+    duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=30)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=10)
+    table = duo.find_element("#cmp-table-203").text
+    assert "selftest" in table and "ours" in table and "ch." in table
+    duo.wait_for_contains_text("#cmp-touchdown .gtitle", "Fig. 20.11")
+    run_id = query(duo)["run"]
+    screenshot(duo, "campaign_finished")
+    duo.find_element("#cmp-download-button").click()
+    rows = wait_download(duo, f"selftest_campaign_flights_{run_id[:8]}.csv")
+    assert list(rows[0]) == ["flight_index", "wind_ms", "seed", "outcome", "touchdown_x_m",
+                             "touchdown_y_m"]
+    assert len(rows) == 12 and {r["wind_ms"] for r in rows} == {"0.0", "2.0"}
+    assert severe_logs(duo) == []
+
+
+CAMPAIGN_PARAMS = {"aircraft": ["heavy"], "wind": [0.0], "flights": 2, "seed": 1,
+                   "controller": "chapter"}
+
+
+def test_real_campaign_runs_when_its_kind_is_available(app_duo):
+    field, message = kind_problem("campaign", CAMPAIGN_PARAMS)
+    if field == "kind":
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"CI=true and the campaign kind cannot run: {message}")
+        duo = app_duo
+        duo.wait_for_page(url=duo.server_url + "/campaign")
+        duo.wait_for_contains_text("#cmp-availability", "not available yet")
+        assert duo.find_element("#cmp-run").get_attribute("disabled") is not None
+        screenshot(duo, "campaign_unavailable")
+        pytest.skip(f"the campaign kind cannot run in this build: {message}")
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/campaign?aircraft=heavy&winds=0&flights=2")
+    duo.wait_for_text_to_equal("#cmp-availability", "")
+    duo.find_element("#cmp-run").click()
+    duo.wait_for_contains_text("#cmp-job-status", "(campaign)", timeout=10)
+    duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=110)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "2 of 2 flights", timeout=10)
+    assert "heavy" in duo.find_element("#cmp-table-203").text
+    duo.wait_for_contains_text("#cmp-touchdown .gtitle", "Fig. 20.11")
+    screenshot(duo, "campaign_real_finished")
+    assert severe_logs(duo) == []
+
+
+def test_runs_lists_reopens_and_compares(app_duo, job_service):
+    duo = app_duo
+    ids = [job_service.submit("selftest_campaign", {"wind": [0.0, 4.0], "flights": n,
+                                                    "seed": n, "sleep_ms": 1})
+           for n in (4, 8)]
+    for run_id in ids:
+        assert finish(job_service, run_id)["status"] == "succeeded"
+    duo.wait_for_page(url=duo.server_url + "/runs")
+    duo.wait_for_element(f"#runs-list tr[id*='{ids[1]}']", timeout=15)
+    row = duo.find_element(f"#runs-list tr[id*='{ids[1]}']").text
+    assert "selftest_campaign" in row and "succeeded" in row and "flights=8" in row
+    # filtering by kind changes the list
+    duo.select_dcc_dropdown("#runs-kind", value="takeoff")
+    wait_until(lambda: not duo.driver.find_elements("css selector",
+                                                   f"#runs-list tr[id*='{ids[1]}']"), 10,
+               "the campaign to leave the takeoff list")
+    assert query(duo) == {"kind": "takeoff"}
+    # compare two campaigns side by side, from a link
+    duo.wait_for_page(url=duo.server_url + f"/runs?a={ids[0]}&b={ids[1]}")
+    duo.wait_for_element("#runs-a-table", timeout=15)
+    duo.wait_for_element("#runs-b-table", timeout=15)
+    assert "8 flights" in duo.find_element("#runs-a-view").text
+    assert "16 flights" in duo.find_element("#runs-b-view").text
+    time.sleep(0.5)
+    screenshot(duo, "runs_compare")
+    # download one run's flights from the list
+    duo.find_element(f"#runs-list tr[id*='{ids[0]}'] button").click()
+    rows = wait_download(duo, f"selftest_campaign_flights_{ids[0][:8]}.csv")
+    assert len(rows) == 8 and "touchdown_x_m" in rows[0]
+    # reopen it in its page
+    duo.find_element(f"#runs-list tr[id*='{ids[0]}'] a").click()
+    duo.wait_for_contains_text("#cmp-outcome-alert", "8 of 8 flights", timeout=15)
+    assert query(duo)["run"] == ids[0]
+    assert duo.find_element("#cmp-flights").get_attribute("value") == "4"
+    duo.wait_for_page(url=duo.server_url + "/runs?a=nothing&kind=zz")
+    duo.wait_for_contains_text("#runs-a-feedback", "is not a run id")
+    duo.wait_for_contains_text("#runs-link-notes", "kind='zz'")
+    assert severe_logs(duo) == []
