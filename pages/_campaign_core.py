@@ -241,5 +241,6 @@ def table_203(summary, table_id: str):
             html.Td(_fmt(r[c]), className="num"),
             html.Td(_fmt(r[f"{c}_chapter"]), className="num text-muted"))],
     ]) for _, r in frame.iterrows()])
-    return dbc.Table([head, body], size="sm", bordered=True, hover=True,
-                     class_name="small table-203", id=table_id)
+    return html.Div(dbc.Table([head, body], size="sm", bordered=True, hover=True,
+                              class_name="small table-203 mb-1", id=table_id),
+                    className="table-responsive")

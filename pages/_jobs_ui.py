@@ -113,6 +113,8 @@ def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) ->
                                     ", before any result was finished."),
         "failed": "Failed.",
     }[state]
+    if state in ("running", "cancelled") and pct > 0:
+        words += f" {pct:.0f} % done."
     message: Any = f"Run {status['id']} ({status['kind']}): {words}"
     if state == "failed":
         message = dbc.Alert([html.Strong(f"Run {status['id']} failed: "),
@@ -188,6 +190,8 @@ def panel_state(svc, run_id: object, done: object) -> list:
         except JobNotFound:
             view = job_view(None, unknown_id=rid)
     value, label = view.progress_pct, view.label
+    if value < 35.0:  # too narrow a bar for its label: the status line says it
+        label = f"{value:.0f} %" if value >= 12.0 else ""
     if view.status == "running" and value == 0.0:
         value, label = 100.0, "running (this kind reports no progress until it ends)"
     if view.status == "queued":

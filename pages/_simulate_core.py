@@ -21,7 +21,7 @@ __all__ = [
     "MODES", "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "FIELD_LABELS", "SimulateInputs",
     "parse_inputs", "parse_query", "query_of", "waypoints_of", "comparison_frame",
     "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
-    "eq20_4_inputs_text",
+    "eq20_4_inputs_text", "waypoints_in_view",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
@@ -140,6 +140,20 @@ def waypoints_of(summary: dict[str, Any]) -> np.ndarray | None:
 
     x, z = RunSettings.climb_waypoint_m
     return np.array([[x, 0.0, z], [x + 1000.0, 0.0, z]])
+
+
+def waypoints_in_view(ts: pd.DataFrame, waypoints: np.ndarray | None) -> np.ndarray | None:
+    """The way points the flight reached and the next one (a far-off list would shrink the
+    path to nothing in the 3-D view)."""
+    if waypoints is None or not len(waypoints) or not {"pX_m", "pY_m", "pZ_m"} <= set(ts):
+        return waypoints
+    path = ts[["pX_m", "pY_m", "pZ_m"]].to_numpy(dtype=float)
+    keep = []
+    for wp in np.asarray(waypoints, dtype=float):
+        keep.append(wp)
+        if np.min(np.linalg.norm(path - wp, axis=1)) > 15.0:  # not reached: the next one
+            break
+    return np.array(keep)
 
 
 def _num(value: object) -> float:

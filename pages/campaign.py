@@ -271,7 +271,7 @@ def cancel(_n, run_id):
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: outcome, Table 20.3 comparison, touch-down figure,
     download button disabled."""
-    empty = [html.P("No campaign yet.", className="small text-muted"),
+    empty = [html.P("No finished campaign to show yet.", className="small text-muted"),
              figures.empty_figure("no campaign yet", 360), True]
     if not done:
         return ["", *empty]

@@ -40,7 +40,8 @@ def layout(**_query):
             "system: a slide on rails, pulled forward and back by two auxiliary lines on a "
             "slide drum (motor M2). The tether runs from the winch over pulleys to the slide and "
             "on to a rigid aircraft with an on-board electric propeller. This tool sizes the "
-            "take-off analytically (Sect. 20.3 of the chapter) and maps its design space.",
+            "take-off analytically (Sect. 20.3 of the chapter), maps its design space, and "
+            "simulates take-offs and landing campaigns in the background (Sects. 20.4, 20.5).",
             className="lead-sm"),
         html.Img(src=dash.get_asset_url("system_sketch.svg"), id="system-sketch",
                  alt="Sketch: ground station with winch and slide drum, slide on rails, "
@@ -63,8 +64,19 @@ def layout(**_query):
                 "power, added mass, ground area and take-off speed, with the infeasible region "
                 "masked; Fig. 20.4 for any wingspans; the sweep as CSV."), md=6),
         ], class_name="g-2 mb-3"),
-        html.P(
-            "Coming next: simulation of a single flight (take-off, pattern, landing) in the "
-            "background, Monte Carlo landing campaigns against the chapter's Table 20.3, and a "
-            "list of past runs.", className="small text-muted"),
+        dbc.Row([
+            dbc.Col(_page_card(
+                "Simulate", "/simulate",
+                "One take-off and climb-out of a Table 20.2 aircraft (a full cycle once the "
+                "landing is built) in the background: the 3-D path, the take-off time series, "
+                "tension and tether length, Eq. (20.4) beside the simulation; CSV."), md=4),
+            dbc.Col(_page_card(
+                "Landing campaign", "/campaign",
+                "Monte Carlo landings per aircraft and wind, summarised as Table 20.3 beside "
+                "the chapter's values, with the touch-down points of Fig. 20.11; CSV."), md=4),
+            dbc.Col(_page_card(
+                "Runs", "/runs",
+                "Every past simulation, campaign and sweep: reopen it in its page, download "
+                "it, or compare two campaigns side by side."), md=4),
+        ], class_name="g-2 mb-3"),
     ], fluid=True, class_name="py-3")

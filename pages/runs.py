@@ -160,8 +160,9 @@ def update_query(kind, status, a, b):
     return encode_query(query_of({"kind": kind, "status": status, "a": a, "b": b}))
 
 
-def campaign_view(svc, run_id: str | None, side: str) -> tuple[object, str]:
-    """One side of the comparison: (view, message beside its menu)."""
+def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[object, str]:
+    """One side of the comparison: (view, message beside its menu). ``ranges``: the
+    touch-down figure's ``(x_range, y_range)``, shared by both sides."""
     from jobs.api import JobNotFound, ResultNotReady
 
     if not run_id:
@@ -180,6 +181,9 @@ def campaign_view(svc, run_id: str | None, side: str) -> tuple[object, str]:
     flights = flights_frame(res.tables["flights"])
     fig = (flight_figures.touchdown_figure(flights, title=f"Touch-down points, {rid[:8]}")
            if len(flights) else figures.empty_figure("no flights", 300))
+    if ranges and len(flights):
+        fig.update_xaxes(range=ranges[0])
+        fig.update_yaxes(range=ranges[1])
     return html.Div([
         html.P([html.Strong(f"{res.kind} {rid[:8]}"), f": {len(flights)} flights"
                 + (" (partial)" if res.partial else "")], className="small mb-1"),
@@ -198,7 +202,33 @@ def campaign_view(svc, run_id: str | None, side: str) -> tuple[object, str]:
 )
 def compare(a, b):
     svc = jui.service()
-    return [*campaign_view(svc, a, "a"), *campaign_view(svc, b, "b")]
+    ranges = shared_ranges(svc, [a, b])
+    return [*campaign_view(svc, a, "a", ranges), *campaign_view(svc, b, "b", ranges)]
+
+
+def shared_ranges(svc, run_ids) -> tuple[list[float], list[float]] | None:
+    """Axis ranges holding the rails and every touch-down of the chosen campaigns, so the two
+    figures compare at one scale (None when there is nothing to plot)."""
+    xs, ys = [-flight_figures.RAILS_LENGTH_M / 2, flight_figures.RAILS_LENGTH_M / 2], \
+        [-flight_figures.RAILS_WIDTH_M / 2, flight_figures.RAILS_WIDTH_M / 2]
+    for run_id in run_ids:
+        rid = jui.check_run_id(run_id)
+        if rid is None:
+            continue
+        from jobs.api import JobNotFound, ResultNotReady
+
+        try:
+            flights = svc.result(rid, tables=["flights"]).tables.get("flights")
+        except (JobNotFound, ResultNotReady):  # campaign_view says why beside the menu
+            continue
+        if flights is None or "touchdown_x_m" not in flights:
+            continue
+        xs += [float(flights["touchdown_x_m"].min()), float(flights["touchdown_x_m"].max())]
+        ys += [float(flights["touchdown_y_m"].min()), float(flights["touchdown_y_m"].max())]
+    xs = [x for x in xs if x == x]
+    ys = [y for y in ys if y == y]
+    pad_x, pad_y = 0.05 * (max(xs) - min(xs)) + 0.1, 0.05 * (max(ys) - min(ys)) + 0.05
+    return [min(xs) - pad_x, max(xs) + pad_x], [min(ys) - pad_y, max(ys) + pad_y]
 
 
 def download_payload(svc, run_id: str):

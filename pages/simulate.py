@@ -29,6 +29,7 @@ from ._simulate_core import (
     texts_of_params,
     thin,
     timeseries_csv_name,
+    waypoints_in_view,
     waypoints_of,
 )
 
@@ -331,10 +332,15 @@ def results_view(svc, done: dict | None) -> list:
     until = None
     if res.kind == "flight" and isinstance(liftoff, int | float):
         until = float(liftoff) + 15.0
+    path = flight_figures.flight_path_figure(
+        shown, waypoints_in_view(shown, waypoints_of(summary)),
+        title="Flight path")
+    # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
+    path.update_scenes(aspectmode="auto")
+    path.update_layout(height=460)
     return [
         html.Div([header, metrics]),
-        flight_figures.flight_path_figure(shown, waypoints_of(summary),
-                                          title="Flight path, way points and the rails"),
+        path,
         flight_figures.tension_figure(shown),
         comparison_table(summary, str(params.get("aircraft"))),
         flight_figures.takeoff_figure(shown, until_s=until,

@@ -140,9 +140,9 @@ def test_campaign_progress_reload_and_cancel(app_duo, job_service):
     duo.wait_for_contains_text("#cmp-link-notes", "Test mode")
     duo.find_element("#cmp-run").click()
     duo.wait_for_contains_text("#cmp-job-status", "Running", timeout=15)
-    wait_until(lambda: "flights)" in duo.find_element("#cmp-progress").text
-               and not duo.find_element("#cmp-progress").text.startswith("0 %"), 15,
-               "progress above 0 %")
+    duo.wait_for_contains_text("#cmp-job-status", "/ 80 flights")
+    wait_until(lambda: float(duo.find_element("#cmp-progress .progress-bar")
+                             .get_attribute("aria-valuenow") or 0) > 0, 15, "progress above 0")
     run_id = query(duo)["run"]
     screenshot(duo, "campaign_running")
     duo.driver.refresh()  # the link holds the run: still running after a reload

@@ -1,0 +1,207 @@
+"""Simulate, Landing campaign and Runs without a browser: inputs, job flow, views, links."""
+
+from __future__ import annotations
+
+import sys
+
+import pandas as pd
+import pytest
+from dash import no_update
+
+import app as app_module
+from jobs import JobService, kinds
+from jobs.backends import InlineBackend
+from jobs.store import Store
+from pages import _campaign_core as cc
+from pages import _jobs_ui as jui
+from pages import _runs_core as rc
+from pages import _simulate_core as sc
+
+kinds.register_selftest_kinds()
+
+
+@pytest.fixture
+def svc(tmp_path):
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    service = JobService(store, InlineBackend(store))
+    yield service
+    service.close()
+
+
+@pytest.fixture(scope="module")
+def page():
+    app_module.create_app()
+    return lambda name: sys.modules[f"pages.{name}"]
+
+
+SIM = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "1",
+       "controller": "chapter"}
+CMP = {"aircraft": ["heavy"], "winds": "0,2", "flights": "3", "seed": "1",
+       "controller": "chapter", "kind": "selftest_campaign", "sleep_ms": "0"}
+
+
+def test_simulate_inputs_are_checked_beside_each_field():
+    ok = sc.parse_inputs(SIM)
+    assert ok.valid and ok.kind == "takeoff"
+    assert ok.params == {"aircraft": "heavy", "wind": 0.0, "duration": 1.0, "seed": 1}
+    bad = sc.parse_inputs({**SIM, "wind": "abc", "seed": "1.5", "mode": "x"})
+    assert "'abc'" in bad.errors["wind"] and "integer" in bad.errors["seed"]
+    assert "mode='x'" in bad.errors["mode"] and not bad.params
+    assert sc.parse_inputs({**SIM, "mode": "flight"}).params["controller"] == "chapter"
+
+
+def test_simulate_check_uses_the_job_layers_ranges_and_availability(page):
+    sim = page("simulate")
+    out = sim.check_view({**SIM, "wind": "25"}, None)
+    assert out[0] is True and "within [0, 20] m/s" in out[3]
+    assert out[-3] is True  # Run disabled
+    out = sim.check_view({**SIM, "wind": "3"}, "0" * 32)
+    assert out[-2] == f"?wind=3&duration=1&run={'0' * 32}" and out[-3] is False
+    field, _ = jui.kind_problem("flight", {"aircraft": "heavy"})
+    flight = sim.check_view({**SIM, "mode": "flight"}, None)
+    if field == "kind":
+        assert "Not available yet" in str(flight[-4]) and flight[-3] is True
+    else:
+        assert flight[-4] == ""
+    assert jui.kind_problem("nope")[0] == "kind"
+
+
+def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
+    sim = page("simulate")
+    run_id, ids, message, *_ = sim.choose_job(svc, 1, SIM, ["f" * 32], None, False)
+    assert message == "" and ids == ["f" * 32, run_id]
+    state = jui.panel_state(svc, run_id, None)
+    assert state[0] == 100.0 and state[5] is True and state[6] is True
+    done = state[-1]
+    assert done == {"id": run_id, "status": "succeeded", "has_result": True}
+    assert jui.panel_state(svc, run_id, done)[-1] is no_update  # results built once
+    outcome, path, tension, comparison, takeoff, disabled = sim.results_view(svc, done)
+    assert "Outcome: ok" in str(outcome) and disabled is False
+    assert path.data[0].type == "scatter3d" and "way points" in [t.name for t in path.data]
+    assert "Eq. (20.4)" in str(comparison) and "tension" in str(tension.data[0].name)
+    assert len(takeoff.data) >= 6
+    payload, status = sim.download_payload(svc, done)
+    assert payload["filename"].startswith("takeoff_heavy_wind0ms_seed1_") and "rows" in status
+    header = payload["content"].splitlines()[0].split(",")
+    assert header[0] == "t_s" and {"pX_m", "tension_N", "phase"} <= set(header)
+    # reopened from the tab's job list: the inputs come back from the run's parameters
+    restored = sim.choose_job(svc, None, SIM, [run_id], None, False)
+    assert restored[0] == run_id and restored[3:] == ["takeoff", "heavy", "chapter", "0", "1",
+                                                       "1"]
+
+
+def test_simulate_bad_or_unknown_run_ids_are_reported(svc, page):
+    sim = page("simulate")
+    assert "No run with id 'x'" in str(jui.panel_state(svc, "x", None)[4])
+    assert "No run with id" in str(jui.panel_state(svc, "a" * 32, None)[4])
+    sweep = svc.submit("sweep", {"wingspan": 5, "wing_loading": 10})
+    out = sim.choose_job(svc, None, SIM, [], sweep, False)
+    assert out[0] is None and "'sweep' run" in out[2]
+    assert "Fix the marked" in sim.choose_job(svc, 1, {**SIM, "seed": "x"}, [], None, False)[2]
+
+
+def test_failed_job_shows_its_message(svc):
+    run_id = svc.submit("selftest_campaign", {"wind": 0, "flights": 2, "fail_flight": 1,
+                                              "fail_message": "the wing fell off"})
+    state = jui.panel_state(svc, run_id, None)
+    assert "the wing fell off" in str(state[4]) and state[2] == "danger"
+    assert state[-1]["has_result"] is False
+
+
+def test_comparison_frame_and_waypoints():
+    summary = {"liftoff_speed_ms": 13.0, "peak_slide_power_accelerating_W": 2800.0,
+               "eq20_4": {"eq20_4_ground_power_W": 3000.0, "eq20_4_travel_m": 2.3,
+                          "eq20_4_moving_mass_kg": 5.5}}
+    frame = sc.comparison_frame(summary, "heavy")
+    row = frame.iloc[0]
+    assert row.analytic == 3.0 and row.simulated == 2.8 and row.chapter_analytic == 3.1
+    assert sc.comparison_frame(summary, "light").chapter_simulated.isna().all()
+    assert "M = 5.5 kg" in sc.eq20_4_inputs_text(summary)
+    assert sc.waypoints_of({"settings": {"waypoints_m": [[1, 2, 3], [4, 5, 6]]}}).shape == (2, 3)
+    ts = pd.DataFrame({"pX_m": [0.0, 10.0], "pY_m": [0.0, 0.0], "pZ_m": [0.0, -1.0]})
+    wps = sc.waypoints_of({})
+    assert len(sc.waypoints_in_view(ts, wps)) == 1 and len(wps) == 2
+    assert len(sc.thin(pd.DataFrame({"a": range(10_001)}), 1000)) <= 1001
+
+
+def test_campaign_inputs():
+    ok = cc.parse_inputs({**CMP, "kind": "campaign", "aircraft": ["heavy", "light"]})
+    assert ok.params == {"aircraft": ["heavy", "light"], "wind": [0.0, 2.0], "flights": 3,
+                         "seed": 1, "controller": "chapter"}
+    bad = cc.parse_inputs({**CMP, "aircraft": [], "winds": "0,,2", "flights": "1001"})
+    assert bad.errors["aircraft"] and "is empty" in bad.errors["winds"]
+    assert "2,000" in cc.parse_inputs({**CMP, "flights": "1001"}).errors["flights"]
+    assert "within [0, 20]" in cc.parse_inputs({**CMP, "winds": "30"}).errors["winds"]
+    assert cc.query_of(cc.parse_query({"winds": "0", "run": "ab"})[0], "ab") == {
+        "winds": "0", "run": "ab"}
+
+
+def test_campaign_flow_with_the_fake_campaign(svc, page):
+    cmp = page("campaign")
+    assert cmp.check_view(CMP, None)[-4] == ""
+    run_id, ids, message, *_ = cmp.choose_job(svc, 1, CMP, [], None, False)
+    done = jui.panel_state(svc, run_id, None)[-1]
+    outcome, table, fig, disabled = cmp.results_view(svc, done)
+    assert "6 of 6 flights" in str(outcome) and disabled is False
+    assert "selftest" in str(table) and fig.layout.title.text.startswith("Fig. 20.11")
+    payload, _ = cmp.download_payload(svc, done)
+    assert payload["content"].splitlines()[0].startswith("flight_index,wind_ms,seed,outcome")
+    texts = cc.texts_of_params("selftest_campaign", svc.status(run_id)["params"])
+    assert texts["flights"] == "3" and texts["winds"] == "0,2"
+
+
+def test_campaign_without_its_kind_says_so_at_the_run_button(page):
+    cmp = page("campaign")
+    field, _ = jui.kind_problem("campaign", {"aircraft": ["heavy"], "wind": [0.0],
+                                             "flights": 1, "seed": 1})
+    out = cmp.check_view({**CMP, "kind": "campaign"}, None)
+    if field == "kind":
+        assert "not available yet" in str(out[-4]) and out[-3] is True
+    else:
+        assert out[-4] == "" and out[-3] is False
+
+
+def test_table_20_3_comparison_beside_the_chapter():
+    flights = pd.DataFrame({"aircraft": ["heavy"] * 3, "wind_ms": [0.0] * 3,
+                            "outcome": ["landed", "landed", "off_rails"],
+                            "touchdown_x_m": [-0.4, -0.5, 3.0], "touchdown_y_m": [0, 0.1, 0.3],
+                            "landing_speed_ms": [17.0, 17.2, 16.8]})
+    frame = cc.comparison_frame(cc.summary_frame(flights))
+    row = frame.iloc[0]
+    assert row.mean_x_m == pytest.approx(2.1 / 3) and row.mean_x_m_chapter == -0.46
+    assert row.landed_pct == pytest.approx(200 / 3)
+
+
+def test_runs_rows_links_and_compare(svc, page):
+    runs = page("runs")
+    a = svc.submit("selftest_campaign", {"wind": [0, 4], "flights": 2, "seed": 1,
+                                         "sleep_ms": 0})
+    b = svc.submit("takeoff", {"aircraft": "light", "duration": 0.2, "seed": 3})
+    rows = rc.run_rows(svc.list_runs())
+    assert [r["id"] for r in rows] == [b, a]
+    assert rows[0]["href"] == f"/simulate?run={b}" and "aircraft=light" in rows[0]["params"]
+    assert rows[1]["href"] == f"/campaign?kind=selftest_campaign&run={a}"
+    assert rc.reopen_href("sweep", "x") is None
+    assert [o["value"] for o in rc.campaign_choices(svc.list_runs())] == [a]
+    table, opts_a, opts_b, sig = runs.list_view(svc, None, None)
+    assert b in str(table) and opts_a == opts_b and len(opts_a) == 1
+    assert runs.list_view(svc, None, None, sig)[0] is no_update  # nothing changed: nothing sent
+    view, message = runs.campaign_view(svc, a, "a")
+    assert message == "" and "runs-a-table" in str(view)
+    assert "not a campaign" in runs.campaign_view(svc, b, "b")[1]
+    assert "not a run id" in runs.campaign_view(svc, "zz", "b")[1]
+    payload, status = runs.download_payload(svc, b)
+    assert payload["filename"].startswith("takeoff_timeseries_") and "rows" in status
+    values, notes = rc.parse_query({"kind": "zz", "status": "done", "x": "1"})
+    assert values["kind"] is None and len(notes) == 3
+
+
+def test_layouts_read_no_job_and_compute_nothing(page, monkeypatch):
+    def forbidden(*args, **kwargs):
+        raise AssertionError("job store read at layout time")
+
+    monkeypatch.setattr(jui, "service", forbidden)
+    for name, query in (("simulate", {"run": "abc", "wind": "x"}),
+                        ("campaign", {"winds": "q", "kind": "zz"}),
+                        ("runs", {"a": "1", "kind": "zz"})):
+        assert page(name).layout(**query) is not None
