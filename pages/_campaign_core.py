@@ -23,6 +23,7 @@ __all__ = [
     "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "KINDS", "PAGE_KINDS", "CampaignInputs",
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
+    "chapter_only",
 ]
 
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)"}
@@ -206,6 +207,17 @@ def comparison_frame(ours: pd.DataFrame) -> pd.DataFrame:
     for c in COMPARED:
         cols += [c, f"{c}_chapter"]
     return merged[cols]
+
+
+def chapter_only() -> pd.DataFrame:
+    """Table 20.3's rows with no flights of ours (what the page shows before a campaign)."""
+    from simulation.reference import table_20_3
+
+    rows = table_20_3()[["aircraft", "wind_ms"]].copy()
+    rows["flights"] = 0
+    for col in ("landed_pct", "off_rails_pct", *COMPARED):
+        rows[col] = math.nan
+    return rows
 
 
 def csv_name(kind: str, run_id: str) -> str:

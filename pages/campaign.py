@@ -15,6 +15,7 @@ from ._campaign_core import (
     CONTROLLERS,
     DEFAULTS,
     PAGE_KINDS,
+    chapter_only,
     csv_name,
     flights_frame,
     parse_inputs,
@@ -123,10 +124,10 @@ def layout(**query):
                        "off the rails); the chapter's value after each of ours ('ch.'). Its "
                        "failures are stalls; ours count stall, crash, tether break and "
                        "timeout.", className="small"),
-                html.Div(id=f"{P}-table", children=html.P("No campaign yet.",
-                                                          className="small text-muted")),
-                dcc.Graph(id=f"{P}-touchdown", config=GRAPH_CONFIG,
-                          figure=figures.empty_figure("no campaign yet", 360)),
+                html.Div(id=f"{P}-table"),
+                html.Div(dcc.Graph(id=f"{P}-touchdown", config=GRAPH_CONFIG,
+                                   figure=figures.empty_figure("no campaign yet", 360)),
+                         id=f"{P}-touchdown-area", style={"display": "none"}),
             ], lg=9),
         ]),
         dcc.Store(id=f"{P}-kind", data=texts["kind"]),
@@ -271,8 +272,10 @@ def cancel(_n, run_id):
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: outcome, Table 20.3 comparison, touch-down figure,
     download button disabled."""
-    empty = [html.P("No finished campaign to show yet.", className="small text-muted"),
-             figures.empty_figure("no campaign yet", 360), True]
+    empty = [html.Div([html.P("No finished campaign yet: the chapter's values alone.",
+                              className="small text-muted mb-1"),
+                       table_203(chapter_only(), f"{P}-table-chapter")]),
+             no_update, True, {"display": "none"}]
     if not done:
         return ["", *empty]
     if not done.get("has_result"):
@@ -294,7 +297,7 @@ def results_view(svc, done: dict | None) -> list:
     fig = (flight_figures.touchdown_figure(flights, title="Fig. 20.11: touch-down points on "
                                            "the rails (○ on the rails, × off)")
            if len(flights) else figures.empty_figure("no flights finished", 360))
-    return [header, table_203(summary, f"{P}-table-203"), fig, False]
+    return [header, table_203(summary, f"{P}-table-203"), fig, False, {}]
 
 
 @callback(
@@ -302,6 +305,7 @@ def results_view(svc, done: dict | None) -> list:
     Output(f"{P}-table", "children"),
     Output(f"{P}-touchdown", "figure"),
     Output(f"{P}-download-button", "disabled"),
+    Output(f"{P}-touchdown-area", "style"),
     Input(f"{P}-done", "data"),
 )
 def results(done):

@@ -42,6 +42,14 @@ TEXTS = ["wind", "seed", "duration"]
 CHOICES = ["mode", "aircraft", "controller"]
 INPUTS = CHOICES + TEXTS
 GRAPH_CONFIG = {"displaylogo": False}
+HIDDEN, SHOWN = {"display": "none"}, {}
+PLACEHOLDER = dbc.Card(dbc.CardBody([
+    html.H5("No results yet", className="text-muted"),
+    html.P("When a run finishes, this shows its outcome, the 3-D flight path with the way "
+           "points and the rails, tension and tether length, Eq. (20.4) beside the simulated "
+           "take-off and the chapter's numbers, and the take-off time series (heights, slide "
+           "position, torques, thrust, powers).", className="small text-muted mb-0"),
+]), class_name="placeholder-card", id=f"{P}-placeholder")
 
 
 def _text_row(name, value, unit):
@@ -122,25 +130,27 @@ def layout(**query):
             ], lg=3),
             dbc.Col([
                 html.Div(id=f"{P}-outcome"),
-                dbc.Row([
-                    dbc.Col(dcc.Graph(id=f"{P}-path", config=GRAPH_CONFIG,
-                                      figure=figures.empty_figure("no run yet", 420)), md=6),
-                    dbc.Col(dcc.Graph(id=f"{P}-tension", config=GRAPH_CONFIG,
-                                      figure=figures.empty_figure("no run yet", 420)), md=6),
-                ], class_name="g-2"),
-                html.H4("Analytic against simulated", className="mt-2"),
-                html.P([
-                    "Eq. (20.4) evaluated with the simulated lift-off (its speed v*, its ground "
-                    "travel L, everything the slide motor accelerates as M), beside the "
-                    "simulated peak power of the slide motor M2 and the chapter's numbers for "
-                    "the heavy aircraft (Sect. 20.5). The Sizing page holds the same aircraft "
-                    "with the chapter's design inputs: ",
-                    dcc.Link("heavy", href="/sizing?preset=table202-heavy"), ", ",
-                    dcc.Link("light", href="/sizing?preset=table202-light"), "."],
-                    className="small"),
-                html.Div(id=f"{P}-comparison"),
-                dcc.Graph(id=f"{P}-takeoff", config=GRAPH_CONFIG,
-                          figure=figures.empty_figure("no run yet", 300)),
+                html.Div(id=f"{P}-results-area", style=HIDDEN, children=[
+                    dbc.Row([
+                        dbc.Col(dcc.Graph(id=f"{P}-path", config=GRAPH_CONFIG,
+                                          figure=figures.empty_figure("no run yet", 420)), md=6),
+                        dbc.Col(dcc.Graph(id=f"{P}-tension", config=GRAPH_CONFIG,
+                                          figure=figures.empty_figure("no run yet", 420)), md=6),
+                    ], class_name="g-2"),
+                    html.H4("Analytic against simulated", className="mt-2"),
+                    html.P([
+                        "Eq. (20.4) evaluated with the simulated lift-off (its speed v*, its "
+                        "ground travel L, everything the slide motor accelerates as M), beside the "
+                        "simulated peak power of the slide motor M2 and the chapter's numbers for "
+                        "the heavy aircraft (Sect. 20.5). The Sizing page holds the same aircraft "
+                        "with the chapter's design inputs: ",
+                        dcc.Link("heavy", href="/sizing?preset=table202-heavy"), ", ",
+                        dcc.Link("light", href="/sizing?preset=table202-light"), "."],
+                        className="small"),
+                    html.Div(id=f"{P}-comparison"),
+                    dcc.Graph(id=f"{P}-takeoff", config=GRAPH_CONFIG,
+                              figure=figures.empty_figure("no run yet", 300)),
+                ]),
             ], lg=9),
         ]),
         dcc.Store(id=f"{P}-fill", data=fill),
@@ -302,11 +312,10 @@ def comparison_table(summary: dict, aircraft: str):
 
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: outcome, path, tension, comparison, take-off figure,
-    download button disabled."""
-    empty = [figures.empty_figure("no run yet", 420), figures.empty_figure("no run yet", 420),
-             "", figures.empty_figure("no run yet", 300), True]
+    download button disabled, the results area's style (hidden until there is a result)."""
+    empty = [no_update, no_update, "", no_update, True, HIDDEN]
     if not done:
-        return ["", *empty]
+        return [PLACEHOLDER, *empty]
     if not done.get("has_result"):
         return [dbc.Alert(f"Run {done['id']} {done['status']} without a result to show.",
                           color="secondary", class_name="py-2 small"), *empty]
@@ -338,14 +347,18 @@ def results_view(svc, done: dict | None) -> list:
     # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
     path.update_scenes(aspectmode="auto")
     path.update_layout(height=460)
+    takeoff = flight_figures.takeoff_figure(
+        shown, until_s=until, title="Take-off: positions, torques and thrust, powers")
+    # the legend below the time axis' title, whatever width the column has
+    takeoff.update_layout(legend=dict(orientation="h", yanchor="top", y=-0.1),
+                          margin=dict(b=120))
     return [
         html.Div([header, metrics]),
         path,
         flight_figures.tension_figure(shown),
         comparison_table(summary, str(params.get("aircraft"))),
-        flight_figures.takeoff_figure(shown, until_s=until,
-                                      title="Take-off: positions, torques and thrust, powers"),
-        False,
+        takeoff,
+        False, SHOWN,
     ]
 
 
@@ -356,6 +369,7 @@ def results_view(svc, done: dict | None) -> list:
     Output(f"{P}-comparison", "children"),
     Output(f"{P}-takeoff", "figure"),
     Output(f"{P}-download-button", "disabled"),
+    Output(f"{P}-results-area", "style"),
     Input(f"{P}-done", "data"),
 )
 def results(done):

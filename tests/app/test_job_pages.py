@@ -75,8 +75,8 @@ def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
     done = state[-1]
     assert done == {"id": run_id, "status": "succeeded", "has_result": True}
     assert jui.panel_state(svc, run_id, done)[-1] is no_update  # results built once
-    outcome, path, tension, comparison, takeoff, disabled = sim.results_view(svc, done)
-    assert "Outcome: ok" in str(outcome) and disabled is False
+    outcome, path, tension, comparison, takeoff, disabled, style = sim.results_view(svc, done)
+    assert "Outcome: ok" in str(outcome) and disabled is False and style == {}
     assert path.data[0].type == "scatter3d" and "way points" in [t.name for t in path.data]
     assert "Eq. (20.4)" in str(comparison) and "tension" in str(tension.data[0].name)
     assert len(takeoff.data) >= 6
@@ -141,7 +141,8 @@ def test_campaign_flow_with_the_fake_campaign(svc, page):
     assert cmp.check_view(CMP, None)[-4] == ""
     run_id, ids, message, *_ = cmp.choose_job(svc, 1, CMP, [], None, False)
     done = jui.panel_state(svc, run_id, None)[-1]
-    outcome, table, fig, disabled = cmp.results_view(svc, done)
+    outcome, table, fig, disabled, _ = cmp.results_view(svc, done)
+    assert "-0.46" in str(cmp.results_view(svc, None)[1])  # the chapter's table alone
     assert "6 of 6 flights" in str(outcome) and disabled is False
     assert "selftest" in str(table) and fig.layout.title.text.startswith("Fig. 20.11")
     payload, _ = cmp.download_payload(svc, done)
