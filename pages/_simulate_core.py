@@ -38,7 +38,7 @@ FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
     "seed": ("seed", "an integer from 0 to 2⁶³ − 1 (the random wind draws from it)"),
     "duration": ("simulated time [s]", "0.05 to 600 s for a take-off, up to 3600 s for a "
-                 "full cycle"),
+                 "full cycle (which needs a few hundred seconds to come back and land)"),
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
 CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS}

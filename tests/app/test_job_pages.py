@@ -7,6 +7,8 @@ import sys
 import pandas as pd
 import pytest
 from dash import no_update
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import app as app_module
 from jobs import JobService, kinds
@@ -206,3 +208,29 @@ def test_layouts_read_no_job_and_compute_nothing(page, monkeypatch):
                         ("campaign", {"winds": "q", "kind": "zz"}),
                         ("runs", {"a": "1", "kind": "zz"})):
         assert page(name).layout(**query) is not None
+
+TEXT = st.one_of(st.none(), st.text(max_size=12), st.integers().map(str),
+                 st.floats(allow_nan=True).map(str))
+
+
+@settings(max_examples=150, deadline=None)
+@given(wind=TEXT, seed=TEXT, duration=TEXT, mode=TEXT)
+def test_any_simulate_text_is_a_value_or_a_message(wind, seed, duration, mode):
+    out = sc.parse_inputs({**SIM, "wind": wind, "seed": seed, "duration": duration,
+                           "mode": mode})
+    assert all(m is None or (isinstance(m, str) and m) for m in out.errors.values())
+    assert bool(out.params) == out.valid
+    if out.valid:
+        assert isinstance(out.params["seed"], int) and out.params["seed"] >= 0
+
+
+@settings(max_examples=150, deadline=None)
+@given(winds=TEXT, flights=TEXT, seed=TEXT,
+       aircraft=st.lists(st.sampled_from(["heavy", "light", "x"]), max_size=3))
+def test_any_campaign_text_is_a_value_or_a_message(winds, flights, seed, aircraft):
+    out = cc.parse_inputs({**CMP, "winds": winds, "flights": flights, "seed": seed,
+                           "aircraft": aircraft})
+    assert all(m is None or (isinstance(m, str) and m) for m in out.errors.values())
+    if out.valid:
+        total = out.params["flights"] * len(out.params["wind"])
+        assert 1 <= total <= 2000 * 2 and all(0 <= w <= 20 for w in out.params["wind"])
