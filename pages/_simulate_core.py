@@ -22,6 +22,7 @@ __all__ = [
     "parse_inputs", "parse_query", "query_of", "waypoints_of", "comparison_frame",
     "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
     "eq20_4_inputs_text", "waypoints_in_view",
+    "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
@@ -196,6 +197,54 @@ def comparison_frame(summary: dict[str, Any], aircraft: str) -> pd.DataFrame:
     ]
     return pd.DataFrame(rows, columns=["quantity", "unit", "analytic", "simulated",
                                        "chapter_analytic", "chapter_simulated"])
+
+
+#: the take-off shown of a full cycle: this long after lift-off [s]
+TAKEOFF_WINDOW_S = 15.0
+
+
+def liftoff_time(ts: pd.DataFrame, summary: dict[str, Any]) -> float:
+    """Lift-off time [s]: the run's own metric, else the end of the on-slide phase."""
+    t = _num(summary.get("liftoff_time_s"))
+    if math.isfinite(t):
+        return t
+    if "phase" not in ts or not len(ts):
+        return math.nan
+    times = np.asarray(ts.index if ts.index.name == "t_s" else ts["t_s"], dtype=float)
+    off = np.flatnonzero(ts["phase"].astype(str).to_numpy() != "on_slide")
+    return float(times[off[0]]) if off.size else math.nan
+
+
+def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str) -> dict[str, Any]:
+    """A full cycle's summary completed with its take-off figures, so the comparison with
+    Eq. (20.4) is the same as for a take-off run: lift-off time, peak slide-motor power while
+    accelerating, peak on-board power in the climb, and ``eq20_4`` from
+    ``simulation.analytic.takeoff_comparison`` (a run that already has them is returned as is).
+    """
+    if summary.get("eq20_4") or not {"power_M2_W", "power_onboard_W"} <= set(ts):
+        return summary
+    t_lo = liftoff_time(ts, summary)
+    if not math.isfinite(t_lo):
+        return summary
+    times = np.asarray(ts.index if ts.index.name == "t_s" else ts["t_s"], dtype=float)
+    slide = ts["power_M2_W"].to_numpy(dtype=float)[times <= t_lo + 1e-9]
+    climb = ts["power_onboard_W"].to_numpy(dtype=float)[
+        (times >= t_lo) & (times <= t_lo + TAKEOFF_WINDOW_S)]
+    out = dict(summary, liftoff_time_s=t_lo)
+    if slide.size:
+        out["peak_slide_power_accelerating_W"] = float(np.max(slide))
+    if climb.size:
+        out.setdefault("peak_onboard_power_W", float(np.max(climb)))
+    metrics = {"liftoff_speed_ms": _num(summary.get("liftoff_speed_ms")),
+               "liftoff_distance_m": _num(summary.get("liftoff_distance_m")),
+               "peak_slide_power_accelerating_W": out.get("peak_slide_power_accelerating_W",
+                                                          math.nan)}
+    if all(math.isfinite(v) for v in metrics.values()) and aircraft in AIRCRAFT:
+        from simulation.analytic import takeoff_comparison
+        from simulation.plant.presets import plant_preset
+
+        out["eq20_4"] = takeoff_comparison(metrics, plant_preset(aircraft))
+    return out
 
 
 def eq20_4_inputs_text(summary: dict[str, Any]) -> str:

@@ -292,7 +292,8 @@ def results_view(svc, done: dict | None) -> list:
                     + (" (cancelled: the flights finished before the cancel)" if res.partial
                        else "")),
         f": {words}." if words else ".",
-    ], color="warning" if res.partial else "success", class_name="py-2 mb-1",
+    ], color="success" if counts.get("landed", 0) == len(flights) and not res.partial
+        else "warning", class_name="py-2 mb-1",
         id=f"{P}-outcome-alert")
     fig = (flight_figures.touchdown_figure(flights, title="Fig. 20.11: touch-down points on "
                                            "the rails (○ on the rails, × off)")

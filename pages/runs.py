@@ -104,7 +104,8 @@ def runs_table(rows: list[dict]):
             html.Td(dcc.Link("open", href=r["href"], className="small",
                              id={"type": "runs-open", "id": r["id"]}) if r["href"] else ""),
             html.Td(dbc.Button("CSV", id={"type": "runs-dl", "id": r["id"]}, size="sm",
-                               color="link", class_name="p-0 small")
+                               color="link", class_name="p-0 align-baseline",
+                               style={"fontSize": "0.8rem"})
                     if r["downloadable"] else ""),
         ], id={"type": "runs-row", "id": r["id"]}))
     return dbc.Table([head, html.Tbody(body)], size="sm", hover=True, striped=True,

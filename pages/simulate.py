@@ -20,12 +20,15 @@ from ._simulate_core import (
     FIELD_LABELS,
     MODES,
     PAGE_KINDS,
+    TAKEOFF_WINDOW_S,
     comparison_frame,
     eq20_4_inputs_text,
+    liftoff_time,
     outcome_rows,
     parse_inputs,
     parse_query,
     query_of,
+    takeoff_summary,
     texts_of_params,
     thin,
     timeseries_csv_name,
@@ -77,7 +80,7 @@ def layout(**query):
     # reopening a run by its id alone: fill the inputs from the run's own parameters
     fill = bool(run_id) and not (set(query) & set(DEFAULTS))
     return dbc.Container([
-        html.H2("Simulate a take-off"),
+        html.H2("Simulate a take-off or a full cycle"),
         html.P(
             "The hybrid model of the chapter's Sect. 20.4 (aircraft, tether, winch M1, slide "
             "and rails with motor M2, wind) flown by its controllers, in the background: the "
@@ -324,7 +327,8 @@ def results_view(svc, done: dict | None) -> list:
     if "t_s" in ts:
         ts = ts.set_index("t_s")
     shown = thin(ts)
-    summary, params = res.summary, res.params
+    params = res.params
+    summary = takeoff_summary(ts, res.summary, str(params.get("aircraft")))
     outcome = summary.get("outcome", "?")
     rows = outcome_rows(summary)
     colour = "success" if outcome in ("ok", "landed") else "warning"
@@ -337,18 +341,19 @@ def results_view(svc, done: dict | None) -> list:
     metrics = html.Ul([html.Li([f"{label}: ", html.Span(value, className="num")])
                        for label, value in rows], className="small columns-3 mb-2",
                       id=f"{P}-metrics")
-    liftoff = summary.get("liftoff_time_s")
-    until = None
-    if res.kind == "flight" and isinstance(liftoff, int | float):
-        until = float(liftoff) + 15.0
+    until, title = None, "Take-off: positions, torques and thrust, powers"
+    t_lo = liftoff_time(ts, summary)
+    if res.kind == "flight" and math.isfinite(t_lo):
+        until = t_lo + TAKEOFF_WINDOW_S
+        title = (f"Take-off (to {TAKEOFF_WINDOW_S:g} s after lift-off): positions, torques and "
+                 "thrust, powers")
     path = flight_figures.flight_path_figure(
         shown, waypoints_in_view(shown, waypoints_of(summary)),
         title="Flight path")
     # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
     path.update_scenes(aspectmode="auto")
     path.update_layout(height=460)
-    takeoff = flight_figures.takeoff_figure(
-        shown, until_s=until, title="Take-off: positions, torques and thrust, powers")
+    takeoff = flight_figures.takeoff_figure(shown, until_s=until, title=title)
     # the legend below the time axis' title, whatever width the column has
     takeoff.update_layout(legend=dict(orientation="h", yanchor="top", y=-0.1),
                           margin=dict(b=120))

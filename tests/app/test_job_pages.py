@@ -234,3 +234,16 @@ def test_any_campaign_text_is_a_value_or_a_message(winds, flights, seed, aircraf
     if out.valid:
         total = out.params["flights"] * len(out.params["wind"])
         assert 1 <= total <= 2000 * 2 and all(0 <= w <= 20 for w in out.params["wind"])
+
+
+def test_a_full_cycle_gets_the_takeoff_comparison_from_its_time_series():
+    t = [0.0, 0.1, 0.2, 0.3, 5.0, 30.0]
+    ts = pd.DataFrame({"t_s": t, "phase": ["on_slide"] * 3 + ["climb", "climb", "pattern"],
+                       "power_M2_W": [0.0, 900.0, 1500.0, -800.0, 0.0, 0.0],
+                       "power_onboard_W": [0.0, 0.0, 0.0, 90.0, 80.0, 300.0]}).set_index("t_s")
+    summary = {"liftoff_speed_ms": 10.8, "liftoff_distance_m": 1.6, "outcome": "landed"}
+    out = sc.takeoff_summary(ts, summary, "heavy")
+    assert out["liftoff_time_s"] == 0.3 and out["peak_slide_power_accelerating_W"] == 1500.0
+    assert out["peak_onboard_power_W"] == 90.0  # the climb, not the pattern 30 s later
+    assert out["eq20_4"]["eq20_4_speed_ms"] == 10.8 and out["eq20_4"]["eq20_4_ground_power_W"] > 0
+    assert sc.takeoff_summary(ts, {**summary, "eq20_4": {"x": 1}}, "heavy")["eq20_4"] == {"x": 1}

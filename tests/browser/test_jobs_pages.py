@@ -131,6 +131,32 @@ def test_simulate_full_cycle_is_offered_only_when_its_kind_can_run(app_duo):
     assert severe_logs(duo) == []
 
 
+def test_simulate_full_cycle_runs_when_its_kind_is_available(app_duo, job_service):
+    """A full cycle (the ``flight`` kind) with the path, the way points and the outcome; skips
+    (fails under CI=true) while the kind cannot run in this build."""
+    field, message = kind_problem("flight", {"aircraft": "light", "wind": 2.0, "seed": 3,
+                                             "duration": 300.0})
+    if field == "kind":
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"CI=true and the flight kind cannot run: {message}")
+        pytest.skip(f"the flight kind cannot run in this build: {message}")
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?mode=flight&aircraft=light&wind=2&seed=3"
+                      "&duration=300")
+    duo.wait_for_text_to_equal("#sim-availability", "")
+    duo.find_element("#sim-run").click()
+    duo.wait_for_contains_text("#sim-job-status", "(flight)", timeout=10)
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    status = finish(job_service, run_id, timeout=110)
+    assert status["status"] == "succeeded", f"the full cycle {status['status']}: " \
+        f"{status['error']}"
+    duo.wait_for_contains_text("#sim-outcome-alert", "Outcome:", timeout=20)
+    duo.wait_for_contains_text("#sim-takeoff .gtitle", "Take-off", timeout=10)
+    time.sleep(0.5)
+    screenshot(duo, "simulate_full_cycle_finished")
+    assert severe_logs(duo) == []
+
+
 SELFTEST = "/campaign?kind=selftest_campaign&aircraft=heavy&winds=0,2"
 
 
