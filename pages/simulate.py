@@ -246,7 +246,8 @@ def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
 
 @callback(
     Output(f"{P}-job", "data"),
-    Output(jui.JOB_STORE, "data"),
+    # both job pages add to the tab's id list
+    Output(jui.JOB_STORE, "data", allow_duplicate=True),
     Output(f"{P}-run-feedback", "children"),
     [Output(f"{P}-{k}", "value") for k in INPUTS],
     Input(f"{P}-run", "n_clicks"),
@@ -254,6 +255,7 @@ def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
     State(jui.JOB_STORE, "data"),
     State(f"{P}-job", "data"),
     State(f"{P}-fill", "data"),
+    prevent_initial_call="initial_duplicate",  # the initial call restores the page's job
 )
 def choose(n_clicks, *args):
     values = dict(zip(INPUTS, args[:len(INPUTS)], strict=True))

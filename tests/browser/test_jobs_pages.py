@@ -200,6 +200,14 @@ def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     assert list(rows[0]) == ["flight_index", "wind_ms", "seed", "outcome", "touchdown_x_m",
                              "touchdown_y_m"]
     assert len(rows) == 12 and {r["wind_ms"] for r in rows} == {"0.0", "2.0"}
+    # the tab's job list holds it (both job pages write that list)
+    ids = duo.driver.execute_script("return JSON.parse(sessionStorage.getItem('job-ids'))")
+    assert ids[-1] == run_id
+    duo.find_element("#nav-runs").click()
+    duo.wait_for_element(f"#runs-list tr[id*='{run_id}']", timeout=15)
+    duo.find_element("#nav-campaign").click()  # back by the navbar: the campaign comes back
+    duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=15)
+    assert query(duo)["run"] == run_id
     assert severe_logs(duo) == []
 
 
