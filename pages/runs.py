@@ -126,8 +126,9 @@ def list_view(svc, kind, status, signature=None, chosen=()) -> list:
     runs = svc.list_runs(kind=kind or None, status=status or None, limit=LIST_LIMIT)
     every = svc.list_runs(limit=LIST_LIMIT) if (kind or status) else runs
     rows = run_rows(runs)
-    new = [kind, status, [(r["id"], r["status"], round(r["progress_pct"], 1)) for r in rows],
-           [(r["id"], r["status"]) for r in every], list(chosen)]
+    # lists, not tuples: the signature comes back from the browser as JSON
+    new = [kind, status, [[r["id"], r["status"], round(r["progress_pct"], 1)] for r in rows],
+           [[r["id"], r["status"]] for r in every], list(chosen)]
     if new == signature:
         return [no_update, no_update, no_update, no_update]
     options = _with_chosen(campaign_choices(every), list(chosen))

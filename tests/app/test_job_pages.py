@@ -188,7 +188,10 @@ def test_runs_rows_links_and_compare(svc, page):
     assert [o["value"] for o in rc.campaign_choices(svc.list_runs())] == [a]
     table, opts_a, opts_b, sig = runs.list_view(svc, None, None)
     assert b in str(table) and opts_a == opts_b and len(opts_a) == 1
-    assert runs.list_view(svc, None, None, sig)[0] is no_update  # nothing changed: nothing sent
+    import json
+
+    again = runs.list_view(svc, None, None, json.loads(json.dumps(sig)))  # as the browser has it
+    assert again[0] is no_update  # nothing changed: nothing sent
     view, message = runs.campaign_view(svc, a, "a")
     assert message == "" and "runs-a-table" in str(view)
     assert "not a campaign" in runs.campaign_view(svc, b, "b")[1]
