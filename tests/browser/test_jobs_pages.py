@@ -277,3 +277,19 @@ def test_runs_lists_reopens_and_compares(app_duo, job_service):
     duo.wait_for_contains_text("#runs-a-feedback", "is not a run id")
     duo.wait_for_contains_text("#runs-link-notes", "kind='zz'")
     assert severe_logs(duo) == []
+
+
+def test_bad_link_values_are_reported_beside_their_inputs(app_duo):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?wind=abc&seed=-1&mode=hover&zoom=2")
+    duo.wait_for_contains_text("#sim-wind-feedback", "is not a number: 'abc'")
+    duo.wait_for_contains_text("#sim-seed-feedback", "seed = -1 is not allowed")
+    duo.wait_for_contains_text("#sim-mode-feedback", "mode='hover' is not allowed")
+    assert "zoom" in duo.find_element("#sim-link-notes").text
+    assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+    screenshot(duo, "simulate_bad_link")
+    duo.wait_for_page(url=duo.server_url + "/campaign?winds=0,x&flights=0&run=nope")
+    duo.wait_for_contains_text("#cmp-winds-feedback", "is not a number: 'x'")
+    duo.wait_for_contains_text("#cmp-flights-feedback", "must be an integer ≥ 1")
+    duo.wait_for_contains_text("#cmp-job-status", "No run with id 'nope'")
+    assert severe_logs(duo) == []
