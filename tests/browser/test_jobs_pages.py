@@ -145,8 +145,8 @@ def test_simulate_full_cycle_runs_when_its_kind_is_available(app_duo, job_servic
                       "&duration=300")
     duo.wait_for_text_to_equal("#sim-availability", "")
     duo.find_element("#sim-run").click()
-    duo.wait_for_contains_text("#sim-job-status", "(flight)", timeout=10)
     run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    assert job_service.status(run_id)["kind"] == "flight"
     status = finish(job_service, run_id, timeout=110)
     assert status["status"] == "succeeded", f"the full cycle {status['status']}: " \
         f"{status['error']}"
