@@ -7,6 +7,7 @@ builds the map and the Fig. 20.4 lines; ``design_space_frame`` is the sweep behi
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -118,7 +119,7 @@ def _parse_grid(key: str, text) -> tuple[int | None, str | None]:
     except ValueError as err:
         return None, f"{name} {err}" + (f": {str(text).strip()!r}; {allowed}"
                                         if str(text or "").strip() else f"; {allowed}")
-    if value != int(value) or not lo <= value <= hi:
+    if not math.isfinite(value) or value != int(value) or not lo <= value <= hi:
         return None, f"{name} = {str(text).strip()} is not allowed: {allowed}"
     return int(value), None
 
