@@ -14,7 +14,7 @@ __all__ = ["Outcome", "Event", "InvariantReport", "Result"]
 
 
 class Outcome(Enum):
-    """How a run ended. The next issue adds ``landed``, ``off_rails`` and ``timeout``."""
+    """How a run ended (take-off runs: the first six; full cycles: see ``simulation.cycle``)."""
 
     OK = "ok"  #: ran to its end (take-off: climbing, nothing broke)
     TETHER_BREAK = "tether_break"  #: strain above the breaking elongation
@@ -23,6 +23,12 @@ class Outcome(Enum):
     SLIDE_OVERRUN = "slide_overrun"  #: the slide passed the rails' front end
     #: no lift-off: every take-off attempt was aborted, or the run ended on the slide
     NO_LIFTOFF = "no_liftoff"
+    #: full cycle: touched down inside the rails' footprint, caught, the slide at rest
+    LANDED = "landed"
+    #: full cycle: touched down (at the cradle height) outside the rails' footprint
+    OFF_RAILS = "off_rails"
+    #: full cycle: not landed within the longest flight time
+    TIMEOUT = "timeout"
 
 
 @dataclass(frozen=True)

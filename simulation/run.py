@@ -351,7 +351,8 @@ def simulate(
 
 def _invariants(x0, x1, p, trim_residual, tol) -> InvariantReport:
     de = H.mechanical_energy(x1, p) - H.mechanical_energy(x0, p)
-    works = x1[H.X_WM1 : H.X_WTLOAD + 1] - x0[H.X_WM1 : H.X_WTLOAD + 1]
+    idx = [*range(H.X_WM1, H.X_WTLOAD + 1), H.X_WCAP]
+    works = x1[idx] - x0[idx]
     w = float(np.sum(works))
     scale = float(np.sum(np.abs(works)) + abs(de))
     rel = abs(de - w) / scale if scale > 0 else 0.0

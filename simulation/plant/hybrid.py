@@ -1,6 +1,6 @@
 """The hybrid plant: full state, pure right-hand side, and the one compiled step kernel.
 
-State ``x`` (``NX = 23``), the 16 states of Eq. (20.14) plus 7 energy accumulators:
+State ``x`` (``NX = 24``), the 16 states of Eq. (20.14) plus 8 energy accumulators:
 
 ====  =========  =====================================================================
  idx  name       meaning [unit]
@@ -20,6 +20,7 @@ State ``x`` (``NX = 23``), the 16 states of Eq. (20.14) plus 7 energy accumulato
 20    W_prop     work of the thrust on the aircraft [J]
 21    W_tload    work of the tether drag and weight lumped at the aircraft [J]
 22    E_ob       electrical energy drawn by the propeller, Eq. (20.7) [J]
+23    W_cap      energy change of the touch-down capture (mode 2 -> 1, an inelastic jump) [J]
 ====  =========  =====================================================================
 
 Input ``u`` (``NU = 7``): ``[u_M1, u_M2, aileron, elevator, rudder, flaps, thrust]`` (N m, rad,
@@ -35,7 +36,7 @@ before the slide reaches a release speed, :func:`liftoff_residual`); the kernel 
 instant inside the step by bisection on the step length.
 
 Energy balance (checked on every run): ``E(t) - E(0) = W_M1 + W_M2 + W_fric + W_aero + W_prop +
-W_tload``, ``E`` the kinetic energy of drums, slide and aircraft (rotation included), the
+W_tload + W_cap``, ``E`` the kinetic energy of drums, slide and aircraft (rotation included), the
 aircraft's potential energy and the tether's elastic energy (:func:`mechanical_energy`).
 """
 
@@ -80,14 +81,14 @@ X_PX, X_PY, X_PZ = 4, 5, 6
 X_U, X_V, X_W = 7, 8, 9
 X_PHI, X_THETA, X_PSI = 10, 11, 12
 X_P, X_Q, X_R = 13, 14, 15
-X_WM1, X_WM2, X_WFRIC, X_WAERO, X_WPROP, X_WTLOAD, X_EOB = 16, 17, 18, 19, 20, 21, 22
-NX = 23
+X_WM1, X_WM2, X_WFRIC, X_WAERO, X_WPROP, X_WTLOAD, X_EOB, X_WCAP = 16, 17, 18, 19, 20, 21, 22, 23
+NX = 24
 STATE_NAMES = (
     "theta1_rad", "dtheta1_rad_s", "theta2_rad", "dtheta2_rad_s",
     "pX_m", "pY_m", "pZ_m", "u_ms", "v_ms", "w_ms",
     "phi_rad", "theta_rad", "psi_rad", "p_rad_s", "q_rad_s", "r_rad_s",
     "work_M1_J", "work_M2_J", "work_friction_J", "work_aero_J", "work_thrust_J",
-    "work_tether_loads_J", "energy_onboard_J",
+    "work_tether_loads_J", "energy_onboard_J", "work_capture_J",
 )  # fmt: skip
 
 # ---- input layout ------------------------------------------------------------------------------
@@ -362,11 +363,14 @@ def _rk4(t, x, u, mode, h, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, out):
 C_SLIDE_MODE, C_SLIDE_REF, C_SLIDE_KP, C_SLIDE_KD, C_SLIDE_LIMIT, C_BRAKE_ON = range(6)
 C_WINCH_MODE, C_WINCH_KP, C_WINCH_KD, C_T_REF, C_T_GAIN, C_T_ZETA = range(6, 12)
 C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
-NC = 17
+C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED = range(17, 20)
+NC = 20
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
-SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE = 0, 1, 2
-#: winch loop modes: torque off / position latched to the slide / tension feedback
-WINCH_OFF, WINCH_LATCHED, WINCH_TENSION = 0, 1, 2
+#: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
+SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
+#: winch loop modes: torque off / position latched to the slide / tension feedback / held at
+#: ``C_WINCH_REF`` (tension feedback again while the tension exceeds ``C_HOLD_T_MAX``)
+WINCH_OFF, WINCH_LATCHED, WINCH_TENSION, WINCH_HOLD = 0, 1, 2, 3
 #: aircraft modes: surfaces held (on the slide) / LQR
 AC_HOLD, AC_LQR = 0, 1
 # controller state cs[...] (persists between chunks)
@@ -378,6 +382,8 @@ NUA = 4  # aileron, elevator, rudder, thrust
 
 # events returned by the kernel
 EV_NONE, EV_LIFTOFF, EV_TETHER_BREAK, EV_SLIDE_OVERRUN, EV_GROUND, EV_NONFINITE = range(6)
+#: the aircraft's centre of mass reached the cradle height (armed by ``C_TD_ARMED``)
+EV_TOUCHDOWN = 6
 
 
 @njit(cache=True)
@@ -410,6 +416,61 @@ def _lqr_row(gain, utrim, j, d0, d1, d2, d3, d4, d5, d6, d7, d8):
 
 
 @njit(cache=True)
+def tension_rate(x, p, tension, unstretched):
+    """dT/dt [N/s] from the state (an ideal load-cell differentiator; 0 when slack)."""
+    if tension <= 0.0:
+        return 0.0
+    k = p[P_EA] / unstretched
+    vs = p[P_R2] * x[X_DTH2]
+    vxi, vyi, vzi = ground_velocity(x)
+    _, _, _, ex, ey, ez = tether_geometry(x, p)
+    dlen = vs + ex * (vxi - vs) + ey * vyi + ez * vzi
+    dl0 = p[P_R1] * x[X_DTH1]
+    return k * (dlen - dl0) - tension * dl0 / unstretched
+
+
+@njit(cache=True)
+def touchdown_residual(x, p):
+    """>= 0 once the aircraft's centre of mass is down at the cradle height [m]."""
+    return x[X_PZ] + p[P_CG_H]
+
+
+@njit(cache=True)
+def capture_onto_slide(x, p):
+    """Mode 2 -> 1 at touch-down: the cradle engages the aircraft (an inelastic capture).
+
+    Momentum along the rails of aircraft, slide and drum (as its equivalent mass) is conserved;
+    the aircraft is put in the cradle (``x_s + dx``, ``Y = 0``, cradle height and pitch, no body
+    rates). The energy change of the jump (kinetic energy lost, and the tether's elastic energy
+    and the aircraft's potential energy of the projection) is added to ``W_cap``, so the energy
+    balance still closes. Returns the energy change [J] (<= 0 in a physical capture).
+    """
+    e0 = mechanical_energy(x, p)
+    r2 = p[P_R2]
+    m_a = p[P_M]
+    m_s = p[P_MS] + p[P_J2] / (r2 * r2)
+    vx, _, _ = ground_velocity(x)
+    v = (m_a * vx + m_s * r2 * x[X_DTH2]) / (m_a + m_s)
+    th = p[P_SLIDE_PITCH]
+    x[X_DTH2] = v / r2
+    x[X_PX] = p[P_X_REAR] + r2 * x[X_TH2] + p[P_CG_DX]
+    x[X_PY] = 0.0
+    x[X_PZ] = -p[P_CG_H]
+    x[X_U] = v * math.cos(th)
+    x[X_V] = 0.0
+    x[X_W] = v * math.sin(th)
+    x[X_PHI] = 0.0
+    x[X_THETA] = th
+    x[X_PSI] = 0.0
+    x[X_P] = 0.0
+    x[X_Q] = 0.0
+    x[X_R] = 0.0
+    de = mechanical_energy(x, p) - e0
+    x[X_WCAP] += de
+    return de
+
+
+@njit(cache=True)
 def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz, u):
     """Low-level controllers at one sample: ground-station loops and the aircraft LQR.
 
@@ -428,8 +489,13 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         tau2 = c[C_SLIDE_KP] * err - c[C_SLIDE_KD] * x[X_DTH2]
     elif c[C_SLIDE_MODE] == SLIDE_BRAKE:
         tau2 = -c[C_SLIDE_KD] * x[X_DTH2]
+    elif c[C_SLIDE_MODE] == SLIDE_SPEED:
+        # speed loop to the reference speed C_SLIDE_REF [m/s] (same gain as the brake)
+        tau2 = c[C_SLIDE_KD] * (c[C_SLIDE_REF] / r2 - x[X_DTH2])
     if c[C_SLIDE_MODE] != SLIDE_OFF and c[C_BRAKE_ON] > 0.0 and vs > 0.0:
-        moving = p[P_MS] + (p[P_M] if mode == MODE_ON_SLIDE else 0.0)
+        # the aircraft's mass counts once it is on the slide or about to be caught
+        loaded = mode == MODE_ON_SLIDE or c[C_TD_ARMED] > 0.0
+        moving = p[P_MS] + (p[P_M] if loaded else 0.0)
         m_eq = p[P_J2] / (r2 * r2) + moving
         a_brake = p[P_TAU2] / r2 / m_eq
         # one step of latency margin plus the stopping distance at full brake
@@ -443,7 +509,14 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         ref = (xs - p[P_X_REAR]) / r1
         dref = vs / r1
         tau1 = c[C_WINCH_KP] * (ref - x[X_TH1]) + c[C_WINCH_KD] * (dref - x[X_DTH1])
-    elif c[C_WINCH_MODE] == WINCH_TENSION:
+    hold = c[C_WINCH_MODE] == WINCH_HOLD and tension <= c[C_HOLD_T_MAX]
+    if hold:
+        # position hold with the measured tension fed forward
+        tau1 = (
+            c[C_WINCH_KP] * (c[C_WINCH_REF] - x[X_TH1]) - c[C_WINCH_KD] * x[X_DTH1]
+            - r1 * tension + p[P_B1] * x[X_DTH1]
+        )  # fmt: skip
+    elif c[C_WINCH_MODE] == WINCH_TENSION or c[C_WINCH_MODE] == WINCH_HOLD:
         # tension feedback: J1 th1'' = r1 (1 + G)(T - T_ref) + r1 G_d dT/dt (friction compensated)
         gain_t = c[C_T_GAIN]
         k = p[P_EA] / unstretched
@@ -452,13 +525,7 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         # tension rate, as an ideal differentiator of the load cell would measure it; it is
         # computed from the state only as a shortcut (a one-sample backward difference at 2 ms
         # makes the re-tensioning snap 4 % step-size dependent)
-        dten = 0.0
-        if tension > 0.0:
-            vxi, vyi, vzi = ground_velocity(x)
-            _, _, _, ex, ey, ez = tether_geometry(x, p)
-            dlen = vs + ex * (vxi - vs) + ey * vyi + ez * vzi
-            dl0 = r1 * x[X_DTH1]
-            dten = k * (dlen - dl0) - tension * dl0 / unstretched
+        dten = tension_rate(x, p, tension, unstretched)
         tref = c[C_T_REF]
         tau1 = (
             -r1 * tref
@@ -552,7 +619,9 @@ def advance(
 
     Controllers are sampled at the start of each step (:func:`controllers`). The lift-off (mode 1
     -> 2) is located inside the step by bisection on the step length, and the kernel returns at
-    that instant. It also returns early on a tether break, a slide overrun, ground contact of the
+    that instant; so is the touch-down (mode 2, armed by ``C_TD_ARMED``: the centre of mass
+    reaches the cradle height), after which the caller decides whether the cradle engages the
+    aircraft (:func:`capture_onto_slide`, mode 2 -> 1). It also returns early on a tether break, a slide overrun, ground contact of the
     aircraft in mode 2, or a non-finite state. Rows of ``log`` are written every ``log_every``
     steps (``step_count`` counts steps over the whole run).
 
@@ -595,12 +664,29 @@ def advance(
                 _rk4(t, x, u, mode, hi, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xn)
                 h_done = hi
                 event = EV_LIFTOFF
+        elif c[C_TD_ARMED] > 0.0 and touchdown_residual(xn, p) >= 0.0:
+            # bisection on the step length for the instant the cradle height is reached
+            lo, hi = 0.0, dt
+            for _it in range(60):
+                mid = 0.5 * (lo + hi)
+                _rk4(t, x, u, mode, mid, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xh)
+                if touchdown_residual(xh, p) >= 0.0:
+                    hi = mid
+                else:
+                    lo = mid
+                if hi - lo < 1e-13:
+                    break
+            _rk4(t, x, u, mode, hi, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xn)
+            h_done = hi
+            event = EV_TOUCHDOWN
         for i in range(NX):
             x[i] = xn[i]
         t += h_done
         step_count += 1
         if event == EV_LIFTOFF:
             mode = MODE_FREE
+            break
+        if event == EV_TOUCHDOWN:
             break
         finite = True
         for i in range(NX):

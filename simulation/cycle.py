@@ -1,0 +1,618 @@
+"""One full cycle: take-off, the low-tension pattern, approach, final and the landing on the rails.
+
+High level in Python at ``high_level_hz`` around the compiled kernel, as in
+:mod:`simulation.run`; the phases are those of :class:`~simulation.control.phases.Phase`:
+``ON_SLIDE -> CLIMB -> PATTERN -> APPROACH -> FINAL -> TOUCHDOWN``, with ``GO_AROUND`` back to
+``PATTERN`` when the go-around is enabled.
+
+Aircraft (its own measurements only):
+
+* way points of the circuit from its turn radius (:mod:`simulation.control.pattern`), switched
+  by proximity, Eqs. (20.17)-(20.19);
+* approach and final towards the aim point on the rails' axis; the heading is the bearing to the
+  aim point (20.19) plus the alignment term of Eqs. (20.20)-(20.21) with ``beta_y,ref = 0``
+  (proportional plus the chapter's integral yaw-rate law, see :func:`alignment_heading`);
+  the path-angle law (20.17) aims slightly below the cradle height, and once that is shallower
+  at a point ``flare_time_s`` of ground speed ahead: the glide ends in an exponential flare;
+* touch-down: the kernel locates the instant the centre of mass reaches the cradle height.
+
+Ground station (motor angles, tether tension, paid-out length and the proximity switch only):
+
+* after lift-off the slide brakes and stops, then returns slowly to its waiting position near
+  the rails' rear end; the winch holds a low tension throughout (tension feedback);
+* when the paid-out length, after having exceeded ``arm_length_m``, comes back down to the hold
+  length, the winch stops (position hold) and the slide switches to tension control: it runs
+  forward and takes in the rest of the tether. With the winch held at length ``L`` the pulley
+  meets an aircraft coming in at rail height at ``X = x_winch + L``, the design catch point;
+* the proximity switch reports the aircraft in the cradle: the slide brakes to rest with the
+  aircraft on it and the winch pays out as it must (tension feedback).
+
+Outcomes (:data:`OUTCOMES`): ``landed`` (touch-down point inside the rails' footprint),
+``off_rails`` (touch-down at the cradle height outside it), ``stall`` (angle of attack beyond the
+stall for longer than ``stall_time_s``, or airspeed below the stall speed in flight), ``crash``
+(ground contact anywhere else, a sink rate above ``max_sink_rate_ms`` at touch-down, the slide
+overrunning the rails with the aircraft, or a non-finite state), ``tether_break``, ``timeout``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from simulation.control.guidance import Guidance, Waypoint, WaypointList
+from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
+from simulation.control.phases import Phase, PhaseMachine
+from simulation.control.schedule import GainSchedule, design_schedule
+from simulation.errors import SimulationParameterError
+from simulation.plant import hybrid as H
+from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
+from simulation.plant.dryden import DrydenTurbulence
+from simulation.plant.params import PlantParams
+from simulation.plant.presets import plant_preset
+from simulation.plant.wind import UniformHoldDisturbance, WindField, wind_at
+from simulation.result import Event, Outcome, Result
+from simulation.run import (
+    RETURN_CLEARANCE_M,
+    RETURN_SPEED_MS,
+    ControllerSetup,
+    RunSettings,
+    _invariants,
+    _timeseries,
+    controller_arrays,
+    design_controllers,
+)
+
+__all__ = [
+    "CONTROLLERS",
+    "DISTURBANCES",
+    "OUTCOMES",
+    "CycleSettings",
+    "alignment_heading",
+    "cycle_design",
+    "run_flight",
+    "flight_row",
+]
+
+CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
+DISTURBANCES = ("none", "uniform", "dryden")
+OUTCOMES = ("landed", "off_rails", "stall", "crash", "tether_break", "timeout")
+
+
+@dataclass(frozen=True)
+class CycleSettings:
+    """Settings of the cycle beyond those of the take-off (:class:`RunSettings`)."""
+
+    #: bank limit the circuit is sized with (turn radius V^2 / (g tan phi)) [rad]
+    bank_limit_rad: float = math.radians(30.0)
+    #: pattern altitude above the rails [m]
+    pattern_altitude_m: float = 25.0
+    #: climb-out angle that places the first corner [rad]
+    climb_angle_rad: float = math.radians(7.0)
+    #: glide angle of the approach [rad]
+    glide_angle_rad: float = math.radians(4.5)
+    #: design catch point on the rails (the pulley meets the aircraft there) [m]
+    catch_x_m: float = 0.0
+    #: the glide aims this far below the cradle height, so the flare reaches it [m]
+    aim_below_cradle_m: float = 0.2
+    #: flare at the end of the final (False: the chapter's straight glide at the catch point)
+    flare: bool = False
+    #: the flare's time scale: Eq. (20.17) aims at a point this many seconds of ground speed
+    #: ahead once that is shallower than the glide (an exponential flare) [s]
+    flare_time_s: float = 2.5
+    #: the final starts this far (along X) before the catch point [m]
+    final_distance_m: float = 60.0
+    #: slide waiting position during the flight, ahead of the rails' rear end [m]
+    slide_wait_m: float = 0.3
+    #: the ground station arms its catch once the paid-out length has exceeded this [m]
+    arm_length_m: float = 50.0
+    #: tension above which the held winch pays out again (aircraft climbing away) [N]
+    hold_max_tension_N: float = 60.0
+    #: gain G of the winch's tension feedback in flight: a slack tether is reeled in with
+    #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
+    winch_tension_gain: float = 20.0
+    #: proportional gain of the alignment law (Eq. 20.20's beta_y) [-]
+    k_align: float = 2.0
+    #: the alignment law's distance to go is floored at this [m]
+    min_lookahead_m: float = 60.0
+    #: sink rate above this at touch-down is a crash [m/s]
+    max_sink_rate_ms: float = 2.0
+    #: longest flight before a timeout [s]
+    max_flight_s: float = 900.0
+    #: go-around: maximum number of aborted approaches, then the next one lands regardless
+    max_go_arounds: int = 2
+    #: go-around: the predicted touch-down must lie this far inside the rails' ends [m]
+    go_around_x_margin_m: float = 0.5
+    #: go-around: predicted |Y| at touch-down above this aborts [m]
+    go_around_y_m: float = 0.12
+    #: go-around: airspeed below this multiple of the stall speed aborts [-]
+    go_around_stall_margin: float = 1.1
+    #: go-around: the prediction is checked below this height above the cradle [m]
+    go_around_check_height_m: float = 6.0
+    #: design airspeeds of the scheduled LQR, as multiples of the pattern airspeed [-]
+    schedule_speed_factors: tuple[float, ...] = (0.8, 0.9, 1.0, 1.15, 1.3, 1.5, 1.75)
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.bank_limit_rad < math.radians(60.0):
+            raise SimulationParameterError("bank_limit_rad", self.bank_limit_rad, "(0, 60) deg")
+        if not 5.0 <= self.pattern_altitude_m <= 200.0:
+            raise SimulationParameterError(
+                "pattern_altitude_m", self.pattern_altitude_m, "within [5, 200] m"
+            )
+        if self.max_go_arounds < 0:
+            raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
+        if not self.max_flight_s > 0.0:
+            raise SimulationParameterError("max_flight_s", self.max_flight_s, "> 0")
+
+
+@dataclass(frozen=True)
+class CycleDesign:
+    """Everything designed before a cycle."""
+
+    setup: ControllerSetup
+    pattern: PatternGeometry
+    schedule: GainSchedule | None
+    #: level-flight stall speed with the flight flaps [m/s]
+    stall_speed_ms: float
+    #: angle of attack of the maximum lift with the flight flaps [rad]
+    stall_alpha_rad: float
+    #: paid-out length at which the winch stops for the catch [m]
+    hold_length_m: float
+    extra: dict = field(default_factory=dict)
+
+
+def cycle_design(plant: PlantParams, controller: str = "chapter",
+                 settings: RunSettings = RunSettings(), cycle: CycleSettings = CycleSettings(),
+                 airframe: Airframe = FOAM_168) -> CycleDesign:  # fmt: skip
+    """Controllers, the circuit and the catch geometry for ``plant``."""
+    if controller not in CONTROLLERS:
+        raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
+    setup = design_controllers(plant, settings, airframe)
+    v = setup.trim.airspeed_ms
+    g = plant.environment.gravity_m_s2
+    radius = turn_radius(v, cycle.bank_limit_rad, g)
+    gs = plant.ground_station
+    cradle = math.hypot(gs.cg_offset_on_slide_m, gs.cg_height_on_slide_m)
+    aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
+    pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
+                               cycle.glide_angle_rad, cycle.catch_x_m, aim_z)  # fmt: skip
+    flaps = setup.trim.flaps_rad
+    clmax, alpha_stall = cl_max(airframe, flaps)
+    env = plant.environment
+    v_stall = math.sqrt(2.0 * plant.aircraft.mass_kg * g
+                        / (env.air_density_kg_m3 * airframe.area_m2 * clmax))  # fmt: skip
+    schedule = None
+    if controller != "chapter":
+        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
+        schedule = design_schedule(
+            p, airframe_coefficients(airframe), flaps,
+            [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
+        )  # fmt: skip
+    hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
+    return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold)
+
+
+def alignment_heading(px: float, py: float, aim_x: float, integral: float, k_align: float,
+                      min_lookahead_m: float) -> float:  # fmt: skip
+    """Heading reference of the approach and final, Eqs. (20.19)-(20.21) [rad].
+
+    ``beta_y = atan(p_Y / (x_aim - p_X))`` is the angle of the aircraft's position seen from the
+    aim point on the rails, against the approach axis (the aircraft comes in from ``-X``;
+    positive to the right, ``+Y``). Flying at the aim point (Eq. 20.19, heading ``-beta_y``)
+    keeps ``beta_y`` constant; the chapter's yaw-rate law ``dpsi_ref = k_beta (beta_y,ref -
+    beta_y)`` (20.21) turns beyond it but alone is an undamped double integrator of ``beta_y``.
+    The reference used is its proportional-plus-integral form with ``beta_y,ref = 0``:
+    ``psi_ref = -atan(p_Y (1 + k_align) / d) + integral``, ``d`` the distance to go floored at
+    ``min_lookahead_m`` (so the law does not turn violently in the last metres), ``integral``
+    the running integral of (20.21) kept by the caller. Far out, ``beta_y`` decays as the
+    ``k_align``-th power of the distance to go.
+    """
+    d = max(aim_x - px, min_lookahead_m)
+    return -math.atan2(py * (1.0 + k_align), d) + integral
+
+
+def _footprint(plant: PlantParams, x: float, y: float) -> bool:
+    gs = plant.ground_station
+    return gs.rear_end_x_m <= x <= gs.front_end_x_m and abs(y) <= 0.5 * gs.rails_width_m
+
+
+def _disturbance(name: str):
+    if name == "none":
+        return None
+    if name == "uniform":
+        return UniformHoldDisturbance()
+    if name == "dryden":
+        return DrydenTurbulence()
+    raise SimulationParameterError("disturbance", name, f"one of {DISTURBANCES}")
+
+
+def run_flight(
+    aircraft: str = "heavy",
+    wind_ms: float = 0.0,
+    seed: int | None = 0,
+    controller: str = "chapter",
+    disturbance: str = "uniform",
+    settings: RunSettings | None = None,
+    cycle: CycleSettings | None = None,
+    plant: PlantParams | None = None,
+    design: CycleDesign | None = None,
+) -> Result:
+    """One full cycle of the ``aircraft`` preset in ``wind_ms`` of nominal head wind.
+
+    ``disturbance``: ``"uniform"`` (the chapter's +/-30 %, +/-1 m/s at zero wind, a new sample
+    every 2 s, cosine-interpolated), ``"dryden"`` (MIL-F-8785C) or ``"none"``; seeded by
+    ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
+    scheduled on airspeed) or ``"scheduled+go-around"``.
+    """
+    if controller not in CONTROLLERS:
+        raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
+    plant = plant or plant_preset(aircraft)
+    settings = settings or RunSettings(log_every=10)
+    cycle = cycle or CycleSettings()
+    dist = _disturbance(disturbance)
+    if dist is not None and seed is None:
+        raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
+    wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
+    design = design or cycle_design(plant, controller, settings, cycle)
+    return _simulate_cycle(plant, wind, seed, controller, settings, cycle, design)
+
+
+def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
+                    airframe: Airframe = FOAM_168) -> Result:  # fmt: skip
+    setup = design.setup
+    gsd, gs = setup.ground_station, plant.ground_station
+    p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
+    coeffs = airframe_coefficients(airframe)
+    rng = np.random.default_rng(seed) if seed is not None else None
+    duration = cycle.max_flight_s
+    wind_t, wind_w = wind.table(duration + 1.0, rng)
+    _, alpha_stall_to = cl_max(airframe, airframe.takeoff_flaps_rad)
+    alpha_stall = design.stall_alpha_rad
+    go_around_on = controller == "scheduled+go-around"
+
+    dt = settings.dt_s
+    n_total = int(round(duration / dt))
+    chunk = max(1, int(round(1.0 / (settings.high_level_hz * dt))))
+    dt_hl = chunk * dt
+    n_log = n_total // settings.log_every + 16
+    log = np.zeros((n_log, H.NLOG))
+    phase_codes = {ph: i for i, ph in enumerate(Phase)}
+    phase_of_row = np.zeros(n_log, dtype=np.int8)
+
+    x = H.initial_state(p)
+    x0 = x.copy()
+    c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
+    c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
+    c[H.C_HOLD_T_MAX] = cycle.hold_max_tension_N
+    c[H.C_T_GAIN] = cycle.winch_tension_gain
+    xref_trim = xref.copy()
+
+    machine = PhaseMachine()
+    guidance = Guidance(setup.guidance)
+    pattern = design.pattern
+    wps = WaypointList(pattern.waypoints())
+    aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
+    events: list[Event] = []
+    outcome = None
+    t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
+    stall_time = 0.0
+    rear = gs.rear_end_x_m
+    r1, r2 = gs.winch_radius_m, gs.drum_radius_m
+    l0_init = p[H.P_L0_INIT]
+    winch_accel = gs.winch_peak_torque_Nm * r1 / gs.winch_inertia_kgm2  # line, m/s^2
+    run_state, run_start, retries, wait_until = "run", 0.0, 0, 0.0
+    # ground station's own state
+    gs_state = "takeoff"  # takeoff -> braking -> returning -> waiting -> catch -> captured
+    armed_length = False
+    align_integral = 0.0
+    go_arounds = 0
+    peak_tension = 0.0
+    touchdown: dict[str, float] = {}
+    flight_start = math.nan
+
+    def paid_out() -> float:
+        return l0_init + r1 * x[H.X_TH1]
+
+    def set_final_refs(target: Waypoint, heading_correction: float, flare: bool) -> None:
+        px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
+        dh = math.hypot(target.x_m - px, target.y_m - py)
+        if flare:
+            # Eq. (20.17) towards the aim, or towards a point flare_distance_m ahead at the
+            # aim's height if that is shallower: the glide ends in an exponential flare
+            dz = target.z_m - pz
+            vx, vy, _ = H.ground_velocity(x)
+            d = max(cycle.flare_time_s * math.hypot(vx, vy), 1.0)
+            # the exponential flare from the glide touches down d (ln(d tan(glide) / b) - 1)
+            # beyond the glide's aim point (b the aim's depth below the cradle): aim that much
+            # earlier so that the touch-down falls on the catch point
+            tg = math.tan(cycle.glide_angle_rad)
+            shift = d * (math.log(max(d * tg / cycle.aim_below_cradle_m, 1.0)) - 1.0)
+            dh = max(dh - shift, 1e-3)
+            tan_g = min(dz / dh, dz / d)
+            far = Waypoint(px + d * math.cos(x[H.X_PSI]), py + d * math.sin(x[H.X_PSI]),
+                           pz + d * tan_g)  # fmt: skip
+            out = guidance.update(x, far, dt_hl)
+        else:
+            out = guidance.update(x, target, dt_hl)
+        psi_ref = heading_correction
+        err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
+        lim = setup.guidance.max_heading_error_rad
+        xref[4], xref[7] = out.theta_ref, out.q_ref
+        xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
+
+    while steps < n_total:
+        ph = machine.phase
+        wx, wy, wz = wind_at(t, wind_t, wind_w)
+        free = mode == H.MODE_FREE
+        if free:
+            ur, vr, wr = H.air_velocity_body(x, wx, wy, wz)
+            airspeed = math.sqrt(ur * ur + vr * vr + wr * wr)
+            if design.schedule is not None:
+                design.schedule.gain_at(airspeed, gain)
+        # ---- aircraft high level
+        if ph in (Phase.CLIMB, Phase.PATTERN, Phase.GO_AROUND):
+            target = wps.active
+            out = guidance.update(x, target, dt_hl)
+            xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
+            if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):
+                events.append(Event(t, "waypoint_reached", {"index": float(wps.index - 1)}))
+                if ph is Phase.CLIMB:
+                    machine.go(t, Phase.PATTERN, "first way point reached")
+                elif ph is Phase.GO_AROUND:
+                    machine.go(t, Phase.PATTERN, "climbed out after the go-around")
+                if wps.finished:
+                    machine.go(t, Phase.APPROACH, "base corner reached")
+                    align_integral = 0.0
+        elif ph in (Phase.APPROACH, Phase.FINAL):
+            k_beta = setup.guidance.k_beta
+            beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
+            align_integral -= 0.1 * k_beta * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
+            align_integral = min(max(align_integral, -0.3), 0.3)
+            corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral,
+                                     cycle.k_align, cycle.min_lookahead_m)  # fmt: skip
+            set_final_refs(aim, corr, flare=cycle.flare and ph is Phase.FINAL)
+            if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
+                machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
+                c[H.C_TD_ARMED] = 1.0
+            if ph is Phase.FINAL and go_around_on and go_arounds < cycle.max_go_arounds:
+                why = _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy,
+                                        wz)  # fmt: skip
+                if why:
+                    go_arounds += 1
+                    events.append(Event(t, "go_around", {"attempt": float(go_arounds)}))
+                    machine.go(t, Phase.GO_AROUND, why)
+                    c[H.C_TD_ARMED] = 0.0
+                    climb = Waypoint(x[H.X_PX] + pattern.corners[0].x_m, 0.0,
+                                     pattern.corners[0].z_m, pattern.turn_radius_m)  # fmt: skip
+                    wps = WaypointList([climb, *pattern.corners[1:]])
+                    guidance.reset(x[H.X_THETA], x[H.X_PSI])
+        if free and ph is not Phase.TOUCHDOWN:
+            alpha = math.atan2(wr, ur)
+            a_lim = alpha_stall_to if ph is Phase.CLIMB else alpha_stall
+            stall_time = stall_time + dt_hl if alpha > a_lim else 0.0
+            low = airspeed < design.stall_speed_ms and t > flight_start + 2.0
+            if stall_time > settings.stall_time_s or low:
+                outcome = "stall"
+                events.append(Event(t, "stall", {"alpha_rad": alpha, "airspeed_ms": airspeed}))
+                break
+        # ---- ground station high level (local measurements only)
+        tension_now = H.tension_of(x, p)
+        if ph is Phase.ON_SLIDE and gs_state == "takeoff":
+            at_rest = abs(x[H.X_DTH2]) * r2 < 0.01
+            travel = r2 * x[H.X_TH2]
+            if run_state == "run" and t > run_start + 0.1 and at_rest:
+                events.append(Event(t, "takeoff_aborted", {"slide_travel_m": travel}))
+                if retries >= settings.takeoff_retries:
+                    outcome = "crash"
+                    events.append(Event(t, "no_liftoff"))
+                    break
+                retries += 1
+                run_state = "return"
+                c[H.C_SLIDE_REF] = rear + travel
+            elif run_state == "return":
+                home = rear + RETURN_CLEARANCE_M
+                c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
+                if c[H.C_SLIDE_REF] == home and at_rest and travel < 2 * RETURN_CLEARANCE_M:
+                    run_state, wait_until = "wait", t + settings.retry_wait_s
+            elif run_state == "wait" and t >= wait_until:
+                run_state, run_start = "run", t
+                c[H.C_SLIDE_REF] = rear + gsd.takeoff_travel_m
+                events.append(Event(t, "takeoff_retry", {"attempt": float(retries + 1)}))
+        elif gs_state == "braking" and abs(x[H.X_DTH2]) * r2 < 0.01:
+            gs_state = "returning"
+            c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
+            c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
+            events.append(Event(t, "slide_stop", {"slide_travel_m": r2 * x[H.X_TH2]}))
+        elif gs_state == "returning":
+            home = rear + cycle.slide_wait_m
+            step = RETURN_SPEED_MS * dt_hl
+            ref = c[H.C_SLIDE_REF]
+            c[H.C_SLIDE_REF] = max(home, ref - step) if ref > home else min(home, ref + step)
+            if c[H.C_SLIDE_REF] == home:
+                gs_state = "waiting"
+        if gs_state in ("returning", "waiting"):
+            lp = paid_out()
+            armed_length = armed_length or lp > cycle.arm_length_m
+            reel_in = max(-x[H.X_DTH1] * r1, 0.0)
+            stopping = 1.5 * reel_in**2 / (2.0 * winch_accel)
+            if armed_length and lp - stopping <= design.hold_length_m:
+                # the winch stops at the hold length; the slide runs at half the speed the
+                # tether was reeled in at, so the held tether stays as it is and the pulley
+                # meets the aircraft at X = x_winch + hold length
+                gs_state = "catch"
+                c[H.C_WINCH_MODE] = H.WINCH_HOLD
+                c[H.C_WINCH_REF] = (design.hold_length_m - l0_init) / r1
+                c[H.C_SLIDE_MODE] = H.SLIDE_SPEED
+                c[H.C_SLIDE_REF] = 0.5 * reel_in
+                events.append(Event(t, "winch_stop", {"paid_out_m": lp, "reel_in_ms": reel_in}))
+        elif gs_state == "catch" and tension_now > cycle.hold_max_tension_N and free:
+            # the held winch pays out again: the aircraft is climbing away (a go-around)
+            gs_state = "returning"
+            armed_length = False
+            c[H.C_WINCH_MODE] = H.WINCH_TENSION
+            c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
+            c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
+            events.append(Event(t, "catch_aborted"))
+        if ph is Phase.TOUCHDOWN and abs(x[H.X_DTH2]) * r2 < 0.01:
+            touchdown["slide_stop_x_m"] = rear + r2 * x[H.X_TH2]
+            events.append(Event(t, "slide_stop", {"x_m": touchdown["slide_stop_x_m"]}))
+            outcome = outcome or "landed"
+            break
+
+        # ---- integrate one high-level period
+        n_run = min(chunk, n_total - steps)
+        row0 = row
+        stop = False
+        while n_run > 0:
+            s0 = steps
+            t, mode, ev, row, steps = H.advance(
+                x, t, mode, n_run, dt, p, coeffs, c, gain, xref, utrim, cs, wind_t, wind_w,
+                log, row, settings.log_every, steps,
+            )  # fmt: skip
+            n_run -= steps - s0
+            if ev == H.EV_NONE:
+                break
+            if ev == H.EV_LIFTOFF:
+                phase_of_row[row0:row] = phase_codes[machine.phase]
+                row0 = row
+                xs = rear + r2 * x[H.X_TH2]
+                events.append(Event(t, "liftoff", {
+                    "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2],
+                    "x_m": x[H.X_PX]}))  # fmt: skip
+                machine.go(t, Phase.CLIMB, "lift equals weight")
+                flight_start = t
+                gs_state = "braking"
+                c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
+                c[H.C_WINCH_MODE] = H.WINCH_TENSION
+                c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_LQR, 1.0
+                guidance.reset(x[H.X_THETA], x[H.X_PSI])
+                xref[4], xref[5] = x[H.X_THETA], x[H.X_PSI]
+                continue
+            if ev == H.EV_TOUCHDOWN:
+                phase_of_row[row0:row] = phase_codes[machine.phase]
+                row0 = row
+                vx, vy, vz = H.ground_velocity(x)
+                xs = rear + r2 * x[H.X_TH2]
+                touchdown = {
+                    "touchdown_x_m": float(x[H.X_PX]), "touchdown_y_m": float(x[H.X_PY]),
+                    "landing_speed_ms": math.hypot(vx, vy), "sink_rate_ms": float(vz),
+                    "catch_gap_m": float(x[H.X_PX] - xs - gs.cg_offset_on_slide_m),
+                    "slide_speed_at_touchdown_ms": r2 * x[H.X_DTH2],
+                    "touchdown_time_s": t,
+                }  # fmt: skip
+                events.append(Event(t, "touchdown", dict(touchdown)))
+                c[H.C_TD_ARMED] = 0.0
+                on_rails = _footprint(plant, x[H.X_PX], x[H.X_PY])
+                if vz > cycle.max_sink_rate_ms:
+                    outcome = "crash"
+                elif not on_rails:
+                    outcome = "off_rails"
+                if outcome:
+                    stop = True
+                    break
+                de = H.capture_onto_slide(x, p)
+                events.append(Event(t, "capture", {"energy_change_J": de}))
+                mode = H.MODE_ON_SLIDE
+                machine.go(t, Phase.TOUCHDOWN, "engaged by the slide")
+                gs_state = "captured"
+                c[H.C_V_RELEASE] = 1e9  # the cradle's latch holds the aircraft
+                c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
+                c[H.C_WINCH_MODE] = H.WINCH_TENSION
+                c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
+                continue
+            outcome, kind = {
+                H.EV_TETHER_BREAK: ("tether_break", "tether_break"),
+                H.EV_SLIDE_OVERRUN: ("crash", "slide_overrun"),
+                H.EV_GROUND: ("crash", "ground_contact"),
+                H.EV_NONFINITE: ("crash", "non_finite_state"),
+            }[ev]
+            events.append(Event(t, kind))
+            stop = True
+            break
+        phase_of_row[row0:row] = phase_codes[machine.phase]
+        if row > row0:
+            peak_tension = max(peak_tension, float(log[row0:row, H.L_TENSION].max()))
+        if stop:
+            break
+
+    if outcome is None:
+        outcome = "timeout"
+        events.append(Event(t, "timeout"))
+    machine.go(t, Phase.DONE, outcome)
+    log = log[:row]
+    df = _timeseries(log, phase_of_row[:row])
+    invariants = _invariants(x0, x, p, setup.trim.residual, settings.energy_tolerance)
+    nan = math.nan
+    lo = [e for e in events if e.kind == "liftoff"]
+    metrics = {
+        "touchdown_x_m": touchdown.get("touchdown_x_m", nan),
+        "touchdown_y_m": touchdown.get("touchdown_y_m", nan),
+        "landing_speed_ms": touchdown.get("landing_speed_ms", nan),
+        "sink_rate_ms": touchdown.get("sink_rate_ms", nan),
+        "catch_gap_m": touchdown.get("catch_gap_m", nan),
+        "slide_stop_x_m": touchdown.get("slide_stop_x_m", nan),
+        "peak_tension_N": max(peak_tension, float(df["tension_N"].max()) if len(df) else 0.0),
+        "mean_tension_flight_N": float(df.loc[df["mode"] == H.MODE_FREE, "tension_N"].mean())
+        if len(df) else nan,
+        "go_arounds": go_arounds,
+        "takeoff_retries": retries,
+        "flight_time_s": t,
+        "liftoff_distance_m": lo[0].data["slide_travel_m"] if lo else nan,
+        "liftoff_speed_ms": lo[0].data["speed_ms"] if lo else nan,
+        "turn_radius_m": pattern.turn_radius_m,
+        "max_tether_paid_out_m": float(df["tether_paid_out_m"].max()) if len(df) else nan,
+    }
+    return Result(
+        timeseries=df,
+        events=events,
+        outcome=Outcome(outcome),
+        metrics=metrics,
+        invariants=invariants,
+        settings={
+            "aircraft": plant.aircraft.name, "wind_ms": wind.speed_ms, "seed": seed,
+            "controller": controller, "dt_s": dt, "high_level_hz": settings.high_level_hz,
+            "waypoints": [(w.x_m, w.y_m, w.z_m) for w in pattern.corners],
+            "aim_m": (pattern.aim_x_m, 0.0, pattern.aim_z_m),
+            "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],
+        },
+    )
+
+
+def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz) -> str:
+    """Why the final should be aborted now, or '' (the go-around monitor)."""
+    if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
+        return "near the stall speed"
+    ur, _, wr = H.air_velocity_body(x, wx, wy, wz)
+    if math.atan2(wr, ur) > alpha_stall - math.radians(2.0):
+        return "angle of attack near the stall"
+    gs = plant.ground_station
+    h = -x[H.X_PZ] - gs.cg_height_on_slide_m
+    if h > cycle.go_around_check_height_m:
+        return ""
+    vx, vy, vz = H.ground_velocity(x)
+    # straight-line prediction of the touch-down (the flare's sink rate, floored)
+    sink = max(vz, h / cycle.flare_time_s, 0.05)
+    tgo = max(h, 0.0) / sink
+    xp, yp = x[H.X_PX] + vx * tgo, x[H.X_PY] + vy * tgo
+    m = cycle.go_around_x_margin_m
+    if not gs.rear_end_x_m + m <= xp <= gs.front_end_x_m - m:
+        return f"predicted touch-down at X = {xp:.2f} m"
+    if abs(yp) > cycle.go_around_y_m:
+        return f"predicted touch-down at Y = {yp:.2f} m"
+    return ""
+
+
+def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
+               disturbance: str = "uniform") -> dict:  # fmt: skip
+    """One campaign row: outcome and touch-down metrics of one full cycle."""
+    res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
+                     settings=RunSettings(log_every=50))  # fmt: skip
+    m = res.metrics
+    keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
+            "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",
+            "takeoff_retries")  # fmt: skip
+    row = {"outcome": res.outcome.value, **{k: m[k] for k in keys}}
+    row["energy_balance_rel_error"] = res.invariants.energy_balance_rel_error
+    return row
+
