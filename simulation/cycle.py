@@ -163,9 +163,11 @@ class CycleDesign:
 
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
-                 settings: RunSettings = RunSettings(), cycle: CycleSettings = CycleSettings(),
+                 settings: RunSettings | None = None, cycle: CycleSettings | None = None,
                  airframe: Airframe = FOAM_168) -> CycleDesign:  # fmt: skip
     """Controllers, the circuit and the catch geometry for ``plant``."""
+    settings = settings or RunSettings(log_every=10)
+    cycle = cycle or CycleSettings()
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
     setup = design_controllers(plant, settings, airframe)
@@ -286,7 +288,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
     c[H.C_HOLD_T_MAX] = cycle.hold_max_tension_N
     c[H.C_T_GAIN] = cycle.winch_tension_gain
-    xref_trim = xref.copy()
 
     machine = PhaseMachine()
     guidance = Guidance(setup.guidance)

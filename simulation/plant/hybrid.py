@@ -621,7 +621,8 @@ def advance(
     -> 2) is located inside the step by bisection on the step length, and the kernel returns at
     that instant; so is the touch-down (mode 2, armed by ``C_TD_ARMED``: the centre of mass
     reaches the cradle height), after which the caller decides whether the cradle engages the
-    aircraft (:func:`capture_onto_slide`, mode 2 -> 1). It also returns early on a tether break, a slide overrun, ground contact of the
+    aircraft (:func:`capture_onto_slide`, mode 2 -> 1). It also returns early on a tether
+    break, a slide overrun, ground contact of the
     aircraft in mode 2, or a non-finite state. Rows of ``log`` are written every ``log_every``
     steps (``step_count`` counts steps over the whole run).
 
