@@ -93,9 +93,12 @@ class CycleSettings:
     #: glide angle of the approach [rad]
     glide_angle_rad: float = math.radians(4.5)
     #: design catch point on the rails (the pulley meets the aircraft there) [m]
-    catch_x_m: float = 0.0
-    #: the glide aims this far below the cradle height, so the flare reaches it [m]
-    aim_below_cradle_m: float = 0.2
+    catch_x_m: float = 0.5
+    #: the glide aims this far before the catch point: the aircraft must reach the cradle
+    #: height before the pulley does (passing over a held tether breaks it) [m]
+    aim_lead_m: float = 1.5
+    #: the glide aims this far below the cradle height, so that it reaches it [m]
+    aim_below_cradle_m: float = 0.02
     #: flare at the end of the final (False: the chapter's straight glide at the catch point)
     flare: bool = False
     #: the flare's time scale: Eq. (20.17) aims at a point this many seconds of ground speed
@@ -105,6 +108,10 @@ class CycleSettings:
     final_distance_m: float = 60.0
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
     slide_wait_m: float = 0.3
+    #: inside this paid-out length (after the flight) the winch reels in at the landing
+    #: tension, a fraction of the aircraft's weight [m], [-]
+    landing_range_m: float = 40.0
+    landing_tension_fraction: float = 0.1
     #: the ground station arms its catch once the paid-out length has exceeded this [m]
     arm_length_m: float = 50.0
     #: tension above which the held winch pays out again (aircraft climbing away) [N]
@@ -159,6 +166,8 @@ class CycleDesign:
     stall_alpha_rad: float
     #: paid-out length at which the winch stops for the catch [m]
     hold_length_m: float
+    #: tension held by the winch inside the landing range [N]
+    landing_tension_N: float
     extra: dict = field(default_factory=dict)
 
 
@@ -178,7 +187,8 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     cradle = math.hypot(gs.cg_offset_on_slide_m, gs.cg_height_on_slide_m)
     aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
     pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
-                               cycle.glide_angle_rad, cycle.catch_x_m, aim_z)  # fmt: skip
+                               cycle.glide_angle_rad, cycle.catch_x_m - cycle.aim_lead_m,
+                               aim_z)  # fmt: skip
     flaps = setup.trim.flaps_rad
     clmax, alpha_stall = cl_max(airframe, flaps)
     env = plant.environment
@@ -192,7 +202,9 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
             [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
         )  # fmt: skip
     hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
-    return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold)
+    weight = plant.aircraft.mass_kg * g
+    return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
+                       cycle.landing_tension_fraction * weight)  # fmt: skip
 
 
 def alignment_heading(px: float, py: float, aim_x: float, integral: float, k_align: float,
@@ -435,6 +447,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if gs_state in ("returning", "waiting"):
             lp = paid_out()
             armed_length = armed_length or lp > cycle.arm_length_m
+            # reel-in: inside the landing range the winch pulls harder, and the tether guides
+            # the aircraft to the pulley
+            landing = armed_length and lp < cycle.landing_range_m
+            c[H.C_T_REF] = design.landing_tension_N if landing else gsd.tension_ref_N
             reel_in = max(-x[H.X_DTH1] * r1, 0.0)
             stopping = 1.5 * reel_in**2 / (2.0 * winch_accel)
             if armed_length and lp - stopping <= design.hold_length_m:
@@ -519,7 +535,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 gs_state = "captured"
                 c[H.C_V_RELEASE] = 1e9  # the cradle's latch holds the aircraft
                 c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
-                c[H.C_WINCH_MODE] = H.WINCH_TENSION
+                # the winch line moves with the slide: latch the winch to it
+                c[H.C_WINCH_MODE] = H.WINCH_LATCHED
+                c[H.C_WINCH_REF] = x[H.X_TH1] - (r2 * x[H.X_TH2]) / r1
                 c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
                 continue
             outcome, kind = {

@@ -41,6 +41,8 @@ __all__ = [
     "controller_arrays",
     "design_controllers",
     "run_takeoff",
+    "run_flight",
+    "flight_row",
     "simulate",
 ]
 
@@ -415,3 +417,24 @@ def run_takeoff(
     if disturbance is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     return simulate(plant, wind, duration_s, settings, seed=seed)
+
+
+def run_flight(
+    aircraft: str = "heavy",
+    wind_ms: float = 0.0,
+    seed: int | None = 0,
+    controller: str = "chapter",
+    disturbance: str = "uniform",
+    **kwargs,
+) -> Result:
+    """One full cycle (take-off, pattern, landing); see :func:`simulation.cycle.run_flight`."""
+    from simulation.cycle import run_flight as _run_flight
+
+    return _run_flight(aircraft, wind_ms, seed, controller, disturbance, **kwargs)
+
+
+def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter") -> dict:
+    """One campaign row of a full cycle; see :func:`simulation.cycle.flight_row`."""
+    from simulation.cycle import flight_row as _flight_row
+
+    return _flight_row(aircraft, wind_ms, seed, controller)

@@ -368,8 +368,9 @@ NC = 20
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 #: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
-#: winch loop modes: torque off / position latched to the slide / tension feedback / held at
-#: ``C_WINCH_REF`` (tension feedback again while the tension exceeds ``C_HOLD_T_MAX``)
+#: winch loop modes: torque off / position latched to the slide (offset ``C_WINCH_REF``) /
+#: tension feedback / held at ``C_WINCH_REF`` (tension feedback again while the tension exceeds
+#: ``C_HOLD_T_MAX``)
 WINCH_OFF, WINCH_LATCHED, WINCH_TENSION, WINCH_HOLD = 0, 1, 2, 3
 #: aircraft modes: surfaces held (on the slide) / LQR
 AC_HOLD, AC_LQR = 0, 1
@@ -439,20 +440,24 @@ def touchdown_residual(x, p):
 def capture_onto_slide(x, p):
     """Mode 2 -> 1 at touch-down: the cradle engages the aircraft (an inelastic capture).
 
-    Momentum along the rails of aircraft, slide and drum (as its equivalent mass) is conserved;
-    the aircraft is put in the cradle (``x_s + dx``, ``Y = 0``, cradle height and pitch, no body
-    rates). The energy change of the jump (kinetic energy lost, and the tether's elastic energy
+    The cradle takes the aircraft and clamps the tether, so aircraft, slide, drum and winch line
+    move together along the rails at that instant: their momentum along the rails (drum and
+    winch as equivalent masses ``J / r^2``) is conserved; the aircraft is put in the cradle
+    (``x_s + dx``, ``Y = 0``, cradle height and pitch, no body rates) and the tether is left
+    unstretched. The energy change of the jump (kinetic energy lost, and the tether's elastic energy
     and the aircraft's potential energy of the projection) is added to ``W_cap``, so the energy
     balance still closes. Returns the energy change [J] (<= 0 in a physical capture).
     """
     e0 = mechanical_energy(x, p)
-    r2 = p[P_R2]
+    r1, r2 = p[P_R1], p[P_R2]
     m_a = p[P_M]
     m_s = p[P_MS] + p[P_J2] / (r2 * r2)
+    m_w = p[P_J1] / (r1 * r1)
     vx, _, _ = ground_velocity(x)
-    v = (m_a * vx + m_s * r2 * x[X_DTH2]) / (m_a + m_s)
+    v = (m_a * vx + m_s * r2 * x[X_DTH2] + m_w * r1 * x[X_DTH1]) / (m_a + m_s + m_w)
     th = p[P_SLIDE_PITCH]
     x[X_DTH2] = v / r2
+    x[X_DTH1] = v / r1
     x[X_PX] = p[P_X_REAR] + r2 * x[X_TH2] + p[P_CG_DX]
     x[X_PY] = 0.0
     x[X_PZ] = -p[P_CG_H]
@@ -465,6 +470,10 @@ def capture_onto_slide(x, p):
     x[X_P] = 0.0
     x[X_Q] = 0.0
     x[X_R] = 0.0
+    # the cradle clamps the tether: unstretched at the capture, and from then on the winch
+    # line moves with the slide
+    length, _, _, _, _, _ = tether_geometry(x, p)
+    x[X_TH1] = (length - p[P_L0_INIT]) / r1
     de = mechanical_energy(x, p) - e0
     x[X_WCAP] += de
     return de
@@ -506,7 +515,7 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
     # --- winch M1
     tau1 = 0.0
     if c[C_WINCH_MODE] == WINCH_LATCHED:
-        ref = (xs - p[P_X_REAR]) / r1
+        ref = (xs - p[P_X_REAR]) / r1 + c[C_WINCH_REF]
         dref = vs / r1
         tau1 = c[C_WINCH_KP] * (ref - x[X_TH1]) + c[C_WINCH_KD] * (dref - x[X_DTH1])
     hold = c[C_WINCH_MODE] == WINCH_HOLD and tension <= c[C_HOLD_T_MAX]
