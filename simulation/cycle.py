@@ -37,7 +37,7 @@ overrunning the rails with the aircraft, or a non-finite state), ``tether_break`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -99,11 +99,10 @@ class CycleSettings:
     aim_lead_m: float = 1.5
     #: the glide aims this far below the cradle height, so that it reaches it [m]
     aim_below_cradle_m: float = 0.02
-    #: flare at the end of the final (False: the chapter's straight glide at the catch point)
-    flare: bool = False
-    #: the flare's time scale: Eq. (20.17) aims at a point this many seconds of ground speed
-    #: ahead once that is shallower than the glide (an exponential flare) [s]
-    flare_time_s: float = 2.5
+    #: better controllers: the glide line is tracked at a point this far ahead [m]
+    glide_lookahead_m: float = 10.0
+    #: better controllers: k_gamma of Eq. (20.18) in the final [1/s]
+    final_k_gamma: float = 3.0
     #: the final starts this far (along X) before the catch point [m]
     final_distance_m: float = 60.0
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
@@ -123,6 +122,8 @@ class CycleSettings:
     k_align: float = 2.0
     #: the alignment law's distance to go is floored at this [m]
     min_lookahead_m: float = 60.0
+    #: the same for the better controllers, which align the course over the ground [m]
+    min_lookahead_precise_m: float = 30.0
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
     #: longest flight before a timeout [s]
@@ -284,6 +285,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     _, alpha_stall_to = cl_max(airframe, airframe.takeoff_flaps_rad)
     alpha_stall = design.stall_alpha_rad
     go_around_on = controller == "scheduled+go-around"
+    # the better controllers also track the glide line and the course over the ground
+    precise = controller != "chapter"
 
     dt = settings.dt_s
     n_total = int(round(duration / dt))
@@ -303,8 +306,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
 
     machine = PhaseMachine()
     guidance = Guidance(setup.guidance)
+    # the better controllers' final: faster path-angle law (Eq. 20.18 gain and rate limit)
+    final_guidance = Guidance(replace(setup.guidance, k_gamma=cycle.final_k_gamma,
+                                      max_pitch_rate_rad_s=0.6))  # fmt: skip
     pattern = design.pattern
     wps = WaypointList(pattern.waypoints())
+    leg_start = (0.0, 0.0)
     aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
     events: list[Event] = []
     outcome = None
@@ -327,28 +334,22 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     def paid_out() -> float:
         return l0_init + r1 * x[H.X_TH1]
 
-    def set_final_refs(target: Waypoint, heading_correction: float, flare: bool) -> None:
-        px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
-        dh = math.hypot(target.x_m - px, target.y_m - py)
-        if flare:
-            # Eq. (20.17) towards the aim, or towards a point flare_distance_m ahead at the
-            # aim's height if that is shallower: the glide ends in an exponential flare
-            dz = target.z_m - pz
-            vx, vy, _ = H.ground_velocity(x)
-            d = max(cycle.flare_time_s * math.hypot(vx, vy), 1.0)
-            # the exponential flare from the glide touches down d (ln(d tan(glide) / b) - 1)
-            # beyond the glide's aim point (b the aim's depth below the cradle): aim that much
-            # earlier so that the touch-down falls on the catch point
-            tg = math.tan(cycle.glide_angle_rad)
-            shift = d * (math.log(max(d * tg / cycle.aim_below_cradle_m, 1.0)) - 1.0)
-            dh = max(dh - shift, 1e-3)
-            tan_g = min(dz / dh, dz / d)
-            far = Waypoint(px + d * math.cos(x[H.X_PSI]), py + d * math.sin(x[H.X_PSI]),
-                           pz + d * tan_g)  # fmt: skip
-            out = guidance.update(x, far, dt_hl)
+    def set_final_refs(target: Waypoint, heading_ref: float, precise: bool) -> None:
+        """References of the approach and final (aircraft side)."""
+        px = x[H.X_PX]
+        vx, vy, _ = H.ground_velocity(x)
+        if precise:
+            # track the glide line (through the aim point at the glide angle) at a point
+            # glide_lookahead_m ahead, Eq. (20.17) towards it, rather than the aim itself
+            ahead = px + cycle.glide_lookahead_m
+            z_line = target.z_m - (target.x_m - ahead) * math.tan(cycle.glide_angle_rad)
+            out = final_guidance.update(x, Waypoint(ahead, 0.0, z_line), dt_hl)
+            # heading_ref is a course over the ground: correct the heading by the drift angle
+            course = math.atan2(vy, max(vx, 1.0))
+            psi_ref = x[H.X_PSI] + heading_ref - course
         else:
             out = guidance.update(x, target, dt_hl)
-        psi_ref = heading_correction
+            psi_ref = heading_ref
         err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
         lim = setup.guidance.max_heading_error_rad
         xref[4], xref[7] = out.theta_ref, out.q_ref
@@ -368,7 +369,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             target = wps.active
             out = guidance.update(x, target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
-            if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):
+            switched = wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ])
+            if not switched and _passed(wps, leg_start, x):
+                wps.index += 1  # a missed corner: go on rather than circle back to it
+                switched = True
+            if switched:
+                leg_start = (x[H.X_PX], x[H.X_PY])
                 events.append(Event(t, "waypoint_reached", {"index": float(wps.index - 1)}))
                 if ph is Phase.CLIMB:
                     machine.go(t, Phase.PATTERN, "first way point reached")
@@ -376,15 +382,17 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     machine.go(t, Phase.PATTERN, "climbed out after the go-around")
                 if wps.finished:
                     machine.go(t, Phase.APPROACH, "base corner reached")
+                    final_guidance.reset(guidance.theta_ref, guidance.psi_filtered)
                     align_integral = 0.0
         elif ph in (Phase.APPROACH, Phase.FINAL):
             k_beta = setup.guidance.k_beta
             beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
             align_integral -= 0.1 * k_beta * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
             align_integral = min(max(align_integral, -0.3), 0.3)
+            lookahead = cycle.min_lookahead_precise_m if precise else cycle.min_lookahead_m
             corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral,
-                                     cycle.k_align, cycle.min_lookahead_m)  # fmt: skip
-            set_final_refs(aim, corr, flare=cycle.flare and ph is Phase.FINAL)
+                                     cycle.k_align, lookahead)  # fmt: skip
+            set_final_refs(aim, corr, precise)
             if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
                 c[H.C_TD_ARMED] = 1.0
@@ -399,6 +407,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     climb = Waypoint(x[H.X_PX] + pattern.corners[0].x_m, 0.0,
                                      pattern.corners[0].z_m, pattern.turn_radius_m)  # fmt: skip
                     wps = WaypointList([climb, *pattern.corners[1:]])
+                    leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
         if free and ph is not Phase.TOUCHDOWN:
             alpha = math.atan2(wr, ur)
@@ -598,6 +607,19 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     )
 
 
+def _passed(wps: WaypointList, leg_start: tuple[float, float], x: np.ndarray) -> bool:
+    """True when the active way point lies behind the aircraft along its leg (a missed corner:
+    switching by proximity alone would make the aircraft circle back to it)."""
+    if wps.finished:
+        return False
+    wp = wps.active
+    lx, ly = wp.x_m - leg_start[0], wp.y_m - leg_start[1]
+    n = math.hypot(lx, ly)
+    if n < 1e-6:
+        return False
+    return ((wp.x_m - x[H.X_PX]) * lx + (wp.y_m - x[H.X_PY]) * ly) / n < 0.0
+
+
 def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz) -> str:
     """Why the final should be aborted now, or '' (the go-around monitor)."""
     if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
@@ -611,7 +633,7 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
         return ""
     vx, vy, vz = H.ground_velocity(x)
     # straight-line prediction of the touch-down (the flare's sink rate, floored)
-    sink = max(vz, h / cycle.flare_time_s, 0.05)
+    sink = max(vz, 0.05)
     tgo = max(h, 0.0) / sink
     xp, yp = x[H.X_PX] + vx * tgo, x[H.X_PY] + vy * tgo
     m = cycle.go_around_x_margin_m
