@@ -119,11 +119,11 @@ class CycleSettings:
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
     #: proportional gain of the alignment law (Eq. 20.20's beta_y) [-]
-    k_align: float = 2.0
+    k_align: float = 1.0
     #: the alignment law's distance to go is floored at this [m]
     min_lookahead_m: float = 60.0
     #: the same for the better controllers, which align the course over the ground [m]
-    min_lookahead_precise_m: float = 30.0
+    min_lookahead_precise_m: float = 20.0
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
     #: longest flight before a timeout [s]
@@ -140,6 +140,11 @@ class CycleSettings:
     go_around_check_height_m: float = 6.0
     #: design airspeeds of the scheduled LQR, as multiples of the pattern airspeed [-]
     schedule_speed_factors: tuple[float, ...] = (0.8, 0.9, 1.0, 1.15, 1.3, 1.5, 1.75)
+    #: Bryson scales of the scheduled LQR's states [u, v, w, phi, theta, psi, p, q, r]
+    schedule_state_scales: tuple[float, ...] = (1.0, 1.0, 0.5, 0.2, 0.05, 0.1, 1.0, 0.5, 1.0)
+    #: the better controllers' heading error passed to the LQR is limited to this (their
+    #: tighter heading loop would otherwise bank into a stall in the turn onto the final) [rad]
+    precise_heading_error_rad: float = 0.2
 
     def __post_init__(self) -> None:
         if not 0.0 < self.bank_limit_rad < math.radians(60.0):
@@ -201,6 +206,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         schedule = design_schedule(
             p, airframe_coefficients(airframe), flaps,
             [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
+            cycle.schedule_state_scales,
         )  # fmt: skip
     hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
@@ -352,6 +358,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             psi_ref = heading_ref
         err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
         lim = setup.guidance.max_heading_error_rad
+        if precise:
+            lim = min(lim, cycle.precise_heading_error_rad)
         xref[4], xref[7] = out.theta_ref, out.q_ref
         xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
 

@@ -48,10 +48,12 @@ class GainSchedule:
 
 
 def design_schedule(p: np.ndarray, coeffs: np.ndarray, flaps_rad: float, airspeeds_ms,
-                    thrust_scale_N: float) -> GainSchedule:  # fmt: skip
-    """LQR designs at the trims of ``airspeeds_ms`` (those without a level trim are skipped)."""
+                    thrust_scale_N: float, state_scales=DEFAULT_STATE_SCALES) -> GainSchedule:  # fmt: skip
+    """LQR designs at the trims of ``airspeeds_ms`` (those without a level trim are skipped).
+
+    ``state_scales``: Bryson scales of the 9 LQR states (default: the chapter design's)."""
     speeds, gains, poles = [], [], []
-    q, r = bryson_weights(DEFAULT_STATE_SCALES, (0.2, 0.2, 0.3, thrust_scale_N))
+    q, r = bryson_weights(state_scales, (0.2, 0.2, 0.3, thrust_scale_N))
     for v in sorted(float(s) for s in airspeeds_ms):
         try:
             trim = find_trim(p, coeffs, v, flaps_rad)
