@@ -96,7 +96,7 @@ class CycleSettings:
     catch_x_m: float = 0.5
     #: the glide aims this far before the catch point: the aircraft must reach the cradle
     #: height before the pulley does (passing over a held tether breaks it) [m]
-    aim_lead_m: float = 1.5
+    aim_lead_m: float = 1.0
     #: the glide aims this far below the cradle height, so that it reaches it [m]
     aim_below_cradle_m: float = 0.02
     #: better controllers: the glide line is tracked at a point this far ahead [m]
@@ -132,6 +132,8 @@ class CycleSettings:
     max_go_arounds: int = 2
     #: go-around: the predicted touch-down must lie this far inside the rails' ends [m]
     go_around_x_margin_m: float = 0.5
+    #: go-around: the monitor decides no later than this far before the catch point [m]
+    go_around_last_m: float = 10.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]
     go_around_y_m: float = 0.12
     #: go-around: airspeed below this multiple of the stall speed aborts [-]
@@ -629,7 +631,16 @@ def _passed(wps: WaypointList, leg_start: tuple[float, float], x: np.ndarray) ->
 
 
 def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz) -> str:
-    """Why the final should be aborted now, or '' (the go-around monitor)."""
+    """Why the final should be aborted now, or '' (the go-around monitor, aircraft side).
+
+    Near the stall (airspeed below ``go_around_stall_margin`` times the stall speed, or the
+    angle of attack within 2 deg of the stall): abort at once. Otherwise, below
+    ``go_around_check_height_m`` and until ``go_around_last_m`` before the catch point, the
+    touch-down is predicted by extrapolating the ground velocity down to the cradle height; it
+    must fall inside the rails (``go_around_x_margin_m`` from the rear end), before the catch
+    point (an aircraft still above the cradle when it reaches the pulley would break the held
+    tether) and within ``go_around_y_m`` of the axis.
+    """
     if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
         return "near the stall speed"
     ur, _, wr = H.air_velocity_body(x, wx, wy, wz)
@@ -637,15 +648,12 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
         return "angle of attack near the stall"
     gs = plant.ground_station
     h = -x[H.X_PZ] - gs.cg_height_on_slide_m
-    if h > cycle.go_around_check_height_m:
+    if h > cycle.go_around_check_height_m or x[H.X_PX] > cycle.catch_x_m - cycle.go_around_last_m:
         return ""
     vx, vy, vz = H.ground_velocity(x)
-    # straight-line prediction of the touch-down (the flare's sink rate, floored)
-    sink = max(vz, 0.05)
-    tgo = max(h, 0.0) / sink
+    tgo = max(h, 0.0) / max(vz, 0.05)
     xp, yp = x[H.X_PX] + vx * tgo, x[H.X_PY] + vy * tgo
-    m = cycle.go_around_x_margin_m
-    if not gs.rear_end_x_m + m <= xp <= gs.front_end_x_m - m:
+    if not gs.rear_end_x_m + cycle.go_around_x_margin_m <= xp <= cycle.catch_x_m:
         return f"predicted touch-down at X = {xp:.2f} m"
     if abs(yp) > cycle.go_around_y_m:
         return f"predicted touch-down at Y = {yp:.2f} m"

@@ -47,8 +47,14 @@ class GainSchedule:
         return out
 
 
-def design_schedule(p: np.ndarray, coeffs: np.ndarray, flaps_rad: float, airspeeds_ms,
-                    thrust_scale_N: float, state_scales=DEFAULT_STATE_SCALES) -> GainSchedule:  # fmt: skip
+def design_schedule(
+    p: np.ndarray,
+    coeffs: np.ndarray,
+    flaps_rad: float,
+    airspeeds_ms,
+    thrust_scale_N: float,
+    state_scales=DEFAULT_STATE_SCALES,
+) -> GainSchedule:
     """LQR designs at the trims of ``airspeeds_ms`` (those without a level trim are skipped).
 
     ``state_scales``: Bryson scales of the 9 LQR states (default: the chapter design's)."""
