@@ -70,6 +70,8 @@ __all__ = [
     "OUTCOMES",
     "CycleSettings",
     "alignment_heading",
+    "classify_touchdown",
+    "on_rails",
     "cycle_design",
     "run_flight",
     "flight_row",
@@ -96,7 +98,9 @@ class CycleSettings:
     catch_x_m: float = 0.5
     #: the glide aims this far before the catch point: the aircraft must reach the cradle
     #: height before the pulley does (passing over a held tether breaks it) [m]
-    aim_lead_m: float = 1.0
+    aim_lead_m: float = 1.5
+    #: the same for the better controllers (they track the glide line closely) [m]
+    aim_lead_precise_m: float = 1.0
     #: the glide aims this far below the cradle height, so that it reaches it [m]
     aim_below_cradle_m: float = 0.02
     #: better controllers: the glide line is tracked at a point this far ahead [m]
@@ -118,8 +122,10 @@ class CycleSettings:
     #: gain G of the winch's tension feedback in flight: a slack tether is reeled in with
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
-    #: proportional gain of the alignment law (Eq. 20.20's beta_y) [-]
-    k_align: float = 1.0
+    #: proportional gain of the alignment law (Eq. 20.20's beta_y), chapter controller and
+    #: better controllers [-]
+    k_align: float = 2.0
+    k_align_precise: float = 1.0
     #: the alignment law's distance to go is floored at this [m]
     min_lookahead_m: float = 60.0
     #: the same for the better controllers, which align the course over the ground [m]
@@ -194,9 +200,9 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     gs = plant.ground_station
     cradle = math.hypot(gs.cg_offset_on_slide_m, gs.cg_height_on_slide_m)
     aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
+    lead = cycle.aim_lead_m if controller == "chapter" else cycle.aim_lead_precise_m
     pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
-                               cycle.glide_angle_rad, cycle.catch_x_m - cycle.aim_lead_m,
-                               aim_z)  # fmt: skip
+                               cycle.glide_angle_rad, cycle.catch_x_m - lead, aim_z)  # fmt: skip
     flaps = setup.trim.flaps_rad
     clmax, alpha_stall = cl_max(airframe, flaps)
     env = plant.environment
@@ -235,9 +241,19 @@ def alignment_heading(px: float, py: float, aim_x: float, integral: float, k_ali
     return -math.atan2(py * (1.0 + k_align), d) + integral
 
 
-def _footprint(plant: PlantParams, x: float, y: float) -> bool:
+def on_rails(plant: PlantParams, x_m: float, y_m: float) -> bool:
+    """Whether ``(x_m, y_m)`` lies in the rails' footprint (5 m x 0.4 m about the origin)."""
     gs = plant.ground_station
-    return gs.rear_end_x_m <= x <= gs.front_end_x_m and abs(y) <= 0.5 * gs.rails_width_m
+    return gs.rear_end_x_m <= x_m <= gs.front_end_x_m and abs(y_m) <= 0.5 * gs.rails_width_m
+
+
+def classify_touchdown(plant: PlantParams, x_m: float, y_m: float, sink_rate_ms: float,
+                       cycle: CycleSettings) -> str:  # fmt: skip
+    """Outcome of a touch-down at the cradle height: ``crash`` (sink rate above the limit),
+    ``landed`` (inside the rails' footprint, the cradle engages) or ``off_rails``."""
+    if sink_rate_ms > cycle.max_sink_rate_ms:
+        return "crash"
+    return "landed" if on_rails(plant, x_m, y_m) else "off_rails"
 
 
 def _disturbance(name: str):
@@ -400,8 +416,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             align_integral -= 0.1 * k_beta * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
             align_integral = min(max(align_integral, -0.3), 0.3)
             lookahead = cycle.min_lookahead_precise_m if precise else cycle.min_lookahead_m
-            corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral,
-                                     cycle.k_align, lookahead)  # fmt: skip
+            k_align = cycle.k_align_precise if precise else cycle.k_align
+            corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral, k_align,
+                                     lookahead)  # fmt: skip
             set_final_refs(aim, corr, precise)
             if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
@@ -539,12 +556,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 }  # fmt: skip
                 events.append(Event(t, "touchdown", dict(touchdown)))
                 c[H.C_TD_ARMED] = 0.0
-                on_rails = _footprint(plant, x[H.X_PX], x[H.X_PY])
-                if vz > cycle.max_sink_rate_ms:
-                    outcome = "crash"
-                elif not on_rails:
-                    outcome = "off_rails"
-                if outcome:
+                outcome = classify_touchdown(plant, x[H.X_PX], x[H.X_PY], vz, cycle)
+                if outcome == "landed":
+                    outcome = None  # landed once the slide is at rest with it
+                else:
                     stop = True
                     break
                 de = H.capture_onto_slide(x, p)

@@ -1,0 +1,259 @@
+"""The full cycle (issue 4): pattern, approach, landing on the rails, outcomes, the better
+controllers, the touch-down event and a small campaign.
+
+No number here is tuned to one seed: still-air cycles are deterministic and checked against
+physical bounds; disturbed flights are checked over several seeds with loose bounds.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from simulation.campaign import campaign_tasks, run_campaign
+from simulation.control.pattern import pattern_geometry, turn_radius
+from simulation.control.phases import Phase
+from simulation.cycle import (
+    CycleSettings,
+    _go_around_reason,
+    alignment_heading,
+    classify_touchdown,
+    cycle_design,
+    on_rails,
+    run_flight,
+)
+from simulation.plant import hybrid as H
+from simulation.plant.airframe import FOAM_168, airframe_coefficients
+from simulation.plant.presets import plant_preset
+from simulation.run import flight_row
+
+
+@pytest.fixture(scope="module")
+def still_air_cycles():
+    return {a: run_flight(a, 0.0, None, "chapter", "none") for a in ("light", "heavy")}
+
+
+# ---- pattern ---------------------------------------------------------------------------------
+def test_turn_radius_closed_form_and_heavier_turns_wider():
+    assert turn_radius(10.0, math.radians(45.0), 9.81) == pytest.approx(100.0 / 9.81)
+    light = cycle_design(plant_preset("light")).pattern
+    heavy = cycle_design(plant_preset("heavy")).pattern
+    assert heavy.turn_radius_m > 1.5 * light.turn_radius_m
+    # wider and longer: the down-wind leg further out, the base further back
+    assert heavy.corners[1].y_m > light.corners[1].y_m
+    assert heavy.base_x_m < light.base_x_m
+
+
+def test_pattern_is_a_rectangle_ending_on_the_rails_axis():
+    g = pattern_geometry(20.0, altitude_m=25.0)
+    (a, b, c, d) = g.corners
+    assert a.y_m == 0.0 and d.y_m == 0.0 and a.x_m == b.x_m and c.x_m == d.x_m
+    assert b.y_m == c.y_m == pytest.approx(80.0)
+    assert all(w.radius_m == 20.0 and w.z_m == -25.0 for w in g.corners)
+    assert d.x_m < g.aim_x_m - 25.0 / math.tan(math.radians(6.0))
+
+
+# ---- full cycles in still air ----------------------------------------------------------------
+@pytest.mark.parametrize("aircraft", ["light", "heavy"])
+def test_still_air_cycle_lands_on_the_rails(still_air_cycles, aircraft):
+    res = still_air_cycles[aircraft]
+    plant = plant_preset(aircraft)
+    m = res.metrics
+    assert res.outcome.value == "landed"
+    assert on_rails(plant, m["touchdown_x_m"], m["touchdown_y_m"])
+    gs = plant.ground_station
+    assert gs.rear_end_x_m <= m["slide_stop_x_m"] <= gs.front_end_x_m
+    assert 0.0 < m["sink_rate_ms"] < CycleSettings().max_sink_rate_ms
+    assert m["peak_tension_N"] < plant.tether.breaking_tension_N
+    phases = [b for _, _, b, _ in res.settings["phases"]]
+    assert phases == ["climb", "pattern", "approach", "final", "touchdown", "done"]
+    # the energy balance closes over the whole cycle, capture included
+    assert res.invariants.passed, res.invariants.as_dict()
+    assert res.invariants.energy_balance_rel_error < 1e-4
+
+
+def test_low_tension_flight_and_tether_follows_the_distance(still_air_cycles):
+    for aircraft, res in still_air_cycles.items():
+        df = res.timeseries
+        flying = df[(df["phase"] == Phase.PATTERN.value)]
+        weight = plant_preset(aircraft).aircraft.mass_kg * 9.81
+        assert flying["tension_N"].median() < 0.25 * weight
+        assert (flying["tension_N"] > 0).mean() > 0.9  # taut, little slack
+        dist = np.sqrt(flying["pX_m"] ** 2 + flying["pY_m"] ** 2 + flying["pZ_m"] ** 2)
+        assert np.all(np.abs(flying["tether_paid_out_m"] - dist) < 0.1 * dist + 5.0)
+
+
+def test_heavier_aircraft_flies_the_larger_pattern(still_air_cycles):
+    lp = still_air_cycles["light"].metrics["max_tether_paid_out_m"]
+    hp = still_air_cycles["heavy"].metrics["max_tether_paid_out_m"]
+    assert hp > lp
+
+
+# ---- outcomes ---------------------------------------------------------------------------------
+def test_classification_of_constructed_touchdowns():
+    plant, cs = plant_preset("light"), CycleSettings()
+    assert classify_touchdown(plant, 0.0, 0.0, 0.5, cs) == "landed"
+    assert classify_touchdown(plant, 2.49, -0.19, 0.5, cs) == "landed"
+    assert classify_touchdown(plant, 2.6, 0.0, 0.5, cs) == "off_rails"
+    assert classify_touchdown(plant, 0.0, 0.21, 0.5, cs) == "off_rails"
+    assert classify_touchdown(plant, -3.0, 0.0, 0.5, cs) == "off_rails"
+    assert classify_touchdown(plant, 0.0, 0.0, cs.max_sink_rate_ms + 0.1, cs) == "crash"
+
+
+def test_timeout_is_an_outcome():
+    res = run_flight("light", 0.0, None, "chapter", "none", cycle=CycleSettings(max_flight_s=20.0))
+    assert res.outcome.value == "timeout"
+    assert math.isnan(res.metrics["touchdown_x_m"])
+
+
+def test_bad_arguments_name_the_argument():
+    from simulation.errors import SimulationParameterError
+
+    with pytest.raises(SimulationParameterError, match="controller"):
+        run_flight("light", controller="pid")
+    with pytest.raises(SimulationParameterError, match="disturbance"):
+        run_flight("light", disturbance="gusty")
+
+
+# ---- the touch-down event in the kernel -------------------------------------------------------
+def _descending_state(p):
+    x = np.zeros(H.NX)
+    x[H.X_PX], x[H.X_PZ] = -1.0, -p[H.P_CG_H] - 0.05
+    x[H.X_U], x[H.X_W] = 12.0, 0.0
+    x[H.X_THETA] = -math.atan2(1.0, 12.0)  # 1 m/s down, body axis along the path
+    x[H.X_U] = math.hypot(12.0, 1.0)
+    x[H.X_TH2] = 0.3 / p[H.P_R2]
+    return x
+
+
+def test_touchdown_located_exactly_and_capture_conserves_momentum():
+    plant = plant_preset("heavy")
+    p = H.pack_plant(plant, 0.1, FOAM_168.slide_pitch_rad)
+    coeffs = airframe_coefficients(FOAM_168)
+    x = _descending_state(p)
+    # tether slack and long enough that it plays no part
+    x[H.X_TH1] = 50.0
+    c = np.zeros(H.NC)
+    c[H.C_TD_ARMED] = 1.0
+    gain, xref, utrim, cs = np.zeros((4, 9)), np.zeros(9), np.zeros(4), np.zeros(H.NCS)
+    wt, ww = np.array([0.0, 10.0]), np.zeros((2, 3))
+    log = np.zeros((10, H.NLOG))
+    t, mode, ev, _, steps = H.advance(x, 0.0, H.MODE_FREE, 1000, 2e-3, p, coeffs, c, gain, xref,
+                                      utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+    assert ev == H.EV_TOUCHDOWN and mode == H.MODE_FREE
+    assert abs(H.touchdown_residual(x, p)) < 1e-9  # bisected to the cradle height
+    assert 0.0 < t < 0.2
+    vx = H.ground_velocity(x)[0]
+    r1, r2 = p[H.P_R1], p[H.P_R2]
+    m_s, m_w = p[H.P_MS] + p[H.P_J2] / r2**2, p[H.P_J1] / r1**2
+    before = p[H.P_M] * vx + m_s * r2 * x[H.X_DTH2] + m_w * r1 * x[H.X_DTH1]
+    e0 = H.mechanical_energy(x, p)
+    de = H.capture_onto_slide(x, p)
+    after = (p[H.P_M] + m_s + m_w) * r2 * x[H.X_DTH2]
+    assert after == pytest.approx(before, rel=1e-12)
+    assert de < 0.0 and x[H.X_WCAP] == pytest.approx(de)
+    assert H.mechanical_energy(x, p) - e0 == pytest.approx(de)
+    assert x[H.X_PX] == pytest.approx(H.slide_position(x, p) + p[H.P_CG_DX])
+    assert H.tension_of(x, p) == 0.0
+
+
+def test_touchdown_not_reported_unless_armed():
+    plant = plant_preset("heavy")
+    p = H.pack_plant(plant, 0.1, FOAM_168.slide_pitch_rad)
+    coeffs = airframe_coefficients(FOAM_168)
+    x = _descending_state(p)
+    x[H.X_TH1] = 50.0
+    c = np.zeros(H.NC)
+    gain, xref, utrim, cs = np.zeros((4, 9)), np.zeros(9), np.zeros(4), np.zeros(H.NCS)
+    wt, ww = np.array([0.0, 10.0]), np.zeros((2, 3))
+    log = np.zeros((10, H.NLOG))
+    *_, ev, _, _ = H.advance(x, 0.0, H.MODE_FREE, 1000, 2e-3, p, coeffs, c, gain, xref, utrim,
+                             cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+    assert ev == H.EV_GROUND  # it flew on to the ground
+
+
+# ---- the better controllers -------------------------------------------------------------------
+def test_scheduled_lqr_stable_at_every_design_point_and_continuous():
+    d = cycle_design(plant_preset("heavy"), "scheduled")
+    sch = d.schedule
+    assert len(sch.airspeeds_ms) >= 5
+    assert np.all(np.diff(sch.airspeeds_ms) > 0)
+    assert np.all(sch.poles.real < 0.0)
+    for v, k in zip(sch.airspeeds_ms, sch.gains, strict=True):
+        np.testing.assert_allclose(sch.gain_at(v), k, rtol=1e-12, atol=1e-12)
+    v = np.linspace(sch.airspeeds_ms[0] - 2, sch.airspeeds_ms[-1] + 2, 2001)
+    ks = np.array([sch.gain_at(s) for s in v])
+    jumps = np.abs(np.diff(ks, axis=0)).max()
+    span = np.abs(ks).max()
+    assert jumps < 0.01 * span  # no step anywhere on a 0.01 m/s grid
+    np.testing.assert_allclose(sch.gain_at(0.0), sch.gains[0])
+    np.testing.assert_allclose(sch.gain_at(1e3), sch.gains[-1])
+
+
+def test_chapter_controller_has_no_schedule():
+    assert cycle_design(plant_preset("light"), "chapter").schedule is None
+
+
+def test_go_around_monitor_on_constructed_approaches():
+    plant = plant_preset("light")
+    cs = CycleSettings()
+    d = cycle_design(plant, "scheduled+go-around")
+    x = np.zeros(H.NX)
+    x[H.X_PX], x[H.X_PZ] = -30.0, -plant.ground_station.cg_height_on_slide_m - 2.0
+    x[H.X_U], x[H.X_W] = 14.0, 1.0  # 14 m/s along X, sinking 1 m/s (level attitude)
+    assert _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0) == ""
+    x[H.X_PY] = 0.5  # predicted half a metre off the axis
+    assert "Y" in _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0)
+    x[H.X_PY], x[H.X_W] = 0.0, 0.2  # too shallow: predicted past the catch point
+    assert "X" in _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0)
+    x[H.X_W] = 1.0
+    assert "stall" in _go_around_reason(x, plant, cs, d, 0.9 * d.stall_speed_ms,
+                                        d.stall_alpha_rad, 0, 0, 0)  # fmt: skip
+
+
+def test_go_around_triggers_and_is_bounded():
+    # a monitor that rejects every approach: the aircraft goes around the stated number of times
+    # and then lands regardless
+    cs = CycleSettings(go_around_y_m=-1.0, max_go_arounds=1)
+    res = run_flight("light", 0.0, None, "scheduled+go-around", "none", cycle=cs)
+    assert res.metrics["go_arounds"] == 1
+    assert len(res.events_of("go_around")) == 1
+    phases = [b for _, _, b, _ in res.settings["phases"]]
+    assert "go_around" in phases and phases.index("go_around") < phases.index("done")
+    assert res.outcome.value == "landed"
+    assert res.invariants.passed
+
+
+def test_alignment_law_converges_and_is_bounded():
+    assert alignment_heading(-100.0, 0.0, 0.0, 0.0, 1.0, 20.0) == 0.0
+    right = alignment_heading(-100.0, 2.0, 0.0, 0.0, 1.0, 20.0)
+    assert right < 0.0  # right of the axis: steer left
+    assert abs(alignment_heading(-0.1, 0.5, 0.0, 0.0, 1.0, 20.0)) < math.atan(1.0 / 20.0) + 1e-12
+
+
+# ---- disturbed flights and a small campaign ---------------------------------------------------
+def test_disturbed_flights_over_several_seeds():
+    rows = [flight_row("light", 2.0, s, "scheduled") for s in range(4)]
+    df = pd.DataFrame(rows)
+    assert set(df["outcome"]) <= {"landed", "off_rails", "stall", "crash", "tether_break",
+                                  "timeout"}  # fmt: skip
+    assert (df["outcome"].isin(["landed", "off_rails"])).sum() >= 2
+    down = df.dropna(subset=["touchdown_x_m"])
+    assert np.all(np.abs(down["touchdown_y_m"]) < 3.0)
+    assert np.all(down["landing_speed_ms"].between(3.0, 25.0))
+    assert np.all(df["energy_balance_rel_error"] < 0.01)
+
+
+def test_small_campaign_parallel_and_reproducible():
+    tasks = campaign_tasks(["light", "heavy"], [0.0, 4.0], 4, master_seed=11, controller="chapter")
+    a = run_campaign(tasks, workers=2)
+    b = run_campaign(tasks, workers=2)
+    pd.testing.assert_frame_equal(a.flights, b.flights)
+    assert len(a.flights) == 16 and not a.partial
+    assert list(a.summary["flights"]) == [4, 4, 4, 4]
+    s = a.summary
+    assert np.allclose(s.landed_pct + s.off_rails_pct + s.failure_pct, 100.0)
+    assert np.all(a.flights["energy_balance_rel_error"] < 0.01)
