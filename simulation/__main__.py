@@ -1,5 +1,13 @@
-"""Command line: ``python -m simulation takeoff --aircraft heavy|light [--wind SPEED]
-[--duration S] [--format text|json] [--csv FILE]``.
+"""Command line of the simulation.
+
+* ``python -m simulation takeoff --aircraft heavy|light [--wind SPEED] [--duration S]
+  [--format text|json] [--csv FILE]``: the take-off and climb-out;
+* ``python -m simulation run --aircraft heavy|light [--wind SPEED] [--seed N]
+  [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
+  [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern, landing);
+* ``python -m simulation campaign --aircraft light,heavy --wind 0,2,4,6 --flights 50 --seed S
+  [--workers N] [--controller ...] [--format text|json|csv] [-o FILE]``: the Monte Carlo
+  landing campaign of Table 20.3, with a progress bar on stderr.
 
 Bad arguments print one line on stderr naming the argument and what is allowed, exit status 2.
 """
@@ -12,6 +20,7 @@ import math
 import sys
 from typing import NoReturn
 
+from simulation.cycle import CONTROLLERS, DISTURBANCES
 from simulation.errors import SimulationParameterError
 
 AIRCRAFT = ("heavy", "light")
@@ -65,7 +74,80 @@ def build_parser() -> argparse.ArgumentParser:
                     help="simulated time, s in [0.05, 600] (default 30)")  # fmt: skip
     tk.add_argument("--format", choices=("text", "json"), default="text")
     tk.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
+
+    rn = sub.add_parser("run", help="simulate one full cycle: take-off, pattern, landing")
+    rn.add_argument("--aircraft", choices=AIRCRAFT, default="heavy",
+                    help="preset of Table 20.2 (default heavy)")  # fmt: skip
+    rn.add_argument("--wind", type=_speed, default=0.0, metavar="SPEED",
+                    help="nominal wind along the rails, m/s in [0, 20]")  # fmt: skip
+    rn.add_argument("--seed", type=_seed, default=0, metavar="N",
+                    help="seed of the random wind (default 0)")  # fmt: skip
+    rn.add_argument("--controller", choices=CONTROLLERS, default="chapter")
+    rn.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
+                    help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
+    rn.add_argument("--format", choices=("text", "json"), default="text")
+    rn.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
+
+    cp = sub.add_parser("campaign", help="Monte Carlo landing campaign (Table 20.3)")
+    cp.add_argument("--aircraft", type=_aircraft_list, default=["light", "heavy"],
+                    metavar="LIST", help="comma-separated presets (default light,heavy)",
+                    )  # fmt: skip
+    cp.add_argument("--wind", type=_speed_list, default=[0.0, 2.0, 4.0, 6.0], metavar="LIST",
+                    help="comma-separated nominal winds, m/s (default 0,2,4,6)")  # fmt: skip
+    cp.add_argument("--flights", type=_flights, default=50, metavar="N",
+                    help="flights per aircraft and wind, 1-10000 (default 50)")  # fmt: skip
+    cp.add_argument("--seed", type=_seed, default=0, metavar="S", help="master seed")
+    cp.add_argument("--workers", type=_workers, default=None, metavar="N",
+                    help="processes (default: one per core)")  # fmt: skip
+    cp.add_argument("--controller", choices=CONTROLLERS, default="chapter")
+    cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
+    cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     return parser
+
+
+def _seed(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+    if not 0 <= v < 2**63:
+        raise argparse.ArgumentTypeError(f"must be within [0, 2^63), got {text!r}")
+    return v
+
+
+def _positive_int(text: str, hi: int, what: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer {what}, got {text!r}") from None
+    if not 1 <= v <= hi:
+        raise argparse.ArgumentTypeError(f"must be within [1, {hi}], got {text!r}")
+    return v
+
+
+def _flights(text: str) -> int:
+    return _positive_int(text, 10000, "number of flights")
+
+
+def _workers(text: str) -> int:
+    return _positive_int(text, 256, "number of processes")
+
+
+def _aircraft_list(text: str) -> list[str]:
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    bad = [n for n in names if n not in AIRCRAFT]
+    if not names or bad:
+        raise argparse.ArgumentTypeError(
+            f"must be a comma-separated list of {', '.join(AIRCRAFT)}, got {text!r}"
+        )
+    return list(dict.fromkeys(names))
+
+
+def _speed_list(text: str) -> list[float]:
+    parts = [t.strip() for t in text.split(",") if t.strip()]
+    if not parts:
+        raise argparse.ArgumentTypeError(f"must be a comma-separated list of speeds, got {text!r}")
+    return list(dict.fromkeys(_speed(t) for t in parts))
 
 
 def _report(args: argparse.Namespace) -> dict:
@@ -97,10 +179,78 @@ def _clean(v):
     return v
 
 
+RUN_KEYS = (
+    "outcome", "touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
+    "slide_stop_x_m", "catch_gap_m", "peak_tension_N", "mean_tension_flight_N", "go_arounds",
+    "takeoff_retries", "flight_time_s", "liftoff_distance_m", "liftoff_speed_ms",
+    "turn_radius_m", "max_tether_paid_out_m",
+)  # fmt: skip
+
+
+def _run_report(args: argparse.Namespace) -> dict:
+    from simulation.cycle import run_flight
+
+    res = run_flight(args.aircraft, args.wind, args.seed, args.controller, args.disturbance)
+    if args.csv:
+        res.timeseries.to_csv(args.csv)
+    out = {"aircraft": args.aircraft, "wind_ms": args.wind, "seed": args.seed,
+           "controller": args.controller, "disturbance": args.disturbance}  # fmt: skip
+    out["outcome"] = res.outcome.value
+    out.update({k: res.metrics[k] for k in RUN_KEYS if k != "outcome"})
+    out["invariants"] = res.invariants.as_dict()
+    out["waypoints"] = [list(w) for w in res.settings["waypoints"]]
+    out["events"] = [e.as_dict() for e in res.events if e.kind != "waypoint_reached"]
+    return out
+
+
+class _Progress:
+    """A one-line progress bar on stderr."""
+
+    def __init__(self) -> None:
+        self.last = -1
+
+    def __call__(self, done: int, total: int) -> None:
+        pct = int(100 * done / max(total, 1))
+        if pct == self.last and done != total:
+            return
+        self.last = pct
+        bar = "#" * (pct // 4)
+        end = "\n" if done == total else ""
+        print(f"\r[{bar:<25}] {done}/{total} flights", end=end, file=sys.stderr, flush=True)
+
+
+def _campaign(args: argparse.Namespace) -> str:
+    from simulation.campaign import campaign_tasks, run_campaign
+
+    tasks = campaign_tasks(args.aircraft, args.wind, args.flights, args.seed, args.controller)
+    res = run_campaign(tasks, workers=args.workers, progress=_Progress())
+    if args.format == "json":
+        doc = {
+            "controller": args.controller, "master_seed": args.seed,
+            "summary": res.summary.to_dict(orient="records"),
+            "flights": res.flights.to_dict(orient="records"),
+        }  # fmt: skip
+        return json.dumps(_clean(doc), indent=2)
+    if args.format == "csv":
+        return res.flights.to_csv(index=False)
+    return (
+        f"controller {args.controller}, master seed {args.seed}\n"
+        + res.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}")
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        report = _clean(_report(args))
+        if args.command == "campaign":
+            text = _campaign(args)
+            if args.output:
+                with open(args.output, "w") as fh:
+                    fh.write(text + ("" if text.endswith("\n") else "\n"))
+            else:
+                print(text)
+            return 0
+        report = _clean(_run_report(args) if args.command == "run" else _report(args))
     except UsageError as exc:
         print(f"python -m simulation: error: {exc}", file=sys.stderr)
         return 2
@@ -108,7 +258,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"python -m simulation: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"python -m simulation: error: argument --csv: cannot write: {exc}", file=sys.stderr)
+        arg = "-o/--output" if getattr(args, "command", "") == "campaign" else "--csv"
+        print(f"python -m simulation: error: argument {arg}: cannot write: {exc}", file=sys.stderr)
         return 2
     if args.format == "json":
         print(json.dumps(report, indent=2))

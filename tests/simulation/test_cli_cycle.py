@@ -1,0 +1,74 @@
+"""``python -m simulation run`` and ``campaign``: formats, progress bar, one-line errors."""
+
+from __future__ import annotations
+
+import json
+
+import pandas as pd
+import pytest
+
+from simulation.__main__ import main
+
+SUMMARY_KEYS = {
+    "aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct", "failure_pct",
+    "mean_x_m", "std_x_m", "mean_y_m", "std_y_m", "mean_speed_ms", "std_speed_ms",
+}  # fmt: skip
+
+
+def test_run_json_and_csv(capsys, tmp_path):
+    csv = tmp_path / "cycle.csv"
+    code = main(["run", "--aircraft", "light", "--disturbance", "none", "--format", "json",
+                 "--csv", str(csv)])  # fmt: skip
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["outcome"] == "landed"
+    for key in ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
+                "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s"):  # fmt: skip
+        assert key in out
+    assert out["invariants"]["passed"] is True
+    df = pd.read_csv(csv)
+    assert {"t_s", "pX_m", "tension_N", "tether_paid_out_m", "phase"} <= set(df.columns)
+    assert {"pattern", "final", "touchdown"} <= set(df["phase"])
+
+
+def test_campaign_json_with_progress(capsys, tmp_path):
+    out_file = tmp_path / "c.json"
+    code = main(["campaign", "--aircraft", "light", "--wind", "0,2", "--flights", "2",
+                 "--seed", "5", "--workers", "2", "--format", "json",
+                 "-o", str(out_file)])  # fmt: skip
+    assert code == 0
+    err = capsys.readouterr().err
+    assert "4/4 flights" in err
+    doc = json.loads(out_file.read_text())
+    assert len(doc["summary"]) == 2 and SUMMARY_KEYS <= set(doc["summary"][0])
+    assert len(doc["flights"]) == 4 and {"seed", "outcome"} <= set(doc["flights"][0])
+
+
+def test_campaign_csv_and_text(capsys):
+    assert main(["campaign", "--aircraft", "heavy", "--wind", "0", "--flights", "1",
+                 "--workers", "1", "--format", "csv"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    assert out.splitlines()[0].startswith("index,aircraft,wind_ms,seed,controller,outcome")
+    assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
+                 "--workers", "1"]) == 0  # fmt: skip
+    assert "landed_pct" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, arg",
+    [
+        (["run", "--wind", "-1"], "--wind"),
+        (["run", "--controller", "pid"], "--controller"),
+        (["run", "--seed", "x"], "--seed"),
+        (["run", "--disturbance", "storm"], "--disturbance"),
+        (["campaign", "--aircraft", "light,medium"], "--aircraft"),
+        (["campaign", "--wind", "0,30"], "--wind"),
+        (["campaign", "--flights", "0"], "--flights"),
+        (["campaign", "--workers", "-2"], "--workers"),
+        (["campaign", "--format", "xml"], "--format"),
+    ],
+)
+def test_bad_arguments_one_line_exit_2(capsys, argv, arg):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and arg in err
