@@ -96,6 +96,9 @@ class CycleSettings:
     glide_angle_rad: float = math.radians(4.5)
     #: design catch point on the rails (the pulley meets the aircraft there) [m]
     catch_x_m: float = 0.5
+    #: the cradle engages an aircraft whose centre of mass comes within this distance of the
+    #: pulley even above the cradle height (0: only at the cradle height) [m]
+    catch_reach_m: float = 0.35
     #: the glide aims this far before the catch point: the aircraft must reach the cradle
     #: height before the pulley does (passing over a held tether breaks it) [m]
     aim_lead_m: float = 1.5
@@ -134,18 +137,21 @@ class CycleSettings:
     max_sink_rate_ms: float = 2.0
     #: longest flight before a timeout [s]
     max_flight_s: float = 900.0
+    #: better controllers: below this multiple of the stall speed the pitch reference is held
+    #: under the present pitch (envelope protection) [-]
+    protect_speed_factor: float = 1.2
     #: go-around: maximum number of aborted approaches, then the next one lands regardless
     max_go_arounds: int = 2
-    #: go-around: the predicted touch-down must lie this far inside the rails' ends [m]
-    go_around_x_margin_m: float = 0.5
+    #: go-around: the monitor checks the approach from this far before the catch point [m]
+    go_around_window_m: float = 40.0
+    #: go-around: height off the glide line above this aborts [m]
+    go_around_dh_m: float = 0.12
     #: go-around: the monitor decides no later than this far before the catch point [m]
-    go_around_last_m: float = 10.0
+    go_around_last_m: float = 20.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]
     go_around_y_m: float = 0.12
     #: go-around: airspeed below this multiple of the stall speed aborts [-]
     go_around_stall_margin: float = 1.1
-    #: go-around: the prediction is checked below this height above the cradle [m]
-    go_around_check_height_m: float = 6.0
     #: design airspeeds of the scheduled LQR, as multiples of the pattern airspeed [-]
     schedule_speed_factors: tuple[float, ...] = (0.8, 0.9, 1.0, 1.15, 1.3, 1.5, 1.75)
     #: Bryson scales of the scheduled LQR's states [u, v, w, phi, theta, psi, p, q, r]
@@ -327,6 +333,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
     c[H.C_HOLD_T_MAX] = cycle.hold_max_tension_N
     c[H.C_T_GAIN] = cycle.winch_tension_gain
+    c[H.C_CATCH_REACH] = cycle.catch_reach_m
 
     machine = PhaseMachine()
     guidance = Guidance(setup.guidance)
@@ -395,6 +402,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             target = wps.active
             out = guidance.update(x, target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
+            if precise:
+                lim = cycle.precise_heading_error_rad
+                err = (out.psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
+                xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
             switched = wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ])
             if not switched and _passed(wps, leg_start, x):
                 wps.index += 1  # a missed corner: go on rather than circle back to it
@@ -436,6 +447,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     wps = WaypointList([climb, *pattern.corners[1:]])
                     leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
+        if precise and free and airspeed < cycle.protect_speed_factor * design.stall_speed_ms:
+            # envelope protection of the better controllers: near the stall speed the pitch
+            # reference may not exceed the present pitch (the LQR then trades height for speed)
+            xref[4] = min(xref[4], x[H.X_THETA] - 0.02)
         if free and ph is not Phase.TOUCHDOWN:
             alpha = math.atan2(wr, ur)
             a_lim = alpha_stall_to if ph is Phase.CLIMB else alpha_stall
@@ -649,27 +664,30 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     """Why the final should be aborted now, or '' (the go-around monitor, aircraft side).
 
     Near the stall (airspeed below ``go_around_stall_margin`` times the stall speed, or the
-    angle of attack within 2 deg of the stall): abort at once. Otherwise, below
-    ``go_around_check_height_m`` and until ``go_around_last_m`` before the catch point, the
-    touch-down is predicted by extrapolating the ground velocity down to the cradle height; it
-    must fall inside the rails (``go_around_x_margin_m`` from the rear end), before the catch
-    point (an aircraft still above the cradle when it reaches the pulley would break the held
-    tether) and within ``go_around_y_m`` of the axis.
+    angle of attack within 2 deg of the stall): abort at once. Otherwise, between
+    ``go_around_window_m`` and ``go_around_last_m`` before the catch point (decided before the
+    ground station holds its winch): abort when the aircraft is more than
+    ``go_around_dh_m`` above or below the glide line (along X a height error ``dh`` moves the
+    touch-down by ``dh / tan(glide)``; above it, the aircraft would reach the pulley still high
+    and break the held tether), or when the touch-down predicted by extrapolating its lateral
+    position and ground velocity over the time to go lies more than ``go_around_y_m`` off the
+    axis.
     """
     if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
         return "near the stall speed"
     ur, _, wr = H.air_velocity_body(x, wx, wy, wz)
     if math.atan2(wr, ur) > alpha_stall - math.radians(2.0):
         return "angle of attack near the stall"
-    gs = plant.ground_station
-    h = -x[H.X_PZ] - gs.cg_height_on_slide_m
-    if h > cycle.go_around_check_height_m or x[H.X_PX] > cycle.catch_x_m - cycle.go_around_last_m:
+    to_go = design.pattern.aim_x_m - x[H.X_PX]
+    before_catch = cycle.catch_x_m - x[H.X_PX]
+    if not cycle.go_around_last_m <= before_catch <= cycle.go_around_window_m:
         return ""
-    vx, vy, vz = H.ground_velocity(x)
-    tgo = max(h, 0.0) / max(vz, 0.05)
-    xp, yp = x[H.X_PX] + vx * tgo, x[H.X_PY] + vy * tgo
-    if not gs.rear_end_x_m + cycle.go_around_x_margin_m <= xp <= cycle.catch_x_m:
-        return f"predicted touch-down at X = {xp:.2f} m"
+    z_line = design.pattern.aim_z_m - to_go * math.tan(cycle.glide_angle_rad)
+    dh = z_line - x[H.X_PZ]  # > 0: above the line
+    if abs(dh) > cycle.go_around_dh_m:
+        return f"{dh:+.2f} m off the glide line"
+    vx, vy, _ = H.ground_velocity(x)
+    yp = x[H.X_PY] + vy * max(to_go, 0.0) / max(vx, 1.0)
     if abs(yp) > cycle.go_around_y_m:
         return f"predicted touch-down at Y = {yp:.2f} m"
     return ""

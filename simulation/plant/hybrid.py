@@ -363,8 +363,8 @@ def _rk4(t, x, u, mode, h, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, out):
 C_SLIDE_MODE, C_SLIDE_REF, C_SLIDE_KP, C_SLIDE_KD, C_SLIDE_LIMIT, C_BRAKE_ON = range(6)
 C_WINCH_MODE, C_WINCH_KP, C_WINCH_KD, C_T_REF, C_T_GAIN, C_T_ZETA = range(6, 12)
 C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
-C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED = range(17, 20)
-NC = 20
+C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED, C_CATCH_REACH = range(17, 21)
+NC = 21
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 #: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
@@ -431,9 +431,14 @@ def tension_rate(x, p, tension, unstretched):
 
 
 @njit(cache=True)
-def touchdown_residual(x, p):
-    """>= 0 once the aircraft's centre of mass is down at the cradle height [m]."""
-    return x[X_PZ] + p[P_CG_H]
+def touchdown_residual(x, p, reach=0.0):
+    """>= 0 once the aircraft's centre of mass is down at the cradle height, or within
+    ``reach`` of the pulley (the cradle's catch, 0: height only) [m]."""
+    r = x[X_PZ] + p[P_CG_H]
+    if reach > 0.0:
+        _, _, free, _, _, _ = tether_geometry(x, p)
+        r = max(r, reach - free)
+    return r
 
 
 @njit(cache=True)
@@ -629,11 +634,11 @@ def advance(
     Controllers are sampled at the start of each step (:func:`controllers`). The lift-off (mode 1
     -> 2) is located inside the step by bisection on the step length, and the kernel returns at
     that instant; so is the touch-down (mode 2, armed by ``C_TD_ARMED``: the centre of mass
-    reaches the cradle height), after which the caller decides whether the cradle engages the
-    aircraft (:func:`capture_onto_slide`, mode 2 -> 1). It also returns early on a tether
-    break, a slide overrun, ground contact of the
-    aircraft in mode 2, or a non-finite state. Rows of ``log`` are written every ``log_every``
-    steps (``step_count`` counts steps over the whole run).
+    reaches the cradle height, or comes within ``C_CATCH_REACH`` of the pulley), after which
+    the caller decides whether the cradle engages the aircraft (:func:`capture_onto_slide`,
+    mode 2 -> 1). It also returns early on a tether break, a slide overrun, ground contact of
+    the aircraft in mode 2, or a non-finite state. Rows of ``log`` are written every
+    ``log_every`` steps (``step_count`` counts steps over the whole run).
 
     Returns ``(t, mode, event, log_row, step_count)``.
     """
@@ -674,13 +679,13 @@ def advance(
                 _rk4(t, x, u, mode, hi, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xn)
                 h_done = hi
                 event = EV_LIFTOFF
-        elif c[C_TD_ARMED] > 0.0 and touchdown_residual(xn, p) >= 0.0:
+        elif c[C_TD_ARMED] > 0.0 and touchdown_residual(xn, p, c[C_CATCH_REACH]) >= 0.0:
             # bisection on the step length for the instant the cradle height is reached
             lo, hi = 0.0, dt
             for _it in range(60):
                 mid = 0.5 * (lo + hi)
                 _rk4(t, x, u, mode, mid, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xh)
-                if touchdown_residual(xh, p) >= 0.0:
+                if touchdown_residual(xh, p, c[C_CATCH_REACH]) >= 0.0:
                     hi = mid
                 else:
                     lo = mid

@@ -201,17 +201,23 @@ def test_go_around_monitor_on_constructed_approaches():
     plant = plant_preset("light")
     cs = CycleSettings()
     d = cycle_design(plant, "scheduled+go-around")
+    aim_x, aim_z = d.pattern.aim_x_m, d.pattern.aim_z_m
     x = np.zeros(H.NX)
-    x[H.X_PX], x[H.X_PZ] = -30.0, -plant.ground_station.cg_height_on_slide_m - 2.0
-    x[H.X_U], x[H.X_W] = 14.0, 1.0  # 14 m/s along X, sinking 1 m/s (level attitude)
-    assert _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0) == ""
-    x[H.X_PY] = 0.5  # predicted half a metre off the axis
-    assert "Y" in _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0)
-    x[H.X_PY], x[H.X_W] = 0.0, 0.2  # too shallow: predicted past the catch point
-    assert "X" in _go_around_reason(x, plant, cs, d, 14.0, d.stall_alpha_rad, 0, 0, 0)
-    x[H.X_W] = 1.0
-    assert "stall" in _go_around_reason(x, plant, cs, d, 0.9 * d.stall_speed_ms,
-                                        d.stall_alpha_rad, 0, 0, 0)  # fmt: skip
+    x[H.X_PX] = cs.catch_x_m - 20.0
+    x[H.X_PZ] = aim_z - (aim_x - x[H.X_PX]) * math.tan(cs.glide_angle_rad)  # on the line
+    x[H.X_U] = 14.0  # along X, level attitude
+
+    def why(airspeed=14.0):
+        return _go_around_reason(x, plant, cs, d, airspeed, d.stall_alpha_rad, 0, 0, 0)
+
+    assert why() == ""
+    x[H.X_PY] = 0.5  # half a metre off the axis
+    assert "Y" in why()
+    x[H.X_PY], x[H.X_PZ] = 0.0, x[H.X_PZ] - 0.5  # half a metre above the glide line
+    assert "glide line" in why()
+    x[H.X_PX] = cs.catch_x_m - 5.0  # past the decision point: no more go-around
+    assert why() == ""
+    assert "stall" in why(0.9 * d.stall_speed_ms)
 
 
 def test_go_around_triggers_and_is_bounded():
