@@ -103,7 +103,7 @@ class CycleSettings:
     #: height before the pulley does (passing over a held tether breaks it) [m]
     aim_lead_m: float = 1.5
     #: the same for the better controllers (they track the glide line closely) [m]
-    aim_lead_precise_m: float = 1.0
+    aim_lead_precise_m: float = 0.5
     #: the glide aims this far below the cradle height, so that it reaches it [m]
     aim_below_cradle_m: float = 0.02
     #: better controllers: the glide line is tracked at a point this far ahead [m]
@@ -115,7 +115,8 @@ class CycleSettings:
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
     slide_wait_m: float = 0.3
     #: inside this paid-out length (after the flight) the winch reels in at the landing
-    #: tension, a fraction of the aircraft's weight [m], [-]
+    #: tension, a fraction of the aircraft's weight [m], [-] (default: the flight's 10 %; 50 %
+    #: was tried, to let the tether guide the final, and broke it when the winch stopped)
     landing_range_m: float = 40.0
     landing_tension_fraction: float = 0.1
     #: the ground station arms its catch once the paid-out length has exceeded this [m]
@@ -145,11 +146,13 @@ class CycleSettings:
     #: go-around: the monitor checks the approach from this far before the catch point [m]
     go_around_window_m: float = 40.0
     #: go-around: height off the glide line above this aborts [m]
-    go_around_dh_m: float = 0.12
+    go_around_dh_m: float = 0.2
     #: go-around: the monitor decides no later than this far before the catch point [m]
     go_around_last_m: float = 20.0
-    #: go-around: predicted |Y| at touch-down above this aborts [m]
-    go_around_y_m: float = 0.12
+    #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
+    #: extrapolates the lateral ground speed over the time to go, at most this long [s]
+    go_around_y_m: float = 0.15
+    go_around_horizon_s: float = 1.0
     #: go-around: airspeed below this multiple of the stall speed aborts [-]
     go_around_stall_margin: float = 1.1
     #: design airspeeds of the scheduled LQR, as multiples of the pattern airspeed [-]
@@ -498,8 +501,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if gs_state in ("returning", "waiting"):
             lp = paid_out()
             armed_length = armed_length or lp > cycle.arm_length_m
-            # reel-in: inside the landing range the winch pulls harder, and the tether guides
-            # the aircraft to the pulley
+            # reel-in: inside the landing range the winch holds the landing tension
             landing = armed_length and lp < cycle.landing_range_m
             c[H.C_T_REF] = design.landing_tension_N if landing else gsd.tension_ref_N
             reel_in = max(-x[H.X_DTH1] * r1, 0.0)
@@ -687,7 +689,8 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     if abs(dh) > cycle.go_around_dh_m:
         return f"{dh:+.2f} m off the glide line"
     vx, vy, _ = H.ground_velocity(x)
-    yp = x[H.X_PY] + vy * max(to_go, 0.0) / max(vx, 1.0)
+    tgo = min(max(to_go, 0.0) / max(vx, 1.0), cycle.go_around_horizon_s)
+    yp = x[H.X_PY] + vy * tgo
     if abs(yp) > cycle.go_around_y_m:
         return f"predicted touch-down at Y = {yp:.2f} m"
     return ""
