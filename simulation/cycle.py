@@ -95,7 +95,7 @@ class CycleSettings:
     #: glide angle of the approach [rad]
     glide_angle_rad: float = math.radians(4.5)
     #: design catch point on the rails (the pulley meets the aircraft there) [m]
-    catch_x_m: float = 0.5
+    catch_x_m: float = 1.5
     #: the cradle engages an aircraft whose centre of mass comes within this distance of the
     #: pulley even above the cradle height (0: only at the cradle height) [m]
     catch_reach_m: float = 0.35
@@ -146,12 +146,12 @@ class CycleSettings:
     #: go-around: the monitor checks the approach from this far before the catch point [m]
     go_around_window_m: float = 40.0
     #: go-around: height off the glide line above this aborts [m]
-    go_around_dh_m: float = 0.2
+    go_around_dh_m: float = 0.3
     #: go-around: the monitor decides no later than this far before the catch point [m]
     go_around_last_m: float = 20.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
     #: extrapolates the lateral ground speed over the time to go, at most this long [s]
-    go_around_y_m: float = 0.15
+    go_around_y_m: float = 0.2
     go_around_horizon_s: float = 1.0
     #: go-around: airspeed below this multiple of the stall speed aborts [-]
     go_around_stall_margin: float = 1.1
