@@ -130,10 +130,14 @@ class CycleSettings:
     #: better controllers [-]
     k_align: float = 2.0
     k_align_precise: float = 1.0
+    #: gain of the integral (Eq. 20.21) term, chapter: 0.1 k_beta; better controllers [1/s]
+    k_align_integral_precise: float = 0.5
     #: the alignment law's distance to go is floored at this [m]
     min_lookahead_m: float = 60.0
     #: the same for the better controllers, which align the course over the ground [m]
     min_lookahead_precise_m: float = 20.0
+    #: better controllers: the distance to go of the alignment law is capped at this [m]
+    max_lookahead_precise_m: float = 40.0
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
     #: longest flight before a timeout [s]
@@ -147,6 +151,8 @@ class CycleSettings:
     go_around_window_m: float = 40.0
     #: go-around: height off the glide line above this aborts [m]
     go_around_dh_m: float = 0.3
+    #: go-around: the climb-out aims at the pattern altitude this far ahead [m]
+    go_around_climb_m: float = 100.0
     #: go-around: the monitor decides no later than this far before the catch point [m]
     go_around_last_m: float = 20.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
@@ -231,8 +237,15 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
                        cycle.landing_tension_fraction * weight)  # fmt: skip
 
 
-def alignment_heading(px: float, py: float, aim_x: float, integral: float, k_align: float,
-                      min_lookahead_m: float) -> float:  # fmt: skip
+def alignment_heading(
+    px: float,
+    py: float,
+    aim_x: float,
+    integral: float,
+    k_align: float,
+    min_lookahead_m: float,
+    max_lookahead_m: float = math.inf,
+) -> float:
     """Heading reference of the approach and final, Eqs. (20.19)-(20.21) [rad].
 
     ``beta_y = atan(p_Y / (x_aim - p_X))`` is the angle of the aircraft's position seen from the
@@ -242,11 +255,13 @@ def alignment_heading(px: float, py: float, aim_x: float, integral: float, k_ali
     beta_y)`` (20.21) turns beyond it but alone is an undamped double integrator of ``beta_y``.
     The reference used is its proportional-plus-integral form with ``beta_y,ref = 0``:
     ``psi_ref = -atan(p_Y (1 + k_align) / d) + integral``, ``d`` the distance to go floored at
-    ``min_lookahead_m`` (so the law does not turn violently in the last metres), ``integral``
+    ``min_lookahead_m`` (so the law does not turn violently in the last metres) and capped at
+    ``max_lookahead_m`` (the better controllers: a constant look-ahead far out, so an offset
+    left by the turn onto the final decays early rather than in the last metres), ``integral``
     the running integral of (20.21) kept by the caller. Far out, ``beta_y`` decays as the
     ``k_align``-th power of the distance to go.
     """
-    d = max(aim_x - px, min_lookahead_m)
+    d = min(max(aim_x - px, min_lookahead_m), max_lookahead_m)
     return -math.atan2(py * (1.0 + k_align), d) + integral
 
 
@@ -334,7 +349,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     x0 = x.copy()
     c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
     c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
-    c[H.C_HOLD_T_MAX] = cycle.hold_max_tension_N
+    hold_max_N = cycle.hold_max_tension_N
+    c[H.C_HOLD_T_MAX] = hold_max_N
     c[H.C_T_GAIN] = cycle.winch_tension_gain
     c[H.C_CATCH_REACH] = cycle.catch_reach_m
 
@@ -426,13 +442,21 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     align_integral = 0.0
         elif ph in (Phase.APPROACH, Phase.FINAL):
             k_beta = setup.guidance.k_beta
-            beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
-            align_integral -= 0.1 * k_beta * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
+            if precise:
+                d_go = min(max(pattern.aim_x_m - x[H.X_PX], cycle.min_lookahead_precise_m),
+                           cycle.max_lookahead_precise_m)  # fmt: skip
+                beta_y = math.atan2(x[H.X_PY], d_go)
+                k_i = cycle.k_align_integral_precise
+            else:
+                beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
+                k_i = 0.1 * k_beta
+            align_integral -= k_i * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
             align_integral = min(max(align_integral, -0.3), 0.3)
             lookahead = cycle.min_lookahead_precise_m if precise else cycle.min_lookahead_m
             k_align = cycle.k_align_precise if precise else cycle.k_align
+            cap = cycle.max_lookahead_precise_m if precise else math.inf
             corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral, k_align,
-                                     lookahead)  # fmt: skip
+                                     lookahead, cap)  # fmt: skip
             set_final_refs(aim, corr, precise)
             if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
@@ -445,7 +469,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     events.append(Event(t, "go_around", {"attempt": float(go_arounds)}))
                     machine.go(t, Phase.GO_AROUND, why)
                     c[H.C_TD_ARMED] = 0.0
-                    climb = Waypoint(x[H.X_PX] + pattern.corners[0].x_m, 0.0,
+                    climb = Waypoint(x[H.X_PX] + cycle.go_around_climb_m, 0.0,
                                      pattern.corners[0].z_m, pattern.turn_radius_m)  # fmt: skip
                     wps = WaypointList([climb, *pattern.corners[1:]])
                     leg_start = (x[H.X_PX], x[H.X_PY])
@@ -516,7 +540,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 c[H.C_SLIDE_MODE] = H.SLIDE_SPEED
                 c[H.C_SLIDE_REF] = 0.5 * reel_in
                 events.append(Event(t, "winch_stop", {"paid_out_m": lp, "reel_in_ms": reel_in}))
-        elif gs_state == "catch" and tension_now > cycle.hold_max_tension_N and free:
+        elif gs_state == "catch" and tension_now > hold_max_N and free:
             # the held winch pays out again: the aircraft is climbing away (a go-around)
             gs_state = "returning"
             armed_length = False
