@@ -121,8 +121,9 @@ class CycleSettings:
     landing_tension_fraction: float = 0.1
     #: the ground station arms its catch once the paid-out length has exceeded this [m]
     arm_length_m: float = 50.0
-    #: tension above which the held winch pays out again (aircraft climbing away) [N]
-    hold_max_tension_N: float = 60.0
+    #: tension above which the held winch pays out again (aircraft climbing away), in
+    #: weights of the aircraft [-] (light 29 N, heavy 62 N)
+    hold_max_tension_weights: float = 2.5
     #: gain G of the winch's tension feedback in flight: a slack tether is reeled in with
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
@@ -154,7 +155,7 @@ class CycleSettings:
     #: go-around: the climb-out aims at the pattern altitude this far ahead [m]
     go_around_climb_m: float = 100.0
     #: go-around: the monitor decides no later than this far before the catch point [m]
-    go_around_last_m: float = 20.0
+    go_around_last_m: float = 30.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
     #: extrapolates the lateral ground speed over the time to go, at most this long [s]
     go_around_y_m: float = 0.2
@@ -349,7 +350,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     x0 = x.copy()
     c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
     c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
-    hold_max_N = cycle.hold_max_tension_N
+    weight_N = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
+    hold_max_N = cycle.hold_max_tension_weights * weight_N
     c[H.C_HOLD_T_MAX] = hold_max_N
     c[H.C_T_GAIN] = cycle.winch_tension_gain
     c[H.C_CATCH_REACH] = cycle.catch_reach_m
