@@ -203,7 +203,7 @@ def test_go_around_monitor_on_constructed_approaches():
     d = cycle_design(plant, "scheduled+go-around")
     aim_x, aim_z = d.pattern.aim_x_m, d.pattern.aim_z_m
     x = np.zeros(H.NX)
-    x[H.X_PX] = cs.catch_x_m - 20.0
+    x[H.X_PX] = cs.catch_x_m - 0.5 * (cs.go_around_window_m + cs.go_around_last_m)
     x[H.X_PZ] = aim_z - (aim_x - x[H.X_PX]) * math.tan(cs.glide_angle_rad)  # on the line
     x[H.X_U] = 14.0  # along X, level attitude
 
@@ -215,7 +215,7 @@ def test_go_around_monitor_on_constructed_approaches():
     assert "Y" in why()
     x[H.X_PY], x[H.X_PZ] = 0.0, x[H.X_PZ] - 0.5  # half a metre above the glide line
     assert "glide line" in why()
-    x[H.X_PX] = cs.catch_x_m - 5.0  # past the decision point: no more go-around
+    x[H.X_PX] = cs.catch_x_m - 0.5 * cs.go_around_last_m  # past the decision point
     assert why() == ""
     assert "stall" in why(0.9 * d.stall_speed_ms)
 
