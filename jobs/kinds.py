@@ -618,7 +618,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
     return {
         "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
         "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
-        "duration": _number("duration", params.get("duration", 600.0), lo=0.0,
+        "duration": _number("duration", params.get("duration", 900.0), lo=0.0,
                             hi=MAX_FLIGHT_DURATION_S, lo_open=True),
         "seed": _seed(params),
         "controller": _choice("controller", params.get("controller", "chapter"), CONTROLLERS),
@@ -629,9 +629,18 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
     run_flight = _needs("simulation.run", "run_flight", "flight")
     accepted = inspect.signature(run_flight).parameters
     extra = {k: v for k, v in (("controller", params["controller"]), ("progress", progress),
-                               ("should_cancel", should_cancel)) if k in accepted}
+                               ("should_cancel", should_cancel),
+                               ("duration_s", params["duration"])) if k in accepted}
+    if "duration_s" not in accepted:
+        # the full cycle ends by itself; the job's duration is its time-out (max_flight_s)
+        try:
+            from simulation.cycle import CycleSettings
+        except ImportError:
+            pass
+        else:
+            extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
     result = _wrap_simulation_error(run_flight, params["aircraft"], wind_ms=params["wind"],
-                                    duration_s=params["duration"], seed=params["seed"], **extra)
+                                    seed=params["seed"], **extra)
     return _result_output(result)
 
 
