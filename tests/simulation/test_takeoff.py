@@ -28,14 +28,33 @@ def test_heavy_liftoff_speed(heavy_run):
     assert heavy_run.metrics["liftoff_speed_ms"] == pytest.approx(13.0, abs=1.0)
 
 
-def test_heavy_liftoff_distance_regression(heavy_run):
-    """The physical model lifts off after 2.28 m: 220 N on 5.54 kg (aircraft, slide, drum)
-    reaches 13 m/s in 2.13 m without losses; drag and frictions add 0.15 m."""
-    assert heavy_run.metrics["liftoff_distance_m"] == pytest.approx(2.283, abs=0.02)
+def test_heavy_liftoff_distance_matches_the_closed_form(heavy_run):
+    """Lift-off travel = integral of m_eq v dv / (F - c v - k v^2) up to the lift-off speed.
+
+    F = 22 N m / 0.1 m, m_eq = aircraft + slide + drum inertia / r^2, c = rails + drum friction,
+    k = 1/2 rho S C_D at the cradle attitude with take-off flaps: the slide at its torque limit
+    all the way (2.28 m; 2.13 m without losses)."""
+    from scipy.integrate import quad
+
+    from simulation.plant.airframe import FOAM_168, airframe_coefficients, drag_coefficient
+    from simulation.plant.presets import plant_preset
+
+    plant = plant_preset("heavy")
+    gs = plant.ground_station
+    force = 22.0 / gs.drum_radius_m
+    m_eq = plant.aircraft.mass_kg + gs.slide_mass_kg + gs.drum_inertia_kgm2 / gs.drum_radius_m**2
+    c = gs.rails_friction_kg_s + gs.drum_friction_Nms / gs.drum_radius_m**2
+    cd = drag_coefficient(FOAM_168.slide_pitch_rad, FOAM_168.takeoff_flaps_rad,
+                          airframe_coefficients(FOAM_168))
+    k = 0.5 * plant.environment.air_density_kg_m3 * FOAM_168.area_m2 * cd
+    v_lo = heavy_run.metrics["liftoff_speed_ms"]
+    travel, _ = quad(lambda v: m_eq * v / (force - c * v - k * v * v), 0.0, v_lo)
+    assert heavy_run.metrics["liftoff_distance_m"] == pytest.approx(travel, rel=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason="chapter's 2.9 +/- 0.4 m needs ~7.5 kg moving mass or "
-                   "~60 N more load on the slide than Table 20.2 gives; see simulation/NOTES.md")
+@pytest.mark.xfail(strict=True, reason="chapter's 2.9 +/- 0.4 m needs ~43 N more constant load "
+                   "or ~1.5 kg more moving mass on the slide than Table 20.2 gives; see "
+                   "docs/simulation.md")
 def test_heavy_liftoff_distance_chapter_band(heavy_run):
     assert heavy_run.metrics["liftoff_distance_m"] == pytest.approx(2.9, abs=0.4)
 
