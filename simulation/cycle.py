@@ -54,10 +54,10 @@ from simulation.plant.presets import plant_preset
 from simulation.plant.wind import UniformHoldDisturbance, WindField, wind_at
 from simulation.result import Event, Outcome, Result
 from simulation.run import (
-    RETURN_CLEARANCE_M,
     RETURN_SPEED_MS,
     ControllerSetup,
     RunSettings,
+    TakeoffRetries,
     _invariants,
     _timeseries,
     controller_arrays,
@@ -373,7 +373,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     r1, r2 = gs.winch_radius_m, gs.drum_radius_m
     l0_init = p[H.P_L0_INIT]
     winch_accel = gs.winch_peak_torque_Nm * r1 / gs.winch_inertia_kgm2  # line, m/s^2
-    run_state, run_start, retries, wait_until = "run", 0.0, 0, 0.0
+    retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, settings.takeoff_retries,
+                             settings.retry_wait_s)
     # ground station's own state
     gs_state = "takeoff"  # takeoff -> braking -> returning -> waiting -> catch -> captured
     armed_length = False
@@ -494,24 +495,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if ph is Phase.ON_SLIDE and gs_state == "takeoff":
             at_rest = abs(x[H.X_DTH2]) * r2 < 0.01
             travel = r2 * x[H.X_TH2]
-            if run_state == "run" and t > run_start + 0.1 and at_rest:
-                events.append(Event(t, "takeoff_aborted", {"slide_travel_m": travel}))
-                if retries >= settings.takeoff_retries:
-                    outcome = "crash"
-                    events.append(Event(t, "no_liftoff"))
-                    break
-                retries += 1
-                run_state = "return"
-                c[H.C_SLIDE_REF] = rear + travel
-            elif run_state == "return":
-                home = rear + RETURN_CLEARANCE_M
-                c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
-                if c[H.C_SLIDE_REF] == home and at_rest and travel < 2 * RETURN_CLEARANCE_M:
-                    run_state, wait_until = "wait", t + settings.retry_wait_s
-            elif run_state == "wait" and t >= wait_until:
-                run_state, run_start = "run", t
-                c[H.C_SLIDE_REF] = rear + gsd.takeoff_travel_m
-                events.append(Event(t, "takeoff_retry", {"attempt": float(retries + 1)}))
+            if retrier.step(t, travel, at_rest, c, dt_hl, events):
+                outcome = "crash"
+                events.append(Event(t, "no_liftoff"))
+                break
         elif gs_state == "braking" and abs(x[H.X_DTH2]) * r2 < 0.01:
             gs_state = "returning"
             c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
@@ -652,7 +639,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         "mean_tension_flight_N": float(df.loc[df["mode"] == H.MODE_FREE, "tension_N"].mean())
         if len(df) else nan,
         "go_arounds": go_arounds,
-        "takeoff_retries": retries,
+        "takeoff_retries": retrier.retries,
         "flight_time_s": t,
         "liftoff_distance_m": lo[0].data["slide_travel_m"] if lo else nan,
         "liftoff_speed_ms": lo[0].data["speed_ms"] if lo else nan,

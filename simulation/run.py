@@ -108,6 +108,50 @@ RETURN_SPEED_MS = 1.0
 RETURN_CLEARANCE_M = 0.03
 
 
+@dataclass
+class TakeoffRetries:
+    """Supervisor of an aborted take-off (slide at rest, no lift-off): return the slide to the
+    rear end on a reference ramp (the winch stays latched and reels in), wait, and try again.
+
+    Shared by the take-off run and the full cycle; :meth:`step` runs at the high-level rate.
+    """
+
+    #: rear end of the slide's travel [m]
+    rear_m: float
+    #: take-off travel of the slide's step reference [m]
+    takeoff_travel_m: float
+    #: attempts allowed after the first [-]
+    max_retries: int
+    #: pause at the rear end before the next attempt [s]
+    wait_s: float
+    state: str = "run"
+    start_s: float = 0.0
+    retries: int = 0
+    wait_until_s: float = 0.0
+
+    def step(self, t: float, travel_m: float, at_rest: bool, c: np.ndarray, dt_hl: float,
+             events: list[Event]) -> bool:
+        """Advance the supervisor; True when the last attempt was aborted (give up)."""
+        if self.state == "run" and t > self.start_s + 0.1 and at_rest:
+            # the take-off step ended (or the supervisor braked) without lift-off
+            events.append(Event(t, "takeoff_aborted", {"slide_travel_m": travel_m}))
+            if self.retries >= self.max_retries:
+                return True
+            self.retries += 1
+            self.state = "return"
+            c[H.C_SLIDE_REF] = self.rear_m + travel_m
+        elif self.state == "return":
+            home = self.rear_m + RETURN_CLEARANCE_M
+            c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
+            if c[H.C_SLIDE_REF] == home and at_rest and travel_m < 2 * RETURN_CLEARANCE_M:
+                self.state, self.wait_until_s = "wait", t + self.wait_s
+        elif self.state == "wait" and t >= self.wait_until_s:
+            self.state, self.start_s = "run", t
+            c[H.C_SLIDE_REF] = self.rear_m + self.takeoff_travel_m
+            events.append(Event(t, "takeoff_retry", {"attempt": float(self.retries + 1)}))
+        return False
+
+
 def design_controllers(
     plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168
 ) -> ControllerSetup:
@@ -234,9 +278,10 @@ def simulate(
     t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
     stall_time = 0.0
     slide_stopped = False
-    run_state, run_start, retries, wait_until = "run", 0.0, 0, 0.0
     rear = gs.rear_end_x_m
     r2 = gs.drum_radius_m
+    retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, settings.takeoff_retries,
+                             settings.retry_wait_s)
 
     while steps < n_total:
         ph = machine.phase
@@ -268,25 +313,9 @@ def simulate(
         elif ph is Phase.ON_SLIDE:
             at_rest = abs(x[H.X_DTH2]) * r2 < 0.01
             travel = r2 * x[H.X_TH2]
-            if run_state == "run" and t > run_start + 0.1 and at_rest:
-                # the take-off step ended (or the supervisor braked) without lift-off
-                events.append(Event(t, "takeoff_aborted", {"slide_travel_m": travel}))
-                if retries >= settings.takeoff_retries:
-                    outcome = Outcome.NO_LIFTOFF
-                    break
-                retries += 1
-                run_state = "return"
-                c[H.C_SLIDE_REF] = rear + travel
-            elif run_state == "return":
-                # back to the rear end on a reference ramp; the winch stays latched and reels in
-                home = rear + RETURN_CLEARANCE_M
-                c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
-                if c[H.C_SLIDE_REF] == home and at_rest and travel < 2 * RETURN_CLEARANCE_M:
-                    run_state, wait_until = "wait", t + settings.retry_wait_s
-            elif run_state == "wait" and t >= wait_until:
-                run_state, run_start = "run", t
-                c[H.C_SLIDE_REF] = rear + gsd.takeoff_travel_m
-                events.append(Event(t, "takeoff_retry", {"attempt": float(retries + 1)}))
+            if retrier.step(t, travel, at_rest, c, dt_hl, events):
+                outcome = Outcome.NO_LIFTOFF
+                break
         n_run = min(chunk, n_total - steps)
         row0 = row
         while n_run > 0:
