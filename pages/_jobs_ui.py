@@ -21,7 +21,8 @@ from dash import dcc, html
 
 __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
-    "check_run_id", "job_panel", "panel_state", "register_url_sync", "JOB_STORE", "FINAL",
+    "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
+    "JOB_STORE", "FINAL",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
 
@@ -151,6 +152,55 @@ def latest_job(svc, ids: Iterable[str] | None, kinds: Sequence[str]) -> dict | N
 
 
 # ----------------------------------------------------------------------------- components
+
+
+def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, parse_inputs,
+               texts_of_params, kinds: Sequence[str], inputs: Sequence[str],
+               noun: str) -> list:
+    """Submit on Run; on page load, the run of the link or the newest of this tab's runs.
+
+    ``parse_inputs(values)`` checks the page's inputs (``.valid``, ``.kind``, ``.params``);
+    ``texts_of_params(kind, params)`` turns a run's parameters back into the inputs' texts;
+    ``kinds`` are the job kinds the page shows, ``noun`` what it calls them. Returns the job id,
+    the app-level id list, the message beside Run, and the inputs' values (filled from the
+    run's parameters when it is reopened without them)."""
+    from dash import no_update
+
+    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError
+
+    keep = [no_update] * len(inputs)
+    if n_clicks:  # Run
+        checked = parse_inputs(values)
+        if not checked.valid:
+            return [no_update, no_update, "Fix the marked inputs first.", *keep]
+        try:
+            run_id = svc.submit(checked.kind, checked.params)
+        except JobParamsError as err:
+            return [no_update, no_update, str(err), *keep]
+        except BackendUnavailable as err:
+            return [no_update, no_update, f"The job could not be started: {err}", *keep]
+        return [run_id, remember(ids, run_id), "", *keep]
+    if current:
+        rid = check_run_id(current)
+        if rid is None:
+            return [no_update, no_update, "", *keep]  # the poll reports the bad id
+        try:
+            status = svc.status(rid)
+        except JobNotFound:
+            return [no_update, no_update, "", *keep]
+        if status["kind"] not in kinds:
+            return [None, no_update, f"Run {rid} is a {status['kind']!r} run, not a "
+                    f"{noun}; open it from the Runs page.", *keep]
+        out_id = no_update
+    else:
+        status = latest_job(svc, ids, kinds)
+        if status is None:
+            return [no_update, no_update, "", *keep]
+        out_id, fill = status["id"], True
+    if fill:
+        texts = texts_of_params(status["kind"], status.get("params") or {})
+        keep = [texts[k] for k in inputs]
+    return [out_id, no_update, "", *keep]
 
 
 def job_panel(prefix: str, run_id: str | None, what: str = "Run"):

@@ -202,46 +202,10 @@ def check(*args):
 
 
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
-    """Submit on Run; on page load, the run of the link or the newest of this tab's runs.
-
-    Returns the job id, the app-level id list, the message beside Run, and the inputs' values
-    (filled from the run's parameters when it is reopened without them)."""
-    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError
-
-    keep = [no_update] * len(INPUTS)
-    if n_clicks:  # Run
-        inputs = parse_inputs(values)
-        if not inputs.valid:
-            return [no_update, no_update, "Fix the marked inputs first.", *keep]
-        try:
-            run_id = svc.submit(inputs.kind, inputs.params)
-        except JobParamsError as err:
-            return [no_update, no_update, str(err), *keep]
-        except BackendUnavailable as err:
-            return [no_update, no_update, f"The job could not be started: {err}", *keep]
-        return [run_id, jui.remember(ids, run_id), "", *keep]
-    status = None
-    if current:
-        rid = jui.check_run_id(current)
-        if rid is None:
-            return [no_update, no_update, "", *keep]  # the poll reports the bad id
-        try:
-            status = svc.status(rid)
-        except JobNotFound:
-            return [no_update, no_update, "", *keep]
-        if status["kind"] not in PAGE_KINDS:
-            return [None, no_update, f"Run {rid} is a {status['kind']!r} run, not a "
-                    "simulation; open it from the Runs page.", *keep]
-        out_id = no_update
-    else:
-        status = jui.latest_job(svc, ids, PAGE_KINDS)
-        if status is None:
-            return [no_update, no_update, "", *keep]
-        out_id, fill = status["id"], True
-    if fill:
-        texts = texts_of_params(status["kind"], status.get("params") or {})
-        keep = [texts[k] for k in INPUTS]
-    return [out_id, no_update, "", *keep]
+    """Submit on Run; on page load, the link's run or this tab's newest (``jui.choose_job``)."""
+    return jui.choose_job(svc, n_clicks, values, ids, current, fill, parse_inputs=parse_inputs,
+                          texts_of_params=texts_of_params, kinds=PAGE_KINDS, inputs=INPUTS,
+                          noun="simulation")
 
 
 @callback(
