@@ -44,7 +44,7 @@ import numpy as np
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
-from simulation.control.schedule import GainSchedule, design_schedule
+from simulation.control.schedule import GainSchedule, design_final_schedule, design_schedule
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
@@ -107,18 +107,30 @@ class CycleSettings:
     #: the glide aims this far below the cradle height, so that it reaches it [m]
     aim_below_cradle_m: float = 0.02
     #: better controllers: the glide line is tracked at a point this far ahead [m]
-    glide_lookahead_m: float = 10.0
+    glide_lookahead_m: float = 6.0
     #: better controllers: k_gamma of Eq. (20.18) in the final [1/s]
-    final_k_gamma: float = 3.0
+    final_k_gamma: float = 10.0
+    #: better controllers: Bryson scales of the final LQR's lateral offset from the rails'
+    #: axis and of its integral [m], [m s]
+    final_position_scales: tuple[float, float] = (0.1, 0.2)
+    #: better controllers: the offset fed to the final LQR is limited to this [m]
+    final_max_offset_m: float = 1.0
     #: the final starts this far (along X) before the catch point [m]
     final_distance_m: float = 60.0
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
     slide_wait_m: float = 0.3
-    #: inside this paid-out length (after the flight) the winch reels in at the landing
-    #: tension, a fraction of the aircraft's weight [m], [-] (default: the flight's 10 %; 50 %
-    #: was tried, to let the tether guide the final, and broke it when the winch stopped)
-    landing_range_m: float = 40.0
-    landing_tension_fraction: float = 0.1
+    #: approach tension: once the paid-out length, having exceeded ``approach_range_fraction``
+    #: times the distance from the winch to the circuit's last corner, falls below it again
+    #: (the aircraft glides home), the winch holds this fraction of the aircraft's weight [-].
+    #: The tether pulls the gliding aircraft towards the rails: at the flight's 10 % that pull
+    #: exceeds the drag left over on a 4.5-deg glide and the aircraft accelerated from its
+    #: 14.8 m/s trim to 21 m/s (heavy); 50 % was tried, to let the tether guide the final, and
+    #: broke it when the winch stopped
+    approach_tension_fraction: float = 0.02
+    approach_range_fraction: float = 0.9
+    #: the tension-feedback gain G in the approach keeps (1 + G) T_ref, the pull with which a
+    #: slack tether is reeled in, that of the flight [-]
+    keep_slack_pull: bool = True
     #: the ground station arms its catch once the paid-out length has exceeded this [m]
     arm_length_m: float = 50.0
     #: tension above which the held winch pays out again (aircraft climbing away), in
@@ -141,6 +153,11 @@ class CycleSettings:
     max_lookahead_precise_m: float = 40.0
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
+    #: aborted take-off runs retried before the flight counts as failed (a run aborts when a
+    #: down-gust keeps the lift under the weight up to the speed at which the slide can still
+    #: stop; with +/-1 m/s vertical gusts about a third of the heavy aircraft's runs do, so
+    #: the take-off CLI's 3 retries failed about 1 flight in 50) [-]
+    takeoff_retries: int = 8
     #: longest flight before a timeout [s]
     max_flight_s: float = 900.0
     #: better controllers: below this multiple of the stall speed the pitch reference is held
@@ -196,8 +213,12 @@ class CycleDesign:
     stall_alpha_rad: float
     #: paid-out length at which the winch stops for the catch [m]
     hold_length_m: float
-    #: tension held by the winch inside the landing range [N]
+    #: tension held by the winch in the approach [N]
     landing_tension_N: float
+    #: paid-out length below which (after having exceeded it) the approach tension applies [m]
+    approach_range_m: float = math.inf
+    #: better controllers: the final's LQR with the lateral position among its states
+    final_schedule: GainSchedule | None = None
     extra: dict = field(default_factory=dict)
 
 
@@ -224,7 +245,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     env = plant.environment
     v_stall = math.sqrt(2.0 * plant.aircraft.mass_kg * g
                         / (env.air_density_kg_m3 * airframe.area_m2 * clmax))  # fmt: skip
-    schedule = None
+    schedule = final_schedule = None
     if controller != "chapter":
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         schedule = design_schedule(
@@ -232,10 +253,18 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
             [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
             cycle.schedule_state_scales,
         )  # fmt: skip
+        final_schedule = design_final_schedule(
+            p, airframe_coefficients(airframe), flaps,
+            [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
+            cycle.schedule_state_scales, cycle.final_position_scales,
+        )  # fmt: skip
     hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
+    last = pattern.corners[-1]
+    approach_range = cycle.approach_range_fraction * math.hypot(last.x_m - gs.winch_x_m, last.y_m)
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
-                       cycle.landing_tension_fraction * weight)  # fmt: skip
+                       cycle.approach_tension_fraction * weight, approach_range,
+                       final_schedule)  # fmt: skip
 
 
 def alignment_heading(
@@ -349,6 +378,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     x = H.initial_state(p)
     x0 = x.copy()
     c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
+    utrim0 = utrim.copy()
+    y_integral = 0.0
     c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
     weight_N = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
     hold_max_N = cycle.hold_max_tension_weights * weight_N
@@ -373,11 +404,17 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     r1, r2 = gs.winch_radius_m, gs.drum_radius_m
     l0_init = p[H.P_L0_INIT]
     winch_accel = gs.winch_peak_torque_Nm * r1 / gs.winch_inertia_kgm2  # line, m/s^2
-    retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, settings.takeoff_retries,
+    retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, cycle.takeoff_retries,
                              settings.retry_wait_s)
     # ground station's own state
     gs_state = "takeoff"  # takeoff -> braking -> returning -> waiting -> catch -> captured
     armed_length = False
+    seen_far = False
+    # in the approach, a slack tether is reeled in with the flight's pull (1 + G) T_ref
+    approach_gain = cycle.winch_tension_gain
+    if cycle.keep_slack_pull and design.landing_tension_N > 0.0:
+        approach_gain = max(cycle.winch_tension_gain, (1.0 + cycle.winch_tension_gain)
+                            * gsd.tension_ref_N / design.landing_tension_N - 1.0)  # fmt: skip
     align_integral = 0.0
     go_arounds = 0
     peak_tension = 0.0
@@ -417,8 +454,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if free:
             ur, vr, wr = H.air_velocity_body(x, wx, wy, wz)
             airspeed = math.sqrt(ur * ur + vr * vr + wr * wr)
-            if design.schedule is not None:
+            final_lqr = (design.final_schedule is not None and ph is Phase.FINAL)
+            if final_lqr:
+                design.final_schedule.gain_at(airspeed, gain)
+            elif design.schedule is not None:
                 design.schedule.gain_at(airspeed, gain)
+        if ph is not Phase.FINAL:
+            utrim[:] = utrim0
+            y_integral = 0.0
         # ---- aircraft high level
         if ph in (Phase.CLIMB, Phase.PATTERN, Phase.GO_AROUND):
             target = wps.active
@@ -461,6 +504,16 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral, k_align,
                                      lookahead, cap)  # fmt: skip
             set_final_refs(aim, corr, precise)
+            if ph is Phase.FINAL and design.final_schedule is not None:
+                # the final LQR holds the rails' axis itself: heading reference = the crab
+                # angle of the measured cross wind, the offset and its integral fed back
+                y_err = min(max(x[H.X_PY], -cycle.final_max_offset_m), cycle.final_max_offset_m)
+                y_integral = min(max(y_integral + y_err * dt_hl, -0.5), 0.5)
+                kpos = design.final_schedule.position_gain_at(airspeed)
+                utrim[:] = utrim0 - kpos[:, 0] * y_err - kpos[:, 1] * y_integral
+                xref[5] = -math.asin(min(max(wy / max(airspeed, 1.0), -0.5), 0.5))
+            else:
+                utrim[:] = utrim0
             if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
                 c[H.C_TD_ARMED] = 1.0
@@ -514,9 +567,11 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if gs_state in ("returning", "waiting"):
             lp = paid_out()
             armed_length = armed_length or lp > cycle.arm_length_m
-            # reel-in: inside the landing range the winch holds the landing tension
-            landing = armed_length and lp < cycle.landing_range_m
+            # the approach: the paid-out length falls back below the approach range
+            seen_far = seen_far or lp > design.approach_range_m
+            landing = seen_far and lp < design.approach_range_m
             c[H.C_T_REF] = design.landing_tension_N if landing else gsd.tension_ref_N
+            c[H.C_T_GAIN] = approach_gain if landing else cycle.winch_tension_gain
             reel_in = max(-x[H.X_DTH1] * r1, 0.0)
             stopping = 1.5 * reel_in**2 / (2.0 * winch_accel)
             if armed_length and lp - stopping <= design.hold_length_m:

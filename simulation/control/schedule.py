@@ -18,8 +18,9 @@ from simulation.control.linearize import linearize
 from simulation.control.lqr import DEFAULT_STATE_SCALES, bryson_weights, lqr
 from simulation.control.trim import TrimError, find_trim
 from simulation.errors import SimulationParameterError
+from simulation.plant import hybrid as H
 
-__all__ = ["GainSchedule", "design_schedule"]
+__all__ = ["GainSchedule", "design_schedule", "design_final_schedule", "lateral_position_model"]
 
 
 @dataclass(frozen=True)
@@ -30,16 +31,28 @@ class GainSchedule:
     airspeeds_ms: np.ndarray
     #: gains, shape (n, 4, 9)
     gains: np.ndarray
-    #: closed-loop eigenvalues of each design (n, 9)
+    #: closed-loop eigenvalues of each design (n, 9; n, 11 with the position states)
     poles: np.ndarray
+    #: gains on the lateral position Y and its integral, shape (n, 4, 2), or None
+    position_gains: np.ndarray | None = None
 
-    def gain_at(self, airspeed_ms: float, out: np.ndarray | None = None) -> np.ndarray:
-        """The interpolated gain (4 x 9) at ``airspeed_ms`` (held outside the table)."""
+    def _weights(self, airspeed_ms: float) -> tuple[int, float]:
         v = self.airspeeds_ms
         s = float(np.clip(airspeed_ms, v[0], v[-1]))
         k = int(np.searchsorted(v, s, side="right")) - 1
         k = min(max(k, 0), len(v) - 2)
-        a = (s - v[k]) / (v[k + 1] - v[k])
+        return k, (s - v[k]) / (v[k + 1] - v[k])
+
+    def position_gain_at(self, airspeed_ms: float) -> np.ndarray:
+        """The interpolated gains (4 x 2) on ``[Y, integral of Y]`` at ``airspeed_ms``."""
+        if self.position_gains is None:
+            raise SimulationParameterError("position_gains", None, "a lateral tracker design")
+        k, a = self._weights(airspeed_ms)
+        return (1.0 - a) * self.position_gains[k] + a * self.position_gains[k + 1]
+
+    def gain_at(self, airspeed_ms: float, out: np.ndarray | None = None) -> np.ndarray:
+        """The interpolated gain (4 x 9) at ``airspeed_ms`` (held outside the table)."""
+        k, a = self._weights(airspeed_ms)
         g = (1.0 - a) * self.gains[k] + a * self.gains[k + 1]
         if out is None:
             return g
@@ -73,3 +86,63 @@ def design_schedule(
     if len(speeds) < 2:
         raise SimulationParameterError("airspeeds_ms", list(airspeeds_ms), "two or more trims")
     return GainSchedule(np.array(speeds), np.array(gains), np.array(poles))
+
+
+def lateral_position_model(a: np.ndarray, b: np.ndarray, trim_state: np.ndarray):
+    """``(A, B)`` of the 9-state model augmented with ``Y`` and its integral (11 states).
+
+    Ground-track kinematics linearised about straight flight along +X at the trim (psi = 0,
+    phi = 0, pitch theta_0, body velocity u_0, w_0; no wind):
+    ``dY/dt = (u_0 cos theta_0 + w_0 sin theta_0) psi + v - w_0 phi``.
+    """
+    u0, w0, th0 = trim_state[H.X_U], trim_state[H.X_W], trim_state[H.X_THETA]
+    n, m = a.shape[0], b.shape[1]
+    aa = np.zeros((n + 2, n + 2))
+    aa[:n, :n] = a
+    aa[n, 1] = 1.0  # v
+    aa[n, 3] = -w0  # phi
+    aa[n, 5] = u0 * np.cos(th0) + w0 * np.sin(th0)  # psi
+    aa[n + 1, n] = 1.0  # integral of Y
+    bb = np.zeros((n + 2, m))
+    bb[:n] = b
+    return aa, bb
+
+
+def design_final_schedule(
+    p: np.ndarray,
+    coeffs: np.ndarray,
+    flaps_rad: float,
+    airspeeds_ms,
+    thrust_scale_N: float,
+    state_scales,
+    position_scales=(0.1, 0.2),
+) -> GainSchedule:
+    """The final's LQR: the 9 states plus the lateral offset ``Y`` from the rails' axis and its
+    integral (Bryson scales ``position_scales`` [m, m s]), designed at each trim of
+    ``airspeeds_ms`` and interpolated on airspeed like :func:`design_schedule`.
+
+    The chapter aligns the heading with Eqs. (20.20)-(20.21), a guidance law around an LQR that
+    knows nothing of the position; here the lateral position is a state of the LQR itself, so the
+    roll, yaw and position loops are designed together (damped), and the integral removes a
+    steady offset (cross wind, propeller torque, tether).
+    """
+    speeds, gains, pos, poles = [], [], [], []
+    q9, r = bryson_weights(state_scales, (0.2, 0.2, 0.3, thrust_scale_N))
+    q = np.zeros((11, 11))
+    q[:9, :9] = q9
+    q[9, 9], q[10, 10] = 1.0 / position_scales[0] ** 2, 1.0 / position_scales[1] ** 2
+    for v in sorted(float(s) for s in airspeeds_ms):
+        try:
+            trim = find_trim(p, coeffs, v, flaps_rad)
+        except TrimError:
+            continue
+        a, b = linearize(p, coeffs, trim)
+        aa, bb = lateral_position_model(a, b, trim.state)
+        d = lqr(aa, bb, q, r)
+        speeds.append(v)
+        gains.append(d.gain[:, :9])
+        pos.append(d.gain[:, 9:])
+        poles.append(d.poles)
+    if len(speeds) < 2:
+        raise SimulationParameterError("airspeeds_ms", list(airspeeds_ms), "two or more trims")
+    return GainSchedule(np.array(speeds), np.array(gains), np.array(poles), np.array(pos))
