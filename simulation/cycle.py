@@ -110,6 +110,8 @@ class CycleSettings:
     glide_lookahead_m: float = 6.0
     #: better controllers: k_gamma of Eq. (20.18) in the final [1/s]
     final_k_gamma: float = 10.0
+    #: chapter controller: k_gamma of Eq. (20.18) in the approach and final [1/s]
+    chapter_final_k_gamma: float = 5.0
     #: better controllers: Bryson scales of the final LQR's lateral offset from the rails'
     #: axis and of its integral [m], [m s]
     final_position_scales: tuple[float, float] = (0.1, 0.2)
@@ -392,6 +394,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     # the better controllers' final: faster path-angle law (Eq. 20.18 gain and rate limit)
     final_guidance = Guidance(replace(setup.guidance, k_gamma=cycle.final_k_gamma,
                                       max_pitch_rate_rad_s=0.6))  # fmt: skip
+    # the chapter's final: Eq. (20.17) at the aim point with its own k_gamma (Eq. 20.18)
+    chapter_final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter_final_k_gamma,
+                                     max_pitch_rate_rad_s=0.6))  # fmt: skip
     pattern = design.pattern
     wps = WaypointList(pattern.waypoints())
     leg_start = (0.0, 0.0)
@@ -438,7 +443,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             course = math.atan2(vy, max(vx, 1.0))
             psi_ref = x[H.X_PSI] + heading_ref - course
         else:
-            out = guidance.update(x, target, dt_hl)
+            out = chapter_final.update(x, target, dt_hl)
             psi_ref = heading_ref
         err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
         lim = setup.guidance.max_heading_error_rad
@@ -485,6 +490,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 if wps.finished:
                     machine.go(t, Phase.APPROACH, "base corner reached")
                     final_guidance.reset(guidance.theta_ref, guidance.psi_filtered)
+                    chapter_final.reset(guidance.theta_ref, guidance.psi_filtered)
                     align_integral = 0.0
         elif ph in (Phase.APPROACH, Phase.FINAL):
             k_beta = setup.guidance.k_beta
