@@ -143,10 +143,13 @@ class CycleSettings:
     winch_tension_gain: float = 20.0
     #: proportional gain of the alignment law (Eq. 20.20's beta_y), chapter controller and
     #: better controllers [-]
-    k_align: float = 2.0
+    k_align: float = 4.0
     k_align_precise: float = 1.0
     #: gain of the integral (Eq. 20.21) term, chapter: 0.1 k_beta; better controllers [1/s]
     k_align_integral_precise: float = 0.5
+    #: chapter controller: the integral of Eq. (20.21) runs only while |beta_y| is below this
+    #: [rad] (conditional integration, anti-windup)
+    align_integral_window_rad: float = 0.01
     #: the alignment law's distance to go is floored at this [m]
     min_lookahead_m: float = 60.0
     #: the same for the better controllers, which align the course over the ground [m]
@@ -312,7 +315,9 @@ def classify_touchdown(plant: PlantParams, x_m: float, y_m: float, sink_rate_ms:
     return "landed" if on_rails(plant, x_m, y_m) else "off_rails"
 
 
-def _disturbance(name: str):
+def _disturbance(name):
+    if hasattr(name, "table"):  # a disturbance model object (see plant.wind.Disturbance)
+        return name
     if name == "none":
         return None
     if name == "uniform":
@@ -336,8 +341,9 @@ def run_flight(
     """One full cycle of the ``aircraft`` preset in ``wind_ms`` of nominal head wind.
 
     ``disturbance``: ``"uniform"`` (the chapter's +/-30 %, +/-1 m/s at zero wind, a new sample
-    every 2 s, cosine-interpolated), ``"dryden"`` (MIL-F-8785C) or ``"none"``; seeded by
-    ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
+    every 2 s, cosine-interpolated), ``"dryden"`` (MIL-F-8785C), ``"none"``, or a model object
+    with the ``table(times_s, nominal_ms, rng)`` method of :mod:`simulation.plant.wind`; seeded
+    by ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
     scheduled on airspeed) or ``"scheduled+go-around"``.
     """
     if controller not in CONTROLLERS:
@@ -502,7 +508,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             else:
                 beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
                 k_i = 0.1 * k_beta
-            align_integral -= k_i * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
+            if precise or abs(beta_y) < cycle.align_integral_window_rad:
+                # conditional integration: the turn onto the final leaves metres of offset,
+                # integrated from there the term overshot the axis by a metre (light)
+                align_integral -= k_i * beta_y * dt_hl  # Eq. (20.21), beta_y,ref = 0
             align_integral = min(max(align_integral, -0.3), 0.3)
             lookahead = cycle.min_lookahead_precise_m if precise else cycle.min_lookahead_m
             k_align = cycle.k_align_precise if precise else cycle.k_align

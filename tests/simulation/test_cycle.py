@@ -263,3 +263,102 @@ def test_small_campaign_parallel_and_reproducible():
     s = a.summary
     assert np.allclose(s.landed_pct + s.off_rails_pct + s.failure_pct, 100.0)
     assert np.all(a.flights["energy_balance_rel_error"] < 0.01)
+
+
+# ---- the final's lateral tracker and the approach tension --------------------------------------
+def test_lateral_position_model_matches_the_ground_track_kinematics():
+    from simulation.control.linearize import linearize
+    from simulation.control.schedule import lateral_position_model
+
+    d = cycle_design(plant_preset("light"), "scheduled")
+    trim = d.setup.trim
+    p = H.pack_plant(plant_preset("light"), d.setup.ground_station.initial_slack_m,
+                     FOAM_168.slide_pitch_rad)  # fmt: skip
+    a, b = linearize(p, airframe_coefficients(FOAM_168), trim)
+    aa, bb = lateral_position_model(a, b, trim.state)
+    # dY/dt of the full kinematics, by central differences in v, phi and psi
+    for j, i in ((1, H.X_V), (3, H.X_PHI), (5, H.X_PSI)):
+        xp, xm = trim.state.copy(), trim.state.copy()
+        xp[i] += 1e-6
+        xm[i] -= 1e-6
+        dydt = (H.ground_velocity(xp)[1] - H.ground_velocity(xm)[1]) / 2e-6
+        assert aa[9, j] == pytest.approx(dydt, rel=1e-6, abs=1e-9)
+    assert aa[10, 9] == 1.0 and not bb[9:].any()
+    np.testing.assert_array_equal(aa[:9, :9], a)
+
+
+@pytest.mark.parametrize("aircraft", ["light", "heavy"])
+def test_final_lqr_is_stable_and_returns_to_the_axis(aircraft):
+    from scipy.linalg import expm
+
+    from simulation.control.linearize import linearize
+    from simulation.control.schedule import lateral_position_model
+
+    plant = plant_preset(aircraft)
+    d = cycle_design(plant, "scheduled+go-around")
+    f = d.final_schedule
+    assert f.position_gains.shape == (len(f.airspeeds_ms), 4, 2)
+    assert np.all(f.poles.real < 0.0)
+    # the closed loop at the trim: released 1 m off the axis, back within 1 cm after 10 s
+    trim = d.setup.trim
+    p = H.pack_plant(plant, d.setup.ground_station.initial_slack_m, FOAM_168.slide_pitch_rad)
+    a, b = linearize(p, airframe_coefficients(FOAM_168), trim)
+    aa, bb = lateral_position_model(a, b, trim.state)
+    k = np.hstack([f.gain_at(trim.airspeed_ms), f.position_gain_at(trim.airspeed_ms)])
+    x0 = np.zeros(11)
+    x0[9] = 1.0
+    xt = expm((aa - bb @ k) * 10.0) @ x0
+    assert abs(xt[9]) < 0.01
+
+
+def test_steady_cross_wind_final_crabs_and_holds_the_axis():
+    class CrossWind:
+        def table(self, times_s, nominal_ms, rng):
+            w = np.zeros((len(times_s), 3))
+            w[:, 1] = 1.0  # 1 m/s from the left, all flight long
+            return w
+
+    res = run_flight("light", 0.0, 0, "scheduled+go-around", CrossWind())
+    m = res.metrics
+    assert res.outcome.value == "landed"
+    assert abs(m["touchdown_y_m"]) < 0.05
+    df = res.timeseries
+    final = df[df["phase"] == Phase.FINAL.value]
+    last = final.iloc[-20:]
+    # crabbed into the wind: the nose points left of the track by about asin(1 / V)
+    crab = -np.arcsin(1.0 / last["airspeed_ms"])
+    psi = (last["psi_rad"] + np.pi) % (2 * np.pi) - np.pi
+    assert np.all(np.abs(psi - crab) < math.radians(2.0))
+
+
+def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
+    # the tether pulls the gliding aircraft towards the rails; at the flight's tension that
+    # pull exceeded the drag left on the 4.5-deg glide and the aircraft sped up by 40 %
+    cs = CycleSettings()
+    for aircraft in ("light", "heavy"):
+        plant = plant_preset(aircraft)
+        res = run_flight(aircraft, 0.0, None, "scheduled+go-around", "none")
+        d = cycle_design(plant, "scheduled+go-around")
+        df = res.timeseries
+        glide = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
+        glide = glide[glide["tether_paid_out_m"] < d.approach_range_m]
+        weight = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
+        assert glide["tension_N"].median() == pytest.approx(cs.approach_tension_fraction * weight,
+                                                            rel=0.3)  # fmt: skip
+        assert (glide["tension_N"] > 0).mean() > 0.9  # still taut
+        v_trim = d.setup.trim.airspeed_ms
+        assert glide["airspeed_ms"].max() < 1.15 * v_trim
+        assert res.outcome.value == "landed"
+
+
+def test_best_controller_lands_on_the_rails_over_fresh_seeds():
+    # seeds derived from a master seed used nowhere else; loose bounds, many seeds in the
+    # campaign benchmark
+    from simulation.campaign import derive_seeds
+
+    for aircraft, wind in (("light", 6.0), ("heavy", 4.0)):
+        for seed in derive_seeds(20261212, 3):
+            r = run_flight(aircraft, wind, seed, "scheduled+go-around")
+            assert r.outcome.value == "landed", (aircraft, wind, seed, r.outcome)
+            assert abs(r.metrics["touchdown_y_m"]) < 0.1
+            assert r.invariants.passed
