@@ -6,7 +6,8 @@
   [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
   [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern, landing);
 * ``python -m simulation campaign --aircraft light,heavy --wind 0,2,4,6 --flights 50 --seed S
-  [--workers N] [--controller ...] [--format text|json|csv] [-o FILE]``: the Monte Carlo
+  [--workers N] [--controller ...] [--disturbance uniform|dryden|none]
+  [--format text|json|csv] [-o FILE]``: the Monte Carlo
   landing campaign of Table 20.3, with a progress bar on stderr.
 
 Bad arguments print one line on stderr naming the argument and what is allowed, exit status 2.
@@ -100,6 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--workers", type=_workers, default=None, metavar="N",
                     help="processes (default: one per core)")  # fmt: skip
     cp.add_argument("--controller", choices=CONTROLLERS, default="chapter")
+    cp.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
+                    help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     return parser
@@ -222,11 +225,13 @@ class _Progress:
 def _campaign(args: argparse.Namespace) -> str:
     from simulation.campaign import campaign_tasks, run_campaign
 
-    tasks = campaign_tasks(args.aircraft, args.wind, args.flights, args.seed, args.controller)
+    tasks = campaign_tasks(args.aircraft, args.wind, args.flights, args.seed, args.controller,
+                           args.disturbance)  # fmt: skip
     res = run_campaign(tasks, workers=args.workers, progress=_Progress())
     if args.format == "json":
         doc = {
             "controller": args.controller, "master_seed": args.seed,
+            "disturbance": args.disturbance,
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
         }  # fmt: skip
@@ -234,7 +239,7 @@ def _campaign(args: argparse.Namespace) -> str:
     if args.format == "csv":
         return res.flights.to_csv(index=False)
     return (
-        f"controller {args.controller}, master seed {args.seed}\n"
+        f"controller {args.controller}, master seed {args.seed}, {args.disturbance} wind\n"
         + res.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}")
     )
 

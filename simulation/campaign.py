@@ -48,6 +48,8 @@ class FlightTask:
     seed: int
     #: controller variant ("chapter", "scheduled", "scheduled+go-around")
     controller: str
+    #: random wind model ("uniform": the chapter's; "dryden"; "none")
+    disturbance: str = "uniform"
 
 
 def derive_seeds(master_seed: int, count: int) -> list[int]:
@@ -57,7 +59,8 @@ def derive_seeds(master_seed: int, count: int) -> list[int]:
 
 
 def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: int,
-                   master_seed: int, controller: str = "chapter") -> list[FlightTask]:
+                   master_seed: int, controller: str = "chapter",
+                   disturbance: str = "uniform") -> list[FlightTask]:
     """The flights of a campaign, aircraft-major then wind then flight, each with its own seed.
 
     Seeds depend only on the master seed and the flight's position, so a campaign re-run with
@@ -66,7 +69,7 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
     combos = [(a, float(w)) for a in aircraft for w in winds_ms]
     seeds = derive_seeds(master_seed, len(combos) * flights)
     return [
-        FlightTask(i, a, w, seeds[i], controller)
+        FlightTask(i, a, w, seeds[i], controller, disturbance)
         for i, (a, w) in enumerate((a, w) for a, w in combos for _ in range(flights))
     ]
 
@@ -74,7 +77,7 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
 def _default_flight(task: FlightTask) -> dict:
     from simulation.run import flight_row
 
-    return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller)
+    return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance)
 
 
 def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:

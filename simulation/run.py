@@ -462,8 +462,9 @@ def run_flight(
     return _run_flight(aircraft, wind_ms, seed, controller, disturbance, **kwargs)
 
 
-def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter") -> dict:
+def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
+               disturbance: str = "uniform") -> dict:  # fmt: skip
     """One campaign row of a full cycle; see :func:`simulation.cycle.flight_row`."""
     from simulation.cycle import flight_row as _flight_row
 
-    return _flight_row(aircraft, wind_ms, seed, controller)
+    return _flight_row(aircraft, wind_ms, seed, controller, disturbance)

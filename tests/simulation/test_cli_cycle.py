@@ -44,11 +44,21 @@ def test_campaign_json_with_progress(capsys, tmp_path):
     assert len(doc["flights"]) == 4 and {"seed", "outcome"} <= set(doc["flights"][0])
 
 
+def test_campaign_with_dryden_turbulence(capsys):
+    assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
+                 "--workers", "1", "--disturbance", "dryden", "--format", "json"]) == 0  # fmt: skip
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["disturbance"] == "dryden"
+    assert doc["flights"][0]["disturbance"] == "dryden"
+    assert doc["summary"][0]["flights"] == 1
+
+
 def test_campaign_csv_and_text(capsys):
     assert main(["campaign", "--aircraft", "heavy", "--wind", "0", "--flights", "1",
                  "--workers", "1", "--format", "csv"]) == 0  # fmt: skip
     out = capsys.readouterr().out
-    assert out.splitlines()[0].startswith("index,aircraft,wind_ms,seed,controller,outcome")
+    assert out.splitlines()[0].startswith(
+        "index,aircraft,wind_ms,seed,controller,disturbance,outcome")
     assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
                  "--workers", "1"]) == 0  # fmt: skip
     assert "landed_pct" in capsys.readouterr().out
@@ -66,6 +76,7 @@ def test_campaign_csv_and_text(capsys):
         (["campaign", "--flights", "0"], "--flights"),
         (["campaign", "--workers", "-2"], "--workers"),
         (["campaign", "--format", "xml"], "--format"),
+        (["campaign", "--disturbance", "storm"], "--disturbance"),
     ],
 )
 def test_bad_arguments_one_line_exit_2(capsys, argv, arg):
