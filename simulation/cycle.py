@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -272,6 +273,14 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
                        final_schedule)  # fmt: skip
 
 
+@lru_cache(maxsize=32)
+def _cached_design(plant: PlantParams, controller: str, settings: RunSettings,
+                   cycle: CycleSettings) -> CycleDesign:  # fmt: skip
+    """:func:`cycle_design`, once per process for equal (frozen, hashable) arguments: the
+    better controllers' 14 trims and LQR designs took 0.5 s, half of a campaign flight."""
+    return cycle_design(plant, controller, settings, cycle)
+
+
 def alignment_heading(
     px: float,
     py: float,
@@ -355,7 +364,7 @@ def run_flight(
     if dist is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
-    design = design or cycle_design(plant, controller, settings, cycle)
+    design = design or _cached_design(plant, controller, settings, cycle)
     return _simulate_cycle(plant, wind, seed, controller, settings, cycle, design)
 
 

@@ -227,7 +227,7 @@ def controller_arrays(
     c[H.C_V_RELEASE] = setup.release_speed_ms
     cs = np.zeros(H.NCS)
     cs[H.CS_FLP] = airframe.takeoff_flaps_rad
-    gain = np.ascontiguousarray(setup.lqr.gain)
+    gain = np.array(setup.lqr.gain, order="C")  # a copy: the scheduled LQR writes into it
     xref = setup.trim.aircraft_state.copy()
     utrim = setup.trim.aircraft_input.copy()
     return c, cs, gain, xref, utrim

@@ -362,3 +362,19 @@ def test_best_controller_lands_on_the_rails_over_fresh_seeds():
             assert r.outcome.value == "landed", (aircraft, wind, seed, r.outcome)
             assert abs(r.metrics["touchdown_y_m"]) < 0.1
             assert r.invariants.passed
+
+
+def test_design_is_shared_between_flights_but_never_changed_by_one():
+    # run_flight caches the design per process; a flight must not write into it
+    from simulation.cycle import _cached_design
+    from simulation.run import RunSettings
+
+    plant = plant_preset("light")
+    settings, cs = RunSettings(log_every=10), CycleSettings()
+    d = _cached_design(plant, "scheduled+go-around", settings, cs)
+    before = d.setup.lqr.gain.copy()
+    first = run_flight("light", 2.0, 3, "scheduled+go-around")
+    assert _cached_design(plant, "scheduled+go-around", settings, cs) is d
+    np.testing.assert_array_equal(d.setup.lqr.gain, before)
+    again = run_flight("light", 2.0, 3, "scheduled+go-around")
+    pd.testing.assert_frame_equal(first.timeseries, again.timeseries)
