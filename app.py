@@ -1,7 +1,10 @@
 """The web app: a multi-page Dash dashboard for the linear take-off and landing of AWE aircraft.
 
     python app.py                      # serves at $HOST:$PORT (default 127.0.0.1:8050)
-    gunicorn app:server                # the Flask server, built on first access
+    gunicorn -c gunicorn.conf.py app:server   # production: the Flask server, built on first access
+
+``GET /healthz`` answers 200 when the run store (and the broker, with the Celery backend)
+answers, else 503, with ``{"ok", "store", "broker", "backend"}`` as JSON.
 
 The Bootstrap theme (Bootswatch Flatly 5.3.8, MIT) is served from ``assets/`` rather than a
 CDN, so the app works offline. Building the app does no physics: the pages' layouts are cheap
@@ -17,12 +20,15 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Dash, dcc, html
 
-__all__ = ["create_app", "mount_job_backend", "main", "JOB_STORE_ID"]
+__all__ = ["create_app", "mount_job_backend", "main", "JOB_STORE_ID", "MAX_REQUEST_BYTES"]
 
 #: app-level store of the ids of the background jobs this browser tab started (the job state
 #: itself lives in the job store; the page keeps only ids, so reloads find their jobs again)
 JOB_STORE_ID = "job-ids"
 BRAND = "AWE linear take-off & landing"
+#: the largest request body the server reads (Dash callbacks included; the job API's own
+#: limit, jobs.http.MAX_BODY_BYTES, is lower)
+MAX_REQUEST_BYTES = 8 * 1024 * 1024
 
 
 def _navbar():
@@ -45,6 +51,18 @@ def mount_job_backend(app: Dash, job_service) -> None:
 
     app.server.extensions["job_backend"] = job_service
     app.server.register_blueprint(create_blueprint(job_service))
+    app.server.add_url_rule("/healthz", "healthz", lambda: _healthz(job_service))
+
+
+def _healthz(job_service):
+    """200 and ``{"ok": true, "store": "ok", "broker": "ok" | "not configured", ...}`` when
+    the run store (and the broker, if the backend has one) answers; 503 naming the error."""
+    from flask import jsonify
+
+    health = dict(job_service.health())
+    if health.get("broker") is None:
+        health["broker"] = "not configured"
+    return jsonify(health), 200 if health.get("ok") else 503
 
 
 def create_app(job_backend=None) -> Dash:
@@ -63,6 +81,7 @@ def create_app(job_backend=None) -> Dash:
         title="AWE linear take-off & landing",
         update_title=None,
     )
+    app.server.config["MAX_CONTENT_LENGTH"] = MAX_REQUEST_BYTES
     app.layout = html.Div([
         _navbar(),
         dcc.Store(id=JOB_STORE_ID, storage_type="session", data=[]),

@@ -22,6 +22,7 @@ import pandas as pd
 
 from . import kinds as kinds_module
 from .kinds import JobParamsError
+from .logsetup import event
 from .store import STATES, RunRecord, Store, now
 from .worker import try_finish
 
@@ -128,7 +129,11 @@ class JobService:
             except Exception as err:  # a broker that is down must not leave a queued ghost
                 message = f"could not queue the job: {type(err).__name__}: {err}"
                 self.store.fail(run_id, message)
+                event(log, "job_not_queued", logging.ERROR, run=run_id, kind=job_kind.name,
+                      error=message)
                 raise BackendUnavailable(message) from err
+        event(log, "job_submitted", run=run_id, kind=job_kind.name, chunks=len(plan),
+              units=units, backend=self.backend.name)
         return run_id
 
     def _run(self, job_id: str) -> RunRecord:

@@ -12,6 +12,10 @@ Configured from the environment (the web app and every worker must agree):
   tests).
 - ``DATABASE_URL`` / ``AWE_DB_SCHEMA`` / ``AWE_DATA_DIR``: the run store (:mod:`jobs.store`);
   with workers on several machines it must be PostgreSQL.
+- ``WORKER_CONCURRENCY`` (default: the number of cores): worker processes of one
+  ``celery worker`` (its ``--concurrency`` option, when given, wins).
+- ``LOG_LEVEL`` / ``LOG_FORMAT``: the worker logs structured lines on stdout
+  (:mod:`jobs.logsetup`); ``LOG_LEVEL`` wins over ``-l``.
 
 Tasks acknowledge late (after the chunk is stored), are rejected and requeued when their worker
 process is lost, and each worker process reserves one task at a time (prefetch multiplier 1).
@@ -23,9 +27,11 @@ import logging
 import os
 
 from celery import Celery, Task
+from celery.signals import setup_logging
 from sqlalchemy.exc import OperationalError
 
 from . import kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
+from .logsetup import configure as configure_logging
 from .worker import execute_chunk, store_for
 
 __all__ = ["app", "run_chunk", "make_app"]
@@ -64,7 +70,15 @@ def make_app() -> Celery:
         worker_hijack_root_logger=False,
         worker_send_task_events=False,
     )
+    if os.environ.get("WORKER_CONCURRENCY"):
+        celery.conf.worker_concurrency = int(os.environ["WORKER_CONCURRENCY"])
     return celery
+
+
+@setup_logging.connect
+def _structured_logging(loglevel=None, **_):
+    """The worker logs through :mod:`jobs.logsetup` (stdout, key=value or JSON lines)."""
+    configure_logging(os.environ.get("LOG_LEVEL") or loglevel)
 
 
 app = make_app()

@@ -94,8 +94,12 @@ _VERSION: str | None = None
 
 
 def code_version() -> str:
-    """``git describe --always --dirty`` of the checkout, else the installed package version."""
+    """``AWE_CODE_VERSION`` when set (a container image has no git checkout; the Dockerfile
+    records its build argument there), else ``git describe --always --dirty`` of the checkout,
+    else the installed package version."""
     global _VERSION
+    if _VERSION is None and os.environ.get("AWE_CODE_VERSION"):
+        _VERSION = os.environ["AWE_CODE_VERSION"]
     if _VERSION is None:
         root = Path(__file__).resolve().parent.parent
         try:

@@ -16,6 +16,7 @@ import traceback
 
 from . import kinds as kinds_module
 from .kinds import ChunkOutput, JobFailed
+from .logsetup import event
 from .store import FINAL_STATES, Store
 
 __all__ = ["execute_chunk", "try_finish", "store_for"]
@@ -69,6 +70,8 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         store.fail(run_id, f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
         return "failed"
     store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
+    started = time.monotonic()
+    event(log, "chunk_started", run=run_id, chunk=index, kind=run.kind, worker=_worker_name())
 
     last_check = [0.0, False]
     last_beat = [time.monotonic()]
@@ -99,11 +102,13 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     try:
         output = kind.run_chunk(run.params, chunk, progress, should_cancel)
     except JobFailed as err:
+        event(log, "chunk_failed", logging.WARNING, run=run_id, chunk=index, error=str(err))
         store.fail(run_id, str(err))
         store.skip_chunk(run_id, index)
         return "failed"
     except Exception as err:
-        log.error("run %s chunk %d raised:\n%s", run_id, index, traceback.format_exc())
+        log.error("run %s chunk %d raised:\n%s", run_id, index, traceback.format_exc(),
+                  extra={"event": "chunk_failed", "run": run_id, "chunk": index})
         store.fail(run_id, f"chunk {index}: {type(err).__name__}: {err}")
         store.skip_chunk(run_id, index)
         return "failed"
@@ -112,6 +117,9 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         return "failed"
     stored = store.complete_chunk(run_id, index, tables=output.tables, summary=output.summary,
                                   units=output.units, partial=output.partial)
+    event(log, "chunk_finished", run=run_id, chunk=index, stored=stored,
+          state="partial" if output.partial else "done", units=output.units,
+          seconds=round(time.monotonic() - started, 3))
     try_finish(store, run_id)
     return "stored" if stored else "duplicate"
 
@@ -149,5 +157,7 @@ def try_finish(store: Store, run_id: str) -> str | None:
         message = _message(units_done, run.units_total, run.unit_name,
                            "cancelled" + (", partial results kept" if partial else ""))
     if store.finish(run_id, status, summary, partial, message, units_done):
+        event(log, "job_finished", run=run_id, kind=run.kind, status=status, partial=partial,
+              units=units_done)
         return status
     return None

@@ -1,0 +1,108 @@
+# docker compose up -d --build            the web app on :8050, one Celery worker, Redis, PostgreSQL
+# docker compose up -d --scale worker=4    four workers (each runs WORKER_CONCURRENCY processes)
+# Configuration: only environment variables, from .env beside this file (copy .env.example).
+# Redis and PostgreSQL are reachable only inside the compose network; runs live in the
+# "pgdata" volume, queued chunks in "redisdata". README, "Deploy", has the details.
+name: awe-ltol
+
+# what the web app and the workers must agree on (jobs/celery_app.py, jobs/store.py)
+x-app-env: &app-env
+  JOBS_BACKEND: celery
+  REDIS_URL: redis://:${REDIS_PASSWORD:?set REDIS_PASSWORD in .env}@redis:6379/0
+  DATABASE_URL: postgresql://${POSTGRES_USER:-awe}:${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD in .env}@postgres:5432/${POSTGRES_DB:-awe}
+  JOBS_VISIBILITY_TIMEOUT: ${JOBS_VISIBILITY_TIMEOUT:-120}
+  JOBS_STALE_AFTER: ${JOBS_STALE_AFTER:-600}
+  LOG_LEVEL: ${LOG_LEVEL:-info}
+  LOG_FORMAT: ${LOG_FORMAT:-kv}
+
+x-app: &app
+  build:
+    context: .
+    args:
+      CODE_VERSION: ${CODE_VERSION:-unknown}
+  image: ${AWE_IMAGE:-awe-ltol:local}
+  restart: unless-stopped
+  init: true
+  security_opt:
+    - no-new-privileges:true
+  cap_drop:
+    - ALL
+  depends_on:
+    redis:
+      condition: service_healthy
+      restart: true
+    postgres:
+      condition: service_healthy
+      restart: true
+
+services:
+  web:
+    <<: *app
+    command: ["gunicorn", "--config", "gunicorn.conf.py", "app:server"]
+    environment:
+      <<: *app-env
+      HOST: 0.0.0.0
+      PORT: "8050"
+      WEB_CONCURRENCY: ${WEB_CONCURRENCY:-2}
+      WEB_THREADS: ${WEB_THREADS:-4}
+    # on the host's loopback unless WEB_BIND says otherwise (the app has no login: put a
+    # reverse proxy with TLS and authentication in front before publishing it wider)
+    ports:
+      - "${WEB_BIND:-127.0.0.1}:${WEB_PORT:-8050}:8050"
+    healthcheck:
+      test: ["CMD", "python", "-m", "jobs.healthcheck"]
+      interval: 30s
+      timeout: 6s
+      retries: 3
+      start_period: 30s
+
+  worker:
+    <<: *app
+    command: ["celery", "-A", "jobs.celery_app", "--quiet", "worker", "--pool=prefork"]
+    environment:
+      <<: *app-env
+      WORKER_CONCURRENCY: ${WORKER_CONCURRENCY:-1}
+    # a stopped worker finishes the chunk it runs (Celery's warm shutdown on SIGTERM)
+    stop_grace_period: 120s
+    healthcheck:
+      test: ["CMD-SHELL", "celery -A jobs.celery_app inspect ping --destination celery@$$HOSTNAME --timeout 5 >/dev/null"]
+      interval: 30s
+      timeout: 15s
+      retries: 3
+      start_period: 30s
+
+  redis:
+    image: redis:7.4-alpine
+    restart: unless-stopped
+    command: ["sh", "-c", "exec redis-server --appendonly yes --requirepass \"$$REDISCLI_AUTH\""]
+    environment:
+      # redis-cli (the healthcheck) reads the password from REDISCLI_AUTH
+      REDISCLI_AUTH: ${REDIS_PASSWORD:?set REDIS_PASSWORD in .env}
+    volumes:
+      - redisdata:/data
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 10s
+      timeout: 3s
+      retries: 5
+      start_period: 5s
+
+  postgres:
+    image: postgres:16-alpine
+    restart: unless-stopped
+    environment:
+      POSTGRES_USER: ${POSTGRES_USER:-awe}
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD in .env}
+      POSTGRES_DB: ${POSTGRES_DB:-awe}
+    volumes:
+      - pgdata:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U \"$$POSTGRES_USER\" -d \"$$POSTGRES_DB\""]
+      interval: 10s
+      timeout: 5s
+      retries: 5
+      start_period: 10s
+
+volumes:
+  pgdata:
+  redisdata:

@@ -1,0 +1,42 @@
+"""gunicorn settings of the production web server: ``gunicorn -c gunicorn.conf.py app:server``.
+
+Everything comes from the environment (the same variables in the image, compose and the
+native test of the topology):
+
+- ``HOST`` / ``PORT`` (default 127.0.0.1 / 8050; the image sets HOST=0.0.0.0): where to listen.
+- ``WEB_CONCURRENCY`` (default 2): gunicorn worker processes; ``WEB_THREADS`` (default 4):
+  threads each (the pages poll job status; a request never runs a simulation).
+- ``WEB_TIMEOUT`` (default 60 s): a worker silent this long is restarted.
+- ``LOG_LEVEL`` / ``LOG_FORMAT``: structured lines on stdout (:mod:`jobs.logsetup`), the
+  access log included (``event=http_request ...``).
+
+Request limits: request line 4094 bytes, 100 header fields of at most 8190 bytes (gunicorn's
+own checks, answered 400 before the app sees the request); bodies are limited by the app
+(``app.MAX_REQUEST_BYTES``, and 1 MB on the job API).
+"""
+
+import os
+
+from jobs.logsetup import dict_config
+
+bind = f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8050')}"
+workers = int(os.environ.get("WEB_CONCURRENCY") or 2)
+worker_class = "gthread"
+threads = int(os.environ.get("WEB_THREADS") or 4)
+timeout = int(os.environ.get("WEB_TIMEOUT") or 60)
+graceful_timeout = 30
+keepalive = 5
+# the heartbeat file of each worker: on tmpfs, not the container's overlay file system
+worker_tmp_dir = "/dev/shm" if os.path.isdir("/dev/shm") else None
+
+limit_request_line = 4094
+limit_request_fields = 100
+limit_request_field_size = 8190
+
+accesslog = "-"
+access_log_format = ('event=http_request method=%(m)s path=%(U)s status=%(s)s bytes=%(B)s '
+                     'duration_ms=%(M)s remote=%(h)s')
+logconfig_dict = dict_config()
+# gunicorn >= 25 opens a control socket under $HOME; the container's user has no home, and
+# nothing here uses it (older gunicorn ignores the unknown setting)
+control_socket_disable = True
