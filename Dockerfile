@@ -3,7 +3,8 @@
 #   docker build --build-arg CODE_VERSION="$(git describe --always --dirty)" -t awe-ltol .
 # No secret is baked in: the store and broker URLs (with their passwords) come from the
 # environment at run time (README, "Deploy").
-FROM python:3.12-slim-bookworm
+# the Python the test suite runs on (3.11), so the image runs what was tested
+FROM python:3.11-slim-bookworm
 
 # recorded with every run (jobs.store.code_version): the image has no git checkout
 ARG CODE_VERSION=unknown
@@ -40,14 +41,18 @@ RUN python -c "import subprocess, sys, tomllib; \
 deps = tomllib.load(open('pyproject.toml', 'rb'))['project']['dependencies']; \
 subprocess.check_call([sys.executable, '-m', 'pip', 'install', '--no-cache-dir', *deps])"
 
-# the sources stay owned by root: the app user can read them, not change them
+# the sources stay owned by root: the app user can read them, not change them; their bytecode
+# is compiled here, since the app user cannot write it at run time
 COPY . .
+RUN python -m compileall -q app.py gunicorn.conf.py figures.py flight_figures.py \
+    jobs pages simulation sizing
 
 USER 10001:10001
 # compile every kernel now, then check that a fresh process loads them all from the cache
 RUN python -m jobs.warm && python -m jobs.warm --check
 
 EXPOSE 8050
+# the web app's health (store and broker); the worker service replaces it (docker-compose.yml)
 HEALTHCHECK --interval=30s --timeout=6s --start-period=30s --retries=3 \
     CMD ["python", "-m", "jobs.healthcheck"]
 CMD ["gunicorn", "--config", "gunicorn.conf.py", "app:server"]
