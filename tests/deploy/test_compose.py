@@ -41,13 +41,16 @@ def compose_schema() -> dict:
     return json.loads(path.read_text())
 
 
-def test_compose_file_validates_against_the_compose_spec_schema(compose):
+def test_compose_file_validates_against_the_compose_spec_schema(compose, compose_example):
+    """As written, and as compose reads it once .env.example's values are substituted."""
     schema = compose_schema()
     assert "services" in schema["properties"], "not the Compose specification's schema"
     validator_class = jsonschema.validators.validator_for(schema)
     validator_class.check_schema(schema)
-    errors = sorted(validator_class(schema).iter_errors(compose), key=lambda e: list(e.path))
-    assert not errors, "\n".join(f"{list(e.path)}: {e.message}" for e in errors)
+    for document in (compose, compose_example):
+        errors = sorted(validator_class(schema).iter_errors(document),
+                        key=lambda e: list(e.path))
+        assert not errors, "\n".join(f"{list(e.path)}: {e.message}" for e in errors)
 
 
 def test_the_schema_rejects_a_broken_file(compose):
