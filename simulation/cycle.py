@@ -111,6 +111,9 @@ class CycleSettings:
     glide_lookahead_m: float = 6.0
     #: better controllers: k_gamma of Eq. (20.18) in the final [1/s]
     final_k_gamma: float = 10.0
+    #: chapter controller, approach and final: the LQR's lateral velocity error is the
+    #: state's body velocity v over the ground (the chapter's state) rather than the sideslip
+    chapter_ground_lateral_velocity: bool = True
     #: chapter controller: k_gamma of Eq. (20.18) in the approach and final [1/s]
     chapter_final_k_gamma: float = 5.0
     #: better controllers: Bryson scales of the final LQR's lateral offset from the rails'
@@ -528,6 +531,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral, k_align,
                                      lookahead, cap)  # fmt: skip
             set_final_refs(aim, corr, precise)
+            if not precise and cycle.chapter_ground_lateral_velocity:
+                # the chapter's LQR tracks the state's velocity, which is over the ground:
+                # its lateral error is the drift over the ground, not the sideslip
+                xref[1] = vr - x[H.X_V]
             if ph is Phase.FINAL and design.final_schedule is not None:
                 # the final LQR holds the rails' axis itself: heading reference = the crab
                 # angle of the measured cross wind, the offset and its integral fed back

@@ -311,13 +311,26 @@ def test_final_lqr_is_stable_and_returns_to_the_axis(aircraft):
     assert abs(xt[9]) < 0.01
 
 
-def test_steady_cross_wind_final_crabs_and_holds_the_axis():
-    class CrossWind:
-        def table(self, times_s, nominal_ms, rng):
-            w = np.zeros((len(times_s), 3))
-            w[:, 1] = 1.0  # 1 m/s from the left, all flight long
-            return w
+class CrossWind:
+    """A steady 1 m/s wind across the rails (towards +Y), all flight long."""
 
+    def table(self, times_s, nominal_ms, rng):
+        w = np.zeros((len(times_s), 3))
+        w[:, 1] = 1.0
+        return w
+
+
+def test_chapter_lqr_on_the_ground_lateral_velocity_resists_a_cross_wind():
+    # the chapter's LQR tracks the state's velocity, over the ground: a drift is an error it
+    # corrects; on the sideslip alone the heading law drifted more than a metre off the axis
+    on = run_flight("light", 0.0, 0, "chapter", CrossWind())
+    off = run_flight("light", 0.0, 0, "chapter", CrossWind(),
+                     cycle=CycleSettings(chapter_ground_lateral_velocity=False))  # fmt: skip
+    assert on.outcome.value == "landed"
+    assert abs(on.metrics["touchdown_y_m"]) < 0.5 * abs(off.metrics["touchdown_y_m"])
+
+
+def test_steady_cross_wind_final_crabs_and_holds_the_axis():
     res = run_flight("light", 0.0, 0, "scheduled+go-around", CrossWind())
     m = res.metrics
     assert res.outcome.value == "landed"
