@@ -67,25 +67,35 @@ def design_schedule(
     airspeeds_ms,
     thrust_scale_N: float,
     state_scales=DEFAULT_STATE_SCALES,
+    position_scales: tuple[float, float] | None = None,
 ) -> GainSchedule:
     """LQR designs at the trims of ``airspeeds_ms`` (those without a level trim are skipped).
 
-    ``state_scales``: Bryson scales of the 9 LQR states (default: the chapter design's)."""
-    speeds, gains, poles = [], [], []
+    ``state_scales``: Bryson scales of the 9 LQR states (default: the chapter design's);
+    ``position_scales``: with them [m, m s], each design also has the lateral offset ``Y`` and
+    its integral as states (:func:`lateral_position_model`), their gains in ``position_gains``.
+    """
+    speeds, gains, pos, poles = [], [], [], []
     q, r = bryson_weights(state_scales, (0.2, 0.2, 0.3, thrust_scale_N))
+    if position_scales is not None:
+        q = np.diag(np.concatenate([np.diag(q), 1.0 / np.asarray(position_scales, float) ** 2]))
     for v in sorted(float(s) for s in airspeeds_ms):
         try:
             trim = find_trim(p, coeffs, v, flaps_rad)
         except TrimError:
             continue
         a, b = linearize(p, coeffs, trim)
+        if position_scales is not None:
+            a, b = lateral_position_model(a, b, trim.state)
         d = lqr(a, b, q, r)
         speeds.append(v)
-        gains.append(d.gain)
+        gains.append(d.gain[:, :9])
+        pos.append(d.gain[:, 9:])
         poles.append(d.poles)
     if len(speeds) < 2:
         raise SimulationParameterError("airspeeds_ms", list(airspeeds_ms), "two or more trims")
-    return GainSchedule(np.array(speeds), np.array(gains), np.array(poles))
+    position_gains = np.array(pos) if position_scales is not None else None
+    return GainSchedule(np.array(speeds), np.array(gains), np.array(poles), position_gains)
 
 
 def lateral_position_model(a: np.ndarray, b: np.ndarray, trim_state: np.ndarray):
@@ -126,23 +136,5 @@ def design_final_schedule(
     roll, yaw and position loops are designed together (damped), and the integral removes a
     steady offset (cross wind, propeller torque, tether).
     """
-    speeds, gains, pos, poles = [], [], [], []
-    q9, r = bryson_weights(state_scales, (0.2, 0.2, 0.3, thrust_scale_N))
-    q = np.zeros((11, 11))
-    q[:9, :9] = q9
-    q[9, 9], q[10, 10] = 1.0 / position_scales[0] ** 2, 1.0 / position_scales[1] ** 2
-    for v in sorted(float(s) for s in airspeeds_ms):
-        try:
-            trim = find_trim(p, coeffs, v, flaps_rad)
-        except TrimError:
-            continue
-        a, b = linearize(p, coeffs, trim)
-        aa, bb = lateral_position_model(a, b, trim.state)
-        d = lqr(aa, bb, q, r)
-        speeds.append(v)
-        gains.append(d.gain[:, :9])
-        pos.append(d.gain[:, 9:])
-        poles.append(d.poles)
-    if len(speeds) < 2:
-        raise SimulationParameterError("airspeeds_ms", list(airspeeds_ms), "two or more trims")
-    return GainSchedule(np.array(speeds), np.array(gains), np.array(poles), np.array(pos))
+    return design_schedule(p, coeffs, flaps_rad, airspeeds_ms, thrust_scale_N, state_scales,
+                           position_scales)  # fmt: skip
