@@ -125,15 +125,20 @@ class CycleSettings:
     final_distance_m: float = 60.0
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
     slide_wait_m: float = 0.3
-    #: approach tension: once the paid-out length, having exceeded ``approach_range_fraction``
-    #: times the distance from the winch to the circuit's last corner, falls below it again
-    #: (the aircraft glides home), the winch holds this fraction of the aircraft's weight [-].
+    #: approach tension: once the paid-out length has come near the down-wind leg's far end
+    #: (``approach_far_fraction`` of the distance from the winch to that corner, the farthest
+    #: of the circuit) and then falls below ``approach_range_fraction`` of the distance to
+    #: the last corner (the aircraft glides home), the winch holds this fraction of the
+    #: aircraft's weight, until the paid-out length grows again by ``approach_release_m``
+    #: (a go-around climbing away) [-], [-], [-], [m].
     #: The tether pulls the gliding aircraft towards the rails: at the flight's 10 % that pull
     #: exceeds the drag left over on a 4.5-deg glide and the aircraft accelerated from its
     #: 14.8 m/s trim to 21 m/s (heavy); 50 % was tried, to let the tether guide the final, and
     #: broke it when the winch stopped
     approach_tension_fraction: float = 0.02
-    approach_range_fraction: float = 0.9
+    approach_range_fraction: float = 0.85
+    approach_far_fraction: float = 0.9
+    approach_release_m: float = 20.0
     #: the tension-feedback gain G in the approach keeps (1 + G) T_ref, the pull with which a
     #: slack tether is reeled in, that of the flight [-]
     keep_slack_pull: bool = True
@@ -197,6 +202,9 @@ class CycleSettings:
     precise_heading_error_rad: float = 0.2
 
     def __post_init__(self) -> None:
+        # tuples, so that equal settings hash alike (the design is cached on them)
+        for name in ("final_position_scales", "schedule_speed_factors", "schedule_state_scales"):
+            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
         if not 0.0 < self.bank_limit_rad < math.radians(60.0):
             raise SimulationParameterError("bank_limit_rad", self.bank_limit_rad, "(0, 60) deg")
         if not 5.0 <= self.pattern_altitude_m <= 200.0:
@@ -224,8 +232,10 @@ class CycleDesign:
     hold_length_m: float
     #: tension held by the winch in the approach [N]
     landing_tension_N: float
-    #: paid-out length below which (after having exceeded it) the approach tension applies [m]
+    #: paid-out length below which the approach tension applies, once it has exceeded
+    #: ``approach_far_m`` [m]
     approach_range_m: float = math.inf
+    approach_far_m: float = math.inf
     #: better controllers: the final's LQR with the lateral position among its states
     final_schedule: GainSchedule | None = None
     extra: dict = field(default_factory=dict)
@@ -269,10 +279,19 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         )  # fmt: skip
     hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
-    last = pattern.corners[-1]
-    approach_range = cycle.approach_range_fraction * math.hypot(last.x_m - gs.winch_x_m, last.y_m)
+    dist = [math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0)) for w in pattern.corners]
+    if max(dist) > dist[-2]:
+        raise SimulationParameterError(
+            "pattern", [round(d, 1) for d in dist],
+            "a circuit whose down-wind end is its farthest corner from the winch (the ground "
+            "station tells the approach by the paid-out length)")
+    approach_range = cycle.approach_range_fraction * dist[-1]
+    approach_far = cycle.approach_far_fraction * dist[-2]
+    if not approach_range < approach_far:
+        raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
+                                       f"below {approach_far / dist[-1]:.3f} for this circuit")
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
-                       cycle.approach_tension_fraction * weight, approach_range,
+                       cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule)  # fmt: skip
 
 
@@ -367,7 +386,9 @@ def run_flight(
     if dist is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
-    design = design or _cached_design(plant, controller, settings, cycle)
+    # the design does not depend on the logging or the time-out: one design for all of them
+    design = design or _cached_design(plant, controller, replace(settings, log_every=1),
+                                      replace(cycle, max_flight_s=1.0))  # fmt: skip
     return _simulate_cycle(plant, wind, seed, controller, settings, cycle, design)
 
 
@@ -433,6 +454,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     gs_state = "takeoff"  # takeoff -> braking -> returning -> waiting -> catch -> captured
     armed_length = False
     seen_far = False
+    approach_min_lp = math.inf
     # in the approach, a slack tether is reeled in with the flight's pull (1 + G) T_ref
     approach_gain = cycle.winch_tension_gain
     if cycle.keep_slack_pull and design.landing_tension_N > 0.0:
@@ -485,6 +507,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if ph is not Phase.FINAL:
             utrim[:] = utrim0
             y_integral = 0.0
+        if ph not in (Phase.APPROACH, Phase.FINAL):
+            xref[1] = 0.0  # the trim's sideslip (the chapter's approach overrides it)
         # ---- aircraft high level
         if ph in (Phase.CLIMB, Phase.PATTERN, Phase.GO_AROUND):
             target = wps.active
@@ -553,6 +577,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                                         wz)  # fmt: skip
                 if why:
                     go_arounds += 1
+                    utrim[:] = utrim0  # the final's lateral tracker ends here
+                    y_integral = 0.0
                     events.append(Event(t, "go_around", {"attempt": float(go_arounds)}))
                     machine.go(t, Phase.GO_AROUND, why)
                     c[H.C_TD_ARMED] = 0.0
@@ -598,9 +624,13 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if gs_state in ("returning", "waiting"):
             lp = paid_out()
             armed_length = armed_length or lp > cycle.arm_length_m
-            # the approach: the paid-out length falls back below the approach range
-            seen_far = seen_far or lp > design.approach_range_m
+            # the approach: from near the down-wind end back inside the approach range
+            seen_far = seen_far or lp > design.approach_far_m
             landing = seen_far and lp < design.approach_range_m
+            if landing:
+                approach_min_lp = min(approach_min_lp, lp)
+                if lp > approach_min_lp + cycle.approach_release_m:  # climbing away
+                    seen_far, landing, approach_min_lp = False, False, math.inf
             c[H.C_T_REF] = design.landing_tension_N if landing else gsd.tension_ref_N
             c[H.C_T_GAIN] = approach_gain if landing else cycle.winch_tension_gain
             reel_in = max(-x[H.X_DTH1] * r1, 0.0)
@@ -622,6 +652,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             c[H.C_WINCH_MODE] = H.WINCH_TENSION
             c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
             c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
+            seen_far, approach_min_lp = False, math.inf
             events.append(Event(t, "catch_aborted"))
         if ph is Phase.TOUCHDOWN and abs(x[H.X_DTH2]) * r2 < 0.01:
             touchdown["slide_stop_x_m"] = rear + r2 * x[H.X_TH2]

@@ -71,6 +71,7 @@ class RunSettings:
     #: lift-off then happens whenever lift equals weight, even at rest in a gust) [-]
     release_speed_fraction: float = 0.6
     #: aborted take-offs (the slide stopped with the aircraft on it) retried this many times
+    #: (the take-off run; the full cycle uses ``CycleSettings.takeoff_retries``)
     takeoff_retries: int = 3
     #: pause at the rear end before a retry [s]
     retry_wait_s: float = 1.0

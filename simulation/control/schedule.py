@@ -105,6 +105,8 @@ def lateral_position_model(a: np.ndarray, b: np.ndarray, trim_state: np.ndarray)
     phi = 0, pitch theta_0, body velocity u_0, w_0; no wind):
     ``dY/dt = (u_0 cos theta_0 + w_0 sin theta_0) psi + v - w_0 phi``.
     """
+    if max(abs(trim_state[H.X_V]), abs(trim_state[H.X_PHI]), abs(trim_state[H.X_PSI])) > 1e-9:
+        raise SimulationParameterError("trim_state", "v, phi, psi", "a symmetric trim (all 0)")
     u0, w0, th0 = trim_state[H.X_U], trim_state[H.X_W], trim_state[H.X_THETA]
     n, m = a.shape[0], b.shape[1]
     aa = np.zeros((n + 2, n + 2))

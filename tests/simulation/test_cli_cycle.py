@@ -51,6 +51,12 @@ def test_campaign_with_dryden_turbulence(capsys):
     assert doc["disturbance"] == "dryden"
     assert doc["flights"][0]["disturbance"] == "dryden"
     assert doc["summary"][0]["flights"] == 1
+    # the same flight in still air: the turbulence was flown, not only named
+    assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
+                 "--workers", "1", "--disturbance", "none", "--format", "json"]) == 0  # fmt: skip
+    calm = json.loads(capsys.readouterr().out)
+    assert calm["flights"][0]["seed"] == doc["flights"][0]["seed"]
+    assert calm["flights"][0]["touchdown_y_m"] != doc["flights"][0]["touchdown_y_m"]
 
 
 def test_campaign_csv_and_text(capsys):

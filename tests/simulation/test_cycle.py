@@ -276,13 +276,15 @@ def test_lateral_position_model_matches_the_ground_track_kinematics():
                      FOAM_168.slide_pitch_rad)  # fmt: skip
     a, b = linearize(p, airframe_coefficients(FOAM_168), trim)
     aa, bb = lateral_position_model(a, b, trim.state)
-    # dY/dt of the full kinematics, by central differences in v, phi and psi
-    for j, i in ((1, H.X_V), (3, H.X_PHI), (5, H.X_PSI)):
+    # dY/dt of the full kinematics, by central differences in every one of the 9 states
+    from simulation.control.linearize import AIRCRAFT_STATES
+
+    for j, i in enumerate(AIRCRAFT_STATES):
         xp, xm = trim.state.copy(), trim.state.copy()
         xp[i] += 1e-6
         xm[i] -= 1e-6
         dydt = (H.ground_velocity(xp)[1] - H.ground_velocity(xm)[1]) / 2e-6
-        assert aa[9, j] == pytest.approx(dydt, rel=1e-6, abs=1e-9)
+        assert aa[9, j] == pytest.approx(dydt, rel=1e-6, abs=1e-9), j
     assert aa[10, 9] == 1.0 and not bb[9:].any()
     np.testing.assert_array_equal(aa[:9, :9], a)
 
@@ -342,6 +344,32 @@ def test_steady_cross_wind_final_crabs_and_holds_the_axis():
     crab = -np.arcsin(1.0 / last["airspeed_ms"])
     psi = (last["psi_rad"] + np.pi) % (2 * np.pi) - np.pi
     assert np.all(np.abs(psi - crab) < math.radians(2.0))
+
+
+def test_final_lqr_brings_a_large_offset_back_in_the_full_model():
+    # a long final that starts metres off the axis (the aileron saturates at ~0.2 m of offset)
+    res = run_flight("light", 0.0, None, "scheduled", "none",
+                     cycle=CycleSettings(final_distance_m=330.0))  # fmt: skip
+    df = res.timeseries
+    final = df[df["phase"] == Phase.FINAL.value]
+    assert abs(final["pY_m"].iloc[0]) > 1.0
+    assert res.outcome.value == "landed"
+    assert abs(res.metrics["touchdown_y_m"]) < 0.02
+
+
+def test_approach_tension_released_by_a_go_around_and_pattern_checked():
+    cs = CycleSettings(go_around_stall_margin=3.0, max_go_arounds=1)  # aborts the first final
+    res = run_flight("heavy", 0.0, None, "scheduled+go-around", "none", cycle=cs)
+    assert res.metrics["go_arounds"] == 1 and res.outcome.value == "landed"
+    df = res.timeseries
+    weight = plant_preset("heavy").aircraft.mass_kg * 9.81
+    second = df[(df["phase"] == Phase.PATTERN.value)
+                & (df.index > res.events_of("go_around")[0].t_s)]  # fmt: skip
+    # the circuit flown again at the flight's tension (10 % of the weight), not the approach's
+    assert second["tension_N"].median() == pytest.approx(0.1 * weight, rel=0.3)
+    with pytest.raises(Exception, match="approach_range_fraction"):
+        cycle_design(plant_preset("heavy"), "chapter", cycle=CycleSettings(
+            approach_range_fraction=0.99))  # fmt: skip
 
 
 def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
