@@ -116,6 +116,11 @@ class CycleSettings:
     chapter_ground_lateral_velocity: bool = True
     #: chapter controller: k_gamma of Eq. (20.18) in the approach and final [1/s]
     chapter_final_k_gamma: float = 5.0
+    #: better controllers: the path angle over the ground of the glide-line law divides by
+    #: the ground speed floored at this (the climb and pattern: 5 m/s); in a 6 m/s head wind
+    #: gust the light aircraft's ground speed fell to 2 m/s, the floored angle read half the
+    #: true descent and it touched down 3.3 m short [m/s]
+    final_min_ground_speed_ms: float = 1.0
     #: better controllers: Bryson scales of the final LQR's lateral offset from the rails'
     #: axis and of its integral [m], [m s]
     final_position_scales: tuple[float, float] = (0.1, 0.2)
@@ -432,7 +437,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     guidance = Guidance(setup.guidance)
     # the better controllers' final: faster path-angle law (Eq. 20.18 gain and rate limit)
     final_guidance = Guidance(replace(setup.guidance, k_gamma=cycle.final_k_gamma,
-                                      max_pitch_rate_rad_s=0.6))  # fmt: skip
+                                      max_pitch_rate_rad_s=0.6,
+                                      min_ground_speed_ms=cycle.final_min_ground_speed_ms))
     # the chapter's final: Eq. (20.17) at the aim point with its own k_gamma (Eq. 20.18)
     chapter_final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter_final_k_gamma,
                                      max_pitch_rate_rad_s=0.6))  # fmt: skip
