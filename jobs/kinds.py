@@ -221,6 +221,17 @@ def _sizing_options() -> dict[str, str]:
             for name, (option, _unit) in OPTION_OF_INPUT.items()}
 
 
+def sizing_job_param(field_name: str) -> str:
+    """The sweep job's parameter for a ``SizingInputs`` field (``wingspan_m`` -> ``wingspan``)."""
+    return {v: k for k, v in _sizing_options().items()}[field_name]
+
+
+def sweep_grid_shape(params: dict) -> tuple[int, ...]:
+    """Points per given parameter, in the grid's order (first slowest): the designs table's
+    row ``i`` is ``numpy.unravel_index(i, shape)`` of the normalised ``params``."""
+    return tuple(v.size for v in _sweep_axes(params).values())
+
+
 def _sweep_axis(param: str, field_name: str, value: object) -> tuple[object, np.ndarray]:
     """One sweep parameter -> (normalised JSON value, values)."""
     from sizing import SizingInputError, SizingInputs

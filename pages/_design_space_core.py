@@ -24,13 +24,17 @@ from ._forms import (
     as_text,
     encode_query,
     field_query,
+    format_value,
     parse_field,
     parse_number,
 )
 
 __all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "CONTROL_LABELS", "GRID_LIMITS",
            "MAX_SPANS", "DesignSpaceView", "parse_controls", "design_space_view", "lines_figure",
-           "design_space_frame", "control_query", "parse_query"]
+           "design_space_frame", "control_query", "parse_query", "INLINE_MAX_DESIGNS",
+           "PLOT_MAX_PER_AXIS", "JOB_INPUTS", "SweepJobInputs", "parse_job_inputs",
+           "sweep_job_params", "texts_of_sweep_params", "job_matches", "job_plot_frame",
+           "plot_indices"]
 
 #: choices of the map's axes: key -> (x column, y column)
 AXES = {
@@ -49,7 +53,15 @@ RANGE_KEYS = {
     "wingspan_m": ("d_min", "d_max"),
     "rail_length_m": ("L_min", "L_max"),
 }
-GRID_LIMITS = (2, 200)  # points per axis
+GRID_LIMITS = (2, 2000)  # points per axis
+#: grids of at most this many designs are sized in the callback (200 x 200); larger ones run as
+#: a background ``sweep`` job (jobs.kinds), up to GRID_LIMITS[1] squared = 4,000,000 designs
+INLINE_MAX_DESIGNS = 40_000
+#: a background sweep is shown on at most this many points per axis (the CSV has them all)
+PLOT_MAX_PER_AXIS = 400
+#: the job parameter of each axis variable (the sizing CLI's option names)
+JOB_PARAM = {"wing_loading_kg_m2": "wing_loading", "wingspan_m": "wingspan",
+             "rail_length_m": "rail_length"}
 MAX_SPANS = 4           # wingspans in the Fig. 20.4 lines
 FIG204_POINTS = 120
 
@@ -87,6 +99,16 @@ class Controls:
     @property
     def valid(self) -> bool:
         return not any(self.errors.values())
+
+    @property
+    def designs(self) -> int:
+        """Designs on the map's grid."""
+        return self.nx * self.ny
+
+    @property
+    def background(self) -> bool:
+        """The grid is too large to size in the callback: it runs as a ``sweep`` job."""
+        return self.designs > INLINE_MAX_DESIGNS
 
     @property
     def map_valid(self) -> bool:
@@ -204,11 +226,14 @@ def fig204_frame_for(c: Controls) -> pd.DataFrame:
     return pd.concat(frames, ignore_index=True)
 
 
-def control_query(values: dict[str, object]) -> str:
-    """The link's query for these control values: whatever differs from the defaults."""
+def control_query(values: dict[str, object], run_id: str | None = None) -> str:
+    """The link's query for these control values: whatever differs from the defaults, then
+    the background sweep's run id (large grids only)."""
     link = {k: as_text(values[k]) for k in CONTROL_DEFAULTS
             if k in values and as_text(values[k]) != CONTROL_DEFAULTS[k]}
     link.update(field_query({n: values.get(n, DEFAULT_TEXTS[n]) for n in FIELDS}))
+    if run_id:
+        link["run"] = run_id
     return encode_query(link)
 
 
@@ -226,7 +251,7 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list
     for key in CONTROL_DEFAULTS:
         if key in query:
             values[key] = str(query[key])
-    unknown = sorted(set(query) - set(CONTROL_DEFAULTS) - set(FIELDS) - {"preset"})
+    unknown = sorted(set(query) - set(CONTROL_DEFAULTS) - set(FIELDS) - {"preset", "run"})
     notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
     return values, preset_error, notes
 
@@ -238,29 +263,57 @@ class DesignSpaceView:
     summary: str = ""
 
 
-def design_space_view(values: dict[str, object]) -> DesignSpaceView:
-    """Validate, sweep the grid, build the map (the Fig. 20.4 lines: ``lines_figure``)."""
-    c = parse_controls(values)
-    view = DesignSpaceView(controls=c)
-    if not c.map_valid:
-        return view
+def _map_texts(c: Controls) -> tuple[str, str, str]:
+    """The fixed axis variable(s) in words, the map's title, and the 'other inputs' words."""
     x, y = AXES[c.axes]
-    frame = design_space_frame(c)
     fixed = [n for n in ("wing_loading_kg_m2", "wingspan_m", "rail_length_m") if n not in (x, y)]
     fixed_text = ", ".join(f"{FIELDS[n].symbol} = {float(getattr(c.base, n)):g} {FIELDS[n].unit}"
                            for n in fixed)
     label = figures.MAP_QUANTITIES[c.quantity][0]
     form_text = f" · Eq. (20.4) in its {c.form} form" if c.quantity.startswith("ground_power") \
         else ""
-    view.map_figure = figures.design_space_figure(
-        frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log",
-        title=f"{label} · {fixed_text} fixed{form_text}")
-    n_bad = int((~frame["feasible"]).sum())
     changed = [n for n in FIELDS if n not in (x, y) and n not in fixed
                and float(getattr(c.base, n)) != float(getattr(DEFAULTS, n))]
     other = "; other inputs as Table 20.1, aircraft 2" + (
         " except " + ", ".join(f"{FIELDS[n].symbol} = {float(getattr(c.base, n)):g} "
                                f"{FIELDS[n].unit}" for n in changed) if changed else "")
+    return fixed_text, f"{label} · {fixed_text} fixed{form_text}", other
+
+
+def design_space_view(values: dict[str, object],
+                      job_frame: pd.DataFrame | None = None,
+                      job_summary: dict | None = None) -> DesignSpaceView:
+    """Validate, size the grid, build the map (the Fig. 20.4 lines: ``lines_figure``).
+
+    A grid larger than INLINE_MAX_DESIGNS is not sized here: the map comes from a finished
+    background sweep, ``job_frame`` (its designs thinned by :func:`job_plot_frame`) with
+    ``job_summary`` (the job's own counts, over every design); without one the view has no
+    map (``map_figure`` None)."""
+    c = parse_controls(values)
+    view = DesignSpaceView(controls=c)
+    if not c.map_valid:
+        return view
+    x, y = AXES[c.axes]
+    if c.background:
+        if job_frame is None:
+            return view
+        frame = job_frame
+    else:
+        frame = design_space_frame(c)
+    fixed_text, title, other = _map_texts(c)
+    view.map_figure = figures.design_space_figure(
+        frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title)
+    if c.background:
+        total = int((job_summary or {}).get("designs", c.designs))
+        n_bad = int((job_summary or {}).get("infeasible_designs", 0))
+        nx_shown, ny_shown = frame[x].nunique(), frame[y].nunique()
+        shown = "" if (nx_shown, ny_shown) == (c.nx, c.ny) else (
+            f" (shown on {nx_shown} × {ny_shown} of them; the CSV holds every design)")
+        view.summary = (f"{total:,} designs ({c.nx} × {c.ny}, sized in the background)"
+                        f"{shown}; {fixed_text}{other}; "
+                        + (f"{n_bad:,} infeasible (grey)." if n_bad else "all feasible."))
+        return view
+    n_bad = int((~frame["feasible"]).sum())
     view.summary = (f"{len(frame):,} designs ({c.nx} × {c.ny}); {fixed_text}{other}; "
                     + (f"{n_bad:,} infeasible (grey)." if n_bad else "all feasible."))
     return view
@@ -272,3 +325,130 @@ def lines_figure(values: dict[str, object]) -> tuple[Controls, go.Figure | None]
     if not c.lines_valid:
         return c, None
     return c, figures.fig204_lines(fig204_frame_for(c), c.lines == "fraction")
+
+
+# ---------------------------------------------------------------------------------------------
+# large grids: the background sweep job (jobs.kinds "sweep")
+
+#: the controls a sweep job's parameters determine (restored when a run is reopened)
+JOB_INPUTS = ["axes", "wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny",
+              "form", *FIELDS]
+
+
+def sweep_job_params(c: Controls) -> dict:
+    """The ``sweep`` job's parameters for valid controls: each axis a list of its grid values,
+    every other input a number (``"inf"`` for an infinite equipment density: JSON has none)."""
+    from jobs.kinds import sizing_job_param
+
+    axes = _axis_values(c)
+    params: dict = {}
+    for name in FIELDS:
+        param = sizing_job_param(name)
+        if name in axes:
+            params[param] = [float(v) for v in axes[name]]
+        else:
+            value = float(getattr(c.base, name))
+            params[param] = value if math.isfinite(value) else "inf"
+    params["ground_power_form"] = c.form
+    return params
+
+
+@dataclass
+class SweepJobInputs:
+    """The page's inputs for ``jui.choose_job``: the job kind and params, or not valid."""
+
+    controls: Controls
+    kind: str = "sweep"
+    params: dict = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return self.controls.map_valid and self.controls.background
+
+
+def parse_job_inputs(values: dict[str, object]) -> SweepJobInputs:
+    c = parse_controls(values)
+    out = SweepJobInputs(controls=c)
+    if out.valid:
+        out.params = sweep_job_params(c)
+    return out
+
+
+def texts_of_sweep_params(kind: str, params: dict) -> dict[str, str]:
+    """The control texts that reproduce a sweep job's grid (reopening it from the Runs page):
+    the two list-valued axis variables give the axes, their ranges and point counts."""
+    from jobs.kinds import sizing_job_param
+
+    texts = {k: CONTROL_DEFAULTS[k] for k in JOB_INPUTS if k in CONTROL_DEFAULTS}
+    texts.update({n: DEFAULT_TEXTS[n] for n in FIELDS})
+    lists = {}
+    for name in FIELDS:
+        value = params.get(sizing_job_param(name))
+        if isinstance(value, list) and len(value) > 1:
+            lists[name] = value
+        elif isinstance(value, list) and value:
+            texts[name] = format_value(float(value[0]))
+        elif isinstance(value, int | float | str) and value != "":
+            texts[name] = format_value(float(value))
+    for key, (x, y) in AXES.items():
+        if set(lists) == {x, y}:
+            texts["axes"] = key
+            for column, n_key in ((x, "nx"), (y, "ny")):
+                kmin, kmax = RANGE_KEYS[column]
+                texts[kmin] = format_value(float(lists[column][0]))
+                texts[kmax] = format_value(float(lists[column][-1]))
+                texts[n_key] = str(len(lists[column]))
+            break
+    if params.get("ground_power_form") in CHOICES["form"]:
+        texts["form"] = params["ground_power_form"]
+    return texts
+
+
+def job_matches(status: dict | None, c: Controls) -> bool:
+    """The finished sweep ``status`` is the grid of these controls (same parameters)."""
+    if not status or status.get("kind") != "sweep" or not (c.map_valid and c.background):
+        return False
+    from jobs.kinds import get
+
+    return status.get("params") == get("sweep").validate(sweep_job_params(c))
+
+
+def plot_indices(n: int, most: int = PLOT_MAX_PER_AXIS) -> np.ndarray:
+    """At most ``most`` evenly spread indices of ``range(n)``, both ends included."""
+    if n <= most:
+        return np.arange(n)
+    return np.unique(np.round(np.linspace(0, n - 1, most)).astype(np.int64))
+
+
+_PLOT_CACHE: dict[str, pd.DataFrame] = {}
+_PLOT_CACHE_SIZE = 2
+
+
+def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
+    """The designs of a finished sweep run on at most PLOT_MAX_PER_AXIS points per axis.
+
+    Reads the run's ``designs`` table chunk by chunk (rows in grid order, first axis slowest,
+    as ``jobs.kinds.sweep_designs`` writes them), keeping every k-th grid value of each axis;
+    the last few runs' thinned frames are kept in memory (a finished run never changes)."""
+    if run_id in _PLOT_CACHE:
+        return _PLOT_CACHE[run_id]
+    from jobs.kinds import sweep_grid_shape
+
+    shape = sweep_grid_shape(params)
+    keep = [np.zeros(n, dtype=bool) for n in shape]
+    for mask, n in zip(keep, shape, strict=True):
+        mask[plot_indices(n)] = True
+    parts, offset = [], 0
+    for frame in store.iter_table(run_id, "designs"):
+        rows = np.arange(offset, offset + len(frame))
+        offset += len(frame)
+        index = np.unravel_index(rows, shape)
+        sel = np.ones(len(frame), dtype=bool)
+        for mask, i in zip(keep, index, strict=True):
+            sel &= mask[i]
+        parts.append(frame.loc[sel])
+    out = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+    while len(_PLOT_CACHE) >= _PLOT_CACHE_SIZE:
+        _PLOT_CACHE.pop(next(iter(_PLOT_CACHE)))
+    _PLOT_CACHE[run_id] = out
+    return out

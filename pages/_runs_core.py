@@ -22,6 +22,8 @@ def reopen_href(kind: str, run_id: str) -> str | None:
         return f"/campaign?run={run_id}"
     if kind == "selftest_campaign":
         return f"/campaign?kind=selftest_campaign&run={run_id}"
+    if kind == "sweep":
+        return f"/design-space?run={run_id}"
     return None
 
 

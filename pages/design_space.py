@@ -4,23 +4,31 @@ from __future__ import annotations
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
+from dash import Input, Output, State, callback, dcc, html, no_update
 
 import figures
 
+from . import _jobs_ui as jui
 from ._design_space_core import (
     AXES_LABELS,
     CHOICES,
     CONTROL_DEFAULTS,
     CONTROL_LABELS,
     GRID_LIMITS,
+    INLINE_MAX_DESIGNS,
+    JOB_INPUTS,
     MAX_SPANS,
+    PLOT_MAX_PER_AXIS,
     control_query,
     design_space_frame,
     design_space_view,
+    job_matches,
+    job_plot_frame,
     lines_figure,
     parse_controls,
+    parse_job_inputs,
     parse_query,
+    texts_of_sweep_params,
 )
 from ._forms import FIELDS, PRESETS, field_group_cards, field_query, preset_texts
 
@@ -59,7 +67,7 @@ def _label(text, target, tip):
             dbc.Tooltip(tip, target=f"{P}-label-{target}", placement="right")]
 
 
-def _controls_card(v):
+def _controls_card(v, run_id):
     lo, hi = GRID_LIMITS
     return dbc.Card(dbc.CardBody([
         *_label("Axes", "axes", "Which two inputs span the map; the third (w_l, d or L) is held "
@@ -90,11 +98,19 @@ def _controls_card(v):
             dbc.Col(_text_input(f"{key}_max", v[f"{key}_max"], unit), width=5),
         ], class_name="g-1 mb-1 align-items-center") for name, unit, key in RANGE_ROWS],
         *_label(f"Grid points (x, y; {lo} to {hi} each)", "grid",
-                f"Designs per axis, {lo} to {hi}; a 200 × 200 map sizes 40,000 designs."),
+                f"Designs per axis, {lo} to {hi}. Up to {INLINE_MAX_DESIGNS:,} designs "
+                "(e.g. 200 × 200) are sized at once, as you type; a larger grid (up to "
+                f"{hi} × {hi} = {hi * hi:,}) runs as a background sweep job: press "
+                "'Run in background'."),
         dbc.Row([
             dbc.Col(_text_input("nx", v["nx"], "x"), width=6),
             dbc.Col(_text_input("ny", v["ny"], "y"), width=6),
         ], class_name="g-1 mb-1"),
+        html.Div(f"Up to {INLINE_MAX_DESIGNS:,} designs (200 × 200) are mapped at once; larger "
+                 f"grids (e.g. 1000 × 1000) run in the background, shown on at most "
+                 f"{PLOT_MAX_PER_AXIS} × {PLOT_MAX_PER_AXIS} points (the CSV has every design).",
+                 className="small text-muted mb-1", id=f"{P}-grid-note"),
+        jui.job_panel(P, run_id, what="Run in background"),
         html.Hr(className="my-2"),
         *_label("Eq. (20.4) form", "form", "Expanded (default, as Table 20.1): drag term "
                 "ρ C_D,eq A v*³. Factored: v* F_D, half as large. The chapter prints both."),
@@ -112,6 +128,10 @@ def _controls_card(v):
 def layout(**query):
     """The page for a link's query; cheap: the map is computed by the callback."""
     v, preset_error, notes = parse_query(query)
+    run_id = query.get("run") or None
+    # a link naming only a run restores that run's grid; an empty one the tab's newest sweep;
+    # a link with controls keeps them
+    fill = "run" if run_id and set(query) == {"run"} else ("latest" if not query else None)
     return dbc.Container([
         html.H2("Design space of the take-off"),
         html.P(
@@ -122,7 +142,7 @@ def layout(**query):
                  id=f"{P}-link-notes"),
         dbc.Row([
             dbc.Col([
-                _controls_card(v),
+                _controls_card(v, jui.check_run_id(run_id) or run_id),
                 dbc.Accordion([dbc.AccordionItem([
                     html.P("The inputs held fixed over the map (the chapter's Table 20.1 values "
                            "by default). The inputs on the axes take their values from the "
@@ -176,6 +196,7 @@ def layout(**query):
                           config={"displaylogo": False}),
             ], lg=9),
         ]),
+        dcc.Store(id=f"{P}-fill", data=fill),
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
@@ -193,15 +214,53 @@ def apply_preset(preset):
     return [texts[n] for n in FIELD_NAMES]
 
 
-def update_view(values: dict[str, object], initial: bool) -> list:
-    """The body of the map's callback, without Dash (outputs in the callback's order)."""
-    view = design_space_view(values)
+def _job_map(svc, c, done) -> tuple[object, object, object]:
+    """For a background-sized grid: ``(plot frame, job summary, None)`` from the finished
+    sweep ``done`` when it is this grid, else ``(None, None, notice)``."""
+    from jobs.api import JobNotFound
+
+    status = None
+    if done and done.get("id") and svc is not None:
+        try:
+            status = svc.status(done["id"])
+        except JobNotFound:
+            status = None
+    if status and status["status"] == "succeeded" and job_matches(status, c):
+        return job_plot_frame(svc.store, status["id"], status["params"]), \
+            status.get("summary") or {}, None
+    words = (f"This grid has {c.designs:,} designs, more than the {INLINE_MAX_DESIGNS:,} sized "
+             "at once: it is sized as a background sweep job. Press 'Run in background'; the "
+             "progress bar follows it and the map appears when it has finished.")
+    if status and job_matches(status, c) and status["status"] == "cancelled":
+        words = (f"Run {status['id']} of this grid was cancelled before it finished: no map. "
+                 "Press 'Run in background' to size it again" + (
+                     "; the designs it finished are in its CSV on the Runs page."
+                     if status.get("partial") else "."))
+    return None, None, dbc.Alert(words, color="info", class_name="py-2 small",
+                                 id=f"{P}-background-note")
+
+
+def update_view(values: dict[str, object], initial: bool, done=None, svc=None) -> list:
+    """The body of the map's callback, without Dash (outputs in the callback's order).
+
+    A grid larger than INLINE_MAX_DESIGNS is mapped from the finished background sweep
+    ``done`` (``{"id", "status", "has_result"}`` of the page's job) when it is the same grid,
+    read from ``svc``'s run store; otherwise the map says to run it in the background."""
+    c = parse_controls(values)
+    job_frame = job_summary = bg_notice = None
+    if c.map_valid and c.background:
+        job_frame, job_summary, bg_notice = _job_map(svc, c, done)
+    view = design_space_view(values, job_frame, job_summary)
     c = view.controls
     text_invalid = [c.errors[k] is not None for k in MAP_TEXT]
     feedback = [c.errors[k] or "" for k in MAP_FEEDBACK]
     field_invalid = [c.errors[n] is not None for n in FIELD_NAMES]
     field_feedback = [c.errors[n] or "" for n in FIELD_NAMES]
-    if c.map_valid:
+    run_disabled = not (c.map_valid and c.background)
+    if c.map_valid and view.map_figure is None:  # a large grid not sized yet
+        rest = [figures.empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: press 'Run in "
+                                     "background'"), bg_notice, ""]
+    elif c.map_valid:
         rest = [view.map_figure, None, view.summary]
     else:
         bad = [k for k in MAP_FEEDBACK + FIELD_NAMES if c.errors[k]]
@@ -215,7 +274,7 @@ def update_view(values: dict[str, object], initial: bool) -> list:
                                "show the last valid inputs.", color="warning",
                                class_name="py-2", id=f"{P}-notice-alert")
             rest = [no_update, notice, no_update]
-    return [*text_invalid, *feedback, *field_invalid, *field_feedback, *rest]
+    return [*text_invalid, *feedback, *field_invalid, *field_feedback, *rest, run_disabled]
 
 
 @callback(
@@ -226,17 +285,80 @@ def update_view(values: dict[str, object], initial: bool) -> list:
     Output(f"{P}-map", "figure"),
     Output(f"{P}-notice", "children"),
     Output(f"{P}-summary", "children"),
+    Output(f"{P}-run", "disabled"),
     [Input(f"{P}-{k}", "value") for k in MAP_CONTROLS],
     [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    Input(f"{P}-done", "data"),
 )
 def update(*args):
-    values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args, strict=True))
-    return update_view(values, dash.ctx.triggered_id is None)
+    values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args[:-1], strict=True))
+    return update_view(values, dash.ctx.triggered_id is None, args[-1], jui.service())
 
 
-def link_view(values: dict[str, object]) -> tuple[str, str]:
-    """The query string of every control and input, and the link shown for it."""
-    query = control_query(values)
+def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
+    """Submit the sweep on 'Run in background'; on page load, the link's run (its grid put
+    back in the controls when the link names only the run) or, for a bare link, this tab's
+    newest sweep (``jui.choose_job``)."""
+    return jui.choose_job(svc, n_clicks, values, ids if fill == "latest" else None, current,
+                          bool(fill), parse_inputs=parse_job_inputs,
+                          texts_of_params=texts_of_sweep_params, kinds=("sweep",),
+                          inputs=JOB_INPUTS, noun="design-space sweep")
+
+
+@callback(
+    Output(f"{P}-job", "data"),
+    Output(jui.JOB_STORE, "data", allow_duplicate=True),
+    Output(f"{P}-run-feedback", "children"),
+    # the preset menu writes the sizing fields too
+    [Output(f"{P}-{k}", "value", allow_duplicate=True) for k in JOB_INPUTS],
+    Input(f"{P}-run", "n_clicks"),
+    [State(f"{P}-{k}", "value") for k in JOB_INPUTS],
+    State(jui.JOB_STORE, "data"),
+    State(f"{P}-job", "data"),
+    State(f"{P}-fill", "data"),
+    prevent_initial_call="initial_duplicate",  # the initial call restores the page's job
+)
+def choose(n_clicks, *args):
+    values = dict(zip(JOB_INPUTS, args[:len(JOB_INPUTS)], strict=True))
+    ids, current, fill = args[len(JOB_INPUTS):]
+    return choose_job(jui.service(), n_clicks, values, ids, current, fill)
+
+
+@callback(
+    Output(f"{P}-progress", "value"),
+    Output(f"{P}-progress", "label"),
+    Output(f"{P}-progress", "color"),
+    Output(f"{P}-progress", "animated"),
+    Output(f"{P}-job-status", "children"),
+    Output(f"{P}-poll", "disabled"),
+    Output(f"{P}-cancel", "disabled"),
+    Output(f"{P}-done", "data"),
+    Input(f"{P}-job", "data"),
+    Input(f"{P}-poll", "n_intervals"),
+    State(f"{P}-done", "data"),
+)
+def poll(run_id, _n, done):
+    return jui.panel_state(jui.service(), run_id, done)
+
+
+@callback(
+    Output(f"{P}-cancel", "children"),
+    Input(f"{P}-cancel", "n_clicks"),
+    State(f"{P}-job", "data"),
+    prevent_initial_call=True,
+)
+def cancel(_n, run_id):
+    rid = jui.check_run_id(run_id)
+    if rid:
+        jui.service().cancel(rid)
+    return "Cancel"
+
+
+def link_view(values: dict[str, object], run_id: object = None) -> tuple[str, str]:
+    """The query string of every control and input, and the link shown for it; a large
+    grid's link names its background run too."""
+    background = parse_controls(values).background if run_id else False
+    query = control_query(values, jui.check_run_id(run_id) if background else None)
     return query, f"/design-space{query}"
 
 
@@ -245,9 +367,10 @@ def link_view(values: dict[str, object]) -> tuple[str, str]:
     Output(f"{P}-link", "children"),
     [Input(f"{P}-{k}", "value") for k in CONTROLS],
     [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    Input(f"{P}-job", "data"),
 )
 def update_link(*args):
-    return link_view(dict(zip(CONTROLS + FIELD_NAMES, args, strict=True)))
+    return link_view(dict(zip(CONTROLS + FIELD_NAMES, args[:-1], strict=True)), args[-1])
 
 
 def update_lines_view(values: dict[str, object], initial: bool) -> list:
@@ -275,11 +398,31 @@ def update_lines(*args):
     return update_lines_view(values, dash.ctx.triggered_id is None)
 
 
-def download_payload(values: dict[str, object]):
-    """``(dcc.send_data_frame result, status)`` for the CSV of the sweep as shown."""
+def download_payload(values: dict[str, object], done=None, svc=None):
+    """``(dcc.send_data_frame result, status)`` for the CSV of the sweep as shown; a grid
+    sized in the background is not sent through the page: the status links to its run's
+    full CSV in the job store (``/api/jobs/<id>/result.csv``)."""
     c = parse_controls(values)
     if not c.map_valid:
         return None, "Fix the marked inputs first; nothing was downloaded."
+    if c.background:
+        status = None
+        if done and done.get("id") and svc is not None:
+            from jobs.api import JobNotFound
+
+            try:
+                status = svc.status(done["id"])
+            except JobNotFound:
+                status = None
+        if not (status and status["status"] == "succeeded" and job_matches(status, c)):
+            return None, ("This grid is sized in the background: press 'Run in background' "
+                          "first; its CSV is offered when it has finished.")
+        n = int((status.get("summary") or {}).get("designs", c.designs))
+        return None, html.Span([
+            html.A(f"design_space_{c.axes}_{c.nx}x{c.ny}.csv",
+                   href=f"/api/jobs/{status['id']}/result.csv?table=designs",
+                   id=f"{P}-job-csv", download=f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"),
+            f": every one of the {n:,} designs, streamed from the job store."])
     frame = design_space_frame(c)
     name = f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"
     return dcc.send_data_frame(frame.to_csv, name, index=False), \
@@ -292,28 +435,15 @@ def download_payload(values: dict[str, object]):
     Input(f"{P}-download-button", "n_clicks"),
     [State(f"{P}-{k}", "value") for k in CONTROLS],
     [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    State(f"{P}-done", "data"),
     prevent_initial_call=True,
 )
 def download(_n_clicks, *args):
-    values = dict(zip(CONTROLS + FIELD_NAMES, args, strict=True))
-    data, status = download_payload(values)
+    values = dict(zip(CONTROLS + FIELD_NAMES, args[:-1], strict=True))
+    data, status = download_payload(values, args[-1], jui.service())
     return (data if data is not None else no_update), status
 
 
-clientside_callback(
-    """
-    function(query) {
-        if (query === undefined || query === null) { return window.dash_clientside.no_update; }
-        const url = window.location.pathname + query;
-        window.aweUrlSync = {path: window.location.pathname, query: query};
-        if (window.location.pathname + window.location.search !== url) {
-            window.history.replaceState(window.history.state, "", url);
-        }
-        return window.dash_clientside.no_update;
-    }
-    """,
-    Output(f"{P}-query-sink", "data"),
-    Input(f"{P}-query", "data"),
-)
+jui.register_url_sync(P)
 
 assert set(CONTROLS) == set(CONTROL_DEFAULTS), "a control has no default"

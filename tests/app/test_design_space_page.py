@@ -47,8 +47,8 @@ def test_defaults_are_valid_and_give_a_map():
 
 @pytest.mark.parametrize(("key", "text", "words"), [
     ("nx", "abc", "grid points along x is not a number: 'abc'; must be a whole number from 2"),
-    ("nx", "1", "grid points along x = 1 is not allowed: must be a whole number from 2 to 200"),
-    ("ny", "201", "whole number from 2 to 200"),
+    ("nx", "1", "grid points along x = 1 is not allowed: must be a whole number from 2 to 2000"),
+    ("ny", "2001", "whole number from 2 to 2000"),
     ("ny", "2.5", "whole number"),
     ("wl_min", "-1", "minimum: w_l = -1 is not allowed"),
     ("d_max", "0.5", "must be greater than the minimum 1"),
@@ -120,10 +120,10 @@ def test_callback_bodies():
     p = page()
     out = p.update_view({"nx": "abc"}, initial=False)
     assert out[p.MAP_TEXT.index("nx")] is True
-    fig, notice = out[-3], out[-2]
-    assert fig is no_update and "last valid inputs" in str(notice)
+    fig, notice, run_disabled = out[-4], out[-3], out[-1]
+    assert fig is no_update and "last valid inputs" in str(notice) and run_disabled
     out = p.update_view({"nx": "abc"}, initial=True)
-    assert "No map yet" in str(out[-2]) and out[-3] is not no_update
+    assert "No map yet" in str(out[-3]) and out[-4] is not no_update
     assert p.link_view({"nx": "30", "spans": "5"}) == ("?nx=30&spans=5",
                                                        "/design-space?nx=30&spans=5")
     fig, invalid, message, _ = p.update_lines_view({"spans": "1.6, 10, 20"}, True)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 from dash import no_update
@@ -184,7 +185,7 @@ def test_runs_rows_links_and_compare(svc, page):
     assert [r["id"] for r in rows] == [b, a]
     assert rows[0]["href"] == f"/simulate?run={b}" and "aircraft=light" in rows[0]["params"]
     assert rows[1]["href"] == f"/campaign?kind=selftest_campaign&run={a}"
-    assert rc.reopen_href("sweep", "x") is None
+    assert rc.reopen_href("sweep", "x") == "/design-space?run=x"
     assert [o["value"] for o in rc.campaign_choices(svc.list_runs())] == [a]
     table, opts_a, opts_b, sig = runs.list_view(svc, None, None)
     assert b in str(table) and opts_a == opts_b and len(opts_a) == 1
@@ -250,3 +251,70 @@ def test_a_full_cycle_gets_the_takeoff_comparison_from_its_time_series():
     assert out["peak_onboard_power_W"] == 90.0  # the climb, not the pattern 30 s later
     assert out["eq20_4"]["eq20_4_speed_ms"] == 10.8 and out["eq20_4"]["eq20_4_ground_power_W"] > 0
     assert sc.takeoff_summary(ts, {**summary, "eq20_4": {"x": 1}}, "heavy")["eq20_4"] == {"x": 1}
+
+
+# ------------------------------------------------------------------ Design space: large grids
+
+
+def test_design_space_large_grid_runs_as_a_sweep_job_and_maps_its_result(svc, page):
+    from pages import _design_space_core as dc
+
+    ds = page("design_space")
+    values = {"nx": "450", "ny": "300", "quantity": "added_mass_kg"}  # 135,000 designs
+    c = dc.parse_controls(values)
+    assert c.background and c.designs == 135_000
+    out = ds.update_view(values, initial=True, done=None, svc=svc)
+    assert out[-1] is False and "Run in background" in str(out[-3])  # run enabled, said why
+    assert "press 'Run in background'" in out[-4].layout.annotations[0].text
+    assert "Run in background" in ds.download_payload(values, None, svc)[1]
+    # a small grid stays inline and cannot go to the background
+    small = ds.update_view({"nx": "200", "ny": "200"}, initial=True, done=None, svc=svc)
+    assert small[-1] is True and small[-4].data and "40,000 designs" in small[-2]
+    run_id, ids, message, *_ = ds.choose_job(svc, 1, {k: values.get(k) for k in
+                                                      dc.JOB_INPUTS}, [], None, None)
+    assert message == "" and ids == [run_id]
+    status = svc.status(run_id)
+    assert status["status"] == "succeeded" and status["summary"]["designs"] == 135_000
+    assert dc.job_matches(status, c)
+    panel = jui.panel_state(svc, run_id, None)
+    done = panel[-1]
+    assert done == {"id": run_id, "status": "succeeded", "has_result": True}
+    out = ds.update_view(values, initial=False, done=done, svc=svc)
+    fig, summary = out[-4], out[-2]
+    heat = fig.data[0]
+    assert np.shape(heat.z) == (300, 400)  # 450 wing loadings thinned to 400 for the plot
+    assert heat.x[0] == 2.0 and heat.x[-1] == 25.0 and heat.y[-1] == 20.0
+    assert "135,000 designs (450 × 300, sized in the background)" in summary
+    assert "shown on 400 × 300" in summary
+    # the thinned map holds the job's own values at the kept grid points
+    full = svc.result(run_id, tables=["designs"]).tables["designs"]
+    kept = dc.job_plot_frame(svc.store, run_id, status["params"])
+    merged = kept.merge(full, on=["wing_loading_kg_m2", "wingspan_m"], suffixes=("", "_full"))
+    assert len(merged) == len(kept) == 120_000
+    assert np.allclose(merged["ground_power_W"], merged["ground_power_W_full"], equal_nan=True)
+    # another grid is not this run's: no map from it
+    other = ds.update_view({**values, "ny": "301"}, initial=False, done=done, svc=svc)
+    assert "press 'Run in background'" in other[-4].layout.annotations[0].text
+    # the CSV: a link to the run's full table in the job store
+    data, link = ds.download_payload(values, done, svc)
+    assert data is None and f"/api/jobs/{run_id}/result.csv?table=designs" in str(link)
+    # the link holds the run; reopening it by id alone gives back the grid
+    query, _ = ds.link_view(values, run_id)
+    assert f"run={run_id}" in query and "nx=450" in query
+    assert ds.link_view({"nx": "20"}, run_id)[0] == "?nx=20"  # a small grid: no run in it
+    back = ds.choose_job(svc, None, {}, [], run_id, "run")
+    filled = dict(zip(dc.JOB_INPUTS, back[3:], strict=True))
+    assert (filled["nx"], filled["ny"], filled["axes"]) == ("450", "300", "wl-d")
+    assert (filled["wl_min"], filled["wl_max"], filled["d_max"]) == ("2", "25", "20")
+    # a bare link restores the tab's newest sweep, a link with controls keeps its own
+    assert ds.choose_job(svc, None, {}, [run_id], None, "latest")[0] == run_id
+    assert ds.choose_job(svc, None, {}, [run_id], None, None)[0] is no_update
+
+
+def test_design_space_plot_indices_are_even_and_keep_both_ends():
+    from pages._design_space_core import plot_indices
+
+    assert list(plot_indices(5)) == [0, 1, 2, 3, 4]
+    idx = plot_indices(1000)
+    assert len(idx) == 400 and idx[0] == 0 and idx[-1] == 999
+    assert np.ptp(np.diff(idx)) <= 1  # evenly spread
