@@ -85,6 +85,7 @@ class JobView:
     finished: bool = False
     has_result: bool = False      # succeeded, or cancelled with finished work
     animated: bool = False
+    counts_units: bool = False    # the kind reports progress as units done (designs, flights)
 
 
 def check_run_id(run_id: object) -> str | None:
@@ -126,7 +127,8 @@ def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) ->
         label=f"{pct:.0f} %" + (f" ({count})" if count else ""), message=message,
         colour=_COLOURS[state], finished=state in FINAL,
         has_result=state == "succeeded" or (state == "cancelled" and bool(status.get("partial"))),
-        animated=state in ("queued", "running"))
+        animated=state in ("queued", "running"),
+        counts_units=isinstance(total, int | float) and total > 1)
 
 
 def remember(ids: Sequence[str] | None, run_id: str) -> list[str]:
@@ -242,7 +244,7 @@ def panel_state(svc, run_id: object, done: object) -> list:
     value, label = view.progress_pct, view.label
     if value < 35.0:  # too narrow a bar for its label: the status line says it
         label = f"{value:.0f} %" if value >= 12.0 else ""
-    if view.status == "running" and value == 0.0:
+    if view.status == "running" and value == 0.0 and not view.counts_units:
         value, label = 100.0, "running (this kind reports no progress until it ends)"
     if view.status == "queued":
         value, label = 100.0, "queued"

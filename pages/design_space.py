@@ -106,9 +106,9 @@ def _controls_card(v, run_id):
             dbc.Col(_text_input("nx", v["nx"], "x"), width=6),
             dbc.Col(_text_input("ny", v["ny"], "y"), width=6),
         ], class_name="g-1 mb-1"),
-        html.Div(f"Up to {INLINE_MAX_DESIGNS:,} designs (200 × 200) are mapped at once; larger "
-                 f"grids (e.g. 1000 × 1000) run in the background, shown on at most "
-                 f"{PLOT_MAX_PER_AXIS} × {PLOT_MAX_PER_AXIS} points (the CSV has every design).",
+        html.Div(f"Up to {INLINE_MAX_DESIGNS:,} designs (200 × 200) are mapped as you type; "
+                 f"larger grids (e.g. 1000 × 1000) run in the background, drawn on at most "
+                 f"{PLOT_MAX_PER_AXIS} × {PLOT_MAX_PER_AXIS} points (the CSV has them all).",
                  className="small text-muted mb-1", id=f"{P}-grid-note"),
         jui.job_panel(P, run_id, what="Run in background"),
         html.Hr(className="my-2"),

@@ -154,7 +154,10 @@ def test_design_space_csv_download_has_the_sweep_columns(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=12&ny=8&axes=L-d")
     app_duo.wait_for_contains_text("#ds-summary", "96 designs")
     assert not app_duo.find_element("#ds-battery_energy_density_Wh_kg").is_displayed()
-    app_duo.find_element("#ds-download-button").click()
+    # the job panel put the button below the first screen, where Chromium's own
+    # scroll-before-click misses it
+    app_duo.driver.execute_script("arguments[0].click();",
+                                  app_duo.find_element("#ds-download-button"))
     target = Path(app_duo.download_path) / "design_space_L-d_12x8.csv"
     deadline = time.time() + 15
     while not target.exists() and time.time() < deadline:
