@@ -571,16 +571,95 @@ def _needs(module: str, attr: str, kind: str) -> Any:
                              f"{module}.{attr}") from None
 
 
+#: a custom aircraft's parameters (``aircraft_params`` of ``takeoff`` and ``flight`` with
+#: ``aircraft: "custom"``): name -> (lowest, highest, unit, words). The same as
+#: ``simulation.plant.presets.CUSTOM_LIMITS``, which the checks use (tested equal); kept here
+#: for the JSON schema, built without importing simulation (numba) at import.
+CUSTOM_AIRCRAFT_LIMITS: dict[str, tuple[float, float, str, str]] = {
+    "mass_kg": (0.5, 6.0, "kg", "total mass m"),
+    "wingspan_m": (1.0, 3.0, "m", "wingspan b (aspect ratio 8.9 kept: wing area S = b^2 / 8.9)"),
+    "propeller_power_W": (50.0, 3000.0, "W", "peak on-board propeller power P_prop"),
+    "peak_thrust_N": (1.0, 60.0, "N", "peak static thrust F_T,max"),
+}
+#: the wingspan of the airframe of both presets (simulation.plant.airframe.FOAM_168) [m]
+PRESET_WINGSPAN_M = 1.68
+
+
+def _aircraft_params(params: Mapping[str, Any], kind: str) -> dict | None:
+    """``aircraft_params`` checked and completed from its base preset (so a stored run names
+    every value it flew with), or None for a preset aircraft."""
+    aircraft = _choice("aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom"))
+    given = params.get("aircraft_params")
+    if aircraft != "custom":
+        if given is not None:
+            raise JobParamsError("aircraft_params", "aircraft_params is only for "
+                                 f"aircraft='custom' (aircraft={aircraft!r} is a preset)")
+        return None
+    if not isinstance(given, Mapping):
+        raise JobParamsError("aircraft_params", f"aircraft_params={given!r} is not allowed: "
+                             "aircraft='custom' needs aircraft_params, an object with base "
+                             "(heavy | light) and any of " + ", ".join(CUSTOM_AIRCRAFT_LIMITS))
+    for key in given:
+        if key != "base" and key not in CUSTOM_AIRCRAFT_LIMITS:
+            raise JobParamsError(f"aircraft_params.{key}", f"aircraft_params.{key!s} is not "
+                                 "a parameter of a custom aircraft: allowed are base, "
+                                 + ", ".join(CUSTOM_AIRCRAFT_LIMITS))
+    from simulation.errors import SimulationParameterError
+    from simulation.plant.presets import CUSTOM_LIMITS, custom_aircraft
+
+    base = _choice("aircraft_params.base", given.get("base", "heavy"), AIRCRAFT)
+    out: dict[str, Any] = {"base": base}
+    for name, (lo, hi, unit, _words) in CUSTOM_LIMITS.items():
+        if given.get(name) is None:
+            continue
+        value = given[name]
+        if isinstance(value, bool) or not isinstance(value, int | float) or not (
+                math.isfinite(value) and lo <= value <= hi):
+            raise JobParamsError(f"aircraft_params.{name}", f"aircraft_params.{name}="
+                                 f"{value!r} is not allowed: must be a number from {lo:g} to "
+                                 f"{hi:g} {unit}")
+        out[name] = float(value)
+    try:
+        aircraft_obj, airframe = custom_aircraft(base, **{k: v for k, v in out.items()
+                                                          if k != "base"})
+    except SimulationParameterError as err:
+        raise JobParamsError(f"aircraft_params.{err.name}",
+                             f"aircraft_params.{err}") from None
+    out = {"base": base, "mass_kg": aircraft_obj.mass_kg, "wingspan_m": airframe.span_m,
+           "propeller_power_W": aircraft_obj.propeller_power_W,
+           "peak_thrust_N": aircraft_obj.peak_thrust_N}
+    if kind == "flight" and out["wingspan_m"] != PRESET_WINGSPAN_M:
+        run_flight = _needs("simulation.run", "run_flight", "flight")
+        if "airframe" not in inspect.signature(run_flight).parameters:
+            raise JobParamsError("aircraft_params.wingspan_m", "aircraft_params.wingspan_m="
+                                 f"{out['wingspan_m']:g} is not allowed for a full cycle: it "
+                                 f"flies the {PRESET_WINGSPAN_M:g} m airframe only (run_flight "
+                                 "takes no airframe); only the take-off scales the wingspan")
+    return out
+
+
+def custom_setup(aircraft_params: Mapping[str, Any]):
+    """``(PlantParams, Airframe)`` of validated ``aircraft_params`` (``custom_plant``)."""
+    from simulation.plant.presets import custom_plant
+
+    return custom_plant(aircraft_params["base"], **{k: v for k, v in aircraft_params.items()
+                                                    if k != "base"})
+
+
 def _takeoff_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "wind", "duration", "seed"])
+    _check_keys(params, ["aircraft", "aircraft_params", "wind", "duration", "seed"])
     _needs("simulation.run", "run_takeoff", "takeoff")
-    return {
-        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
+    out = {
+        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
         "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
         "duration": min(_cli_check("duration", params.get("duration", 30.0), "_duration",
                                    MAX_FLIGHT_DURATION_S, positive=True), MAX_FLIGHT_DURATION_S),
         "seed": _seed(params),
     }
+    custom = _aircraft_params(params, "takeoff")
+    if custom is not None:
+        out["aircraft_params"] = custom
+    return out
 
 
 def _events_frame(events) -> pd.DataFrame:
@@ -609,25 +688,42 @@ def _wrap_simulation_error(func, *args, **kwargs):
 
 def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
     run_takeoff = _needs("simulation.run", "run_takeoff", "takeoff")
-    result = _wrap_simulation_error(run_takeoff, params["aircraft"], wind_ms=params["wind"],
-                                    duration_s=params["duration"], seed=params["seed"])
+    if params["aircraft"] == "custom":
+        # run_takeoff takes a plant but no airframe: simulate() is what it calls, with it
+        from simulation.plant.wind import WindField
+        from simulation.run import RunSettings, simulate
+
+        plant, airframe = custom_setup(params["aircraft_params"])
+        result = _wrap_simulation_error(simulate, plant, WindField(speed_ms=params["wind"]),
+                                        params["duration"], RunSettings(), seed=params["seed"],
+                                        airframe=airframe)
+    else:
+        result = _wrap_simulation_error(run_takeoff, params["aircraft"], wind_ms=params["wind"],
+                                        duration_s=params["duration"], seed=params["seed"])
     out = _result_output(result)
     try:
         from simulation.analytic import takeoff_comparison
         from simulation.plant.presets import plant_preset
 
-        out.summary["eq20_4"] = takeoff_comparison(result.metrics,
-                                                   plant_preset(params["aircraft"]))
+        if params["aircraft"] == "custom":
+            plant, airframe = custom_setup(params["aircraft_params"])
+            out.summary["eq20_4"] = takeoff_comparison(result.metrics, plant, airframe)
+        else:
+            out.summary["eq20_4"] = takeoff_comparison(result.metrics,
+                                                       plant_preset(params["aircraft"]))
     except ImportError:
         pass
     return out
 
 
 def _flight_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "wind", "duration", "seed", "controller"])
+    _check_keys(params, ["aircraft", "aircraft_params", "wind", "duration", "seed",
+                         "controller"])
     _needs("simulation.run", "run_flight", "flight")
+    custom = _aircraft_params(params, "flight")
     return {
-        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), AIRCRAFT),
+        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
+        **({"aircraft_params": custom} if custom is not None else {}),
         "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
         "duration": _number("duration", params.get("duration", 900.0), lo=0.0,
                             hi=MAX_FLIGHT_DURATION_S, lo_open=True),
@@ -650,7 +746,14 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
             pass
         else:
             extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
-    result = _wrap_simulation_error(run_flight, params["aircraft"], wind_ms=params["wind"],
+    aircraft = params["aircraft"]
+    if aircraft == "custom":
+        plant, airframe = custom_setup(params["aircraft_params"])
+        extra["plant"] = plant  # run_flight flies the plant given; the name is for reports
+        if "airframe" in accepted:
+            extra["airframe"] = airframe
+        aircraft = params["aircraft_params"]["base"]
+    result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],
                                     seed=params["seed"], **extra)
     return _result_output(result)
 
@@ -718,8 +821,23 @@ def _sim_campaign_summarize(params, summaries, load_table) -> dict:
     return out
 
 
+_CUSTOM_SCHEMA = {
+    "type": "object", "additionalProperties": False,
+    "description": "with aircraft 'custom' only: a variation of the preset 'base' (what is not "
+    "given keeps its value); the airframe is the 1.68 m foam model scaled to the wingspan "
+    "(aspect ratio 8.9 and its aerodynamic derivatives kept), inertias by the presets' "
+    "radii-of-gyration recipe; the wing loading m / S must be 2 to 15 kg/m2. A full cycle "
+    "(flight) needs wingspan_m = 1.68.",
+    "properties": {"base": {"type": "string", "enum": list(AIRCRAFT)}, **{
+        name: {"type": "number", "minimum": lo, "maximum": hi,
+               "description": f"[{unit}] {words}"}
+        for name, (lo, hi, unit, words) in CUSTOM_AIRCRAFT_LIMITS.items()}},
+}
+
 _SIM_PROPS = {
-    "aircraft": {"type": "string", "enum": list(AIRCRAFT), "description": "Table 20.2 preset"},
+    "aircraft": {"type": "string", "enum": [*AIRCRAFT, "custom"],
+                 "description": "Table 20.2 preset, or 'custom' (with aircraft_params)"},
+    "aircraft_params": _CUSTOM_SCHEMA,
     "wind": {"type": "number", "minimum": 0, "maximum": 20,
              "description": "[m/s] wind along the rails, against the take-off"},
     "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FLIGHT_DURATION_S,
@@ -750,7 +868,7 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 k: {**_SIM_PROPS[k], **({"minimum": 0.05, "maximum": 600}
                                         if k == "duration" else {})}
-                for k in ("aircraft", "wind", "duration", "seed")}}))
+                for k in ("aircraft", "aircraft_params", "wind", "duration", "seed")}}))
         register(single_chunk(
             "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
             _flight_validate, _flight_run, units=1, unit_name="simulations",
@@ -759,8 +877,10 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
                            "properties": dict(_SIM_PROPS)}))
         added += ["takeoff", "flight"]
     if force or _importable("simulation.campaign"):
-        list_of = {"aircraft": {"oneOf": [_SIM_PROPS["aircraft"], {
-            "type": "array", "items": _SIM_PROPS["aircraft"], "minItems": 1}]},
+        preset = {"type": "string", "enum": list(AIRCRAFT), "description": "Table 20.2 preset "
+                  "(campaigns fly the presets only)"}
+        list_of = {"aircraft": {"oneOf": [preset, {
+            "type": "array", "items": preset, "minItems": 1}]},
             "wind": {"oneOf": [_SIM_PROPS["wind"], {"type": "array", "items": _SIM_PROPS["wind"],
                                                     "minItems": 1}]}}
         register(JobKind(

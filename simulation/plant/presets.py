@@ -27,10 +27,15 @@ Beard & McLain (appendix E), scaled by ``m b^2``, gives 0.052, 0.072, 0.111 kg m
 
 from __future__ import annotations
 
+import dataclasses
+import math
+
 from simulation.errors import SimulationParameterError
+from simulation.plant.airframe import FOAM_168, Airframe
 from simulation.plant.params import AircraftParams, PlantParams
 
-__all__ = ["PRESETS", "aircraft_preset", "plant_preset", "LIGHT", "HEAVY"]
+__all__ = ["PRESETS", "aircraft_preset", "plant_preset", "LIGHT", "HEAVY", "CUSTOM_LIMITS",
+           "CUSTOM_WING_LOADING_LIMITS", "custom_aircraft", "custom_plant"]
 
 _SPAN_M = 1.68
 _FUSELAGE_LENGTH_M = 1.15
@@ -39,14 +44,20 @@ _AIRFRAME_MASS_KG = 1.2
 _BOX_M = (0.15, 0.08, 0.06)
 
 
-def _inertias(mass_kg: float) -> tuple[float, float, float]:
-    """J_xx, J_yy, J_zz [kg m^2]: Roskam radii for the 1.2 kg airframe, plus a box at the CG."""
-    m0 = _AIRFRAME_MASS_KG
-    jxx = m0 * (_RX * _SPAN_M / 2.0) ** 2
-    jyy = m0 * (_RY * _FUSELAGE_LENGTH_M / 2.0) ** 2
-    jzz = m0 * (_RZ * (_SPAN_M + _FUSELAGE_LENGTH_M) / 4.0) ** 2
+def _inertias(mass_kg: float, scale: float = 1.0) -> tuple[float, float, float]:
+    """J_xx, J_yy, J_zz [kg m^2]: Roskam radii for the 1.2 kg airframe, plus a box at the CG.
+
+    ``scale``: the airframe's size against the 1.68 m one (a custom aircraft, see
+    :func:`custom_aircraft`): span, fuselage and box lengths scale by it, the bare airframe's
+    mass by its square (the same foam per wing area); a total mass below that is all airframe.
+    """
+    m0 = min(_AIRFRAME_MASS_KG * scale**2, mass_kg)
+    span, length = _SPAN_M * scale, _FUSELAGE_LENGTH_M * scale
+    jxx = m0 * (_RX * span / 2.0) ** 2
+    jyy = m0 * (_RY * length / 2.0) ** 2
+    jzz = m0 * (_RZ * (span + length) / 4.0) ** 2
     extra = mass_kg - m0
-    a, b, c = _BOX_M
+    a, b, c = (scale * d for d in _BOX_M)
     jxx += extra * (b * b + c * c) / 12.0
     jyy += extra * (a * a + c * c) / 12.0
     jzz += extra * (a * a + b * b) / 12.0
@@ -88,3 +99,74 @@ def aircraft_preset(name: str) -> AircraftParams:
 def plant_preset(name: str) -> PlantParams:
     """Plant parameters of Table 20.2 with the aircraft preset ``name``."""
     return PlantParams(aircraft=aircraft_preset(name))
+
+
+# ---------------------------------------------------------------------------------------------
+# a custom aircraft: a variation of a preset
+
+#: what a custom aircraft may change: parameter -> (lowest, highest, unit, words). Wide enough
+#: for the chapter's two aircraft and a range of foam models around them; the ground station
+#: (Table 20.2) stays, so a heavy, small wing may not reach its lift-off speed on the 5 m rails
+#: (a simulated outcome, not an input error).
+CUSTOM_LIMITS: dict[str, tuple[float, float, str, str]] = {
+    "mass_kg": (0.5, 6.0, "kg", "total mass m"),
+    "wingspan_m": (1.0, 3.0, "m", "wingspan b (aspect ratio 8.9 kept: wing area S = b^2 / 8.9)"),
+    "propeller_power_W": (50.0, 3000.0, "W", "peak on-board propeller power P_prop"),
+    "peak_thrust_N": (1.0, 60.0, "N", "peak static thrust F_T,max"),
+}
+#: the custom aircraft's wing loading m / S must lie here (the presets: 3.8 and 8) [kg/m^2]
+CUSTOM_WING_LOADING_LIMITS = (2.0, 15.0)
+
+
+def custom_aircraft(base: str = "heavy", *, mass_kg: float | None = None,
+                    wingspan_m: float | None = None, propeller_power_W: float | None = None,
+                    peak_thrust_N: float | None = None) -> tuple[AircraftParams, Airframe]:
+    """A custom aircraft as a variation of the preset ``base``, and its airframe.
+
+    What is not given keeps the preset's value (wingspan: the 1.68 m airframe). The airframe
+    is the 1.68 m foam model scaled geometrically to ``wingspan_m``: aspect ratio 8.9 and every
+    non-dimensional aerodynamic derivative unchanged (as :mod:`simulation.plant.airframe`
+    carries them over from the Skyhunter), so the wing area is ``S = b^2 / 8.9``. The inertias
+    follow the presets' recipe (:func:`_inertias`) at that size: Roskam's radii of gyration
+    over the span and the fuselage (scaled with the span) for the bare airframe, whose mass
+    scales with the wing area, and the rest of the mass as a box at the centre of mass. With
+    the preset's own values this returns the preset (and ``FOAM_168``).
+    """
+    ref = aircraft_preset(base)
+    if mass_kg is None and wingspan_m is None and propeller_power_W is None \
+            and peak_thrust_N is None:
+        return ref, FOAM_168
+    given = {"mass_kg": mass_kg, "wingspan_m": wingspan_m,
+             "propeller_power_W": propeller_power_W, "peak_thrust_N": peak_thrust_N}
+    for name, value in given.items():
+        if value is None:
+            continue
+        lo, hi, unit, _words = CUSTOM_LIMITS[name]
+        if not (isinstance(value, int | float) and math.isfinite(value) and lo <= value <= hi):
+            raise SimulationParameterError(name, value, f"within [{lo:g}, {hi:g}] {unit}")
+    mass = ref.mass_kg if mass_kg is None else float(mass_kg)
+    span = FOAM_168.span_m if wingspan_m is None else float(wingspan_m)
+    airframe = FOAM_168 if span == FOAM_168.span_m else dataclasses.replace(FOAM_168,
+                                                                          span_m=span)
+    loading = mass / airframe.area_m2
+    lo, hi = CUSTOM_WING_LOADING_LIMITS
+    if not lo <= loading <= hi:
+        raise SimulationParameterError(
+            "mass_kg", mass, f"a wing loading m / S within [{lo:g}, {hi:g}] kg/m^2 (here "
+            f"{loading:.3g} kg/m^2 with S = {airframe.area_m2:.3g} m^2)")
+    jxx, jyy, jzz = _inertias(mass, span / _SPAN_M)
+    aircraft = dataclasses.replace(
+        ref, name="custom",
+        mass_kg=mass, inertia_xx_kgm2=jxx, inertia_yy_kgm2=jyy, inertia_zz_kgm2=jzz,
+        propeller_power_W=ref.propeller_power_W if propeller_power_W is None
+        else float(propeller_power_W),
+        peak_thrust_N=ref.peak_thrust_N if peak_thrust_N is None else float(peak_thrust_N),
+        inertia_source=f"custom variation of the {base} preset: Roskam radii of gyration at "
+        f"span {span:g} m (airframe mass scaled with the wing area) + CG box; see presets.py")
+    return aircraft, airframe
+
+
+def custom_plant(base: str = "heavy", **changes: float | None) -> tuple[PlantParams, Airframe]:
+    """Plant parameters of Table 20.2 with :func:`custom_aircraft` (``base``, ``changes``)."""
+    aircraft, airframe = custom_aircraft(base, **changes)
+    return PlantParams(aircraft=aircraft), airframe

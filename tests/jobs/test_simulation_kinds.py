@@ -77,3 +77,139 @@ def test_small_campaign_job(service):
     direct = run_campaign(campaign_tasks(["light"], [2.0], 2, 5, "chapter"), workers=1).flights
     pd.testing.assert_frame_equal(flights, direct, check_dtype=False)
     assert status["summary"]["table_20_3"][0]["flights"] == 2
+
+
+# --------------------------------------------------------------- custom aircraft (issue 6)
+
+
+def test_custom_aircraft_builder_reproduces_the_presets_and_scales_sanely():
+    import dataclasses
+    import math
+
+    from simulation.errors import SimulationParameterError
+    from simulation.plant.airframe import FOAM_168
+    from simulation.plant.presets import HEAVY, LIGHT, custom_aircraft
+
+    physical = [f.name for f in dataclasses.fields(HEAVY) if f.name not in ("name",
+                                                                          "inertia_source")]
+    assert custom_aircraft("heavy") == (HEAVY, FOAM_168)
+    for preset in (HEAVY, LIGHT):  # the preset's own values give the preset back
+        a, frame = custom_aircraft(preset.name, mass_kg=preset.mass_kg, wingspan_m=1.68,
+                                   propeller_power_W=preset.propeller_power_W,
+                                   peak_thrust_N=preset.peak_thrust_N)
+        assert a.name == "custom" and frame == FOAM_168
+        assert {n: getattr(a, n) for n in physical} == {n: getattr(preset, n) for n in physical}
+    a, frame = custom_aircraft("light", mass_kg=2.0, wingspan_m=2.1, peak_thrust_N=12.0)
+    assert (a.mass_kg, frame.span_m, a.peak_thrust_N) == (2.0, 2.1, 12.0)
+    assert a.propeller_power_W == LIGHT.propeller_power_W  # not given: the base's
+    assert frame.aspect_ratio == FOAM_168.aspect_ratio
+    assert frame.area_m2 == pytest.approx(2.1**2 / 8.9)
+    assert frame.CL_alpha == FOAM_168.CL_alpha and frame.Cm_q == FOAM_168.Cm_q  # derivatives kept
+
+    def j(**kw):
+        craft = custom_aircraft("heavy", **kw)[0]
+        return [craft.inertia_xx_kgm2, craft.inertia_yy_kgm2, craft.inertia_zz_kgm2]
+
+    assert all(v > 0 for v in j(mass_kg=0.5, wingspan_m=1.0))
+    # more mass, or the same mass spread over a larger airframe: larger inertias
+    assert all(lo < hi for lo, hi in zip(j(mass_kg=2.0), j(mass_kg=3.0), strict=True))
+    assert all(lo < hi for lo, hi in zip(j(mass_kg=2.54, wingspan_m=1.68),
+                                         j(mass_kg=2.54, wingspan_m=2.5), strict=True))
+    # lighter than the bare 1.2 kg airframe: all airframe, Roskam's radii (Rx = 0.25) alone
+    assert math.isclose(j(mass_kg=1.0)[0], 1.0 * (0.25 * 1.68 / 2) ** 2)
+    # twice the span at 8 kg/m2: 4 times the area and mass, radii twice: J 16 times
+    small, big = j(mass_kg=8.0 * 1.2**2 / 8.9, wingspan_m=1.2), j(mass_kg=8.0 * 2.4**2 / 8.9,
+                                                                 wingspan_m=2.4)
+    assert all(math.isclose(b / s, 16.0) for s, b in zip(small, big, strict=True))
+    for kwargs, name in (({"mass_kg": 7.0}, "mass_kg"), ({"wingspan_m": 0.5}, "wingspan_m"),
+                         ({"mass_kg": 5.9}, "mass_kg"),  # 18.6 kg/m2 on the 1.68 m wing
+                         ({"peak_thrust_N": float("nan")}, "peak_thrust_N")):
+        with pytest.raises(SimulationParameterError) as err:
+            custom_aircraft("heavy", **kwargs)
+        assert err.value.name == name
+
+
+def test_custom_limits_of_the_schema_are_the_builders():
+    from simulation.plant.presets import CUSTOM_LIMITS
+
+    assert kinds.CUSTOM_AIRCRAFT_LIMITS == CUSTOM_LIMITS
+    schema = kinds.get("takeoff").params_schema["properties"]
+    assert "custom" in schema["aircraft"]["enum"]
+    assert schema["aircraft_params"]["properties"]["mass_kg"]["maximum"] == 6.0
+    assert "custom" not in str(kinds.get("campaign").params_schema["properties"]["aircraft"]) \
+        if "campaign" in kinds.KINDS else True
+
+
+GOOD = {"aircraft": "custom", "aircraft_params": {"base": "light", "mass_kg": 1.5}}
+
+
+@pytest.mark.parametrize(("kind", "params", "field", "words"), [
+    ("takeoff", {"aircraft": "custom"}, "aircraft_params", "needs aircraft_params"),
+    ("takeoff", {"aircraft": "heavy", "aircraft_params": {"mass_kg": 2}}, "aircraft_params",
+     "only for aircraft='custom'"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"mass_kg": 0.1}},
+     "aircraft_params.mass_kg", "from 0.5 to 6 kg"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"mass_kg": True}},
+     "aircraft_params.mass_kg", "must be a number"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"wingspan_m": 3.5}},
+     "aircraft_params.wingspan_m", "from 1 to 3 m"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"propeller_power_W": 1e5}},
+     "aircraft_params.propeller_power_W", "from 50 to 3000 W"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"peak_thrust_N": "16"}},
+     "aircraft_params.peak_thrust_N", "from 1 to 60 N"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"mass_kg": 5.0, "wingspan_m": 1.2}},
+     "aircraft_params.mass_kg", "wing loading"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"base": "medium"}},
+     "aircraft_params.base", "one of heavy, light"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": {"span": 2}},
+     "aircraft_params.span", "not a parameter of a custom aircraft"),
+    ("takeoff", {"aircraft": "custom", "aircraft_params": [1.5]}, "aircraft_params",
+     "needs aircraft_params"),
+    ("flight", {"aircraft": "custom", "aircraft_params": {"wingspan_m": 2.0}},
+     "aircraft_params.wingspan_m", "1.68 m airframe only"),
+])
+def test_custom_aircraft_params_are_checked_naming_the_field(inline_service, kind, params,
+                                                             field, words):
+    from jobs import JobParamsError
+
+    if kind == "flight" and not _has("simulation.run", "run_flight"):
+        pytest.skip("simulation.run.run_flight not here")
+    with pytest.raises(JobParamsError) as err:
+        inline_service.submit(kind, params)
+    assert err.value.field == field and words in str(err.value)
+    assert "\n" not in str(err.value) and str(err.value).startswith(field.split(".")[0])
+
+
+def test_custom_params_are_completed_from_the_base_preset():
+    out = kinds.get("takeoff").validate({**GOOD, "duration": 1, "seed": 1})
+    assert out["aircraft_params"] == {"base": "light", "mass_kg": 1.5, "wingspan_m": 1.68,
+                                      "propeller_power_W": 320.0, "peak_thrust_N": 8.0}
+    if _has("simulation.run", "run_flight"):
+        flight = kinds.get("flight").validate({**GOOD, "seed": 1})
+        assert flight["aircraft_params"] == out["aircraft_params"]
+
+
+def test_custom_takeoff_job_matches_a_direct_run(inline_service):
+    """The job flies the custom aircraft (its airframe too) and Eq. (20.4) uses the same."""
+    from simulation.analytic import takeoff_comparison
+    from simulation.plant.presets import custom_plant
+    from simulation.plant.wind import WindField
+    from simulation.run import RunSettings, simulate
+
+    custom = {"base": "heavy", "mass_kg": 2.0, "wingspan_m": 2.0, "propeller_power_W": 700,
+              "peak_thrust_N": 18}
+    job = inline_service.submit("takeoff", {"aircraft": "custom", "aircraft_params": custom,
+                                            "duration": 3, "seed": 2})
+    status = inline_service.status(job)
+    assert status["status"] == "succeeded", status
+    plant, airframe = custom_plant(**custom)
+    direct = simulate(plant, WindField(speed_ms=0.0), 3.0, RunSettings(), seed=2,
+                      airframe=airframe)
+    summary = status["summary"]
+    assert summary["outcome"] == direct.outcome.value == "ok"
+    assert summary["liftoff_speed_ms"] == pytest.approx(direct.metrics["liftoff_speed_ms"])
+    # a lighter load on a larger wing lifts off slower than the heavy preset (13.0 m/s)
+    assert summary["liftoff_speed_ms"] < 11.0
+    expected = takeoff_comparison(direct.metrics, plant, airframe)
+    assert summary["eq20_4"] == pytest.approx({k: float(v) for k, v in expected.items()})
+    assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(2.0 + 2.0 + 1.0)
