@@ -28,6 +28,8 @@ def reopen_href(kind: str, run_id: str) -> str | None:
 
 
 def _value_text(value: Any) -> str:
+    if isinstance(value, dict):  # a custom aircraft's aircraft_params
+        return "(" + ", ".join(f"{k}={_value_text(v)}" for k, v in value.items()) + ")"
     if isinstance(value, list):
         return ",".join(_value_text(v) for v in value)
     if isinstance(value, float):

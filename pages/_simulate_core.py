@@ -22,18 +22,44 @@ __all__ = [
     "parse_inputs", "parse_query", "query_of", "waypoints_of", "comparison_frame",
     "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
     "eq20_4_inputs_text", "waypoints_in_view",
-    "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S",
+    "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S", "CUSTOM_FIELDS", "BASES",
+    "preset_custom_texts", "custom_geometry_text", "aircraft_text",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
 AIRCRAFT = {"heavy": "heavy aircraft (8 kg/m², Table 20.2)",
-            "light": "light aircraft (3.8 kg/m², Table 20.2)"}
+            "light": "light aircraft (3.8 kg/m², Table 20.2)",
+            "custom": "custom aircraft (a variation of a preset)"}
+#: the presets a custom aircraft varies
+BASES = {"heavy": "heavy (2.54 kg, 600 W, 16.6 N)", "light": "light (1.2 kg, 320 W, 8 N)"}
 CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
                "scheduled+go-around": "gain-scheduled with go-around"}
 #: the job kinds this page shows (a Runs link to either opens here)
 PAGE_KINDS = ("takeoff", "flight")
+#: a custom aircraft's inputs: name (the job's aircraft_params key) -> (label with symbol
+#: and unit, unit, lowest, highest, what it is). Ranges: simulation.plant.presets.CUSTOM_LIMITS
+#: (the job layer checks them again, with the wing loading, and names the field)
+CUSTOM_FIELDS = {
+    "mass_kg": ("mass m [kg]", "kg", 0.5, 6.0,
+                "total mass m, 0.5 to 6 kg; with the wing area S the wing loading m / S must "
+                "be 2 to 15 kg/m² (the presets: 3.8 and 8)"),
+    "wingspan_m": ("wingspan b [m]", "m", 1.0, 3.0,
+                   "wingspan b, 1 to 3 m: the 1.68 m foam airframe scaled to it (aspect ratio "
+                   "8.9 and its aerodynamic derivatives kept, wing area S = b²/8.9, inertias "
+                   "by the presets' radii of gyration); a full cycle needs b = 1.68 m"),
+    "propeller_power_W": ("propeller power P_prop [W]", "W", 50.0, 3000.0,
+                          "peak electrical power of the on-board propeller drive, 50 to 3000 W"),
+    "peak_thrust_N": ("peak thrust F_T,max [N]", "N", 1.0, 60.0,
+                      "peak static thrust of the propeller, 1 to 60 N (Eq. 20.7 limits it "
+                      "further by the power)"),
+}
+#: the presets' values of the custom fields (Table 20.2; the wingspan of both is 1.68 m)
+_PRESET_CUSTOM = {"heavy": {"mass_kg": "2.54", "wingspan_m": "1.68", "propeller_power_W": "600",
+                            "peak_thrust_N": "16.6"},
+                  "light": {"mass_kg": "1.2", "wingspan_m": "1.68", "propeller_power_W": "320",
+                            "peak_thrust_N": "8"}}
 DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "20",
-            "controller": "chapter"}
+            "controller": "chapter", "base": "heavy", **_PRESET_CUSTOM["heavy"]}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
@@ -43,6 +69,40 @@ FIELD_LABELS = {
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
 CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS}
+#: the inputs only a custom aircraft uses (left out of the link otherwise)
+CUSTOM_INPUTS = ("base", *CUSTOM_FIELDS)
+
+
+def preset_custom_texts(base: str) -> dict[str, str]:
+    """The custom fields' texts of a preset (the 'copy the preset's values' button)."""
+    return dict(_PRESET_CUSTOM.get(base, _PRESET_CUSTOM["heavy"]))
+
+
+#: aspect ratio of the airframe (simulation.plant.airframe.FOAM_168), for the wing area shown
+_ASPECT_RATIO = 8.9
+
+
+def custom_geometry_text(params: dict[str, Any] | None) -> str:
+    """``S = 0.449 m², w_l = 4.45 kg/m²`` for a custom aircraft's params (empty otherwise)."""
+    if not params:
+        return ""
+    try:
+        span, mass = float(params["wingspan_m"]), float(params["mass_kg"])
+    except (KeyError, TypeError, ValueError):
+        return ""
+    area = span**2 / _ASPECT_RATIO
+    return f"wing area S = b²/8.9 = {area:.3g} m², wing loading w_l = m/S = {mass / area:.3g} kg/m²"
+
+
+def aircraft_text(params: dict[str, Any]) -> str:
+    """The aircraft of a run in words: the preset's name, or the custom values."""
+    custom = params.get("aircraft_params")
+    if params.get("aircraft") != "custom" or not isinstance(custom, dict):
+        return f"{params.get('aircraft')} aircraft"
+    parts = [f"m = {_num(custom.get('mass_kg')):g} kg", f"b = {_num(custom.get('wingspan_m')):g} m",
+             f"P_prop = {_num(custom.get('propeller_power_W')):g} W",
+             f"F_T,max = {_num(custom.get('peak_thrust_N')):g} N"]
+    return f"custom aircraft from the {custom.get('base')} preset ({', '.join(parts)})"
 
 
 @dataclass
@@ -82,14 +142,43 @@ def parse_inputs(values: dict[str, object]) -> SimulateInputs:
                 f": {texts[name]!r}" if texts[name] else "") + f"; allowed: {allowed}"
     if "seed" in numbers and not (numbers["seed"].is_integer() and numbers["seed"] >= 0):
         errors["seed"] = f"seed = {texts['seed']} is not allowed: must be {FIELD_LABELS['seed'][1]}"
+    custom = texts["aircraft"] == "custom"
+    if custom:
+        if texts["base"] not in BASES:
+            errors["base"] = (f"base={texts['base']!r} is not allowed: must be one of "
+                              + ", ".join(BASES))
+        for name, (label, unit, lo, hi, _what) in CUSTOM_FIELDS.items():
+            word = label.split(" [")[0]
+            try:
+                value = parse_number(texts[name])
+            except ValueError as err:
+                errors[name] = f"{word} {err}" + (f": {texts[name]!r}" if texts[name] else "") \
+                    + f"; allowed: {lo:g} to {hi:g} {unit}"
+                continue
+            if not (math.isfinite(value) and lo <= value <= hi):
+                errors[name] = (f"{word} = {texts[name]} is not allowed: must be {lo:g} to "
+                                f"{hi:g} {unit}")
+            numbers[name] = value
     out = SimulateInputs(texts=texts, errors=errors)
     out.kind = texts["mode"] if errors["mode"] is None else "takeoff"
     if out.valid:
         out.params = {"aircraft": texts["aircraft"], "wind": numbers["wind"],
                       "duration": numbers["duration"], "seed": int(numbers["seed"])}
+        if custom:
+            out.params["aircraft_params"] = {"base": texts["base"], **{
+                name: numbers[name] for name in CUSTOM_FIELDS}}
         if out.kind == "flight":
             out.params["controller"] = texts["controller"]
     return out
+
+
+def input_of_field(field: str | None) -> str | None:
+    """The page input a job-layer field names (``aircraft_params.mass_kg`` -> ``mass_kg``)."""
+    if field is None:
+        return None
+    if field == "aircraft_params":
+        return "aircraft"
+    return field.split(".", 1)[1] if field.startswith("aircraft_params.") else field
 
 
 def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
@@ -104,6 +193,8 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list
 def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
     """The link's parameters: the inputs that differ from the defaults, then the run id."""
     out = {k: _text(texts.get(k)) for k in DEFAULTS if _text(texts.get(k)) != DEFAULTS[k]}
+    if _text(texts.get("aircraft")) != "custom":
+        out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
     if run_id:
         out["run"] = run_id
     return out
@@ -120,6 +211,13 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     for name in TEXT_FIELDS:
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
+    custom = params.get("aircraft_params")
+    if isinstance(custom, dict):
+        if custom.get("base") in BASES:
+            texts["base"] = custom["base"]
+        for name in CUSTOM_FIELDS:
+            if isinstance(custom.get(name), int | float):
+                texts[name] = format_value(float(custom[name]))
     return texts
 
 
@@ -215,7 +313,8 @@ def liftoff_time(ts: pd.DataFrame, summary: dict[str, Any]) -> float:
     return float(times[off[0]]) if off.size else math.nan
 
 
-def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str) -> dict[str, Any]:
+def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str,
+                    aircraft_params: dict[str, Any] | None = None) -> dict[str, Any]:
     """A full cycle's summary completed with its take-off figures, so the comparison with
     Eq. (20.4) is the same as for a take-off run: lift-off time, peak slide-motor power while
     accelerating, peak on-board power in the climb, and ``eq20_4`` from
@@ -243,7 +342,14 @@ def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str) ->
         from simulation.analytic import takeoff_comparison
         from simulation.plant.presets import plant_preset
 
-        out["eq20_4"] = takeoff_comparison(metrics, plant_preset(aircraft))
+        if aircraft == "custom":
+            if not aircraft_params:
+                return out
+            from jobs.kinds import custom_setup  # the custom aircraft the job flew
+
+            out["eq20_4"] = takeoff_comparison(metrics, *custom_setup(aircraft_params))
+        else:
+            out["eq20_4"] = takeoff_comparison(metrics, plant_preset(aircraft))
     return out
 
 

@@ -90,6 +90,10 @@ def layout(**query):
                                   options=[{"label": t, "value": k}
                                            for k, t in AIRCRAFT.items()]),
                     html.Div(id=f"{P}-aircraft-feedback", className="small text-danger"),
+                    html.Div(["Campaigns fly the two presets only; a custom aircraft flies "
+                              "one take-off or full cycle on the ",
+                              dcc.Link("Simulate", href="/simulate?aircraft=custom"), " page."],
+                             className="small text-muted", id=f"{P}-presets-only"),
                     html.Hr(className="my-2"),
                     *[_text_row(n, texts[n]) for n in TEXTS],
                     dbc.Label("Landing controller", id=f"{P}-label-controller",

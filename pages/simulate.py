@@ -15,18 +15,24 @@ from . import _jobs_ui as jui
 from ._forms import encode_query
 from ._simulate_core import (
     AIRCRAFT,
+    BASES,
     CONTROLLERS,
+    CUSTOM_FIELDS,
     DEFAULTS,
     FIELD_LABELS,
     MODES,
     PAGE_KINDS,
     TAKEOFF_WINDOW_S,
+    aircraft_text,
     comparison_frame,
+    custom_geometry_text,
     eq20_4_inputs_text,
+    input_of_field,
     liftoff_time,
     outcome_rows,
     parse_inputs,
     parse_query,
+    preset_custom_texts,
     query_of,
     takeoff_summary,
     texts_of_params,
@@ -41,8 +47,8 @@ dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
                    description="Simulate the take-off (or a full cycle) of a Table 20.2 aircraft")
 
 P = "sim"
-TEXTS = ["wind", "seed", "duration"]
-CHOICES = ["mode", "aircraft", "controller"]
+TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS]
+CHOICES = ["mode", "aircraft", "controller", "base"]
 INPUTS = CHOICES + TEXTS
 GRAPH_CONFIG = {"displaylogo": False}
 HIDDEN, SHOWN = {"display": "none"}, {}
@@ -74,6 +80,46 @@ def _choice_feedback(name):
     return html.Div(id=f"{P}-{name}-feedback", className="small text-danger")
 
 
+def _custom_row(name, value):
+    label, unit, _lo, _hi, what = CUSTOM_FIELDS[name]
+    return dbc.Row([
+        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=5,
+                  class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=f"{P}-{name}", value=value, type="text", inputmode="decimal",
+                      debounce=0.4, size="sm", autocomplete="off"),
+            dbc.InputGroupText(unit, class_name="unit"),
+            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=7),
+        dbc.Tooltip(f"{label}: {what}.", target=f"{P}-label-{name}", placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def _custom_card(texts):
+    """The custom aircraft's inputs (shown when the aircraft is 'custom')."""
+    return html.Div([
+        dbc.Row([
+            dbc.Label("varies the preset", id=f"{P}-label-base", width=5,
+                      class_name="field-label"),
+            dbc.Col(dcc.Dropdown(id=f"{P}-base", value=texts["base"], clearable=False,
+                                 options=[{"label": t, "value": k} for k, t in BASES.items()]),
+                    width=7),
+            dbc.Tooltip("The Table 20.2 preset the custom aircraft starts from: what is not "
+                        "changed here (propeller efficiency and diameter, the ground station, "
+                        "the tether) is the preset's, and the aerodynamic derivatives are the "
+                        "1.68 m airframe's.", target=f"{P}-label-base", placement="top"),
+        ], class_name="mb-1 g-1 align-items-center"),
+        _choice_feedback("base"),
+        *[_custom_row(name, texts[name]) for name in CUSTOM_FIELDS],
+        html.Div([
+            html.Span(id=f"{P}-custom-geometry", className="small text-muted me-2"),
+            dbc.Button("use the preset's values", id=f"{P}-custom-fill", color="link",
+                       size="sm", class_name="p-0 small"),
+        ]),
+    ], id=f"{P}-custom", className="custom-aircraft border-start ps-2 mb-1",
+        style=SHOWN if texts["aircraft"] == "custom" else HIDDEN)
+
+
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
@@ -85,7 +131,8 @@ def layout(**query):
             "The hybrid model of the chapter's Sect. 20.4 (aircraft, tether, winch M1, slide "
             "and rails with motor M2, wind) flown by its controllers, in the background: the "
             "page keeps only the run's id (in the link too), so it can be closed, reloaded or "
-            "shared while the simulation runs. Presets are the Table 20.2 aircraft.",
+            "shared while the simulation runs. Presets are the Table 20.2 aircraft; a custom "
+            "aircraft varies one of them (mass, wingspan, propeller power and thrust).",
             className="lead-sm"),
         html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes],
                  id=f"{P}-link-notes"),
@@ -102,6 +149,7 @@ def layout(**query):
                                    options=[{"label": t, "value": k}
                                             for k, t in AIRCRAFT.items()]),
                     _choice_feedback("aircraft"),
+                    _custom_card(texts),
                     html.Hr(className="my-2"),
                     _text_row("wind", texts["wind"], "m/s"),
                     _text_row("seed", texts["seed"], None),
@@ -169,6 +217,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     note, ready = "", inputs.valid
     if inputs.valid:
         bad_field, message = jui.kind_problem(inputs.kind, inputs.params)
+        bad_field = input_of_field(bad_field)
         if bad_field in errors:
             errors[bad_field] = message
             ready = False
@@ -182,8 +231,11 @@ def check_view(values: dict[str, object], run_id: object) -> list:
                              id=f"{P}-unavailable")
             ready = False
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
+    custom = inputs.texts["aircraft"] == "custom"
+    geometry = custom_geometry_text(inputs.params.get("aircraft_params")) if custom else ""
     return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
-            *[errors[k] or "" for k in CHOICES], note, not ready, query, f"/simulate{query}"]
+            *[errors[k] or "" for k in CHOICES], note, not ready, query, f"/simulate{query}",
+            SHOWN if custom else HIDDEN, geometry]
 
 
 @callback(
@@ -194,11 +246,25 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
     Output(f"{P}-link", "children"),
+    Output(f"{P}-custom", "style"),
+    Output(f"{P}-custom-geometry", "children"),
     [Input(f"{P}-{k}", "value") for k in INPUTS],
     Input(f"{P}-job", "data"),
 )
 def check(*args):
     return check_view(dict(zip(INPUTS, args[:-1], strict=True)), args[-1])
+
+
+@callback(
+    [Output(f"{P}-{k}", "value", allow_duplicate=True) for k in CUSTOM_FIELDS],
+    Input(f"{P}-custom-fill", "n_clicks"),
+    State(f"{P}-base", "value"),
+    prevent_initial_call=True,
+)
+def fill_custom(_n, base):
+    """The chosen preset's values into the custom fields."""
+    texts = preset_custom_texts(base)
+    return [texts[k] for k in CUSTOM_FIELDS]
 
 
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
@@ -275,7 +341,9 @@ def comparison_table(summary: dict, aircraft: str):
     return html.Div([
         dbc.Table([head, body], size="sm", striped=True, bordered=False, hover=True,
                   class_name="small mb-1", id=f"{P}-comparison-table"),
-        html.P(eq20_4_inputs_text(summary), className="small text-muted"),
+        html.P(eq20_4_inputs_text(summary) + (" The chapter has no numbers for a custom "
+                                               "aircraft." if aircraft == "custom" else ""),
+               className="small text-muted"),
     ])
 
 
@@ -294,13 +362,14 @@ def results_view(svc, done: dict | None) -> list:
         ts = ts.set_index("t_s")
     shown = thin(ts)
     params = res.params
-    summary = takeoff_summary(ts, res.summary, str(params.get("aircraft")))
+    summary = takeoff_summary(ts, res.summary, str(params.get("aircraft")),
+                              params.get("aircraft_params"))
     outcome = summary.get("outcome", "?")
     rows = outcome_rows(summary)
     colour = "success" if outcome in ("ok", "landed") else "warning"
     header = dbc.Alert([
         html.Strong(f"Outcome: {outcome}"),
-        f" · {params.get('aircraft')} aircraft, wind {params.get('wind', 0):g} m/s, "
+        f" · {aircraft_text(params)}, wind {params.get('wind', 0):g} m/s, "
         f"seed {params.get('seed')}, {params.get('duration', 0):g} s simulated"
         + (" (cancelled: partial)" if res.partial else ""),
     ], color=colour, class_name="py-2 mb-1", id=f"{P}-outcome-alert")

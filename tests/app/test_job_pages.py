@@ -55,17 +55,19 @@ def test_simulate_inputs_are_checked_beside_each_field():
 
 def test_simulate_check_uses_the_job_layers_ranges_and_availability(page):
     sim = page("simulate")
+    n = len(sim.TEXTS)
     out = sim.check_view({**SIM, "wind": "25"}, None)
-    assert out[0] is True and "within [0, 20] m/s" in out[3]
-    assert out[-3] is True  # Run disabled
+    assert out[0] is True and "within [0, 20] m/s" in out[n]
+    assert out[-5] is True  # Run disabled
+    assert out[-2] == {"display": "none"} and out[-1] == ""  # no custom aircraft fields
     out = sim.check_view({**SIM, "wind": "3"}, "0" * 32)
-    assert out[-2] == f"?wind=3&duration=1&run={'0' * 32}" and out[-3] is False
+    assert out[-4] == f"?wind=3&duration=1&run={'0' * 32}" and out[-5] is False
     field, _ = jui.kind_problem("flight", {"aircraft": "heavy"})
     flight = sim.check_view({**SIM, "mode": "flight"}, None)
     if field == "kind":
-        assert "Not available yet" in str(flight[-4]) and flight[-3] is True
+        assert "Not available yet" in str(flight[-6]) and flight[-5] is True
     else:
-        assert flight[-4] == ""
+        assert flight[-6] == ""
     assert jui.kind_problem("nope")[0] == "kind"
 
 
@@ -89,8 +91,9 @@ def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
     assert header[0] == "t_s" and {"pX_m", "tension_N", "phase"} <= set(header)
     # reopened from the tab's job list: the inputs come back from the run's parameters
     restored = sim.choose_job(svc, None, SIM, [run_id], None, False)
-    assert restored[0] == run_id and restored[3:] == ["takeoff", "heavy", "chapter", "0", "1",
-                                                       "1"]
+    assert restored[0] == run_id and restored[3:] == ["takeoff", "heavy", "chapter", "heavy",
+                                                       "0", "1", "1", "2.54", "1.68", "600",
+                                                       "16.6"]
 
 
 def test_simulate_bad_or_unknown_run_ids_are_reported(svc, page):
@@ -318,3 +321,67 @@ def test_design_space_plot_indices_are_even_and_keep_both_ends():
     idx = plot_indices(1000)
     assert len(idx) == 400 and idx[0] == 0 and idx[-1] == 999
     assert np.ptp(np.diff(idx)) <= 1  # evenly spread
+
+
+# ------------------------------------------------------------------ Simulate: custom aircraft
+
+CUSTOM = {**SIM, "aircraft": "custom", "base": "heavy", "mass_kg": "2", "wingspan_m": "2",
+          "propeller_power_W": "700", "peak_thrust_N": "18"}
+
+
+def test_simulate_custom_aircraft_inputs_are_checked_beside_each_field(page):
+    ok = sc.parse_inputs(CUSTOM)
+    assert ok.valid and ok.params["aircraft_params"] == {
+        "base": "heavy", "mass_kg": 2.0, "wingspan_m": 2.0, "propeller_power_W": 700.0,
+        "peak_thrust_N": 18.0}
+    bad = sc.parse_inputs({**CUSTOM, "mass_kg": "abc", "wingspan_m": "9", "base": "medium"})
+    assert "mass m is not a number: 'abc'; allowed: 0.5 to 6 kg" in bad.errors["mass_kg"]
+    assert "wingspan b = 9 is not allowed: must be 1 to 3 m" == bad.errors["wingspan_m"]
+    assert "base='medium'" in bad.errors["base"] and not bad.params
+    # a preset ignores the custom fields (hidden), and the link leaves them out
+    assert sc.parse_inputs({**CUSTOM, "aircraft": "heavy", "mass_kg": "abc"}).valid
+    assert sc.query_of({**CUSTOM, "aircraft": "heavy"}, None) == {"duration": "1"}
+    assert sc.query_of(CUSTOM, None) == {
+        "aircraft": "custom", "duration": "1", "mass_kg": "2", "wingspan_m": "2",
+        "propeller_power_W": "700", "peak_thrust_N": "18"}
+    sim = page("simulate")
+    n = len(sim.TEXTS)
+    i_mass, i_span = sim.TEXTS.index("mass_kg"), sim.TEXTS.index("wingspan_m")
+    out = sim.check_view(CUSTOM, None)
+    assert out[-2] == {} and out[-5] is False  # fields shown, Run enabled
+    assert out[-1] == "wing area S = b²/8.9 = 0.449 m², wing loading w_l = m/S = 4.45 kg/m²"
+    # within the field's own range, but a wing loading the job layer refuses: said beside m
+    heavy_wing = sim.check_view({**CUSTOM, "mass_kg": "5.5", "wingspan_m": "1.2"}, None)
+    assert heavy_wing[i_mass] is True and "wing loading" in heavy_wing[n + i_mass]
+    assert heavy_wing[-5] is True
+    # a bad value from a link is reported beside its input
+    texts, _, _ = sc.parse_query({"aircraft": "custom", "peak_thrust_N": "lots"})
+    linked = sim.check_view(texts, None)
+    i_thrust = sim.TEXTS.index("peak_thrust_N")
+    assert linked[i_thrust] is True and "'lots'" in linked[n + i_thrust]
+    if jui.kind_problem("flight", {"aircraft": "heavy"})[0] != "kind":
+        flight = sim.check_view({**CUSTOM, "mode": "flight"}, None)
+        assert flight[i_span] is True and "1.68 m airframe only" in flight[n + i_span]
+    assert sim.fill_custom(1, "light") == ["1.2", "1.68", "320", "8"]
+
+
+def test_simulate_runs_a_custom_takeoff_and_reopens_it(svc, page):
+    sim = page("simulate")
+    run_id, _ids, message, *_ = sim.choose_job(svc, 1, CUSTOM, [], None, False)
+    assert message == ""
+    done = jui.panel_state(svc, run_id, None)[-1]
+    assert done["has_result"]
+    outcome, path, _tension, comparison, _takeoff, _disabled, _style = sim.results_view(svc, done)
+    assert "custom aircraft from the heavy preset (m = 2 kg, b = 2 m, P_prop = 700 W, " \
+        "F_T,max = 18 N)" in str(outcome)
+    summary = svc.status(run_id)["summary"]
+    assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(5.0)  # 2 + slide + drum
+    assert "M = 5 kg" in str(comparison)
+    restored = sim.choose_job(svc, None, {}, [], run_id, True)
+    filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
+    assert {k: filled[k] for k in ("aircraft", "base", "mass_kg", "wingspan_m",
+                                   "propeller_power_W", "peak_thrust_N")} == {
+        "aircraft": "custom", "base": "heavy", "mass_kg": "2", "wingspan_m": "2",
+        "propeller_power_W": "700", "peak_thrust_N": "18"}
+    row = rc.run_rows(svc.list_runs(kind="takeoff"))[0]
+    assert "aircraft_params=(base=heavy, mass_kg=2, wingspan_m=2" in row["params"]

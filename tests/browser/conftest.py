@@ -103,3 +103,12 @@ def screenshot(duo, name: str) -> Path:
 def severe_logs(duo) -> list[dict]:
     """Browser console entries at SEVERE level, minus known benign ones."""
     return [e for e in duo.get_logs() or [] if "favicon.ico" not in e.get("message", "")]
+
+
+def click(duo, selector: str) -> None:
+    """Click an element wherever it is on the page: this Chromium's own scroll-before-click
+    misses elements below the first screen ('element click intercepted'), so the click is
+    dispatched by script (the element's own click handlers run as for a user's click)."""
+    elem = duo.find_element(selector)
+    duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'}); "
+                              "arguments[0].click();", elem)

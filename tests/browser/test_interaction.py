@@ -16,7 +16,7 @@ from pages._sizing_core import sizing_view
 from sizing.model import OUTPUT_NAMES
 from sizing.sweep import INPUT_NAMES
 
-from .conftest import screenshot, severe_logs
+from .conftest import click, screenshot, severe_logs
 
 
 def type_into(duo, selector, text):
@@ -154,10 +154,7 @@ def test_design_space_csv_download_has_the_sweep_columns(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/design-space?nx=12&ny=8&axes=L-d")
     app_duo.wait_for_contains_text("#ds-summary", "96 designs")
     assert not app_duo.find_element("#ds-battery_energy_density_Wh_kg").is_displayed()
-    # the job panel put the button below the first screen, where Chromium's own
-    # scroll-before-click misses it
-    app_duo.driver.execute_script("arguments[0].click();",
-                                  app_duo.find_element("#ds-download-button"))
+    click(app_duo, "#ds-download-button")  # below the first screen since the job panel
     target = Path(app_duo.download_path) / "design_space_L-d_12x8.csv"
     deadline = time.time() + 15
     while not target.exists() and time.time() < deadline:

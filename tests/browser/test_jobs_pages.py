@@ -20,7 +20,7 @@ from selenium.webdriver.common.keys import Keys
 from jobs.store import FINAL_STATES
 from pages._jobs_ui import kind_problem
 
-from .conftest import screenshot, severe_logs
+from .conftest import click, screenshot, severe_logs
 
 PAGES = [
     ("/simulate", "#sim-job-status", "simulate"),
@@ -326,11 +326,54 @@ def test_design_space_large_grid_runs_in_background_with_progress(app_duo, job_s
     assert shape == [400, 400, 2, 25]
     status = job_service.status(run_id)
     assert status["status"] == "succeeded" and status["summary"]["designs"] == 1_000_000
-    # (Chromium's own scroll-before-click misses buttons below the first screen here)
-    duo.driver.execute_script("arguments[0].click();", duo.find_element("#ds-download-button"))
+    click(duo, "#ds-download-button")
     duo.wait_for_element("#ds-job-csv", timeout=10)
     assert duo.find_element("#ds-job-csv").get_attribute("href").endswith(
         f"/api/jobs/{run_id}/result.csv?table=designs")
     time.sleep(0.5)
     screenshot(duo, "design_space_job_finished")
+    assert severe_logs(duo) == []
+
+
+def test_simulate_custom_aircraft_takeoff(app_duo, job_service):
+    """A custom aircraft (a variation of the heavy preset) from a link: its fields, a bad
+    value reported beside its input, a short take-off with plots and Eq. (20.4) for the same
+    aircraft, and a reopened run that puts the custom values back."""
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?aircraft=custom&mass_kg=2&wingspan_m=2"
+                      "&duration=3")
+    duo.wait_for_contains_text("#sim-custom-geometry", "wing area S = b²/8.9 = 0.449 m²")
+    assert duo.find_element("#sim-custom").is_displayed()
+    assert duo.find_element("#sim-mass_kg").get_attribute("value") == "2"
+    type_into(duo, "#sim-mass_kg", "9")
+    duo.wait_for_contains_text("#sim-mass_kg-feedback", "must be 0.5 to 6 kg")
+    assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+    type_into(duo, "#sim-mass_kg", "5.5")  # in range, but 12 kg/m2 too much on a 2 m wing?
+    duo.wait_for_text_to_equal("#sim-mass_kg-feedback", "")  # 12.3 kg/m2: allowed
+    type_into(duo, "#sim-wingspan_m", "1.2")  # 34 kg/m2: the job layer says no, beside m
+    duo.wait_for_contains_text("#sim-mass_kg-feedback", "wing loading", timeout=10)
+    type_into(duo, "#sim-mass_kg", "2")
+    type_into(duo, "#sim-wingspan_m", "2")
+    type_into(duo, "#sim-peak_thrust_N", "18")
+    duo.wait_for_text_to_equal("#sim-mass_kg-feedback", "")
+    wait_until(lambda: query(duo).get("peak_thrust_N") == "18", 10, "the thrust in the link")
+    click(duo, "#sim-run")
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    duo.wait_for_contains_text("#sim-job-status", "Finished", timeout=60)
+    duo.wait_for_contains_text("#sim-outcome-alert", "custom aircraft from the heavy preset "
+                               "(m = 2 kg, b = 2 m, P_prop = 600 W, F_T,max = 18 N)", timeout=20)
+    duo.wait_for_element("#sim-path .gl-container, #sim-path canvas", timeout=20)
+    duo.wait_for_contains_text("#sim-takeoff .gtitle", "Take-off", timeout=10)
+    duo.wait_for_contains_text("#sim-comparison", "M = 5 kg")  # 2 kg + slide + drum
+    status = job_service.status(run_id)
+    assert status["params"]["aircraft_params"]["peak_thrust_N"] == 18.0
+    assert status["summary"]["outcome"] == "ok"
+    time.sleep(0.5)
+    screenshot(duo, "simulate_custom_takeoff")
+    # reopened by its id alone: the custom fields come back from the run
+    duo.wait_for_page(url=duo.server_url + f"/simulate?run={run_id}")
+    duo.wait_for_contains_text("#sim-outcome-alert", "custom aircraft", timeout=20)
+    assert duo.find_element("#sim-custom").is_displayed()
+    assert duo.find_element("#sim-wingspan_m").get_attribute("value") == "2"
+    assert duo.find_element("#sim-peak_thrust_N").get_attribute("value") == "18"
     assert severe_logs(duo) == []
