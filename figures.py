@@ -111,13 +111,15 @@ def _log_ticks(lo: float, hi: float) -> list[float]:
 
 def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                         kind: str = "heatmap", title: str | None = None,
-                        log_colour: bool = False) -> go.Figure:
+                        log_colour: bool = False,
+                        of_designs: int | None = None) -> go.Figure:
     """A map of ``quantity`` over the grid ``x`` x ``y`` of a ``sizing.sweep`` frame.
 
     Infeasible designs (``feasible`` False) are masked in grey, labelled on the map and in the
     legend; hovering any design shows every output of ``HOVER_OUTPUTS`` with its unit.
     ``kind`` is "heatmap" or "contour"; ``log_colour`` spaces the colours logarithmically (the
-    colour bar is labelled in the quantity's unit).
+    colour bar is labelled in the quantity's unit). ``of_designs``: the frame is a thinned
+    grid of this many designs (a large background sweep); the subtitle says so.
     """
     if quantity not in MAP_QUANTITIES:
         raise ValueError(f"quantity={quantity!r} is not allowed: must be one of "
@@ -179,6 +181,9 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     share = 100.0 * n_bad / feasible.size
     subtitle = (f"{feasible.size:,} designs, {share:.1f} % infeasible" if n_bad
                 else f"{feasible.size:,} designs, all feasible")
+    if of_designs and of_designs != feasible.size:
+        subtitle = (f"{feasible.size:,} of {of_designs:,} designs drawn, "
+                    + (f"{share:.1f} % of them infeasible" if n_bad else "all feasible"))
     fig.update_layout(
         title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
         margin=dict(l=70, r=20, t=80, b=60),

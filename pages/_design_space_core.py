@@ -301,10 +301,11 @@ def design_space_view(values: dict[str, object],
     else:
         frame = design_space_frame(c)
     fixed_text, title, other = _map_texts(c)
+    total = int((job_summary or {}).get("designs", c.designs)) if c.background else None
     view.map_figure = figures.design_space_figure(
-        frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title)
+        frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title,
+        of_designs=total)
     if c.background:
-        total = int((job_summary or {}).get("designs", c.designs))
         n_bad = int((job_summary or {}).get("infeasible_designs", 0))
         nx_shown, ny_shown = frame[x].nunique(), frame[y].nunique()
         shown = "" if (nx_shown, ny_shown) == (c.nx, c.ny) else (

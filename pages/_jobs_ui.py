@@ -88,6 +88,13 @@ class JobView:
     counts_units: bool = False    # the kind reports progress as units done (designs, flights)
 
 
+def _count(x: object) -> str:
+    """``1,000,000`` for whole counts, ``2.5`` otherwise."""
+    if isinstance(x, int | float) and float(x).is_integer():
+        return f"{int(x):,}"
+    return f"{x:g}" if isinstance(x, int | float) else str(x)
+
+
 def check_run_id(run_id: object) -> str | None:
     """The id if it looks like one of the store's, else None (never looked up)."""
     return run_id if isinstance(run_id, str) and RUN_ID_RE.match(run_id) else None
@@ -105,7 +112,8 @@ def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) ->
     pct = 100.0 * float(status.get("progress") or 0.0)
     done, total = status.get("units_done"), status.get("units_total")
     unit = status.get("unit") or ""
-    count = f"{done:g} / {total:g} {unit}" if isinstance(total, int | float) and total else ""
+    count = f"{_count(done)} / {_count(total)} {unit}" if isinstance(total, int | float) \
+        and total else ""
     words = {
         "queued": "Queued: waiting for a worker.",
         "running": "Running" + (f": {status['message']}" if status.get("message") else "") + ".",

@@ -289,6 +289,8 @@ def test_design_space_large_grid_runs_as_a_sweep_job_and_maps_its_result(svc, pa
     assert heat.x[0] == 2.0 and heat.x[-1] == 25.0 and heat.y[-1] == 20.0
     assert "135,000 designs (450 × 300, sized in the background)" in summary
     assert "shown on 400 × 300" in summary
+    assert "120,000 of 135,000 designs drawn" in fig.layout.title.text
+    assert "400 × 300" not in panel[1] and "135,000 / 135,000 designs" in panel[1]
     # the thinned map holds the job's own values at the kept grid points
     full = svc.result(run_id, tables=["designs"]).tables["designs"]
     kept = dc.job_plot_frame(svc.store, run_id, status["params"])
