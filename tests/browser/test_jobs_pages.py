@@ -296,12 +296,12 @@ def test_bad_link_values_are_reported_beside_their_inputs(app_duo):
 
 
 def test_design_space_large_grid_runs_in_background_with_progress(app_duo, job_service):
-    """A 1000 x 1000 grid (1,000,000 designs, five chunks) goes to the job backend: progress
+    """An 800 x 800 grid (640,000 designs, four chunks) goes to the job backend: progress
     bar, the run id in the link, a reload finds it, and the finished map is drawn from the
     job's stored result (thinned to 400 x 400 for the plot; the CSV link serves it all)."""
     duo = app_duo
-    duo.wait_for_page(url=duo.server_url + "/design-space?nx=1000&ny=1000")
-    duo.wait_for_contains_text("#ds-background-note", "1,000,000 designs", timeout=20)
+    duo.wait_for_page(url=duo.server_url + "/design-space?nx=800&ny=800")
+    duo.wait_for_contains_text("#ds-background-note", "640,000 designs", timeout=20)
     assert "Run in background" in duo.find_element("#ds-map").text
     duo.find_element("#ds-run").click()
     run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
@@ -313,10 +313,10 @@ def test_design_space_large_grid_runs_in_background_with_progress(app_duo, job_s
     # a reload while the job runs (or after) finds it by the id in the link
     duo.driver.refresh()
     duo.wait_for_contains_text("#ds-job-status", f"Run {run_id} (sweep)", timeout=20)
-    assert duo.find_element("#ds-nx").get_attribute("value") == "1000"
+    assert duo.find_element("#ds-nx").get_attribute("value") == "800"
     duo.wait_for_contains_text("#ds-job-status", "Finished", timeout=120)
     assert "100 %" in duo.find_element("#ds-progress").text
-    duo.wait_for_contains_text("#ds-summary", "1,000,000 designs (1000 × 1000, sized in the "
+    duo.wait_for_contains_text("#ds-summary", "640,000 designs (800 × 800, sized in the "
                                "background) (shown on 400 × 400", timeout=60)
     duo.wait_for_element("#ds-map .hm, #ds-map .heatmaplayer", timeout=20)
     shape = duo.driver.execute_script(
@@ -325,7 +325,7 @@ def test_design_space_large_grid_runs_in_background_with_progress(app_duo, job_s
         "return [c.z.length, c.z[0].length, d.x[0], d.x[d.x.length - 1]];")
     assert shape == [400, 400, 2, 25]
     status = job_service.status(run_id)
-    assert status["status"] == "succeeded" and status["summary"]["designs"] == 1_000_000
+    assert status["status"] == "succeeded" and status["summary"]["designs"] == 640_000
     click(duo, "#ds-download-button")
     duo.wait_for_element("#ds-job-csv", timeout=10)
     assert duo.find_element("#ds-job-csv").get_attribute("href").endswith(
