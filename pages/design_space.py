@@ -214,20 +214,27 @@ def apply_preset(preset):
     return [texts[n] for n in FIELD_NAMES]
 
 
-def _job_map(svc, c, done) -> tuple[object, object, object]:
-    """For a background-sized grid: ``(plot frame, job summary, None)`` from the finished
-    sweep ``done`` when it is this grid, else ``(None, None, notice)``."""
+def _job_map(svc, c, done, run_id=None) -> tuple[object, object, object, bool]:
+    """For a background-sized grid: ``(plot frame, job summary, None, False)`` from the
+    finished sweep ``done`` when it is this grid, else ``(None, None, notice, running)``,
+    ``running`` when the page's job ``run_id`` is still sizing this grid."""
     from jobs.api import JobNotFound
 
     status = None
-    if done and done.get("id") and svc is not None:
+    wanted = (done or {}).get("id") or jui.check_run_id(run_id)
+    if wanted and svc is not None:
         try:
-            status = svc.status(done["id"])
+            status = svc.status(wanted)
         except JobNotFound:
             status = None
     if status and status["status"] == "succeeded" and job_matches(status, c):
         return job_plot_frame(svc.store, status["id"], status["params"]), \
-            status.get("summary") or {}, None
+            status.get("summary") or {}, None, False
+    if status and status["status"] in ("queued", "running") and job_matches(status, c):
+        return None, None, dbc.Alert(
+            f"Run {status['id']} is sizing this grid's {c.designs:,} designs in the "
+            "background (progress under 'Run in background'); the map appears when it has "
+            "finished.", color="info", class_name="py-2 small", id=f"{P}-background-note"), True
     words = (f"This grid has {c.designs:,} designs, more than the {INLINE_MAX_DESIGNS:,} sized "
              "at once: it is sized as a background sweep job. Press 'Run in background'; the "
              "progress bar follows it and the map appears when it has finished.")
@@ -237,10 +244,11 @@ def _job_map(svc, c, done) -> tuple[object, object, object]:
                      "; the designs it finished are in its CSV on the Runs page."
                      if status.get("partial") else "."))
     return None, None, dbc.Alert(words, color="info", class_name="py-2 small",
-                                 id=f"{P}-background-note")
+                                 id=f"{P}-background-note"), False
 
 
-def update_view(values: dict[str, object], initial: bool, done=None, svc=None) -> list:
+def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
+                run_id=None) -> list:
     """The body of the map's callback, without Dash (outputs in the callback's order).
 
     A grid larger than INLINE_MAX_DESIGNS is mapped from the finished background sweep
@@ -248,8 +256,9 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None) -
     read from ``svc``'s run store; otherwise the map says to run it in the background."""
     c = parse_controls(values)
     job_frame = job_summary = bg_notice = None
+    running = False
     if c.map_valid and c.background:
-        job_frame, job_summary, bg_notice = _job_map(svc, c, done)
+        job_frame, job_summary, bg_notice, running = _job_map(svc, c, done, run_id)
     view = design_space_view(values, job_frame, job_summary)
     c = view.controls
     text_invalid = [c.errors[k] is not None for k in MAP_TEXT]
@@ -258,8 +267,9 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None) -
     field_feedback = [c.errors[n] or "" for n in FIELD_NAMES]
     run_disabled = not (c.map_valid and c.background)
     if c.map_valid and view.map_figure is None:  # a large grid not sized yet
-        rest = [figures.empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: press 'Run in "
-                                     "background'"), bg_notice, ""]
+        rest = [figures.empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: " + (
+            "sizing in the background…" if running else "press 'Run in background'")),
+            bg_notice, ""]
     elif c.map_valid:
         rest = [view.map_figure, None, view.summary]
     else:
@@ -289,10 +299,11 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None) -
     [Input(f"{P}-{k}", "value") for k in MAP_CONTROLS],
     [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
     Input(f"{P}-done", "data"),
+    Input(f"{P}-job", "data"),
 )
 def update(*args):
-    values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args[:-1], strict=True))
-    return update_view(values, dash.ctx.triggered_id is None, args[-1], jui.service())
+    values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args[:-2], strict=True))
+    return update_view(values, dash.ctx.triggered_id is None, args[-2], jui.service(), args[-1])
 
 
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:

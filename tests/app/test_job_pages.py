@@ -273,6 +273,13 @@ def test_design_space_large_grid_runs_as_a_sweep_job_and_maps_its_result(svc, pa
     # a small grid stays inline and cannot go to the background
     small = ds.update_view({"nx": "200", "ny": "200"}, initial=True, done=None, svc=svc)
     assert small[-1] is True and small[-4].data and "40,000 designs" in small[-2]
+    # a run of this grid still queued: the map says it is being sized
+    queued = svc.store.create_run("sweep", kinds.get("sweep").validate(dc.sweep_job_params(c)),
+                                  seed=None, n_chunks=1, units_total=c.designs,
+                                  unit_name="designs", backend="inline")
+    waiting = ds.update_view(values, initial=False, done=None, svc=svc, run_id=queued)
+    assert f"Run {queued} is sizing this grid's 135,000 designs" in str(waiting[-3])
+    assert "sizing in the background" in waiting[-4].layout.annotations[0].text
     run_id, ids, message, *_ = ds.choose_job(svc, 1, {k: values.get(k) for k in
                                                       dc.JOB_INPUTS}, [], None, None)
     assert message == "" and ids == [run_id]

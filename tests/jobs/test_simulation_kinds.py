@@ -213,3 +213,23 @@ def test_custom_takeoff_job_matches_a_direct_run(inline_service):
     expected = takeoff_comparison(direct.metrics, plant, airframe)
     assert summary["eq20_4"] == pytest.approx({k: float(v) for k, v in expected.items()})
     assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(2.0 + 2.0 + 1.0)
+
+
+@pytest.mark.skipif(not _has("simulation.run", "run_flight"),
+                    reason="simulation.run.run_flight (issue 4) not here yet")
+def test_custom_flight_flies_the_custom_plant():
+    """The flight kind passes the custom plant to run_flight: the preset's own values fly the
+    preset's cycle exactly, a lighter aircraft lifts off slower."""
+    flight = kinds.get("flight")
+
+    def takeoff(params):
+        normal = flight.validate({**params, "duration": 20, "seed": 1})
+        out = flight.run_chunk(normal, 0, lambda done: None, lambda: False)
+        return out.summary["settings"]["aircraft"], out.summary["liftoff_speed_ms"]
+
+    name, preset = takeoff({"aircraft": "heavy"})
+    same = takeoff({"aircraft": "custom", "aircraft_params": {"base": "heavy"}})
+    lighter = takeoff({"aircraft": "custom", "aircraft_params": {"base": "heavy",
+                                                                  "mass_kg": 2.0}})
+    assert name == "heavy" and same == ("custom", preset)
+    assert lighter[0] == "custom" and lighter[1] < preset - 0.5
