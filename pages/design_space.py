@@ -303,7 +303,11 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
 )
 def update(*args):
     values = dict(zip(MAP_CONTROLS + FIELD_NAMES, args[:-2], strict=True))
-    return update_view(values, dash.ctx.triggered_id is None, args[-2], jui.service(), args[-1])
+    # 'initial' unless an input changed: on page load Dash may call this after the job-id
+    # callback (its output is an input here), with that as the trigger
+    inputs = {f"{P}-{k}" for k in MAP_CONTROLS + FIELD_NAMES}
+    return update_view(values, dash.ctx.triggered_id not in inputs, args[-2], jui.service(),
+                       args[-1])
 
 
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
