@@ -8,6 +8,7 @@ builds the map and the Fig. 20.4 lines; ``design_space_frame`` is the sweep behi
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -423,6 +424,7 @@ def plot_indices(n: int, most: int = PLOT_MAX_PER_AXIS) -> np.ndarray:
 
 _PLOT_CACHE: dict[str, pd.DataFrame] = {}
 _PLOT_CACHE_SIZE = 2
+_PLOT_CACHE_LOCK = threading.Lock()  # the server answers callbacks from several threads
 
 
 def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
@@ -431,8 +433,9 @@ def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
     Reads the run's ``designs`` table chunk by chunk (rows in grid order, first axis slowest,
     as ``jobs.kinds.sweep_designs`` writes them), keeping every k-th grid value of each axis;
     the last few runs' thinned frames are kept in memory (a finished run never changes)."""
-    if run_id in _PLOT_CACHE:
-        return _PLOT_CACHE[run_id]
+    with _PLOT_CACHE_LOCK:
+        if run_id in _PLOT_CACHE:
+            return _PLOT_CACHE[run_id]
     from jobs.kinds import sweep_grid_shape
 
     shape = sweep_grid_shape(params)
@@ -449,7 +452,8 @@ def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
             sel &= mask[i]
         parts.append(frame.loc[sel])
     out = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
-    while len(_PLOT_CACHE) >= _PLOT_CACHE_SIZE:
-        _PLOT_CACHE.pop(next(iter(_PLOT_CACHE)))
-    _PLOT_CACHE[run_id] = out
+    with _PLOT_CACHE_LOCK:
+        while len(_PLOT_CACHE) >= _PLOT_CACHE_SIZE:
+            _PLOT_CACHE.pop(next(iter(_PLOT_CACHE)))
+        _PLOT_CACHE[run_id] = out
     return out
