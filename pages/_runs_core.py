@@ -22,10 +22,14 @@ def reopen_href(kind: str, run_id: str) -> str | None:
         return f"/campaign?run={run_id}"
     if kind == "selftest_campaign":
         return f"/campaign?kind=selftest_campaign&run={run_id}"
+    if kind == "sweep":
+        return f"/design-space?run={run_id}"
     return None
 
 
 def _value_text(value: Any) -> str:
+    if isinstance(value, dict):  # a custom aircraft's aircraft_params
+        return "(" + ", ".join(f"{k}={_value_text(v)}" for k, v in value.items()) + ")"
     if isinstance(value, list):
         return ",".join(_value_text(v) for v in value)
     if isinstance(value, float):

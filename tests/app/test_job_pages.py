@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 from dash import no_update
@@ -54,17 +55,19 @@ def test_simulate_inputs_are_checked_beside_each_field():
 
 def test_simulate_check_uses_the_job_layers_ranges_and_availability(page):
     sim = page("simulate")
+    n = len(sim.TEXTS)
     out = sim.check_view({**SIM, "wind": "25"}, None)
-    assert out[0] is True and "within [0, 20] m/s" in out[3]
-    assert out[-3] is True  # Run disabled
+    assert out[0] is True and "within [0, 20] m/s" in out[n]
+    assert out[-5] is True  # Run disabled
+    assert out[-2] == {"display": "none"} and out[-1] == ""  # no custom aircraft fields
     out = sim.check_view({**SIM, "wind": "3"}, "0" * 32)
-    assert out[-2] == f"?wind=3&duration=1&run={'0' * 32}" and out[-3] is False
+    assert out[-4] == f"?wind=3&duration=1&run={'0' * 32}" and out[-5] is False
     field, _ = jui.kind_problem("flight", {"aircraft": "heavy"})
     flight = sim.check_view({**SIM, "mode": "flight"}, None)
     if field == "kind":
-        assert "Not available yet" in str(flight[-4]) and flight[-3] is True
+        assert "Not available yet" in str(flight[-6]) and flight[-5] is True
     else:
-        assert flight[-4] == ""
+        assert flight[-6] == ""
     assert jui.kind_problem("nope")[0] == "kind"
 
 
@@ -88,8 +91,9 @@ def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
     assert header[0] == "t_s" and {"pX_m", "tension_N", "phase"} <= set(header)
     # reopened from the tab's job list: the inputs come back from the run's parameters
     restored = sim.choose_job(svc, None, SIM, [run_id], None, False)
-    assert restored[0] == run_id and restored[3:] == ["takeoff", "heavy", "chapter", "0", "1",
-                                                       "1"]
+    assert restored[0] == run_id and restored[3:] == ["takeoff", "heavy", "chapter", "heavy",
+                                                       "0", "1", "1", "2.54", "1.68", "600",
+                                                       "16.6"]
 
 
 def test_simulate_bad_or_unknown_run_ids_are_reported(svc, page):
@@ -184,7 +188,7 @@ def test_runs_rows_links_and_compare(svc, page):
     assert [r["id"] for r in rows] == [b, a]
     assert rows[0]["href"] == f"/simulate?run={b}" and "aircraft=light" in rows[0]["params"]
     assert rows[1]["href"] == f"/campaign?kind=selftest_campaign&run={a}"
-    assert rc.reopen_href("sweep", "x") is None
+    assert rc.reopen_href("sweep", "x") == "/design-space?run=x"
     assert [o["value"] for o in rc.campaign_choices(svc.list_runs())] == [a]
     table, opts_a, opts_b, sig = runs.list_view(svc, None, None)
     assert b in str(table) and opts_a == opts_b and len(opts_a) == 1
@@ -250,3 +254,143 @@ def test_a_full_cycle_gets_the_takeoff_comparison_from_its_time_series():
     assert out["peak_onboard_power_W"] == 90.0  # the climb, not the pattern 30 s later
     assert out["eq20_4"]["eq20_4_speed_ms"] == 10.8 and out["eq20_4"]["eq20_4_ground_power_W"] > 0
     assert sc.takeoff_summary(ts, {**summary, "eq20_4": {"x": 1}}, "heavy")["eq20_4"] == {"x": 1}
+
+
+# ------------------------------------------------------------------ Design space: large grids
+
+
+def test_design_space_large_grid_runs_as_a_sweep_job_and_maps_its_result(svc, page):
+    from pages import _design_space_core as dc
+
+    ds = page("design_space")
+    values = {"nx": "450", "ny": "300", "quantity": "added_mass_kg"}  # 135,000 designs
+    c = dc.parse_controls(values)
+    assert c.background and c.designs == 135_000
+    out = ds.update_view(values, initial=True, done=None, svc=svc)
+    assert out[-1] is False and "Run in background" in str(out[-3])  # run enabled, said why
+    assert "press 'Run in background'" in out[-4].layout.annotations[0].text
+    assert "Run in background" in ds.download_payload(values, None, svc)[1]
+    # a small grid stays inline and cannot go to the background
+    small = ds.update_view({"nx": "200", "ny": "200"}, initial=True, done=None, svc=svc)
+    assert small[-1] is True and small[-4].data and "40,000 designs" in small[-2]
+    # a run of this grid still queued: the map says it is being sized
+    queued = svc.store.create_run("sweep", kinds.get("sweep").validate(dc.sweep_job_params(c)),
+                                  seed=None, n_chunks=1, units_total=c.designs,
+                                  unit_name="designs", backend="inline")
+    waiting = ds.update_view(values, initial=False, done=None, svc=svc, run_id=queued)
+    assert f"Run {queued} is sizing this grid's 135,000 designs" in str(waiting[-3])
+    assert "sizing in the background" in waiting[-4].layout.annotations[0].text
+    run_id, ids, message, *_ = ds.choose_job(svc, 1, {k: values.get(k) for k in
+                                                      dc.JOB_INPUTS}, [], None, None)
+    assert message == "" and ids == [run_id]
+    status = svc.status(run_id)
+    assert status["status"] == "succeeded" and status["summary"]["designs"] == 135_000
+    assert dc.job_matches(status, c)
+    panel = jui.panel_state(svc, run_id, None)
+    done = panel[-1]
+    assert done == {"id": run_id, "status": "succeeded", "has_result": True}
+    out = ds.update_view(values, initial=False, done=done, svc=svc)
+    fig, summary = out[-4], out[-2]
+    heat = fig.data[0]
+    assert np.shape(heat.z) == (300, 400)  # 450 wing loadings thinned to 400 for the plot
+    assert heat.x[0] == 2.0 and heat.x[-1] == 25.0 and heat.y[-1] == 20.0
+    assert "135,000 designs (450 × 300, sized in the background)" in summary
+    assert "shown on 400 × 300" in summary
+    assert "120,000 of 135,000 designs drawn" in fig.layout.title.text
+    assert "400 × 300" not in panel[1] and "135,000 / 135,000 designs" in panel[1]
+    # the thinned map holds the job's own values at the kept grid points
+    full = svc.result(run_id, tables=["designs"]).tables["designs"]
+    kept = dc.job_plot_frame(svc.store, run_id, status["params"])
+    merged = kept.merge(full, on=["wing_loading_kg_m2", "wingspan_m"], suffixes=("", "_full"))
+    assert len(merged) == len(kept) == 120_000
+    assert np.allclose(merged["ground_power_W"], merged["ground_power_W_full"], equal_nan=True)
+    # another grid is not this run's: no map from it
+    other = ds.update_view({**values, "ny": "301"}, initial=False, done=done, svc=svc)
+    assert "press 'Run in background'" in other[-4].layout.annotations[0].text
+    # the CSV: a link to the run's full table in the job store
+    data, link = ds.download_payload(values, done, svc)
+    assert data is None and f"/api/jobs/{run_id}/result.csv?table=designs" in str(link)
+    # the link holds the run; reopening it by id alone gives back the grid
+    query, _ = ds.link_view(values, run_id)
+    assert f"run={run_id}" in query and "nx=450" in query
+    assert ds.link_view({"nx": "20"}, run_id)[0] == "?nx=20"  # a small grid: no run in it
+    back = ds.choose_job(svc, None, {}, [], run_id, "run")
+    filled = dict(zip(dc.JOB_INPUTS, back[3:], strict=True))
+    assert (filled["nx"], filled["ny"], filled["axes"]) == ("450", "300", "wl-d")
+    assert (filled["wl_min"], filled["wl_max"], filled["d_max"]) == ("2", "25", "20")
+    # a bare link restores the tab's newest sweep, a link with controls keeps its own
+    assert ds.choose_job(svc, None, {}, [run_id], None, "latest")[0] == run_id
+    assert ds.choose_job(svc, None, {}, [run_id], None, None)[0] is no_update
+
+
+def test_design_space_plot_indices_are_even_and_keep_both_ends():
+    from pages._design_space_core import plot_indices
+
+    assert list(plot_indices(5)) == [0, 1, 2, 3, 4]
+    idx = plot_indices(1000)
+    assert len(idx) == 400 and idx[0] == 0 and idx[-1] == 999
+    assert np.ptp(np.diff(idx)) <= 1  # evenly spread
+
+
+# ------------------------------------------------------------------ Simulate: custom aircraft
+
+CUSTOM = {**SIM, "aircraft": "custom", "base": "heavy", "mass_kg": "2", "wingspan_m": "2",
+          "propeller_power_W": "700", "peak_thrust_N": "18"}
+
+
+def test_simulate_custom_aircraft_inputs_are_checked_beside_each_field(page):
+    ok = sc.parse_inputs(CUSTOM)
+    assert ok.valid and ok.params["aircraft_params"] == {
+        "base": "heavy", "mass_kg": 2.0, "wingspan_m": 2.0, "propeller_power_W": 700.0,
+        "peak_thrust_N": 18.0}
+    bad = sc.parse_inputs({**CUSTOM, "mass_kg": "abc", "wingspan_m": "9", "base": "medium"})
+    assert "mass m is not a number: 'abc'; allowed: 0.5 to 6 kg" in bad.errors["mass_kg"]
+    assert "wingspan b = 9 is not allowed: must be 1 to 3 m" == bad.errors["wingspan_m"]
+    assert "base='medium'" in bad.errors["base"] and not bad.params
+    # a preset ignores the custom fields (hidden), and the link leaves them out
+    assert sc.parse_inputs({**CUSTOM, "aircraft": "heavy", "mass_kg": "abc"}).valid
+    assert sc.query_of({**CUSTOM, "aircraft": "heavy"}, None) == {"duration": "1"}
+    assert sc.query_of(CUSTOM, None) == {
+        "aircraft": "custom", "duration": "1", "mass_kg": "2", "wingspan_m": "2",
+        "propeller_power_W": "700", "peak_thrust_N": "18"}
+    sim = page("simulate")
+    n = len(sim.TEXTS)
+    i_mass, i_span = sim.TEXTS.index("mass_kg"), sim.TEXTS.index("wingspan_m")
+    out = sim.check_view(CUSTOM, None)
+    assert out[-2] == {} and out[-5] is False  # fields shown, Run enabled
+    assert out[-1] == "wing area S = b²/8.9 = 0.449 m², wing loading w_l = m/S = 4.45 kg/m²"
+    # within the field's own range, but a wing loading the job layer refuses: said beside m
+    heavy_wing = sim.check_view({**CUSTOM, "mass_kg": "5.5", "wingspan_m": "1.2"}, None)
+    assert heavy_wing[i_mass] is True and "wing loading" in heavy_wing[n + i_mass]
+    assert heavy_wing[-5] is True
+    # a bad value from a link is reported beside its input
+    texts, _, _ = sc.parse_query({"aircraft": "custom", "peak_thrust_N": "lots"})
+    linked = sim.check_view(texts, None)
+    i_thrust = sim.TEXTS.index("peak_thrust_N")
+    assert linked[i_thrust] is True and "'lots'" in linked[n + i_thrust]
+    if jui.kind_problem("flight", {"aircraft": "heavy"})[0] != "kind":
+        flight = sim.check_view({**CUSTOM, "mode": "flight"}, None)
+        assert flight[i_span] is True and "1.68 m airframe only" in flight[n + i_span]
+    assert sim.fill_custom(1, "light") == ["1.2", "1.68", "320", "8"]
+
+
+def test_simulate_runs_a_custom_takeoff_and_reopens_it(svc, page):
+    sim = page("simulate")
+    run_id, _ids, message, *_ = sim.choose_job(svc, 1, CUSTOM, [], None, False)
+    assert message == ""
+    done = jui.panel_state(svc, run_id, None)[-1]
+    assert done["has_result"]
+    outcome, path, _tension, comparison, _takeoff, _disabled, _style = sim.results_view(svc, done)
+    assert "custom aircraft from the heavy preset (m = 2 kg, b = 2 m, P_prop = 700 W, " \
+        "F_T,max = 18 N)" in str(outcome)
+    summary = svc.status(run_id)["summary"]
+    assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(5.0)  # 2 + slide + drum
+    assert "M = 5 kg" in str(comparison)
+    restored = sim.choose_job(svc, None, {}, [], run_id, True)
+    filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
+    assert {k: filled[k] for k in ("aircraft", "base", "mass_kg", "wingspan_m",
+                                   "propeller_power_W", "peak_thrust_N")} == {
+        "aircraft": "custom", "base": "heavy", "mass_kg": "2", "wingspan_m": "2",
+        "propeller_power_W": "700", "peak_thrust_N": "18"}
+    row = rc.run_rows(svc.list_runs(kind="takeoff"))[0]
+    assert "aircraft_params=(base=heavy, mass_kg=2, wingspan_m=2" in row["params"]

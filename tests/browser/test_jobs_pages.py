@@ -20,7 +20,7 @@ from selenium.webdriver.common.keys import Keys
 from jobs.store import FINAL_STATES
 from pages._jobs_ui import kind_problem
 
-from .conftest import screenshot, severe_logs
+from .conftest import click, screenshot, severe_logs
 
 PAGES = [
     ("/simulate", "#sim-job-status", "simulate"),
@@ -292,4 +292,88 @@ def test_bad_link_values_are_reported_beside_their_inputs(app_duo):
     duo.wait_for_contains_text("#cmp-winds-feedback", "is not a number: 'x'")
     duo.wait_for_contains_text("#cmp-flights-feedback", "must be an integer ≥ 1")
     duo.wait_for_contains_text("#cmp-job-status", "No run with id 'nope'")
+    assert severe_logs(duo) == []
+
+
+def test_design_space_large_grid_runs_in_background_with_progress(app_duo, job_service):
+    """An 800 x 800 grid (640,000 designs, four chunks) goes to the job backend: progress
+    bar, the run id in the link, a reload finds it, and the finished map is drawn from the
+    job's stored result (thinned to 400 x 400 for the plot; the CSV link serves it all)."""
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/design-space?nx=800&ny=800")
+    duo.wait_for_contains_text("#ds-background-note", "640,000 designs", timeout=20)
+    assert "Run in background" in duo.find_element("#ds-map").text
+    duo.find_element("#ds-run").click()
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    duo.wait_for_contains_text("#ds-job-status", f"Run {run_id} (sweep)", timeout=10)
+    seen = wait_until(lambda: duo.find_element("#ds-job-status").text, 10, "a status line")
+    if "Running" in seen or "Queued" in seen:
+        assert duo.find_element("#ds-cancel").get_attribute("disabled") is None
+        screenshot(duo, "design_space_job_running")
+    # a reload while the job runs (or after) finds it by the id in the link
+    duo.driver.refresh()
+    duo.wait_for_contains_text("#ds-job-status", f"Run {run_id} (sweep)", timeout=20)
+    assert duo.find_element("#ds-nx").get_attribute("value") == "800"
+    duo.wait_for_contains_text("#ds-job-status", "Finished", timeout=120)
+    assert "100 %" in duo.find_element("#ds-progress").text
+    duo.wait_for_contains_text("#ds-summary", "640,000 designs (800 × 800, sized in the "
+                               "background) (shown on 400 × 400", timeout=60)
+    duo.wait_for_element("#ds-map .hm, #ds-map .heatmaplayer", timeout=20)
+    shape = duo.driver.execute_script(
+        "const gd = document.querySelector('#ds-map .js-plotly-plot');"
+        "const c = gd.calcdata[0][0]; const d = gd._fullData[0];"
+        "return [c.z.length, c.z[0].length, d.x[0], d.x[d.x.length - 1]];")
+    assert shape == [400, 400, 2, 25]
+    status = job_service.status(run_id)
+    assert status["status"] == "succeeded" and status["summary"]["designs"] == 640_000
+    click(duo, "#ds-download-button")
+    duo.wait_for_element("#ds-job-csv", timeout=10)
+    assert duo.find_element("#ds-job-csv").get_attribute("href").endswith(
+        f"/api/jobs/{run_id}/result.csv?table=designs")
+    time.sleep(0.5)
+    screenshot(duo, "design_space_job_finished")
+    assert severe_logs(duo) == []
+
+
+def test_simulate_custom_aircraft_takeoff(app_duo, job_service):
+    """A custom aircraft (a variation of the heavy preset) from a link: its fields, a bad
+    value reported beside its input, a short take-off with plots and Eq. (20.4) for the same
+    aircraft, and a reopened run that puts the custom values back."""
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/simulate?aircraft=custom&mass_kg=2&wingspan_m=2"
+                      "&duration=3")
+    duo.wait_for_contains_text("#sim-custom-geometry", "wing area S = b²/8.9 = 0.449 m²")
+    assert duo.find_element("#sim-custom").is_displayed()
+    assert duo.find_element("#sim-mass_kg").get_attribute("value") == "2"
+    type_into(duo, "#sim-mass_kg", "9")
+    duo.wait_for_contains_text("#sim-mass_kg-feedback", "must be 0.5 to 6 kg")
+    assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+    type_into(duo, "#sim-mass_kg", "5.5")  # in range, but 12 kg/m2 too much on a 2 m wing?
+    duo.wait_for_text_to_equal("#sim-mass_kg-feedback", "")  # 12.3 kg/m2: allowed
+    type_into(duo, "#sim-wingspan_m", "1.2")  # 34 kg/m2: the job layer says no, beside m
+    duo.wait_for_contains_text("#sim-mass_kg-feedback", "wing loading", timeout=10)
+    type_into(duo, "#sim-mass_kg", "2")
+    type_into(duo, "#sim-wingspan_m", "2")
+    type_into(duo, "#sim-peak_thrust_N", "18")
+    duo.wait_for_text_to_equal("#sim-mass_kg-feedback", "")
+    wait_until(lambda: query(duo).get("peak_thrust_N") == "18", 10, "the thrust in the link")
+    click(duo, "#sim-run")
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    duo.wait_for_contains_text("#sim-job-status", "Finished", timeout=60)
+    duo.wait_for_contains_text("#sim-outcome-alert", "custom aircraft from the heavy preset "
+                               "(m = 2 kg, b = 2 m, P_prop = 600 W, F_T,max = 18 N)", timeout=20)
+    duo.wait_for_element("#sim-path .gl-container, #sim-path canvas", timeout=20)
+    duo.wait_for_contains_text("#sim-takeoff .gtitle", "Take-off", timeout=10)
+    duo.wait_for_contains_text("#sim-comparison", "M = 5 kg")  # 2 kg + slide + drum
+    status = job_service.status(run_id)
+    assert status["params"]["aircraft_params"]["peak_thrust_N"] == 18.0
+    assert status["summary"]["outcome"] == "ok"
+    time.sleep(0.5)
+    screenshot(duo, "simulate_custom_takeoff")
+    # reopened by its id alone: the custom fields come back from the run
+    duo.wait_for_page(url=duo.server_url + f"/simulate?run={run_id}")
+    duo.wait_for_contains_text("#sim-outcome-alert", "custom aircraft", timeout=20)
+    assert duo.find_element("#sim-custom").is_displayed()
+    assert duo.find_element("#sim-wingspan_m").get_attribute("value") == "2"
+    assert duo.find_element("#sim-peak_thrust_N").get_attribute("value") == "18"
     assert severe_logs(duo) == []
