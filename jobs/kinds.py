@@ -628,13 +628,6 @@ def _aircraft_params(params: Mapping[str, Any], kind: str) -> dict | None:
     out = {"base": base, "mass_kg": aircraft_obj.mass_kg, "wingspan_m": airframe.span_m,
            "propeller_power_W": aircraft_obj.propeller_power_W,
            "peak_thrust_N": aircraft_obj.peak_thrust_N}
-    if kind == "flight" and out["wingspan_m"] != PRESET_WINGSPAN_M:
-        run_flight = _needs("simulation.run", "run_flight", "flight")
-        if "airframe" not in inspect.signature(run_flight).parameters:
-            raise JobParamsError("aircraft_params.wingspan_m", "aircraft_params.wingspan_m="
-                                 f"{out['wingspan_m']:g} is not allowed for a full cycle: it "
-                                 f"flies the {PRESET_WINGSPAN_M:g} m airframe only (run_flight "
-                                 "takes no airframe); only the take-off scales the wingspan")
     return out
 
 
@@ -750,8 +743,7 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
     if aircraft == "custom":
         plant, airframe = custom_setup(params["aircraft_params"])
         extra["plant"] = plant  # run_flight flies the plant given; the name is for reports
-        if "airframe" in accepted:
-            extra["airframe"] = airframe
+        extra["airframe"] = airframe
         aircraft = params["aircraft_params"]["base"]
     result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],
                                     seed=params["seed"], **extra)
@@ -826,8 +818,7 @@ _CUSTOM_SCHEMA = {
     "description": "with aircraft 'custom' only: a variation of the preset 'base' (what is not "
     "given keeps its value); the airframe is the 1.68 m foam model scaled to the wingspan "
     "(aspect ratio 8.9 and its aerodynamic derivatives kept), inertias by the presets' "
-    "radii-of-gyration recipe; the wing loading m / S must be 2 to 15 kg/m2. A full cycle "
-    "(flight) needs wingspan_m = 1.68.",
+    "radii-of-gyration recipe; the wing loading m / S must be 2 to 15 kg/m2.",
     "properties": {"base": {"type": "string", "enum": list(AIRCRAFT)}, **{
         name: {"type": "number", "minimum": lo, "maximum": hi,
                "description": f"[{unit}] {words}"}

@@ -46,7 +46,7 @@ CUSTOM_FIELDS = {
     "wingspan_m": ("wingspan b [m]", "m", 1.0, 3.0,
                    "wingspan b, 1 to 3 m: the 1.68 m foam airframe scaled to it (aspect ratio "
                    "8.9 and its aerodynamic derivatives kept, wing area S = b²/8.9, inertias "
-                   "by the presets' radii of gyration); a full cycle needs b = 1.68 m"),
+                   "by the presets' radii of gyration)"),
     "propeller_power_W": ("propeller power P_prop [W]", "W", 50.0, 3000.0,
                           "peak electrical power of the on-board propeller drive, 50 to 3000 W"),
     "peak_thrust_N": ("peak thrust F_T,max [N]", "N", 1.0, 60.0,

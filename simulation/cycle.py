@@ -302,10 +302,10 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
 
 @lru_cache(maxsize=32)
 def _cached_design(plant: PlantParams, controller: str, settings: RunSettings,
-                   cycle: CycleSettings) -> CycleDesign:  # fmt: skip
+                   cycle: CycleSettings, airframe: Airframe = FOAM_168) -> CycleDesign:  # fmt: skip
     """:func:`cycle_design`, once per process for equal (frozen, hashable) arguments: the
     better controllers' 14 trims and LQR designs took 0.5 s, half of a campaign flight."""
-    return cycle_design(plant, controller, settings, cycle)
+    return cycle_design(plant, controller, settings, cycle, airframe)
 
 
 def alignment_heading(
@@ -373,6 +373,7 @@ def run_flight(
     cycle: CycleSettings | None = None,
     plant: PlantParams | None = None,
     design: CycleDesign | None = None,
+    airframe: Airframe = FOAM_168,
 ) -> Result:
     """One full cycle of the ``aircraft`` preset in ``wind_ms`` of nominal head wind.
 
@@ -380,7 +381,8 @@ def run_flight(
     every 2 s, cosine-interpolated), ``"dryden"`` (MIL-F-8785C), ``"none"``, or a model object
     with the ``table(times_s, nominal_ms, rng)`` method of :mod:`simulation.plant.wind`; seeded
     by ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
-    scheduled on airspeed) or ``"scheduled+go-around"``.
+    scheduled on airspeed) or ``"scheduled+go-around"``. ``plant`` and ``airframe``: another
+    aircraft than the preset (e.g. :func:`simulation.plant.presets.custom_plant`).
     """
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
@@ -393,8 +395,8 @@ def run_flight(
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
     # the design does not depend on the logging or the time-out: one design for all of them
     design = design or _cached_design(plant, controller, replace(settings, log_every=1),
-                                      replace(cycle, max_flight_s=1.0))  # fmt: skip
-    return _simulate_cycle(plant, wind, seed, controller, settings, cycle, design)
+                                      replace(cycle, max_flight_s=1.0), airframe)  # fmt: skip
+    return _simulate_cycle(plant, wind, seed, controller, settings, cycle, design, airframe)
 
 
 def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,

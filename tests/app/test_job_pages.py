@@ -368,9 +368,9 @@ def test_simulate_custom_aircraft_inputs_are_checked_beside_each_field(page):
     linked = sim.check_view(texts, None)
     i_thrust = sim.TEXTS.index("peak_thrust_N")
     assert linked[i_thrust] is True and "'lots'" in linked[n + i_thrust]
-    if jui.kind_problem("flight", {"aircraft": "heavy"})[0] != "kind":
-        flight = sim.check_view({**CUSTOM, "mode": "flight"}, None)
-        assert flight[i_span] is True and "1.68 m airframe only" in flight[n + i_span]
+    # a full cycle flies the custom airframe too: the same fields are fine for a flight
+    flight = sim.check_view({**CUSTOM, "mode": "flight"}, None)
+    assert flight[i_span] is False and flight[-5] is False
     assert sim.fill_custom(1, "light") == ["1.2", "1.68", "320", "8"]
 
 

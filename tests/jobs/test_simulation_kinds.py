@@ -165,8 +165,8 @@ GOOD = {"aircraft": "custom", "aircraft_params": {"base": "light", "mass_kg": 1.
      "aircraft_params.span", "not a parameter of a custom aircraft"),
     ("takeoff", {"aircraft": "custom", "aircraft_params": [1.5]}, "aircraft_params",
      "needs aircraft_params"),
-    ("flight", {"aircraft": "custom", "aircraft_params": {"wingspan_m": 2.0}},
-     "aircraft_params.wingspan_m", "1.68 m airframe only"),
+    ("flight", {"aircraft": "custom", "aircraft_params": {"wingspan_m": 3.5}},
+     "aircraft_params.wingspan_m", "from 1 to 3 m"),
 ])
 def test_custom_aircraft_params_are_checked_naming_the_field(inline_service, kind, params,
                                                              field, words):
@@ -233,3 +233,7 @@ def test_custom_flight_flies_the_custom_plant():
                                                                   "mass_kg": 2.0}})
     assert name == "heavy" and same == ("custom", preset)
     assert lighter[0] == "custom" and lighter[1] < preset - 0.5
+    # the same mass on a larger wing: the full cycle flies the custom airframe (lower loading)
+    larger = takeoff({"aircraft": "custom", "aircraft_params": {"base": "heavy",
+                                                                 "wingspan_m": 2.1}})
+    assert larger[1] < preset - 0.5

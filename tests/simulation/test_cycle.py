@@ -419,3 +419,17 @@ def test_design_is_shared_between_flights_but_never_changed_by_one():
     np.testing.assert_array_equal(d.setup.lqr.gain, before)
     again = run_flight("light", 2.0, 3, "scheduled+go-around")
     pd.testing.assert_frame_equal(first.timeseries, again.timeseries)
+
+
+def test_custom_aircraft_with_a_larger_wing_flies_its_own_airframe():
+    from simulation.plant.presets import custom_plant
+
+    plant, airframe = custom_plant("light", mass_kg=2.0, wingspan_m=2.1)
+    res = run_flight("light", 0.0, None, "scheduled+go-around", "none", plant=plant,
+                     airframe=airframe)  # fmt: skip
+    assert res.outcome.value == "landed"
+    d = cycle_design(plant, "scheduled+go-around", airframe=airframe)
+    # its trim airspeed follows its own wing loading: sqrt(2 m g / (rho S C_L))
+    v = math.sqrt(2 * 2.0 * 9.81 / (1.2 * airframe.area_m2 * 0.6))
+    assert d.setup.trim.airspeed_ms == pytest.approx(v, rel=0.01)
+    assert res.metrics["turn_radius_m"] == pytest.approx(d.pattern.turn_radius_m)
