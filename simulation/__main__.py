@@ -4,9 +4,10 @@
   [--format text|json] [--csv FILE]``: the take-off and climb-out;
 * ``python -m simulation run --aircraft heavy|light [--wind SPEED] [--seed N]
   [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
-  [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern, landing);
+  [--gust-period S] [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern,
+  landing);
 * ``python -m simulation campaign --aircraft light,heavy --wind 0,2,4,6 --flights 50 --seed S
-  [--workers N] [--controller ...] [--disturbance uniform|dryden|none]
+  [--workers N] [--controller ...] [--disturbance uniform|dryden|none] [--gust-period S]
   [--format text|json|csv] [-o FILE]``: the Monte Carlo
   landing campaign of Table 20.3, with a progress bar on stderr.
 
@@ -86,6 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     rn.add_argument("--controller", choices=CONTROLLERS, default="chapter")
     rn.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
                     help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
+    rn.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
+                    help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
     rn.add_argument("--format", choices=("text", "json"), default="text")
     rn.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
 
@@ -103,6 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--controller", choices=CONTROLLERS, default="chapter")
     cp.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
                     help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
+    cp.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
+                    help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     return parser
@@ -125,6 +130,16 @@ def _positive_int(text: str, hi: int, what: str) -> int:
         raise argparse.ArgumentTypeError(f"must be an integer {what}, got {text!r}") from None
     if not 1 <= v <= hi:
         raise argparse.ArgumentTypeError(f"must be within [1, {hi}], got {text!r}")
+    return v
+
+
+def _gust_period(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a time in seconds, got {text!r}") from None
+    if not (math.isfinite(v) and 0.05 <= v <= 60.0):
+        raise argparse.ArgumentTypeError(f"must be within [0.05, 60] s, got {text!r}")
     return v
 
 
@@ -193,11 +208,13 @@ RUN_KEYS = (
 def _run_report(args: argparse.Namespace) -> dict:
     from simulation.cycle import run_flight
 
-    res = run_flight(args.aircraft, args.wind, args.seed, args.controller, args.disturbance)
+    res = run_flight(args.aircraft, args.wind, args.seed, args.controller, args.disturbance,
+                     gust_period_s=args.gust_period)  # fmt: skip
     if args.csv:
         res.timeseries.to_csv(args.csv)
     out = {"aircraft": args.aircraft, "wind_ms": args.wind, "seed": args.seed,
-           "controller": args.controller, "disturbance": args.disturbance}  # fmt: skip
+           "controller": args.controller, "disturbance": args.disturbance,
+           "gust_period_s": args.gust_period}  # fmt: skip
     out["outcome"] = res.outcome.value
     out.update({k: res.metrics[k] for k in RUN_KEYS if k != "outcome"})
     out["invariants"] = res.invariants.as_dict()
@@ -226,12 +243,12 @@ def _campaign(args: argparse.Namespace) -> str:
     from simulation.campaign import campaign_tasks, run_campaign
 
     tasks = campaign_tasks(args.aircraft, args.wind, args.flights, args.seed, args.controller,
-                           args.disturbance)  # fmt: skip
+                           args.disturbance, args.gust_period)  # fmt: skip
     res = run_campaign(tasks, workers=args.workers, progress=_Progress())
     if args.format == "json":
         doc = {
             "controller": args.controller, "master_seed": args.seed,
-            "disturbance": args.disturbance,
+            "disturbance": args.disturbance, "gust_period_s": args.gust_period,
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
         }  # fmt: skip

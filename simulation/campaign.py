@@ -50,6 +50,8 @@ class FlightTask:
     controller: str
     #: random wind model ("uniform": the chapter's; "dryden"; "none")
     disturbance: str = "uniform"
+    #: the uniform model's time between samples [s]
+    gust_period_s: float = 2.0
 
 
 def derive_seeds(master_seed: int, count: int) -> list[int]:
@@ -60,7 +62,7 @@ def derive_seeds(master_seed: int, count: int) -> list[int]:
 
 def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: int,
                    master_seed: int, controller: str = "chapter",
-                   disturbance: str = "uniform") -> list[FlightTask]:
+                   disturbance: str = "uniform", gust_period_s: float = 2.0) -> list[FlightTask]:
     """The flights of a campaign, aircraft-major then wind then flight, each with its own seed.
 
     Seeds depend only on the master seed and the flight's position, so a campaign re-run with
@@ -69,7 +71,7 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
     combos = [(a, float(w)) for a in aircraft for w in winds_ms]
     seeds = derive_seeds(master_seed, len(combos) * flights)
     return [
-        FlightTask(i, a, w, seeds[i], controller, disturbance)
+        FlightTask(i, a, w, seeds[i], controller, disturbance, float(gust_period_s))
         for i, (a, w) in enumerate((a, w) for a, w in combos for _ in range(flights))
     ]
 
@@ -77,7 +79,8 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
 def _default_flight(task: FlightTask) -> dict:
     from simulation.run import flight_row
 
-    return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance)
+    return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
+                      task.gust_period_s)
 
 
 def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:

@@ -351,13 +351,15 @@ def classify_touchdown(plant: PlantParams, x_m: float, y_m: float, sink_rate_ms:
     return "landed" if on_rails(plant, x_m, y_m) else "off_rails"
 
 
-def _disturbance(name):
+def _disturbance(name, gust_period_s: float = 2.0):
     if hasattr(name, "table"):  # a disturbance model object (see plant.wind.Disturbance)
         return name
     if name == "none":
         return None
     if name == "uniform":
-        return UniformHoldDisturbance()
+        if not (isinstance(gust_period_s, int | float) and 0.05 <= gust_period_s <= 60.0):
+            raise SimulationParameterError("gust_period_s", gust_period_s, "within [0.05, 60] s")
+        return UniformHoldDisturbance(period_s=float(gust_period_s))
     if name == "dryden":
         return DrydenTurbulence()
     raise SimulationParameterError("disturbance", name, f"one of {DISTURBANCES}")
@@ -374,6 +376,7 @@ def run_flight(
     plant: PlantParams | None = None,
     design: CycleDesign | None = None,
     airframe: Airframe = FOAM_168,
+    gust_period_s: float = 2.0,
 ) -> Result:
     """One full cycle of the ``aircraft`` preset in ``wind_ms`` of nominal head wind.
 
@@ -383,13 +386,14 @@ def run_flight(
     by ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
     scheduled on airspeed) or ``"scheduled+go-around"``. ``plant`` and ``airframe``: another
     aircraft than the preset (e.g. :func:`simulation.plant.presets.custom_plant`).
+    ``gust_period_s``: the uniform disturbance's time between samples [s].
     """
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
     plant = plant or plant_preset(aircraft)
     settings = settings or RunSettings(log_every=10)
     cycle = cycle or CycleSettings()
-    dist = _disturbance(disturbance)
+    dist = _disturbance(disturbance, gust_period_s)
     if dist is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
@@ -835,10 +839,10 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
 
 
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
-               disturbance: str = "uniform") -> dict:  # fmt: skip
+               disturbance: str = "uniform", gust_period_s: float = 2.0) -> dict:  # fmt: skip
     """One campaign row: outcome and touch-down metrics of one full cycle."""
     res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
-                     settings=RunSettings(log_every=50))  # fmt: skip
+                     settings=RunSettings(log_every=50), gust_period_s=gust_period_s)  # fmt: skip
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",

@@ -59,12 +59,24 @@ def test_campaign_with_dryden_turbulence(capsys):
     assert calm["flights"][0]["touchdown_y_m"] != doc["flights"][0]["touchdown_y_m"]
 
 
+def test_gust_period_changes_the_wind_flown(capsys):
+    def y(period):
+        assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
+                     "--workers", "1", "--gust-period", period, "--format", "json"]) == 0
+        doc = json.loads(capsys.readouterr().out)
+        assert doc["gust_period_s"] == float(period)
+        assert doc["flights"][0]["gust_period_s"] == float(period)
+        return doc["flights"][0]["touchdown_y_m"]
+
+    assert y("0.5") != y("2")
+
+
 def test_campaign_csv_and_text(capsys):
     assert main(["campaign", "--aircraft", "heavy", "--wind", "0", "--flights", "1",
                  "--workers", "1", "--format", "csv"]) == 0  # fmt: skip
     out = capsys.readouterr().out
     assert out.splitlines()[0].startswith(
-        "index,aircraft,wind_ms,seed,controller,disturbance,outcome")
+        "index,aircraft,wind_ms,seed,controller,disturbance,gust_period_s,outcome")
     assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
                  "--workers", "1"]) == 0  # fmt: skip
     assert "landed_pct" in capsys.readouterr().out
@@ -83,6 +95,8 @@ def test_campaign_csv_and_text(capsys):
         (["campaign", "--workers", "-2"], "--workers"),
         (["campaign", "--format", "xml"], "--format"),
         (["campaign", "--disturbance", "storm"], "--disturbance"),
+        (["campaign", "--gust-period", "0"], "--gust-period"),
+        (["run", "--gust-period", "x"], "--gust-period"),
     ],
 )
 def test_bad_arguments_one_line_exit_2(capsys, argv, arg):
