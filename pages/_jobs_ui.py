@@ -22,6 +22,7 @@ from dash import dcc, html
 __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
     "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
+    "register_job_callbacks",
     "JOB_STORE", "FINAL",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
@@ -261,6 +262,67 @@ def panel_state(svc, run_id: object, done: object) -> list:
     idle = view.status not in ("queued", "running")
     return [value, label, view.colour, view.animated, view.message, idle, idle,
             no_update if new_done == done else new_done]
+
+
+def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: Sequence[str] = (),
+                           inputs_shared: bool = False):
+    """The job panel's three callbacks of a page: submit on Run or restore the page's job
+    (``choose(svc, n_clicks, values, ids, current, fill)``, writing the inputs back), the
+    progress poll (:func:`panel_state`) and Cancel. ``hidden``: values read from
+    ``<prefix>-<name>`` stores (``data``), not written back; ``inputs_shared``: another
+    callback also writes the inputs. Returns the three callback functions."""
+    from dash import Input, Output, State, callback
+
+    P = prefix
+    names = [*inputs, *hidden]
+
+    @callback(
+        Output(f"{P}-job", "data"),
+        Output(JOB_STORE, "data", allow_duplicate=True),  # every job page adds to the list
+        Output(f"{P}-run-feedback", "children"),
+        [Output(f"{P}-{k}", "value", allow_duplicate=inputs_shared) for k in inputs],
+        Input(f"{P}-run", "n_clicks"),
+        [State(f"{P}-{k}", "value") for k in inputs],
+        [State(f"{P}-{k}", "data") for k in hidden],
+        State(JOB_STORE, "data"),
+        State(f"{P}-job", "data"),
+        State(f"{P}-fill", "data"),
+        prevent_initial_call="initial_duplicate",  # the initial call restores the page's job
+    )
+    def choose_callback(n_clicks, *args):
+        values = dict(zip(names, args[:len(names)], strict=True))
+        ids, current, fill = args[len(names):]
+        return choose(service(), n_clicks, values, ids, current, fill)
+
+    @callback(
+        Output(f"{P}-progress", "value"),
+        Output(f"{P}-progress", "label"),
+        Output(f"{P}-progress", "color"),
+        Output(f"{P}-progress", "animated"),
+        Output(f"{P}-job-status", "children"),
+        Output(f"{P}-poll", "disabled"),
+        Output(f"{P}-cancel", "disabled"),
+        Output(f"{P}-done", "data"),
+        Input(f"{P}-job", "data"),
+        Input(f"{P}-poll", "n_intervals"),
+        State(f"{P}-done", "data"),
+    )
+    def poll(run_id, _n, done):
+        return panel_state(service(), run_id, done)
+
+    @callback(
+        Output(f"{P}-cancel", "children"),
+        Input(f"{P}-cancel", "n_clicks"),
+        State(f"{P}-job", "data"),
+        prevent_initial_call=True,
+    )
+    def cancel(_n, run_id):
+        rid = check_run_id(run_id)
+        if rid:
+            service().cancel(rid)
+        return "Cancel"
+
+    return choose_callback, poll, cancel
 
 
 def register_url_sync(prefix: str) -> None:

@@ -320,53 +320,8 @@ def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
                           inputs=JOB_INPUTS, noun="design-space sweep")
 
 
-@callback(
-    Output(f"{P}-job", "data"),
-    Output(jui.JOB_STORE, "data", allow_duplicate=True),
-    Output(f"{P}-run-feedback", "children"),
-    # the preset menu writes the sizing fields too
-    [Output(f"{P}-{k}", "value", allow_duplicate=True) for k in JOB_INPUTS],
-    Input(f"{P}-run", "n_clicks"),
-    [State(f"{P}-{k}", "value") for k in JOB_INPUTS],
-    State(jui.JOB_STORE, "data"),
-    State(f"{P}-job", "data"),
-    State(f"{P}-fill", "data"),
-    prevent_initial_call="initial_duplicate",  # the initial call restores the page's job
-)
-def choose(n_clicks, *args):
-    values = dict(zip(JOB_INPUTS, args[:len(JOB_INPUTS)], strict=True))
-    ids, current, fill = args[len(JOB_INPUTS):]
-    return choose_job(jui.service(), n_clicks, values, ids, current, fill)
-
-
-@callback(
-    Output(f"{P}-progress", "value"),
-    Output(f"{P}-progress", "label"),
-    Output(f"{P}-progress", "color"),
-    Output(f"{P}-progress", "animated"),
-    Output(f"{P}-job-status", "children"),
-    Output(f"{P}-poll", "disabled"),
-    Output(f"{P}-cancel", "disabled"),
-    Output(f"{P}-done", "data"),
-    Input(f"{P}-job", "data"),
-    Input(f"{P}-poll", "n_intervals"),
-    State(f"{P}-done", "data"),
-)
-def poll(run_id, _n, done):
-    return jui.panel_state(jui.service(), run_id, done)
-
-
-@callback(
-    Output(f"{P}-cancel", "children"),
-    Input(f"{P}-cancel", "n_clicks"),
-    State(f"{P}-job", "data"),
-    prevent_initial_call=True,
-)
-def cancel(_n, run_id):
-    rid = jui.check_run_id(run_id)
-    if rid:
-        jui.service().cancel(rid)
-    return "Cancel"
+choose, poll, cancel = jui.register_job_callbacks(
+    P, JOB_INPUTS, choose_job, inputs_shared=True)  # the preset menu writes the fields too
 
 
 def link_view(values: dict[str, object], run_id: object = None) -> tuple[str, str]:
