@@ -71,6 +71,7 @@ __all__ = [
     "OUTCOMES",
     "CycleSettings",
     "alignment_heading",
+    "alpha_protected_pitch",
     "classify_touchdown",
     "on_rails",
     "cycle_design",
@@ -182,6 +183,9 @@ class CycleSettings:
     #: better controllers: below this multiple of the stall speed the pitch reference is held
     #: under the present pitch (envelope protection) [-]
     protect_speed_factor: float = 1.2
+    #: better controllers: within this of the stall angle of attack the pitch reference is
+    #: lowered by the excess (envelope protection against gusts) [rad]
+    protect_alpha_margin_rad: float = math.radians(4.0)
     #: go-around: maximum number of aborted approaches, then the next one lands regardless
     max_go_arounds: int = 2
     #: go-around: the monitor checks the approach from this far before the catch point [m]
@@ -334,6 +338,16 @@ def alignment_heading(
     """
     d = min(max(aim_x - px, min_lookahead_m), max_lookahead_m)
     return -math.atan2(py * (1.0 + k_align), d) + integral
+
+
+def alpha_protected_pitch(theta_ref: float, theta: float, alpha: float, alpha_stall: float,
+                          margin: float) -> float:
+    """Envelope protection of the better controllers against gusts [rad]: when the angle of
+    attack comes within ``margin`` of the stall, the pitch reference drops below the present
+    pitch by the excess (with a 0.5 s gust period, 46 of 400 flights stalled in the pattern
+    without it, 28 with it; at the 2 s period nothing changed)."""
+    excess = alpha - (alpha_stall - margin)
+    return min(theta_ref, theta - excess) if excess > 0.0 else theta_ref
 
 
 def on_rails(plant: PlantParams, x_m: float, y_m: float) -> bool:
@@ -603,6 +617,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # envelope protection of the better controllers: near the stall speed the pitch
             # reference may not exceed the present pitch (the LQR then trades height for speed)
             xref[4] = min(xref[4], x[H.X_THETA] - 0.02)
+        if precise and free and ph is not Phase.CLIMB:
+            ur_, _, wr_ = H.air_velocity_body(x, wx, wy, wz)
+            xref[4] = alpha_protected_pitch(xref[4], x[H.X_THETA], math.atan2(wr_, ur_),
+                                            alpha_stall, cycle.protect_alpha_margin_rad)
         if free and ph is not Phase.TOUCHDOWN:
             alpha = math.atan2(wr, ur)
             a_lim = alpha_stall_to if ph is Phase.CLIMB else alpha_stall

@@ -433,3 +433,16 @@ def test_custom_aircraft_with_a_larger_wing_flies_its_own_airframe():
     v = math.sqrt(2 * 2.0 * 9.81 / (1.2 * airframe.area_m2 * 0.6))
     assert d.setup.trim.airspeed_ms == pytest.approx(v, rel=0.01)
     assert res.metrics["turn_radius_m"] == pytest.approx(d.pattern.turn_radius_m)
+
+
+def test_alpha_protection_lowers_the_pitch_reference_only_near_the_stall():
+    from simulation.cycle import alpha_protected_pitch
+
+    stall, margin = math.radians(12.0), math.radians(4.0)
+    # far from the stall: the reference is untouched
+    assert alpha_protected_pitch(0.1, 0.05, math.radians(5.0), stall, margin) == 0.1
+    # 2 deg into the margin: the reference drops 2 deg below the present pitch
+    ref = alpha_protected_pitch(0.1, 0.05, math.radians(10.0), stall, margin)
+    assert ref == pytest.approx(0.05 - math.radians(2.0))
+    # a reference already lower stays
+    assert alpha_protected_pitch(-0.2, 0.05, math.radians(10.0), stall, margin) == -0.2
