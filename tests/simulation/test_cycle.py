@@ -250,7 +250,7 @@ def test_disturbed_flights_over_several_seeds():
     down = df.dropna(subset=["touchdown_x_m"])
     assert np.all(np.abs(down["touchdown_y_m"]) < 3.0)
     assert np.all(down["landing_speed_ms"].between(3.0, 25.0))
-    assert np.all(df["energy_balance_rel_error"] < 0.01)
+    assert np.all(df["energy_balance_rel_error"] < 1e-4)  # campaigns: below 1e-5
 
 
 def test_small_campaign_parallel_and_reproducible():
@@ -262,7 +262,7 @@ def test_small_campaign_parallel_and_reproducible():
     assert list(a.summary["flights"]) == [4, 4, 4, 4]
     s = a.summary
     assert np.allclose(s.landed_pct + s.off_rails_pct + s.failure_pct, 100.0)
-    assert np.all(a.flights["energy_balance_rel_error"] < 0.01)
+    assert np.all(a.flights["energy_balance_rel_error"] < 1e-4)
 
 
 # ---- the final's lateral tracker and the approach tension --------------------------------------
