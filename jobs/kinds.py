@@ -536,7 +536,8 @@ def register_selftest_kinds() -> None:
 # - simulation.run.run_takeoff(aircraft, wind_ms, duration_s, seed, ...) -> Result with
 #   .timeseries (indexed by t_s), .events (Event.as_dict()), .outcome (Enum), .metrics,
 #   .invariants, .summary(); the CLI's checks in simulation.__main__ (_speed, _duration).
-# - simulation.campaign: campaign_tasks(aircraft, winds_ms, flights, master_seed, controller),
+# - simulation.campaign: campaign_tasks(aircraft, winds_ms, flights, master_seed, controller,
+#   disturbance),
 #   run_campaign(tasks, workers, progress, should_cancel) -> CampaignResult, summarise(flights)
 #   (Table 20.3); its default flight is simulation.run.flight_row (issue 4).
 # - simulation.run.run_flight(...) -> Result for one full cycle (issue 4).
@@ -544,6 +545,8 @@ def register_selftest_kinds() -> None:
 
 #: controller variants of the full cycle (simulation.campaign.FlightTask.controller)
 CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
+#: random wind models of a campaign (simulation.campaign.FlightTask.disturbance)
+DISTURBANCES = ("uniform", "dryden", "none")
 
 
 def _cli_check(name: str, value: object, check_name: str, fallback_hi: float,
@@ -759,7 +762,8 @@ def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
 
 
 def _campaign_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "wind", "flights", "seed", "controller", "chunk_flights"])
+    _check_keys(params, ["aircraft", "wind", "flights", "seed", "controller", "disturbance",
+                         "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
     _needs("simulation.run", "flight_row", "campaign")
     aircraft = _names_list("aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
@@ -773,6 +777,8 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
     return {"aircraft": aircraft, "wind": winds, "flights": flights, "seed": _seed(params),
             "controller": _choice("controller", params.get("controller", "chapter"),
                                   CONTROLLERS),
+            "disturbance": _choice("disturbance", params.get("disturbance", "uniform"),
+                                   DISTURBANCES),
             "chunk_flights": _integer("chunk_flights", params.get("chunk_flights", 5), 1,
                                       MAX_FLIGHTS)}
 
@@ -784,8 +790,10 @@ def _campaign_total(params: dict) -> int:
 def _campaign_tasks(params: dict):
     from simulation.campaign import campaign_tasks
 
+    # runs stored before the turbulence choice flew the uniform wind
     return campaign_tasks(params["aircraft"], params["wind"], params["flights"],
-                          params["seed"], params["controller"])
+                          params["seed"], params["controller"],
+                          params.get("disturbance", "uniform"))
 
 
 def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
@@ -883,7 +891,11 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             units=lambda params, chunk: chunk[1] - chunk[0], unit_name="flights",
             primary_table="flights", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False, "properties": {
-                **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"]}}))
+                **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"],
+                "disturbance": {"type": "string", "enum": list(DISTURBANCES),
+                                "description": "random wind: 'uniform' (the chapter's, +/-30 % "
+                                "or +/-1 m/s, a new sample every 2 s), 'dryden' (MIL-F-8785C) "
+                                "or 'none'"}}}))
         added.append("campaign")
     return added
 

@@ -20,7 +20,7 @@ from dash import html
 from ._forms import format_value, parse_number
 
 __all__ = [
-    "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "KINDS", "PAGE_KINDS", "CampaignInputs",
+    "AIRCRAFT", "CONTROLLERS", "DISTURBANCES", "DEFAULTS", "KINDS", "PAGE_KINDS", "CampaignInputs",
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
     "chapter_only",
@@ -29,10 +29,13 @@ __all__ = [
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)"}
 CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
                "scheduled+go-around": "gain-scheduled with go-around"}
+DISTURBANCES = {"uniform": "uniform (the chapter's)", "dryden": "Dryden (MIL-F-8785C)",
+                "none": "none"}
 KINDS = ("campaign", "selftest_campaign")
 PAGE_KINDS = KINDS
 DEFAULTS = {"aircraft": "heavy,light", "winds": "0,2,4,6", "flights": "10", "seed": "1",
-            "controller": "chapter", "kind": "campaign", "sleep_ms": "5"}
+            "controller": "chapter", "disturbance": "uniform", "kind": "campaign",
+            "sleep_ms": "5"}
 MAX_FLIGHTS = 2000
 #: the columns simulation.campaign.summarise needs, filled with NaN when a kind lacks them
 FLIGHT_COLUMNS = ("aircraft", "wind_ms", "outcome", "touchdown_x_m", "touchdown_y_m",
@@ -109,6 +112,9 @@ def parse_inputs(values: dict[str, object]) -> CampaignInputs:
     if texts["controller"] not in CONTROLLERS:
         errors["controller"] = (f"controller={texts['controller']!r} is not allowed: must be one "
                                 "of " + ", ".join(CONTROLLERS))
+    if texts["disturbance"] not in DISTURBANCES:
+        errors["disturbance"] = (f"disturbance={texts['disturbance']!r} is not allowed: must be "
+                                 "one of " + ", ".join(DISTURBANCES))
     if texts["kind"] not in KINDS:
         errors["kind"] = f"kind={texts['kind']!r} is not allowed: must be one of " + ", ".join(
             KINDS)
@@ -117,7 +123,8 @@ def parse_inputs(values: dict[str, object]) -> CampaignInputs:
     if out.valid:
         if out.kind == "campaign":
             out.params = {"aircraft": aircraft, "wind": winds, "flights": counts["flights"],
-                          "seed": counts["seed"], "controller": texts["controller"]}
+                          "seed": counts["seed"], "controller": texts["controller"],
+                          "disturbance": texts["disturbance"]}
         else:  # the fake campaign has no aircraft or controller; one flight a chunk
             out.params = {"wind": winds, "flights": counts["flights"] * len(aircraft),
                           "seed": counts["seed"], "sleep_ms": counts["sleep_ms"],
@@ -157,6 +164,8 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
             texts["aircraft"] = _aircraft_list(params["aircraft"])
         if isinstance(params.get("controller"), str):
             texts["controller"] = params["controller"]
+        if isinstance(params.get("disturbance"), str):
+            texts["disturbance"] = params["disturbance"]
         n = params.get("flights")
     else:
         texts["aircraft"] = ["heavy"]  # one stand-in aircraft: flights per wind as submitted

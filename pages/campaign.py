@@ -14,6 +14,7 @@ from ._campaign_core import (
     AIRCRAFT,
     CONTROLLERS,
     DEFAULTS,
+    DISTURBANCES,
     PAGE_KINDS,
     chapter_only,
     csv_name,
@@ -33,7 +34,7 @@ dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
 
 P = "cmp"
 TEXTS = ["winds", "flights", "seed"]
-INPUTS = ["aircraft", "winds", "flights", "seed", "controller"]
+INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance"]
 HIDDEN = ["kind", "sleep_ms"]  # from the link only (the test-only fake campaign)
 GRAPH_CONFIG = {"displaylogo": False}
 LABELS = {
@@ -105,6 +106,17 @@ def layout(**query):
                                  options=[{"label": t, "value": k}
                                           for k, t in CONTROLLERS.items()]),
                     html.Div(id=f"{P}-controller-feedback", className="small text-danger"),
+                    dbc.Label("Turbulence", id=f"{P}-label-disturbance",
+                              class_name="field-label mb-0 mt-1"),
+                    dbc.Tooltip("The random wind on top of the nominal wind v_w: the chapter's "
+                                "uniform disturbances (±30 % of v_w on each axis, ±1 m/s at "
+                                "zero wind, a new sample every 2 s), Dryden turbulence "
+                                "(MIL-F-8785C), or none.", target=f"{P}-label-disturbance"),
+                    dcc.Dropdown(id=f"{P}-disturbance", value=texts["disturbance"],
+                                 clearable=False,
+                                 options=[{"label": t, "value": k}
+                                          for k, t in DISTURBANCES.items()]),
+                    html.Div(id=f"{P}-disturbance-feedback", className="small text-danger"),
                     html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
                     html.Div(id=f"{P}-sleep_ms-feedback", className="small text-danger"),
                     html.Hr(className="my-2"),
@@ -166,14 +178,15 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             ready = False
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
     return [*[errors[k] is not None for k in TEXTS],
-            *[errors[k] or "" for k in TEXTS + ["aircraft", "controller", "kind", "sleep_ms"]],
+            *[errors[k] or "" for k in TEXTS + ["aircraft", "controller", "disturbance", "kind",
+                                                "sleep_ms"]],
             note, not ready, query, f"/campaign{query}"]
 
 
 @callback(
     [Output(f"{P}-{k}", "invalid") for k in TEXTS],
     [Output(f"{P}-{k}-feedback", "children")
-     for k in TEXTS + ["aircraft", "controller", "kind", "sleep_ms"]],
+     for k in TEXTS + ["aircraft", "controller", "disturbance", "kind", "sleep_ms"]],
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),

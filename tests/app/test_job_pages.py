@@ -133,7 +133,11 @@ def test_comparison_frame_and_waypoints():
 def test_campaign_inputs():
     ok = cc.parse_inputs({**CMP, "kind": "campaign", "aircraft": ["heavy", "light"]})
     assert ok.params == {"aircraft": ["heavy", "light"], "wind": [0.0, 2.0], "flights": 3,
-                         "seed": 1, "controller": "chapter"}
+                         "seed": 1, "controller": "chapter", "disturbance": "uniform"}
+    dryden = cc.parse_inputs({**CMP, "kind": "campaign", "disturbance": "dryden"})
+    assert dryden.params["disturbance"] == "dryden"
+    assert "not allowed" in cc.parse_inputs({**CMP, "disturbance": "storm"}).errors["disturbance"]
+    assert cc.texts_of_params("campaign", dryden.params)["disturbance"] == "dryden"
     bad = cc.parse_inputs({**CMP, "aircraft": [], "winds": "0,,2", "flights": "1001"})
     assert bad.errors["aircraft"] and "is empty" in bad.errors["winds"]
     assert "2,000" in cc.parse_inputs({**CMP, "flights": "1001"}).errors["flights"]

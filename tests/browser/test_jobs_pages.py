@@ -164,7 +164,7 @@ def test_campaign_progress_reload_and_cancel(app_duo, job_service):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + SELFTEST + "&flights=40&sleep_ms=250")
     duo.wait_for_contains_text("#cmp-link-notes", "Test mode")
-    duo.find_element("#cmp-run").click()
+    click(duo, "#cmp-run")
     duo.wait_for_contains_text("#cmp-job-status", "Running", timeout=15)
     duo.wait_for_contains_text("#cmp-job-status", "/ 80 flights")
     wait_until(lambda: float(duo.find_element("#cmp-progress .progress-bar")
@@ -175,7 +175,7 @@ def test_campaign_progress_reload_and_cancel(app_duo, job_service):
     duo.wait_for_contains_text("#cmp-job-status", "Running", timeout=15)
     assert job_service.status(run_id)["status"] == "running"
     assert duo.find_element("#cmp-cancel").get_attribute("disabled") is None
-    duo.find_element("#cmp-cancel").click()
+    click(duo, "#cmp-cancel")
     duo.wait_for_contains_text("#cmp-job-status", "Cancelled", timeout=15)
     status = job_service.status(run_id)
     assert status["status"] == "cancelled" and status["partial"]
@@ -187,7 +187,7 @@ def test_campaign_progress_reload_and_cancel(app_duo, job_service):
 def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + SELFTEST + "&flights=6&sleep_ms=5")
-    duo.find_element("#cmp-run").click()
+    click(duo, "#cmp-run")
     duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=30)
     duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=10)
     table = duo.find_element("#cmp-table-203").text
@@ -195,7 +195,7 @@ def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     duo.wait_for_contains_text("#cmp-touchdown .gtitle", "Fig. 20.11")
     run_id = query(duo)["run"]
     screenshot(duo, "campaign_finished")
-    duo.find_element("#cmp-download-button").click()
+    click(duo, "#cmp-download-button")
     rows = wait_download(duo, f"selftest_campaign_flights_{run_id[:8]}.csv")
     assert list(rows[0]) == ["flight_index", "wind_ms", "seed", "outcome", "touchdown_x_m",
                              "touchdown_y_m"]
@@ -203,9 +203,9 @@ def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     # the tab's job list holds it (both job pages write that list)
     ids = duo.driver.execute_script("return JSON.parse(sessionStorage.getItem('job-ids'))")
     assert ids[-1] == run_id
-    duo.find_element("#nav-runs").click()
+    click(duo, "#nav-runs")
     duo.wait_for_element(f"#runs-list tr[id*='{run_id}']", timeout=15)
-    duo.find_element("#nav-campaign").click()  # back by the navbar: the campaign comes back
+    click(duo, "#nav-campaign")  # back by the navbar: the campaign comes back
     duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=15)
     assert query(duo)["run"] == run_id
     assert severe_logs(duo) == []
@@ -229,7 +229,7 @@ def test_real_campaign_runs_when_its_kind_is_available(app_duo):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + "/campaign?aircraft=heavy&winds=0&flights=2")
     duo.wait_for_text_to_equal("#cmp-availability", "")
-    duo.find_element("#cmp-run").click()
+    click(duo, "#cmp-run")
     duo.wait_for_contains_text("#cmp-job-status", "(campaign)", timeout=10)
     duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=110)
     duo.wait_for_contains_text("#cmp-outcome-alert", "2 of 2 flights", timeout=10)

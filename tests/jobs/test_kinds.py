@@ -122,7 +122,8 @@ def fake_simulation(monkeypatch):
     def flight_row(aircraft, wind_ms, seed, controller):
         return {"outcome": "landed" if seed % 2 else "off_rails", "touchdown_x_m": seed % 7}
 
-    def campaign_tasks(aircraft, winds_ms, flights, master_seed, controller="chapter"):
+    def campaign_tasks(aircraft, winds_ms, flights, master_seed, controller="chapter",
+                       disturbance="uniform"):
         combos = [(a, float(w)) for a in aircraft for w in winds_ms]
         seeds = kinds.derive_seeds(master_seed, len(combos) * flights)
         return [types.SimpleNamespace(index=i, aircraft=a, wind_ms=w, seed=seeds[i],

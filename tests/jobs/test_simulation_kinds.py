@@ -79,6 +79,27 @@ def test_small_campaign_job(service):
     assert status["summary"]["table_20_3"][0]["flights"] == 2
 
 
+@pytest.mark.skipif(not _has("simulation.run", "flight_row"),
+                    reason="simulation.run.flight_row (issue 4) not here yet")
+def test_campaign_job_flies_the_chosen_turbulence(inline_service):
+    from jobs import JobParamsError
+    from simulation.campaign import campaign_tasks, run_campaign
+
+    params = {"aircraft": "light", "wind": [2], "flights": 1, "seed": 5,
+              "controller": "scheduled+go-around", "disturbance": "dryden"}
+    job = inline_service.submit("campaign", params)
+    status = wait_finished(inline_service, job, 600)
+    assert status["status"] == "succeeded", status
+    flights = inline_service.result(job).tables["flights"]
+    assert list(flights["disturbance"]) == ["dryden"]
+    direct = run_campaign(campaign_tasks(["light"], [2.0], 1, 5, "scheduled+go-around",
+                                         "dryden"), workers=1).flights  # fmt: skip
+    pd.testing.assert_frame_equal(flights, direct, check_dtype=False)
+    with pytest.raises(JobParamsError) as err:
+        inline_service.submit("campaign", {**params, "disturbance": "storm"})
+    assert err.value.field == "disturbance"
+
+
 # --------------------------------------------------------------- custom aircraft (issue 6)
 
 
