@@ -63,6 +63,17 @@ def _text_row(name, value):
     ], class_name="mb-1 g-1 align-items-center")
 
 
+def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip: str) -> list:
+    """A labelled dropdown with its tooltip and its feedback line."""
+    return [
+        dbc.Label(label, id=f"{P}-label-{name}", class_name="field-label mb-0 mt-1"),
+        dbc.Tooltip(tip, target=f"{P}-label-{name}"),
+        dcc.Dropdown(id=f"{P}-{name}", value=value, clearable=False,
+                     options=[{"label": t, "value": k} for k, t in choices.items()]),
+        html.Div(id=f"{P}-{name}-feedback", className="small text-danger"),
+    ]
+
+
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
@@ -97,26 +108,14 @@ def layout(**query):
                              className="small text-muted", id=f"{P}-presets-only"),
                     html.Hr(className="my-2"),
                     *[_text_row(n, texts[n]) for n in TEXTS],
-                    dbc.Label("Landing controller", id=f"{P}-label-controller",
-                              class_name="field-label mb-0 mt-1"),
-                    dbc.Tooltip("The chapter's controller, or gain-scheduled (with a go-around "
-                                "when the approach is off).", target=f"{P}-label-controller"),
-                    dcc.Dropdown(id=f"{P}-controller", value=texts["controller"],
-                                 clearable=False,
-                                 options=[{"label": t, "value": k}
-                                          for k, t in CONTROLLERS.items()]),
-                    html.Div(id=f"{P}-controller-feedback", className="small text-danger"),
-                    dbc.Label("Turbulence", id=f"{P}-label-disturbance",
-                              class_name="field-label mb-0 mt-1"),
-                    dbc.Tooltip("The random wind on top of the nominal wind v_w: the chapter's "
-                                "uniform disturbances (±30 % of v_w on each axis, ±1 m/s at "
-                                "zero wind, a new sample every 2 s), Dryden turbulence "
-                                "(MIL-F-8785C), or none.", target=f"{P}-label-disturbance"),
-                    dcc.Dropdown(id=f"{P}-disturbance", value=texts["disturbance"],
-                                 clearable=False,
-                                 options=[{"label": t, "value": k}
-                                          for k, t in DISTURBANCES.items()]),
-                    html.Div(id=f"{P}-disturbance-feedback", className="small text-danger"),
+                    *_choice_row("controller", "Landing controller", texts["controller"],
+                                 CONTROLLERS, "The chapter's controller, or gain-scheduled "
+                                 "(with a go-around when the approach is off)."),
+                    *_choice_row("disturbance", "Turbulence", texts["disturbance"], DISTURBANCES,
+                                 "The random wind on top of the nominal wind v_w: the "
+                                 "chapter's uniform disturbances (±30 % of v_w on each axis, "
+                                 "±1 m/s at zero wind, a new sample every 2 s), Dryden "
+                                 "turbulence (MIL-F-8785C), or none."),
                     html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
                     html.Div(id=f"{P}-sleep_ms-feedback", className="small text-danger"),
                     html.Hr(className="my-2"),
