@@ -10,17 +10,17 @@ job layer's test-only fake campaign instead, when that kind is registered
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import dash_bootstrap_components as dbc
 import pandas as pd
 from dash import html
 
-from ._forms import format_value, parse_number
+from ._forms import as_text, format_value, parse_number
+from ._jobs_ui import JobInputs
 
 __all__ = [
-    "AIRCRAFT", "CONTROLLERS", "DISTURBANCES", "DEFAULTS", "KINDS", "PAGE_KINDS", "CampaignInputs",
+    "AIRCRAFT", "CONTROLLERS", "DISTURBANCES", "DEFAULTS", "KINDS", "PAGE_KINDS",
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
     "chapter_only",
@@ -42,29 +42,13 @@ FLIGHT_COLUMNS = ("aircraft", "wind_ms", "outcome", "touchdown_x_m", "touchdown_
                   "landing_speed_ms")
 
 
-@dataclass
-class CampaignInputs:
-    texts: dict[str, Any]
-    errors: dict[str, str | None] = field(default_factory=dict)
-    kind: str = "campaign"
-    params: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def valid(self) -> bool:
-        return not any(self.errors.values())
-
-
-def _text(value: object) -> str:
-    return "" if value is None else str(value).strip()
-
-
 def _aircraft_list(value: object) -> list[str]:
     if isinstance(value, list | tuple):
         return [str(v) for v in value]
-    return [v.strip() for v in _text(value).split(",") if v.strip()]
+    return [v.strip() for v in as_text(value).split(",") if v.strip()]
 
 
-def parse_inputs(values: dict[str, object]) -> CampaignInputs:
+def parse_inputs(values: dict[str, object]) -> JobInputs:
     """Check each input: aircraft (one or both), winds (a comma list in m/s), flights per wind
     (an integer), seed, controller; the job layer's own checks are applied on top."""
     texts = {k: values.get(k, DEFAULTS[k]) for k in DEFAULTS}
@@ -72,7 +56,7 @@ def parse_inputs(values: dict[str, object]) -> CampaignInputs:
     texts["aircraft"] = aircraft
     for k in DEFAULTS:
         if k != "aircraft":
-            texts[k] = _text(texts[k])
+            texts[k] = as_text(texts[k])
     errors: dict[str, str | None] = {k: None for k in DEFAULTS}
     if not aircraft:
         errors["aircraft"] = "choose at least one aircraft"
@@ -118,7 +102,7 @@ def parse_inputs(values: dict[str, object]) -> CampaignInputs:
     if texts["kind"] not in KINDS:
         errors["kind"] = f"kind={texts['kind']!r} is not allowed: must be one of " + ", ".join(
             KINDS)
-    out = CampaignInputs(texts=texts, errors=errors,
+    out = JobInputs(texts=texts, errors=errors,
                          kind=texts["kind"] if texts["kind"] in KINDS else "campaign")
     if out.valid:
         if out.kind == "campaign":
@@ -143,7 +127,7 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list
 def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
     out = {}
     for k, default in DEFAULTS.items():
-        value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else _text(texts.get(k))
+        value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(texts.get(k))
         if value != default:
             out[k] = value
     if run_id:

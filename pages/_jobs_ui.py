@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import dash_bootstrap_components as dbc
@@ -22,7 +22,7 @@ from dash import dcc, html
 __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
     "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
-    "register_job_callbacks",
+    "register_job_callbacks", "JobInputs",
     "JOB_STORE", "FINAL",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
@@ -40,6 +40,21 @@ MAX_REMEMBERED = 50
 
 _COLOURS = {"queued": "secondary", "running": "info", "succeeded": "success",
             "failed": "danger", "cancelled": "warning"}
+
+
+@dataclass
+class JobInputs:
+    """A job page's inputs checked: ``kind`` and ``params`` for ``jobs.submit``, or messages
+    (``errors``, one per input, None where it is fine)."""
+
+    texts: dict[str, Any]
+    errors: dict[str, str | None] = field(default_factory=dict)
+    kind: str = ""
+    params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def valid(self) -> bool:
+        return not any(self.errors.values())
 
 
 def service():

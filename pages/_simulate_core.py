@@ -9,16 +9,16 @@ page says so beside the Run button, from the job layer's own check).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from ._forms import parse_number
+from ._forms import as_text, parse_number
+from ._jobs_ui import JobInputs
 
 __all__ = [
-    "MODES", "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "FIELD_LABELS", "SimulateInputs",
+    "MODES", "AIRCRAFT", "CONTROLLERS", "DEFAULTS", "FIELD_LABELS",
     "parse_inputs", "parse_query", "query_of", "waypoints_of", "comparison_frame",
     "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
     "eq20_4_inputs_text", "waypoints_in_view",
@@ -105,28 +105,10 @@ def aircraft_text(params: dict[str, Any]) -> str:
     return f"custom aircraft from the {custom.get('base')} preset ({', '.join(parts)})"
 
 
-@dataclass
-class SimulateInputs:
-    """The page's inputs checked: ``kind`` and ``params`` for ``jobs.submit``, or messages."""
-
-    texts: dict[str, str]
-    errors: dict[str, str | None] = field(default_factory=dict)
-    kind: str = "takeoff"
-    params: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def valid(self) -> bool:
-        return not any(self.errors.values())
-
-
-def _text(value: object) -> str:
-    return "" if value is None else str(value).strip()
-
-
-def parse_inputs(values: dict[str, object]) -> SimulateInputs:
+def parse_inputs(values: dict[str, object]) -> JobInputs:
     """Check each input on its own (numbers, integer seed, known choices); the job layer's
     own validation (ranges, availability of the kind) is applied by the page on top."""
-    texts = {k: _text(values.get(k, DEFAULTS[k])) for k in DEFAULTS}
+    texts = {k: as_text(values.get(k, DEFAULTS[k])) for k in DEFAULTS}
     errors: dict[str, str | None] = {k: None for k in DEFAULTS}
     for name, choices in CHOICE_FIELDS.items():
         if texts[name] not in choices:
@@ -159,8 +141,8 @@ def parse_inputs(values: dict[str, object]) -> SimulateInputs:
                 errors[name] = (f"{word} = {texts[name]} is not allowed: must be {lo:g} to "
                                 f"{hi:g} {unit}")
             numbers[name] = value
-    out = SimulateInputs(texts=texts, errors=errors)
-    out.kind = texts["mode"] if errors["mode"] is None else "takeoff"
+    out = JobInputs(texts=texts, errors=errors,
+                    kind=texts["mode"] if errors["mode"] is None else "takeoff")
     if out.valid:
         out.params = {"aircraft": texts["aircraft"], "wind": numbers["wind"],
                       "duration": numbers["duration"], "seed": int(numbers["seed"])}
@@ -192,8 +174,8 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list
 
 def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
     """The link's parameters: the inputs that differ from the defaults, then the run id."""
-    out = {k: _text(texts.get(k)) for k in DEFAULTS if _text(texts.get(k)) != DEFAULTS[k]}
-    if _text(texts.get("aircraft")) != "custom":
+    out = {k: as_text(texts.get(k)) for k in DEFAULTS if as_text(texts.get(k)) != DEFAULTS[k]}
+    if as_text(texts.get("aircraft")) != "custom":
         out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
     if run_id:
         out["run"] = run_id
