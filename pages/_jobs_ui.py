@@ -22,7 +22,8 @@ from dash import dcc, html
 __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
     "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
-    "register_job_callbacks", "JobInputs",
+    "register_job_callbacks", "JobInputs", "finished_table_download",
+    "register_download_callback",
     "JOB_STORE", "FINAL",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
@@ -338,6 +339,36 @@ def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: S
         return "Cancel"
 
     return choose_callback, poll, cancel
+
+
+def finished_table_download(svc, done: dict | None, table: str, name_of, what: str,
+                            unit: str):
+    """``(dcc.send_data_frame result or None, status)``: the table ``table`` of the page's
+    finished job as CSV, named ``name_of(result)``; ``what`` names the job in the message when
+    there is none, ``unit`` what a row is."""
+    if not done or not done.get("has_result"):
+        return None, f"No finished {what} to download."
+    res = svc.result(done["id"], tables=[table])
+    frame = res.tables[table]
+    name = name_of(res)
+    return (dcc.send_data_frame(frame.to_csv, name, index=False),
+            f"{name}: {len(frame):,} {unit}, {len(frame.columns)} columns.")
+
+
+def register_download_callback(prefix: str, payload) -> None:
+    """The page's "Download CSV" button -> ``payload(svc, done)`` into ``<prefix>-download``."""
+    from dash import Input, Output, State, callback, no_update
+
+    @callback(
+        Output(f"{prefix}-download", "data"),
+        Output(f"{prefix}-download-status", "children"),
+        Input(f"{prefix}-download-button", "n_clicks"),
+        State(f"{prefix}-done", "data"),
+        prevent_initial_call=True,
+    )
+    def download(_n, done):
+        data, status = payload(service(), done)
+        return (data if data is not None else no_update), status
 
 
 def register_url_sync(prefix: str) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import Input, Output, State, callback, dcc, html, no_update
+from dash import Input, Output, callback, dcc, html, no_update
 
 import figures
 import flight_figures
@@ -253,25 +253,12 @@ def results(done):
 
 
 def download_payload(svc, done: dict | None):
-    if not done or not done.get("has_result"):
-        return None, "No finished campaign to download."
-    res = svc.result(done["id"], tables=["flights"])
-    frame = res.tables["flights"]
-    name = csv_name(res.kind, res.id)
-    return (dcc.send_data_frame(frame.to_csv, name, index=False),
-            f"{name}: {len(frame):,} flights, {len(frame.columns)} columns.")
+    return jui.finished_table_download(svc, done, "flights",
+                                       lambda res: csv_name(res.kind, res.id), "campaign",
+                                       "flights")
 
 
-@callback(
-    Output(f"{P}-download", "data"),
-    Output(f"{P}-download-status", "children"),
-    Input(f"{P}-download-button", "n_clicks"),
-    State(f"{P}-done", "data"),
-    prevent_initial_call=True,
-)
-def download(_n, done):
-    data, status = download_payload(jui.service(), done)
-    return (data if data is not None else no_update), status
+jui.register_download_callback(P, download_payload)
 
 
 jui.register_url_sync(P)

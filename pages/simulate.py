@@ -371,25 +371,12 @@ def results(done):
 
 
 def download_payload(svc, done: dict | None):
-    if not done or not done.get("has_result"):
-        return None, "No finished run to download."
-    res = svc.result(done["id"], tables=["timeseries"])
-    frame = res.tables["timeseries"]
-    name = timeseries_csv_name(res.kind, res.params, res.id)
-    return (dcc.send_data_frame(frame.to_csv, name, index=False),
-            f"{name}: {len(frame):,} rows, {len(frame.columns)} columns.")
+    return jui.finished_table_download(
+        svc, done, "timeseries", lambda res: timeseries_csv_name(res.kind, res.params, res.id),
+        "run", "rows")
 
 
-@callback(
-    Output(f"{P}-download", "data"),
-    Output(f"{P}-download-status", "children"),
-    Input(f"{P}-download-button", "n_clicks"),
-    State(f"{P}-done", "data"),
-    prevent_initial_call=True,
-)
-def download(_n, done):
-    data, status = download_payload(jui.service(), done)
-    return (data if data is not None else no_update), status
+jui.register_download_callback(P, download_payload)
 
 
 jui.register_url_sync(P)
