@@ -63,6 +63,8 @@ from simulation.run import (
     _timeseries,
     controller_arrays,
     design_controllers,
+    start_free_flight,
+    step_plan,
 )
 
 __all__ = [
@@ -432,14 +434,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     # the better controllers also track the glide line and the course over the ground
     precise = controller != "chapter"
 
-    dt = settings.dt_s
-    n_total = int(round(duration / dt))
-    chunk = max(1, int(round(1.0 / (settings.high_level_hz * dt))))
-    dt_hl = chunk * dt
-    n_log = n_total // settings.log_every + 16
-    log = np.zeros((n_log, H.NLOG))
-    phase_codes = {ph: i for i, ph in enumerate(Phase)}
-    phase_of_row = np.zeros(n_log, dtype=np.int8)
+    dt, n_total, chunk, dt_hl, log, phase_of_row, phase_codes = step_plan(settings, duration)
 
     x = H.initial_state(p)
     x0 = x.copy()
@@ -706,18 +701,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             if ev == H.EV_LIFTOFF:
                 phase_of_row[row0:row] = phase_codes[machine.phase]
                 row0 = row
-                xs = rear + r2 * x[H.X_TH2]
-                events.append(Event(t, "liftoff", {
-                    "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2],
-                    "x_m": x[H.X_PX]}))  # fmt: skip
-                machine.go(t, Phase.CLIMB, "lift equals weight")
+                start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
                 flight_start = t
                 gs_state = "braking"
-                c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
-                c[H.C_WINCH_MODE] = H.WINCH_TENSION
-                c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_LQR, 1.0
-                guidance.reset(x[H.X_THETA], x[H.X_PSI])
-                xref[4], xref[5] = x[H.X_THETA], x[H.X_PSI]
                 continue
             if ev == H.EV_TOUCHDOWN:
                 phase_of_row[row0:row] = phase_codes[machine.phase]

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -234,6 +235,49 @@ def controller_arrays(
     return c, cs, gain, xref, utrim
 
 
+class StepPlan(NamedTuple):
+    """The fixed-step schedule and the preallocated log of one simulation."""
+
+    dt: float
+    #: integration steps in all, and per high-level period
+    n_total: int
+    chunk: int
+    #: the high-level period [s]
+    dt_hl: float
+    log: np.ndarray
+    phase_of_row: np.ndarray
+    phase_codes: dict
+
+
+def step_plan(settings: RunSettings, duration_s: float) -> StepPlan:
+    """Steps of ``settings.dt_s`` over ``duration_s``, the high level every ``chunk`` steps,
+    a log row every ``settings.log_every`` steps (with rows to spare for the event rows)."""
+    dt = settings.dt_s
+    n_total = int(round(duration_s / dt))
+    chunk = max(1, int(round(1.0 / (settings.high_level_hz * dt))))
+    n_log = n_total // settings.log_every + 16
+    return StepPlan(dt, n_total, chunk, chunk * dt, np.zeros((n_log, H.NLOG)),
+                    np.zeros(n_log, dtype=np.int8), {ph: i for i, ph in enumerate(Phase)})
+
+
+def start_free_flight(t: float, x: np.ndarray, c: np.ndarray, xref: np.ndarray,
+                      guidance: Guidance, machine: PhaseMachine, events: list[Event],
+                      rear: float, r2: float) -> float:
+    """Lift-off (the kernel stopped where lift equals weight): record it, switch to the climb,
+    brake the slide, hand the winch to tension feedback, start the LQR and the propeller from
+    the present attitude. Returns the slide's position [m]."""
+    xs = rear + r2 * x[H.X_TH2]
+    events.append(Event(t, "liftoff", {
+        "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2], "x_m": x[H.X_PX]}))
+    machine.go(t, Phase.CLIMB, "lift equals weight")
+    c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
+    c[H.C_WINCH_MODE] = H.WINCH_TENSION
+    c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_LQR, 1.0
+    guidance.reset(x[H.X_THETA], x[H.X_PSI])
+    xref[4], xref[5] = x[H.X_THETA], x[H.X_PSI]
+    return xs
+
+
 def simulate(
     plant: PlantParams,
     wind: WindField,
@@ -255,14 +299,7 @@ def simulate(
     wind_t, wind_w = wind.table(duration_s + 1.0, rng)
     _, alpha_stall = cl_max(airframe, airframe.takeoff_flaps_rad)
 
-    dt = settings.dt_s
-    n_total = int(round(duration_s / dt))
-    chunk = max(1, int(round(1.0 / (settings.high_level_hz * dt))))
-    dt_hl = chunk * dt
-    n_log = n_total // settings.log_every + 8
-    log = np.zeros((n_log, H.NLOG))
-    phase_codes = {ph: i for i, ph in enumerate(Phase)}
-    phase_of_row = np.zeros(n_log, dtype=np.int8)
+    dt, n_total, chunk, dt_hl, log, phase_of_row, phase_codes = step_plan(settings, duration_s)
 
     x = H.initial_state(p)
     x0 = x.copy()
@@ -331,16 +368,7 @@ def simulate(
             if ev == H.EV_LIFTOFF:
                 phase_of_row[row0:row] = phase_codes[machine.phase]  # rows before lift-off
                 row0 = row
-                xs = rear + r2 * x[H.X_TH2]
-                events.append(Event(t, "liftoff", {
-                    "slide_travel_m": xs - rear, "speed_ms": r2 * x[H.X_DTH2],
-                    "x_m": x[H.X_PX]}))  # fmt: skip
-                machine.go(t, Phase.CLIMB, "lift equals weight")
-                c[H.C_SLIDE_MODE] = H.SLIDE_BRAKE
-                c[H.C_WINCH_MODE] = H.WINCH_TENSION
-                c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_LQR, 1.0
-                guidance.reset(x[H.X_THETA], x[H.X_PSI])
-                xref[4], xref[5] = x[H.X_THETA], x[H.X_PSI]
+                xs = start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
                 events.append(Event(t, "propeller_start"))
                 events.append(Event(t, "slide_brake", {"x_m": xs}))
                 continue
