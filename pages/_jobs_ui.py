@@ -23,7 +23,7 @@ __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
     "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
     "register_job_callbacks", "JobInputs", "finished_table_download",
-    "register_download_callback",
+    "register_download_callback", "run_and_download", "view_link",
     "JOB_STORE", "FINAL",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
@@ -339,6 +339,29 @@ def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: S
         return "Cancel"
 
     return choose_callback, poll, cancel
+
+
+def run_and_download(prefix: str, run_id: object, download_label: str) -> list:
+    """The job page's controls below its inputs: availability note, the job panel (Run,
+    Cancel, progress, status) and the CSV download of the finished job."""
+    return [
+        html.Hr(className="my-2"),
+        html.Div(id=f"{prefix}-availability", className="small mb-1"),
+        job_panel(prefix, check_run_id(run_id) or run_id),
+        html.Hr(className="my-2"),
+        dbc.Button(download_label, id=f"{prefix}-download-button", color="secondary",
+                   size="sm", disabled=True),
+        html.Div(id=f"{prefix}-download-status", className="small text-muted"),
+        dcc.Download(id=f"{prefix}-download"),
+    ]
+
+
+def view_link(prefix: str):
+    """'Link to this view:' and the page's link (filled by its check callback)."""
+    return html.Div([
+        html.Span("Link to this view: ", className="small"),
+        html.Code(id=f"{prefix}-link", className="small text-break"),
+    ])
 
 
 def finished_table_download(svc, done: dict | None, table: str, name_of, what: str,

@@ -165,19 +165,9 @@ def layout(**query):
                                  options=[{"label": t, "value": k}
                                           for k, t in CONTROLLERS.items()]),
                     _choice_feedback("controller"),
-                    html.Hr(className="my-2"),
-                    html.Div(id=f"{P}-availability", className="small mb-1"),
-                    jui.job_panel(P, jui.check_run_id(run_id) or run_id),
-                    html.Hr(className="my-2"),
-                    dbc.Button("Download time series (CSV)", id=f"{P}-download-button",
-                               color="secondary", size="sm", disabled=True),
-                    html.Div(id=f"{P}-download-status", className="small text-muted"),
-                    dcc.Download(id=f"{P}-download"),
+                    *jui.run_and_download(P, run_id, "Download time series (CSV)"),
                 ], class_name="py-2"), class_name="mb-2"),
-                html.Div([
-                    html.Span("Link to this view: ", className="small"),
-                    html.Code(id=f"{P}-link", className="small text-break"),
-                ]),
+                jui.view_link(P),
             ], lg=3),
             dbc.Col([
                 html.Div(id=f"{P}-outcome"),
