@@ -43,6 +43,8 @@ from functools import lru_cache
 import numpy as np
 
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
+from simulation.control.linearize import linearize
+from simulation.control.lqr import bryson_weights, lqr
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
 from simulation.control.schedule import GainSchedule, design_final_schedule, design_schedule
@@ -63,6 +65,7 @@ from simulation.run import (
     _timeseries,
     controller_arrays,
     design_controllers,
+    lqr_input_scales,
     start_free_flight,
     step_plan,
 )
@@ -119,7 +122,19 @@ class CycleSettings:
     chapter_ground_lateral_velocity: bool = True
     #: chapter controller: k_gamma of Eq. (20.18) in the approach and final [1/s]
     chapter_final_k_gamma: float = 5.0
-    #: better controllers: the path angle over the ground of the glide-line law divides by
+    #: chapter controller: Bryson scales of its one LQR's states [u, v, w, phi, theta, psi, p,
+    #: q, r] for the whole cycle (None: the take-off run's, DEFAULT_STATE_SCALES). The chapter
+    #: gives no weights; with the take-off's loose lateral ones (v 2 m/s, psi 0.3 rad) the
+    #: aircraft drifted with each 2-s lateral gust and the light one touched down off the
+    #: rails in 8-78 % of the flights (std Y 0.12-0.56 m). Holding the heading and the
+    #: lateral velocity over the ground tightly rejects the drift; tighter still (psi
+    #: 0.015 rad) made the heavy aircraft's yaw oscillate in some flights
+    chapter_state_scales: tuple[float, ...] | None = (1.0, 0.2, 1.0, 0.3, 0.1, 0.02, 1.0, 0.5, 1.0)
+    #: chapter controller: limit of the heading error passed to its LQR (None: the guidance
+    #: gains' max_heading_error_rad); with the tight heading weight above, the 0.5 rad of the
+    #: take-off run banked the heavy aircraft past 90 deg in the first turn [rad]
+    chapter_heading_error_rad: float | None = 0.1
+    #: approach and final (all controllers): the path angle over the ground divides by
     #: the ground speed floored at this (the climb and pattern: 5 m/s); in a 6 m/s head wind
     #: gust the light aircraft's ground speed fell to 2 m/s, the floored angle read half the
     #: true descent and it touched down 3.3 m short [m/s]
@@ -160,7 +175,7 @@ class CycleSettings:
     winch_tension_gain: float = 20.0
     #: proportional gain of the alignment law (Eq. 20.20's beta_y), chapter controller and
     #: better controllers [-]
-    k_align: float = 4.0
+    k_align: float = 16.0
     k_align_precise: float = 1.0
     #: gain of the integral (Eq. 20.21) term, chapter: 0.1 k_beta; better controllers [1/s]
     k_align_integral_precise: float = 0.5
@@ -214,8 +229,10 @@ class CycleSettings:
 
     def __post_init__(self) -> None:
         # tuples, so that equal settings hash alike (the design is cached on them)
-        for name in ("final_position_scales", "schedule_speed_factors", "schedule_state_scales"):
-            object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        for name in ("final_position_scales", "schedule_speed_factors", "schedule_state_scales",
+                     "chapter_state_scales"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
         if not 0.0 < self.bank_limit_rad < math.radians(60.0):
             raise SimulationParameterError("bank_limit_rad", self.bank_limit_rad, "(0, 60) deg")
         if not 5.0 <= self.pattern_altitude_m <= 200.0:
@@ -261,6 +278,8 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
     setup = design_controllers(plant, settings, airframe)
+    if controller == "chapter":
+        setup = _chapter_setup(plant, setup, cycle, airframe)
     v = setup.trim.airspeed_ms
     g = plant.environment.gravity_m_s2
     radius = turn_radius(v, cycle.bank_limit_rad, g)
@@ -304,6 +323,21 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule)  # fmt: skip
+
+
+def _chapter_setup(plant: PlantParams, setup: ControllerSetup, cycle: CycleSettings,
+                   airframe: Airframe) -> ControllerSetup:  # fmt: skip
+    """The chapter controller's one LQR (same trim, the cycle's state weights) and heading
+    error limit."""
+    if cycle.chapter_state_scales is not None:
+        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
+        a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
+        q, r = bryson_weights(cycle.chapter_state_scales, lqr_input_scales(plant))
+        setup = replace(setup, lqr=lqr(a, b, q, r))
+    if cycle.chapter_heading_error_rad is not None:
+        setup = replace(setup, guidance=replace(
+            setup.guidance, max_heading_error_rad=cycle.chapter_heading_error_rad))
+    return setup
 
 
 @lru_cache(maxsize=32)
@@ -456,7 +490,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                                       min_ground_speed_ms=cycle.final_min_ground_speed_ms))
     # the chapter's final: Eq. (20.17) at the aim point with its own k_gamma (Eq. 20.18)
     chapter_final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter_final_k_gamma,
-                                     max_pitch_rate_rad_s=0.6))  # fmt: skip
+                                     max_pitch_rate_rad_s=0.6,
+                                     min_ground_speed_ms=cycle.final_min_ground_speed_ms))
     pattern = design.pattern
     wps = WaypointList(pattern.waypoints())
     leg_start = (0.0, 0.0)

@@ -41,6 +41,7 @@ __all__ = [
     "ControllerSetup",
     "controller_arrays",
     "design_controllers",
+    "lqr_input_scales",
     "run_takeoff",
     "run_flight",
     "flight_row",
@@ -154,6 +155,11 @@ class TakeoffRetries:
         return False
 
 
+def lqr_input_scales(plant: PlantParams) -> tuple[float, float, float, float]:
+    """Bryson scales of the LQR's inputs: aileron, elevator, rudder [rad], thrust [N]."""
+    return (0.2, 0.2, 0.3, 0.5 * plant.aircraft.peak_thrust_N)
+
+
 def design_controllers(
     plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168
 ) -> ControllerSetup:
@@ -175,9 +181,7 @@ def design_controllers(
     )  # fmt: skip
     trim = find_trim(p, coeffs, v_climb, flaps)
     a, b = linearize(p, coeffs, trim)
-    q, r = bryson_weights(
-        DEFAULT_STATE_SCALES, (0.2, 0.2, 0.3, 0.5 * plant.aircraft.peak_thrust_N)
-    )
+    q, r = bryson_weights(DEFAULT_STATE_SCALES, lqr_input_scales(plant))
     cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
                                       coeffs))  # fmt: skip
     v_liftoff = math.sqrt(

@@ -81,7 +81,11 @@ def test_low_tension_flight_and_tether_follows_the_distance(still_air_cycles):
         flying = df[(df["phase"] == Phase.PATTERN.value)]
         weight = plant_preset(aircraft).aircraft.mass_kg * 9.81
         assert flying["tension_N"].median() < 0.25 * weight
-        assert (flying["tension_N"] > 0).mean() > 0.9  # taut, little slack
+        # taut most of the time; where slack (turning back towards the winch), little sag:
+        # the paid-out length exceeds the straight line by under 2.5 %
+        assert (flying["tension_N"] > 0).mean() > 0.85
+        slack = flying["tether_paid_out_m"] - flying["tether_length_m"]
+        assert (slack < 0.025 * flying["tether_length_m"]).all()
         dist = np.sqrt(flying["pX_m"] ** 2 + flying["pY_m"] ** 2 + flying["pZ_m"] ** 2)
         assert np.all(np.abs(flying["tether_paid_out_m"] - dist) < 0.1 * dist + 5.0)
 
