@@ -174,7 +174,11 @@ class CycleSettings:
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
     #: proportional gain of the alignment law (Eq. 20.20's beta_y), chapter controller and
-    #: better controllers [-]
+    #: better controllers [-]. Chapter: with its 60-m floor, 0.28 rad of heading per metre
+    #: of offset; measured over 24 flights per case with the tight LQR above, std Y of the
+    #: light aircraft at 6 m/s was 0.11 / 0.07 / 0.045 / 0.036 / 0.027 m at 4 / 8 / 12 / 16 /
+    #: 24; 16 keeps the position loop (about 3 rad/s light, 4 rad/s heavy) below the heading
+    #: loop's
     k_align: float = 16.0
     k_align_precise: float = 1.0
     #: gain of the integral (Eq. 20.21) term, chapter: 0.1 k_beta; better controllers [1/s]

@@ -197,6 +197,36 @@ def test_scheduled_lqr_stable_at_every_design_point_and_continuous():
     np.testing.assert_allclose(sch.gain_at(1e3), sch.gains[-1])
 
 
+@pytest.mark.parametrize("aircraft", ["light", "heavy"])
+def test_chapter_lqr_is_its_cycle_weights_design_and_stable(aircraft):
+    # one LQR for the whole cycle, on the cycle's own (tighter lateral) weights: a different
+    # gain from the take-off run's, the same trim, every closed-loop pole in the left half-plane
+    from simulation.run import RunSettings, design_controllers
+
+    plant = plant_preset(aircraft)
+    d = cycle_design(plant, "chapter")
+    takeoff = design_controllers(plant, RunSettings())
+    np.testing.assert_allclose(d.setup.trim.input, takeoff.trim.input)
+    assert d.setup.trim.airspeed_ms == takeoff.trim.airspeed_ms
+    assert not np.allclose(d.setup.lqr.gain, takeoff.lqr.gain)
+    assert np.all(d.setup.lqr.poles.real < 0.0)
+    assert d.setup.guidance.max_heading_error_rad == CycleSettings().chapter_heading_error_rad
+    loose = cycle_design(plant, "chapter", cycle=CycleSettings(chapter_state_scales=None))
+    np.testing.assert_allclose(loose.setup.lqr.gain, takeoff.lqr.gain)
+
+
+def test_chapter_controller_lands_the_light_aircraft_on_the_rails_over_fresh_seeds():
+    # Table 20.3: the light aircraft always on the rails; seeds from a master seed used
+    # nowhere else, in the campaign's gusts (2-s uniform samples, +/-30 % of the wind)
+    from simulation.campaign import derive_seeds
+
+    for wind in (0.0, 6.0):
+        for seed in derive_seeds(8675309, 3):
+            r = run_flight("light", wind, seed, "chapter")
+            assert r.outcome.value == "landed", (wind, seed, r.outcome)
+            assert abs(r.metrics["touchdown_y_m"]) < 0.15
+
+
 def test_chapter_controller_has_no_schedule():
     assert cycle_design(plant_preset("light"), "chapter").schedule is None
 
