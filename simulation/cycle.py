@@ -44,7 +44,7 @@ import numpy as np
 
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
 from simulation.control.linearize import linearize
-from simulation.control.lqr import bryson_weights, lqr
+from simulation.control.lqr import DEFAULT_STATE_SCALES, bryson_weights, lqr
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
 from simulation.control.schedule import GainSchedule, design_final_schedule, design_schedule
@@ -107,8 +107,10 @@ class CycleSettings:
     #: pulley even above the cradle height (0: only at the cradle height) [m]
     catch_reach_m: float = 0.35
     #: the glide aims this far before the catch point: the aircraft must reach the cradle
-    #: height before the pulley does (passing over a held tether breaks it) [m]
-    aim_lead_m: float = 1.5
+    #: height before the pulley does (passing over a held tether breaks it) [m]. Chapter
+    #: controller: 1.0 m puts its mean touch-down near the rails' centre (1.5 m: 0.3-0.7 m
+    #: behind it, and the heavy aircraft's short landings fell off the rails' rear end)
+    aim_lead_m: float = 1.0
     #: the same for the better controllers (they track the glide line closely) [m]
     aim_lead_precise_m: float = 0.5
     #: the glide aims this far below the cradle height, so that it reaches it [m]
@@ -134,6 +136,11 @@ class CycleSettings:
     #: gains' max_heading_error_rad); with the tight heading weight above, the 0.5 rad of the
     #: take-off run banked the heavy aircraft past 90 deg in the first turn [rad]
     chapter_heading_error_rad: float | None = 0.1
+    #: chapter controller: Bryson scale of its LQR's rudder input (the take-off run's: 0.3 rad)
+    #: [rad]. With 0.3 and the tight heading weight above the heavy aircraft's yaw loop had
+    #: closed-loop poles at -27 +/- 26j rad/s and went into a rudder-saturated limit cycle
+    #: in fast (0.1-s) gusts; a dearer rudder turns through the bank instead
+    chapter_rudder_scale_rad: float | None = 0.15
     #: approach and final (all controllers): the path angle over the ground divides by
     #: the ground speed floored at this (the climb and pattern: 5 m/s); in a 6 m/s head wind
     #: gust the light aircraft's ground speed fell to 2 m/s, the floored angle read half the
@@ -333,10 +340,13 @@ def _chapter_setup(plant: PlantParams, setup: ControllerSetup, cycle: CycleSetti
                    airframe: Airframe) -> ControllerSetup:  # fmt: skip
     """The chapter controller's one LQR (same trim, the cycle's state weights) and heading
     error limit."""
-    if cycle.chapter_state_scales is not None:
+    if cycle.chapter_state_scales is not None or cycle.chapter_rudder_scale_rad is not None:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
-        q, r = bryson_weights(cycle.chapter_state_scales, lqr_input_scales(plant))
+        inputs = list(lqr_input_scales(plant))
+        if cycle.chapter_rudder_scale_rad is not None:
+            inputs[2] = cycle.chapter_rudder_scale_rad
+        q, r = bryson_weights(cycle.chapter_state_scales or DEFAULT_STATE_SCALES, inputs)
         setup = replace(setup, lqr=lqr(a, b, q, r))
     if cycle.chapter_heading_error_rad is not None:
         setup = replace(setup, guidance=replace(

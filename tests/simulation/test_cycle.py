@@ -211,7 +211,8 @@ def test_chapter_lqr_is_its_cycle_weights_design_and_stable(aircraft):
     assert not np.allclose(d.setup.lqr.gain, takeoff.lqr.gain)
     assert np.all(d.setup.lqr.poles.real < 0.0)
     assert d.setup.guidance.max_heading_error_rad == CycleSettings().chapter_heading_error_rad
-    loose = cycle_design(plant, "chapter", cycle=CycleSettings(chapter_state_scales=None))
+    loose = cycle_design(plant, "chapter", cycle=CycleSettings(chapter_state_scales=None,
+                                                               chapter_rudder_scale_rad=None))
     np.testing.assert_allclose(loose.setup.lqr.gain, takeoff.lqr.gain)
 
 
