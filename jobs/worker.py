@@ -48,6 +48,14 @@ def _message(done: float, total: int, unit: str, suffix: str = "") -> str:
     return f"{text}, {suffix}" if suffix else text
 
 
+def _fail(store: Store, run_id: str, kind: str, error: str) -> None:
+    """Mark the run failed and, the first time, log its ``job_finished`` event like a run that
+    succeeded or was cancelled (the failure's chunk event says why)."""
+    if store.fail(run_id, error):
+        event(log, "job_finished", logging.WARNING, run=run_id, kind=kind, status="failed",
+              error=error[:200])
+
+
 def execute_chunk(store: Store, run_id: str, index: int) -> str:
     """Run chunk ``index`` of run ``run_id`` and store its results; returns what happened."""
     run = store.get_run(run_id)
@@ -67,7 +75,8 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         kind = kinds_module.get(run.kind)
         chunk = kind.plan(run.params)[index]
     except Exception as err:  # a kind this worker does not know, or a stale plan
-        store.fail(run_id, f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
+        _fail(store, run_id, run.kind,
+              f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
         return "failed"
     store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
     started = time.monotonic()
@@ -103,17 +112,18 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         output = kind.run_chunk(run.params, chunk, progress, should_cancel)
     except JobFailed as err:
         event(log, "chunk_failed", logging.WARNING, run=run_id, chunk=index, error=str(err))
-        store.fail(run_id, str(err))
+        _fail(store, run_id, run.kind, str(err))
         store.skip_chunk(run_id, index)
         return "failed"
     except Exception as err:
         log.error("run %s chunk %d raised:\n%s", run_id, index, traceback.format_exc(),
                   extra={"event": "chunk_failed", "run": run_id, "chunk": index})
-        store.fail(run_id, f"chunk {index}: {type(err).__name__}: {err}")
+        _fail(store, run_id, run.kind, f"chunk {index}: {type(err).__name__}: {err}")
         store.skip_chunk(run_id, index)
         return "failed"
     if not isinstance(output, ChunkOutput):
-        store.fail(run_id, f"chunk {index}: the {run.kind!r} runner returned {type(output)!r}")
+        _fail(store, run_id, run.kind,
+              f"chunk {index}: the {run.kind!r} runner returned {type(output)!r}")
         return "failed"
     stored = store.complete_chunk(run_id, index, tables=output.tables, summary=output.summary,
                                   units=output.units, partial=output.partial)
@@ -147,7 +157,7 @@ def try_finish(store: Store, run_id: str) -> str | None:
                                  lambda name: store.load_table(run_id, name))
     except Exception as err:
         log.error("run %s summary raised:\n%s", run_id, traceback.format_exc())
-        store.fail(run_id, f"summary: {type(err).__name__}: {err}")
+        _fail(store, run_id, run.kind, f"summary: {type(err).__name__}: {err}")
         return "failed"
     if complete:
         status, partial = "succeeded", False

@@ -48,6 +48,23 @@ def test_execute_chunk_twice_runs_once_and_finishes_once(any_store):
     assert list(store.load_table(run, "flights")["flight_index"]) == list(range(6))
 
 
+def test_a_failed_run_logs_job_finished_once(any_store, caplog):
+    store = any_store
+    run = store.create_run("selftest_campaign", {"flights": 6, "wind": [0.0], "seed": 5,
+                                                 "chunk_flights": 2, "sleep_ms": 0,
+                                                 "fail_flight": 1, "fail_message": "jammed"},
+                           seed=5, n_chunks=3, units_total=6, unit_name="flights",
+                           backend="inline")
+    with caplog.at_level("INFO", logger="jobs.worker"):
+        assert execute_chunk(store, run, 0) == "failed"
+        assert execute_chunk(store, run, 1) == "run failed"
+    finished = [r for r in caplog.records if getattr(r, "event", None) == "job_finished"]
+    assert len(finished) == 1
+    assert finished[0].status == "failed" and finished[0].run == run
+    assert "jammed" in finished[0].error
+    assert store.get_run(run).status == "failed"
+
+
 def test_reopen_holds_everything_and_filters(any_store):
     store = any_store
     a, b = _run(store), _run(store)
