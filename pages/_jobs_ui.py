@@ -181,6 +181,29 @@ def latest_job(svc, ids: Iterable[str] | None, kinds: Sequence[str]) -> dict | N
 # ----------------------------------------------------------------------------- components
 
 
+def unfinished_twin(svc, current: object, kind: str, params: Mapping[str, Any]) -> str | None:
+    """The page's current run if it is queued or running with the same kind and (normalised)
+    parameters as a job about to be submitted, else None: pressing Run twice must not queue
+    the same job twice."""
+    import json
+
+    from jobs.api import JobNotFound
+
+    rid = check_run_id(current)
+    if rid is None:
+        return None
+    try:
+        status = svc.status(rid)
+    except JobNotFound:
+        return None
+    if status["status"] not in ("queued", "running") or status["kind"] != kind:
+        return None
+    _, normal = svc.validate(kind, params)
+    same = json.dumps(json.loads(json.dumps(normal)), sort_keys=True) == json.dumps(
+        status.get("params") or {}, sort_keys=True)
+    return rid if same else None
+
+
 def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, parse_inputs,
                texts_of_params, kinds: Sequence[str], inputs: Sequence[str],
                noun: str) -> list:
@@ -201,6 +224,10 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
         if not checked.valid:
             return [no_update, no_update, "Fix the marked inputs first.", *keep]
         try:
+            twin = unfinished_twin(svc, current, checked.kind, checked.params)
+            if twin is not None:  # Run pressed again while the same job is under way
+                return [no_update, no_update, f"This {noun} is already under way (run "
+                        f"{twin}): its progress is below.", *keep]
             run_id = svc.submit(checked.kind, checked.params)
         except JobParamsError as err:
             return [no_update, no_update, str(err), *keep]

@@ -161,6 +161,25 @@ def test_campaign_flow_with_the_fake_campaign(svc, page):
     assert texts["flights"] == "3" and texts["winds"] == "0,2"
 
 
+def test_run_pressed_again_while_the_same_job_is_under_way_queues_nothing(svc, page):
+    cmp = page("campaign")
+    checked = cc.parse_inputs(CMP)
+    kind, normal = svc.validate(checked.kind, checked.params)
+    # a run of the same job that no worker has picked up yet
+    queued = svc.store.create_run(kind.name, normal, seed=1, n_chunks=1, units_total=6,
+                                  unit_name="flights", backend="inline")
+    before = svc.store.count_runs()
+    run_id, _, message, *_ = cmp.choose_job(svc, 2, CMP, [queued], queued, False)
+    assert svc.store.count_runs() == before and queued in message
+    # other parameters, or the same once the first has finished: a new run
+    other = dict(CMP, seed="2")
+    run_id, *_ = cmp.choose_job(svc, 3, other, [queued], queued, False)
+    assert run_id != queued and svc.store.count_runs() == before + 1
+    svc.store.fail(queued, "stopped by hand")
+    run_id, *_ = cmp.choose_job(svc, 4, CMP, [queued], queued, False)
+    assert run_id != queued and svc.store.count_runs() == before + 2
+
+
 def test_campaign_without_its_kind_says_so_at_the_run_button(page):
     cmp = page("campaign")
     field, _ = jui.kind_problem("campaign", {"aircraft": ["heavy"], "wind": [0.0],
