@@ -180,12 +180,12 @@ class CycleSettings:
     #: gain G of the winch's tension feedback in flight: a slack tether is reeled in with
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
-    #: proportional gain of the alignment law (Eq. 20.20's beta_y), chapter controller and
-    #: better controllers [-]. Chapter: with its 60-m floor, 0.28 rad of heading per metre
-    #: of offset; measured over 24 flights per case with the tight LQR above, std Y of the
-    #: light aircraft at 6 m/s was 0.11 / 0.07 / 0.045 / 0.036 / 0.027 m at 4 / 8 / 12 / 16 /
-    #: 24; 16 keeps the position loop (about 3 rad/s light, 4 rad/s heavy) below the heading
-    #: loop's
+    #: proportional gain of the alignment law (Eq. 20.20's beta_y): ``k_align`` the chapter
+    #: controller's, ``k_align_precise`` the better controllers' [-]. Chapter: with its 60-m
+    #: floor, 0.28 rad of heading per metre of offset. Measured over 24 flights per case with
+    #: the tight LQR above, the light aircraft's std Y at 6 m/s was 0.11 / 0.07 / 0.045 /
+    #: 0.036 / 0.027 m at 4 / 8 / 12 / 16 / 24; 16 keeps the position loop (about 3 rad/s
+    #: light, 4 rad/s heavy) below the heading loop's
     k_align: float = 16.0
     k_align_precise: float = 1.0
     #: gain of the integral (Eq. 20.21) term, chapter: 0.1 k_beta; better controllers [1/s]
@@ -250,6 +250,16 @@ class CycleSettings:
             raise SimulationParameterError(
                 "pattern_altitude_m", self.pattern_altitude_m, "within [5, 200] m"
             )
+        if self.chapter_state_scales is not None and (
+                len(self.chapter_state_scales) != 9
+                or not all(v > 0.0 for v in self.chapter_state_scales)):
+            raise SimulationParameterError(
+                "chapter_state_scales", self.chapter_state_scales,
+                "9 positive Bryson scales [u, v, w, phi, theta, psi, p, q, r]")
+        for name in ("chapter_heading_error_rad", "chapter_rudder_scale_rad"):
+            value = getattr(self, name)
+            if value is not None and not value > 0.0:
+                raise SimulationParameterError(name, value, "> 0 or None")
         if self.max_go_arounds < 0:
             raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
         if not self.max_flight_s > 0.0:
@@ -278,6 +288,8 @@ class CycleDesign:
     #: better controllers: the final's LQR with the lateral position among its states
     final_schedule: GainSchedule | None = None
     extra: dict = field(default_factory=dict)
+    #: the controller it was designed for (a chapter design flies only the chapter's laws)
+    controller: str = "chapter"
 
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
@@ -333,7 +345,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
                                        f"below {approach_far / dist[-1]:.3f} for this circuit")
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
-                       final_schedule)  # fmt: skip
+                       final_schedule, controller=controller)  # fmt: skip
 
 
 def _chapter_setup(plant: PlantParams, setup: ControllerSetup, cycle: CycleSettings,
@@ -461,6 +473,9 @@ def run_flight(
     if dist is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
+    if design is not None and design.controller != controller:
+        raise SimulationParameterError(
+            "design", design.controller, f"a design made for the {controller!r} controller")
     # the design does not depend on the logging or the time-out: one design for all of them
     design = design or _cached_design(plant, controller, replace(settings, log_every=1),
                                       replace(cycle, max_flight_s=1.0), airframe)  # fmt: skip

@@ -25,6 +25,7 @@ from simulation.cycle import (
     on_rails,
     run_flight,
 )
+from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, airframe_coefficients
 from simulation.plant.presets import plant_preset
@@ -83,7 +84,7 @@ def test_low_tension_flight_and_tether_follows_the_distance(still_air_cycles):
         assert flying["tension_N"].median() < 0.25 * weight
         # taut most of the time; where slack (turning back towards the winch), little sag:
         # the paid-out length exceeds the straight line by under 2.5 %
-        assert (flying["tension_N"] > 0).mean() > 0.85
+        assert (flying["tension_N"] > 0).mean() > 0.9
         slack = flying["tether_paid_out_m"] - flying["tether_length_m"]
         assert (slack < 0.025 * flying["tether_length_m"]).all()
         dist = np.sqrt(flying["pX_m"] ** 2 + flying["pY_m"] ** 2 + flying["pZ_m"] ** 2)
@@ -199,33 +200,76 @@ def test_scheduled_lqr_stable_at_every_design_point_and_continuous():
 
 @pytest.mark.parametrize("aircraft", ["light", "heavy"])
 def test_chapter_lqr_is_its_cycle_weights_design_and_stable(aircraft):
-    # one LQR for the whole cycle, on the cycle's own (tighter lateral) weights: a different
-    # gain from the take-off run's, the same trim, every closed-loop pole in the left half-plane
-    from simulation.run import RunSettings, design_controllers
+    # one LQR for the whole cycle at the take-off run's trim, on the cycle's own weights
+    # (tight heading and lateral velocity, a dearer rudder), rebuilt here from its parts
+    from simulation.control.linearize import linearize
+    from simulation.control.lqr import bryson_weights, lqr
+    from simulation.run import RunSettings, design_controllers, lqr_input_scales
 
     plant = plant_preset(aircraft)
+    cs = CycleSettings()
     d = cycle_design(plant, "chapter")
     takeoff = design_controllers(plant, RunSettings())
     np.testing.assert_allclose(d.setup.trim.input, takeoff.trim.input)
     assert d.setup.trim.airspeed_ms == takeoff.trim.airspeed_ms
-    assert not np.allclose(d.setup.lqr.gain, takeoff.lqr.gain)
+    p = H.pack_plant(plant, takeoff.ground_station.initial_slack_m, FOAM_168.slide_pitch_rad)
+    a, b = linearize(p, airframe_coefficients(FOAM_168), takeoff.trim)
+    inputs = list(lqr_input_scales(plant))
+    inputs[2] = cs.chapter_rudder_scale_rad
+    expected = lqr(a, b, *bryson_weights(cs.chapter_state_scales, inputs))
+    np.testing.assert_allclose(d.setup.lqr.gain, expected.gain, rtol=1e-10, atol=1e-12)
     assert np.all(d.setup.lqr.poles.real < 0.0)
-    assert d.setup.guidance.max_heading_error_rad == CycleSettings().chapter_heading_error_rad
+    # the dearer rudder keeps the fastest oscillatory pole below 30 rad/s (with the take-off's
+    # rudder weight the heavy aircraft's was at 37 rad/s and its yaw went into a rudder-
+    # saturated limit cycle in fast gusts)
+    oscillatory = d.setup.lqr.poles[np.abs(d.setup.lqr.poles.imag) > 1e-6]
+    assert np.abs(oscillatory).max() < 30.0
+    assert d.setup.guidance.max_heading_error_rad == cs.chapter_heading_error_rad
     loose = cycle_design(plant, "chapter", cycle=CycleSettings(chapter_state_scales=None,
                                                                chapter_rudder_scale_rad=None))
     np.testing.assert_allclose(loose.setup.lqr.gain, takeoff.lqr.gain)
 
 
-def test_chapter_controller_lands_the_light_aircraft_on_the_rails_over_fresh_seeds():
-    # Table 20.3: the light aircraft always on the rails; seeds from a master seed used
-    # nowhere else, in the campaign's gusts (2-s uniform samples, +/-30 % of the wind)
+def test_better_controllers_do_not_depend_on_the_chapter_settings():
+    plant = plant_preset("heavy")
+    other = CycleSettings(chapter_state_scales=None, chapter_heading_error_rad=None,
+                          chapter_rudder_scale_rad=None, k_align=4.0, aim_lead_m=1.5)
+    for controller in ("scheduled", "scheduled+go-around"):
+        a, b = cycle_design(plant, controller), cycle_design(plant, controller, cycle=other)
+        np.testing.assert_array_equal(a.setup.lqr.gain, b.setup.lqr.gain)
+        assert a.setup.guidance == b.setup.guidance and a.pattern == b.pattern
+        np.testing.assert_array_equal(a.schedule.gains, b.schedule.gains)
+        np.testing.assert_array_equal(a.final_schedule.gains, b.final_schedule.gains)
+
+
+def test_a_design_flies_only_the_controller_it_was_made_for():
+    d = cycle_design(plant_preset("light"), "chapter")
+    with pytest.raises(SimulationParameterError, match="design"):
+        run_flight("light", 0.0, None, "scheduled", "none", design=d)
+    with pytest.raises(SimulationParameterError, match="chapter_state_scales"):
+        CycleSettings(chapter_state_scales=(1.0, 0.2, 1.0))
+
+
+def test_chapter_controller_lands_on_the_rails_over_fresh_seeds():
+    # Table 20.3: the light aircraft always on the rails, the heavy one without failures at
+    # 4 m/s (its rare misses are short landings, so off the rails is allowed there); seeds
+    # from a master seed used nowhere else, in the campaign's gusts (2-s uniform samples)
     from simulation.campaign import derive_seeds
 
+    plant = plant_preset("light")
+    gs = plant.ground_station
+    ys = []
     for wind in (0.0, 6.0):
         for seed in derive_seeds(8675309, 3):
             r = run_flight("light", wind, seed, "chapter")
             assert r.outcome.value == "landed", (wind, seed, r.outcome)
-            assert abs(r.metrics["touchdown_y_m"]) < 0.15
+            assert gs.rear_end_x_m <= r.metrics["touchdown_x_m"] <= gs.front_end_x_m
+            ys.append(r.metrics["touchdown_y_m"])
+    assert np.std(ys) < 0.1 and np.all(np.abs(ys) <= 0.5 * gs.rails_width_m)
+    for seed in derive_seeds(8675309, 3):
+        r = run_flight("heavy", 4.0, seed, "chapter")
+        assert r.outcome.value in ("landed", "off_rails"), (seed, r.outcome)
+        assert abs(r.metrics["touchdown_y_m"]) <= 0.5 * gs.rails_width_m
 
 
 def test_chapter_controller_has_no_schedule():
