@@ -58,11 +58,12 @@ from simulation.plant.wind import UniformHoldDisturbance, WindField, wind_at
 from simulation.result import Event, Outcome, Result
 from simulation.run import (
     RETURN_SPEED_MS,
+    TERMINAL_EVENTS,
     ControllerSetup,
+    KernelRun,
     RunSettings,
     TakeoffRetries,
     _invariants,
-    _timeseries,
     controller_arrays,
     design_controllers,
     lqr_input_scales,
@@ -497,7 +498,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     # the better controllers also track the glide line and the course over the ground
     precise = controller != "chapter"
 
-    dt, n_total, chunk, dt_hl, log, phase_of_row, phase_codes = step_plan(settings, duration)
+    plan = step_plan(settings, duration)
+    dt_hl = plan.dt_hl
 
     x = H.initial_state(p)
     x0 = x.copy()
@@ -512,6 +514,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     c[H.C_CATCH_REACH] = cycle.catch_reach_m
 
     machine = PhaseMachine()
+    kernel = KernelRun(plan, x, p, coeffs, (c, cs, gain, xref, utrim), wind_t, wind_w, machine,
+                       settings.log_every)  # fmt: skip
     guidance = Guidance(setup.guidance)
     # the better controllers' final: faster path-angle law (Eq. 20.18 gain and rate limit)
     final_guidance = Guidance(replace(setup.guidance, k_gamma=cycle.final_k_gamma,
@@ -527,7 +531,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
     events: list[Event] = []
     outcome = None
-    t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
     stall_time = 0.0
     rear = gs.rear_end_x_m
     r1, r2 = gs.winch_radius_m, gs.drum_radius_m
@@ -547,7 +550,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                             * gsd.tension_ref_N / design.landing_tension_N - 1.0)  # fmt: skip
     align_integral = 0.0
     go_arounds = 0
-    peak_tension = 0.0
     touchdown: dict[str, float] = {}
     flight_start = math.nan
 
@@ -577,10 +579,11 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         xref[4], xref[7] = out.theta_ref, out.q_ref
         xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
 
-    while steps < n_total:
+    while not kernel.done:
+        t = kernel.t
         ph = machine.phase
         wx, wy, wz = wind_at(t, wind_t, wind_w)
-        free = mode == H.MODE_FREE
+        free = kernel.mode == H.MODE_FREE
         if free:
             ur, vr, wr = H.air_velocity_body(x, wx, wy, wz)
             airspeed = math.sqrt(ur * ur + vr * vr + wr * wr)
@@ -750,28 +753,16 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             break
 
         # ---- integrate one high-level period
-        n_run = min(chunk, n_total - steps)
-        row0 = row
+        kernel.tick()
         stop = False
-        while n_run > 0:
-            s0 = steps
-            t, mode, ev, row, steps = H.advance(
-                x, t, mode, n_run, dt, p, coeffs, c, gain, xref, utrim, cs, wind_t, wind_w,
-                log, row, settings.log_every, steps,
-            )  # fmt: skip
-            n_run -= steps - s0
-            if ev == H.EV_NONE:
-                break
+        while (ev := kernel.advance()) != H.EV_NONE:
+            t = kernel.t
             if ev == H.EV_LIFTOFF:
-                phase_of_row[row0:row] = phase_codes[machine.phase]
-                row0 = row
                 start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
                 flight_start = t
                 gs_state = "braking"
                 continue
             if ev == H.EV_TOUCHDOWN:
-                phase_of_row[row0:row] = phase_codes[machine.phase]
-                row0 = row
                 vx, vy, vz = H.ground_velocity(x)
                 xs = rear + r2 * x[H.X_TH2]
                 touchdown = {
@@ -791,7 +782,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     break
                 de = H.capture_onto_slide(x, p)
                 events.append(Event(t, "capture", {"energy_change_J": de}))
-                mode = H.MODE_ON_SLIDE
+                kernel.mode = H.MODE_ON_SLIDE
                 machine.go(t, Phase.TOUCHDOWN, "engaged by the slide")
                 gs_state = "captured"
                 c[H.C_V_RELEASE] = 1e9  # the cradle's latch holds the aircraft
@@ -801,27 +792,19 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 c[H.C_WINCH_REF] = x[H.X_TH1] - (r2 * x[H.X_TH2]) / r1
                 c[H.C_AC_MODE], c[H.C_PROP_ON] = H.AC_HOLD, 0.0
                 continue
-            outcome, kind = {
-                H.EV_TETHER_BREAK: ("tether_break", "tether_break"),
-                H.EV_SLIDE_OVERRUN: ("crash", "slide_overrun"),
-                H.EV_GROUND: ("crash", "ground_contact"),
-                H.EV_NONFINITE: ("crash", "non_finite_state"),
-            }[ev]
-            events.append(Event(t, kind))
+            outcome = "tether_break" if ev == H.EV_TETHER_BREAK else "crash"
+            events.append(Event(t, TERMINAL_EVENTS[ev]))
             stop = True
             break
-        phase_of_row[row0:row] = phase_codes[machine.phase]
-        if row > row0:
-            peak_tension = max(peak_tension, float(log[row0:row, H.L_TENSION].max()))
         if stop:
             break
 
+    t = kernel.t
     if outcome is None:
         outcome = "timeout"
         events.append(Event(t, "timeout"))
     machine.go(t, Phase.DONE, outcome)
-    log = log[:row]
-    df = _timeseries(log, phase_of_row[:row])
+    df = kernel.timeseries()
     invariants = _invariants(x0, x, p, setup.trim.residual, settings.energy_tolerance)
     nan = math.nan
     lo = [e for e in events if e.kind == "liftoff"]
@@ -832,7 +815,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         "sink_rate_ms": touchdown.get("sink_rate_ms", nan),
         "catch_gap_m": touchdown.get("catch_gap_m", nan),
         "slide_stop_x_m": touchdown.get("slide_stop_x_m", nan),
-        "peak_tension_N": max(peak_tension, float(df["tension_N"].max()) if len(df) else 0.0),
+        "peak_tension_N": float(df["tension_N"].max()) if len(df) else 0.0,
         "mean_tension_flight_N": float(df.loc[df["mode"] == H.MODE_FREE, "tension_N"].mean())
         if len(df) else nan,
         "go_arounds": go_arounds,
@@ -851,7 +834,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         invariants=invariants,
         settings={
             "aircraft": plant.aircraft.name, "wind_ms": wind.speed_ms, "seed": seed,
-            "controller": controller, "dt_s": dt, "high_level_hz": settings.high_level_hz,
+            "controller": controller, "dt_s": plan.dt, "high_level_hz": settings.high_level_hz,
             "waypoints": [(w.x_m, w.y_m, w.z_m) for w in pattern.corners],
             "aim_m": (pattern.aim_x_m, 0.0, pattern.aim_z_m),
             "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],

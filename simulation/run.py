@@ -264,6 +264,80 @@ def step_plan(settings: RunSettings, duration_s: float) -> StepPlan:
                     np.zeros(n_log, dtype=np.int8), {ph: i for i, ph in enumerate(Phase)})
 
 
+#: kernel events that end a run, and the names of the events recorded for them
+TERMINAL_EVENTS = {
+    H.EV_TETHER_BREAK: "tether_break",
+    H.EV_SLIDE_OVERRUN: "slide_overrun",
+    H.EV_GROUND: "ground_contact",
+    H.EV_NONFINITE: "non_finite_state",
+}
+
+
+#: the take-off run's outcome of each terminal kernel event
+_TERMINAL_OUTCOMES = {
+    H.EV_TETHER_BREAK: Outcome.TETHER_BREAK,
+    H.EV_SLIDE_OVERRUN: Outcome.SLIDE_OVERRUN,
+    H.EV_GROUND: Outcome.CRASH,
+    H.EV_NONFINITE: Outcome.CRASH,
+}
+
+
+class KernelRun:
+    """The compiled kernel's integration state between two high-level ticks (time, mode,
+    step count, log row) around the arrays it works in, for the take-off run and the full
+    cycle alike.
+
+    Per tick: :meth:`tick` with the steps to run, then :meth:`advance` until it returns
+    ``H.EV_NONE``; each call runs the steps left, stops at the kernel's first event (lift-off,
+    touch-down, or one of :data:`TERMINAL_EVENTS`), and labels the rows logged since the last
+    call with ``machine``'s phase at that moment, i.e. before the caller handles the event."""
+
+    def __init__(self, plan: StepPlan, x: np.ndarray, p: np.ndarray, coeffs: np.ndarray,
+                 arrays: tuple, wind_t: np.ndarray, wind_w: np.ndarray,
+                 machine: PhaseMachine, log_every: int) -> None:  # fmt: skip
+        self.plan, self.x, self.p, self.coeffs = plan, x, p, coeffs
+        self.c, self.cs, self.gain, self.xref, self.utrim = arrays
+        self.wind_t, self.wind_w = wind_t, wind_w
+        self.machine, self.log_every = machine, log_every
+        self.t, self.mode, self.row, self.steps = 0.0, H.MODE_ON_SLIDE, 0, 0
+        self.n_total = plan.n_total
+        self._left, self._row0 = 0, 0
+
+    @property
+    def done(self) -> bool:
+        return self.steps >= self.n_total
+
+    def tick(self) -> None:
+        """Start a high-level period: its steps, at most those left in the run."""
+        self._left = min(self.plan.chunk, self.n_total - self.steps)
+        self._row0 = self.row
+
+    def advance(self) -> int:
+        """Run the tick's steps left up to the next event; returns it (``H.EV_NONE``: the
+        tick is over)."""
+        ev = H.EV_NONE
+        if self._left > 0:
+            s0 = self.steps
+            self.t, self.mode, ev, self.row, self.steps = H.advance(
+                self.x, self.t, self.mode, self._left, self.plan.dt, self.p, self.coeffs,
+                self.c, self.gain, self.xref, self.utrim, self.cs, self.wind_t, self.wind_w,
+                self.plan.log, self.row, self.log_every, self.steps,
+            )  # fmt: skip
+            self._left -= self.steps - s0
+        self.plan.phase_of_row[self._row0:self.row] = self.plan.phase_codes[self.machine.phase]
+        self._row0 = self.row
+        return ev
+
+    def stop(self) -> None:
+        """End the run: no steps after the present one."""
+        self.n_total = self.steps
+        self._left = 0
+
+    def timeseries(self) -> pd.DataFrame:
+        """The logged rows as the run's time series."""
+        return _timeseries(self.plan.log[:self.row], self.plan.phase_of_row[:self.row])
+
+
 def start_free_flight(t: float, x: np.ndarray, c: np.ndarray, xref: np.ndarray,
                       guidance: Guidance, machine: PhaseMachine, events: list[Event],
                       rear: float, r2: float) -> float:
@@ -303,13 +377,16 @@ def simulate(
     wind_t, wind_w = wind.table(duration_s + 1.0, rng)
     _, alpha_stall = cl_max(airframe, airframe.takeoff_flaps_rad)
 
-    dt, n_total, chunk, dt_hl, log, phase_of_row, phase_codes = step_plan(settings, duration_s)
+    plan = step_plan(settings, duration_s)
+    dt, dt_hl = plan.dt, plan.dt_hl
 
     x = H.initial_state(p)
     x0 = x.copy()
-    c, cs, gain, xref, utrim = controller_arrays(plant, setup, airframe)
+    arrays = controller_arrays(plant, setup, airframe)
+    c, xref = arrays[0], arrays[3]
 
     machine = PhaseMachine()
+    kernel = KernelRun(plan, x, p, coeffs, arrays, wind_t, wind_w, machine, settings.log_every)
     guidance = Guidance(setup.guidance)
     wps = WaypointList([
         Waypoint(settings.climb_waypoint_m[0], 0.0, settings.climb_waypoint_m[1], 15.0),
@@ -317,7 +394,6 @@ def simulate(
     ])  # fmt: skip
     events: list[Event] = []
     outcome = Outcome.OK
-    t, mode, row, steps = 0.0, H.MODE_ON_SLIDE, 0, 0
     stall_time = 0.0
     slide_stopped = False
     rear = gs.rear_end_x_m
@@ -325,7 +401,8 @@ def simulate(
     retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, settings.takeoff_retries,
                              settings.retry_wait_s)
 
-    while steps < n_total:
+    while not kernel.done:
+        t = kernel.t
         ph = machine.phase
         # ---- high level, once per tick
         if ph in (Phase.CLIMB, Phase.PATTERN):
@@ -358,41 +435,22 @@ def simulate(
             if retrier.step(t, travel, at_rest, c, dt_hl, events):
                 outcome = Outcome.NO_LIFTOFF
                 break
-        n_run = min(chunk, n_total - steps)
-        row0 = row
-        while n_run > 0:
-            s0 = steps
-            t, mode, ev, row, steps = H.advance(
-                x, t, mode, n_run, dt, p, coeffs, c, gain, xref, utrim, cs, wind_t, wind_w,
-                log, row, settings.log_every, steps,
-            )  # fmt: skip
-            n_run -= steps - s0
-            if ev == H.EV_NONE:
-                break
+        kernel.tick()
+        while (ev := kernel.advance()) != H.EV_NONE:
             if ev == H.EV_LIFTOFF:
-                phase_of_row[row0:row] = phase_codes[machine.phase]  # rows before lift-off
-                row0 = row
-                xs = start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
-                events.append(Event(t, "propeller_start"))
-                events.append(Event(t, "slide_brake", {"x_m": xs}))
+                xs = start_free_flight(kernel.t, x, c, xref, guidance, machine, events, rear, r2)
+                events.append(Event(kernel.t, "propeller_start"))
+                events.append(Event(kernel.t, "slide_brake", {"x_m": xs}))
                 continue
-            kind = {
-                H.EV_TETHER_BREAK: (Outcome.TETHER_BREAK, "tether_break"),
-                H.EV_SLIDE_OVERRUN: (Outcome.SLIDE_OVERRUN, "slide_overrun"),
-                H.EV_GROUND: (Outcome.CRASH, "ground_contact"),
-                H.EV_NONFINITE: (Outcome.CRASH, "non_finite_state"),
-            }[ev]
-            outcome = kind[0]
-            events.append(Event(t, kind[1]))
-            n_total = steps  # stop
+            outcome = _TERMINAL_OUTCOMES[ev]
+            events.append(Event(kernel.t, TERMINAL_EVENTS[ev]))
+            kernel.stop()
             break
-        phase_of_row[row0:row] = phase_codes[machine.phase]
 
     if outcome is Outcome.OK and machine.phase is Phase.ON_SLIDE:
         outcome = Outcome.NO_LIFTOFF  # the run ended with the aircraft still on the slide
-    machine.go(t, Phase.DONE, outcome.value)
-    log = log[:row]
-    df = _timeseries(log, phase_of_row[:row])
+    machine.go(kernel.t, Phase.DONE, outcome.value)
+    df = kernel.timeseries()
     invariants = _invariants(x0, x, p, setup.trim.residual, settings.energy_tolerance)
     metrics = _metrics(df, events, gs.rear_end_x_m, plant)
     return Result(
