@@ -118,6 +118,9 @@ class CycleSettings:
     aim_below_cradle_m: float = 0.02
     #: better controllers: the glide line is tracked at a point this far ahead [m]
     glide_lookahead_m: float = 6.0
+    #: better controllers: the glide line is capped at the pattern altitude (intercepted from
+    #: below rather than climbed to)
+    glide_from_below: bool = True
     #: better controllers: k_gamma of Eq. (20.18) in the final [1/s]
     final_k_gamma: float = 10.0
     #: chapter controller, approach and final: the LQR's lateral velocity error is the
@@ -565,9 +568,16 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # glide_lookahead_m ahead, Eq. (20.17) towards it, rather than the aim itself
             ahead = px + cycle.glide_lookahead_m
             z_line = target.z_m - (target.x_m - ahead) * math.tan(cycle.glide_angle_rad)
+            if cycle.glide_from_below:
+                # not above the pattern altitude: the glide line is met from below, as a
+                # glide slope is, rather than climbed to (at the base corner it lies 6-7 m
+                # above the circuit, and the climb to it slowed the aircraft in its turn)
+                z_line = max(z_line, -cycle.pattern_altitude_m)
             out = final_guidance.update(x, Waypoint(ahead, 0.0, z_line), dt_hl)
             # heading_ref is a course over the ground: correct the heading by the drift angle
-            course = math.atan2(vy, max(vx, 1.0))
+            # (floored along X so that a slow ground speed in a head wind keeps it defined;
+            # an aircraft flying away from the rails, e.g. past a missed corner, turns back)
+            course = math.atan2(vy, vx if vx < -1.0 else max(vx, 1.0))
             psi_ref = x[H.X_PSI] + heading_ref - course
         else:
             out = chapter_final.update(x, target, dt_hl)

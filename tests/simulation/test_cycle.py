@@ -469,6 +469,11 @@ def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
         v_trim = d.setup.trim.airspeed_ms
         assert glide["airspeed_ms"].max() < 1.15 * v_trim
         assert res.outcome.value == "landed"
+        # the glide line is met from below: the approach never climbs above the circuit
+        # (climbing to the line, the heavy aircraft rose 7 m and slowed to 12.5 m/s in its turn)
+        approach = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
+        assert approach["altitude_m"].max() < cs.pattern_altitude_m + 0.5
+        assert approach["airspeed_ms"].min() > 0.9 * v_trim  # before: 0.85 (heavy)
 
 
 def test_best_controller_lands_on_the_rails_over_fresh_seeds():
