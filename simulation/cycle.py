@@ -529,6 +529,10 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                                      max_pitch_rate_rad_s=0.6,
                                      min_ground_speed_ms=cycle.final_min_ground_speed_ms))
     pattern = design.pattern
+    # the circuit's turning sense: +1 when its corners turn the heading positive (right)
+    c0, c1, c2 = pattern.corners[:3]
+    pattern_turn = math.copysign(1.0, (c1.x_m - c0.x_m) * (c2.y_m - c1.y_m)
+                                 - (c1.y_m - c0.y_m) * (c2.x_m - c1.x_m))
     wps = WaypointList(pattern.waypoints())
     leg_start = (0.0, 0.0)
     aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
@@ -575,10 +579,15 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 z_line = max(z_line, -cycle.pattern_altitude_m)
             out = final_guidance.update(x, Waypoint(ahead, 0.0, z_line), dt_hl)
             # heading_ref is a course over the ground: correct the heading by the drift angle
-            # (floored along X so that a slow ground speed in a head wind keeps it defined;
-            # an aircraft flying away from the rails, e.g. past a missed corner, turns back)
-            course = math.atan2(vy, vx if vx < -1.0 else max(vx, 1.0))
+            # (floored along X so that a slow ground speed in a head wind keeps it defined)
+            course = math.atan2(vy, max(vx, 1.0))
             psi_ref = x[H.X_PSI] + heading_ref - course
+            if vx < -1.0:
+                # flying away from the rails (a corner missed, a small aircraft held back by
+                # its tether): turn the circuit's way until the course points at them again;
+                # the floored course read about 0 and the aircraft flew on, and the true one,
+                # near +/-180 deg, flipped the turn from side to side
+                psi_ref = x[H.X_PSI] + 0.5 * math.pi * pattern_turn
         else:
             out = chapter_final.update(x, target, dt_hl)
             psi_ref = heading_ref
