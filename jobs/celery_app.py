@@ -32,7 +32,7 @@ from sqlalchemy.exc import OperationalError
 
 from . import kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
 from .logsetup import configure as configure_logging
-from .worker import execute_chunk, store_for
+from .worker import execute_chunk, fail_run, store_for
 
 __all__ = ["app", "run_chunk", "make_app"]
 
@@ -89,7 +89,9 @@ class _ChunkTask(Task):
     def on_failure(self, exc, task_id, args, kwargs, einfo):
         """Out of retries (the store kept failing): fail the run rather than leave it running."""
         try:
-            store_for().fail(args[0], f"chunk {args[1]}: {type(exc).__name__}: {exc}")
+            run = store_for().get_run(args[0])
+            fail_run(store_for(), args[0], run.kind if run else "?",
+                     f"chunk {args[1]}: {type(exc).__name__}: {exc}")
         except Exception:  # the store is still down: nothing more to do here
             log.exception("could not mark run %s failed", args[0])
 

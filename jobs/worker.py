@@ -19,7 +19,7 @@ from .kinds import ChunkOutput, JobFailed
 from .logsetup import event
 from .store import FINAL_STATES, Store
 
-__all__ = ["execute_chunk", "try_finish", "store_for"]
+__all__ = ["execute_chunk", "try_finish", "store_for", "fail_run"]
 
 log = logging.getLogger("jobs.worker")
 
@@ -48,7 +48,7 @@ def _message(done: float, total: int, unit: str, suffix: str = "") -> str:
     return f"{text}, {suffix}" if suffix else text
 
 
-def _fail(store: Store, run_id: str, kind: str, error: str) -> None:
+def fail_run(store: Store, run_id: str, kind: str, error: str) -> None:
     """Mark the run failed and, the first time, log its ``job_finished`` event like a run that
     succeeded or was cancelled (the failure's chunk event says why)."""
     if store.fail(run_id, error):
@@ -75,7 +75,7 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         kind = kinds_module.get(run.kind)
         chunk = kind.plan(run.params)[index]
     except Exception as err:  # a kind this worker does not know, or a stale plan
-        _fail(store, run_id, run.kind,
+        fail_run(store, run_id, run.kind,
               f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
         return "failed"
     store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
@@ -112,17 +112,17 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         output = kind.run_chunk(run.params, chunk, progress, should_cancel)
     except JobFailed as err:
         event(log, "chunk_failed", logging.WARNING, run=run_id, chunk=index, error=str(err))
-        _fail(store, run_id, run.kind, str(err))
+        fail_run(store, run_id, run.kind, str(err))
         store.skip_chunk(run_id, index)
         return "failed"
     except Exception as err:
         log.error("run %s chunk %d raised:\n%s", run_id, index, traceback.format_exc(),
                   extra={"event": "chunk_failed", "run": run_id, "chunk": index})
-        _fail(store, run_id, run.kind, f"chunk {index}: {type(err).__name__}: {err}")
+        fail_run(store, run_id, run.kind, f"chunk {index}: {type(err).__name__}: {err}")
         store.skip_chunk(run_id, index)
         return "failed"
     if not isinstance(output, ChunkOutput):
-        _fail(store, run_id, run.kind,
+        fail_run(store, run_id, run.kind,
               f"chunk {index}: the {run.kind!r} runner returned {type(output)!r}")
         return "failed"
     stored = store.complete_chunk(run_id, index, tables=output.tables, summary=output.summary,
@@ -157,7 +157,7 @@ def try_finish(store: Store, run_id: str) -> str | None:
                                  lambda name: store.load_table(run_id, name))
     except Exception as err:
         log.error("run %s summary raised:\n%s", run_id, traceback.format_exc())
-        _fail(store, run_id, run.kind, f"summary: {type(err).__name__}: {err}")
+        fail_run(store, run_id, run.kind, f"summary: {type(err).__name__}: {err}")
         return "failed"
     if complete:
         status, partial = "succeeded", False

@@ -188,6 +188,7 @@ def unfinished_twin(svc, current: object, kind: str, params: Mapping[str, Any]) 
     import json
 
     from jobs.api import JobNotFound
+    from jobs.store import _clean_json
 
     rid = check_run_id(current)
     if rid is None:
@@ -196,10 +197,12 @@ def unfinished_twin(svc, current: object, kind: str, params: Mapping[str, Any]) 
         status = svc.status(rid)
     except JobNotFound:
         return None
-    if status["status"] not in ("queued", "running") or status["kind"] != kind:
+    if (status["status"] not in ("queued", "running") or status["kind"] != kind
+            or status.get("cancel_requested")):  # a cancelled job may be run again at once
         return None
     _, normal = svc.validate(kind, params)
-    same = json.dumps(json.loads(json.dumps(normal)), sort_keys=True) == json.dumps(
+    # the store keeps the params as cleaned JSON (NaN as null); compare like with like
+    same = json.dumps(_clean_json(normal), sort_keys=True) == json.dumps(
         status.get("params") or {}, sort_keys=True)
     return rid if same else None
 

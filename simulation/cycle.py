@@ -576,17 +576,18 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 # not above the pattern altitude: the glide line is met from below, as a
                 # glide slope is, rather than climbed to (at the base corner it lies 6-7 m
                 # above the circuit, and the climb to it slowed the aircraft in its turn)
-                z_line = max(z_line, -cycle.pattern_altitude_m)
+                z_line = max(z_line, pattern.corners[-1].z_m)
             out = final_guidance.update(x, Waypoint(ahead, 0.0, z_line), dt_hl)
             # heading_ref is a course over the ground: correct the heading by the drift angle
             # (floored along X so that a slow ground speed in a head wind keeps it defined)
             course = math.atan2(vy, max(vx, 1.0))
             psi_ref = x[H.X_PSI] + heading_ref - course
-            if vx < -1.0:
-                # flying away from the rails (a corner missed, a small aircraft held back by
-                # its tether): turn the circuit's way until the course points at them again;
-                # the floored course read about 0 and the aircraft flew on, and the true one,
-                # near +/-180 deg, flipped the turn from side to side
+            if vx < -1.0 and math.cos(x[H.X_PSI]) < 0.0:
+                # flying away from the rails, nose too (a corner missed, a small aircraft held
+                # back by its tether): turn the circuit's way until the course points at them
+                # again; the floored course read about 0 and the aircraft flew on, and the true
+                # one, near +/-180 deg, flipped the turn from side to side. (Nose at the rails
+                # but blown backwards by a head wind above the airspeed: no turn.)
                 psi_ref = x[H.X_PSI] + 0.5 * math.pi * pattern_turn
         else:
             out = chapter_final.update(x, target, dt_hl)

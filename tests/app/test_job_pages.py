@@ -175,9 +175,14 @@ def test_run_pressed_again_while_the_same_job_is_under_way_queues_nothing(svc, p
     other = dict(CMP, seed="2")
     run_id, *_ = cmp.choose_job(svc, 3, other, [queued], queued, False)
     assert run_id != queued and svc.store.count_runs() == before + 1
-    svc.store.fail(queued, "stopped by hand")
+    svc.store.request_cancel(queued)  # Cancel pressed: the same job may be run again at once
     run_id, *_ = cmp.choose_job(svc, 4, CMP, [queued], queued, False)
     assert run_id != queued and svc.store.count_runs() == before + 2
+    finished = svc.store.create_run(kind.name, normal, seed=1, n_chunks=1, units_total=6,
+                                    unit_name="flights", backend="inline")
+    svc.store.fail(finished, "stopped by hand")
+    run_id, *_ = cmp.choose_job(svc, 5, CMP, [finished], finished, False)
+    assert run_id != finished and svc.store.count_runs() == before + 4
 
 
 def test_campaign_without_its_kind_says_so_at_the_run_button(page):

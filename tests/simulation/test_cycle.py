@@ -476,6 +476,17 @@ def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
         assert approach["airspeed_ms"].min() > 0.9 * v_trim  # before: 0.85 (heavy)
 
 
+def test_blown_backwards_the_approach_keeps_the_nose_at_the_rails():
+    # a 9 m/s head wind (the light aircraft's airspeed is 10.2 m/s) pushes it backwards over
+    # the ground: that is not flying away, and it must not turn its back on the rails (the
+    # turn-back rule looked at the ground speed alone and turned it 274 deg away)
+    r = run_flight("light", 9.0, 3, "scheduled+go-around", "dryden")
+    df = r.timeseries
+    approach = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
+    heading = (approach["psi_rad"] + math.pi) % (2 * math.pi) - math.pi
+    assert len(approach) and heading.abs().max() < 1.0
+
+
 def test_best_controller_lands_on_the_rails_over_fresh_seeds():
     # seeds derived from a master seed used nowhere else; loose bounds, many seeds in the
     # campaign benchmark
