@@ -44,24 +44,36 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _speed(text: str) -> float:
+def _number_in(text: str, lo: float, hi: float, what: str, unit: str) -> float:
+    """``text`` as a finite number within ``[lo, hi]`` (in ``unit``), else a one-line error."""
     try:
         v = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number in m/s, got {text!r}") from None
-    if not (math.isfinite(v) and 0.0 <= v <= 20.0):
-        raise argparse.ArgumentTypeError(f"must be within [0, 20] m/s, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be {what}, got {text!r}") from None
+    if not (math.isfinite(v) and lo <= v <= hi):
+        raise argparse.ArgumentTypeError(f"must be within [{lo:g}, {hi:g}] {unit}, got {text!r}")
     return v
+
+
+def _speed(text: str) -> float:
+    return _number_in(text, 0.0, 20.0, "a number in m/s", "m/s")
 
 
 def _duration(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number of seconds, got {text!r}") from None
-    if not (math.isfinite(v) and 0.05 <= v <= 600.0):
-        raise argparse.ArgumentTypeError(f"must be within [0.05, 600] s, got {text!r}")
-    return v
+    return _number_in(text, 0.05, 600.0, "a number of seconds", "s")
+
+
+def _gust_period(text: str) -> float:
+    return _number_in(text, 0.05, 60.0, "a time in seconds", "s")
+
+
+def _add_cycle_options(p: argparse.ArgumentParser) -> None:
+    """The options ``run`` and ``campaign`` share: controller and random wind."""
+    p.add_argument("--controller", choices=CONTROLLERS, default="chapter")
+    p.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
+                   help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
+    p.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
+                   help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -84,11 +96,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="nominal wind along the rails, m/s in [0, 20]")  # fmt: skip
     rn.add_argument("--seed", type=_seed, default=0, metavar="N",
                     help="seed of the random wind (default 0)")  # fmt: skip
-    rn.add_argument("--controller", choices=CONTROLLERS, default="chapter")
-    rn.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
-                    help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
-    rn.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
-                    help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
+    _add_cycle_options(rn)
     rn.add_argument("--format", choices=("text", "json"), default="text")
     rn.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
 
@@ -103,11 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--seed", type=_seed, default=0, metavar="S", help="master seed")
     cp.add_argument("--workers", type=_workers, default=None, metavar="N",
                     help="processes (default: one per core)")  # fmt: skip
-    cp.add_argument("--controller", choices=CONTROLLERS, default="chapter")
-    cp.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
-                    help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
-    cp.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
-                    help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
+    _add_cycle_options(cp)
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     return parser
@@ -130,16 +134,6 @@ def _positive_int(text: str, hi: int, what: str) -> int:
         raise argparse.ArgumentTypeError(f"must be an integer {what}, got {text!r}") from None
     if not 1 <= v <= hi:
         raise argparse.ArgumentTypeError(f"must be within [1, {hi}], got {text!r}")
-    return v
-
-
-def _gust_period(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a time in seconds, got {text!r}") from None
-    if not (math.isfinite(v) and 0.05 <= v <= 60.0):
-        raise argparse.ArgumentTypeError(f"must be within [0.05, 60] s, got {text!r}")
     return v
 
 
