@@ -43,8 +43,6 @@ from functools import lru_cache
 import numpy as np
 
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
-from simulation.control.linearize import linearize
-from simulation.control.lqr import DEFAULT_STATE_SCALES, bryson_weights, lqr
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
 from simulation.control.schedule import GainSchedule, design_final_schedule, design_schedule
@@ -66,7 +64,6 @@ from simulation.run import (
     _invariants,
     controller_arrays,
     design_controllers,
-    lqr_input_scales,
     start_free_flight,
     step_plan,
 )
@@ -304,9 +301,15 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     cycle = cycle or CycleSettings()
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
-    setup = design_controllers(plant, settings, airframe)
     if controller == "chapter":
-        setup = _chapter_setup(plant, setup, cycle, airframe)
+        # its one LQR on the cycle's weights, at the same trim as the take-off run's
+        setup = design_controllers(plant, settings, airframe, cycle.chapter_state_scales,
+                                   cycle.chapter_rudder_scale_rad)  # fmt: skip
+        if cycle.chapter_heading_error_rad is not None:
+            setup = replace(setup, guidance=replace(
+                setup.guidance, max_heading_error_rad=cycle.chapter_heading_error_rad))
+    else:
+        setup = design_controllers(plant, settings, airframe)
     v = setup.trim.airspeed_ms
     g = plant.environment.gravity_m_s2
     radius = turn_radius(v, cycle.bank_limit_rad, g)
@@ -350,24 +353,6 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller)  # fmt: skip
-
-
-def _chapter_setup(plant: PlantParams, setup: ControllerSetup, cycle: CycleSettings,
-                   airframe: Airframe) -> ControllerSetup:  # fmt: skip
-    """The chapter controller's one LQR (same trim, the cycle's state weights) and heading
-    error limit."""
-    if cycle.chapter_state_scales is not None or cycle.chapter_rudder_scale_rad is not None:
-        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
-        a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
-        inputs = list(lqr_input_scales(plant))
-        if cycle.chapter_rudder_scale_rad is not None:
-            inputs[2] = cycle.chapter_rudder_scale_rad
-        q, r = bryson_weights(cycle.chapter_state_scales or DEFAULT_STATE_SCALES, inputs)
-        setup = replace(setup, lqr=lqr(a, b, q, r))
-    if cycle.chapter_heading_error_rad is not None:
-        setup = replace(setup, guidance=replace(
-            setup.guidance, max_heading_error_rad=cycle.chapter_heading_error_rad))
-    return setup
 
 
 @lru_cache(maxsize=32)

@@ -161,9 +161,12 @@ def lqr_input_scales(plant: PlantParams) -> tuple[float, float, float, float]:
 
 
 def design_controllers(
-    plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168
+    plant: PlantParams, settings: RunSettings, airframe: Airframe = FOAM_168,
+    state_scales: tuple[float, ...] | None = None, rudder_scale_rad: float | None = None,
 ) -> ControllerSetup:
-    """Ground-station gains, climb trim and LQR for ``plant``."""
+    """Ground-station gains, climb trim and LQR for ``plant``; the LQR's Bryson scales are
+    ``state_scales`` (None: DEFAULT_STATE_SCALES) and :func:`lqr_input_scales` with the
+    rudder's replaced by ``rudder_scale_rad`` when given."""
     if not plant.environment.air_density_kg_m3 > 0.0:
         raise SimulationParameterError(
             "air_density_kg_m3", plant.environment.air_density_kg_m3, "> 0 to design the LQR"
@@ -181,7 +184,10 @@ def design_controllers(
     )  # fmt: skip
     trim = find_trim(p, coeffs, v_climb, flaps)
     a, b = linearize(p, coeffs, trim)
-    q, r = bryson_weights(DEFAULT_STATE_SCALES, lqr_input_scales(plant))
+    inputs = list(lqr_input_scales(plant))
+    if rudder_scale_rad is not None:
+        inputs[2] = rudder_scale_rad
+    q, r = bryson_weights(state_scales or DEFAULT_STATE_SCALES, inputs)
     cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
                                       coeffs))  # fmt: skip
     v_liftoff = math.sqrt(
