@@ -150,8 +150,10 @@ class CycleSettings:
     #: better controllers: Bryson scales of the final LQR's lateral offset from the rails'
     #: axis and of its integral [m], [m s]
     final_position_scales: tuple[float, float] = (0.1, 0.2)
-    #: better controllers: the offset fed to the final LQR is limited to this [m]
+    #: better controllers: the offset fed to the final LQR is limited to this [m], its
+    #: integral to this [m s]
     final_max_offset_m: float = 1.0
+    final_integral_limit_m_s: float = 0.5
     #: the final starts this far (along X) before the catch point [m]
     final_distance_m: float = 60.0
     #: slide waiting position during the flight, ahead of the rails' rear end [m]
@@ -656,7 +658,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 # the final LQR holds the rails' axis itself: heading reference = the crab
                 # angle of the measured cross wind, the offset and its integral fed back
                 y_err = min(max(x[H.X_PY], -cycle.final_max_offset_m), cycle.final_max_offset_m)
-                y_integral = min(max(y_integral + y_err * dt_hl, -0.5), 0.5)
+                lim_i = cycle.final_integral_limit_m_s
+                y_integral = min(max(y_integral + y_err * dt_hl, -lim_i), lim_i)
                 kpos = design.final_schedule.position_gain_at(airspeed)
                 utrim[:] = utrim0 - kpos[:, 0] * y_err - kpos[:, 1] * y_integral
                 xref[5] = -math.asin(min(max(wy / max(airspeed, 1.0), -0.5), 0.5))

@@ -77,6 +77,16 @@ class RunSettings:
     takeoff_retries: int = 3
     #: pause at the rear end before a retry [s]
     retry_wait_s: float = 1.0
+    #: ground station: slide travel of the take-off step from the rear end, the brake
+    #: supervisor's margin before the front end, the tether's slack on the slide [m]
+    #: (None: :func:`design_ground_station`'s defaults for Table 20.2's 5 m rails)
+    takeoff_travel_m: float | None = None
+    brake_margin_m: float | None = None
+    initial_slack_m: float | None = None
+    #: the high-level guidance gains (None: :class:`GuidanceGains`' defaults)
+    guidance: GuidanceGains | None = None
+    #: Bryson scales of the take-off run's LQR states (None: ``DEFAULT_STATE_SCALES``)
+    lqr_state_scales: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         if not 1e-4 <= self.dt_s <= 0.01:
@@ -171,7 +181,10 @@ def design_controllers(
         raise SimulationParameterError(
             "air_density_kg_m3", plant.environment.air_density_kg_m3, "> 0 to design the LQR"
         )
-    gsd = design_ground_station(plant)
+    overrides = {name: getattr(settings, name) for name in
+                 ("takeoff_travel_m", "brake_margin_m", "initial_slack_m")
+                 if getattr(settings, name) is not None}
+    gsd = design_ground_station(plant, **overrides)
     p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
     coeffs = airframe_coefficients(airframe)
     flaps = airframe.takeoff_flaps_rad if settings.climb_flaps_rad is None else (
@@ -187,7 +200,8 @@ def design_controllers(
     inputs = list(lqr_input_scales(plant))
     if rudder_scale_rad is not None:
         inputs[2] = rudder_scale_rad
-    q, r = bryson_weights(state_scales or DEFAULT_STATE_SCALES, inputs)
+    q, r = bryson_weights(state_scales or settings.lqr_state_scales or DEFAULT_STATE_SCALES,
+                          inputs)
     cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
                                       coeffs))  # fmt: skip
     v_liftoff = math.sqrt(
@@ -198,6 +212,7 @@ def design_controllers(
         ground_station=gsd,
         trim=trim,
         lqr=lqr(a, b, q, r),
+        guidance=settings.guidance or GuidanceGains(),
         release_speed_ms=settings.release_speed_fraction * v_liftoff,
     )
 
@@ -531,8 +546,11 @@ def run_takeoff(
     disturbance: Disturbance | None = None,
     settings: RunSettings | None = None,
     plant: PlantParams | None = None,
+    airframe: Airframe = FOAM_168,
 ) -> Result:
-    """Take-off and climb-out of the ``aircraft`` preset (``"light"`` or ``"heavy"``).
+    """Take-off and climb-out of the ``aircraft`` preset (``"light"`` or ``"heavy"``), or of
+    ``plant`` with ``airframe`` (e.g. a sized design, :func:`simulation.plant.scaling.
+    plant_for_design`, whose ``run_settings`` go with it).
 
     ``wind_ms``: nominal wind along the rails, against the take-off [m/s]; ``disturbance``: an
     optional random wind model drawing from ``numpy.random.default_rng(seed)``.
@@ -542,7 +560,7 @@ def run_takeoff(
     wind = WindField(speed_ms=float(wind_ms), disturbance=disturbance)
     if disturbance is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
-    return simulate(plant, wind, duration_s, settings, seed=seed)
+    return simulate(plant, wind, duration_s, settings, seed=seed, airframe=airframe)
 
 
 def run_flight(

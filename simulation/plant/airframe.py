@@ -98,18 +98,19 @@ __all__ = [
     "cl_max",
     "longitudinal_trim",
     "glide_ratio_max",
+    "helmbold_lift_slope",
     "N_COEFFS",
 ]
 
 
-def _helmbold(aspect_ratio: float) -> float:
+def helmbold_lift_slope(aspect_ratio: float) -> float:
     """Finite-wing lift slope of a thin section, Helmbold/DATCOM form [1/rad]."""
     return 2.0 * math.pi * aspect_ratio / (2.0 + math.sqrt(aspect_ratio**2 + 4.0))
 
 
 _SKYHUNTER_AR = 1.795**2 / 0.4296
 _AR = 8.9
-_AR_FACTOR = _helmbold(_AR) / _helmbold(_SKYHUNTER_AR)
+_AR_FACTOR = helmbold_lift_slope(_AR) / helmbold_lift_slope(_SKYHUNTER_AR)
 
 
 @dataclass(frozen=True)

@@ -183,6 +183,9 @@ class AircraftParams:
     propeller_efficiency: float = 0.7
     #: propeller diameter (one 10-inch propeller, usual on 1.6-1.8 m foam models) [m]
     propeller_diameter_m: float = 0.254
+    #: number of propellers of that diameter sharing the thrust (a sized design: two of
+    #: diameter c / 2, as Eq. 20.7 assumes) [-]
+    propeller_count: int = 1
     #: where the inertias come from
     inertia_source: str = ""
 
@@ -197,6 +200,9 @@ class AircraftParams:
             "peak_thrust_N",
             "propeller_diameter_m",
         )
+        if not (isinstance(self.propeller_count, int) and self.propeller_count >= 1):
+            raise SimulationParameterError(
+                "AircraftParams.propeller_count", self.propeller_count, "an integer >= 1")
         if not 0.0 < self.propeller_efficiency <= 1.0:
             raise SimulationParameterError(
                 "AircraftParams.propeller_efficiency", self.propeller_efficiency, "within (0, 1]"
@@ -208,8 +214,8 @@ class AircraftParams:
 
     @property
     def propeller_disc_area_m2(self) -> float:
-        """Disc area of the propeller [m^2]."""
-        return math.pi * 0.25 * self.propeller_diameter_m**2
+        """Disc area of all propellers together [m^2] (momentum theory, Eq. 20.7)."""
+        return self.propeller_count * math.pi * 0.25 * self.propeller_diameter_m**2
 
 
 @dataclass(frozen=True)

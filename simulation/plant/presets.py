@@ -35,7 +35,7 @@ from simulation.plant.airframe import FOAM_168, Airframe
 from simulation.plant.params import AircraftParams, PlantParams
 
 __all__ = ["PRESETS", "aircraft_preset", "plant_preset", "LIGHT", "HEAVY", "CUSTOM_LIMITS",
-           "CUSTOM_WING_LOADING_LIMITS", "custom_aircraft", "custom_plant"]
+           "CUSTOM_WING_LOADING_LIMITS", "custom_aircraft", "custom_plant", "scaled_inertias"]
 
 _SPAN_M = 1.68
 _FUSELAGE_LENGTH_M = 1.15
@@ -44,7 +44,7 @@ _AIRFRAME_MASS_KG = 1.2
 _BOX_M = (0.15, 0.08, 0.06)
 
 
-def _inertias(mass_kg: float, scale: float = 1.0) -> tuple[float, float, float]:
+def scaled_inertias(mass_kg: float, scale: float = 1.0) -> tuple[float, float, float]:
     """J_xx, J_yy, J_zz [kg m^2]: Roskam radii for the 1.2 kg airframe, plus a box at the CG.
 
     ``scale``: the airframe's size against the 1.68 m one (a custom aircraft, see
@@ -65,7 +65,7 @@ def _inertias(mass_kg: float, scale: float = 1.0) -> tuple[float, float, float]:
 
 
 def _preset(name: str, mass_kg: float, power_W: float, thrust_N: float) -> AircraftParams:
-    jxx, jyy, jzz = _inertias(mass_kg)
+    jxx, jyy, jzz = scaled_inertias(mass_kg)
     return AircraftParams(
         name=name,
         mass_kg=mass_kg,
@@ -127,7 +127,7 @@ def custom_aircraft(base: str = "heavy", *, mass_kg: float | None = None,
     is the 1.68 m foam model scaled geometrically to ``wingspan_m``: aspect ratio 8.9 and every
     non-dimensional aerodynamic derivative unchanged (as :mod:`simulation.plant.airframe`
     carries them over from the Skyhunter), so the wing area is ``S = b^2 / 8.9``. The inertias
-    follow the presets' recipe (:func:`_inertias`) at that size: Roskam's radii of gyration
+    follow the presets' recipe (:func:`scaled_inertias`) at that size: Roskam's radii of gyration
     over the span and the fuselage (scaled with the span) for the bare airframe, whose mass
     scales with the wing area, and the rest of the mass as a box at the centre of mass. With
     the preset's own values this returns the preset (and ``FOAM_168``).
@@ -154,7 +154,7 @@ def custom_aircraft(base: str = "heavy", *, mass_kg: float | None = None,
         raise SimulationParameterError(
             "mass_kg", mass, f"a wing loading m / S within [{lo:g}, {hi:g}] kg/m^2 (here "
             f"{loading:.3g} kg/m^2 with S = {airframe.area_m2:.3g} m^2)")
-    jxx, jyy, jzz = _inertias(mass, span / _SPAN_M)
+    jxx, jyy, jzz = scaled_inertias(mass, span / _SPAN_M)
     aircraft = dataclasses.replace(
         ref, name="custom",
         mass_kg=mass, inertia_xx_kgm2=jxx, inertia_yy_kgm2=jyy, inertia_zz_kgm2=jzz,
