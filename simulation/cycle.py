@@ -43,9 +43,15 @@ from functools import lru_cache
 import numpy as np
 
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
+from simulation.control.linearize import linearize
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
-from simulation.control.schedule import GainSchedule, design_final_schedule, design_schedule
+from simulation.control.schedule import (
+    GainSchedule,
+    design_final_schedule,
+    design_schedule,
+    steady_turn_bank,
+)
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
@@ -240,6 +246,12 @@ class CycleSettings:
     #: the better controllers' heading error passed to the LQR is limited to this (their
     #: tighter heading loop would otherwise bank into a stall in the turn onto the final) [rad]
     precise_heading_error_rad: float = 0.2
+    #: when set, the heading-error limits passed to the LQRs (``precise_heading_error_rad``,
+    #: ``chapter_heading_error_rad``) are derived instead, so that the LQR's steady turn at the
+    #: pattern airspeed banks this much (:func:`~simulation.control.schedule.steady_turn_bank`);
+    #: a sized design sets it to the heavy preset's 0.35 rad, so that it turns the circuit's
+    #: radius whatever its roll response (None: the limits as given) [rad]
+    turn_bank_rad: float | None = None
 
     def __post_init__(self) -> None:
         # tuples, so that equal settings hash alike (the design is cached on them)
@@ -263,6 +275,9 @@ class CycleSettings:
             value = getattr(self, name)
             if value is not None and not value > 0.0:
                 raise SimulationParameterError(name, value, "> 0 or None")
+        if self.turn_bank_rad is not None and not 0.0 < self.turn_bank_rad < self.bank_limit_rad:
+            raise SimulationParameterError("turn_bank_rad", self.turn_bank_rad,
+                                           "within (0, bank_limit_rad) or None")
         if self.max_go_arounds < 0:
             raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
         if not self.max_flight_s > 0.0:
@@ -293,6 +308,8 @@ class CycleDesign:
     extra: dict = field(default_factory=dict)
     #: the controller it was designed for (a chapter design flies only the chapter's laws)
     controller: str = "chapter"
+    #: better controllers: limit of the heading error passed to the LQR [rad]
+    precise_heading_error_rad: float = 0.2
 
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
@@ -352,9 +369,22 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     if not approach_range < approach_far:
         raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
                                        f"below {approach_far / dist[-1]:.3f} for this circuit")
+    precise_limit = cycle.precise_heading_error_rad
+    if cycle.turn_bank_rad is not None:
+        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
+        a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
+        if controller == "chapter":
+            k = steady_turn_bank(a, b, setup.lqr.gain)
+            setup = replace(setup, guidance=replace(
+                setup.guidance, max_heading_error_rad=cycle.turn_bank_rad / k))
+        else:
+            gain = np.zeros((4, 9))
+            schedule.gain_at(setup.trim.airspeed_ms, gain)
+            precise_limit = cycle.turn_bank_rad / steady_turn_bank(a, b, gain)
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
-                       final_schedule, controller=controller)  # fmt: skip
+                       final_schedule, controller=controller,
+                       precise_heading_error_rad=precise_limit)  # fmt: skip
 
 
 @lru_cache(maxsize=32)
@@ -582,7 +612,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
         lim = setup.guidance.max_heading_error_rad
         if precise:
-            lim = min(lim, cycle.precise_heading_error_rad)
+            lim = min(lim, design.precise_heading_error_rad)
         xref[4], xref[7] = out.theta_ref, out.q_ref
         xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
 
@@ -610,7 +640,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             out = guidance.update(x, target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
             if precise:
-                lim = cycle.precise_heading_error_rad
+                lim = design.precise_heading_error_rad
                 err = (out.psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
                 xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
             switched = wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ])

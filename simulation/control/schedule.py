@@ -140,3 +140,22 @@ def design_final_schedule(
     """
     return design_schedule(p, coeffs, flaps_rad, airspeeds_ms, thrust_scale_N, state_scales,
                            position_scales)  # fmt: skip
+
+
+def steady_turn_bank(a: np.ndarray, b: np.ndarray, gain: np.ndarray) -> float:
+    """Bank angle [rad] per radian of heading error held by the closed loop in a steady turn.
+
+    The guidance turns the aircraft by passing the LQR a heading reference a constant error
+    ``e`` ahead of the heading (the reference turns with the aircraft), so the LQR settles in a
+    steady turn whose bank follows from the linear closed loop ``A - B K`` with the heading
+    error fixed: every other state's derivative zero (the 9-state model of
+    :func:`simulation.control.linearize.linearize`, whose heading enters no other equation).
+    A larger, slower-rolling aircraft under the same Bryson weights banks less per radian
+    (the heavy preset's scheduled LQR 1.73, a 20 m design's 1.04), so its turns are wider
+    than the circuit's radius unless its heading-error limit is raised.
+    """
+    acl = a - b @ gain[:, :9]
+    keep = [0, 1, 2, 3, 4, 6, 7, 8]  # all but the heading
+    # heading error e = +1 (the reference 1 rad to the right): the LQR sees psi - psi_ref = -1
+    x = np.linalg.solve(acl[np.ix_(keep, keep)], acl[keep, 5])
+    return float(x[3])

@@ -272,6 +272,10 @@ class ScalingRules:
     #: Froude scaling; the presets' G = 20 on a lighter winch (relative to the aircraft) takes
     #: the slack in 4 times faster and snapped a 10 m design's tether taut at lift-off [m/s^2]
     slack_takeup_accel_ms2: float = 21.0 * 0.1 * 2.54 * 9.81 / 8.0
+    #: bank of the LQR's steady turn in the circuit: the heavy preset's (its scheduled LQR
+    #: banks 1.73 rad per rad of its 0.2 rad heading-error limit: 66 % of the 30-deg bank the
+    #: circuit is sized with); a design's heading-error limits are derived from it [rad]
+    turn_bank_rad: float = 0.346
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
@@ -533,6 +537,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         **_lengths(base_cycle, _GEOMETRIC_LENGTHS, span_scale),
         **{n: getattr(base_cycle, n) / froude_time for n in _RATES},
         "pattern_altitude_m": altitude, "catch_x_m": catch_x,
+        "turn_bank_rad": rules.turn_bank_rad,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * m_w / (0.1 * weight)
                                   - 1.0),
     }
