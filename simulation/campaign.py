@@ -52,6 +52,9 @@ class FlightTask:
     disturbance: str = "uniform"
     #: the uniform model's time between samples [s]
     gust_period_s: float = 2.0
+    #: a sized design flown instead of the preset (its plain numbers,
+    #: :class:`simulation.plant.scaling.DesignInputs`); ``aircraft`` is then its label
+    design: object | None = None
 
 
 def derive_seeds(master_seed: int, count: int) -> list[int]:
@@ -62,16 +65,19 @@ def derive_seeds(master_seed: int, count: int) -> list[int]:
 
 def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: int,
                    master_seed: int, controller: str = "chapter",
-                   disturbance: str = "uniform", gust_period_s: float = 2.0) -> list[FlightTask]:
+                   disturbance: str = "uniform", gust_period_s: float = 2.0,
+                   design: object | None = None) -> list[FlightTask]:
     """The flights of a campaign, aircraft-major then wind then flight, each with its own seed.
 
     Seeds depend only on the master seed and the flight's position, so a campaign re-run with
-    the same arguments flies exactly the same winds, in any number of processes.
+    the same arguments flies exactly the same winds, in any number of processes. ``design``:
+    a sized design (:class:`simulation.plant.scaling.DesignInputs`) flown by every task, with
+    ``aircraft`` its label.
     """
     combos = [(a, float(w)) for a in aircraft for w in winds_ms]
     seeds = derive_seeds(master_seed, len(combos) * flights)
     return [
-        FlightTask(i, a, w, seeds[i], controller, disturbance, float(gust_period_s))
+        FlightTask(i, a, w, seeds[i], controller, disturbance, float(gust_period_s), design)
         for i, (a, w) in enumerate((a, w) for a, w in combos for _ in range(flights))
     ]
 
@@ -80,12 +86,14 @@ def _default_flight(task: FlightTask) -> dict:
     from simulation.run import flight_row
 
     return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
-                      task.gust_period_s)
+                      task.gust_period_s, design=task.design)
 
 
 def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:
     row = flight(task)
-    return {**asdict(task), **row}
+    fields = asdict(task)
+    fields.pop("design")  # the design's numbers stay with the campaign, not every row
+    return {**fields, **row}
 
 
 @dataclass

@@ -880,6 +880,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     )
 
 
+@lru_cache(maxsize=8)
+def _sized(design):
+    """A campaign's sized design, once per process."""
+    from simulation.plant.scaling import plant_for_design
+
+    return plant_for_design(design)
+
+
 def _passed(wps: WaypointList, leg_start: tuple[float, float], x: np.ndarray) -> bool:
     """True when the active way point lies behind the aircraft along its leg (a missed corner:
     switching by proximity alone would make the aircraft circle back to it)."""
@@ -928,10 +936,20 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
 
 
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
-               disturbance: str = "uniform", gust_period_s: float = 2.0) -> dict:  # fmt: skip
-    """One campaign row: outcome and touch-down metrics of one full cycle."""
-    res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
-                     settings=RunSettings(log_every=50), gust_period_s=gust_period_s)  # fmt: skip
+               disturbance: str = "uniform", gust_period_s: float = 2.0,
+               design: object | None = None) -> dict:  # fmt: skip
+    """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
+    ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`)."""
+    if design is not None:
+        sized = _sized(design)
+        res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
+                         settings=replace(sized.run_settings, log_every=50),
+                         cycle=sized.cycle_settings, plant=sized.plant, airframe=sized.airframe,
+                         gust_period_s=gust_period_s)  # fmt: skip
+    else:
+        res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
+                         settings=RunSettings(log_every=50),
+                         gust_period_s=gust_period_s)  # fmt: skip
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",

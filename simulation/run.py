@@ -578,8 +578,9 @@ def run_flight(
 
 
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
-               disturbance: str = "uniform", gust_period_s: float = 2.0) -> dict:  # fmt: skip
+               disturbance: str = "uniform", gust_period_s: float = 2.0,
+               design: object | None = None) -> dict:  # fmt: skip
     """One campaign row of a full cycle; see :func:`simulation.cycle.flight_row`."""
     from simulation.cycle import flight_row as _flight_row
 
-    return _flight_row(aircraft, wind_ms, seed, controller, disturbance, gust_period_s)
+    return _flight_row(aircraft, wind_ms, seed, controller, disturbance, gust_period_s, design)

@@ -136,7 +136,7 @@ def design_ground_station(
     slide_crossover_rad_s: float = 25.0,
     winch_crossover_rad_s: float = 60.0,
     phase_margin_deg: float = 60.0,
-    takeoff_travel_m: float = 4.5,
+    takeoff_travel_m: float | None = None,
     brake_margin_m: float = 0.15,
     tension_ref_N: float | None = None,
     tension_gain: float = 1.0,
@@ -146,11 +146,13 @@ def design_ground_station(
     """Loop-shaped gains and take-off set-points.
 
     Defaults: slide loop crossover 25 rad/s, winch 60 rad/s (faster: it must follow the slide
-    with less lag than the initial slack), 60 deg phase margin; take-off travel 4.5 m of the 5 m
-    rails, brake limit 0.15 m before the front end; tension set-point 10 % of the aircraft's
-    weight.
+    with less lag than the initial slack), 60 deg phase margin; take-off travel to 0.5 m before
+    the front end (4.5 m of Table 20.2's 5 m rails), brake limit 0.15 m before the front end;
+    tension set-point 10 % of the aircraft's weight.
     """
     gs = params.ground_station
+    if takeoff_travel_m is None:
+        takeoff_travel_m = max(gs.rails_length_m - 0.5, 0.5 * gs.rails_length_m)
     if not 0.0 < takeoff_travel_m <= gs.rails_length_m:
         raise SimulationParameterError(
             "takeoff_travel_m", takeoff_travel_m, f"within (0, {gs.rails_length_m}] m"

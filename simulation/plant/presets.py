@@ -32,10 +32,11 @@ import math
 
 from simulation.errors import SimulationParameterError
 from simulation.plant.airframe import FOAM_168, Airframe
-from simulation.plant.params import AircraftParams, PlantParams
+from simulation.plant.params import AircraftParams, GroundStationParams, PlantParams
 
 __all__ = ["PRESETS", "aircraft_preset", "plant_preset", "LIGHT", "HEAVY", "CUSTOM_LIMITS",
-           "CUSTOM_WING_LOADING_LIMITS", "custom_aircraft", "custom_plant", "scaled_inertias"]
+           "CUSTOM_WING_LOADING_LIMITS", "custom_aircraft", "custom_plant", "scaled_inertias",
+           "GROUND_STATIONS", "ground_station_preset"]
 
 _SPAN_M = 1.68
 _FUSELAGE_LENGTH_M = 1.15
@@ -96,9 +97,35 @@ def aircraft_preset(name: str) -> AircraftParams:
         raise SimulationParameterError("aircraft", name, "one of " + ", ".join(PRESETS)) from None
 
 
-def plant_preset(name: str) -> PlantParams:
-    """Plant parameters of Table 20.2 with the aircraft preset ``name``."""
-    return PlantParams(aircraft=aircraft_preset(name))
+#: the ground stations a preset can fly from. ``table-20.2``: Table 20.2 as printed (the
+#: default). ``chapter-calibrated``: 1.5 kg more moving mass on the slide (3.5 kg) on 6 m rails
+#: (the brake supervisor must be able to stop the heavier loaded slide from the abort speed),
+#: winch 0.5 m behind them as in Table 20.2. The inference (SPEC Sect. 5): with Table 20.2 as
+#: printed the heavy aircraft lifts off after 2.28 m and the light one after 0.80 m, the chapter
+#: reports 2.9 m and 1.1 m; this one change matches all its take-off figures at once (measured:
+#: 2.90 m and 1.08 m, heavy slide travel 4.58 m against "about 5 m", peak slide power 2.86 kW
+#: against about 3 kW). The chapter does not say where that mass is
+GROUND_STATIONS: dict[str, GroundStationParams] = {
+    "table-20.2": GroundStationParams(),
+    "chapter-calibrated": GroundStationParams(slide_mass_kg=3.5, rails_length_m=6.0,
+                                              winch_x_m=-3.5),
+}
+
+
+def ground_station_preset(name: str) -> GroundStationParams:
+    """The ground station ``name`` of :data:`GROUND_STATIONS`."""
+    try:
+        return GROUND_STATIONS[name]
+    except KeyError:
+        raise SimulationParameterError("ground_station", name,
+                                       "one of " + ", ".join(GROUND_STATIONS)) from None
+
+
+def plant_preset(name: str, ground_station: str = "table-20.2") -> PlantParams:
+    """Plant parameters of Table 20.2 with the aircraft preset ``name`` on the ground station
+    ``ground_station`` (:data:`GROUND_STATIONS`)."""
+    return PlantParams(aircraft=aircraft_preset(name),
+                       ground_station=ground_station_preset(ground_station))
 
 
 # ---------------------------------------------------------------------------------------------
