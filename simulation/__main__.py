@@ -2,6 +2,9 @@
 
 * ``python -m simulation takeoff --aircraft heavy|light [--wind SPEED] [--duration S]
   [--format text|json] [--csv FILE]``: the take-off and climb-out;
+* every command also takes ``--design FILE`` (a sized design: the JSON that
+  ``python -m sizing sweep ... --format json`` prints for one design, ``-`` for stdin) instead
+  of ``--aircraft``, and ``--ground-station table-20.2|chapter-calibrated`` for the presets;
 * ``python -m simulation run --aircraft heavy|light [--wind SPEED] [--seed N]
   [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
   [--gust-period S] [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern,
@@ -29,7 +32,7 @@ AIRCRAFT = ("heavy", "light")
 JSON_KEYS = (
     "liftoff_distance_m", "liftoff_speed_ms", "liftoff_time_s", "slide_travel_m",
     "peak_slide_power_W", "peak_slide_power_accelerating_W", "peak_slide_torque_Nm",
-    "peak_onboard_power_W", "final_onboard_power_W",
+    "peak_onboard_power_W", "peak_thrust_N", "final_onboard_power_W",
     "peak_winch_power_W", "max_tension_N", "mean_tension_after_liftoff_N", "climb_rate_ms",
     "final_altitude_m", "final_airspeed_ms",
 )  # fmt: skip
@@ -67,6 +70,18 @@ def _gust_period(text: str) -> float:
     return _number_in(text, 0.05, 60.0, "a time in seconds", "s")
 
 
+def _add_design_options(p: argparse.ArgumentParser) -> None:
+    """The options every command shares: a sized design, the presets' ground station."""
+    from simulation.plant.presets import GROUND_STATIONS
+
+    p.add_argument("--design", metavar="FILE",
+                   help="fly a sized design instead of a preset: the JSON of one design from "
+                   "'python -m sizing sweep --format json' ('-': stdin)")  # fmt: skip
+    p.add_argument("--ground-station", choices=tuple(GROUND_STATIONS), default="table-20.2",
+                   help="the presets' ground station: Table 20.2 as printed (default) or "
+                   "calibrated to the chapter's take-off figures (3.5 kg slide, 6 m rails)")
+
+
 def _add_cycle_options(p: argparse.ArgumentParser) -> None:
     """The options ``run`` and ``campaign`` share: controller and random wind."""
     p.add_argument("--controller", choices=CONTROLLERS, default="chapter")
@@ -88,6 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help="simulated time, s in [0.05, 600] (default 30)")  # fmt: skip
     tk.add_argument("--format", choices=("text", "json"), default="text")
     tk.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
+    _add_design_options(tk)
 
     rn = sub.add_parser("run", help="simulate one full cycle: take-off, pattern, landing")
     rn.add_argument("--aircraft", choices=AIRCRAFT, default="heavy",
@@ -99,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_cycle_options(rn)
     rn.add_argument("--format", choices=("text", "json"), default="text")
     rn.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
+    _add_design_options(rn)
 
     cp = sub.add_parser("campaign", help="Monte Carlo landing campaign (Table 20.3)")
     cp.add_argument("--aircraft", type=_aircraft_list, default=["light", "heavy"],
@@ -114,7 +131,44 @@ def build_parser() -> argparse.ArgumentParser:
     _add_cycle_options(cp)
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
+    _add_design_options(cp)
     return parser
+
+
+class DesignFileError(Exception):
+    """The --design file could not be read as one sized design."""
+
+
+def load_design(path: str):
+    """The sized design in the JSON file ``path`` (``-``: stdin): one object, or a list of
+    exactly one (what ``python -m sizing sweep --format json`` prints for one design)."""
+    from simulation.plant.scaling import DesignInputs
+
+    try:
+        text = sys.stdin.read() if path == "-" else open(path).read()
+    except OSError as exc:
+        raise DesignFileError(f"cannot read {path!r}: {exc.strerror}") from None
+    try:
+        doc = json.loads(text)
+    except ValueError as exc:
+        raise DesignFileError(f"{path!r} is not JSON ({exc.msg} at line {exc.lineno})") from None
+    if isinstance(doc, list):
+        if len(doc) != 1:
+            raise DesignFileError(f"{path!r} holds {len(doc)} designs: give exactly one "
+                                  "(a sweep of single values)")
+        doc = doc[0]
+    if not isinstance(doc, dict):
+        raise DesignFileError(f"{path!r} must hold a JSON object of one design")
+    return DesignInputs.from_mapping(doc)
+
+
+def _sized_from(args: argparse.Namespace):
+    """The sized design of ``--design``, or None for a preset."""
+    if not getattr(args, "design", None):
+        return None
+    from simulation.plant.scaling import plant_for_design
+
+    return plant_for_design(load_design(args.design))
 
 
 def _seed(text: str) -> int:
@@ -163,17 +217,32 @@ def _speed_list(text: str) -> list[float]:
 
 
 def _report(args: argparse.Namespace) -> dict:
-    from simulation.analytic import takeoff_comparison
+    from simulation.analytic import design_comparison, takeoff_comparison
     from simulation.plant.presets import plant_preset
     from simulation.run import run_takeoff
 
-    result = run_takeoff(args.aircraft, wind_ms=args.wind, duration_s=args.duration)
+    sized = _sized_from(args)
+    if sized is not None:
+        result = run_takeoff(wind_ms=args.wind, duration_s=args.duration, plant=sized.plant,
+                             airframe=sized.airframe, settings=sized.run_settings)
+        plant, airframe, name = sized.plant, sized.airframe, "design"
+    else:
+        plant = plant_preset(args.aircraft, args.ground_station)
+        result = run_takeoff(args.aircraft, wind_ms=args.wind, duration_s=args.duration,
+                             plant=plant)
+        from simulation.plant.airframe import FOAM_168 as airframe
+        name = args.aircraft
     if args.csv:
         result.timeseries.to_csv(args.csv)
-    out = {"aircraft": args.aircraft, "wind_ms": args.wind, "duration_s": args.duration}
+    out = {"aircraft": name, "wind_ms": args.wind, "duration_s": args.duration}
+    if sized is None:
+        out["ground_station"] = args.ground_station
     out.update({k: result.metrics[k] for k in JSON_KEYS})
     out["outcome"] = result.outcome.value
-    out.update(takeoff_comparison(result.metrics, plant_preset(args.aircraft)))
+    out.update(takeoff_comparison(result.metrics, plant, airframe))
+    if sized is not None:
+        out.update(design_comparison(result.metrics, sized.design))
+        out["sized_plant"] = sized.report
     out["invariants"] = result.invariants.as_dict()
     out["events"] = [e.as_dict() for e in result.events]
     return out
@@ -201,12 +270,22 @@ RUN_KEYS = (
 
 def _run_report(args: argparse.Namespace) -> dict:
     from simulation.cycle import run_flight
+    from simulation.plant.presets import plant_preset
 
-    res = run_flight(args.aircraft, args.wind, args.seed, args.controller, args.disturbance,
-                     gust_period_s=args.gust_period)  # fmt: skip
+    sized = _sized_from(args)
+    if sized is not None:
+        res = run_flight("design", args.wind, args.seed, args.controller, args.disturbance,
+                         settings=sized.run_settings, cycle=sized.cycle_settings,
+                         plant=sized.plant, airframe=sized.airframe,
+                         gust_period_s=args.gust_period)  # fmt: skip
+    else:
+        res = run_flight(args.aircraft, args.wind, args.seed, args.controller,
+                         args.disturbance, gust_period_s=args.gust_period,
+                         plant=plant_preset(args.aircraft, args.ground_station))  # fmt: skip
     if args.csv:
         res.timeseries.to_csv(args.csv)
-    out = {"aircraft": args.aircraft, "wind_ms": args.wind, "seed": args.seed,
+    out = {"aircraft": "design" if sized else args.aircraft, "wind_ms": args.wind,
+           "seed": args.seed,
            "controller": args.controller, "disturbance": args.disturbance,
            "gust_period_s": args.gust_period}  # fmt: skip
     out["outcome"] = res.outcome.value
@@ -214,6 +293,8 @@ def _run_report(args: argparse.Namespace) -> dict:
     out["invariants"] = res.invariants.as_dict()
     out["waypoints"] = [list(w) for w in res.settings["waypoints"]]
     out["events"] = [e.as_dict() for e in res.events if e.kind != "waypoint_reached"]
+    if sized is not None:
+        out["sized_plant"] = sized.report
     return out
 
 
@@ -236,8 +317,14 @@ class _Progress:
 def _campaign(args: argparse.Namespace) -> str:
     from simulation.campaign import campaign_tasks, run_campaign
 
-    tasks = campaign_tasks(args.aircraft, args.wind, args.flights, args.seed, args.controller,
-                           args.disturbance, args.gust_period)  # fmt: skip
+    sized = _sized_from(args)
+    if args.ground_station != "table-20.2" and sized is None:
+        raise UsageError("argument --ground-station: campaigns fly Table 20.2's ground station "
+                         "(use run or takeoff for the calibrated one)")
+    aircraft = ["design"] if sized is not None else args.aircraft
+    tasks = campaign_tasks(aircraft, args.wind, args.flights, args.seed, args.controller,
+                           args.disturbance, args.gust_period,
+                           sized.design if sized is not None else None)  # fmt: skip
     res = run_campaign(tasks, workers=args.workers, progress=_Progress())
     if args.format == "json":
         doc = {
@@ -246,6 +333,8 @@ def _campaign(args: argparse.Namespace) -> str:
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
         }  # fmt: skip
+        if sized is not None:
+            doc["sized_plant"] = sized.report
         return json.dumps(_clean(doc), indent=2)
     if args.format == "csv":
         return res.flights.to_csv(index=False)
@@ -270,6 +359,9 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as exc:
         print(f"python -m simulation: error: {exc}", file=sys.stderr)
         return 2
+    except DesignFileError as exc:
+        print(f"python -m simulation: error: argument --design: {exc}", file=sys.stderr)
+        return 2
     except SimulationParameterError as exc:
         print(f"python -m simulation: error: {exc}", file=sys.stderr)
         return 2
@@ -281,7 +373,11 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(report, indent=2))
     else:
         for k, v in report.items():
-            if k == "events":
+            if k == "sized_plant":
+                for group, values in v.items():
+                    for gk, gv in values.items():
+                        print(f"sized {group}.{gk}: {gv:.4g}")
+            elif k == "events":
                 for e in v:
                     print(f"event {e['kind']} at {e['t_s']:.4f} s")
             elif k == "invariants":

@@ -25,7 +25,7 @@ from simulation.errors import SimulationParameterError
 from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, drag_coefficient
 from simulation.plant.params import PlantParams
 
-__all__ = ["ground_power_eq_20_4", "takeoff_comparison"]
+__all__ = ["ground_power_eq_20_4", "takeoff_comparison", "design_comparison"]
 
 
 def ground_power_eq_20_4(
@@ -84,3 +84,32 @@ def takeoff_comparison(
         metrics["peak_slide_power_accelerating_W"] / out["eq20_4_ground_power_W"]
     )
     return out
+
+
+def design_comparison(metrics: dict[str, float], design) -> dict[str, float]:
+    """The simulated take-off of a sized design against the design's own equations.
+
+    ``design``: the plain numbers of the sizing (:class:`simulation.plant.scaling.
+    DesignInputs`). Lift-off speed against v* (Eq. 20.3), lift-off travel against L, the peak
+    slide-motor power against P_g (Eq. 20.4 with the design's m + dm and c_v), the peak
+    on-board power and thrust against Eqs. (20.7) and (20.6). The last two are a finding of the
+    tool: the simulated climb needs several times the analysis' steady-climb figures.
+    """
+    def ratio(a: float, b: float) -> float:
+        return a / b if math.isfinite(a) and b > 0 else math.nan
+
+    return {
+        "design_takeoff_speed_ms": design.takeoff_speed_ms,
+        "liftoff_speed_over_design": ratio(metrics["liftoff_speed_ms"], design.takeoff_speed_ms),
+        "design_rail_length_m": design.rail_length_m,
+        "liftoff_distance_over_design": ratio(metrics["liftoff_distance_m"],
+                                              design.rail_length_m),
+        "design_ground_power_W": design.ground_power_W,
+        "peak_slide_power_over_design": ratio(metrics["peak_slide_power_accelerating_W"],
+                                              design.ground_power_W),
+        "design_onboard_power_W": design.onboard_power_W,
+        "peak_onboard_power_over_design": ratio(metrics["peak_onboard_power_W"],
+                                                design.onboard_power_W),
+        "design_thrust_N": design.thrust_N,
+        "peak_thrust_over_design": ratio(metrics["peak_thrust_N"], design.thrust_N),
+    }

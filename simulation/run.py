@@ -526,6 +526,7 @@ def _metrics(df: pd.DataFrame, events: list[Event], rear: float, plant: PlantPar
         "peak_slide_power_accelerating_W": float(df["power_M2_W"].max()),
         "peak_slide_torque_Nm": float(df["torque_M2_Nm"].abs().max()),
         "peak_onboard_power_W": float(after["power_onboard_W"].max()) if len(after) else 0.0,
+        "peak_thrust_N": float(after["thrust_N"].max()) if len(after) else 0.0,
         "final_onboard_power_W": float(df["power_onboard_W"].iloc[-1]),
         "peak_winch_power_W": float(df["power_M1_W"].abs().max()),
         "max_tension_N": float(df["tension_N"].max()),

@@ -1,0 +1,184 @@
+"""An outside check of the free aircraft's rigid-body dynamics: the project's plant against JSBSim.
+
+Both fly the free aircraft (no tether, no wind) from the level trim of
+:func:`simulation.plant.airframe.longitudinal_trim` through an elevator doublet at 1 s, an
+aileron doublet at 4 s and a rudder doublet at 7 s, 10 s in all. The project's side is
+``hybrid.rhs_into`` in ``MODE_FREE`` under a fixed-step RK4 (2 ms); JSBSim's is an aircraft
+file whose aerodynamics reproduce ``simulation/plant/airframe.py`` as JSBSim functions, with
+JSBSim's own rigid-body equations, attitude quaternion, air data, stability-to-body rotation
+and Adams-Bashforth 4 integration (1 ms). How the two are made to fly the same problem (units,
+a flat non-rotating planet, constant density, smooth doublets) is in :mod:`.jsbsim_model`.
+
+Compared, every 10 ms: roll, pitch, yaw, the body rates, airspeed, alpha, beta and altitude.
+The measure of a channel is its largest difference divided by its largest excursion from the
+trim value over the run; every channel must agree to ``TOLERANCE`` = 1e-4. Measured (JSBSim
+1.3.3): about 1e-5 for the altitude (JSBSim's position rounding and the 1e9 m planet's
+curvature) and 1e-6 or less for the other channels. The cases:
+
+* ``heavy``: Table 20.2's heavy preset (2.54 kg) on ``FOAM_168``, 15 m/s, flaps up;
+* ``scaled``: the airframe scaled to 5 m span (aspect ratio kept), 30 kg (10.7 kg/m^2), the
+  presets' inertia recipe at that size, take-off flaps, 15 m/s;
+* ``heavy-jxz-slow``: the heavy preset with a product of inertia J_xz = 0.1 sqrt(J_xx J_zz)
+  (the Aerosonde's ratio, Beard & McLain app. E; the presets have J_xz = 0), at 12 m/s
+  (alpha 6.5 deg, where the stall blend is no longer negligible).
+
+The tolerance is shown to discriminate: JSBSim models broken on purpose (a derivative's sign, an
+inertia 1 % off, J_xz dropped or of the wrong sign, the scaled airframe's rate terms made
+non-dimensional with the 1.68 m span and chord) must miss by at least ``BROKEN_FACTOR`` times
+the tolerance; they miss by 50 times (J_xx 1 % high) to divergence (a flipped damping sign).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from functools import cache
+from pathlib import Path
+
+import pytest
+
+from simulation.plant.airframe import FOAM_168
+from simulation.plant.presets import HEAVY, scaled_inertias
+
+from . import jsbsim_model as jm
+
+jsbsim = pytest.importorskip(
+    "jsbsim", minversion="1.2",
+    reason="the JSBSim comparison needs the jsbsim package >= 1.2 (pip install jsbsim)",
+)  # fmt: skip
+
+#: largest difference of a channel / its largest excursion from trim, in every channel
+TOLERANCE = 1e-4
+#: a broken JSBSim model must miss by at least this many tolerances in its worst channel
+BROKEN_FACTOR = 20.0
+DURATION_S = 10.0
+#: RK4 step of the project's plant; JSBSim's step; both sampled every SAMPLE_S
+DT_PROJECT_S = 2e-3
+DT_JSBSIM_S = 1e-3
+SAMPLE_S = 1e-2
+
+_SCALED_MASS_KG = 30.0
+_SCALED_J = scaled_inertias(_SCALED_MASS_KG, 5.0 / FOAM_168.span_m)  # the presets' recipe
+_HEAVY = jm.FlightCase.from_aircraft("heavy", HEAVY, FOAM_168, 15.0)
+
+CASES = {
+    "heavy": _HEAVY,
+    "scaled": jm.FlightCase(
+        "scaled", dataclasses.replace(FOAM_168, span_m=5.0), _SCALED_MASS_KG,
+        *_SCALED_J, jxz=0.0, speed_ms=15.0, flaps_rad=FOAM_168.takeoff_flaps_rad,
+    ),
+    "heavy-jxz-slow": dataclasses.replace(
+        _HEAVY, name="heavy-jxz-slow", speed_ms=12.0,
+        jxz=0.1 * math.sqrt(HEAVY.inertia_xx_kgm2 * HEAVY.inertia_zz_kgm2),
+    ),
+}  # fmt: skip
+
+#: smallest excursion from trim a channel must show for its relative measure to mean much
+MIN_EXCURSION = {
+    "phi": 0.02, "theta": 0.02, "psi": 0.02, "p": 0.05, "q": 0.05, "r": 0.05,
+    "airspeed": 0.1, "alpha": 0.01, "beta": 0.01, "altitude": 0.1,
+}  # fmt: skip
+
+
+def _broken(case: str, what: str) -> dict:
+    c = CASES[case]
+    a = c.airframe
+    return {
+        "Cl_p sign flipped": {"airframe": dataclasses.replace(a, Cl_p=-a.Cl_p)},
+        "Cn_r sign flipped": {"airframe": dataclasses.replace(a, Cn_r=-a.Cn_r)},
+        "Cl_r sign flipped": {"airframe": dataclasses.replace(a, Cl_r=-a.Cl_r)},
+        "J_xx 1 % high": {"jxx": 1.01 * c.jxx},
+        "J_yy 2 % high": {"jyy": 1.02 * c.jyy},
+        "J_xx and J_zz swapped": {"jxx": c.jzz, "jzz": c.jxx},
+        "J_xz dropped": {"jxz": 0.0},
+        "J_xz of the wrong sign": {"negated_crossproduct": True},
+        "rates non-dimensional with the 1.68 m span and chord": {
+            "rate_span_m": FOAM_168.span_m, "rate_chord_m": FOAM_168.chord_m},
+    }[what]  # fmt: skip
+
+
+BROKEN = [
+    ("heavy", "Cl_p sign flipped"),
+    ("heavy", "Cn_r sign flipped"),
+    ("heavy", "Cl_r sign flipped"),
+    ("heavy", "J_xx 1 % high"),
+    ("heavy", "J_yy 2 % high"),
+    ("heavy", "J_xx and J_zz swapped"),
+    ("heavy-jxz-slow", "J_xz dropped"),
+    ("heavy-jxz-slow", "J_xz of the wrong sign"),
+    ("scaled", "Cn_r sign flipped"),
+    ("scaled", "rates non-dimensional with the 1.68 m span and chord"),
+]
+
+
+@cache
+def _ours(case: str):
+    every = int(round(SAMPLE_S / DT_PROJECT_S))
+    return jm.fly_project(CASES[case], HEAVY, DURATION_S, DT_PROJECT_S, every=every)
+
+
+def _theirs(case: str, root: Path, **variant):
+    every = int(round(SAMPLE_S / DT_JSBSIM_S))
+    return jm.fly_jsbsim(CASES[case], root, DURATION_S, DT_JSBSIM_S, every=every, **variant)
+
+
+@pytest.fixture(scope="module")
+def jsbsim_runs(tmp_path_factory):
+    """The unbroken JSBSim run of every case, once per module."""
+    return {name: _theirs(name, tmp_path_factory.mktemp(name)) for name in CASES}
+
+
+def _table(diffs: dict) -> str:
+    return "\n".join(
+        f"  {k:9s} max |diff| {d['abs']:.2e} {jm.CHANNELS[k]:5s} excursion {d['scale']:.3g}"
+        f"  relative {d['rel']:.2e}"
+        for k, d in diffs.items()
+    )
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_jsbsim_model_has_the_case_s_mass_inertia_gravity_and_initial_state(case, jsbsim_runs):
+    c = CASES[case]
+    check = jsbsim_runs[case]["check"]
+    trim = c.trim()
+    expected = {
+        "mass_kg": c.mass_kg, "jxx": c.jxx, "jyy": c.jyy, "jzz": c.jzz, "g": c.g,
+        "u": c.speed_ms * math.cos(trim.alpha_rad), "w": c.speed_ms * math.sin(trim.alpha_rad),
+        "theta": trim.alpha_rad,
+    }  # fmt: skip
+    for key, value in expected.items():
+        assert check[key] == pytest.approx(value, rel=1e-9), key
+    assert check["jxz"] == pytest.approx(c.jxz, rel=1e-9, abs=1e-15)
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_both_models_hold_the_project_s_trim_until_the_first_doublet(case, jsbsim_runs):
+    # JSBSim's copy of the aerodynamics is in equilibrium at longitudinal_trim's point
+    first = jm.DOUBLETS[0][1]
+    for run in (_ours(case), jsbsim_runs[case]):
+        before = run["t"] <= first
+        assert max(abs(run["q"][before]).max(), abs(run["p"][before]).max()) < 1e-7
+        assert abs(run["airspeed"][before] - CASES[case].speed_ms).max() < 1e-7
+        assert abs(run["altitude"][before] - CASES[case].altitude_m).max() < 1e-5
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_free_flight_matches_jsbsim(case, jsbsim_runs):
+    ours, theirs = _ours(case), jsbsim_runs[case]
+    assert float(ours["max_tension_N"]) == 0.0  # the tether never acts
+    diffs = jm.differences(ours, theirs)
+    print(f"\n{case}: project vs JSBSim (tolerance {TOLERANCE:g})\n{_table(diffs)}")
+    for key, d in diffs.items():
+        assert d["scale"] >= MIN_EXCURSION[key], (key, d["scale"])
+    bad = {k: d["rel"] for k, d in diffs.items() if not d["rel"] <= TOLERANCE}
+    assert not bad, f"{case}: channels beyond {TOLERANCE:g}: {bad}\n{_table(diffs)}"
+
+
+@pytest.mark.parametrize(("case", "what"), BROKEN, ids=[f"{c}: {w}" for c, w in BROKEN])
+def test_a_broken_jsbsim_model_fails_the_comparison(case, what, tmp_path):
+    diffs = jm.differences(_ours(case), _theirs(case, tmp_path, **_broken(case, what)))
+    key, rel = jm.worst(diffs)
+    diverged = diffs[key]["diverged_s"]
+    print(f"\n{case}, {what}: worst {key} {rel:.2e}"
+          + (f" (JSBSim diverged at {diverged:.2f} s)" if diverged is not None else ""))
+    assert rel >= BROKEN_FACTOR * TOLERANCE, f"{what}: caught only by {rel:.2e}\n{_table(diffs)}"
