@@ -70,6 +70,7 @@ from simulation.run import (
     _invariants,
     controller_arrays,
     design_controllers,
+    liftoff_airspeed,
     start_free_flight,
     step_plan,
 )
@@ -186,6 +187,10 @@ class CycleSettings:
     #: tension above which the held winch pays out again (aircraft climbing away), in
     #: weights of the aircraft [-] (light 29 N, heavy 62 N)
     hold_max_tension_weights: float = 2.5
+    #: the held winch brakes on its full-torque stopping curve rather than on its PD's
+    #: switching line (a sized design's winch stops over metres; the presets' in centimetres,
+    #: where the PD alone is enough)
+    winch_hold_brake: bool = False
     #: gain G of the winch's tension feedback in flight: a slack tether is reeled in with
     #: (1 + G) times the set-point, fast enough to follow the aircraft's turns [-]
     winch_tension_gain: float = 20.0
@@ -532,6 +537,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     c[H.C_HOLD_T_MAX] = hold_max_N
     c[H.C_T_GAIN] = cycle.winch_tension_gain
     c[H.C_CATCH_REACH] = cycle.catch_reach_m
+    c[H.C_HOLD_BRAKE] = 1.0 if cycle.winch_hold_brake else 0.0
 
     machine = PhaseMachine()
     kernel = KernelRun(plan, x, p, coeffs, (c, cs, gain, xref, utrim), wind_t, wind_w, machine,
@@ -616,10 +622,13 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         xref[4], xref[7] = out.theta_ref, out.q_ref
         xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
 
+    v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
     while not kernel.done:
         t = kernel.t
         ph = machine.phase
         wx, wy, wz = wind_at(t, wind_t, wind_w)
+        if setup.ramp is not None and v_ramp < math.inf:
+            v_ramp = setup.ramp.apply(v_ramp, dt_hl, xref, utrim0)
         free = kernel.mode == H.MODE_FREE
         if free:
             ur, vr, wr = H.air_velocity_body(x, wx, wy, wz)
@@ -797,6 +806,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             t = kernel.t
             if ev == H.EV_LIFTOFF:
                 start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
+                v_ramp = liftoff_airspeed(setup, x, t, wind_t, wind_w, xref, utrim0)
                 flight_start = t
                 gs_state = "braking"
                 continue

@@ -87,6 +87,15 @@ class RunSettings:
     guidance: GuidanceGains | None = None
     #: Bryson scales of the take-off run's LQR states (None: ``DEFAULT_STATE_SCALES``)
     lqr_state_scales: tuple[float, ...] | None = None
+    #: after lift-off the LQR's airspeed reference climbs from the lift-off airspeed to the
+    #: climb trim's at this rate, with the level trims along the way as its references of
+    #: u, w, elevator and thrust (None: the climb trim at once, the presets' way) [m/s^2]
+    liftoff_speed_ramp_ms2: float | None = None
+    #: the slide's position loop is designed with the aircraft on the slide (None/False:
+    #: on drum and slide alone, Table 20.2's 1.8 times lighter than loaded; a sized design's
+    #: cradle carries 5-6 times its own mass, and the loop designed empty overshot the rear
+    #: end on a retried take-off)
+    slide_loop_with_aircraft: bool = False
 
     def __post_init__(self) -> None:
         if not 1e-4 <= self.dt_s <= 0.01:
@@ -113,6 +122,54 @@ class ControllerSetup:
     guidance: GuidanceGains = field(default_factory=GuidanceGains)
     #: slide speed at which the cradle's latch opens (0: no latch) [m/s]
     release_speed_ms: float = 0.0
+    #: level trims from the lift-off to the climb airspeed, for the lift-off speed ramp
+    #: (``RunSettings.liftoff_speed_ramp_ms2``), or None
+    ramp: TrimTable | None = None
+
+
+@dataclass(frozen=True)
+class TrimTable:
+    """Level trims at increasing airspeeds: the LQR's references along the lift-off ramp."""
+
+    #: airspeeds [m/s], increasing; the last is the climb trim's
+    airspeeds_ms: tuple[float, ...]
+    #: the LQR states [u, v, w, phi, theta, psi, p, q, r] and inputs [aileron, elevator,
+    #: rudder, thrust] of each trim
+    states: tuple[tuple[float, ...], ...]
+    inputs: tuple[tuple[float, ...], ...]
+    #: rate of the ramp [m/s^2]
+    rate_ms2: float
+
+    def apply(self, v_ref: float, dt: float, xref: np.ndarray, utrim: np.ndarray) -> float:
+        """Advance the airspeed reference ``v_ref`` by one period ``dt`` and write the
+        interpolated trim into ``xref`` (u, w) and ``utrim``; returns the new reference
+        (``inf`` once the climb trim is reached: the ramp is over)."""
+        v = np.asarray(self.airspeeds_ms)
+        v_ref = min(max(v_ref, v[0]) + self.rate_ms2 * dt, v[-1])
+        st, ip = np.asarray(self.states), np.asarray(self.inputs)
+        xref[0] = np.interp(v_ref, v, st[:, 0])
+        xref[2] = np.interp(v_ref, v, st[:, 2])
+        for j in range(4):
+            utrim[j] = np.interp(v_ref, v, ip[:, j])
+        return math.inf if v_ref >= v[-1] else v_ref
+
+
+def _trim_table(p: np.ndarray, coeffs: np.ndarray, flaps: float, v_low: float,
+                trim: Trim, rate: float) -> TrimTable:
+    """Level trims from ``v_low`` up to the climb trim (those without a trim are skipped)."""
+    speeds, states, inputs = [], [], []
+    for v in np.linspace(v_low, trim.airspeed_ms, 7)[:-1]:
+        try:
+            t = find_trim(p, coeffs, float(v), flaps)
+        except SimulationParameterError:
+            continue
+        speeds.append(float(v))
+        states.append(tuple(float(a) for a in t.aircraft_state))
+        inputs.append(tuple(float(a) for a in t.aircraft_input))
+    speeds.append(trim.airspeed_ms)
+    states.append(tuple(float(a) for a in trim.aircraft_state))
+    inputs.append(tuple(float(a) for a in trim.aircraft_input))
+    return TrimTable(tuple(speeds), tuple(states), tuple(inputs), rate)
 
 
 #: speed of the slide's return to the rear end before a retried take-off [m/s]
@@ -184,6 +241,8 @@ def design_controllers(
     overrides = {name: getattr(settings, name) for name in
                  ("takeoff_travel_m", "brake_margin_m", "initial_slack_m")
                  if getattr(settings, name) is not None}
+    if settings.slide_loop_with_aircraft:
+        overrides["slide_design_mass_kg"] = plant.aircraft.mass_kg
     gsd = design_ground_station(plant, **overrides)
     p = H.pack_plant(plant, gsd.initial_slack_m, airframe.slide_pitch_rad)
     coeffs = airframe_coefficients(airframe)
@@ -208,12 +267,16 @@ def design_controllers(
         2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
         / (env.air_density_kg_m3 * airframe.area_m2 * cl_slide)
     )  # fmt: skip
+    ramp = None
+    if settings.liftoff_speed_ramp_ms2 is not None:
+        ramp = _trim_table(p, coeffs, flaps, v_liftoff, trim, settings.liftoff_speed_ramp_ms2)
     return ControllerSetup(
         ground_station=gsd,
         trim=trim,
         lqr=lqr(a, b, q, r),
         guidance=settings.guidance or GuidanceGains(),
         release_speed_ms=settings.release_speed_fraction * v_liftoff,
+        ramp=ramp,
     )
 
 
@@ -377,6 +440,16 @@ def start_free_flight(t: float, x: np.ndarray, c: np.ndarray, xref: np.ndarray,
     return xs
 
 
+def liftoff_airspeed(setup: ControllerSetup, x: np.ndarray, t: float, wind_t: np.ndarray,
+                     wind_w: np.ndarray, xref: np.ndarray, utrim: np.ndarray) -> float:
+    """At lift-off: the lift-off speed ramp's first airspeed reference (the airspeed now),
+    its references written into ``xref`` and ``utrim``; ``inf`` without a ramp."""
+    if setup.ramp is None:
+        return math.inf
+    ur, vr, wr = H.air_velocity_body(x, *wind_at(t, wind_t, wind_w))
+    return setup.ramp.apply(math.sqrt(ur * ur + vr * vr + wr * wr), 0.0, xref, utrim)
+
+
 def simulate(
     plant: PlantParams,
     wind: WindField,
@@ -422,10 +495,14 @@ def simulate(
     retrier = TakeoffRetries(rear, gsd.takeoff_travel_m, settings.takeoff_retries,
                              settings.retry_wait_s)
 
+    v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
+    utrim = arrays[4]
     while not kernel.done:
         t = kernel.t
         ph = machine.phase
         # ---- high level, once per tick
+        if setup.ramp is not None and v_ramp < math.inf:
+            v_ramp = setup.ramp.apply(v_ramp, dt_hl, xref, utrim)
         if ph in (Phase.CLIMB, Phase.PATTERN):
             ur, vr, wr = H.air_velocity_body(x, *wind_at(t, wind_t, wind_w))
             target = wps.active
@@ -460,6 +537,7 @@ def simulate(
         while (ev := kernel.advance()) != H.EV_NONE:
             if ev == H.EV_LIFTOFF:
                 xs = start_free_flight(kernel.t, x, c, xref, guidance, machine, events, rear, r2)
+                v_ramp = liftoff_airspeed(setup, x, kernel.t, wind_t, wind_w, xref, utrim)
                 events.append(Event(kernel.t, "propeller_start"))
                 events.append(Event(kernel.t, "slide_brake", {"x_m": xs}))
                 continue

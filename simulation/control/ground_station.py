@@ -142,13 +142,15 @@ def design_ground_station(
     tension_gain: float = 1.0,
     tension_damping_ratio: float = 0.7,
     initial_slack_m: float = 0.1,
+    slide_design_mass_kg: float = 0.0,
 ) -> GroundStationDesign:
     """Loop-shaped gains and take-off set-points.
 
     Defaults: slide loop crossover 25 rad/s, winch 60 rad/s (faster: it must follow the slide
     with less lag than the initial slack), 60 deg phase margin; take-off travel to 0.5 m before
     the front end (4.5 m of Table 20.2's 5 m rails), brake limit 0.15 m before the front end;
-    tension set-point 10 % of the aircraft's weight.
+    tension set-point 10 % of the aircraft's weight. ``slide_design_mass_kg``: mass on the
+    slide the slide loop is designed with beside drum and slide (0: none, the presets').
     """
     gs = params.ground_station
     if takeoff_travel_m is None:
@@ -159,7 +161,7 @@ def design_ground_station(
         )
     r2 = gs.drum_radius_m
     slide = pd_for_crossover(
-        gs.drum_inertia_kgm2 + gs.slide_mass_kg * r2 * r2,
+        gs.drum_inertia_kgm2 + (gs.slide_mass_kg + slide_design_mass_kg) * r2 * r2,
         gs.drum_friction_Nms + gs.rails_friction_kg_s * r2 * r2,
         slide_crossover_rad_s,
         phase_margin_deg,

@@ -363,8 +363,8 @@ def _rk4(t, x, u, mode, h, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, out):
 C_SLIDE_MODE, C_SLIDE_REF, C_SLIDE_KP, C_SLIDE_KD, C_SLIDE_LIMIT, C_BRAKE_ON = range(6)
 C_WINCH_MODE, C_WINCH_KP, C_WINCH_KD, C_T_REF, C_T_GAIN, C_T_ZETA = range(6, 12)
 C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
-C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED, C_CATCH_REACH = range(17, 21)
-NC = 21
+C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED, C_CATCH_REACH, C_HOLD_BRAKE = range(17, 22)
+NC = 22
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 #: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
@@ -526,10 +526,18 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
     hold = c[C_WINCH_MODE] == WINCH_HOLD and tension <= c[C_HOLD_T_MAX]
     if hold:
         # position hold with the measured tension fed forward
+        err1 = c[C_WINCH_REF] - x[X_TH1]
         tau1 = (
-            c[C_WINCH_KP] * (c[C_WINCH_REF] - x[X_TH1]) - c[C_WINCH_KD] * x[X_DTH1]
+            c[C_WINCH_KP] * err1 - c[C_WINCH_KD] * x[X_DTH1]
             - r1 * tension + p[P_B1] * x[X_DTH1]
         )  # fmt: skip
+        if c[C_HOLD_BRAKE] > 0.0 and err1 * x[X_DTH1] > 0.0:
+            # braking curve: once the stopping angle at full torque (plus a step) reaches the
+            # angle to go, full torque against the motion; the PD alone switches on a line,
+            # too late for a winch whose peak torque stops it over metres (a sized design)
+            w1 = abs(x[X_DTH1])
+            if w1 * w1 * p[P_J1] / (2.0 * p[P_TAU1]) + w1 * dt >= abs(err1):
+                tau1 = -math.copysign(p[P_TAU1], x[X_DTH1])
     elif c[C_WINCH_MODE] == WINCH_TENSION or c[C_WINCH_MODE] == WINCH_HOLD:
         # tension feedback: J1 th1'' = r1 (1 + G)(T - T_ref) + r1 G_d dT/dt (friction compensated)
         gain_t = c[C_T_GAIN]

@@ -276,6 +276,24 @@ class ScalingRules:
     #: banks 1.73 rad per rad of its 0.2 rad heading-error limit: 66 % of the 30-deg bank the
     #: circuit is sized with); a design's heading-error limits are derived from it [rad]
     turn_bank_rad: float = 0.346
+    #: the tether's slack on the slide before the take-off (Table 20.2's 0.1 m: the latched
+    #: winch follows the slide within millimetres; a larger slack is taken up at lift-off
+    #: with a larger relative speed, and 0.6 m snapped a 10 m design's tether to 4 weights)
+    #: [m]
+    takeoff_slack_m: float = 0.1
+    #: after lift-off the LQR's airspeed reference climbs from the lift-off speed to the climb
+    #: trim's at this acceleration, along the level trims (the design lifts off at C_L 1.0
+    #: and climbs at 0.6, 29 % faster; asked for the climb trim at once, the LQR lowered the
+    #: angle of attack to it and a downdraft then put the aircraft back on the ground)
+    #: [g]
+    liftoff_speed_ramp_g: float = 0.1
+    #: the climb's and pattern's guidance rates (k_gamma, pitch-rate limit, k_beta) scale with
+    #: the Froude time to this power, its heading filter's time constant likewise. 0: the
+    #: presets' values: scaled (1), a 10 m design pitched up at 0.12 rad/s after lift-off and
+    #: a downdraft put it back on the ground in 1 of 12 flights at 6 m/s (none of 12 with
+    #: 0); the final's k_gamma does scale (unscaled, the 20 m design flared too hard and
+    #: touched down at 2.7-4 m/s in 4 of 16 flights) [-]
+    guidance_time_exponent: float = 0.0
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
@@ -288,8 +306,13 @@ class ScalingRules:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
+            if f.name == "guidance_time_exponent":
+                continue
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
                 raise SimulationParameterError(f"rules.{f.name}", value, "a finite number > 0")
+        if not 0.0 <= self.guidance_time_exponent <= 1.0:
+            raise SimulationParameterError("rules.guidance_time_exponent",
+                                           self.guidance_time_exponent, "within [0, 1]")
         for name in ("rails_friction_share",):
             if not getattr(self, name) <= 1.0:
                 raise SimulationParameterError(f"rules.{name}", getattr(self, name), "<= 1")
@@ -537,7 +560,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         **_lengths(base_cycle, _GEOMETRIC_LENGTHS, span_scale),
         **{n: getattr(base_cycle, n) / froude_time for n in _RATES},
         "pattern_altitude_m": altitude, "catch_x_m": catch_x,
-        "turn_bank_rad": rules.turn_bank_rad,
+        "turn_bank_rad": rules.turn_bank_rad, "winch_hold_brake": True,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * m_w / (0.1 * weight)
                                   - 1.0),
     }
@@ -561,16 +584,18 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     cycle = dataclasses.replace(base_cycle, **cycle_values)
     cycle = _apply(cycle, overrides.pop("cycle", {}), "cycle")
     base_gains = GuidanceGains()
+    tg = froude_time ** rules.guidance_time_exponent
     gains = dataclasses.replace(
-        base_gains, k_gamma=base_gains.k_gamma / froude_time,
-        max_pitch_rate_rad_s=base_gains.max_pitch_rate_rad_s / froude_time,
-        heading_filter_s=base_gains.heading_filter_s * froude_time,
-        k_beta=base_gains.k_beta / froude_time)  # fmt: skip
+        base_gains, k_gamma=base_gains.k_gamma / tg,
+        max_pitch_rate_rad_s=base_gains.max_pitch_rate_rad_s / tg,
+        heading_filter_s=base_gains.heading_filter_s * tg,
+        k_beta=base_gains.k_beta / tg)  # fmt: skip
     climb_alt = altitude * 30.0 / 25.0
     run = RunSettings(
         takeoff_travel_m=takeoff_travel, brake_margin_m=brake_margin,
-        initial_slack_m=0.1 * span_scale, guidance=gains,
+        initial_slack_m=rules.takeoff_slack_m, guidance=gains,
         lqr_state_scales=bryson(DEFAULT_STATE_SCALES),
+        liftoff_speed_ramp_ms2=rules.liftoff_speed_ramp_g * g, slide_loop_with_aircraft=True,
         climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))  # fmt: skip
     run = _apply(run, overrides.pop("run", {}), "run")
 
