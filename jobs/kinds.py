@@ -634,6 +634,36 @@ def _aircraft_params(params: Mapping[str, Any], kind: str) -> dict | None:
     return out
 
 
+def _design_params(params: Mapping[str, Any], kind: str) -> dict | None:
+    """``design`` (a sized design, by the sizing CLI's names) checked, completed with the
+    sizing's defaults and checked to be flyable (sized and made a plant), or None."""
+    given = params.get("design")
+    if given is None:
+        if params.get("aircraft") == "design":
+            raise JobParamsError("design", "aircraft='design' needs design, an object of sizing "
+                                 'inputs by the sizing CLI\'s names, e.g. {"wingspan": 10}')
+        return None
+    if params.get("aircraft", "design") != "design":
+        raise JobParamsError("aircraft", f"aircraft={params.get('aircraft')!r} is not allowed "
+                             "with design: a sized design is flown instead of a preset (leave "
+                             "aircraft out or give 'design')")
+    from studies import DesignParamError, design_inputs_from_params, sized_plant
+
+    try:
+        inputs = design_inputs_from_params(given)
+        sized_plant(inputs)
+    except DesignParamError as err:
+        raise JobParamsError(err.field, str(err)) from None
+    return inputs
+
+
+def design_setup(inputs: Mapping[str, float]):
+    """``(sizing row, SizedDesign)`` of a validated ``design``."""
+    from studies import sized_plant
+
+    return sized_plant(inputs)
+
+
 def custom_setup(aircraft_params: Mapping[str, Any]):
     """``(PlantParams, Airframe)`` of validated ``aircraft_params`` (``custom_plant``)."""
     from simulation.plant.presets import custom_plant
@@ -643,15 +673,20 @@ def custom_setup(aircraft_params: Mapping[str, Any]):
 
 
 def _takeoff_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "aircraft_params", "wind", "duration", "seed"])
+    _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed"])
     _needs("simulation.run", "run_takeoff", "takeoff")
+    design = _design_params(params, "takeoff")
     out = {
-        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
+        "aircraft": "design" if design is not None else _choice(
+            "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
         "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
         "duration": min(_cli_check("duration", params.get("duration", 30.0), "_duration",
                                    MAX_FLIGHT_DURATION_S, positive=True), MAX_FLIGHT_DURATION_S),
         "seed": _seed(params),
     }
+    if design is not None:
+        out["design"] = design
+        return out
     custom = _aircraft_params(params, "takeoff")
     if custom is not None:
         out["aircraft_params"] = custom
@@ -682,8 +717,28 @@ def _wrap_simulation_error(func, *args, **kwargs):
         raise JobFailed(f"{type(err).__name__}: {err}") from err
 
 
+def _design_takeoff_run(params) -> ChunkOutput:
+    """The take-off of a sized design; the summary holds the sizing row, the sized plant and
+    the design's equations against the simulation."""
+    from simulation.analytic import design_comparison, takeoff_comparison
+    from simulation.run import run_takeoff
+
+    row, sized = design_setup(params["design"])
+    result = _wrap_simulation_error(run_takeoff, wind_ms=params["wind"],
+                                    duration_s=params["duration"], plant=sized.plant,
+                                    airframe=sized.airframe, settings=sized.run_settings)
+    out = _result_output(result)
+    out.summary["eq20_4"] = takeoff_comparison(result.metrics, sized.plant, sized.airframe)
+    out.summary["design_comparison"] = design_comparison(result.metrics, sized.design)
+    out.summary["design"] = row
+    out.summary["sized_plant"] = sized.report
+    return out
+
+
 def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
     run_takeoff = _needs("simulation.run", "run_takeoff", "takeoff")
+    if params["aircraft"] == "design":
+        return _design_takeoff_run(params)
     if params["aircraft"] == "custom":
         # run_takeoff takes a plant but no airframe: simulate() is what it calls, with it
         from simulation.plant.wind import WindField
@@ -713,13 +768,16 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
 
 
 def _flight_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "aircraft_params", "wind", "duration", "seed",
+    _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "controller"])
     _needs("simulation.run", "run_flight", "flight")
-    custom = _aircraft_params(params, "flight")
+    design = _design_params(params, "flight")
+    custom = None if design is not None else _aircraft_params(params, "flight")
     return {
-        "aircraft": _choice("aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
+        "aircraft": "design" if design is not None else _choice(
+            "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
         **({"aircraft_params": custom} if custom is not None else {}),
+        **({"design": design} if design is not None else {}),
         "wind": _cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
         "duration": _number("duration", params.get("duration", 900.0), lo=0.0,
                             hi=MAX_FLIGHT_DURATION_S, lo_open=True),
@@ -743,14 +801,26 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
         else:
             extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
     aircraft = params["aircraft"]
+    row = sized = None
     if aircraft == "custom":
         plant, airframe = custom_setup(params["aircraft_params"])
         extra["plant"] = plant  # run_flight flies the plant given; the name is for reports
         extra["airframe"] = airframe
         aircraft = params["aircraft_params"]["base"]
+    elif aircraft == "design":
+        import dataclasses
+
+        row, sized = design_setup(params["design"])
+        extra.update(plant=sized.plant, airframe=sized.airframe, settings=sized.run_settings,
+                     cycle=dataclasses.replace(sized.cycle_settings,
+                                               max_flight_s=params["duration"]))
     result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],
                                     seed=params["seed"], **extra)
-    return _result_output(result)
+    out = _result_output(result)
+    if sized is not None:
+        out.summary["design"] = row
+        out.summary["sized_plant"] = sized.report
+    return out
 
 
 def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
@@ -762,11 +832,16 @@ def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
 
 
 def _campaign_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "wind", "flights", "seed", "controller", "disturbance",
-                         "chunk_flights"])
+    _check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
+                         "disturbance", "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
     _needs("simulation.run", "flight_row", "campaign")
-    aircraft = _names_list("aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
+    named = params.get("aircraft")
+    named = "design" if named == ["design"] else named  # the list form of the label
+    design = _design_params({**params, **({"aircraft": named} if named is not None else {})},
+                            "campaign")
+    aircraft = ["design"] if design is not None else _names_list(
+        "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
     winds = [_cli_check("wind", w, "_speed", 20.0) for w in _winds(params)]
     flights = _integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
     total = flights * len(winds) * len(aircraft)
@@ -774,7 +849,8 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
         raise JobParamsError("flights", f"flights={flights} for {len(aircraft)} aircraft x "
                              f"{len(winds)} winds is {total:,} flights: at most "
                              f"{MAX_FLIGHTS:,} per job")
-    return {"aircraft": aircraft, "wind": winds, "flights": flights, "seed": _seed(params),
+    return {"aircraft": aircraft, **({"design": design} if design is not None else {}),
+            "wind": winds, "flights": flights, "seed": _seed(params),
             "controller": _choice("controller", params.get("controller", "chapter"),
                                   CONTROLLERS),
             "disturbance": _choice("disturbance", params.get("disturbance", "uniform"),
@@ -790,10 +866,13 @@ def _campaign_total(params: dict) -> int:
 def _campaign_tasks(params: dict):
     from simulation.campaign import campaign_tasks
 
+    design = None
+    if params.get("design") is not None:
+        design = design_setup(params["design"])[1].design
     # runs stored before the turbulence choice flew the uniform wind
     return campaign_tasks(params["aircraft"], params["wind"], params["flights"],
                           params["seed"], params["controller"],
-                          params.get("disturbance", "uniform"))
+                          params.get("disturbance", "uniform"), design=design)
 
 
 def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
@@ -818,6 +897,10 @@ def _sim_campaign_summarize(params, summaries, load_table) -> dict:
     if len(flights) and "outcome" in flights:
         out["outcomes"] = {str(k): int(v) for k, v in flights["outcome"].value_counts().items()}
         out["table_20_3"] = json.loads(summarise(flights).to_json(orient="records"))
+    if params.get("design") is not None:
+        row, sized = design_setup(params["design"])
+        out["design"] = row
+        out["sized_plant"] = sized.report
     return out
 
 
@@ -833,10 +916,23 @@ _CUSTOM_SCHEMA = {
         for name, (lo, hi, unit, words) in CUSTOM_AIRCRAFT_LIMITS.items()}},
 }
 
+_DESIGN_SCHEMA = {
+    "type": "object", "additionalProperties": True,
+    "description": "a sized design flown instead of a preset: sizing inputs by the sizing "
+    "CLI's option names without dashes (wingspan, aspect_ratio, wing_loading, "
+    "lift_coefficient, drag_coefficient, climb_rate, propeller_efficiency, rail_length, "
+    "target_height, viscous_friction, battery_energy_density [Wh/kg], motor_power_density, "
+    "wind_speed, air_density, gravity), each one number; what is not given keeps the sizing's "
+    "default (Table 20.1's aircraft 2). The job sizes it (Eqs. 20.1-20.8), makes it a plant "
+    "(simulation.plant.scaling.plant_for_design) and stores the sized plant with the run.",
+}
+
 _SIM_PROPS = {
-    "aircraft": {"type": "string", "enum": [*AIRCRAFT, "custom"],
-                 "description": "Table 20.2 preset, or 'custom' (with aircraft_params)"},
+    "aircraft": {"type": "string", "enum": [*AIRCRAFT, "custom", "design"],
+                 "description": "Table 20.2 preset, 'custom' (with aircraft_params) or "
+                 "'design' (with design)"},
     "aircraft_params": _CUSTOM_SCHEMA,
+    "design": _DESIGN_SCHEMA,
     "wind": {"type": "number", "minimum": 0, "maximum": 20,
              "description": "[m/s] wind along the rails, against the take-off"},
     "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FLIGHT_DURATION_S,
@@ -867,7 +963,8 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 k: {**_SIM_PROPS[k], **({"minimum": 0.05, "maximum": 600}
                                         if k == "duration" else {})}
-                for k in ("aircraft", "aircraft_params", "wind", "duration", "seed")}}))
+                for k in ("aircraft", "aircraft_params", "design", "wind", "duration",
+                          "seed")}}))
         register(single_chunk(
             "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
             _flight_validate, _flight_run, units=1, unit_name="simulations",
@@ -876,8 +973,8 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
                            "properties": dict(_SIM_PROPS)}))
         added += ["takeoff", "flight"]
     if force or _importable("simulation.campaign"):
-        preset = {"type": "string", "enum": list(AIRCRAFT), "description": "Table 20.2 preset "
-                  "(campaigns fly the presets only)"}
+        preset = {"type": "string", "enum": [*AIRCRAFT, "design"], "description": "Table 20.2 "
+                  "preset, or 'design' (with design)"}
         list_of = {"aircraft": {"oneOf": [preset, {
             "type": "array", "items": preset, "minItems": 1}]},
             "wind": {"oneOf": [_SIM_PROPS["wind"], {"type": "array", "items": _SIM_PROPS["wind"],
@@ -892,6 +989,7 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             primary_table="flights", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"],
+                "design": _DESIGN_SCHEMA,
                 "disturbance": {"type": "string", "enum": list(DISTURBANCES),
                                 "description": "random wind: 'uniform' (the chapter's, +/-30 % "
                                 "or +/-1 m/s, a new sample every 2 s), 'dryden' (MIL-F-8785C) "
