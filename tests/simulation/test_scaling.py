@@ -1,0 +1,248 @@
+"""A sized design made a plant (simulation.plant.scaling): the rules, the take-off they give,
+the landing, and the errors of a design that cannot be flown.
+
+The designs come as the sizing's rows (``sizing.sweep``), as ``python -m sizing sweep --format
+json`` prints them; the tests size them here (the simulation package itself never imports
+sizing).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from simulation.analytic import design_comparison, takeoff_comparison
+from simulation.control.linearize import linearize
+from simulation.control.schedule import steady_turn_bank
+from simulation.cycle import cycle_design, run_flight
+from simulation.errors import SimulationParameterError
+from simulation.plant import hybrid as H
+from simulation.plant.airframe import FOAM_168, airframe_coefficients, cl_max, lift_coefficient
+from simulation.plant.presets import plant_preset
+from simulation.plant.scaling import (
+    DesignError,
+    DesignInputs,
+    ScalingRules,
+    _travel_to_speed,
+    plant_for_design,
+    scaled_airframe,
+)
+from simulation.run import run_takeoff
+from sizing import SizingInputs, sweep
+
+#: Table 20.1: span -> c_v [kg/s] (w_l 15 kg/m2, L 12 m, the other inputs the defaults)
+TABLE_20_1 = {5.0: 0.1, 10.0: 0.3, 20.0: 1.0}
+
+
+def sized_row(**inputs) -> dict:
+    return sweep(SizingInputs(**inputs)).iloc[0].to_dict()
+
+
+def table_row(span: float) -> dict:
+    return sized_row(wingspan_m=span, viscous_friction_kg_s=TABLE_20_1[span])
+
+
+@pytest.fixture(scope="module")
+def table_designs():
+    return {span: plant_for_design(table_row(span)) for span in TABLE_20_1}
+
+
+def test_the_scaling_of_the_reference_airframe_is_the_identity():
+    assert scaled_airframe(FOAM_168.span_m, FOAM_168.aspect_ratio) == FOAM_168
+
+
+def test_scaled_airframe_lift_slope_follows_the_aspect_ratio_and_keeps_the_static_margin():
+    a = scaled_airframe(10.0, 10.0)
+    helm = [2 * math.pi * ar / (2 + math.sqrt(ar * ar + 4)) for ar in (10.0, 8.9)]
+    assert a.CL_alpha == pytest.approx(FOAM_168.CL_alpha * helm[0] / helm[1], rel=1e-12)
+    assert a.static_margin == pytest.approx(FOAM_168.static_margin, rel=1e-12)
+    assert a.area_m2 == pytest.approx(10.0)
+    # surface rates in the aircraft's own (Froude) time
+    assert a.aileron_rate_max_rad_s == pytest.approx(
+        FOAM_168.aileron_rate_max_rad_s * math.sqrt(1.68 / 10.0))
+
+
+def test_travel_closed_form_matches_the_integrated_motion():
+    m, f, c, k = 200.0, 2500.0, 0.4, 0.57
+    sol = solve_ivp(lambda t, y: [y[1], (f - c * y[1] - k * y[1] ** 2) / m], (0, 10),
+                    [0.0, 0.0], rtol=1e-11, atol=1e-12, events=lambda t, y: y[1] - 15.0)
+    assert _travel_to_speed(f, 15.0, m, c, k) == pytest.approx(sol.y_events[0][0][0], rel=1e-8)
+    assert _travel_to_speed(f, 15.0, m, c, 0.0) == pytest.approx(
+        _travel_to_speed(f, 15.0, m, c, 1e-12), rel=1e-6)
+    assert _travel_to_speed(f, 15.0, m, 0.0, 0.0) == pytest.approx(m * 15.0**2 / (2 * f))
+    assert _travel_to_speed(10.0, 15.0, m, c, k) == math.inf
+
+
+def test_the_design_sits_on_the_slide_at_its_own_lift_coefficient(table_designs):
+    for span, sd in table_designs.items():
+        a = sd.airframe
+        cl = lift_coefficient(a.slide_pitch_rad, a.takeoff_flaps_rad, 0.0,
+                              airframe_coefficients(a))
+        assert cl == pytest.approx(sd.design.lift_coefficient, abs=1e-9)
+        clmax, _ = cl_max(a, a.takeoff_flaps_rad)
+        assert cl * sd.rules.stall_margin**2 <= clmax
+        assert sd.plant.aircraft.mass_kg == pytest.approx(sd.design.total_mass_kg)
+        assert sd.plant.aircraft.propeller_count == 2
+        assert sd.plant.aircraft.propeller_diameter_m == pytest.approx(0.5 * span / 10.0)
+
+
+def test_ground_station_rules(table_designs):
+    for span, sd in table_designs.items():
+        gs, d = sd.plant.ground_station, sd.design
+        assert gs.rails_length_m > d.rail_length_m
+        assert gs.rails_width_m == pytest.approx(0.4 * span / 1.68)
+        assert gs.drum_radius_m == pytest.approx(d.takeoff_speed_ms / 130.0)
+        assert gs.rails_friction_kg_s + gs.drum_friction_Nms / gs.drum_radius_m**2 == \
+            pytest.approx(d.viscous_friction_kg_s)
+        # the tether breaks above every tension limit of the cycle
+        weight = sd.plant.aircraft.mass_kg * 9.81
+        assert sd.plant.tether.breaking_tension_N == pytest.approx(10.0 * weight)
+        assert sd.cycle_settings.hold_max_tension_weights * weight \
+            < sd.plant.tether.breaking_tension_N
+        assert sd.plant.tether.breaking_elongation == pytest.approx(0.02)
+
+
+@pytest.mark.parametrize("span", sorted(TABLE_20_1))
+def test_table_20_1_aircraft_take_off_as_sized(span, table_designs):
+    """Reference results: lift-off at v* (3 %) after L (5 %), the peak slide power within 15 %
+    of Eq. (20.4) factored for the simulated plant, the energy balance closed."""
+    sd = table_designs[span]
+    res = run_takeoff(plant=sd.plant, airframe=sd.airframe, settings=sd.run_settings,
+                      duration_s=20.0)
+    m = res.metrics
+    assert res.outcome.value == "ok"
+    assert m["liftoff_speed_ms"] == pytest.approx(sd.design.takeoff_speed_ms, rel=0.03)
+    assert m["liftoff_distance_m"] == pytest.approx(sd.design.rail_length_m, rel=0.05)
+    eq = takeoff_comparison(m, sd.plant, sd.airframe)
+    assert m["peak_slide_power_accelerating_W"] == pytest.approx(
+        eq["eq20_4_ground_power_factored_W"], rel=0.15)
+    cmp = design_comparison(m, sd.design)
+    # the climb the guidance flies needs several times Eq. (20.6)-(20.7)'s steady climb
+    assert cmp["peak_thrust_over_design"] > 1.5 and cmp["peak_onboard_power_over_design"] > 2
+    assert res.invariants.passed
+    assert m["final_altitude_m"] > 15.0
+    assert m["max_tension_N"] < 0.5 * sd.plant.tether.breaking_tension_N
+
+
+def test_designs_the_tests_do_not_name_take_off():
+    """Feasible designs drawn at random over the sizing's ranges (span 1-20 m, wing loading
+    3-20 kg/m2, L 6-18 m) lift off at their v* after their L (a fixed seed keeps CI
+    repeatable; benchmarks/designs.py flies many more)."""
+    rng = np.random.default_rng(20261217)
+    flown = 0
+    while flown < 3:
+        row = sized_row(wingspan_m=rng.uniform(1, 20), wing_loading_kg_m2=rng.uniform(3, 20),
+                        rail_length_m=rng.uniform(6, 18))
+        if not row["feasible"]:
+            continue
+        sd = plant_for_design(row)
+        res = run_takeoff(plant=sd.plant, airframe=sd.airframe, settings=sd.run_settings,
+                          duration_s=8.0)
+        what = {k: round(row[k], 3) for k in ("wingspan_m", "wing_loading_kg_m2",
+                                               "rail_length_m")}
+        assert res.outcome.value == "ok", what
+        assert res.metrics["liftoff_speed_ms"] == pytest.approx(row["takeoff_speed_ms"],
+                                                                rel=0.03), what
+        assert res.metrics["liftoff_distance_m"] == pytest.approx(row["rail_length_m"],
+                                                                  rel=0.05), what
+        flown += 1
+
+
+def test_take_off_figures_do_not_depend_on_the_step(table_designs):
+    sd = table_designs[10.0]
+    figures = []
+    for dt in (2e-3, 1e-3):
+        res = run_takeoff(plant=sd.plant, airframe=sd.airframe, duration_s=3.0,
+                          settings=dataclasses.replace(sd.run_settings, dt_s=dt))
+        figures.append(res.metrics)
+    for key in ("liftoff_distance_m", "liftoff_speed_ms", "peak_slide_power_accelerating_W"):
+        assert figures[0][key] == pytest.approx(figures[1][key], rel=1e-6), key
+
+
+@pytest.mark.parametrize("span, wind, seed", [(10.0, 0.0, 31337), (10.0, 6.0, 4711),
+                                              (20.0, 4.0, 271828)])
+def test_table_20_1_aircraft_land_on_their_rails(span, wind, seed, table_designs):
+    sd = table_designs[span]
+    res = run_flight("design", wind, seed, "scheduled+go-around", plant=sd.plant,
+                     airframe=sd.airframe, settings=sd.run_settings, cycle=sd.cycle_settings)
+    assert res.outcome.value == "landed", [e.kind for e in res.events][-6:]
+    gs = sd.plant.ground_station
+    assert abs(res.metrics["touchdown_y_m"]) <= 0.5 * gs.rails_width_m
+    assert res.metrics["sink_rate_ms"] < sd.cycle_settings.max_sink_rate_ms
+    assert res.metrics["peak_tension_N"] < sd.plant.tether.breaking_tension_N
+    assert res.invariants.energy_balance_rel_error < 1e-4
+
+
+def test_the_turns_bank_as_the_heading_limit_was_derived_for(table_designs):
+    """A 20 m design's LQR banks 1.04 rad per rad of heading error (the heavy preset's 1.73):
+    its limit is raised so that its steady turn banks ``turn_bank_rad``, which the flown
+    pattern shows."""
+    sd = table_designs[20.0]
+    design = cycle_design(sd.plant, "scheduled+go-around", sd.run_settings, sd.cycle_settings,
+                          sd.airframe)
+    p = H.pack_plant(sd.plant, 0.1, sd.airframe.slide_pitch_rad)
+    a, b = linearize(p, airframe_coefficients(sd.airframe), design.setup.trim)
+    gain = design.schedule.gain_at(design.setup.trim.airspeed_ms)
+    assert steady_turn_bank(a, b, gain) * design.precise_heading_error_rad == pytest.approx(
+        sd.cycle_settings.turn_bank_rad, rel=1e-9)
+    res = run_flight("design", 0.0, None, "scheduled+go-around", "none", plant=sd.plant,
+                     airframe=sd.airframe, settings=sd.run_settings, cycle=sd.cycle_settings)
+    pattern = res.timeseries[res.timeseries["phase"] == "pattern"]
+    assert pattern["phi_rad"].abs().max() == pytest.approx(sd.cycle_settings.turn_bank_rad,
+                                                          rel=0.25)
+
+
+def test_presets_keep_their_heading_limits():
+    """Without ``turn_bank_rad`` (the presets) the limits are the settings' own."""
+    design = cycle_design(plant_preset("heavy"), "scheduled+go-around")
+    assert design.precise_heading_error_rad == 0.2
+
+
+def test_a_lift_coefficient_beyond_the_airframe_is_an_error_naming_it():
+    with pytest.raises(DesignError, match="lift_coefficient.*C_Lmax"):
+        plant_for_design(sized_row(lift_coefficient=1.55))
+
+
+def test_an_infeasible_sizing_is_an_error():
+    row = sized_row(wing_loading_kg_m2=60.0, target_height_m=3000.0)
+    assert not row["feasible"]
+    with pytest.raises(DesignError, match="infeasible"):
+        plant_for_design(row)
+
+
+def test_inconsistent_or_missing_design_numbers_are_errors():
+    row = table_row(10.0)
+    with pytest.raises(DesignError, match="mass_kg"):
+        plant_for_design({**row, "mass_kg": 100.0})
+    with pytest.raises(DesignError, match="takeoff_speed_ms"):
+        plant_for_design({k: v for k, v in row.items() if k != "takeoff_speed_ms"})
+    with pytest.raises(DesignError, match="finite"):
+        plant_for_design({**row, "ground_power_W": float("nan")})
+    with pytest.raises(DesignError, match="wingspan_m"):
+        plant_for_design({**row, "wingspan_m": 100.0, "wing_area_m2": 1000.0,
+                          "mass_kg": 15000.0})
+
+
+def test_overrides_replace_a_sized_value_and_name_unknown_fields():
+    row = table_row(10.0)
+    sd = plant_for_design(row, overrides={"ground_station": {"slide_mass_kg": 20.0},
+                                          "cycle": {"pattern_altitude_m": 40.0}})
+    assert sd.plant.ground_station.slide_mass_kg == 20.0
+    assert sd.cycle_settings.pattern_altitude_m == 40.0
+    with pytest.raises(SimulationParameterError, match="overrides.tether"):
+        plant_for_design(row, overrides={"tether": {"colour": 1}})
+    with pytest.raises(SimulationParameterError, match="overrides"):
+        plant_for_design(row, overrides={"winch": {}})
+    with pytest.raises(SimulationParameterError, match="rules.thrust_margin"):
+        ScalingRules(thrust_margin=0.0)
+
+
+def test_design_inputs_from_a_sizing_row_ignore_other_columns():
+    row = table_row(5.0)
+    d = DesignInputs.from_mapping(row)
+    assert d.total_mass_kg == pytest.approx(row["total_mass_kg"])
+    assert d.chord_m == pytest.approx(0.5)
