@@ -23,10 +23,13 @@ __all__ = [
     "AIRCRAFT", "CONTROLLERS", "DISTURBANCES", "DEFAULTS", "KINDS", "PAGE_KINDS",
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
-    "chapter_only",
+    "chapter_only", "design_campaign_link", "design_summary_text", "DESIGN_PREFIX",
 ]
 
-AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)"}
+AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)",
+            "design": "the sized design of the link"}
+#: a sized design's inputs travel as ``design.<SizingInputs field>`` (as on the Simulate page)
+DESIGN_PREFIX = "design."
 CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
                "scheduled+go-around": "gain-scheduled with go-around"}
 DISTURBANCES = {"uniform": "uniform (the chapter's)", "dryden": "Dryden (MIL-F-8785C)",
@@ -40,6 +43,34 @@ MAX_FLIGHTS = 2000
 #: the columns simulation.campaign.summarise needs, filled with NaN when a kind lacks them
 FLIGHT_COLUMNS = ("aircraft", "wind_ms", "outcome", "touchdown_x_m", "touchdown_y_m",
                   "landing_speed_ms")
+
+
+def _design_texts(value: object) -> dict[str, str]:
+    """The design's field texts (SizingInputs field -> text), the sizing's defaults filled in."""
+    from ._forms import DEFAULT_TEXTS
+
+    given = value if isinstance(value, dict) else {}
+    return {k: as_text(given.get(k, v)) for k, v in DEFAULT_TEXTS.items()}
+
+
+def design_campaign_link(texts: dict[str, object]) -> str:
+    """The Landing campaign page's link for a design given by the Sizing page's field texts."""
+    from ._forms import encode_query, field_query
+
+    return "/campaign" + encode_query({
+        "aircraft": "design", "controller": "scheduled+go-around",
+        **{DESIGN_PREFIX + k: v for k, v in field_query(
+            {k: as_text(v) for k, v in texts.items()}).items()}})
+
+
+def design_summary_text(design_texts: dict[str, str]) -> str:
+    """The design in a few symbols (what the campaign page shows of it)."""
+    from ._forms import FIELDS
+
+    keys = ("wingspan_m", "wing_loading_kg_m2", "rail_length_m", "aspect_ratio",
+            "lift_coefficient")
+    return ", ".join(f"{FIELDS[k].symbol} = {design_texts.get(k, '?')} {FIELDS[k].unit}"
+                     .replace(" –", "") for k in keys)
 
 
 def _aircraft_list(value: object) -> list[str]:
@@ -58,11 +89,28 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if k != "aircraft":
             texts[k] = as_text(texts[k])
     errors: dict[str, str | None] = {k: None for k in DEFAULTS}
+    design_texts = _design_texts(values.get("design"))
+    texts["design"] = design_texts
+    design: dict[str, float] = {}
     if not aircraft:
         errors["aircraft"] = "choose at least one aircraft"
     elif any(a not in AIRCRAFT for a in aircraft):
         errors["aircraft"] = ("aircraft=" + ",".join(aircraft) + " is not allowed: heavy, "
-                              "light or both")
+                              "light, both, or the sized design")
+    elif "design" in aircraft and len(aircraft) > 1:
+        errors["aircraft"] = ("a sized design flies its campaign alone: uncheck heavy and "
+                              "light (or the design)")
+    elif "design" in aircraft:
+        from jobs.kinds import sizing_job_param
+
+        from ._forms import parse_field
+
+        for name, text in design_texts.items():
+            value, message = parse_field(name, text)
+            if message is not None:
+                errors["aircraft"] = f"the design's {message} (edit it on the Sizing page)"
+                break
+            design[sizing_job_param(name)] = value
     winds: list[float] = []
     for part in texts["winds"].split(","):
         try:
@@ -109,6 +157,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             out.params = {"aircraft": aircraft, "wind": winds, "flights": counts["flights"],
                           "seed": counts["seed"], "controller": texts["controller"],
                           "disturbance": texts["disturbance"]}
+            if design:
+                out.params["design"] = design
         else:  # the fake campaign has no aircraft or controller; one flight a chunk
             out.params = {"wind": winds, "flights": counts["flights"] * len(aircraft),
                           "seed": counts["seed"], "sleep_ms": counts["sleep_ms"],
@@ -119,7 +169,11 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
 def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list[str]]:
     texts: dict[str, Any] = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
     texts["aircraft"] = _aircraft_list(texts["aircraft"])
-    unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
+    texts["design"] = _design_texts({k[len(DESIGN_PREFIX):]: v for k, v in query.items()
+                                     if k.startswith(DESIGN_PREFIX)})
+    unknown = sorted(k for k in set(query) - set(DEFAULTS) - {"run"}
+                     if not (k.startswith(DESIGN_PREFIX)
+                             and k[len(DESIGN_PREFIX):] in texts["design"]))
     notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
     return texts, query.get("run") or None, notes
 
@@ -130,6 +184,11 @@ def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
         value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(texts.get(k))
         if value != default:
             out[k] = value
+    if "design" in _aircraft_list(texts.get("aircraft")):
+        from ._forms import field_query
+
+        out.update({DESIGN_PREFIX + k: v
+                    for k, v in field_query(_design_texts(texts.get("design"))).items()})
     if run_id:
         out["run"] = run_id
     return out
@@ -150,6 +209,12 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
             texts["controller"] = params["controller"]
         if isinstance(params.get("disturbance"), str):
             texts["disturbance"] = params["disturbance"]
+        if isinstance(params.get("design"), dict):
+            from studies import DESIGN_OPTIONS
+
+            texts["design"] = _design_texts({
+                DESIGN_OPTIONS[k]: format_value(float(v)) for k, v in params["design"].items()
+                if k in DESIGN_OPTIONS and isinstance(v, int | float)})
         n = params.get("flights")
     else:
         texts["aircraft"] = ["heavy"]  # one stand-in aircraft: flights per wind as submitted

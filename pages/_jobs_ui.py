@@ -311,25 +311,27 @@ def panel_state(svc, run_id: object, done: object) -> list:
 
 
 def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: Sequence[str] = (),
-                           inputs_shared: bool = False):
+                           inputs_shared: bool = False, component_id=None):
     """The job panel's three callbacks of a page: submit on Run or restore the page's job
     (``choose(svc, n_clicks, values, ids, current, fill)``, writing the inputs back), the
     progress poll (:func:`panel_state`) and Cancel. ``hidden``: values read from
     ``<prefix>-<name>`` stores (``data``), not written back; ``inputs_shared``: another
-    callback also writes the inputs. Returns the three callback functions."""
+    callback also writes the inputs; ``component_id(name)``: the id of an input's component
+    (default ``<prefix>-<name>``). Returns the three callback functions."""
     from dash import Input, Output, State, callback
 
     P = prefix
     names = [*inputs, *hidden]
+    cid = component_id or (lambda name: f"{P}-{name}")
 
     @callback(
         Output(f"{P}-job", "data"),
         Output(JOB_STORE, "data", allow_duplicate=True),  # every job page adds to the list
         Output(f"{P}-run-feedback", "children"),
-        [Output(f"{P}-{k}", "value", allow_duplicate=inputs_shared) for k in inputs],
+        [Output(cid(k), "value", allow_duplicate=inputs_shared) for k in inputs],
         Input(f"{P}-run", "n_clicks"),
-        [State(f"{P}-{k}", "value") for k in inputs],
-        [State(f"{P}-{k}", "data") for k in hidden],
+        [State(cid(k), "value") for k in inputs],
+        [State(cid(k), "data") for k in hidden],
         State(JOB_STORE, "data"),
         State(f"{P}-job", "data"),
         State(f"{P}-fill", "data"),

@@ -23,13 +23,15 @@ __all__ = [
     "outcome_rows", "timeseries_csv_name", "PAGE_KINDS", "thin", "texts_of_params",
     "eq20_4_inputs_text", "waypoints_in_view",
     "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S", "CUSTOM_FIELDS", "BASES",
-    "preset_custom_texts", "custom_geometry_text", "aircraft_text",
+    "preset_custom_texts", "custom_geometry_text", "aircraft_text", "DESIGN_PREFIX",
+    "DESIGN_INPUTS", "design_link", "sized_plant_rows", "design_comparison_frame",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
 AIRCRAFT = {"heavy": "heavy aircraft (8 kg/m², Table 20.2)",
             "light": "light aircraft (3.8 kg/m², Table 20.2)",
-            "custom": "custom aircraft (a variation of a preset)"}
+            "custom": "custom aircraft (a variation of a preset)",
+            "design": "a sized design (the sizing inputs below; ground station sized for it)"}
 #: the presets a custom aircraft varies
 BASES = {"heavy": "heavy (2.54 kg, 600 W, 16.6 N)", "light": "light (1.2 kg, 320 W, 8 N)"}
 CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
@@ -58,8 +60,22 @@ _PRESET_CUSTOM = {"heavy": {"mass_kg": "2.54", "wingspan_m": "1.68", "propeller_
                             "peak_thrust_N": "16.6"},
                   "light": {"mass_kg": "1.2", "wingspan_m": "1.68", "propeller_power_W": "320",
                             "peak_thrust_N": "8"}}
+#: a sized design's inputs travel as ``design.<SizingInputs field>`` (the Sizing page's names,
+#: prefixed: the custom aircraft has a ``wingspan_m`` of its own)
+DESIGN_PREFIX = "design."
+
+
+def _design_defaults() -> dict[str, str]:
+    from ._forms import DEFAULT_TEXTS
+
+    return {DESIGN_PREFIX + name: text for name, text in DEFAULT_TEXTS.items()}
+
+
+#: the design inputs (prefixed names), in the Sizing page's order
+DESIGN_INPUTS = tuple(_design_defaults())
 DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "20",
-            "controller": "chapter", "base": "heavy", **_PRESET_CUSTOM["heavy"]}
+            "controller": "chapter", "base": "heavy", **_PRESET_CUSTOM["heavy"],
+            **_design_defaults()}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
@@ -94,8 +110,30 @@ def custom_geometry_text(params: dict[str, Any] | None) -> str:
     return f"wing area S = b²/8.9 = {area:.3g} m², wing loading w_l = m/S = {mass / area:.3g} kg/m²"
 
 
+def design_link(texts: dict[str, object], mode: str = "takeoff") -> str:
+    """The Simulate page's link for a design given by the Sizing page's field texts (the
+    fields that differ from the sizing's defaults): 'Simulate this design'."""
+    from ._forms import encode_query, field_query
+
+    query = {"mode": mode, "aircraft": "design",
+             **{DESIGN_PREFIX + k: v for k, v in field_query(
+                 {k: as_text(v) for k, v in texts.items()}).items()}}
+    if mode == "takeoff":
+        query.pop("mode")
+    return "/simulate" + encode_query(query)
+
+
+def _design_text(design: dict[str, Any]) -> str:
+    keys = (("wingspan", "d", "m"), ("wing_loading", "w_l", "kg/m²"), ("rail_length", "L", "m"),
+            ("aspect_ratio", "AR", ""), ("lift_coefficient", "C_L", ""))
+    return ", ".join(f"{sym} = {_num(design.get(k)):g}" + (f" {unit}" if unit else "")
+                     for k, sym, unit in keys if k in design)
+
+
 def aircraft_text(params: dict[str, Any]) -> str:
     """The aircraft of a run in words: the preset's name, or the custom values."""
+    if params.get("aircraft") == "design" and isinstance(params.get("design"), dict):
+        return f"sized design ({_design_text(params['design'])})"
     custom = params.get("aircraft_params")
     if params.get("aircraft") != "custom" or not isinstance(custom, dict):
         return f"{params.get('aircraft')} aircraft"
@@ -141,11 +179,26 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
                 errors[name] = (f"{word} = {texts[name]} is not allowed: must be {lo:g} to "
                                 f"{hi:g} {unit}")
             numbers[name] = value
+    design: dict[str, float] = {}
+    errors["design"] = None
+    if texts["aircraft"] == "design":
+        from jobs.kinds import sizing_job_param
+
+        from ._forms import parse_field
+
+        for key in DESIGN_INPUTS:
+            name = key[len(DESIGN_PREFIX):]
+            value, message = parse_field(name, texts[key])
+            errors[key] = message
+            if message is None:
+                design[sizing_job_param(name)] = value
     out = JobInputs(texts=texts, errors=errors,
                     kind=texts["mode"] if errors["mode"] is None else "takeoff")
     if out.valid:
         out.params = {"aircraft": texts["aircraft"], "wind": numbers["wind"],
                       "duration": numbers["duration"], "seed": int(numbers["seed"])}
+        if design:
+            out.params["design"] = design
         if custom:
             out.params["aircraft_params"] = {"base": texts["base"], **{
                 name: numbers[name] for name in CUSTOM_FIELDS}}
@@ -160,6 +213,11 @@ def input_of_field(field: str | None) -> str | None:
         return None
     if field == "aircraft_params":
         return "aircraft"
+    if field.startswith("design."):
+        from studies import DESIGN_OPTIONS
+
+        name = DESIGN_OPTIONS.get(field.split(".", 1)[1])
+        return DESIGN_PREFIX + name if name else "design"
     return field.split(".", 1)[1] if field.startswith("aircraft_params.") else field
 
 
@@ -177,6 +235,8 @@ def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
     out = {k: as_text(texts.get(k)) for k in DEFAULTS if as_text(texts.get(k)) != DEFAULTS[k]}
     if as_text(texts.get("aircraft")) != "custom":
         out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
+    if as_text(texts.get("aircraft")) != "design":
+        out = {k: v for k, v in out.items() if k not in DESIGN_INPUTS}
     if run_id:
         out["run"] = run_id
     return out
@@ -193,6 +253,13 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     for name in TEXT_FIELDS:
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
+    design = params.get("design")
+    if isinstance(design, dict):
+        from studies import DESIGN_OPTIONS
+
+        for option, value in design.items():
+            if option in DESIGN_OPTIONS and isinstance(value, int | float):
+                texts[DESIGN_PREFIX + DESIGN_OPTIONS[option]] = format_value(float(value))
     custom = params.get("aircraft_params")
     if isinstance(custom, dict):
         if custom.get("base") in BASES:
@@ -279,6 +346,93 @@ def comparison_frame(summary: dict[str, Any], aircraft: str) -> pd.DataFrame:
                                        "chapter_analytic", "chapter_simulated"])
 
 
+#: the sized plant's groups and rows shown: group -> [(key, label, unit, scale)]
+SIZED_PLANT_ROWS = {
+    "aircraft": [("wingspan_m", "wingspan b", "m", 1.0), ("aspect_ratio", "aspect ratio", "–", 1),
+                 ("wing_area_m2", "wing area S", "m²", 1.0),
+                 ("mass_kg", "take-off mass m + dm", "kg", 1.0),
+                 ("inertia_xx_kgm2", "roll inertia J_xx", "kg m²", 1.0),
+                 ("inertia_yy_kgm2", "pitch inertia J_yy", "kg m²", 1.0),
+                 ("inertia_zz_kgm2", "yaw inertia J_zz", "kg m²", 1.0),
+                 ("lift_slope_per_rad", "lift slope C_L,α", "1/rad", 1.0),
+                 ("takeoff_flaps_deg", "take-off flaps", "deg", 1.0),
+                 ("slide_pitch_deg", "pitch on the slide", "deg", 1.0),
+                 ("stall_speed_takeoff_flaps_ms", "stall speed (take-off flaps)", "m/s", 1.0),
+                 ("pattern_airspeed_ms", "pattern airspeed (C_L 0.6)", "m/s", 1.0),
+                 ("surface_rate_limit_rad_s", "aileron rate limit", "rad/s", 1.0)],
+    "propulsion": [("propeller_diameter_m", "2 propellers of diameter c/2", "m", 1.0),
+                   ("peak_thrust_N", "peak thrust", "N", 1.0),
+                   ("peak_power_W", "peak electrical power", "kW", 1e-3),
+                   ("thrust_to_weight", "thrust / weight", "–", 1.0),
+                   ("peak_thrust_over_eq20_6", "peak thrust / Eq. (20.6) F_T", "–", 1.0),
+                   ("peak_power_over_eq20_7", "peak power / Eq. (20.7) P_ob", "–", 1.0)],
+    "ground_station": [("rails_length_m", "rails length", "m", 1.0),
+                       ("rails_width_m", "rails width (landing target)", "m", 1.0),
+                       ("slide_mass_kg", "slide mass", "kg", 1.0),
+                       ("drum_radius_m", "slide drum radius", "m", 1.0),
+                       ("slide_peak_force_N", "slide motor peak force", "N", 1.0),
+                       ("slide_peak_torque_Nm", "slide motor peak torque", "N m", 1.0),
+                       ("slide_motor_peak_power_W", "slide motor power at v*", "kW", 1e-3),
+                       ("winch_inertia_kgm2", "winch inertia", "kg m²", 1.0),
+                       ("winch_peak_torque_Nm", "winch peak torque", "N m", 1.0),
+                       ("catch_x_m", "catch point X", "m", 1.0)],
+    "tether": [("diameter_m", "diameter", "mm", 1e3),
+               ("breaking_tension_N", "breaking tension", "kN", 1e-3),
+               ("mass_per_length_kg_m", "mass per length", "kg/m", 1.0),
+               ("hold_release_tension_N", "winch hold released above", "kN", 1e-3)],
+    "pattern": [("pattern_altitude_m", "pattern altitude", "m", 1.0),
+                ("glide_angle_deg", "glide angle", "deg", 1.0),
+                ("final_distance_m", "final", "m", 1.0),
+                ("length_scale", "landing length scale (vs heavy preset)", "–", 1.0)],
+}
+
+
+def sized_plant_rows(report: dict[str, Any] | None) -> list[tuple[str, str, str, float]]:
+    """(group, quantity, unit, value) of a design's sized plant, for the page's table."""
+    rows = []
+    for group, items in SIZED_PLANT_ROWS.items():
+        values = (report or {}).get(group) or {}
+        for key, label, unit, scale in items:
+            if key in values:
+                rows.append((group.replace("_", " "), label, unit, _num(values[key]) * scale))
+    return rows
+
+
+def design_comparison_frame(summary: dict[str, Any]) -> pd.DataFrame:
+    """The design's own equations beside the simulation: v* (20.3), L, P_g (20.4, as sized
+    and both forms for the simulated plant), P_ob (20.7), F_T (20.6)."""
+    row = summary.get("design") or {}
+    eq = summary.get("eq20_4") or {}
+    cmp = summary.get("design_comparison") or {}
+    nan = math.nan
+    rows = [
+        ("Take-off speed v*, Eq. (20.3)", "m/s", _num(row.get("takeoff_speed_ms")),
+         _num(summary.get("liftoff_speed_ms")), _num(cmp.get("liftoff_speed_over_design"))),
+        ("Ground travel to lift-off L", "m", _num(row.get("rail_length_m")),
+         _num(summary.get("liftoff_distance_m")), _num(cmp.get("liftoff_distance_over_design"))),
+        ("Peak ground power P_g, Eq. (20.4) of the design", "kW",
+         _num(row.get("ground_power_W")) / 1e3,
+         _num(summary.get("peak_slide_power_accelerating_W")) / 1e3,
+         _num(cmp.get("peak_slide_power_over_design"))),
+        ("P_g, Eq. (20.4) factored, simulated plant (moving mass, frictions)", "kW",
+         _num(eq.get("eq20_4_ground_power_factored_W")) / 1e3,
+         _num(summary.get("peak_slide_power_accelerating_W")) / 1e3,
+         _num(summary.get("peak_slide_power_accelerating_W"))
+         / _num(eq.get("eq20_4_ground_power_factored_W"))
+         if _num(eq.get("eq20_4_ground_power_factored_W")) > 0 else nan),
+        ("P_g, Eq. (20.4) expanded, simulated plant", "kW",
+         _num(eq.get("eq20_4_ground_power_W")) / 1e3,
+         _num(summary.get("peak_slide_power_accelerating_W")) / 1e3,
+         _num(summary.get("simulated_over_eq20_4", eq.get("simulated_over_eq20_4")))),
+        ("Peak on-board power P_ob, Eq. (20.7)", "kW", _num(row.get("onboard_power_W")) / 1e3,
+         _num(summary.get("peak_onboard_power_W")) / 1e3,
+         _num(cmp.get("peak_onboard_power_over_design"))),
+        ("Climb thrust F_T, Eq. (20.6)", "N", _num(row.get("thrust_N")),
+         _num(summary.get("peak_thrust_N")), _num(cmp.get("peak_thrust_over_design"))),
+    ]
+    return pd.DataFrame(rows, columns=["quantity", "unit", "design", "simulated", "ratio"])
+
+
 #: the take-off shown of a full cycle: this long after lift-off [s]
 TAKEOFF_WINDOW_S = 15.0
 
@@ -324,6 +478,24 @@ def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str,
         from simulation.analytic import takeoff_comparison
         from simulation.plant.presets import plant_preset
 
+        if aircraft == "design":
+            row = summary.get("design")
+            if not isinstance(row, dict):
+                return out
+            from simulation.analytic import design_comparison
+            from simulation.plant.scaling import plant_for_design
+
+            sized = plant_for_design(row)
+            climb_thrust = ts["thrust_N"].to_numpy(dtype=float)[
+                (times >= t_lo) & (times <= t_lo + TAKEOFF_WINDOW_S)] if "thrust_N" in ts \
+                else np.array([])
+            metrics.update(peak_onboard_power_W=_num(out.get("peak_onboard_power_W")),
+                           peak_thrust_N=float(np.max(climb_thrust)) if climb_thrust.size
+                           else math.nan)
+            out["eq20_4"] = takeoff_comparison(metrics, sized.plant, sized.airframe)
+            out["design_comparison"] = design_comparison(metrics, sized.design)
+            out.setdefault("peak_thrust_N", metrics["peak_thrust_N"])
+            return out
         if aircraft == "custom":
             if not aircraft_params:
                 return out

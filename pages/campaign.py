@@ -18,6 +18,7 @@ from ._campaign_core import (
     PAGE_KINDS,
     chapter_only,
     csv_name,
+    design_summary_text,
     flights_frame,
     parse_inputs,
     parse_query,
@@ -35,7 +36,8 @@ dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
 P = "cmp"
 TEXTS = ["winds", "flights", "seed"]
 INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance"]
-HIDDEN = ["kind", "sleep_ms"]  # from the link only (the test-only fake campaign)
+#: from the link only: the test-only fake campaign's kind and sleep, and a sized design
+HIDDEN = ["kind", "sleep_ms", "design"]
 GRAPH_CONFIG = {"displaylogo": False}
 LABELS = {
     "winds": ("wind speeds v_w [m/s]", "m/s", "Nominal winds along the rails, comma-separated "
@@ -74,6 +76,12 @@ def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip:
     ]
 
 
+def _sizing_href(design_texts: dict) -> str:
+    from ._forms import field_query
+
+    return "/sizing" + encode_query(field_query(design_texts))
+
+
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
@@ -96,14 +104,20 @@ def layout(**query):
         dbc.Row([
             dbc.Col([
                 dbc.Card(dbc.CardBody([
-                    dbc.Label("Aircraft (Table 20.2)", class_name="field-label mb-0"),
+                    dbc.Label("Aircraft (Table 20.2, or a sized design)",
+                              class_name="field-label mb-0"),
                     dbc.Checklist(id=f"{P}-aircraft", value=texts["aircraft"], inline=True,
                                   class_name="small",
                                   options=[{"label": t, "value": k}
                                            for k, t in AIRCRAFT.items()]),
                     html.Div(id=f"{P}-aircraft-feedback", className="small text-danger"),
-                    html.Div(["Campaigns fly the two presets only; a custom aircraft flies "
-                              "one take-off or full cycle on the ",
+                    html.Div(["The sized design: ",
+                              html.Span(design_summary_text(texts["design"]),
+                                        id=f"{P}-design-text"), " (",
+                              dcc.Link("edit on the Sizing page", id=f"{P}-design-edit",
+                                       href=_sizing_href(texts["design"])),
+                              "; its ground station, rails and tether are sized for it). "
+                              "A custom aircraft flies one take-off or full cycle on the ",
                               dcc.Link("Simulate", href="/simulate?aircraft=custom"), " page."],
                              className="small text-muted", id=f"{P}-presets-only"),
                     html.Hr(className="my-2"),
@@ -136,6 +150,7 @@ def layout(**query):
             ], lg=9),
         ]),
         dcc.Store(id=f"{P}-kind", data=texts["kind"]),
+        dcc.Store(id=f"{P}-design", data=texts["design"]),
         dcc.Store(id=f"{P}-sleep_ms", data=texts["sleep_ms"]),
         dcc.Store(id=f"{P}-fill", data=fill),
         dcc.Store(id=f"{P}-query"),

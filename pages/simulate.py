@@ -12,13 +12,15 @@ import figures
 import flight_figures
 
 from . import _jobs_ui as jui
-from ._forms import encode_query
+from ._forms import FIELD_GROUPS, FIELDS, encode_query
 from ._simulate_core import (
     AIRCRAFT,
     BASES,
     CONTROLLERS,
     CUSTOM_FIELDS,
     DEFAULTS,
+    DESIGN_INPUTS,
+    DESIGN_PREFIX,
     FIELD_LABELS,
     MODES,
     PAGE_KINDS,
@@ -26,6 +28,7 @@ from ._simulate_core import (
     aircraft_text,
     comparison_frame,
     custom_geometry_text,
+    design_comparison_frame,
     eq20_4_inputs_text,
     input_of_field,
     liftoff_time,
@@ -34,6 +37,7 @@ from ._simulate_core import (
     parse_query,
     preset_custom_texts,
     query_of,
+    sized_plant_rows,
     takeoff_summary,
     texts_of_params,
     thin,
@@ -47,7 +51,7 @@ dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
                    description="Simulate the take-off (or a full cycle) of a Table 20.2 aircraft")
 
 P = "sim"
-TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS]
+TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS]
 CHOICES = ["mode", "aircraft", "controller", "base"]
 INPUTS = CHOICES + TEXTS
 GRAPH_CONFIG = {"displaylogo": False}
@@ -120,6 +124,54 @@ def _custom_card(texts):
         style=SHOWN if texts["aircraft"] == "custom" else HIDDEN)
 
 
+def cid(name: str) -> str:
+    """A component id of an input (a design input's dot is a dash: Dash ids have no dots)."""
+    return f"{P}-{name.replace('.', '-')}"
+
+
+def _design_row(key, text):
+    """One design input: the Sizing page's label, symbol, unit and range."""
+    spec = FIELDS[key[len(DESIGN_PREFIX):]]
+    label_id = f"{cid(key)}-label"
+    return dbc.Row([
+        dbc.Label([spec.label, " ", html.Span(spec.symbol, className="symbol")], id=label_id,
+                  html_for=cid(key), width=6, class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=cid(key), value=text, type="text", inputmode="decimal", debounce=0.4,
+                      size="sm", autocomplete="off"),
+            dbc.InputGroupText(spec.unit, class_name="unit"),
+            dbc.FormFeedback(id=f"{cid(key)}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=6),
+        dbc.Tooltip(f"{spec.symbol}: {spec.label.lower()} [{spec.unit}]. Enters "
+                    f"{spec.equations}.", target=label_id, placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def _design_card(texts):
+    """A sized design's inputs (shown when the aircraft is 'design'): the Sizing page's."""
+    main = ("Wing", "Linear motion system")
+    return html.Div([
+        html.P(["The design is sized (Eqs. 20.1-20.8) and made a plant: the 1.68 m airframe "
+                "scaled to its span and aspect ratio, two propellers, a ground station, rails "
+                "and tether sized for it by stated rules (docs/simulation.md, 'Sized designs'). ",
+                html.A("Edit on the Sizing page", id=f"{P}-design-sizing-link",
+                       href="/sizing")], className="small text-muted mb-1"),
+        *[html.Div([html.Div(title, className="small fw-semibold mt-1"),
+                    *[_design_row(DESIGN_PREFIX + n, texts[DESIGN_PREFIX + n]) for n in names]])
+          for title, names in FIELD_GROUPS.items() if title in main],
+        html.Details([
+            html.Summary("more sizing inputs (climb, equipment densities, environment)",
+                         className="small"),
+            *[html.Div([html.Div(title, className="small fw-semibold mt-1"),
+                        *[_design_row(DESIGN_PREFIX + n, texts[DESIGN_PREFIX + n])
+                          for n in names]])
+              for title, names in FIELD_GROUPS.items() if title not in main],
+        ]),
+        _choice_feedback("design"),
+    ], id=f"{P}-design", className="custom-aircraft border-start ps-2 mb-1",
+        style=SHOWN if texts["aircraft"] == "design" else HIDDEN)
+
+
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
@@ -132,7 +184,9 @@ def layout(**query):
             "and rails with motor M2, wind) flown by its controllers, in the background: the "
             "page keeps only the run's id (in the link too), so it can be closed, reloaded or "
             "shared while the simulation runs. Presets are the Table 20.2 aircraft; a custom "
-            "aircraft varies one of them (mass, wingspan, propeller power and thrust).",
+            "aircraft varies one of them (mass, wingspan, propeller power and thrust); a sized "
+            "design (from the Sizing or Design-space page) flies with a ground station sized "
+            "for it.",
             className="lead-sm"),
         html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes],
                  id=f"{P}-link-notes"),
@@ -150,6 +204,7 @@ def layout(**query):
                                             for k, t in AIRCRAFT.items()]),
                     _choice_feedback("aircraft"),
                     _custom_card(texts),
+                    _design_card(texts),
                     html.Hr(className="my-2"),
                     _text_row("wind", texts["wind"], "m/s"),
                     _text_row("seed", texts["seed"], None),
@@ -222,23 +277,31 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             ready = False
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
     custom = inputs.texts["aircraft"] == "custom"
+    design = inputs.texts["aircraft"] == "design"
     geometry = custom_geometry_text(inputs.params.get("aircraft_params")) if custom else ""
+    sizing_link = "/sizing" + encode_query({k[len(DESIGN_PREFIX):]: inputs.texts[k]
+                                            for k in DESIGN_INPUTS
+                                            if inputs.texts[k] != DEFAULTS[k]})
     return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
-            *[errors[k] or "" for k in CHOICES], note, not ready, query, f"/simulate{query}",
-            SHOWN if custom else HIDDEN, geometry]
+            *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
+            SHOWN if design else HIDDEN, sizing_link,
+            note, not ready, query, f"/simulate{query}", SHOWN if custom else HIDDEN, geometry]
 
 
 @callback(
-    [Output(f"{P}-{k}", "invalid") for k in TEXTS],
-    [Output(f"{P}-{k}-feedback", "children") for k in TEXTS],
-    [Output(f"{P}-{k}-feedback", "children") for k in CHOICES],
+    [Output(cid(k), "invalid") for k in TEXTS],
+    [Output(f"{cid(k)}-feedback", "children") for k in TEXTS],
+    [Output(f"{cid(k)}-feedback", "children") for k in CHOICES],
+    Output(f"{P}-design-feedback", "children"),
+    Output(f"{P}-design", "style"),
+    Output(f"{P}-design-sizing-link", "href"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
     Output(f"{P}-link", "children"),
     Output(f"{P}-custom", "style"),
     Output(f"{P}-custom-geometry", "children"),
-    [Input(f"{P}-{k}", "value") for k in INPUTS],
+    [Input(cid(k), "value") for k in INPUTS],
     Input(f"{P}-job", "data"),
 )
 def check(*args):
@@ -260,11 +323,12 @@ def fill_custom(_n, base):
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
     """Submit on Run; on page load, the link's run or this tab's newest (``jui.choose_job``)."""
     return jui.choose_job(svc, n_clicks, values, ids, current, fill, parse_inputs=parse_inputs,
-                          texts_of_params=texts_of_params, kinds=PAGE_KINDS, inputs=INPUTS,
-                          noun="simulation")
+                          texts_of_params=texts_of_params, kinds=PAGE_KINDS,
+                          inputs=INPUTS, noun="simulation")
 
 
-choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job)
+choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job,
+                                                  component_id=cid)
 
 
 def _cell(value: float) -> str:
@@ -288,6 +352,46 @@ def comparison_table(summary: dict, aircraft: str):
         html.P(eq20_4_inputs_text(summary) + (" The chapter has no numbers for a custom "
                                                "aircraft." if aircraft == "custom" else ""),
                className="small text-muted"),
+    ])
+
+
+def design_comparison_table(summary: dict):
+    """The design's own equations beside the simulated take-off."""
+    frame = design_comparison_frame(summary)
+    head = html.Thead(html.Tr([html.Th("quantity"), html.Th("unit"),
+                               html.Th("design (sizing equations)"), html.Th("simulated"),
+                               html.Th("simulated / design")]))
+    body = html.Tbody([html.Tr([html.Td(r.quantity), html.Td(r.unit),
+                                *[html.Td(_cell(v), className="num")
+                                  for v in (r.design, r.simulated, r.ratio)]])
+                       for r in frame.itertuples()])
+    return html.Div([
+        dbc.Table([head, body], size="sm", striped=True, bordered=False, hover=True,
+                  class_name="small mb-1", id=f"{P}-design-comparison-table"),
+        html.P("The sizing's P_g uses m + dm and the design's c_v; the simulated slide also "
+               "accelerates the slide and the drum (Eq. 20.4 for the simulated plant beside "
+               "it). The simulated climb follows the guidance's 7-deg climb-out at C_L 0.6 and "
+               "accelerates from v*: its thrust and power are several times Eqs. (20.6)-(20.7)'s "
+               "steady climb at v_c (the chapter saw five times).",
+               className="small text-muted"),
+    ])
+
+
+def sized_plant_table(report: dict | None):
+    rows = sized_plant_rows(report)
+    if not rows:
+        return ""
+    body = html.Tbody([html.Tr([html.Td(g), html.Td(q), html.Td(u),
+                                html.Td(_cell(v), className="num")]) for g, q, u, v in rows])
+    return html.Div([
+        html.H4("Sized plant", className="mt-2"),
+        html.P("What the design flies with, from the scaling rules (each stated with its unit "
+               "and reason in simulation/plant/scaling.py and docs/simulation.md).",
+               className="small"),
+        dbc.Table([html.Thead(html.Tr([html.Th("part"), html.Th("quantity"), html.Th("unit"),
+                                       html.Th("value")])), body],
+                  size="sm", striped=True, bordered=False, hover=True, class_name="small",
+                  id=f"{P}-sized-plant-table"),
     ])
 
 
@@ -336,11 +440,14 @@ def results_view(svc, done: dict | None) -> list:
     # the legend below the time axis' title, whatever width the column has
     takeoff.update_layout(legend=dict(orientation="h", yanchor="top", y=-0.1),
                           margin=dict(b=120))
+    design = params.get("aircraft") == "design"
     return [
         html.Div([header, metrics]),
         path,
         flight_figures.tension_figure(shown),
-        comparison_table(summary, str(params.get("aircraft"))),
+        html.Div([design_comparison_table(summary),
+                  sized_plant_table(summary.get("sized_plant"))]) if design
+        else comparison_table(summary, str(params.get("aircraft"))),
         takeoff,
         False, SHOWN,
     ]

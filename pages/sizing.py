@@ -99,6 +99,18 @@ def layout(**query):
                 dcc.Graph(id=f"{P}-terms", config={"displayModeBar": False},
                           figure=figures.empty_figure("")),
                 html.Div([
+                    dbc.Button("Simulate this design: take-off", id=f"{P}-simulate-takeoff",
+                               href="/simulate?aircraft=design", color="primary", size="sm",
+                               class_name="me-2"),
+                    dbc.Button("full cycle", id=f"{P}-simulate-flight",
+                               href="/simulate?mode=flight&aircraft=design",
+                               color="outline-primary", size="sm", class_name="me-2"),
+                    dbc.Button("landing campaign", id=f"{P}-simulate-campaign",
+                               href="/campaign?aircraft=design", color="outline-primary",
+                               size="sm"),
+                    html.Div(id=f"{P}-simulate-note", className="small text-muted mt-1"),
+                ], className="mt-2", id=f"{P}-simulate"),
+                html.Div([
                     html.Span("Link to this design: ", className="small"),
                     html.Code(id=f"{P}-link", className="small"),
                     dcc.Clipboard(target_id=f"{P}-link", title="copy the link",
@@ -122,6 +134,39 @@ def layout(**query):
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
+
+
+def simulate_links(texts: dict[str, object]) -> list:
+    """The 'Simulate this design' links (take-off, full cycle, landing campaign) for the
+    fields' texts, disabled with the reason while the design is invalid or infeasible."""
+    from ._campaign_core import design_campaign_link
+    from ._simulate_core import design_link
+
+    view = sizing_view(texts)
+    if not view.valid:
+        return ["/simulate", "/simulate", "/campaign", True, True, True,
+                "Fix the marked inputs to simulate this design."]
+    if not view.feasible:
+        return ["/simulate", "/simulate", "/campaign", True, True, True,
+                "An infeasible design cannot be simulated."]
+    return [design_link(texts), design_link(texts, "flight"), design_campaign_link(texts),
+            False, False, False,
+            "Flies this design with a ground station, rails and tether sized for it, in the "
+            "background (the sized plant is shown with the result)."]
+
+
+@callback(
+    Output(f"{P}-simulate-takeoff", "href"),
+    Output(f"{P}-simulate-flight", "href"),
+    Output(f"{P}-simulate-campaign", "href"),
+    Output(f"{P}-simulate-takeoff", "disabled"),
+    Output(f"{P}-simulate-flight", "disabled"),
+    Output(f"{P}-simulate-campaign", "disabled"),
+    Output(f"{P}-simulate-note", "children"),
+    [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
+)
+def simulate_links_callback(*values):
+    return simulate_links(dict(zip(FIELD_NAMES, values, strict=True)))
 
 
 @callback(

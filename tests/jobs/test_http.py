@@ -183,3 +183,31 @@ def test_broker_down_is_503_and_the_run_is_failed(inline_service, monkeypatch):
     assert run["status"] == "failed" and "could not queue" in run["error"]
     health = service.health()
     assert health["ok"] is False and health["store"] == "ok" and health["broker"] != "ok"
+
+
+@pytest.mark.parametrize(("params", "field"), [
+    ({"design": {"span": 3}}, "design.span"),
+    ({"design": {"wingspan": "abc"}}, "design.wingspan"),
+    ({"design": {"wing_loading": 60, "target_height": 3000}}, "design"),
+    ({"design": {"wingspan": 10}, "aircraft": "heavy"}, "aircraft"),
+    ({"aircraft": "design"}, "design"),
+])
+def test_a_bad_design_is_a_400_naming_its_field(client, params, field):
+    for kind in ("takeoff", "flight", "campaign"):
+        response = client.post("/api/jobs", json={"kind": kind, "params": params})
+        assert response.status_code == 400, kind
+        assert response.json["field"] == field and response.json["error"]
+
+
+def test_a_design_take_off_stores_the_sized_plant(client, inline_service):
+    job = client.post("/api/jobs", json={"kind": "takeoff", "params": {
+        "design": {"wingspan": 5, "viscous_friction": 0.1}, "duration": 3}}).json["id"]
+    status = client.get(f"/api/jobs/{job}").json
+    assert status["status"] == "succeeded", status
+    summary, params = status["summary"], status["params"]
+    assert params["aircraft"] == "design" and params["design"]["wing_loading"] == 15.0
+    assert summary["sized_plant"]["ground_station"]["rails_length_m"] > 12.0
+    assert summary["design"]["takeoff_speed_ms"] == pytest.approx(summary["liftoff_speed_ms"],
+                                                                  rel=0.03)
+    assert summary["design_comparison"]["liftoff_distance_over_design"] == pytest.approx(
+        1.0, abs=0.05)

@@ -1,0 +1,118 @@
+"""A sized design on the pages: 'Simulate this design' links, the Simulate page's design inputs
+and its sized-plant result, and the Landing campaign page with a design (no browser)."""
+
+from __future__ import annotations
+
+import sys
+from urllib.parse import parse_qs, urlparse
+
+import pytest
+
+import app as app_module
+from jobs import JobService
+from jobs.backends import InlineBackend
+from jobs.store import Store
+from pages import _campaign_core as cc
+from pages import _jobs_ui as jui
+from pages import _simulate_core as sc
+from pages._forms import DEFAULT_TEXTS, preset_texts
+
+
+@pytest.fixture
+def svc(tmp_path):
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    service = JobService(store, InlineBackend(store))
+    yield service
+    service.close()
+
+
+@pytest.fixture(scope="module")
+def page():
+    app_module.create_app()
+    return lambda name: sys.modules[f"pages.{name}"]
+
+
+def _query(link: str) -> dict[str, str]:
+    return {k: v[0] for k, v in parse_qs(urlparse(link).query).items()}
+
+
+def test_sizing_page_links_a_design_to_the_simulate_and_campaign_pages(page):
+    sizing = page("sizing")
+    texts = preset_texts("table201-3")  # the 20 m wing
+    take, flight, camp, *disabled, note = sizing.simulate_links(texts)
+    assert disabled == [False, False, False] and "sized for it" in note
+    q = _query(take)
+    assert q["aircraft"] == "design" and q["design.wingspan_m"] == "20"
+    assert _query(flight)["mode"] == "flight"
+    assert _query(camp)["design.viscous_friction_kg_s"] == "1"
+    # the Simulate page opened by that link has the design in its inputs
+    texts_back, run, notes = sc.parse_query(q)
+    assert texts_back["design.wingspan_m"] == "20" and not notes and run is None
+    bad = sizing.simulate_links({**texts, "wingspan_m": "-1"})
+    assert bad[3:6] == [True, True, True] and "Fix the marked" in bad[-1]
+    infeasible = sizing.simulate_links({**texts, "wing_loading_kg_m2": "60",
+                                        "target_height_m": "3000"})
+    assert infeasible[3] is True and "infeasible" in infeasible[-1]
+
+
+def test_simulate_page_design_inputs_become_job_params():
+    texts = {"aircraft": "design", "design.wingspan_m": "5", "design.rail_length_m": "10"}
+    ok = sc.parse_inputs(texts)
+    assert ok.valid and ok.params["aircraft"] == "design"
+    assert ok.params["design"]["wingspan"] == 5.0 and ok.params["design"]["rail_length"] == 10
+    assert set(ok.params["design"]) == set(__import__("studies").DESIGN_OPTIONS)
+    bad = sc.parse_inputs({**texts, "design.wingspan_m": "abc"})
+    assert not bad.valid and "'abc'" in bad.errors["design.wingspan_m"]
+    # the link keeps the design only for a design
+    assert "design.wingspan_m" in sc.query_of(ok.texts, None)
+    assert "design.wingspan_m" not in sc.query_of({**ok.texts, "aircraft": "heavy"}, None)
+
+
+def test_simulate_page_says_beside_the_design_why_it_cannot_fly(page):
+    sim = page("simulate")
+    values = {"aircraft": "design", "design.wing_loading_kg_m2": "60",
+              "design.target_height_m": "3000"}
+    out = sim.check_view(values, None)
+    n = len(sim.TEXTS)
+    design_feedback = out[2 * n + len(sim.CHOICES)]
+    assert "infeasible" in design_feedback and out[-5] is True  # Run disabled
+    assert out[2 * n + len(sim.CHOICES) + 1] == {}  # the design's inputs are shown
+
+
+def test_simulate_page_flies_a_design_and_shows_its_sized_plant(svc, page):
+    sim = page("simulate")
+    values = {**sc.DEFAULTS, "aircraft": "design", "duration": "4",
+              **{sc.DESIGN_PREFIX + k: v for k, v in DEFAULT_TEXTS.items()}}
+    run_id, ids, message, *_ = sim.choose_job(svc, 1, values, [], None, False)
+    assert message == ""
+    done = jui.panel_state(svc, run_id, None)[-1]
+    assert done["has_result"]
+    outcome, _path, _tension, comparison, _takeoff, _disabled, _style = sim.results_view(svc,
+                                                                                         done)
+    assert "sized design (d = 10 m" in str(outcome)
+    text = str(comparison)
+    assert "Take-off speed v*, Eq. (20.3)" in text and "Sized plant" in text
+    assert "rails length" in text and "breaking tension" in text
+    summary = svc.status(run_id)["summary"]
+    assert summary["design_comparison"]["liftoff_speed_over_design"] == pytest.approx(1, abs=0.03)
+    frame = sc.design_comparison_frame(summary)
+    assert frame["ratio"].iloc[0] == pytest.approx(1.0, abs=0.03)
+    # reopened from its id, the design's inputs come back
+    restored = sim.choose_job(svc, None, {}, [], run_id, True)
+    filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
+    assert filled["aircraft"] == "design" and filled["design.wingspan_m"] == "10"
+
+
+def test_campaign_page_flies_a_sized_design():
+    texts, _run, notes = cc.parse_query({"aircraft": "design", "design.wingspan_m": "5",
+                                         "controller": "scheduled+go-around"})
+    assert not notes and texts["design"]["wingspan_m"] == "5"
+    ok = cc.parse_inputs({**texts, "flights": "1", "winds": "0"})
+    assert ok.valid and ok.params["design"]["wingspan"] == 5.0
+    assert ok.params["aircraft"] == ["design"]
+    assert cc.query_of(ok.texts, None)["design.wingspan_m"] == "5"
+    both = cc.parse_inputs({**texts, "aircraft": ["design", "heavy"]})
+    assert "alone" in both.errors["aircraft"]
+    assert jui.kind_problem("campaign", ok.params) == (None, None)
+    reopened = cc.texts_of_params("campaign", ok.params)
+    assert reopened["design"]["wingspan_m"] == "5"
