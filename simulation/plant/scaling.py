@@ -86,9 +86,12 @@ _DYNAMIC_LENGTHS = ("final_distance_m", "glide_lookahead_m", "min_lookahead_m",
                     "min_lookahead_precise_m", "max_lookahead_precise_m", "go_around_window_m",
                     "go_around_last_m", "go_around_climb_m", "arm_length_m",
                     "approach_release_m")  # fmt: skip
-#: ... and those that scale with the span (geometry of the aircraft and the rails)
+#: ... and those that scale with the span (geometry of the aircraft and the rails). The glide's
+#: aim below the cradle height stays the presets' 2 cm: it only makes the glide line cross the
+#: cradle height, and scaled with the span (24 cm at 20 m) it moved the 20 m design's mean
+#: touch-down 4 m short of the aim point on a 3.35-deg glide
 _GEOMETRIC_LENGTHS = ("catch_reach_m", "go_around_dh_m", "go_around_y_m", "aim_lead_m",
-                      "aim_lead_precise_m", "aim_below_cradle_m")  # fmt: skip
+                      "aim_lead_precise_m")  # fmt: skip
 #: the guidance rates [1/s] of CycleSettings that scale with the inverse Froude time
 _RATES = ("final_k_gamma", "chapter_final_k_gamma")
 
