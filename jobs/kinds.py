@@ -539,8 +539,8 @@ def register_selftest_kinds() -> None:
 # - simulation.campaign: campaign_tasks(aircraft, winds_ms, flights, master_seed, controller,
 #   disturbance),
 #   run_campaign(tasks, workers, progress, should_cancel) -> CampaignResult, summarise(flights)
-#   (Table 20.3); its default flight is simulation.run.flight_row (issue 4).
-# - simulation.run.run_flight(...) -> Result for one full cycle (issue 4).
+#   (Table 20.3); its default flight is simulation.cycle.flight_row (issue 4).
+# - simulation.cycle.run_flight(...) -> Result for one full cycle (issue 4).
 # A kind whose simulation function is not there yet refuses submission with a clear message.
 
 #: controller variants of the full cycle (simulation.campaign.FlightTask.controller)
@@ -770,7 +770,7 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
 def _flight_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "controller"])
-    _needs("simulation.run", "run_flight", "flight")
+    _needs("simulation.cycle", "run_flight", "flight")
     design = _design_params(params, "flight")
     custom = None if design is not None else _aircraft_params(params, "flight")
     return {
@@ -787,7 +787,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
 
 
 def _flight_run(params, progress, should_cancel) -> ChunkOutput:
-    run_flight = _needs("simulation.run", "run_flight", "flight")
+    run_flight = _needs("simulation.cycle", "run_flight", "flight")
     accepted = inspect.signature(run_flight).parameters
     extra = {k: v for k, v in (("controller", params["controller"]), ("progress", progress),
                                ("should_cancel", should_cancel),
@@ -835,7 +835,7 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
                          "disturbance", "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
-    _needs("simulation.run", "flight_row", "campaign")
+    _needs("simulation.cycle", "flight_row", "campaign")
     named = params.get("aircraft")
     named = "design" if named == ["design"] else named  # the list form of the label
     design = _design_params({**params, **({"aircraft": named} if named is not None else {})},
@@ -872,7 +872,8 @@ def _campaign_tasks(params: dict):
     # runs stored before the turbulence choice flew the uniform wind
     return campaign_tasks(params["aircraft"], params["wind"], params["flights"],
                           params["seed"], params["controller"],
-                          params.get("disturbance", "uniform"), design=design)
+                          params.get("disturbance", "uniform"),
+                          **({"design": design} if design is not None else {}))
 
 
 def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
@@ -966,7 +967,7 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
                 for k in ("aircraft", "aircraft_params", "design", "wind", "duration",
                           "seed")}}))
         register(single_chunk(
-            "flight", "one full cycle: take-off, pattern, landing (simulation.run.run_flight)",
+            "flight", "one full cycle: take-off, pattern, landing (simulation.cycle.run_flight)",
             _flight_validate, _flight_run, units=1, unit_name="simulations",
             primary_table="timeseries", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False,

@@ -48,7 +48,8 @@ def kernels() -> dict[str, object]:
 def _workload() -> None:
     import numpy as np
 
-    from simulation.run import run_flight, run_takeoff
+    from simulation.cycle import run_flight
+    from simulation.run import run_takeoff
     from sizing import SizingInputs, size
 
     for aircraft in ("light", "heavy"):

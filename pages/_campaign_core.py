@@ -1,7 +1,7 @@
 """What the Landing campaign page shows, as plain Python: inputs in, job params or messages out;
 a finished campaign's flights in, the Table 20.3 comparison and the touch-down figure out.
 
-The page submits the ``campaign`` job kind (needs ``simulation.run.flight_row``; until it exists
+The page submits the ``campaign`` job kind (needs ``simulation.cycle.flight_row``; until it exists
 the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the
 job layer's test-only fake campaign instead, when that kind is registered
 (``AWE_JOBS_SELFTEST=1``): it exercises progress and cancel with flights of ``sleep_ms`` each.

@@ -2,7 +2,7 @@
 a finished run in, figures and tables out.
 
 Two modes: ``takeoff`` (take-off and climb-out, the ``takeoff`` job kind) and ``flight`` (the
-full cycle, the ``flight`` kind, which needs ``simulation.run.run_flight``; until that exists the
+full cycle, the ``flight`` kind, which needs ``simulation.cycle.run_flight``; until that exists the
 page says so beside the Run button, from the job layer's own check).
 """
 

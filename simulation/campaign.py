@@ -3,7 +3,7 @@
 A campaign flies N full cycles per (aircraft, nominal wind) with independent seeds derived from
 one master seed, in parallel over processes, and summarises the touch-downs in the layout of
 Table 20.3.  The flight itself is a function ``flight(task) -> dict`` (one row of metrics); the
-default is :func:`simulation.run.flight_row`, and tests or other layers may pass their own, so the
+default is :func:`simulation.cycle.flight_row`, and tests or other layers may pass their own, so the
 bookkeeping here (seeds, order, parallelism, cancellation, summary) is independent of the plant.
 """
 
@@ -83,7 +83,7 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
 
 
 def _default_flight(task: FlightTask) -> dict:
-    from simulation.run import flight_row
+    from simulation.cycle import flight_row
 
     return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
                       task.gust_period_s, design=task.design)

@@ -1,5 +1,8 @@
 """One simulated run: the take-off and the climb-out (Sect. 20.5).
 
+The full cycle (:mod:`simulation.cycle`: ``run_flight``, ``flight_row``) builds on this module;
+this module imports nothing of it.
+
 The high level (phase machine, guidance, ground-station set-points) runs here in Python at
 ``high_level_hz``; between its updates the compiled kernel
 (:func:`simulation.plant.hybrid.advance`) integrates the plant with the low-level controllers at
@@ -43,8 +46,6 @@ __all__ = [
     "design_controllers",
     "lqr_input_scales",
     "run_takeoff",
-    "run_flight",
-    "flight_row",
     "simulate",
 ]
 
@@ -640,26 +641,3 @@ def run_takeoff(
     if disturbance is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     return simulate(plant, wind, duration_s, settings, seed=seed, airframe=airframe)
-
-
-def run_flight(
-    aircraft: str = "heavy",
-    wind_ms: float = 0.0,
-    seed: int | None = 0,
-    controller: str = "chapter",
-    disturbance: str = "uniform",
-    **kwargs,
-) -> Result:
-    """One full cycle (take-off, pattern, landing); see :func:`simulation.cycle.run_flight`."""
-    from simulation.cycle import run_flight as _run_flight
-
-    return _run_flight(aircraft, wind_ms, seed, controller, disturbance, **kwargs)
-
-
-def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
-               disturbance: str = "uniform", gust_period_s: float = 2.0,
-               design: object | None = None) -> dict:  # fmt: skip
-    """One campaign row of a full cycle; see :func:`simulation.cycle.flight_row`."""
-    from simulation.cycle import flight_row as _flight_row
-
-    return _flight_row(aircraft, wind_ms, seed, controller, disturbance, gust_period_s, design)

@@ -91,6 +91,7 @@ def fake_simulation(monkeypatch):
     pkg = types.ModuleType("simulation")
     pkg.__path__ = []
     run = types.ModuleType("simulation.run")
+    cycle = types.ModuleType("simulation.cycle")
     campaign = types.ModuleType("simulation.campaign")
 
     class Event:
@@ -139,10 +140,11 @@ def fake_simulation(monkeypatch):
         return flights.groupby(["aircraft", "wind_ms"], sort=False).size().rename(
             "flights").reset_index()
 
-    run.run_takeoff, run.run_flight, run.flight_row = run_takeoff, run_flight, flight_row
+    run.run_takeoff = run_takeoff
+    cycle.run_flight, cycle.flight_row = run_flight, flight_row
     campaign.campaign_tasks, campaign.run_campaign = campaign_tasks, run_campaign
     campaign.summarise = summarise
-    for name, mod in {"simulation": pkg, "simulation.run": run,
+    for name, mod in {"simulation": pkg, "simulation.run": run, "simulation.cycle": cycle,
                       "simulation.campaign": campaign}.items():
         monkeypatch.setitem(sys.modules, name, mod)
     monkeypatch.delitem(sys.modules, "simulation.__main__", raising=False)

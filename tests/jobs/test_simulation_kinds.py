@@ -1,6 +1,6 @@
 """The simulation kinds with the real simulation package, on both backends.
 
-Skipped while ``simulation`` (issue 3) or its full cycle (issue 4: ``simulation.run.flight_row``,
+Skipped while ``simulation`` (issue 3) or its full cycle (issue 4: ``simulation.cycle.flight_row``,
 ``run_flight``) is not part of the checkout; the interface itself is tested in test_kinds.py.
 """
 
@@ -64,8 +64,8 @@ def test_takeoff_params_use_the_simulation_cli_checks(inline_service):
     assert err.value.field == "duration"
 
 
-@pytest.mark.skipif(not _has("simulation.run", "flight_row"),
-                    reason="simulation.run.flight_row (issue 4) not here yet")
+@pytest.mark.skipif(not _has("simulation.cycle", "flight_row"),
+                    reason="simulation.cycle.flight_row (issue 4) not here yet")
 def test_small_campaign_job(service):
     from simulation.campaign import campaign_tasks, run_campaign
 
@@ -79,8 +79,8 @@ def test_small_campaign_job(service):
     assert status["summary"]["table_20_3"][0]["flights"] == 2
 
 
-@pytest.mark.skipif(not _has("simulation.run", "flight_row"),
-                    reason="simulation.run.flight_row (issue 4) not here yet")
+@pytest.mark.skipif(not _has("simulation.cycle", "flight_row"),
+                    reason="simulation.cycle.flight_row (issue 4) not here yet")
 def test_campaign_job_flies_the_chosen_turbulence(inline_service):
     from jobs import JobParamsError
     from simulation.campaign import campaign_tasks, run_campaign
@@ -193,8 +193,8 @@ def test_custom_aircraft_params_are_checked_naming_the_field(inline_service, kin
                                                              field, words):
     from jobs import JobParamsError
 
-    if kind == "flight" and not _has("simulation.run", "run_flight"):
-        pytest.skip("simulation.run.run_flight not here")
+    if kind == "flight" and not _has("simulation.cycle", "run_flight"):
+        pytest.skip("simulation.cycle.run_flight not here")
     with pytest.raises(JobParamsError) as err:
         inline_service.submit(kind, params)
     assert err.value.field == field and words in str(err.value)
@@ -205,7 +205,7 @@ def test_custom_params_are_completed_from_the_base_preset():
     out = kinds.get("takeoff").validate({**GOOD, "duration": 1, "seed": 1})
     assert out["aircraft_params"] == {"base": "light", "mass_kg": 1.5, "wingspan_m": 1.68,
                                       "propeller_power_W": 320.0, "peak_thrust_N": 8.0}
-    if _has("simulation.run", "run_flight"):
+    if _has("simulation.cycle", "run_flight"):
         flight = kinds.get("flight").validate({**GOOD, "seed": 1})
         assert flight["aircraft_params"] == out["aircraft_params"]
 
@@ -236,8 +236,8 @@ def test_custom_takeoff_job_matches_a_direct_run(inline_service):
     assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(2.0 + 2.0 + 1.0)
 
 
-@pytest.mark.skipif(not _has("simulation.run", "run_flight"),
-                    reason="simulation.run.run_flight (issue 4) not here yet")
+@pytest.mark.skipif(not _has("simulation.cycle", "run_flight"),
+                    reason="simulation.cycle.run_flight (issue 4) not here yet")
 def test_custom_flight_flies_the_custom_plant():
     """The flight kind passes the custom plant to run_flight: the preset's own values fly the
     preset's cycle exactly, a lighter aircraft lifts off slower."""

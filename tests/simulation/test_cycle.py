@@ -22,6 +22,7 @@ from simulation.cycle import (
     alignment_heading,
     classify_touchdown,
     cycle_design,
+    flight_row,
     on_rails,
     run_flight,
 )
@@ -29,7 +30,6 @@ from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, airframe_coefficients
 from simulation.plant.presets import plant_preset
-from simulation.run import flight_row
 
 
 @pytest.fixture(scope="module")
