@@ -112,10 +112,14 @@ def custom_geometry_text(params: dict[str, Any] | None) -> str:
 
 def design_link(texts: dict[str, object], mode: str = "takeoff") -> str:
     """The Simulate page's link for a design given by the Sizing page's field texts (the
-    fields that differ from the sizing's defaults): 'Simulate this design'."""
+    fields that differ from the sizing's defaults): 'Simulate this design'. A full cycle is
+    flown by the best controller (the one validated on sized designs, docs/simulation.md) for
+    up to the cycle's 900 s."""
     from ._forms import encode_query, field_query
 
     query = {"mode": mode, "aircraft": "design",
+             **({"controller": "scheduled+go-around", "duration": "900"}
+                if mode == "flight" else {}),
              **{DESIGN_PREFIX + k: v for k, v in field_query(
                  {k: as_text(v) for k, v in texts.items()}).items()}}
     if mode == "takeoff":

@@ -165,6 +165,9 @@ def layout(**query):
                 html.Div(id=f"{P}-summary", className="small text-muted"),
                 dcc.Loading(dcc.Graph(id=f"{P}-map", figure=figures.empty_figure("…"),
                                       config={"displaylogo": False}), delay_show=300),
+                html.Div(html.Span("Click a design on the map to simulate it.",
+                                   className="small text-muted"),
+                         id=f"{P}-clicked", className="mb-2"),
                 html.Div([
                     html.Span("Link to this view: ", className="small"),
                     html.Code(id=f"{P}-link", className="small"),
@@ -200,6 +203,60 @@ def layout(**query):
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
+
+
+def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
+    """The design of a clicked map cell: its two axis values with the other inputs as set,
+    and the links that fly it (Simulate: take-off, full cycle; Landing campaign)."""
+    from ._campaign_core import design_campaign_link
+    from ._design_space_core import AXES
+    from ._simulate_core import design_link
+    from ._sizing_core import sizing_view
+
+    points = (click or {}).get("points") or []
+    if not points or axes not in AXES:
+        return html.Span("Click a design on the map to simulate it.",
+                         className="small text-muted")
+    x_name, y_name = AXES[axes]
+    try:
+        x, y = float(points[0]["x"]), float(points[0]["y"])
+    except (KeyError, TypeError, ValueError):
+        return html.Span("Click a design on the map to simulate it.",
+                         className="small text-muted")
+    from ._forms import format_value
+
+    texts = {**{n: values.get(n) for n in FIELD_NAMES},
+             x_name: format_value(x), y_name: format_value(y)}
+    view = sizing_view(texts)
+    what = (f"{FIELDS[x_name].symbol} = {format_value(x)} {FIELDS[x_name].unit}, "
+            f"{FIELDS[y_name].symbol} = {format_value(y)} {FIELDS[y_name].unit}")
+    if not view.valid or not view.feasible:
+        return dbc.Alert(f"The clicked design ({what}) is "
+                         + ("infeasible: it cannot be simulated." if view.valid
+                            else "not valid with the other inputs."),
+                         color="secondary", class_name="py-1 small mb-2",
+                         id=f"{P}-clicked-alert")
+    return html.Div([
+        html.Span(f"Clicked: {what} (P_g = {view.outputs['ground_power_W'] / 1e3:.3g} kW, "
+                  f"v* = {view.outputs['takeoff_speed_ms']:.3g} m/s). ", className="small"),
+        dbc.Button("Simulate this design: take-off", href=design_link(texts), size="sm",
+                   color="primary", class_name="me-1", id=f"{P}-simulate-takeoff"),
+        dbc.Button("full cycle", href=design_link(texts, "flight"), size="sm",
+                   color="outline-primary", class_name="me-1", id=f"{P}-simulate-flight"),
+        dbc.Button("landing campaign", href=design_campaign_link(texts), size="sm",
+                   color="outline-primary", id=f"{P}-simulate-campaign"),
+    ])
+
+
+@callback(
+    Output(f"{P}-clicked", "children"),
+    Input(f"{P}-map", "clickData"),
+    State(f"{P}-axes", "value"),
+    [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    prevent_initial_call=True,
+)
+def clicked(click, axes, *values):
+    return clicked_design(click, axes, dict(zip(FIELD_NAMES, values, strict=True)))
 
 
 @callback(

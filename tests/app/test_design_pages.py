@@ -116,3 +116,19 @@ def test_campaign_page_flies_a_sized_design():
     assert jui.kind_problem("campaign", ok.params) == (None, None)
     reopened = cc.texts_of_params("campaign", ok.params)
     assert reopened["design"]["wingspan_m"] == "5"
+
+
+def test_a_clicked_design_space_cell_links_its_design(page):
+    ds = page("design_space")
+    values = dict(DEFAULT_TEXTS)
+    out = ds.clicked_design({"points": [{"x": 12.0, "y": 7.5}]}, "wl-d", values)
+    text = str(out)
+    assert "w_l = 12 kg/m²" in text and "d = 7.5 m" in text
+    links = [c.href for c in out.children if hasattr(c, "href")]
+    q = _query(links[0])
+    assert q["design.wing_loading_kg_m2"] == "12" and q["design.wingspan_m"] == "7.5"
+    assert _query(links[1])["controller"] == "scheduled+go-around"
+    infeasible = ds.clicked_design({"points": [{"x": 60.0, "y": 10}]}, "wl-d",
+                                   {**values, "target_height_m": "3000"})
+    assert "infeasible" in str(infeasible)
+    assert "Click a design" in str(ds.clicked_design(None, "wl-d", values))
