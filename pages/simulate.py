@@ -235,10 +235,12 @@ def layout(**query):
                     ], class_name="g-2"),
                     html.H4("Analytic against simulated", className="mt-2"),
                     html.P([
-                        "Eq. (20.4) evaluated with the simulated lift-off (its speed v*, its "
-                        "ground travel L, everything the slide motor accelerates as M), beside the "
-                        "simulated peak power of the slide motor M2 and the chapter's numbers for "
-                        "the heavy aircraft (Sect. 20.5). The Sizing page holds the same aircraft "
+                        "A preset or custom aircraft: Eq. (20.4) evaluated with the simulated "
+                        "lift-off (its speed v*, its ground travel L, everything the slide motor "
+                        "accelerates as M), beside the simulated peak power of the slide motor M2 "
+                        "and the chapter's numbers for the heavy aircraft (Sect. 20.5). A sized "
+                        "design: its own sizing equations (20.3, 20.4, 20.6, 20.7) beside the "
+                        "simulation, and the sized plant. The Sizing page holds the presets "
                         "with the chapter's design inputs: ",
                         dcc.Link("heavy", href="/sizing?preset=table202-heavy"), ", ",
                         dcc.Link("light", href="/sizing?preset=table202-light"), "."],

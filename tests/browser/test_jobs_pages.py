@@ -377,3 +377,34 @@ def test_simulate_custom_aircraft_takeoff(app_duo, job_service):
     assert duo.find_element("#sim-wingspan_m").get_attribute("value") == "2"
     assert duo.find_element("#sim-peak_thrust_N").get_attribute("value") == "18"
     assert severe_logs(duo) == []
+
+
+def test_a_sized_design_from_the_sizing_page_flies_on_the_simulate_page(app_duo, job_service):
+    """Sizing (Table 20.1's 20 m wing) -> 'Simulate this design' -> a take-off with the sized
+    plant and the design's equations beside the simulation."""
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + "/sizing?preset=table201-3")
+    duo.wait_for_element("#sz-results-table")
+    button = duo.wait_for_element("#sz-simulate-takeoff")
+    wait_until(lambda: "design.wingspan_m=20" in (button.get_attribute("href") or ""), 10,
+               "the design in the Simulate link")
+    click(duo, "#sz-simulate-takeoff")
+    duo.wait_for_element("#sim-design-wingspan_m", timeout=20)
+    assert duo.find_element("#sim-design-wingspan_m").get_attribute("value") == "20"
+    type_into(duo, "#sim-duration", "5")
+    wait_until(lambda: duo.find_element("#sim-run").get_attribute("disabled") is None, 10,
+               "Run enabled")
+    click(duo, "#sim-run")
+    run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
+    duo.wait_for_contains_text("#sim-outcome-alert", "Outcome: ok", timeout=90)
+    duo.wait_for_contains_text("#sim-design-comparison-table", "Take-off speed v*, Eq. (20.3)")
+    duo.wait_for_contains_text("#sim-sized-plant-table", "rails length")
+    params = job_service.status(run_id)["params"]
+    assert params["aircraft"] == "design" and params["design"]["wingspan"] == 20.0
+    time.sleep(0.5)
+    screenshot(duo, "simulate_sized_design")
+    # a design that cannot fly says why beside the design, and Run stays disabled
+    type_into(duo, "#sim-design-lift_coefficient", "1.58")
+    duo.wait_for_contains_text("#sim-design-feedback", "cannot be flown", timeout=20)
+    assert duo.find_element("#sim-run").get_attribute("disabled") is not None
+    assert severe_logs(duo) == []
