@@ -101,10 +101,10 @@ def main() -> None:
         good = (t.outcome.value == "ok"
                 and abs(m["liftoff_speed_ms"] / r["takeoff_speed_ms"] - 1) <= 0.03
                 and abs(m["liftoff_distance_m"] / r["rail_length_m"] - 1) <= 0.05)
-        ok += good
+        ok += int(good)
         flown += 1
         if not good:
-            failures.append({k: round(r[k], 3) for k in ("wingspan_m", "wing_loading_kg_m2",
+            failures.append({k: round(float(r[k]), 3) for k in ("wingspan_m", "wing_loading_kg_m2",
                                                          "rail_length_m")})
     print(json.dumps({
         "benchmark": "simulation.designs",

@@ -10,7 +10,9 @@ those of the commanded flight condition; only the feedback gain is scheduled.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -36,11 +38,16 @@ class GainSchedule:
     #: gains on the lateral position Y and its integral, shape (n, 4, 2), or None
     position_gains: np.ndarray | None = None
 
+    @cached_property
+    def _speeds(self) -> tuple[float, ...]:
+        return tuple(float(v) for v in self.airspeeds_ms)
+
     def _weights(self, airspeed_ms: float) -> tuple[int, float]:
-        v = self.airspeeds_ms
-        s = float(np.clip(airspeed_ms, v[0], v[-1]))
-        k = int(np.searchsorted(v, s, side="right")) - 1
-        k = min(max(k, 0), len(v) - 2)
+        # plain Python on a handful of speeds: called every 40-ms tick, where numpy's
+        # per-call overhead on scalars cost a sixth of a flight's wall time
+        v = self._speeds
+        s = min(max(float(airspeed_ms), v[0]), v[-1])
+        k = min(max(bisect_right(v, s) - 1, 0), len(v) - 2)
         return k, (s - v[k]) / (v[k + 1] - v[k])
 
     def position_gain_at(self, airspeed_ms: float) -> np.ndarray:
@@ -53,10 +60,10 @@ class GainSchedule:
     def gain_at(self, airspeed_ms: float, out: np.ndarray | None = None) -> np.ndarray:
         """The interpolated gain (4 x 9) at ``airspeed_ms`` (held outside the table)."""
         k, a = self._weights(airspeed_ms)
-        g = (1.0 - a) * self.gains[k] + a * self.gains[k + 1]
         if out is None:
-            return g
-        out[:, :] = g
+            return (1.0 - a) * self.gains[k] + a * self.gains[k + 1]
+        np.multiply(self.gains[k], 1.0 - a, out=out)
+        out += a * self.gains[k + 1]
         return out
 
 
