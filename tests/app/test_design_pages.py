@@ -3,33 +3,14 @@ and its sized-plant result, and the Landing campaign page with a design (no brow
 
 from __future__ import annotations
 
-import sys
 from urllib.parse import parse_qs, urlparse
 
 import pytest
 
-import app as app_module
-from jobs import JobService
-from jobs.backends import InlineBackend
-from jobs.store import Store
 from pages import _campaign_core as cc
 from pages import _jobs_ui as jui
 from pages import _simulate_core as sc
 from pages._forms import DEFAULT_TEXTS, preset_texts
-
-
-@pytest.fixture
-def svc(tmp_path):
-    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
-    service = JobService(store, InlineBackend(store))
-    yield service
-    service.close()
-
-
-@pytest.fixture(scope="module")
-def page():
-    app_module.create_app()
-    return lambda name: sys.modules[f"pages.{name}"]
 
 
 def _query(link: str) -> dict[str, str]:

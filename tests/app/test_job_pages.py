@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 import pandas as pd
 import pytest
@@ -11,30 +9,13 @@ from dash import no_update
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import app as app_module
-from jobs import JobService, kinds
-from jobs.backends import InlineBackend
-from jobs.store import Store
+from jobs import kinds
 from pages import _campaign_core as cc
 from pages import _jobs_ui as jui
 from pages import _runs_core as rc
 from pages import _simulate_core as sc
 
 kinds.register_selftest_kinds()
-
-
-@pytest.fixture
-def svc(tmp_path):
-    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
-    service = JobService(store, InlineBackend(store))
-    yield service
-    service.close()
-
-
-@pytest.fixture(scope="module")
-def page():
-    app_module.create_app()
-    return lambda name: sys.modules[f"pages.{name}"]
 
 
 SIM = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "1",
