@@ -4,7 +4,7 @@
   climb-out of Table 20.1's aircraft 2 (10 m, 15 kg/m2, L = 12 m), plant sizing and controller
   design included, median of several runs after a warm-up (compilation excluded), one core.
 * ``cycle_real_time_factor``: the same for its full cycle (best controller, 4 m/s, uniform
-  gusts), the cycle's design cached as in a campaign.
+  gusts), the cycle's design cached and one log row per 100 ms, as in a campaign.
 * ``cli_seconds``: wall time of ``python -m simulation takeoff --design FILE`` in a fresh
   process with numba's cache in place (import, sizing, plant, design, 30 s flown, JSON out).
 * ``random_designs``: take-offs (8 s) of designs drawn uniformly from span 1-20 m, wing
@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import statistics
@@ -60,11 +61,11 @@ def main() -> None:
     takeoff_rtf = 60.0 / statistics.median(walls)
 
     sized = plant_for_design(row)
+    logged = dataclasses.replace(sized.run_settings, log_every=50)
 
     def cycle(seed):
         return run_flight("design", 4.0, seed, "scheduled+go-around", plant=sized.plant,
-                          airframe=sized.airframe, settings=sized.run_settings,
-                          cycle=sized.cycle_settings)
+                          airframe=sized.airframe, settings=logged, cycle=sized.cycle_settings)
 
     cycle(0)
     ratios, outcomes = [], []

@@ -634,6 +634,25 @@ def _aircraft_params(params: Mapping[str, Any], kind: str) -> dict | None:
     return out
 
 
+#: the presets' ground stations (``simulation.plant.presets.GROUND_STATIONS``, tested equal;
+#: kept here for the schema, built without importing simulation)
+GROUND_STATIONS = ("table-20.2", "chapter-calibrated")
+
+
+def _ground_station(params: Mapping[str, Any]) -> dict:
+    """``{"ground_station": name}`` for a preset flown from another ground station than Table
+    20.2's, else ``{}`` (the default is not stored, so older runs compare equal)."""
+    value = params.get("ground_station")
+    if value is None:
+        return {}
+    name = _choice("ground_station", value, GROUND_STATIONS)
+    if params.get("aircraft", "heavy") not in AIRCRAFT or params.get("design") is not None:
+        raise JobParamsError("ground_station", "ground_station is only for the presets "
+                             "(heavy, light): a custom aircraft flies Table 20.2's, a sized "
+                             "design its own")
+    return {} if name == GROUND_STATIONS[0] else {"ground_station": name}
+
+
 def _design_params(params: Mapping[str, Any], kind: str) -> dict | None:
     """``design`` (a sized design, by the sizing CLI's names) checked, completed with the
     sizing's defaults and checked to be flyable (sized and made a plant), or None."""
@@ -673,9 +692,11 @@ def custom_setup(aircraft_params: Mapping[str, Any]):
 
 
 def _takeoff_validate(params: Mapping[str, Any]) -> dict:
-    _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed"])
+    _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
+                         "ground_station"])
     _needs("simulation.run", "run_takeoff", "takeoff")
     design = _design_params(params, "takeoff")
+    station = _ground_station(params)
     out = {
         "aircraft": "design" if design is not None else _choice(
             "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
@@ -683,6 +704,7 @@ def _takeoff_validate(params: Mapping[str, Any]) -> dict:
         "duration": min(_cli_check("duration", params.get("duration", 30.0), "_duration",
                                    MAX_FLIGHT_DURATION_S, positive=True), MAX_FLIGHT_DURATION_S),
         "seed": _seed(params),
+        **station,
     }
     if design is not None:
         out["design"] = design
@@ -749,8 +771,14 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
                                         params["duration"], RunSettings(), seed=params["seed"],
                                         airframe=airframe)
     else:
+        station = {}
+        if params.get("ground_station"):
+            from simulation.plant.presets import plant_preset
+
+            station = {"plant": plant_preset(params["aircraft"], params["ground_station"])}
         result = _wrap_simulation_error(run_takeoff, params["aircraft"], wind_ms=params["wind"],
-                                        duration_s=params["duration"], seed=params["seed"])
+                                        duration_s=params["duration"], seed=params["seed"],
+                                        **station)
     out = _result_output(result)
     try:
         from simulation.analytic import takeoff_comparison
@@ -760,8 +788,8 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
             plant, airframe = custom_setup(params["aircraft_params"])
             out.summary["eq20_4"] = takeoff_comparison(result.metrics, plant, airframe)
         else:
-            out.summary["eq20_4"] = takeoff_comparison(result.metrics,
-                                                       plant_preset(params["aircraft"]))
+            out.summary["eq20_4"] = takeoff_comparison(result.metrics, plant_preset(
+                params["aircraft"], params.get("ground_station", GROUND_STATIONS[0])))
     except ImportError:
         pass
     return out
@@ -769,9 +797,10 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
 
 def _flight_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
-                         "controller"])
+                         "controller", "ground_station"])
     _needs("simulation.cycle", "run_flight", "flight")
     design = _design_params(params, "flight")
+    station = _ground_station(params)
     custom = None if design is not None else _aircraft_params(params, "flight")
     return {
         "aircraft": "design" if design is not None else _choice(
@@ -783,6 +812,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
                             hi=MAX_FLIGHT_DURATION_S, lo_open=True),
         "seed": _seed(params),
         "controller": _choice("controller", params.get("controller", "chapter"), CONTROLLERS),
+        **station,
     }
 
 
@@ -807,6 +837,10 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
         extra["plant"] = plant  # run_flight flies the plant given; the name is for reports
         extra["airframe"] = airframe
         aircraft = params["aircraft_params"]["base"]
+    elif params.get("ground_station"):
+        from simulation.plant.presets import plant_preset
+
+        extra["plant"] = plant_preset(aircraft, params["ground_station"])
     elif aircraft == "design":
         import dataclasses
 
@@ -934,6 +968,10 @@ _SIM_PROPS = {
                  "'design' (with design)"},
     "aircraft_params": _CUSTOM_SCHEMA,
     "design": _DESIGN_SCHEMA,
+    "ground_station": {"type": "string", "enum": list(GROUND_STATIONS),
+                       "description": "the presets' ground station: Table 20.2 as printed "
+                       "(default) or 'chapter-calibrated' (a 3.5 kg slide on 6 m rails, which "
+                       "matches the chapter's take-off figures)"},
     "wind": {"type": "number", "minimum": 0, "maximum": 20,
              "description": "[m/s] wind along the rails, against the take-off"},
     "duration": {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_FLIGHT_DURATION_S,
@@ -964,8 +1002,8 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 k: {**_SIM_PROPS[k], **({"minimum": 0.05, "maximum": 600}
                                         if k == "duration" else {})}
-                for k in ("aircraft", "aircraft_params", "design", "wind", "duration",
-                          "seed")}}))
+                for k in ("aircraft", "aircraft_params", "design", "ground_station", "wind",
+                          "duration", "seed")}}))
         register(single_chunk(
             "flight", "one full cycle: take-off, pattern, landing (simulation.cycle.run_flight)",
             _flight_validate, _flight_run, units=1, unit_name="simulations",

@@ -36,6 +36,10 @@ AIRCRAFT = {"heavy": "heavy aircraft (8 kg/m², Table 20.2)",
 BASES = {"heavy": "heavy (2.54 kg, 600 W, 16.6 N)", "light": "light (1.2 kg, 320 W, 8 N)"}
 CONTROLLERS = {"chapter": "the chapter's controller", "scheduled": "gain-scheduled",
                "scheduled+go-around": "gain-scheduled with go-around"}
+#: the presets' ground stations (simulation.plant.presets.GROUND_STATIONS)
+GROUND_STATIONS = {"table-20.2": "Table 20.2 as printed",
+                   "chapter-calibrated": "calibrated to the chapter's take-off (3.5 kg slide, "
+                   "6 m rails)"}
 #: the job kinds this page shows (a Runs link to either opens here)
 PAGE_KINDS = ("takeoff", "flight")
 #: a custom aircraft's inputs: name (the job's aircraft_params key) -> (label with symbol
@@ -74,8 +78,8 @@ def _design_defaults() -> dict[str, str]:
 #: the design inputs (prefixed names), in the Sizing page's order
 DESIGN_INPUTS = tuple(_design_defaults())
 DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "20",
-            "controller": "chapter", "base": "heavy", **_PRESET_CUSTOM["heavy"],
-            **_design_defaults()}
+            "controller": "chapter", "base": "heavy", "ground_station": "table-20.2",
+            **_PRESET_CUSTOM["heavy"], **_design_defaults()}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
@@ -84,7 +88,8 @@ FIELD_LABELS = {
                  "full cycle (which needs a few hundred seconds to come back and land)"),
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
-CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS}
+CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS,
+                 "ground_station": GROUND_STATIONS}
 #: the inputs only a custom aircraft uses (left out of the link otherwise)
 CUSTOM_INPUTS = ("base", *CUSTOM_FIELDS)
 
@@ -136,6 +141,9 @@ def _design_text(design: dict[str, Any]) -> str:
 
 def aircraft_text(params: dict[str, Any]) -> str:
     """The aircraft of a run in words: the preset's name, or the custom values."""
+    if params.get("ground_station") in GROUND_STATIONS and params.get("aircraft") in BASES:
+        return (f"{params.get('aircraft')} aircraft on the "
+                f"{params['ground_station']} ground station")
     if params.get("aircraft") == "design" and isinstance(params.get("design"), dict):
         return f"sized design ({_design_text(params['design'])})"
     custom = params.get("aircraft_params")
@@ -203,6 +211,9 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
                       "duration": numbers["duration"], "seed": int(numbers["seed"])}
         if design:
             out.params["design"] = design
+        if texts["aircraft"] in ("heavy", "light") and texts["ground_station"] != DEFAULTS[
+                "ground_station"]:
+            out.params["ground_station"] = texts["ground_station"]
         if custom:
             out.params["aircraft_params"] = {"base": texts["base"], **{
                 name: numbers[name] for name in CUSTOM_FIELDS}}
@@ -235,12 +246,16 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list
 
 
 def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
-    """The link's parameters: the inputs that differ from the defaults, then the run id."""
-    out = {k: as_text(texts.get(k)) for k in DEFAULTS if as_text(texts.get(k)) != DEFAULTS[k]}
+    """The link's parameters: the inputs that differ from the defaults, then the run id (an
+    input the texts do not hold at all, e.g. the newer ground station, is its default)."""
+    shown = {k: as_text(texts[k]) if k in texts else DEFAULTS[k] for k in DEFAULTS}
+    out = {k: v for k, v in shown.items() if v != DEFAULTS[k]}
     if as_text(texts.get("aircraft")) != "custom":
         out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
     if as_text(texts.get("aircraft")) != "design":
         out = {k: v for k, v in out.items() if k not in DESIGN_INPUTS}
+    if as_text(texts.get("aircraft")) not in ("heavy", "light"):
+        out.pop("ground_station", None)
     if run_id:
         out["run"] = run_id
     return out
@@ -251,7 +266,7 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     from ._forms import format_value
 
     texts = dict(DEFAULTS, mode=kind if kind in MODES else "takeoff")
-    for name in ("aircraft", "controller"):
+    for name in ("aircraft", "controller", "ground_station"):
         if isinstance(params.get(name), str):
             texts[name] = params[name]
     for name in TEXT_FIELDS:
@@ -454,7 +469,8 @@ def liftoff_time(ts: pd.DataFrame, summary: dict[str, Any]) -> float:
 
 
 def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str,
-                    aircraft_params: dict[str, Any] | None = None) -> dict[str, Any]:
+                    aircraft_params: dict[str, Any] | None = None,
+                    ground_station: str = "table-20.2") -> dict[str, Any]:
     """A full cycle's summary completed with its take-off figures, so the comparison with
     Eq. (20.4) is the same as for a take-off run: lift-off time, peak slide-motor power while
     accelerating, peak on-board power in the climb, and ``eq20_4`` from
@@ -507,7 +523,7 @@ def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str,
 
             out["eq20_4"] = takeoff_comparison(metrics, *custom_setup(aircraft_params))
         else:
-            out["eq20_4"] = takeoff_comparison(metrics, plant_preset(aircraft))
+            out["eq20_4"] = takeoff_comparison(metrics, plant_preset(aircraft, ground_station))
     return out
 
 

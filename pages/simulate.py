@@ -22,6 +22,7 @@ from ._simulate_core import (
     DESIGN_INPUTS,
     DESIGN_PREFIX,
     FIELD_LABELS,
+    GROUND_STATIONS,
     MODES,
     PAGE_KINDS,
     TAKEOFF_WINDOW_S,
@@ -52,7 +53,7 @@ dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
 
 P = "sim"
 TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS]
-CHOICES = ["mode", "aircraft", "controller", "base"]
+CHOICES = ["mode", "aircraft", "controller", "base", "ground_station"]
 INPUTS = CHOICES + TEXTS
 GRAPH_CONFIG = {"displaylogo": False}
 HIDDEN, SHOWN = {"display": "none"}, {}
@@ -203,6 +204,22 @@ def layout(**query):
                                    options=[{"label": t, "value": k}
                                             for k, t in AIRCRAFT.items()]),
                     _choice_feedback("aircraft"),
+                    html.Div([
+                        dbc.Label("Ground station (presets)", id=f"{P}-label-ground_station",
+                                  class_name="field-label mb-0 mt-1"),
+                        dbc.Tooltip("Table 20.2 as printed (the default), or calibrated to the "
+                                    "chapter's take-off figures: 1.5 kg more moving mass on the "
+                                    "slide (3.5 kg) on 6 m rails, the one change that matches "
+                                    "the chapter's 2.9 m and 1.1 m of lift-off travel (an "
+                                    "inference; the chapter does not say where that mass is).",
+                                    target=f"{P}-label-ground_station"),
+                        dcc.Dropdown(id=f"{P}-ground_station", value=texts["ground_station"],
+                                     clearable=False,
+                                     options=[{"label": t, "value": k}
+                                              for k, t in GROUND_STATIONS.items()]),
+                    ], id=f"{P}-ground-station-row",
+                        style=SHOWN if texts["aircraft"] in ("heavy", "light") else HIDDEN),
+                    _choice_feedback("ground_station"),
                     _custom_card(texts),
                     _design_card(texts),
                     html.Hr(className="my-2"),
@@ -284,9 +301,10 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     sizing_link = "/sizing" + encode_query({k[len(DESIGN_PREFIX):]: inputs.texts[k]
                                             for k in DESIGN_INPUTS
                                             if inputs.texts[k] != DEFAULTS[k]})
+    preset = inputs.texts["aircraft"] in ("heavy", "light")
     return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
             *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
-            SHOWN if design else HIDDEN, sizing_link,
+            SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
             note, not ready, query, f"/simulate{query}", SHOWN if custom else HIDDEN, geometry]
 
 
@@ -297,6 +315,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     Output(f"{P}-design-feedback", "children"),
     Output(f"{P}-design", "style"),
     Output(f"{P}-design-sizing-link", "href"),
+    Output(f"{P}-ground-station-row", "style"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
@@ -413,7 +432,8 @@ def results_view(svc, done: dict | None) -> list:
     shown = thin(ts)
     params = res.params
     summary = takeoff_summary(ts, res.summary, str(params.get("aircraft")),
-                              params.get("aircraft_params"))
+                              params.get("aircraft_params"),
+                              params.get("ground_station") or "table-20.2")
     outcome = summary.get("outcome", "?")
     rows = outcome_rows(summary)
     colour = "success" if outcome in ("ok", "landed") else "warning"

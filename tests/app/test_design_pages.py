@@ -113,3 +113,21 @@ def test_a_clicked_design_space_cell_links_its_design(page):
                                    {**values, "target_height_m": "3000"})
     assert "infeasible" in str(infeasible)
     assert "Click a design" in str(ds.clicked_design(None, "wl-d", values))
+
+
+def test_simulate_page_flies_a_preset_from_the_chapter_calibrated_ground_station(svc, page):
+    sim = page("simulate")
+    values = {**sc.DEFAULTS, "duration": "3", "ground_station": "chapter-calibrated"}
+    checked = sc.parse_inputs(values)
+    assert checked.params["ground_station"] == "chapter-calibrated"
+    assert "ground_station" not in sc.parse_inputs({**values, "aircraft": "design"}).params
+    assert sc.query_of(checked.texts, None)["ground_station"] == "chapter-calibrated"
+    run_id, _ids, message, *_ = sim.choose_job(svc, 1, values, [], None, False)
+    assert message == ""
+    done = jui.panel_state(svc, run_id, None)[-1]
+    outcome, *_ = sim.results_view(svc, done)
+    assert "chapter-calibrated ground station" in str(outcome)
+    summary = svc.status(run_id)["summary"]
+    # the chapter's 2.9 m of lift-off travel, and Eq. (20.4) with the 3.5 kg slide
+    assert summary["liftoff_distance_m"] == pytest.approx(2.90, abs=0.02)
+    assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(2.54 + 3.5 + 1.0)

@@ -72,11 +72,11 @@ def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
     assert header[0] == "t_s" and {"pX_m", "tension_N", "phase"} <= set(header)
     # reopened from the tab's job list: the inputs come back from the run's parameters
     restored = sim.choose_job(svc, None, SIM, [run_id], None, False)
-    assert restored[0] == run_id and restored[3:14] == ["takeoff", "heavy", "chapter", "heavy",
-                                                         "0", "1", "1", "2.54", "1.68", "600",
-                                                         "16.6"]
+    assert restored[0] == run_id and restored[3:15] == ["takeoff", "heavy", "chapter", "heavy",
+                                                         "table-20.2", "0", "1", "1", "2.54",
+                                                         "1.68", "600", "16.6"]
     # a preset's run leaves the design inputs at the sizing's defaults
-    assert restored[14:] == [sim.DEFAULTS[k] for k in sim.DESIGN_INPUTS]
+    assert restored[15:] == [sim.DEFAULTS[k] for k in sim.DESIGN_INPUTS]
 
 
 def test_simulate_bad_or_unknown_run_ids_are_reported(svc, page):

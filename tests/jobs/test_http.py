@@ -211,3 +211,19 @@ def test_a_design_take_off_stores_the_sized_plant(client, inline_service):
                                                                   rel=0.03)
     assert summary["design_comparison"]["liftoff_distance_over_design"] == pytest.approx(
         1.0, abs=0.05)
+
+
+def test_the_presets_ground_station_is_a_checked_choice(client):
+    from jobs import kinds
+    from simulation.plant.presets import GROUND_STATIONS
+
+    assert kinds.GROUND_STATIONS == tuple(GROUND_STATIONS)
+    for params in ({"ground_station": "x"},
+                   {"ground_station": "chapter-calibrated", "design": {"wingspan": 5}}):
+        response = client.post("/api/jobs", json={"kind": "takeoff", "params": params})
+        assert response.status_code == 400 and response.json["field"] == "ground_station"
+    job = client.post("/api/jobs", json={"kind": "takeoff", "params": {
+        "aircraft": "light", "ground_station": "chapter-calibrated", "duration": 2}}).json["id"]
+    status = client.get(f"/api/jobs/{job}").json
+    assert status["params"]["ground_station"] == "chapter-calibrated"
+    assert status["summary"]["liftoff_distance_m"] == pytest.approx(1.08, abs=0.01)

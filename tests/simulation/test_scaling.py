@@ -246,3 +246,25 @@ def test_design_inputs_from_a_sizing_row_ignore_other_columns():
     d = DesignInputs.from_mapping(row)
     assert d.total_mass_kg == pytest.approx(row["total_mass_kg"])
     assert d.chord_m == pytest.approx(0.5)
+
+
+def test_presets_keep_their_take_off_figures():
+    """Table 20.2's presets do not go through the scaling: their figures are those of issue 3
+    (docs/simulation.md: 2.28 m, 12.99 m/s, 3.44 m, 2.82 kW, 0.47 kW heavy), measured before
+    the scaling existed, to 1e-6."""
+    expected = {"heavy": (2.283216, 12.99013, 3.440192, 2818.053, 471.2462),
+                "light": (0.7979339, 8.928677, 1.393165, 1929.965, 108.2225)}
+    for name, figures in expected.items():
+        m = run_takeoff(name).metrics
+        got = (m["liftoff_distance_m"], m["liftoff_speed_ms"], m["slide_travel_m"],
+               m["peak_slide_power_W"], m["peak_onboard_power_W"])
+        assert got == pytest.approx(figures, rel=1e-6), name
+
+
+def test_the_chapter_calibrated_ground_station_matches_the_chapter_s_take_off():
+    heavy = run_takeoff(plant=plant_preset("heavy", "chapter-calibrated")).metrics
+    light = run_takeoff("light", plant=plant_preset("light", "chapter-calibrated")).metrics
+    assert heavy["liftoff_distance_m"] == pytest.approx(2.9, abs=0.02)  # the chapter: 2.9 m
+    assert light["liftoff_distance_m"] == pytest.approx(1.1, abs=0.03)  # the chapter: 1.1 m
+    assert heavy["slide_travel_m"] == pytest.approx(4.6, abs=0.1)       # "about 5 m"
+    assert heavy["peak_slide_power_W"] == pytest.approx(2860, rel=0.02)  # about 3 kW
