@@ -514,7 +514,6 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     brake_margin = 0.15 * span_scale
     brake_limit = x_abort + stop_loaded  # from the rear end
     rails_length = brake_limit + brake_margin
-    takeoff_travel = brake_limit - brake_margin
     r1 = r2
     m_w = rules.winch_line_mass_ref_kg * (mass / 2.54) ** rules.slide_mass_exponent
     j1 = m_w * r1 * r1
@@ -531,7 +530,26 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         rails_width_m=rules.rails_width_per_span * d.wingspan_m,
         winch_x_m=-0.5 * rails_length - 0.5 * span_scale, cg_height_on_slide_m=cradle_h,
     )  # fmt: skip
-    gs = _apply(gs, overrides.pop("ground_station", {}), "ground_station")
+    gs_changes = overrides.pop("ground_station", {})
+    if "rails_length_m" in gs_changes and "winch_x_m" not in gs_changes:
+        rails = gs_changes["rails_length_m"]  # the winch stays its distance behind the rails
+        if isinstance(rails, int | float):
+            gs_changes["winch_x_m"] = gs.winch_x_m + 0.5 * (gs.rails_length_m - rails)
+    gs = _apply(gs, gs_changes, "ground_station")
+    # the take-off step runs to the brake limit less a margin; with overridden values the
+    # slide motor must still reach v* on the rails, with the aircraft on the slide
+    takeoff_travel = gs.rails_length_m - 2.0 * brake_margin
+    m_moving = aircraft.mass_kg + gs.slide_mass_kg + gs.drum_inertia_kgm2 / gs.drum_radius_m**2
+    c_moving = gs.rails_friction_kg_s + gs.drum_friction_Nms / gs.drum_radius_m**2
+    reach = _travel_to_speed(gs.drum_peak_torque_Nm / gs.drum_radius_m, v_star, m_moving,
+                             c_moving, drag_k)
+    if not (takeoff_travel > 0.0 and reach <= takeoff_travel):
+        need = f"{reach:.3g} m" if math.isfinite(reach) else "more force than it has"
+        raise DesignError(
+            "ground_station.drum_peak_torque_Nm", gs.drum_peak_torque_Nm,
+            f"a slide motor that reaches v* = {v_star:.3g} m/s on the rails: with the aircraft "
+            f"on the slide it needs {need}, and the take-off step runs "
+            f"{max(takeoff_travel, 0.0):.3g} m (rails {gs.rails_length_m:.3g} m)")
 
     # ---- tether
     break_N = rules.tether_break_weights * weight

@@ -268,3 +268,16 @@ def test_the_chapter_calibrated_ground_station_matches_the_chapter_s_take_off():
     assert light["liftoff_distance_m"] == pytest.approx(1.1, abs=0.03)  # the chapter: 1.1 m
     assert heavy["slide_travel_m"] == pytest.approx(4.6, abs=0.1)       # "about 5 m"
     assert heavy["peak_slide_power_W"] == pytest.approx(2860, rel=0.02)  # about 3 kW
+
+
+def test_a_slide_motor_that_cannot_reach_v_star_on_the_rails_is_an_error():
+    row = table_row(10.0)
+    sized = plant_for_design(row)
+    weak = 0.3 * sized.plant.ground_station.drum_peak_torque_Nm
+    with pytest.raises(DesignError, match="drum_peak_torque_Nm.*reaches v"):
+        plant_for_design(row, overrides={"ground_station": {"drum_peak_torque_Nm": weak}})
+    with pytest.raises(DesignError, match="rails"):
+        plant_for_design(row, overrides={"ground_station": {"rails_length_m": 10.0}})
+    # longer rails for the same motor are fine, and the take-off step follows them
+    longer = plant_for_design(row, overrides={"ground_station": {"rails_length_m": 40.0}})
+    assert longer.run_settings.takeoff_travel_m > sized.run_settings.takeoff_travel_m
