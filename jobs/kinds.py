@@ -845,7 +845,8 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
         import dataclasses
 
         row, sized = design_setup(params["design"])
-        extra.update(plant=sized.plant, airframe=sized.airframe, settings=sized.run_settings,
+        extra.update(plant=sized.plant, airframe=sized.airframe,
+                     settings=dataclasses.replace(sized.run_settings, log_every=10),
                      cycle=dataclasses.replace(sized.cycle_settings,
                                                max_flight_s=params["duration"]))
     result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],

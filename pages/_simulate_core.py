@@ -25,6 +25,7 @@ __all__ = [
     "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S", "CUSTOM_FIELDS", "BASES",
     "preset_custom_texts", "custom_geometry_text", "aircraft_text", "DESIGN_PREFIX",
     "DESIGN_INPUTS", "design_link", "sized_plant_rows", "design_comparison_frame",
+    "design_problem",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
@@ -130,6 +131,24 @@ def design_link(texts: dict[str, object], mode: str = "takeoff") -> str:
     if mode == "takeoff":
         query.pop("mode")
     return "/simulate" + encode_query(query)
+
+
+def design_problem(texts: dict[str, object]) -> str | None:
+    """Why the job layer would refuse to fly the design of these sizing field texts (an
+    unflyable design: a C_L beyond the airframe, a friction the slide cannot beat, ...), or
+    None; the texts are assumed valid and feasible (checked by the sizing view)."""
+    from jobs.kinds import sizing_job_param
+
+    from ._forms import FIELDS, parse_field
+    from ._jobs_ui import kind_problem
+
+    design = {}
+    for name in FIELDS:
+        value, message = parse_field(name, texts.get(name))
+        if message is not None:
+            return message
+        design[sizing_job_param(name)] = value
+    return kind_problem("takeoff", {"design": design})[1]
 
 
 def _design_text(design: dict[str, Any]) -> str:

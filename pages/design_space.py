@@ -230,12 +230,15 @@ def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
     view = sizing_view(texts)
     what = (f"{FIELDS[x_name].symbol} = {format_value(x)} {FIELDS[x_name].unit}, "
             f"{FIELDS[y_name].symbol} = {format_value(y)} {FIELDS[y_name].unit}")
-    if not view.valid or not view.feasible:
-        return dbc.Alert(f"The clicked design ({what}) is "
-                         + ("infeasible: it cannot be simulated." if view.valid
-                            else "not valid with the other inputs."),
-                         color="secondary", class_name="py-1 small mb-2",
-                         id=f"{P}-clicked-alert")
+    from ._simulate_core import design_problem
+
+    problem = design_problem(texts) if view.valid and view.feasible else None
+    if not view.valid or not view.feasible or problem:
+        why = ("not valid with the other inputs." if not view.valid
+               else "infeasible: it cannot be simulated." if not view.feasible
+               else f"not flyable: {problem}")
+        return dbc.Alert(f"The clicked design ({what}) is {why}", color="secondary",
+                         class_name="py-1 small mb-2", id=f"{P}-clicked-alert")
     return html.Div([
         html.Span(f"Clicked: {what} (P_g = {view.outputs['ground_power_W'] / 1e3:.3g} kW, "
                   f"v* = {view.outputs['takeoff_speed_ms']:.3g} m/s). ", className="small"),

@@ -149,6 +149,12 @@ def simulate_links(texts: dict[str, object]) -> list:
     if not view.feasible:
         return ["/simulate", "/simulate", "/campaign", True, True, True,
                 "An infeasible design cannot be simulated."]
+    from ._simulate_core import design_problem
+
+    problem = design_problem(texts)
+    if problem:
+        return ["/simulate", "/simulate", "/campaign", True, True, True,
+                f"This design cannot be simulated: {problem}"]
     return [design_link(texts), design_link(texts, "flight"), design_campaign_link(texts),
             False, False, False,
             "Flies this design with a ground station, rails and tether sized for it, in the "

@@ -4,7 +4,8 @@
   [--format text|json] [--csv FILE]``: the take-off and climb-out;
 * every command also takes ``--design FILE`` (a sized design: the JSON that
   ``python -m sizing sweep ... --format json`` prints for one design, ``-`` for stdin) instead
-  of ``--aircraft``, and ``--ground-station table-20.2|chapter-calibrated`` for the presets;
+  of ``--aircraft``; ``takeoff`` and ``run`` take ``--ground-station
+  table-20.2|chapter-calibrated`` for the presets;
 * ``python -m simulation run --aircraft heavy|light [--wind SPEED] [--seed N]
   [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
   [--gust-period S] [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern,
@@ -20,6 +21,7 @@ Bad arguments print one line on stderr naming the argument and what is allowed, 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
@@ -95,7 +97,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="python -m simulation", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     tk = sub.add_parser("takeoff", help="simulate the linear take-off and the climb-out")
-    tk.add_argument("--aircraft", choices=AIRCRAFT, default="heavy",
+    tk.add_argument("--aircraft", choices=AIRCRAFT, default=None,
                     help="preset of Table 20.2 (default heavy)")  # fmt: skip
     tk.add_argument("--wind", type=_speed, default=0.0, metavar="SPEED",
                     help="wind along the rails against the take-off, m/s in [0, 20]")  # fmt: skip
@@ -106,7 +108,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_design_options(tk)
 
     rn = sub.add_parser("run", help="simulate one full cycle: take-off, pattern, landing")
-    rn.add_argument("--aircraft", choices=AIRCRAFT, default="heavy",
+    rn.add_argument("--aircraft", choices=AIRCRAFT, default=None,
                     help="preset of Table 20.2 (default heavy)")  # fmt: skip
     rn.add_argument("--wind", type=_speed, default=0.0, metavar="SPEED",
                     help="nominal wind along the rails, m/s in [0, 20]")  # fmt: skip
@@ -118,7 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_design_options(rn)
 
     cp = sub.add_parser("campaign", help="Monte Carlo landing campaign (Table 20.3)")
-    cp.add_argument("--aircraft", type=_aircraft_list, default=["light", "heavy"],
+    cp.add_argument("--aircraft", type=_aircraft_list, default=None,
                     metavar="LIST", help="comma-separated presets (default light,heavy)",
                     )  # fmt: skip
     cp.add_argument("--wind", type=_speed_list, default=[0.0, 2.0, 4.0, 6.0], metavar="LIST",
@@ -163,9 +165,18 @@ def load_design(path: str):
 
 
 def _sized_from(args: argparse.Namespace):
-    """The sized design of ``--design``, or None for a preset."""
+    """The sized design of ``--design``, or None for a preset (``--aircraft`` then defaults
+    to the command's presets)."""
     if not getattr(args, "design", None):
+        if args.aircraft is None:
+            args.aircraft = ["light", "heavy"] if args.command == "campaign" else "heavy"
         return None
+    if args.aircraft is not None:
+        raise UsageError("argument --design: not allowed with --aircraft (a sized design is "
+                         "flown instead of a preset)")
+    if args.ground_station != "table-20.2":
+        raise UsageError("argument --ground-station: only for the presets (a sized design "
+                         "flies the ground station sized for it)")
     from simulation.plant.scaling import plant_for_design
 
     return plant_for_design(load_design(args.design))
@@ -274,8 +285,10 @@ def _run_report(args: argparse.Namespace) -> dict:
 
     sized = _sized_from(args)
     if sized is not None:
+        # one log row per 20 ms, as the presets' cycles
         res = run_flight("design", args.wind, args.seed, args.controller, args.disturbance,
-                         settings=sized.run_settings, cycle=sized.cycle_settings,
+                         settings=dataclasses.replace(sized.run_settings, log_every=10),
+                         cycle=sized.cycle_settings,
                          plant=sized.plant, airframe=sized.airframe,
                          gust_period_s=args.gust_period)  # fmt: skip
     else:
@@ -318,7 +331,7 @@ def _campaign(args: argparse.Namespace) -> str:
     from simulation.campaign import campaign_tasks, run_campaign
 
     sized = _sized_from(args)
-    if args.ground_station != "table-20.2" and sized is None:
+    if args.ground_station != "table-20.2":
         raise UsageError("argument --ground-station: campaigns fly Table 20.2's ground station "
                          "(use run or takeoff for the calibrated one)")
     aircraft = ["design"] if sized is not None else args.aircraft

@@ -257,6 +257,9 @@ class CycleSettings:
     #: a sized design sets it to the heavy preset's 0.35 rad, so that it turns the circuit's
     #: radius whatever its roll response (None: the limits as given) [rad]
     turn_bank_rad: float | None = None
+    #: the same for the chapter controller's one LQR (a sized design: the heavy preset's
+    #: 0.55 rad) [rad]
+    chapter_turn_bank_rad: float | None = None
 
     def __post_init__(self) -> None:
         # tuples, so that equal settings hash alike (the design is cached on them)
@@ -280,9 +283,10 @@ class CycleSettings:
             value = getattr(self, name)
             if value is not None and not value > 0.0:
                 raise SimulationParameterError(name, value, "> 0 or None")
-        if self.turn_bank_rad is not None and not 0.0 < self.turn_bank_rad < self.bank_limit_rad:
-            raise SimulationParameterError("turn_bank_rad", self.turn_bank_rad,
-                                           "within (0, bank_limit_rad) or None")
+        for name in ("turn_bank_rad", "chapter_turn_bank_rad"):
+            value = getattr(self, name)
+            if value is not None and not 0.0 < value < self.bank_limit_rad:
+                raise SimulationParameterError(name, value, "within (0, bank_limit_rad) or None")
         if self.max_go_arounds < 0:
             raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
         if not self.max_flight_s > 0.0:
@@ -375,17 +379,18 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
                                        f"below {approach_far / dist[-1]:.3f} for this circuit")
     precise_limit = cycle.precise_heading_error_rad
-    if cycle.turn_bank_rad is not None:
+    bank = cycle.chapter_turn_bank_rad if controller == "chapter" else cycle.turn_bank_rad
+    if bank is not None:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
         if controller == "chapter":
             k = steady_turn_bank(a, b, setup.lqr.gain)
             setup = replace(setup, guidance=replace(
-                setup.guidance, max_heading_error_rad=cycle.turn_bank_rad / k))
+                setup.guidance, max_heading_error_rad=bank / k))
         else:
             gain = np.zeros((4, 9))
             schedule.gain_at(setup.trim.airspeed_ms, gain)
-            precise_limit = cycle.turn_bank_rad / steady_turn_bank(a, b, gain)
+            precise_limit = bank / steady_turn_bank(a, b, gain)
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller,
@@ -807,6 +812,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             if ev == H.EV_LIFTOFF:
                 start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
                 v_ramp = liftoff_airspeed(setup, x, t, wind_t, wind_w, xref, utrim0)
+                utrim[:] = utrim0  # the ramp's first trim from this step on
                 flight_start = t
                 gs_state = "braking"
                 continue

@@ -92,6 +92,9 @@ class RunSettings:
     #: climb trim's at this rate, with the level trims along the way as its references of
     #: u, w, elevator and thrust (None: the climb trim at once, the presets' way) [m/s^2]
     liftoff_speed_ramp_ms2: float | None = None
+    #: thrust trim of the LQR along the lift-off speed ramp, a fraction of the peak thrust
+    #: (take-off power; None: the level trims' thrust) [-]
+    liftoff_thrust_fraction: float | None = None
     #: the slide's position loop is designed with the aircraft on the slide (None/False:
     #: on drum and slide alone, Table 20.2's 1.8 times lighter than loaded; a sized design's
     #: cradle carries 5-6 times its own mass, and the loop designed empty overshot the rear
@@ -111,6 +114,24 @@ class RunSettings:
             )
         if self.takeoff_retries < 0:
             raise SimulationParameterError("takeoff_retries", self.takeoff_retries, ">= 0")
+        for name in ("takeoff_travel_m", "initial_slack_m", "liftoff_speed_ramp_ms2"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0.0):
+                raise SimulationParameterError(name, value, "a finite number > 0 or None")
+        if self.brake_margin_m is not None and not (math.isfinite(self.brake_margin_m)
+                                                    and self.brake_margin_m >= 0.0):
+            raise SimulationParameterError("brake_margin_m", self.brake_margin_m,
+                                           "a finite number >= 0 or None")
+        if self.liftoff_thrust_fraction is not None and not 0.0 < self.liftoff_thrust_fraction \
+                <= 1.0:
+            raise SimulationParameterError("liftoff_thrust_fraction",
+                                           self.liftoff_thrust_fraction, "within (0, 1] or None")
+        if self.lqr_state_scales is not None:
+            scales = tuple(float(v) for v in self.lqr_state_scales)
+            if len(scales) != 9 or not all(v > 0.0 and math.isfinite(v) for v in scales):
+                raise SimulationParameterError("lqr_state_scales", self.lqr_state_scales,
+                                               "9 positive Bryson scales or None")
+            object.__setattr__(self, "lqr_state_scales", scales)
 
 
 @dataclass(frozen=True)
@@ -140,6 +161,8 @@ class TrimTable:
     inputs: tuple[tuple[float, ...], ...]
     #: rate of the ramp [m/s^2]
     rate_ms2: float
+    #: thrust trim while the ramp lasts (None: the level trims'); take-off power [N]
+    thrust_N: float | None = None
 
     def apply(self, v_ref: float, dt: float, xref: np.ndarray, utrim: np.ndarray) -> float:
         """Advance the airspeed reference ``v_ref`` by one period ``dt`` and write the
@@ -152,12 +175,17 @@ class TrimTable:
         xref[2] = np.interp(v_ref, v, st[:, 2])
         for j in range(4):
             utrim[j] = np.interp(v_ref, v, ip[:, j])
+        if self.thrust_N is not None and v_ref < v[-1]:
+            utrim[3] = self.thrust_N
         return math.inf if v_ref >= v[-1] else v_ref
 
 
 def _trim_table(p: np.ndarray, coeffs: np.ndarray, flaps: float, v_low: float,
-                trim: Trim, rate: float) -> TrimTable:
-    """Level trims from ``v_low`` up to the climb trim (those without a trim are skipped)."""
+                trim: Trim, rate: float, thrust_N: float | None = None) -> TrimTable | None:
+    """Level trims from ``v_low`` up to the climb trim (those without a trim are skipped), or
+    None when the aircraft leaves the slide at the climb speed or faster (no ramp to fly)."""
+    if not v_low < trim.airspeed_ms:
+        return None
     speeds, states, inputs = [], [], []
     for v in np.linspace(v_low, trim.airspeed_ms, 7)[:-1]:
         try:
@@ -170,7 +198,7 @@ def _trim_table(p: np.ndarray, coeffs: np.ndarray, flaps: float, v_low: float,
     speeds.append(trim.airspeed_ms)
     states.append(tuple(float(a) for a in trim.aircraft_state))
     inputs.append(tuple(float(a) for a in trim.aircraft_input))
-    return TrimTable(tuple(speeds), tuple(states), tuple(inputs), rate)
+    return TrimTable(tuple(speeds), tuple(states), tuple(inputs), rate, thrust_N)
 
 
 #: speed of the slide's return to the rear end before a retried take-off [m/s]
@@ -270,7 +298,11 @@ def design_controllers(
     )  # fmt: skip
     ramp = None
     if settings.liftoff_speed_ramp_ms2 is not None:
-        ramp = _trim_table(p, coeffs, flaps, v_liftoff, trim, settings.liftoff_speed_ramp_ms2)
+        # from the lowest airspeed the aircraft can leave the slide at (the cradle's latch)
+        v_low = settings.release_speed_fraction * v_liftoff or v_liftoff
+        ramp = _trim_table(p, coeffs, flaps, v_low, trim, settings.liftoff_speed_ramp_ms2,
+                           settings.liftoff_thrust_fraction * plant.aircraft.peak_thrust_N
+                           if settings.liftoff_thrust_fraction is not None else None)
     return ControllerSetup(
         ground_station=gsd,
         trim=trim,

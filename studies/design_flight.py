@@ -41,7 +41,7 @@ def design_inputs_from_params(design: object) -> dict[str, float]:
     within the sizing's ranges), with every default filled in: what a stored run names."""
     from sizing import SizingInputError, SizingInputs
 
-    if not isinstance(design, Mapping) or not design:
+    if not isinstance(design, Mapping):
         raise DesignParamError("design", f"design={design!r} is not allowed: must be an object "
                                "of sizing inputs by the sizing CLI's names, e.g. "
                                '{"wingspan": 10, "wing_loading": 15}')
@@ -95,4 +95,8 @@ def sized_plant(inputs: Mapping[str, float]):
     try:
         return row, plant_for_design(row)
     except SimulationParameterError as err:
-        raise DesignParamError("design", f"design cannot be flown: {err}") from None
+        # a sizing input the plant names (design.lift_coefficient) is the field to fix
+        field_of = {name: option for option, name in DESIGN_OPTIONS.items()}
+        name = err.name.split(".", 1)[1] if err.name.startswith("design.") else ""
+        field = f"design.{field_of[name]}" if name in field_of else "design"
+        raise DesignParamError(field, f"design cannot be flown: {err}") from None

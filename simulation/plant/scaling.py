@@ -39,8 +39,9 @@ designs"):
   the landing (final, look-aheads, go-around window, arm length) scale with the distance flown
   in one Froude time, ``s = (V / 14.8 m/s) sqrt(b / 1.68 m)`` against the heavy preset; the
   geometric ones (catch reach, go-around height and lateral limits, cradle height) with the
-  span; the guidance gains' rates with the Froude time. The LQRs are designed for the scaled
-  plant by the same numerical design as the presets'.
+  span; the final's path-angle gain with the Froude time (the climb's and pattern's guidance
+  gains are the presets'). The LQRs are designed for the scaled plant by the same numerical
+  design as the presets'.
 """
 
 from __future__ import annotations
@@ -104,6 +105,8 @@ DESIGN_LIMITS: dict[str, tuple[float, float, str]] = {
     "rail_length_m": (0.5, 100.0, "m"),
     "mass_kg": (0.2, 20000.0, "kg"),
     "added_mass_kg": (0.0, 20000.0, "kg"),
+    "air_density_kg_m3": (0.3, 1.5, "kg/m^3"),
+    "gravity_ms2": (1.0, 30.0, "m/s^2"),
 }
 
 
@@ -158,11 +161,14 @@ class DesignInputs:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, int | float) \
-                    or not math.isfinite(value):
+            try:
+                number = float(value) if not isinstance(value, bool | str) else math.nan
+            except (TypeError, ValueError, OverflowError):
+                number = math.nan
+            if not math.isfinite(number):
                 raise DesignError(f"design.{f.name}", value,
                                   "a finite number (an infeasible sizing has none)")
-            object.__setattr__(self, f.name, float(value))
+            object.__setattr__(self, f.name, number)
         for name, (lo, hi, unit) in DESIGN_LIMITS.items():
             value = getattr(self, name)
             if not lo <= value <= hi:
@@ -186,11 +192,28 @@ class DesignInputs:
             raise DesignError("design.mass_kg", self.mass_kg,
                               f"wing loading x area = {self.wing_loading_kg_m2 * area:.6g} kg "
                               "(Eq. 20.2)")
+        # the outputs the comparison uses must be this design's (Eqs. 20.3, 20.6, 20.7)
+        m_all, rho, g = self.total_mass_kg, self.air_density_kg_m3, self.gravity_ms2
+        v = math.sqrt(2.0 * m_all * g / (rho * area * self.lift_coefficient))
+        thrust = m_all * g * (self.drag_coefficient / self.lift_coefficient
+                              + self.climb_rate_ms / v)
+        disc = 2.0 * math.pi * (self.chord_m / 4.0) ** 2
+        power = thrust / self.propeller_efficiency * (
+            math.sqrt(thrust / (2.0 * rho * disc) + v * v / 4.0) + v / 2.0)
+        for name, value in (("takeoff_speed_ms", v), ("thrust_N", thrust),
+                            ("onboard_power_W", power)):
+            if abs(getattr(self, name) - value) > 1e-6 * value:
+                raise DesignError(f"design.{name}", getattr(self, name),
+                                  f"this design's own value, {value:.6g} (Eqs. 20.3, 20.6, "
+                                  "20.7 of its inputs)")
 
     @classmethod
     def from_mapping(cls, row: dict[str, Any]) -> DesignInputs:
         """From a mapping with at least the fields (e.g. one sizing row; other keys ignored).
         A row the sizing marked infeasible is refused with that cause."""
+        if not isinstance(row, dict):
+            raise DesignError("design", type(row).__name__,
+                              "one design: a mapping of the sizing's columns")
         if row.get("feasible") is False:
             raise DesignError("design", "infeasible",
                               "a feasible sizing: the added-mass fixed point has no solution "
@@ -279,6 +302,10 @@ class ScalingRules:
     #: banks 1.73 rad per rad of its 0.2 rad heading-error limit: 66 % of the 30-deg bank the
     #: circuit is sized with); a design's heading-error limits are derived from it [rad]
     turn_bank_rad: float = 0.346
+    #: the same for the chapter controller: its LQR on the heavy preset banks 5.46 rad per rad
+    #: of its 0.1 rad limit (0.55 rad, past the circuit's 30-deg sizing bank), held just
+    #: under that bank [rad]
+    chapter_turn_bank_rad: float = 0.5
     #: the tether's slack on the slide before the take-off (Table 20.2's 0.1 m: the latched
     #: winch follows the slide within millimetres; a larger slack is taken up at lift-off
     #: with a larger relative speed, and 0.6 m snapped a 10 m design's tether to 4 weights)
@@ -297,6 +324,11 @@ class ScalingRules:
     #: 0); the final's k_gamma does scale (unscaled, the 20 m design flared too hard and
     #: touched down at 2.7-4 m/s in 4 of 16 flights) [-]
     guidance_time_exponent: float = 0.0
+    #: along that ramp the propellers run at this fraction of their peak thrust (take-off
+    #: power): at the level trims' thrust a 1.68 m design lifted off in an updraft, could not
+    #: climb when it decayed and touched the ground in 6 of 10 flights at 0 m/s (none of 30
+    #: at 0-6 m/s with full thrust) [-]
+    liftoff_thrust_fraction: float = 1.0
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
@@ -392,7 +424,8 @@ def _takeoff_configuration(airframe: Airframe, cl_design: float,
     flaps, clmax = best
     raise DesignError(
         "design.lift_coefficient", cl_design,
-        f"at most {clmax / stall_margin**2:.2f}: the airframe's C_Lmax with "
+        f"at most {math.floor(clmax / stall_margin**2 * 1000) / 1000:.3f}: the airframe's "
+        f"C_Lmax with "
         f"{math.degrees(flaps):.0f} deg of flaps is {clmax:.2f}, and lift-off needs "
         f"{stall_margin:g} x the stall speed")
 
@@ -408,8 +441,8 @@ def _travel_to_speed(force_N: float, speed_ms: float, mass_kg: float, friction_k
         return math.inf
     if k > 0.0:
         root = math.sqrt(c * c + 4.0 * k * f)
-        a = (-c + root) / (2.0 * k)  # the speed where the force is used up (> v)
-        b = (-c - root) / (2.0 * k)  # < 0
+        a = 2.0 * f / (c + root)  # the speed where the force is used up (> v); no cancellation
+        b = -(c + root) / (2.0 * k)  # < 0
         return -(mass_kg / k) * (a * math.log1p(-v / a) - b * math.log1p(-v / b)) / (a - b)
     if c > 0.0:
         return mass_kg * (-v / c - f / (c * c) * math.log1p(-c * v / f))
@@ -427,15 +460,23 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     ``design``: a :class:`DesignInputs` or a mapping (one sizing row). ``overrides``: sized
     values to replace, by group: ``{"aircraft": {...AircraftParams fields}, "airframe": {...},
     "ground_station": {...}, "tether": {...}, "run": {...RunSettings}, "cycle":
-    {...CycleSettings}}``. Raises :class:`DesignError` naming the cause when the design
-    cannot be flown (its C_L beyond the airframe's, a slide that cannot reach v*, ...).
+    {...CycleSettings}}``. An override replaces the sized value as given; what was sized from
+    it is not sized again (a heavier aircraft keeps the design's slide motor and lifts off
+    later), except that the winch follows overridden rails, the take-off step runs to the
+    overridden rails' end and a slide motor that then cannot reach v* on them is an error.
+    Raises :class:`DesignError` naming the cause when the design cannot be flown (its C_L
+    beyond the airframe's, a friction the slide cannot beat, ...).
     """
     from simulation.cycle import CycleSettings  # the cycle's settings live above the plant
     from simulation.run import RunSettings
 
     d = design if isinstance(design, DesignInputs) else DesignInputs.from_mapping(design)
     rules = rules or ScalingRules()
-    overrides = {k: dict(v) for k, v in (overrides or {}).items()}
+    overrides = {k: dict(v) if isinstance(v, dict) else v
+                 for k, v in (overrides or {}).items()}
+    if not all(isinstance(v, dict) for v in overrides.values()):
+        raise SimulationParameterError("overrides", overrides,
+                                       "groups of field values: {group: {field: value}}")
     unknown = set(overrides) - {"aircraft", "airframe", "ground_station", "tether", "run",
                                 "cycle"}
     if unknown:
@@ -502,12 +543,23 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     resist = friction * v_star + drag_k * v_star**2
     f_lo = resist * (1.0 + 1e-9) + 1e-9
     f_hi = max(10.0 * m_loaded * v_star**2 / (2.0 * L) + 2.0 * resist, 1.0)
-    force = brentq(lambda f: travel(f, v_star) - L, f_lo, f_hi, xtol=1e-10, rtol=1e-12)
+    for _ in range(200):  # travel falls with the force: widen until it is inside L
+        if travel(f_hi, v_star) < L:
+            break
+        f_hi *= 2.0
+    try:
+        force = brentq(lambda f: travel(f, v_star) - L, f_lo, f_hi, xtol=1e-10, rtol=1e-12)
+    except (ValueError, ArithmeticError):
+        raise DesignError("design.viscous_friction_kg_s", d.viscous_friction_kg_s,
+                          "a friction the slide motor can accelerate against: no force "
+                          f"reaches v* = {v_star:.3g} m/s in L = {L:.3g} m") from None
     v_abort = rules.abort_speed_factor * v_star
     x_abort = travel(force, v_abort)
     if not math.isfinite(x_abort):
-        raise DesignError("rules.abort_speed_factor", rules.abort_speed_factor,
-                          "a speed the slide motor can reach")
+        raise DesignError("design.viscous_friction_kg_s", d.viscous_friction_kg_s,
+                          f"a friction that lets the slide motor sized for L accelerate on to "
+                          f"{rules.abort_speed_factor:g} v* (the rails must stop a take-off "
+                          "that does not lift off from there)")
     a_brake_loaded = force / m_loaded  # the brake supervisor's (resistances neglected)
     dt = RunSettings().dt_s
     stop_loaded = v_abort**2 / (2.0 * a_brake_loaded) + v_abort * dt
@@ -581,7 +633,8 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         **_lengths(base_cycle, _GEOMETRIC_LENGTHS, span_scale),
         **{n: getattr(base_cycle, n) / froude_time for n in _RATES},
         "pattern_altitude_m": altitude, "catch_x_m": catch_x,
-        "turn_bank_rad": rules.turn_bank_rad, "winch_hold_brake": True,
+        "turn_bank_rad": rules.turn_bank_rad, "chapter_turn_bank_rad": rules.chapter_turn_bank_rad,
+        "winch_hold_brake": True,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * m_w / (0.1 * weight)
                                   - 1.0),
     }
@@ -612,11 +665,18 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         heading_filter_s=base_gains.heading_filter_s * tg,
         k_beta=base_gains.k_beta / tg)  # fmt: skip
     climb_alt = altitude * 30.0 / 25.0
+    # the cradle's latch opens at the stall margin over the stall speed with the take-off
+    # flaps: an updraft cannot lift the aircraft off closer to the stall than its design does
+    v_stall_to = math.sqrt(2.0 * weight / (rho * area * cl_max(airframe,
+                                                              airframe.takeoff_flaps_rad)[0]))
+    latch = rules.stall_margin * v_stall_to / v_star
     run = RunSettings(
         takeoff_travel_m=takeoff_travel, brake_margin_m=brake_margin,
         initial_slack_m=rules.takeoff_slack_m, guidance=gains,
         lqr_state_scales=bryson(DEFAULT_STATE_SCALES),
         liftoff_speed_ramp_ms2=rules.liftoff_speed_ramp_g * g, slide_loop_with_aircraft=True,
+        release_speed_fraction=min(0.95, max(0.6, latch)),
+        liftoff_thrust_fraction=rules.liftoff_thrust_fraction,
         climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))  # fmt: skip
     run = _apply(run, overrides.pop("run", {}), "run")
 
@@ -660,6 +720,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             * v_star / d.ground_power_W,
             "winch_radius_m": gs.winch_radius_m, "winch_inertia_kgm2": gs.winch_inertia_kgm2,
             "winch_peak_torque_Nm": gs.winch_peak_torque_Nm,
+            "winch_peak_line_force_N": gs.winch_peak_torque_Nm / gs.winch_radius_m,
             "rails_friction_kg_s": gs.rails_friction_kg_s,
             "drum_friction_Nms": gs.drum_friction_Nms,
             "catch_x_m": cycle.catch_x_m,

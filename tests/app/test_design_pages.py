@@ -131,3 +131,10 @@ def test_simulate_page_flies_a_preset_from_the_chapter_calibrated_ground_station
     # the chapter's 2.9 m of lift-off travel, and Eq. (20.4) with the 3.5 kg slide
     assert summary["liftoff_distance_m"] == pytest.approx(2.90, abs=0.02)
     assert summary["eq20_4"]["eq20_4_moving_mass_kg"] == pytest.approx(2.54 + 3.5 + 1.0)
+
+
+def test_links_are_disabled_for_a_feasible_design_the_simulation_refuses(page):
+    sizing = page("sizing")
+    out = sizing.simulate_links({**DEFAULT_TEXTS, "lift_coefficient": "1.58"})
+    assert out[3:6] == [True, True, True] and "cannot be simulated" in out[-1]
+    assert "lift_coefficient" in out[-1]

@@ -31,7 +31,7 @@ from simulation.plant.scaling import (
     plant_for_design,
     scaled_airframe,
 )
-from simulation.run import run_takeoff
+from simulation.run import design_controllers, run_takeoff
 from sizing import SizingInputs, sweep
 
 #: Table 20.1: span -> c_v [kg/s] (w_l 15 kg/m2, L 12 m, the other inputs the defaults)
@@ -281,3 +281,41 @@ def test_a_slide_motor_that_cannot_reach_v_star_on_the_rails_is_an_error():
     # longer rails for the same motor are fine, and the take-off step follows them
     longer = plant_for_design(row, overrides={"ground_station": {"rails_length_m": 40.0}})
     assert longer.run_settings.takeoff_travel_m > sized.run_settings.takeoff_travel_m
+
+
+def test_a_friction_the_slide_cannot_beat_is_an_error_naming_it():
+    for friction in (30.0, 1e4, 1e9):
+        with pytest.raises(DesignError, match="viscous_friction_kg_s"):
+            plant_for_design(sized_row(wingspan_m=1.0, wing_loading_kg_m2=5.0,
+                                       viscous_friction_kg_s=friction))
+
+
+def test_a_design_that_lifts_off_faster_than_its_climb_flies_no_speed_ramp():
+    """C_L 0.5 on the slide: in still air it leaves the slide faster than the C_L 0.6 climb
+    trim, so the ramp ends at once on the climb trim (its table rises from the cradle latch's
+    speed, an updraft's earliest lift-off, to the trim: it never runs backwards)."""
+    sd = plant_for_design(sized_row(lift_coefficient=0.5))
+    setup = design_controllers(sd.plant, sd.run_settings, sd.airframe)
+    speeds = setup.ramp.airspeeds_ms
+    assert all(b > a for a, b in zip(speeds, speeds[1:], strict=False))
+    assert speeds[-1] == setup.trim.airspeed_ms < sd.design.takeoff_speed_ms
+    xref, utrim = np.zeros(9), np.zeros(4)
+    assert setup.ramp.apply(sd.design.takeoff_speed_ms, 0.04, xref, utrim) == math.inf
+    assert xref[0] == pytest.approx(setup.trim.aircraft_state[0])
+    res = run_takeoff(plant=sd.plant, airframe=sd.airframe, settings=sd.run_settings,
+                      duration_s=25.0)
+    assert res.outcome.value == "ok"
+    assert res.metrics["final_airspeed_ms"] == pytest.approx(setup.trim.airspeed_ms, rel=0.05)
+
+
+def test_design_numbers_must_be_the_design_s_own():
+    row = table_row(10.0)
+    for name in ("takeoff_speed_ms", "thrust_N", "onboard_power_W"):
+        with pytest.raises(DesignError, match=name):
+            plant_for_design({**row, name: 1.5 * row[name]})
+    with pytest.raises(DesignError, match="air_density"):
+        plant_for_design({**row, "air_density_kg_m3": 1e-6})
+    with pytest.raises(DesignError, match="finite"):
+        plant_for_design({**row, "mass_kg": 10**400})
+    with pytest.raises(DesignError, match="one design"):
+        plant_for_design([row, row])

@@ -31,9 +31,22 @@ def test_the_sizing_row_is_the_sizing_package_s():
     ({"propeller_efficiency": 1.5}, "design.propeller_efficiency", "<= 1"),
     ([], "design", "an object"),
     ({"wing_loading": 60, "target_height": 3000}, "design", "infeasible"),
-    ({"lift_coefficient": 1.58}, "design", "cannot be flown"),
+    ({"lift_coefficient": 1.58}, "design.lift_coefficient", "cannot be flown"),
 ])
 def test_bad_designs_name_the_field(design, field, words):
     with pytest.raises(DesignParamError, match=words) as err:
         sized_plant(design_inputs_from_params(design))
     assert err.value.field == field
+
+
+def test_an_empty_design_is_the_sizing_s_defaults():
+    row, sized = sized_plant(design_inputs_from_params({}))
+    assert row["wingspan_m"] == 10.0 and sized.plant.aircraft.mass_kg == pytest.approx(
+        row["total_mass_kg"])
+
+
+def test_a_plant_error_names_the_sizing_input_to_fix():
+    with pytest.raises(DesignParamError) as err:
+        sized_plant(design_inputs_from_params({"wingspan": 1, "wing_loading": 5,
+                                               "viscous_friction": 30}))
+    assert err.value.field == "design.viscous_friction"
