@@ -230,6 +230,10 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as err:
         print(f"python -m sizing: cannot write {err.filename}: {err.strerror}", file=sys.stderr)
         return 2
+    except ArithmeticError:  # a single design's scalars overflow in Python's arithmetic
+        print("python -m sizing: the inputs overflow the sizing (a value far outside any "
+              "aircraft's range, e.g. 1e300); give values of a real design", file=sys.stderr)
+        return 2
     if text:
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
     return 0

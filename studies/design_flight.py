@@ -70,9 +70,19 @@ def size_design(inputs: Mapping[str, float]) -> dict[str, Any]:
     :func:`design_inputs_from_params` returns them): every input and output of
     ``python -m sizing sweep --format json``. An infeasible design (the added-mass fixed point
     has no solution) raises :class:`DesignParamError` saying so."""
+    import numpy as np
+
     from sizing import SizingInputs, sweep
 
-    row = sweep(SizingInputs(**{DESIGN_OPTIONS[k]: v for k, v in inputs.items()})).iloc[0]
+    # one-element arrays: numpy's arithmetic (inf, NaN) rather than Python's exceptions for
+    # extreme but allowed inputs, which the finite check below then refuses
+    try:
+        with np.errstate(all="ignore"):
+            row = sweep(SizingInputs(**{DESIGN_OPTIONS[k]: np.array([v])
+                                        for k, v in inputs.items()})).iloc[0]
+    except ArithmeticError:  # the sizing's shared scalars overflow in Python's arithmetic
+        raise DesignParamError("design", "design is not allowed: its sizing overflows (an "
+                               "input far outside any aircraft's range)") from None
     out = {k: (bool(v) if k == "feasible" else float(v)) for k, v in row.items()}
     if not out["feasible"]:
         raise DesignParamError("design", "design is not allowed: its sizing is infeasible (the "
@@ -94,6 +104,9 @@ def sized_plant(inputs: Mapping[str, float]):
     row = size_design(inputs)
     try:
         return row, plant_for_design(row)
+    except ArithmeticError:
+        raise DesignParamError("design", "design cannot be flown: its numbers are outside "
+                               "what the simulation can size a plant for") from None
     except SimulationParameterError as err:
         # a sizing input the plant names (design.lift_coefficient) is the field to fix
         field_of = {name: option for option, name in DESIGN_OPTIONS.items()}

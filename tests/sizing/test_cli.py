@@ -108,3 +108,11 @@ def test_help_lists_every_input_with_unit(capsys):
                    "--air-density", "--target-height", "--climb-rate"):
         assert option in out
     assert "Wh/kg" in out and "kg/m2" in out
+
+
+def test_an_overflowing_input_is_a_one_line_error(capsys):
+    from sizing.cli import main
+
+    assert main(["sweep", "--drag-coefficient", "1e300", "--format", "json"]) == 2
+    err = capsys.readouterr().err
+    assert "overflow" in err and len(err.strip().splitlines()) == 1

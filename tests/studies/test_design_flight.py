@@ -50,3 +50,10 @@ def test_a_plant_error_names_the_sizing_input_to_fix():
         sized_plant(design_inputs_from_params({"wingspan": 1, "wing_loading": 5,
                                                "viscous_friction": 30}))
     assert err.value.field == "design.viscous_friction"
+
+
+@pytest.mark.parametrize("design", [{"drag_coefficient": 1e300}, {"drag_coefficient": 1e-300},
+                                    {"wingspan": 1e-300}, {"lift_coefficient": 1e300}])
+def test_extreme_inputs_are_refused_not_raised(design):
+    with pytest.raises(DesignParamError):
+        sized_plant(design_inputs_from_params(design))
