@@ -86,7 +86,7 @@ def test_simulate_takeoff_runs_in_background_and_downloads(app_duo, job_service)
     assert duo.find_element("#sim-run").get_attribute("disabled") is not None
     type_into(duo, "#sim-wind", "2")
     duo.wait_for_text_to_equal("#sim-wind-feedback", "")
-    duo.find_element("#sim-run").click()
+    click(duo, "#sim-run")
     duo.wait_for_contains_text("#sim-job-status", "(takeoff)", timeout=10)
     run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
     duo.wait_for_contains_text("#sim-job-status", "Finished", timeout=60)
@@ -100,16 +100,16 @@ def test_simulate_takeoff_runs_in_background_and_downloads(app_duo, job_service)
     time.sleep(0.5)
     screenshot(duo, "simulate_takeoff_finished")
     # the CSV of the time series
-    duo.find_element("#sim-download-button").click()
+    click(duo, "#sim-download-button")
     rows = wait_download(duo, f"takeoff_heavy_wind2ms_seed1_{run_id[:8]}.csv")
     for column in ("t_s", "pX_m", "pZ_m", "altitude_m", "slide_x_m", "tension_N",
                    "tether_length_m", "torque_M2_Nm", "thrust_N", "power_M2_W", "phase"):
         assert column in rows[0]
     assert len(rows) > 100 and float(rows[-1]["t_s"]) == pytest.approx(5.0, abs=0.05)
     # away and back by the navbar (no run in the link): the tab's job store brings it back
-    duo.find_element("#nav-sizing").click()
+    click(duo, "#nav-sizing")
     duo.wait_for_element("#sz-results-table")
-    duo.find_element("#nav-simulate").click()
+    click(duo, "#nav-simulate")
     duo.wait_for_contains_text("#sim-outcome-alert", "Outcome: ok", timeout=20)
     assert duo.find_element("#sim-wind").get_attribute("value") == "2"
     assert severe_logs(duo) == []
@@ -144,7 +144,7 @@ def test_simulate_full_cycle_runs_when_its_kind_is_available(app_duo, job_servic
     duo.wait_for_page(url=duo.server_url + "/simulate?mode=flight&aircraft=light&wind=2&seed=3"
                       "&duration=300")
     duo.wait_for_text_to_equal("#sim-availability", "")
-    duo.find_element("#sim-run").click()
+    click(duo, "#sim-run")
     run_id = wait_until(lambda: query(duo).get("run"), 10, "the run id in the link")
     assert job_service.status(run_id)["kind"] == "flight"
     status = finish(job_service, run_id, timeout=110)
@@ -403,8 +403,9 @@ def test_a_sized_design_from_the_sizing_page_flies_on_the_simulate_page(app_duo,
     assert params["aircraft"] == "design" and params["design"]["wingspan"] == 20.0
     time.sleep(0.5)
     screenshot(duo, "simulate_sized_design")
-    # a design that cannot fly says why beside the design, and Run stays disabled
+    # a design that cannot fly says why beside the input to change, and Run stays disabled
     type_into(duo, "#sim-design-lift_coefficient", "1.58")
-    duo.wait_for_contains_text("#sim-design-feedback", "cannot be flown", timeout=20)
+    duo.wait_for_contains_text("#sim-design-lift_coefficient-feedback", "cannot be flown",
+                               timeout=20)
     assert duo.find_element("#sim-run").get_attribute("disabled") is not None
     assert severe_logs(duo) == []
