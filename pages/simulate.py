@@ -81,6 +81,14 @@ def _text_row(name, value, unit):
     ], class_name="mb-1 g-1 align-items-center")
 
 
+def _dropdown(name, label, value, choices, tip):
+    """A labelled dropdown with its tooltip (the feedback line follows it separately)."""
+    return [dbc.Label(label, id=f"{P}-label-{name}", class_name="field-label mb-0 mt-1"),
+            dbc.Tooltip(tip, target=f"{P}-label-{name}"),
+            dcc.Dropdown(id=f"{P}-{name}", value=value, clearable=False,
+                         options=[{"label": t, "value": k} for k, t in choices.items()])]
+
+
 def _choice_feedback(name):
     return html.Div(id=f"{P}-{name}-feedback", className="small text-danger")
 
@@ -204,20 +212,13 @@ def layout(**query):
                                    options=[{"label": t, "value": k}
                                             for k, t in AIRCRAFT.items()]),
                     _choice_feedback("aircraft"),
-                    html.Div([
-                        dbc.Label("Ground station (presets)", id=f"{P}-label-ground_station",
-                                  class_name="field-label mb-0 mt-1"),
-                        dbc.Tooltip("Table 20.2 as printed (the default), or calibrated to the "
-                                    "chapter's take-off figures: 1.5 kg more moving mass on the "
-                                    "slide (3.5 kg) on 6 m rails, the one change that matches "
-                                    "the chapter's 2.9 m and 1.1 m of lift-off travel (an "
-                                    "inference; the chapter does not say where that mass is).",
-                                    target=f"{P}-label-ground_station"),
-                        dcc.Dropdown(id=f"{P}-ground_station", value=texts["ground_station"],
-                                     clearable=False,
-                                     options=[{"label": t, "value": k}
-                                              for k, t in GROUND_STATIONS.items()]),
-                    ], id=f"{P}-ground-station-row",
+                    html.Div(_dropdown(
+                        "ground_station", "Ground station (presets)", texts["ground_station"],
+                        GROUND_STATIONS, "Table 20.2 as printed (the default), or calibrated to "
+                        "the chapter's take-off figures: 1.5 kg more moving mass on the slide "
+                        "(3.5 kg) on 6 m rails, the one change that matches the chapter's 2.9 m "
+                        "and 1.1 m of lift-off travel (an inference; the chapter does not say "
+                        "where that mass is)."), id=f"{P}-ground-station-row",
                         style=SHOWN if texts["aircraft"] in ("heavy", "light") else HIDDEN),
                     _choice_feedback("ground_station"),
                     _custom_card(texts),
@@ -226,16 +227,11 @@ def layout(**query):
                     _text_row("wind", texts["wind"], "m/s"),
                     _text_row("seed", texts["seed"], None),
                     _text_row("duration", texts["duration"], "s"),
-                    dbc.Label("Controller (full cycle only)", id=f"{P}-label-controller",
-                              class_name="field-label mb-0 mt-1"),
-                    dbc.Tooltip("The landing controller of a full cycle: the chapter's, or "
-                                "gain-scheduled (with a go-around when the approach is off). "
-                                "The take-off uses the same controller in each.",
-                                target=f"{P}-label-controller"),
-                    dcc.Dropdown(id=f"{P}-controller", value=texts["controller"],
-                                 clearable=False,
-                                 options=[{"label": t, "value": k}
-                                          for k, t in CONTROLLERS.items()]),
+                    *_dropdown("controller", "Controller (full cycle only)",
+                               texts["controller"], CONTROLLERS,
+                               "The landing controller of a full cycle: the chapter's, or "
+                               "gain-scheduled (with a go-around when the approach is off). The "
+                               "take-off uses the same controller in each."),
                     _choice_feedback("controller"),
                     *jui.run_and_download(P, run_id, "Download time series (CSV)"),
                 ], class_name="py-2"), class_name="mb-2"),
