@@ -37,10 +37,27 @@ def _value_text(value: Any) -> str:
     return str(value)
 
 
+def _design_text(design: dict[str, Any]) -> str:
+    """A sized design: its span, wing loading and rail length, and the other sizing inputs
+    only where they differ from the sizing's defaults (a row stays readable)."""
+    from studies import DESIGN_OPTIONS
+
+    from ._forms import DEFAULTS
+
+    key = ("wingspan", "wing_loading", "rail_length")
+    shown = [f"{k}={_value_text(design[k])}" for k in key if k in design]
+    for k, v in design.items():
+        default = getattr(DEFAULTS, DESIGN_OPTIONS.get(k, ""), None)
+        if k not in key and isinstance(v, int | float) and v != default:
+            shown.append(f"{k}={_value_text(v)}")
+    return "(" + ", ".join(shown) + ")"
+
+
 def params_text(params: dict[str, Any] | None) -> str:
     """``aircraft=heavy,light · wind=0,2 · flights=10`` (None values left out)."""
-    return " · ".join(f"{k}={_value_text(v)}" for k, v in (params or {}).items()
-                      if v is not None)
+    return " · ".join(
+        f"{k}={_design_text(v) if k == 'design' and isinstance(v, dict) else _value_text(v)}"
+        for k, v in (params or {}).items() if v is not None)
 
 
 def when_text(iso: str | None) -> str:

@@ -138,3 +138,14 @@ def test_links_are_disabled_for_a_feasible_design_the_simulation_refuses(page):
     out = sizing.simulate_links({**DEFAULT_TEXTS, "lift_coefficient": "1.58"})
     assert out[3:6] == [True, True, True] and "cannot be simulated" in out[-1]
     assert "lift_coefficient" in out[-1]
+
+
+def test_the_runs_page_names_a_design_by_what_differs_from_the_defaults():
+    from pages._runs_core import params_text
+    from studies import design_inputs_from_params
+
+    text = params_text({"aircraft": "design", "wind": 0.0,
+                        "design": design_inputs_from_params({"wingspan": 20,
+                                                             "viscous_friction": 1})})
+    assert "design=(wingspan=20, wing_loading=15, rail_length=12, viscous_friction=1)" in text
+    assert "gravity" not in text
