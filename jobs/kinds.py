@@ -653,16 +653,19 @@ def _ground_station(params: Mapping[str, Any]) -> dict:
     return {} if name == GROUND_STATIONS[0] else {"ground_station": name}
 
 
-def _design_params(params: Mapping[str, Any], kind: str) -> dict | None:
+def _design_params(params: Mapping[str, Any]) -> dict | None:
     """``design`` (a sized design, by the sizing CLI's names) checked, completed with the
-    sizing's defaults and checked to be flyable (sized and made a plant), or None."""
+    sizing's defaults and checked to be flyable (sized and made a plant), or None. The
+    ``aircraft`` given with it may only be its label, ``"design"`` (a campaign's list form:
+    ``["design"]``)."""
     given = params.get("design")
+    labelled = params.get("aircraft") in ("design", ["design"])
     if given is None:
-        if params.get("aircraft") == "design":
+        if labelled:
             raise JobParamsError("design", "aircraft='design' needs design, an object of sizing "
                                  'inputs by the sizing CLI\'s names, e.g. {"wingspan": 10}')
         return None
-    if params.get("aircraft", "design") != "design":
+    if "aircraft" in params and not labelled:
         raise JobParamsError("aircraft", f"aircraft={params.get('aircraft')!r} is not allowed "
                              "with design: a sized design is flown instead of a preset (leave "
                              "aircraft out or give 'design')")
@@ -695,7 +698,7 @@ def _takeoff_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "ground_station"])
     _needs("simulation.run", "run_takeoff", "takeoff")
-    design = _design_params(params, "takeoff")
+    design = _design_params(params)
     station = _ground_station(params)
     out = {
         "aircraft": "design" if design is not None else _choice(
@@ -799,7 +802,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "controller", "ground_station"])
     _needs("simulation.cycle", "run_flight", "flight")
-    design = _design_params(params, "flight")
+    design = _design_params(params)
     station = _ground_station(params)
     custom = None if design is not None else _aircraft_params(params, "flight")
     return {
@@ -871,10 +874,7 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
                          "disturbance", "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
     _needs("simulation.cycle", "flight_row", "campaign")
-    named = params.get("aircraft")
-    named = "design" if named == ["design"] else named  # the list form of the label
-    design = _design_params({**params, **({"aircraft": named} if named is not None else {})},
-                            "campaign")
+    design = _design_params(params)
     aircraft = ["design"] if design is not None else _names_list(
         "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
     winds = [_cli_check("wind", w, "_speed", 20.0) for w in _winds(params)]

@@ -101,16 +101,12 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         errors["aircraft"] = ("a sized design flies its campaign alone: uncheck heavy and "
                               "light (or the design)")
     elif "design" in aircraft:
-        from jobs.kinds import sizing_job_param
+        from ._forms import design_job_params
 
-        from ._forms import parse_field
-
-        for name, text in design_texts.items():
-            value, message = parse_field(name, text)
-            if message is not None:
-                errors["aircraft"] = f"the design's {message} (edit it on the Sizing page)"
-                break
-            design[sizing_job_param(name)] = value
+        design, bad = design_job_params(design_texts)
+        if bad:
+            errors["aircraft"] = (f"the design's {next(iter(bad.values()))} (edit it on the "
+                                  "Sizing page)")
     winds: list[float] = []
     for part in texts["winds"].split(","):
         try:

@@ -21,6 +21,7 @@ from sizing.reference import TABLE_20_1_INPUTS
 __all__ = [
     "FieldSpec", "FIELDS", "FIELD_GROUPS", "PRESETS", "PRESET_NOTES", "DEFAULTS",
     "format_value", "parse_number", "parse_field", "preset_texts", "parse_query_fields",
+    "design_job_params",
     "encode_query", "field_query", "as_text", "DEFAULT_TEXTS", "field_row", "field_group_cards",
 ]
 
@@ -154,6 +155,22 @@ def parse_field(name: str, text: object) -> tuple[float | None, str | None]:
     except SizingInputError as err:
         return None, f"{spec.symbol} = {shown} is not allowed: must be {err.allowed}"
     return value, None
+
+
+def design_job_params(texts: dict[str, object]) -> tuple[dict[str, float], dict[str, str]]:
+    """A sized design's field texts (SizingInputs field -> text) checked one by one:
+    ``(params, errors)``, the values by the job API's names (``wingspan``, the sizing CLI's
+    options) and the messages of the fields that are not valid (empty when all are)."""
+    from jobs.kinds import sizing_job_param
+
+    params, errors = {}, {}
+    for name in FIELDS:
+        value, message = parse_field(name, texts.get(name))
+        if message is None:
+            params[sizing_job_param(name)] = value
+        else:
+            errors[name] = message
+    return params, errors
 
 
 def parse_query_fields(query: dict[str, str]) -> tuple[dict[str, str], str | None]:

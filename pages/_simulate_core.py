@@ -137,17 +137,12 @@ def design_problem(texts: dict[str, object]) -> str | None:
     """Why the job layer would refuse to fly the design of these sizing field texts (an
     unflyable design: a C_L beyond the airframe, a friction the slide cannot beat, ...), or
     None; the texts are assumed valid and feasible (checked by the sizing view)."""
-    from jobs.kinds import sizing_job_param
-
-    from ._forms import FIELDS, parse_field
+    from ._forms import design_job_params
     from ._jobs_ui import kind_problem
 
-    design = {}
-    for name in FIELDS:
-        value, message = parse_field(name, texts.get(name))
-        if message is not None:
-            return message
-        design[sizing_job_param(name)] = value
+    design, bad = design_job_params(texts)
+    if bad:
+        return next(iter(bad.values()))
     return kind_problem("takeoff", {"design": design})[1]
 
 
@@ -213,16 +208,10 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     design: dict[str, float] = {}
     errors["design"] = None
     if texts["aircraft"] == "design":
-        from jobs.kinds import sizing_job_param
+        from ._forms import design_job_params
 
-        from ._forms import parse_field
-
-        for key in DESIGN_INPUTS:
-            name = key[len(DESIGN_PREFIX):]
-            value, message = parse_field(name, texts[key])
-            errors[key] = message
-            if message is None:
-                design[sizing_job_param(name)] = value
+        design, bad = design_job_params({k[len(DESIGN_PREFIX):]: texts[k] for k in DESIGN_INPUTS})
+        errors.update({DESIGN_PREFIX + name: message for name, message in bad.items()})
     out = JobInputs(texts=texts, errors=errors,
                     kind=texts["mode"] if errors["mode"] is None else "takeoff")
     if out.valid:

@@ -140,21 +140,18 @@ def simulate_links(texts: dict[str, object]) -> list:
     """The 'Simulate this design' links (take-off, full cycle, landing campaign) for the
     fields' texts, disabled with the reason while the design is invalid or infeasible."""
     from ._campaign_core import design_campaign_link
-    from ._simulate_core import design_link
+    from ._simulate_core import design_link, design_problem
 
     view = sizing_view(texts)
     if not view.valid:
-        return ["/simulate", "/simulate", "/campaign", True, True, True,
-                "Fix the marked inputs to simulate this design."]
-    if not view.feasible:
-        return ["/simulate", "/simulate", "/campaign", True, True, True,
-                "An infeasible design cannot be simulated."]
-    from ._simulate_core import design_problem
-
-    problem = design_problem(texts)
-    if problem:
-        return ["/simulate", "/simulate", "/campaign", True, True, True,
-                f"This design cannot be simulated: {problem}"]
+        why = "Fix the marked inputs to simulate this design."
+    elif not view.feasible:
+        why = "An infeasible design cannot be simulated."
+    else:
+        problem = design_problem(texts)
+        why = f"This design cannot be simulated: {problem}" if problem else None
+    if why:
+        return ["/simulate", "/simulate", "/campaign", True, True, True, why]
     return [design_link(texts), design_link(texts, "flight"), design_campaign_link(texts),
             False, False, False,
             "Flies this design with a ground station, rails and tether sized for it, in the "

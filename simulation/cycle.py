@@ -956,16 +956,14 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
                design: object | None = None) -> dict:  # fmt: skip
     """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
     ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`)."""
+    settings, sized_plant = RunSettings(log_every=50), {}
     if design is not None:
         sized = _sized(design)
-        res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
-                         settings=replace(sized.run_settings, log_every=50),
-                         cycle=sized.cycle_settings, plant=sized.plant, airframe=sized.airframe,
-                         gust_period_s=gust_period_s)  # fmt: skip
-    else:
-        res = run_flight(aircraft, wind_ms, seed, controller, disturbance,
-                         settings=RunSettings(log_every=50),
-                         gust_period_s=gust_period_s)  # fmt: skip
+        settings = replace(sized.run_settings, log_every=50)
+        sized_plant = {"cycle": sized.cycle_settings, "plant": sized.plant,
+                       "airframe": sized.airframe}
+    res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
+                     gust_period_s=gust_period_s, **sized_plant)  # fmt: skip
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",

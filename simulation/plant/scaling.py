@@ -198,8 +198,7 @@ class DesignInputs:
         thrust = m_all * g * (self.drag_coefficient / self.lift_coefficient
                               + self.climb_rate_ms / v)
         disc = 2.0 * math.pi * (self.chord_m / 4.0) ** 2
-        power = thrust / self.propeller_efficiency * (
-            math.sqrt(thrust / (2.0 * rho * disc) + v * v / 4.0) + v / 2.0)
+        power = float(propeller_power(thrust, v, rho, disc, self.propeller_efficiency))
         for name, value in (("takeoff_speed_ms", v), ("thrust_N", thrust),
                             ("onboard_power_W", power)):
             if abs(getattr(self, name) - value) > 1e-6 * value:
@@ -691,8 +690,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             "takeoff_flaps_deg": math.degrees(airframe.takeoff_flaps_rad),
             "slide_pitch_deg": math.degrees(airframe.slide_pitch_rad),
             "slide_lift_coefficient": cl_slide,
-            "stall_speed_takeoff_flaps_ms": math.sqrt(
-                2.0 * weight / (rho * area * cl_max(airframe, airframe.takeoff_flaps_rad)[0])),
+            "stall_speed_takeoff_flaps_ms": v_stall_to,
             "liftoff_speed_ms": v_star, "design_takeoff_speed_ms": d.takeoff_speed_ms,
             "pattern_airspeed_ms": v_pattern,
             "surface_rate_limit_rad_s": airframe.aileron_rate_max_rad_s,
