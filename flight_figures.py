@@ -48,10 +48,13 @@ def _segments_by(ts: pd.DataFrame, column: str):
 
 
 def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
-                       title: str = "Flight path") -> go.Figure:
+                       title: str = "Flight path",
+                       rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M)
+                       ) -> go.Figure:
     """3-D flight path coloured by phase, with way points and the rails (Fig. 20.10a).
 
-    ``waypoints``: array (n, 3) of inertial positions [m], Z down, or None.
+    ``waypoints``: array (n, 3) of inertial positions [m], Z down, or None; ``rails_m``: the
+    rails' length and width [m] (Table 20.2's by default; a sized design's are its own).
     """
     fig = go.Figure()
     shown = set()
@@ -64,7 +67,7 @@ def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
             + "</extra>",
         ))
         shown.add(phase)
-    half_l, half_w = RAILS_LENGTH_M / 2, RAILS_WIDTH_M / 2
+    half_l, half_w = rails_m[0] / 2, rails_m[1] / 2
     fig.add_trace(go.Scatter3d(
         x=[-half_l, half_l, half_l, -half_l, -half_l], y=[-half_w, -half_w, half_w, half_w,
                                                            -half_w],
@@ -144,17 +147,19 @@ def takeoff_figure(ts: pd.DataFrame, until_s: float | None = None,
     return fig
 
 
-def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points") -> go.Figure:
+def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points",
+                     rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M)) -> go.Figure:
     """Touch-down points on the rails' rectangle, one colour per nominal wind and one panel per
     aircraft (Fig. 20.11).  ``flights``: campaign rows with aircraft, wind_ms, outcome,
-    touchdown_x_m, touchdown_y_m."""
+    touchdown_x_m, touchdown_y_m; ``rails_m``: the rails' length and width [m] (Table 20.2's by
+    default)."""
     down = flights.dropna(subset=["touchdown_x_m", "touchdown_y_m"])
     aircraft = list(dict.fromkeys(flights["aircraft"])) if len(flights) else ["-"]
     fig = make_subplots(rows=len(aircraft), cols=1, shared_xaxes=True,
                         subplot_titles=[f"{a} aircraft" for a in aircraft],
                         vertical_spacing=0.12)
     winds = sorted(set(flights["wind_ms"])) if len(flights) else []
-    half_l, half_w = RAILS_LENGTH_M / 2, RAILS_WIDTH_M / 2
+    half_l, half_w = rails_m[0] / 2, rails_m[1] / 2
     for row, name in enumerate(aircraft, start=1):
         fig.add_shape(type="rect", x0=-half_l, x1=half_l, y0=-half_w, y1=half_w,
                       line=dict(color="black"), fillcolor="rgba(0,0,0,0.05)", row=row, col=1)
@@ -170,8 +175,8 @@ def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points") ->
                 + f"{wind:g} m/s</extra>",
             ), row=row, col=1)
         fig.update_yaxes(title_text="Y (m)", row=row, col=1)
-    fig.update_xaxes(title_text="X along the rails (m); the rails: 5 m x 0.4 m", row=len(aircraft),
-                     col=1)
+    fig.update_xaxes(title_text=f"X along the rails (m); the rails: {rails_m[0]:.3g} m x "
+                     f"{rails_m[1]:.3g} m", row=len(aircraft), col=1)
     fig.update_layout(title=title, height=260 * len(aircraft) + 120,
                       legend=dict(orientation="h", y=-0.2))
     return fig

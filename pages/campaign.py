@@ -76,6 +76,24 @@ def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip:
     ]
 
 
+def _run_design_texts(run_id: str) -> dict | None:
+    """The sized design's field texts of the stored run ``run_id``, or None (no such run, or
+    a campaign of the presets)."""
+    from jobs.api import JobNotFound
+
+    rid = jui.check_run_id(run_id)
+    if rid is None:
+        return None
+    try:
+        status = jui.service().status(rid)
+    except JobNotFound:  # the job panel reports it
+        return None
+    params = status.get("params") or {}
+    if not isinstance(params.get("design"), dict):
+        return None
+    return texts_of_params(status.get("kind", "campaign"), params)["design"]
+
+
 def _sizing_href(design_texts: dict) -> str:
     from ._forms import field_query
 
@@ -87,6 +105,9 @@ def layout(**query):
     texts, run_id, notes = parse_query(query)
     # reopening a run by its id (and kind) alone: fill the inputs from the run's parameters
     fill = bool(run_id) and not (set(query) & (set(DEFAULTS) - {"kind"}))
+    if fill:
+        # the sized design is no input the job panel writes back: take it from the run here
+        texts["design"] = _run_design_texts(run_id) or texts["design"]
     test_note = ([dbc.Alert(f"Test mode: this link runs the job layer's fake campaign "
                             f"(kind={texts['kind']}, {texts['sleep_ms']} ms a flight), not "
                             "the simulation.", color="info", class_name="py-2 small")]
@@ -240,7 +261,8 @@ def results_view(svc, done: dict | None) -> list:
         else "warning", class_name="py-2 mb-1",
         id=f"{P}-outcome-alert")
     fig = (flight_figures.touchdown_figure(flights, title="Fig. 20.11: touch-down points on "
-                                           "the rails (○ on the rails, × off)")
+                                           "the rails (○ on the rails, × off)",
+                                           rails_m=jui.rails_of_run(res.params, res.summary))
            if len(flights) else figures.empty_figure("no flights finished", 360))
     return [header, table_203(summary, f"{P}-table-203"), fig, False, {}]
 

@@ -181,7 +181,8 @@ def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[obje
     if "flights" not in res.tables or res.kind not in ("campaign", "selftest_campaign"):
         return "", f"run {rid} is a {res.kind!r} run, not a campaign"
     flights = flights_frame(res.tables["flights"])
-    fig = (flight_figures.touchdown_figure(flights, title=f"Touch-down points, {rid[:8]}")
+    fig = (flight_figures.touchdown_figure(flights, title=f"Touch-down points, {rid[:8]}",
+                                           rails_m=jui.rails_of_run(res.params, res.summary))
            if len(flights) else figures.empty_figure("no flights", 300))
     if ranges and len(flights):
         fig.update_xaxes(range=ranges[0])

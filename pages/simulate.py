@@ -450,7 +450,7 @@ def results_view(svc, done: dict | None) -> list:
                  "thrust, powers")
     path = flight_figures.flight_path_figure(
         shown, waypoints_in_view(shown, waypoints_of(summary)),
-        title="Flight path")
+        title="Flight path", rails_m=jui.rails_of_run(params, summary))
     # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
     path.update_scenes(aspectmode="auto")
     path.update_layout(height=460)

@@ -149,3 +149,36 @@ def test_the_runs_page_names_a_design_by_what_differs_from_the_defaults():
                                                              "viscous_friction": 1})})
     assert "design=(wingspan=20, wing_loading=15, rail_length=12, viscous_friction=1)" in text
     assert "gravity" not in text
+
+
+def test_figures_draw_the_rails_the_run_flew_on():
+    import pandas as pd
+
+    import flight_figures
+
+    sized = {"sized_plant": {"ground_station": {"rails_length_m": 29.6, "rails_width_m": 2.38}}}
+    assert jui.rails_of_run({"aircraft": "design"}, sized) == (29.6, 2.38)
+    assert jui.rails_of_run({"aircraft": "heavy", "ground_station": "chapter-calibrated"},
+                            {}) == (6.0, 0.4)
+    assert jui.rails_of_run({"aircraft": "heavy"}, {}) == (5.0, 0.4)
+    flights = pd.DataFrame({"aircraft": ["design"], "wind_ms": [0.0], "outcome": ["landed"],
+                            "touchdown_x_m": [3.1], "touchdown_y_m": [0.1]})
+    fig = flight_figures.touchdown_figure(flights, rails_m=(29.6, 2.38))
+    assert fig.layout.shapes[0].x1 == pytest.approx(14.8)
+    assert "29.6 m x 2.38 m" in fig.layout.xaxis.title.text
+    ts = pd.DataFrame({"pX_m": [0.0, 1.0], "pY_m": [0.0, 0.0], "pZ_m": [0.0, -1.0]})
+    path = flight_figures.flight_path_figure(ts, rails_m=(29.6, 2.38))
+    rails = next(t for t in path.data if t.name == "rails")
+    assert max(rails.x) == pytest.approx(14.8) and max(rails.y) == pytest.approx(1.19)
+
+
+def test_a_design_campaign_reopened_by_its_id_shows_and_reflies_its_design(svc, page, monkeypatch):
+    camp = page("campaign")
+    monkeypatch.setattr(jui, "service", lambda: svc)
+    params = {"aircraft": ["design"], "design": {"wingspan": 5.0}, "wind": [0.0], "flights": 1,
+              "controller": "scheduled+go-around"}
+    run_id = svc.submit("campaign", params)
+    layout = str(camp.layout(run=run_id))
+    assert "d = 5 m" in layout
+    assert camp._run_design_texts(run_id)["wingspan_m"] == "5"
+    assert camp._run_design_texts("0" * 32) is None
