@@ -102,6 +102,10 @@ class JobKind:
     params_schema: dict = field(default_factory=dict)
     #: the master seed of normalised params, or None for deterministic kinds
     seed_of: Callable[[dict], int | None] = lambda params: None
+    #: ``depends_on(params, index) -> [chunk indices]`` whose results chunk ``index`` needs;
+    #: a kind that sets it gets ``run_chunk(params, chunk, progress, should_cancel, results)``
+    #: with ``results`` their summaries by index (the worker waits for them, or runs them)
+    depends_on: Callable[[dict, int], list[int]] | None = None
 
 
 #: the registry: kind name -> JobKind
@@ -1040,5 +1044,9 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
 
 register(SWEEP)
 register_simulation_kinds()
+if _importable("studies.design_study"):
+    from .study_kind import register_study_kind
+
+    register_study_kind()
 if os.environ.get("AWE_JOBS_SELFTEST") == "1":
     register_selftest_kinds()

@@ -66,6 +66,8 @@ __all__ = ["Store", "RunRecord", "STATES", "FINAL_STATES", "code_version", "data
 STATES = ("queued", "running", "succeeded", "failed", "cancelled")
 FINAL_STATES = ("succeeded", "failed", "cancelled")
 CHUNK_FINAL = ("done", "partial", "skipped")
+#: the chunk index under which a run's own tables (made at its end) are stored
+SUMMARY_CHUNK = -1
 
 
 def now() -> datetime:
@@ -371,8 +373,12 @@ class Store:
         return res.rowcount > 0
 
     def finish(self, run_id: str, status: str, summary: dict, partial: bool,
-               message: str, units_done: float | None = None) -> bool:
-        """Mark the run finished (succeeded or cancelled) with its summary, once."""
+               message: str, units_done: float | None = None,
+               tables: dict[str, pd.DataFrame] | None = None) -> bool:
+        """Mark the run finished (succeeded or cancelled) with its summary, once; ``tables``
+        (the run's own, made from its chunks' results) are stored in the same transaction under
+        chunk index :data:`SUMMARY_CHUNK`."""
+        blobs = {name: (len(frame), _to_parquet(frame)) for name, frame in (tables or {}).items()}
         t = now()
         extra = {} if units_done is None else {"units_done": units_done}
         with self.engine.begin() as conn:
@@ -381,6 +387,10 @@ class Store:
                 .values(status=status, summary=_clean_json(summary), partial=partial,
                         finished_at=t, updated_at=t, message=message,
                         started_at=func.coalesce(self.runs.c.started_at, t), **extra))
+            if res.rowcount and blobs:
+                conn.execute(insert(self.tables), [
+                    {"run_id": run_id, "chunk_index": SUMMARY_CHUNK, "name": name,
+                     "rows": rows, "data": data} for name, (rows, data) in blobs.items()])
         return res.rowcount > 0
 
     # -- chunks --------------------------------------------------------------------------------
@@ -486,6 +496,13 @@ class Store:
         with self.engine.connect() as conn:
             return [dict(r) for r in conn.execute(select(self.chunks).where(
                 self.chunks.c.run_id == run_id).order_by(self.chunks.c.chunk_index)).mappings()]
+
+    def chunks_by_index(self, run_id: str, indices: list[int]) -> dict[int, dict]:
+        """The rows of chunks ``indices`` that exist, by index."""
+        with self.engine.connect() as conn:
+            rows = conn.execute(select(self.chunks).where(
+                self.chunks.c.run_id == run_id, self.chunks.c.chunk_index.in_(indices)))
+            return {int(r["chunk_index"]): dict(r) for r in rows.mappings()}
 
     def chunk_counts(self, run_id: str) -> dict[str, int]:
         with self.engine.connect() as conn:

@@ -17,9 +17,9 @@ import traceback
 from . import kinds as kinds_module
 from .kinds import ChunkOutput, JobFailed
 from .logsetup import event
-from .store import FINAL_STATES, Store
+from .store import CHUNK_FINAL, FINAL_STATES, Store, now
 
-__all__ = ["execute_chunk", "try_finish", "store_for", "fail_run"]
+__all__ = ["execute_chunk", "try_finish", "store_for", "fail_run", "await_dependencies"]
 
 log = logging.getLogger("jobs.worker")
 
@@ -28,6 +28,11 @@ log = logging.getLogger("jobs.worker")
 CANCEL_POLL_S = 0.2
 PROGRESS_WRITE_S = 0.5
 HEARTBEAT_S = 5.0
+#: a chunk waited on whose worker has not beaten for this long is run by the waiting worker
+#: (its worker died, or its message sits behind the waiting chunk in the queue); six missed
+#: heartbeats, so a busy but live worker is never second-guessed
+DEPENDENCY_STALE_S = 6 * HEARTBEAT_S
+DEPENDENCY_POLL_S = 0.1
 
 _STORES: dict[tuple[str, str | None], Store] = {}
 
@@ -109,7 +114,16 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
                                                              run.unit_name))
 
     try:
-        output = kind.run_chunk(run.params, chunk, progress, should_cancel)
+        if kind.depends_on is None:
+            output = kind.run_chunk(run.params, chunk, progress, should_cancel)
+        else:
+            results = await_dependencies(store, run_id, kind.depends_on(run.params, index),
+                                         should_cancel)
+            if results is None:  # cancelled (or a dependency skipped) while waiting
+                store.skip_chunk(run_id, index)
+                try_finish(store, run_id)
+                return "cancelled while waiting"
+            output = kind.run_chunk(run.params, chunk, progress, should_cancel, results)
     except JobFailed as err:
         event(log, "chunk_failed", logging.WARNING, run=run_id, chunk=index, error=str(err))
         fail_run(store, run_id, run.kind, str(err))
@@ -134,6 +148,35 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     return "stored" if stored else "duplicate"
 
 
+def await_dependencies(store: Store, run_id: str, indices: list[int],
+                       should_cancel) -> dict[int, dict] | None:
+    """The summaries of chunks ``indices`` once every one is stored, or None when the run is
+    cancelled meanwhile or one of them was skipped.
+
+    A chunk waited on that no live worker holds (never claimed, or its heartbeat older than
+    :data:`DEPENDENCY_STALE_S`) is run here: the waiting worker never waits on a dead one, and
+    a chunk queued behind it cannot deadlock it. Running it twice is harmless (stored once)."""
+    wanted = sorted(set(int(i) for i in indices))
+    while True:
+        rows = store.chunks_by_index(run_id, wanted)
+        pending = [i for i in wanted if rows.get(i, {}).get("state") not in CHUNK_FINAL]
+        if not pending:
+            if any(rows[i]["state"] == "skipped" for i in wanted):
+                return None
+            return {i: rows[i]["summary"] or {} for i in wanted}
+        t = now()
+        for i in pending:
+            row = rows.get(i)
+            beat = row and (row["heartbeat_at"] or row["started_at"])
+            if row is None or beat is None or (t - beat).total_seconds() > DEPENDENCY_STALE_S:
+                execute_chunk(store, run_id, i)
+                break
+        else:
+            if should_cancel():
+                return None
+            time.sleep(DEPENDENCY_POLL_S)
+
+
 def try_finish(store: Store, run_id: str) -> str | None:
     """Finish the run if every chunk is final: succeeded, or cancelled (partial when some units
     were done). Returns the new status, or None when the run is not ready or already finished."""
@@ -155,6 +198,9 @@ def try_finish(store: Store, run_id: str) -> str | None:
     try:
         summary = kind.summarize(run.params, summaries,
                                  lambda name: store.load_table(run_id, name))
+        tables = {}
+        if isinstance(summary, ChunkOutput):  # a kind whose summary is a table too
+            summary, tables = summary.summary, summary.tables
     except Exception as err:
         log.error("run %s summary raised:\n%s", run_id, traceback.format_exc())
         fail_run(store, run_id, run.kind, f"summary: {type(err).__name__}: {err}")
@@ -166,7 +212,7 @@ def try_finish(store: Store, run_id: str) -> str | None:
         status, partial = "cancelled", units_done > 0
         message = _message(units_done, run.units_total, run.unit_name,
                            "cancelled" + (", partial results kept" if partial else ""))
-    if store.finish(run_id, status, summary, partial, message, units_done):
+    if store.finish(run_id, status, summary, partial, message, units_done, tables=tables):
         event(log, "job_finished", run=run_id, kind=run.kind, status=status, partial=partial,
               units=units_done)
         return status

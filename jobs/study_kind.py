@@ -1,0 +1,427 @@
+"""The ``design_study`` job kind: simulation across a grid of sized designs
+(:mod:`studies.design_study` holds the statistics and the sequential rule).
+
+Chunks, in this order (the queue's order is the order they run in):
+
+1. one still-air take-off per feasible design (``{"t": "takeoff", "d": i}``);
+2. round 0 of every design's landing campaign, then round 1, ...: one chunk per design, round,
+   wind and at most ``chunk_flights`` flights (``{"t": "flights", "d": i, "r": r, "w": w,
+   "f": [start, stop]}``).
+
+With ``sequential`` (the default), a chunk of round ``r >= 1`` depends on the design's chunks
+of the earlier rounds (:attr:`jobs.kinds.JobKind.depends_on`): it reads their landed counts and,
+when the sequential rule has decided the design, stores no flight ("saved"). The decision is a
+function of seeded flights only, so a study's results do not depend on the backend, the number
+of workers or the order the chunks ran in.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Mapping
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from .kinds import (
+    CONTROLLERS,
+    DISTURBANCES,
+    MAX_SEED,
+    ChunkOutput,
+    JobFailed,
+    JobKind,
+    JobParamsError,
+    _check_keys,
+    _choice,
+    _cli_check,
+    _integer,
+    _number,
+    _seed,
+    _sweep_axis,
+    _winds,
+    register,
+)
+
+__all__ = ["MAX_STUDY_DESIGNS", "MAX_STUDY_FLIGHTS", "STUDY_DEFAULTS", "study_designs",
+           "study_plan", "register_study_kind"]
+
+#: at most this many designs in one study's grid
+MAX_STUDY_DESIGNS = 400
+#: at most this many flights in one study's full campaigns (all designs, winds and rounds):
+#: about an hour and a half on two cores at 0.5 s a flight
+MAX_STUDY_FLIGHTS = 20_000
+#: at most this many flights per wind and design
+MAX_FLIGHTS_PER_WIND = 200
+
+#: what a study uses where the request is silent (the issue's reference study)
+STUDY_DEFAULTS: dict[str, Any] = {
+    "wind": [0.0, 2.0, 4.0, 6.0], "flights": 25, "round_flights": 5,
+    "controller": "scheduled+go-around", "disturbance": "uniform", "threshold": 0.98,
+    "confidence": 0.95, "objective": "ground_power", "sequential": True, "chunk_flights": 5,
+}
+
+
+def _axis_param(name: str, value: object) -> object:
+    from studies.design_flight import DESIGN_OPTIONS
+
+    normal, _values = _sweep_axis(name, DESIGN_OPTIONS[name], value)
+    return normal
+
+
+def _axis_values(params: Mapping[str, Any]) -> dict[str, np.ndarray]:
+    from studies.design_flight import DESIGN_OPTIONS
+    from studies.design_study import AXES
+
+    return {name: _sweep_axis(name, DESIGN_OPTIONS[name], params[name])[1]
+            for name in AXES if name in params}
+
+
+def _base_design(params: Mapping[str, Any]) -> dict[str, float]:
+    from studies import DesignParamError, design_inputs_from_params
+    from studies.design_study import AXES
+
+    given = params.get("design") or {}
+    if not isinstance(given, Mapping):
+        raise JobParamsError("design", f"design={given!r} is not allowed: must be an object of "
+                             "the other sizing inputs by the sizing CLI's names")
+    for name in AXES:
+        if name in given:
+            raise JobParamsError(f"design.{name}", f"design.{name} is not allowed: {name} is "
+                                 f"a study axis, give it as {name} (VALUE or START:STOP:STEP)")
+    try:
+        return design_inputs_from_params(given)
+    except DesignParamError as err:
+        raise JobParamsError(err.field, str(err)) from None
+
+
+def _optional_positive(params: Mapping[str, Any], name: str) -> float | None:
+    value = params.get(name)
+    return None if value is None else _number(name, value, lo=0.0, lo_open=True)
+
+
+def _validate(params: Mapping[str, Any]) -> dict:
+    from studies.design_study import AXES, BUDGETS, OBJECTIVES
+
+    _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
+                         "disturbance", "seed", "threshold", "confidence", *BUDGETS,
+                         "objective", "sequential", "chunk_flights"])
+    out: dict[str, Any] = {}
+    n_designs = 1
+    for name in AXES:
+        if params.get(name) is not None:
+            out[name] = _axis_param(name, params[name])
+            n_designs *= int(np.size(_axis_values({name: out[name]})[name]))
+            if n_designs > MAX_STUDY_DESIGNS:
+                raise JobParamsError(name, f"the study's grid is too large with {name}: more "
+                                     f"than {MAX_STUDY_DESIGNS} designs")
+    out["design"] = {k: v for k, v in _base_design(params).items() if k not in out}
+    winds = [_cli_check("wind", w, "_speed", 20.0)
+             for w in _winds({"wind": params.get("wind", STUDY_DEFAULTS["wind"])})]
+    out["wind"] = winds
+    out["flights"] = _integer("flights", params.get("flights", STUDY_DEFAULTS["flights"]), 1,
+                              MAX_FLIGHTS_PER_WIND)
+    out["round_flights"] = _integer("round_flights", params.get(
+        "round_flights", STUDY_DEFAULTS["round_flights"]), 1, MAX_FLIGHTS_PER_WIND)
+    out["controller"] = _choice("controller", params.get(
+        "controller", STUDY_DEFAULTS["controller"]), CONTROLLERS)
+    out["disturbance"] = _choice("disturbance", params.get(
+        "disturbance", STUDY_DEFAULTS["disturbance"]), DISTURBANCES)
+    out["seed"] = _seed(params)
+    out["threshold"] = _number("threshold", params.get("threshold",
+                                                       STUDY_DEFAULTS["threshold"]),
+                               lo=0.0, hi=1.0, lo_open=True)
+    out["confidence"] = _number("confidence", params.get("confidence",
+                                                         STUDY_DEFAULTS["confidence"]),
+                                lo=0.5, hi=0.999)
+    for name in BUDGETS:
+        value = _optional_positive(params, name)
+        if value is not None:
+            out[name] = value
+    out["objective"] = _choice("objective", params.get("objective",
+                                                       STUDY_DEFAULTS["objective"]),
+                               list(OBJECTIVES))
+    sequential = params.get("sequential", STUDY_DEFAULTS["sequential"])
+    if not isinstance(sequential, bool):
+        raise JobParamsError("sequential", f"sequential={sequential!r} is not allowed: must be "
+                             "true or false")
+    out["sequential"] = sequential
+    out["chunk_flights"] = _integer("chunk_flights", params.get(
+        "chunk_flights", STUDY_DEFAULTS["chunk_flights"]), 1, MAX_FLIGHTS_PER_WIND)
+    designs = study_designs(out)
+    feasible = designs[designs["feasible"].astype(bool)]
+    total = len(feasible) * out["flights"] * len(winds)
+    if total > MAX_STUDY_FLIGHTS:
+        raise JobParamsError("flights", f"flights={out['flights']} for {len(feasible)} feasible "
+                             f"designs x {len(winds)} winds is {total:,} flights: at most "
+                             f"{MAX_STUDY_FLIGHTS:,} per study")
+    if not len(feasible):
+        field = next((name for name in AXES if name in out), "design")
+        raise JobParamsError(field, f"none of the study's {len(designs)} designs is feasible: "
+                             "the added-mass fixed point of Eqs. 20.3-20.8 has no solution for "
+                             "any of them (each kilogram of batteries and motors needs more than "
+                             "a kilogram more); lower the wing loading or the target height")
+    return out
+
+
+def _key(params: Mapping[str, Any]) -> str:
+    return json.dumps(params, sort_keys=True)
+
+
+@lru_cache(maxsize=16)
+def _designs_of(key: str) -> pd.DataFrame:
+    from studies.design_study import grid_designs
+
+    params = json.loads(key)
+    frame = grid_designs(_axis_values(params), params["design"])
+    values = frame.select_dtypes("number")
+    frame["feasible"] = frame["feasible"].astype(bool) & np.isfinite(values).all(axis=1)
+    return frame
+
+
+def study_designs(params: Mapping[str, Any]) -> pd.DataFrame:
+    """The study's grid, sized (one row a design; ``inputs`` the design's sizing inputs)."""
+    return _designs_of(_key(params)).copy()
+
+
+@lru_cache(maxsize=16)
+def _plan_of(key: str) -> tuple[list, dict]:
+    from studies.design_study import rounds
+
+    params = json.loads(key)
+    feasible = [int(i) for i in _designs_of(key).query("feasible")["design_index"]]
+    chunks: list[dict] = [{"t": "takeoff", "d": d} for d in feasible]
+    by_design_round: dict[tuple[int, int], list[int]] = {}
+    for r, (start, stop) in enumerate(rounds(params["flights"], params["round_flights"])):
+        for d in feasible:
+            for w in range(len(params["wind"])):
+                for a in range(start, stop, params["chunk_flights"]):
+                    by_design_round.setdefault((d, r), []).append(len(chunks))
+                    chunks.append({"t": "flights", "d": d, "r": r, "w": w,
+                                   "f": [a, min(a + params["chunk_flights"], stop)]})
+    return chunks, by_design_round
+
+
+def study_plan(params: Mapping[str, Any]) -> list:
+    """The chunks of a study (module docstring), a pure function of its parameters."""
+    return _plan_of(_key(params))[0]
+
+
+def _depends_on(params: dict, index: int) -> list[int]:
+    chunks, by_design_round = _plan_of(_key(params))
+    chunk = chunks[index]
+    if not params["sequential"] or chunk["t"] != "flights":
+        return []
+    return [i for r in range(chunk["r"]) for i in by_design_round[(chunk["d"], r)]]
+
+
+def _units(params: dict, chunk: dict) -> int:
+    return 1 if chunk["t"] == "takeoff" else chunk["f"][1] - chunk["f"][0]
+
+
+def _inputs_of(params: dict, d: int) -> dict[str, float]:
+    return dict(_designs_of(_key(params))["inputs"].iat[d])
+
+
+def _run_takeoff_chunk(params: dict, chunk: dict) -> ChunkOutput:
+    from studies.study_flights import study_takeoff
+
+    try:
+        row = study_takeoff(_inputs_of(params, chunk["d"]))
+    except Exception as err:  # the simulation's own error, with the design named
+        raise JobFailed(f"take-off of design {chunk['d']}: {type(err).__name__}: {err}") \
+            from err
+    return ChunkOutput(tables={"takeoffs": pd.DataFrame([{"design_index": chunk["d"], **row}])},
+                       summary={"t": "takeoff", "d": chunk["d"]}, units=1)
+
+
+def _decided(params: dict, chunk: dict, results: dict[int, dict]) -> str | None:
+    """The sequential rule's verdict on the design from its earlier rounds, or None."""
+    from studies.design_study import sequential_verdict
+
+    if not params["sequential"] or chunk["r"] == 0:
+        return None
+    flown = sum(int(s.get("flown", 0)) for s in results.values())
+    landed = sum(int(s.get("landed", 0)) for s in results.values())
+    if any(s.get("unflyable") for s in results.values()):
+        return "unflyable"
+    full = params["flights"] * len(params["wind"])
+    verdict, _rule = sequential_verdict(landed, flown, full, params["threshold"],
+                                        params["confidence"])
+    return verdict
+
+
+def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results) -> ChunkOutput:
+    from studies.design_study import design_seeds
+    from studies.study_flights import study_flight
+
+    d, w = chunk["d"], chunk["w"]
+    start, stop = chunk["f"]
+    planned = stop - start
+    base = {"t": "flights", "d": d, "r": chunk["r"]}
+    verdict = _decided(params, chunk, results or {})
+    if verdict is not None:  # decided by the earlier rounds: these flights are saved
+        return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "saved": planned,
+                                    "decided": verdict}, units=planned)
+    inputs = _inputs_of(params, d)
+    seeds = design_seeds(params["seed"], d, len(params["wind"]), params["flights"])[w]
+    wind = params["wind"][w]
+    rows = []
+    for j in range(start, stop):
+        if should_cancel():
+            break
+        try:
+            row = study_flight(inputs, wind, int(seeds[j]), params["controller"],
+                               params["disturbance"])
+        except Exception as err:
+            raise JobFailed(f"flight {j} of design {d} (wind {wind:g} m/s, seed {seeds[j]}): "
+                            f"{type(err).__name__}: {err}") from err
+        if row is None:
+            return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "saved": planned,
+                                        "unflyable": True}, units=planned)
+        rows.append({"design_index": d, "wind_index": w, "wind_ms": wind, "flight": j,
+                     "round": chunk["r"], "seed": int(seeds[j]), **row})
+    landed = sum(r["outcome"] == "landed" for r in rows)
+    partial = len(rows) < planned
+    return ChunkOutput(tables={"flights": pd.DataFrame(rows)} if rows else {},
+                       summary={**base, "flown": len(rows), "landed": int(landed), "saved": 0},
+                       units=len(rows), partial=partial)
+
+
+def _run_chunk(params, chunk, progress, should_cancel, results=None) -> ChunkOutput:
+    if chunk["t"] == "takeoff":
+        return _run_takeoff_chunk(params, chunk)
+    return _run_flights_chunk(params, chunk, should_cancel, results)
+
+
+def _summarize(params, summaries, load_table) -> ChunkOutput:
+    from studies.design_study import OBJECTIVES, study_table
+
+    designs = study_designs(params)
+    takeoffs, flights = load_table("takeoffs"), load_table("flights")
+    if len(flights) and "outcome" not in flights:
+        flights = pd.DataFrame(columns=["design_index", "outcome"])
+    table = study_table(designs, takeoffs, flights, params)
+    flown = int(sum(int(s.get("flown", 0)) for s in summaries))
+    saved = int(sum(int(s.get("saved", 0)) for s in summaries))
+    full = int(table["feasible"].sum()) * params["flights"] * len(params["wind"])
+    out: dict[str, Any] = {
+        "designs": int(len(table)), "feasible": int(table["feasible"].sum()),
+        "meets_threshold": int(table["meets_threshold"].sum()),
+        "in_region": int(table["in_region"].sum()),
+        "flights_flown": flown, "flights_saved": saved, "flights_full_campaign": full,
+        "flights_not_flown": max(0, full - flown - saved),
+    }
+    best = table[table["recommended"]]
+    if len(best):
+        row = best.iloc[0]
+        out["recommended"] = _recommended(row, params)
+        column, label = OBJECTIVES[params["objective"]]
+        out["message"] = (f"recommended: design {int(row['design_index'])} (wingspan "
+                          f"{row['wingspan_m']:g} m, wing loading {row['wing_loading_kg_m2']:g} "
+                          f"kg/m2, rail {row['rail_length_m']:g} m): the least {label} "
+                          f"= {row[column]:,.0f} among {out['in_region']} designs that land "
+                          f"{100 * params['threshold']:g} % on the rails within the budgets")
+    else:
+        out["recommended"] = None
+        out["message"] = _empty_region_message(table, params)
+    return ChunkOutput(tables={"designs": table}, summary=out)
+
+
+def _recommended(row: pd.Series, params: dict) -> dict[str, Any]:
+    """The recommended design: its inputs, costs, share landed and margins."""
+    from studies.design_study import BUDGETS
+
+    design = {**params["design"], "wingspan": float(row["wingspan_m"]),
+              "wing_loading": float(row["wing_loading_kg_m2"]),
+              "rail_length": float(row["rail_length_m"])}
+    margins = {"landed_share_minus_threshold": float(row["landed_share"] - params["threshold"]),
+               "ci_low_minus_threshold": float(row["landed_ci_low"] - params["threshold"])}
+    for name, (column, _unit, _symbol) in BUDGETS.items():
+        if params.get(name) is not None:
+            margins[f"{name}_fraction_left"] = float(1.0 - row[column] / params[name])
+    keep = ("design_index", "wingspan_m", "wing_loading_kg_m2", "rail_length_m", "mass_kg",
+            "added_mass_kg", "takeoff_speed_ms", "ground_power_W", "onboard_power_W",
+            "ground_area_m2", "flights_flown", "landed", "landed_share", "landed_ci_low",
+            "landed_ci_high")
+    return {"design": design, **{k: _plain(row[k]) for k in keep}, "margins": margins}
+
+
+def _plain(value):
+    if isinstance(value, np.integer | np.bool_):
+        return value.item()
+    if isinstance(value, np.floating | float):
+        return float(value) if math.isfinite(value) else None
+    return value
+
+
+def _empty_region_message(table: pd.DataFrame, params: dict) -> str:
+    threshold = f"{100 * params['threshold']:g} %"
+    if not table["meets_threshold"].any():
+        best = table[table["feasible"]].sort_values("landed_share", ascending=False)
+        if len(best) and math.isfinite(best["landed_share"].iat[0]):
+            b = best.iloc[0]
+            return (f"no design lands {threshold} on the rails: the best, design "
+                    f"{int(b['design_index'])}, landed {int(b['landed'])} of "
+                    f"{int(b['flights_flown'])}")
+        return f"no design lands {threshold} on the rails"
+    return (f"{int(table['meets_threshold'].sum())} designs land {threshold} on the rails, but "
+            "none of them is within the budgets: "
+            + "; ".join(sorted(set(table.loc[table['meets_threshold'], 'limited_by']))) + " break")
+
+
+_AXIS_SCHEMA = {"oneOf": [{"type": "number"}, {"type": "string"},
+                          {"type": "array", "items": {"type": "number"}, "minItems": 1}],
+                "description": "VALUE, 'START:STOP:STEP' (as sizing sweep) or a list"}
+
+
+def _schema() -> dict:
+    from studies.design_study import BUDGETS
+
+    props: dict[str, Any] = {
+        "wing_loading": {**_AXIS_SCHEMA, "description": "[kg/m2] " + _AXIS_SCHEMA["description"]},
+        "wingspan": {**_AXIS_SCHEMA, "description": "[m] " + _AXIS_SCHEMA["description"]},
+        "rail_length": {**_AXIS_SCHEMA, "description": "[m] " + _AXIS_SCHEMA["description"]},
+        "design": {"type": "object", "description": "the other sizing inputs by the sizing "
+                   "CLI's names (defaults: Table 20.1's aircraft 2)"},
+        "wind": {"oneOf": [{"type": "number", "minimum": 0, "maximum": 20},
+                           {"type": "array", "items": {"type": "number", "minimum": 0,
+                                                       "maximum": 20}, "minItems": 1}],
+                 "description": "[m/s] nominal winds (default 0, 2, 4, 6)"},
+        "flights": {"type": "integer", "minimum": 1, "maximum": MAX_FLIGHTS_PER_WIND,
+                    "description": "the full campaign's flights per wind and design (default "
+                    "25)"},
+        "round_flights": {"type": "integer", "minimum": 1, "maximum": MAX_FLIGHTS_PER_WIND,
+                          "description": "flights per wind in one round of the sequential "
+                          "test (default 5)"},
+        "controller": {"type": "string", "enum": list(CONTROLLERS),
+                       "description": "default scheduled+go-around (the best)"},
+        "disturbance": {"type": "string", "enum": list(DISTURBANCES)},
+        "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED},
+        "threshold": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
+                      "description": "landing-success threshold, share on the rails (default "
+                      "0.98)"},
+        "confidence": {"type": "number", "minimum": 0.5, "maximum": 0.999,
+                       "description": "confidence of the Wilson interval (default 0.95)"},
+        "objective": {"type": "string", "enum": ["ground_power", "ground_area"],
+                      "description": "what the recommended design minimises"},
+        "sequential": {"type": "boolean", "description": "stop a design's campaign once the "
+                       "sequential rule has decided it (default true)"},
+        "chunk_flights": {"type": "integer", "minimum": 1, "maximum": MAX_FLIGHTS_PER_WIND},
+    }
+    for name, (column, unit, symbol) in BUDGETS.items():
+        props[name] = {"type": "number", "exclusiveMinimum": 0,
+                       "description": f"[{unit}] budget on {symbol} ({column})"}
+    return {"type": "object", "additionalProperties": False, "properties": props}
+
+
+def register_study_kind() -> JobKind:
+    """Register ``design_study`` (it needs both sizing and simulation)."""
+    return register(JobKind(
+        name="design_study", description="simulation across a grid of sized designs: take-off "
+        "ratios to Eqs. 20.3-20.7, landing campaigns with a sequential test, the recommended "
+        "design", validate=_validate, plan=study_plan, run_chunk=_run_chunk,
+        summarize=_summarize, units=_units, unit_name="runs", primary_table="designs",
+        params_schema=_schema(), seed_of=lambda p: p["seed"], depends_on=_depends_on))

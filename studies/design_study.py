@@ -1,0 +1,282 @@
+"""Design studies: the sizing (Eqs. 20.1-20.8) checked by simulation across a grid of designs,
+and the design that lands reliably at the least cost.
+
+A study is a grid over up to three design axes (wing loading, wingspan, rail length) with the
+other sizing inputs fixed. For every feasible design it flies one still-air take-off (its ratios
+to the design's own Eqs. 20.3, 20.4 and 20.7) and a landing campaign over the given winds.
+
+**The sequential rule** (:func:`sequential_verdict`). The campaign is flown in rounds of
+``round_flights`` flights per wind. After each round, with ``k`` of ``n`` flights landed on the
+rails and the Wilson interval ``[lo, hi]`` of the share at ``confidence`` (95 %):
+
+1. *fails* when more flights have failed than the full campaign may lose
+   (``n - k > floor((1 - threshold) N)``, N the full campaign's flights): the full campaign
+   could no longer meet the threshold (curtailment; the same decision for certain);
+2. *fails* when ``hi < threshold``: the interval lies clearly below;
+3. *meets* when ``lo >= threshold``: the interval lies clearly above;
+4. at ``n = N``: *meets* when ``k / n >= threshold`` (the full campaign's own decision).
+
+Otherwise the design flies the next round: flights go to the designs whose interval still holds
+the threshold. Rules 2 and 3 are statistical (they can disagree with the full campaign, with a
+small probability that the benchmark measures); rule 1 never does.
+
+Seeds: flight ``j`` of wind ``w`` of design ``d`` has a seed of its own, from the master seed
+and ``(d, w, j)`` only, so a study flies the same winds in any order, on any backend, with any
+number of workers, and its sequential flights are a prefix of the full campaign's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "AXES", "BUDGETS", "OBJECTIVES", "OUTCOMES", "wilson_interval", "sequential_verdict",
+    "rounds", "design_seeds", "grid_designs", "budget_checks", "takeoff_ratios",
+    "design_outcomes", "study_table", "recommend", "replay_sequential",
+]
+
+#: the study's design axes: parameter (the sizing CLI's name) -> sizing column
+AXES: dict[str, str] = {"wing_loading": "wing_loading_kg_m2", "wingspan": "wingspan_m",
+                        "rail_length": "rail_length_m"}
+
+#: budgets on the analytic outputs: parameter -> (sizing column, unit, symbol)
+BUDGETS: dict[str, tuple[str, str, str]] = {
+    "max_ground_power": ("ground_power_W", "W", "P_g"),
+    "max_onboard_power": ("onboard_power_W", "W", "P_ob"),
+    "max_ground_area": ("ground_area_m2", "m2", "A_g"),
+    "max_added_mass": ("added_mass_kg", "kg", "dm"),
+}
+
+#: what the recommended design minimises: objective -> (sizing column, label)
+OBJECTIVES: dict[str, tuple[str, str]] = {
+    "ground_power": ("ground_power_W", "peak ground power P_g [W]"),
+    "ground_area": ("ground_area_m2", "ground area A_g [m2]"),
+}
+
+#: a flight's outcomes (simulation.result.Outcome values), success first
+OUTCOMES = ("landed", "off_rails", "stall", "crash", "tether_break", "timeout")
+
+
+# -- statistics -------------------------------------------------------------------------------
+
+def wilson_interval(landed: int, flown: int, confidence: float = 0.95) -> tuple[float, float]:
+    """The Wilson score interval of a share ``landed / flown`` (``scipy.stats.binomtest``);
+    ``(nan, nan)`` with no flight."""
+    if flown <= 0:
+        return math.nan, math.nan
+    from scipy.stats import binomtest
+
+    ci = binomtest(int(landed), int(flown)).proportion_ci(confidence_level=confidence,
+                                                          method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def sequential_verdict(landed: int, flown: int, full_flights: int, threshold: float,
+                       confidence: float = 0.95) -> tuple[str | None, str]:
+    """``("meets" | "fails" | None, rule)`` after ``flown`` flights of a design whose full
+    campaign is ``full_flights``; None: fly another round (module docstring, rules 1-4)."""
+    if flown <= 0:
+        return None, ""
+    allowed = math.floor((1.0 - threshold) * full_flights + 1e-9)
+    if flown - landed > allowed:
+        return "fails", "curtailed"
+    lo, hi = wilson_interval(landed, flown, confidence)
+    if hi < threshold:
+        return "fails", "interval below"
+    if lo >= threshold:
+        return "meets", "interval above"
+    if flown >= full_flights:
+        return ("meets" if landed >= threshold * flown - 1e-9 else "fails"), "full campaign"
+    return None, ""
+
+
+def rounds(flights: int, round_flights: int) -> list[tuple[int, int]]:
+    """The rounds of a campaign of ``flights`` per wind: ``[start, stop)`` flight indices."""
+    return [(s, min(s + round_flights, flights)) for s in range(0, flights, round_flights)]
+
+
+def design_seeds(master_seed: int, design_index: int, n_winds: int, flights: int) -> np.ndarray:
+    """``(n_winds, flights)`` independent 63-bit seeds of one design's flights (numpy
+    SeedSequence, keyed by the design's index: independent of the other designs)."""
+    seq = np.random.SeedSequence(master_seed, spawn_key=(int(design_index),))
+    children = seq.spawn(n_winds * flights)
+    seeds = [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in children]
+    return np.asarray(seeds, dtype=np.int64).reshape(n_winds, flights)
+
+
+# -- the grid ---------------------------------------------------------------------------------
+
+def grid_designs(axes: Mapping[str, np.ndarray], base: Mapping[str, float]) -> pd.DataFrame:
+    """Every design of the grid (first axis slowest), sized: the sizing sweep's columns, plus
+    ``design_index`` and each design's inputs by the sizing CLI's names (``design.<name>``
+    columns are not used; the inputs are the ``inputs`` column, a dict a design job takes)."""
+    from sizing import SizingInputs, sweep
+    from studies.design_flight import DESIGN_OPTIONS
+
+    fields = {DESIGN_OPTIONS[k]: float(v) for k, v in base.items() if k not in axes}
+    with np.errstate(all="ignore"):
+        frame = sweep(SizingInputs(**fields), **{DESIGN_OPTIONS[k]: np.asarray(v, dtype=float)
+                                                 for k, v in axes.items()})
+    frame.insert(0, "design_index", np.arange(len(frame)))
+    shape = [np.size(v) for v in axes.values()]
+    if axes:
+        for pos, name in zip(np.unravel_index(np.arange(len(frame)), shape), axes, strict=True):
+            frame[f"{name}_index"] = pos
+    inputs = []
+    for i in range(len(frame)):
+        design = {k: float(v) for k, v in base.items()}
+        for name, values in axes.items():
+            design[name] = float(np.asarray(values, dtype=float)[frame[f"{name}_index"].iat[i]])
+        inputs.append(design)
+    frame["inputs"] = inputs
+    return frame
+
+
+def budget_checks(designs: pd.DataFrame, budgets: Mapping[str, float | None]) -> pd.DataFrame:
+    """``within_<budget>`` per given budget, ``meets_budgets`` (every one) and
+    ``limited_by`` (the budgets a design breaks, as ``"P_g, A_g"``)."""
+    out = designs.copy()
+    ok = np.ones(len(out), dtype=bool)
+    broken = [[] for _ in range(len(out))]
+    for name, limit in budgets.items():
+        if limit is None:
+            continue
+        column, _unit, symbol = BUDGETS[name]
+        within = (out[column].to_numpy(dtype=float) <= float(limit))
+        out[f"within_{name}"] = within
+        ok &= within
+        for i in np.flatnonzero(~within):
+            broken[i].append(symbol)
+    out["meets_budgets"] = ok & out["feasible"].to_numpy(dtype=bool)
+    out["limited_by"] = [", ".join(b) for b in broken]
+    return out
+
+
+# -- results ----------------------------------------------------------------------------------
+
+def takeoff_ratios(metrics: Mapping[str, float], eq20_4: Mapping[str, float],
+                   comparison: Mapping[str, float]) -> dict[str, float]:
+    """The still-air take-off against the design's equations: lift-off speed / v* (Eq. 20.3),
+    ground travel / L, peak slide-motor power / Eq. 20.4 (the design's P_g, and Eq. 20.4 on the
+    simulated plant in its expanded and its factored form), peak on-board power / Eq. 20.7."""
+    def ratio(a, b):
+        a, b = float(a), float(b)
+        return a / b if math.isfinite(a) and math.isfinite(b) and b > 0 else math.nan
+
+    peak = float(metrics.get("peak_slide_power_accelerating_W", math.nan))
+    return {
+        "liftoff_speed_over_v_star": float(comparison.get("liftoff_speed_over_design", math.nan)),
+        "travel_over_rail_length": float(comparison.get("liftoff_distance_over_design",
+                                                        math.nan)),
+        "slide_power_over_eq20_4": float(comparison.get("peak_slide_power_over_design",
+                                                        math.nan)),
+        "slide_power_over_eq20_4_expanded_plant": ratio(
+            peak, eq20_4.get("eq20_4_ground_power_W", math.nan)),
+        "slide_power_over_eq20_4_factored_plant": ratio(
+            peak, eq20_4.get("eq20_4_ground_power_factored_W", math.nan)),
+        "onboard_power_over_eq20_7": float(comparison.get("peak_onboard_power_over_design",
+                                                          math.nan)),
+        "peak_slide_power_W": peak,
+        "peak_onboard_power_W": float(metrics.get("peak_onboard_power_W", math.nan)),
+    }
+
+
+def _mean_std(values: pd.Series) -> tuple[float, float]:
+    v = values.dropna().to_numpy(dtype=float)
+    if not v.size:
+        return math.nan, math.nan
+    return float(v.mean()), float(v.std(ddof=1)) if v.size > 1 else 0.0
+
+
+def design_outcomes(flights: pd.DataFrame, threshold: float, full_flights: int,
+                    confidence: float = 0.95) -> dict[str, Any]:
+    """One design's landing campaign: the share landed on the rails with its Wilson interval,
+    the count of each outcome, touch-down statistics and the verdict of the sequential rule."""
+    n = int(len(flights))
+    outcome = flights["outcome"] if n else pd.Series([], dtype=object)
+    landed = int((outcome == "landed").sum())
+    lo, hi = wilson_interval(landed, n, confidence)
+    out: dict[str, Any] = {"flights_flown": n, "landed": landed,
+                           "landed_share": landed / n if n else math.nan,
+                           "landed_ci_low": lo, "landed_ci_high": hi}
+    for name in OUTCOMES[1:]:
+        out[f"n_{name}"] = int((outcome == name).sum())
+    down = flights[outcome.isin(("landed", "off_rails"))] if n else flights
+    for col, key in (("touchdown_x_m", "x_m"), ("touchdown_y_m", "y_m"),
+                     ("landing_speed_ms", "speed_ms"), ("sink_rate_ms", "sink_ms")):
+        mean, std = _mean_std(down[col]) if n and col in down else (math.nan, math.nan)
+        out[f"touchdown_{key}_mean"], out[f"touchdown_{key}_std"] = mean, std
+    verdict, rule = sequential_verdict(landed, n, full_flights, threshold, confidence)
+    out["verdict"] = verdict or "undecided"
+    out["decided_by"] = rule
+    return out
+
+
+def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataFrame,
+                params: Mapping[str, Any]) -> pd.DataFrame:
+    """The per-design table of a study: sizing, budgets, take-off ratios, landing campaign,
+    ``meets_threshold``, ``in_region`` (threshold and budgets) and ``recommended``."""
+    full = int(params["flights"]) * len(params["wind"])
+    threshold, confidence = float(params["threshold"]), float(params.get("confidence", 0.95))
+    table = budget_checks(designs, {k: params.get(k) for k in BUDGETS})
+    table = table.drop(columns=["inputs"], errors="ignore")
+    if len(takeoffs):
+        table = table.merge(takeoffs, on="design_index", how="left")
+    rows = []
+    groups = dict(tuple(flights.groupby("design_index"))) if len(flights) else {}
+    for i in table["design_index"]:
+        group = groups.get(int(i), pd.DataFrame(columns=["outcome"]))
+        rows.append({"design_index": int(i), **design_outcomes(group, threshold, full,
+                                                               confidence)})
+    table = table.merge(pd.DataFrame(rows), on="design_index", how="left")
+    flyable = table["feasible"].to_numpy(dtype=bool).copy()
+    if "simulation_error" in table:
+        flyable &= table["simulation_error"].fillna("").eq("").to_numpy()
+    table["meets_threshold"] = flyable & table["verdict"].eq("meets").to_numpy()
+    table["in_region"] = table["meets_threshold"] & table["meets_budgets"]
+    best = recommend(table, params.get("objective", "ground_power"))
+    table["recommended"] = table["design_index"] == (best if best is not None else -1)
+    return table
+
+
+def recommend(table: pd.DataFrame, objective: str = "ground_power") -> int | None:
+    """The design index with the least ``objective`` inside the region (threshold and budgets
+    met); ties go to the higher share landed, then the lower index. None: an empty region."""
+    column = OBJECTIVES[objective][0]
+    region = table[table["in_region"].astype(bool)]
+    if not len(region):
+        return None
+    order = region.sort_values([column, "landed_share", "design_index"],
+                               ascending=[True, False, True], kind="stable")
+    return int(order["design_index"].iat[0])
+
+
+def replay_sequential(flights: pd.DataFrame, winds: Sequence[float], flights_per_wind: int,
+                      round_flights: int, threshold: float,
+                      confidence: float = 0.95) -> pd.DataFrame:
+    """Apply the sequential rule to a *full* campaign's flights (one row each, with
+    ``design_index``, ``wind_index``, ``flight``, ``outcome``): per design, the flights the rule
+    would have flown, its verdict, and the full campaign's verdict. The benchmark's comparison."""
+    full = flights_per_wind * len(winds)
+    out = []
+    for d, group in flights.groupby("design_index"):
+        landed_at = {}
+        for _start, stop in rounds(flights_per_wind, round_flights):
+            prefix = group[group["flight"] < stop]
+            k = int((prefix["outcome"] == "landed").sum())
+            verdict, rule = sequential_verdict(k, len(prefix), full, threshold, confidence)
+            landed_at = {"flown": len(prefix), "verdict": verdict, "rule": rule}
+            if verdict is not None:
+                break
+        k_all = int((group["outcome"] == "landed").sum())
+        full_verdict = "meets" if k_all >= threshold * len(group) - 1e-9 else "fails"
+        out.append({"design_index": int(d), "flights_full": int(len(group)),
+                    "flights_sequential": landed_at["flown"],
+                    "verdict_sequential": landed_at["verdict"], "rule": landed_at["rule"],
+                    "verdict_full": full_verdict})
+    return pd.DataFrame(out)
