@@ -531,6 +531,10 @@ SELFTEST_CAMPAIGN = JobKind(
 
 def register_selftest_kinds() -> None:
     register(SELFTEST_CAMPAIGN)
+    if _importable("studies.design_study"):
+        from .study_kind import register_study_kind
+
+        register_study_kind(selftest=True)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -102,13 +102,16 @@ def _optional_positive(params: Mapping[str, Any], name: str) -> float | None:
     return None if value is None else _number(name, value, lo=0.0, lo_open=True)
 
 
-def _validate(params: Mapping[str, Any]) -> dict:
+def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     from studies.design_study import AXES, BUDGETS, OBJECTIVES
 
     _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
                          "disturbance", "seed", "threshold", "confidence", *BUDGETS,
-                         "objective", "sequential", "chunk_flights"])
+                         "objective", "sequential", "chunk_flights",
+                         *(["sleep_ms"] if selftest else [])])
     out: dict[str, Any] = {}
+    if selftest:
+        out["sleep_ms"] = _integer("sleep_ms", params.get("sleep_ms", 0), 0, 10_000)
     n_designs = 1
     for name in AXES:
         if params.get(name) is not None:
@@ -225,11 +228,42 @@ def _inputs_of(params: dict, d: int) -> dict[str, float]:
     return dict(_designs_of(_key(params))["inputs"].iat[d])
 
 
-def _run_takeoff_chunk(params: dict, chunk: dict) -> ChunkOutput:
+def _study_takeoff(params: dict, inputs: dict) -> dict:
     from studies.study_flights import study_takeoff
 
+    return study_takeoff(inputs)
+
+
+def _study_flight(params: dict, inputs: dict, wind: float, seed: int) -> dict | None:
+    from studies.study_flights import study_flight
+
+    return study_flight(inputs, wind, seed, params["controller"], params["disturbance"])
+
+
+def _selftest_takeoff(params: dict, inputs: dict) -> dict:
+    """A fake take-off: every ratio 1 (tests of the fan-out, early stopping and faults)."""
+    import time
+
+    time.sleep(params["sleep_ms"] / 1000.0)
+    return {"takeoff_outcome": "ok", "liftoff_speed_over_v_star": 1.0,
+            "slide_power_over_eq20_4": 1.0, "simulation_error": ""}
+
+
+def _selftest_flight(params: dict, inputs: dict, wind: float, seed: int) -> dict:
+    """A fake flight: landed with probability 1.5 - wing loading / 10 (clipped to [0, 1]),
+    drawn from the flight's seed, so a study's verdicts are known without simulating."""
+    import time
+
+    time.sleep(params["sleep_ms"] / 1000.0)
+    p = min(1.0, max(0.0, 1.5 - inputs["wing_loading"] / 10.0))
+    u = np.random.default_rng(seed).random()
+    return {"outcome": "landed" if u < p else "crash", "touchdown_x_m": u - 0.5,
+            "touchdown_y_m": 0.0, "landing_speed_ms": 10.0 + u, "sink_rate_ms": 1.0}
+
+
+def _run_takeoff_chunk(params: dict, chunk: dict, takeoff) -> ChunkOutput:
     try:
-        row = study_takeoff(_inputs_of(params, chunk["d"]))
+        row = takeoff(params, _inputs_of(params, chunk["d"]))
     except Exception as err:  # the simulation's own error, with the design named
         raise JobFailed(f"take-off of design {chunk['d']}: {type(err).__name__}: {err}") \
             from err
@@ -253,9 +287,8 @@ def _decided(params: dict, chunk: dict, results: dict[int, dict]) -> str | None:
     return verdict
 
 
-def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results) -> ChunkOutput:
+def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results, fly) -> ChunkOutput:
     from studies.design_study import design_seeds
-    from studies.study_flights import study_flight
 
     d, w = chunk["d"], chunk["w"]
     start, stop = chunk["f"]
@@ -273,8 +306,7 @@ def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results) -> Chu
         if should_cancel():
             break
         try:
-            row = study_flight(inputs, wind, int(seeds[j]), params["controller"],
-                               params["disturbance"])
+            row = fly(params, inputs, wind, int(seeds[j]))
         except Exception as err:
             raise JobFailed(f"flight {j} of design {d} (wind {wind:g} m/s, seed {seeds[j]}): "
                             f"{type(err).__name__}: {err}") from err
@@ -290,10 +322,12 @@ def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results) -> Chu
                        units=len(rows), partial=partial)
 
 
-def _run_chunk(params, chunk, progress, should_cancel, results=None) -> ChunkOutput:
-    if chunk["t"] == "takeoff":
-        return _run_takeoff_chunk(params, chunk)
-    return _run_flights_chunk(params, chunk, should_cancel, results)
+def _chunk_runner(takeoff, fly):
+    def run_chunk(params, chunk, progress, should_cancel, results=None) -> ChunkOutput:
+        if chunk["t"] == "takeoff":
+            return _run_takeoff_chunk(params, chunk, takeoff)
+        return _run_flights_chunk(params, chunk, should_cancel, results, fly)
+    return run_chunk
 
 
 def _summarize(params, summaries, load_table) -> ChunkOutput:
@@ -417,11 +451,25 @@ def _schema() -> dict:
     return {"type": "object", "additionalProperties": False, "properties": props}
 
 
-def register_study_kind() -> JobKind:
-    """Register ``design_study`` (it needs both sizing and simulation)."""
+def register_study_kind(selftest: bool = False) -> JobKind:
+    """Register ``design_study`` (it needs both sizing and simulation), or with ``selftest``
+    the test-only ``selftest_design_study``: the same plan, rule and summary over fake
+    take-offs and flights (:func:`_selftest_flight`) that take ``sleep_ms`` each."""
+    if selftest:
+        name, run_chunk = "selftest_design_study", _chunk_runner(_selftest_takeoff,
+                                                                 _selftest_flight)
+        description = "a design study of fake flights (tests only)"
+        schema = _schema()
+        schema["properties"]["sleep_ms"] = {"type": "integer", "minimum": 0, "maximum": 10_000}
+    else:
+        name, run_chunk = "design_study", _chunk_runner(_study_takeoff, _study_flight)
+        description = ("simulation across a grid of sized designs: take-off ratios to Eqs. "
+                       "20.3-20.7, landing campaigns with a sequential test, the recommended "
+                       "design")
+        schema = _schema()
     return register(JobKind(
-        name="design_study", description="simulation across a grid of sized designs: take-off "
-        "ratios to Eqs. 20.3-20.7, landing campaigns with a sequential test, the recommended "
-        "design", validate=_validate, plan=study_plan, run_chunk=_run_chunk,
-        summarize=_summarize, units=_units, unit_name="runs", primary_table="designs",
-        params_schema=_schema(), seed_of=lambda p: p["seed"], depends_on=_depends_on))
+        name=name, description=description,
+        validate=lambda p: _validate(p, selftest=selftest), plan=study_plan,
+        run_chunk=run_chunk, summarize=_summarize, units=_units, unit_name="runs",
+        primary_table="designs", params_schema=schema, seed_of=lambda p: p["seed"],
+        depends_on=_depends_on))

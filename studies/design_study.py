@@ -101,11 +101,12 @@ def rounds(flights: int, round_flights: int) -> list[tuple[int, int]]:
 
 
 def design_seeds(master_seed: int, design_index: int, n_winds: int, flights: int) -> np.ndarray:
-    """``(n_winds, flights)`` independent 63-bit seeds of one design's flights (numpy
-    SeedSequence, keyed by the design's index: independent of the other designs)."""
-    seq = np.random.SeedSequence(master_seed, spawn_key=(int(design_index),))
-    children = seq.spawn(n_winds * flights)
-    seeds = [int(c.generate_state(1, dtype=np.uint64)[0] >> np.uint64(1)) for c in children]
+    """``(n_winds, flights)`` independent 63-bit seeds of one design's flights: flight ``j`` of
+    wind ``w`` keyed by ``(design_index, w, j)`` (numpy SeedSequence), so a seed does not
+    depend on the other designs, on the number of winds or on the campaign's length."""
+    seeds = [[int(np.random.SeedSequence(master_seed, spawn_key=(int(design_index), w, j))
+                  .generate_state(1, dtype=np.uint64)[0] >> np.uint64(1))
+              for j in range(flights)] for w in range(n_winds)]
     return np.asarray(seeds, dtype=np.int64).reshape(n_winds, flights)
 
 

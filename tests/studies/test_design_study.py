@@ -1,0 +1,139 @@
+"""The statistics of a design study: the Wilson interval, the sequential rule, the grid."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from studies.design_study import (
+    budget_checks,
+    design_seeds,
+    grid_designs,
+    recommend,
+    replay_sequential,
+    rounds,
+    sequential_verdict,
+    wilson_interval,
+)
+
+
+def _wilson_closed_form(k: int, n: int, z: float) -> tuple[float, float]:
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return centre - half, centre + half
+
+
+@given(st.integers(1, 400).flatmap(lambda n: st.tuples(st.integers(0, n), st.just(n))))
+@settings(max_examples=60, deadline=None)
+def test_wilson_interval_is_the_closed_form(kn):
+    k, n = kn
+    lo, hi = wilson_interval(k, n, 0.95)
+    want_lo, want_hi = _wilson_closed_form(k, n, 1.959963984540054)
+    assert lo == pytest.approx(max(0.0, want_lo), abs=1e-9)
+    assert hi == pytest.approx(min(1.0, want_hi), abs=1e-9)
+    assert lo <= k / n <= hi
+
+
+def test_wilson_interval_of_no_flight_is_nan():
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
+
+
+@given(st.integers(1, 200), st.floats(0.5, 0.999), st.data())
+@settings(max_examples=200, deadline=None)
+def test_a_curtailed_or_full_verdict_is_the_full_campaigns(full, threshold, data):
+    """Rules 1 and 4 decide exactly as the full campaign would, whatever the flights left."""
+    flown = data.draw(st.integers(1, full))
+    landed = data.draw(st.integers(0, flown))
+    verdict, rule = sequential_verdict(landed, flown, full, threshold)
+    # the remaining flights, all landed and all failed: the extremes of the full campaign
+    best = (landed + full - flown) >= threshold * full - 1e-9
+    worst = landed >= threshold * full - 1e-9
+    if rule == "curtailed":
+        assert verdict == "fails" and not best
+    if rule == "full campaign":
+        assert flown == full and verdict == ("meets" if worst else "fails")
+    if verdict is None:
+        assert flown < full
+
+
+def test_the_interval_rules_use_the_interval():
+    # 0 of 20 landed: the interval lies clearly below any threshold above 17 %
+    assert sequential_verdict(0, 20, 100, 0.98) == ("fails", "curtailed")
+    assert sequential_verdict(0, 20, 100, 0.5)[0] == "fails"
+    assert sequential_verdict(0, 20, 100, 0.5)[1] in ("interval below", "curtailed")
+    # 20 of 20 against a 80 % threshold: the Wilson lower bound is 0.839 -> clearly above
+    assert sequential_verdict(20, 20, 100, 0.8) == ("meets", "interval above")
+    # 20 of 20 against 98 %: the lower bound 0.839 is below: fly on
+    assert sequential_verdict(20, 20, 100, 0.98) == (None, "")
+    # 100 of 100 against 98 %: the full campaign's verdict
+    assert sequential_verdict(100, 100, 100, 0.98) == ("meets", "full campaign")
+    assert sequential_verdict(98, 100, 100, 0.98) == ("meets", "full campaign")
+
+
+def test_rounds_cover_the_campaign_once():
+    assert rounds(25, 5) == [(0, 5), (5, 10), (10, 15), (15, 20), (20, 25)]
+    assert rounds(7, 3) == [(0, 3), (3, 6), (6, 7)]
+
+
+def test_seeds_depend_only_on_the_design_and_the_flight():
+    a = design_seeds(7, 3, 4, 25)
+    assert a.shape == (4, 25) and len(set(a.ravel())) == 100
+    assert np.array_equal(a, design_seeds(7, 3, 4, 25))
+    assert np.array_equal(a[:, :10], design_seeds(7, 3, 4, 10))  # a prefix of a longer one
+    assert not set(a.ravel()) & set(design_seeds(7, 4, 4, 25).ravel())
+    assert not set(a.ravel()) & set(design_seeds(8, 3, 4, 25).ravel())
+
+
+def test_grid_designs_are_the_sizing_sweeps_rows():
+    from sizing import SizingInputs, size
+
+    frame = grid_designs({"wing_loading": np.array([4.0, 10.0]),
+                          "wingspan": np.array([2.0, 5.0, 8.0])}, {"rail_length": 10.0})
+    assert len(frame) == 6 and list(frame["design_index"]) == list(range(6))
+    # first axis slowest
+    assert list(frame["wing_loading_kg_m2"]) == [4, 4, 4, 10, 10, 10]
+    assert list(frame["wingspan_m"]) == [2, 5, 8] * 2
+    one = size(SizingInputs(wing_loading_kg_m2=10.0, wingspan_m=5.0, rail_length_m=10.0))
+    assert frame["ground_power_W"].iat[4] == pytest.approx(float(one.ground_power_W))
+    assert frame["inputs"].iat[4] == {"rail_length": 10.0, "wing_loading": 10.0,
+                                      "wingspan": 5.0}
+
+
+def test_budgets_and_the_recommended_design():
+    table = pd.DataFrame({"design_index": [0, 1, 2, 3], "feasible": [True] * 4,
+                          "ground_power_W": [500.0, 300.0, 200.0, 100.0],
+                          "onboard_power_W": [50.0, 50.0, 900.0, 50.0],
+                          "ground_area_m2": [10.0, 20.0, 30.0, 40.0],
+                          "added_mass_kg": [1.0] * 4,
+                          "landed_share": [1.0, 1.0, 1.0, 0.5]})
+    checked = budget_checks(table, {"max_onboard_power": 100.0, "max_ground_power": None})
+    assert list(checked["meets_budgets"]) == [True, True, False, True]
+    assert list(checked["limited_by"]) == ["", "", "P_ob", ""]
+    checked["in_region"] = checked["meets_budgets"] & (checked["landed_share"] >= 0.98)
+    assert recommend(checked, "ground_power") == 1  # 2 breaks P_ob, 3 does not land
+    assert recommend(checked, "ground_area") == 0
+    checked["in_region"] = False
+    assert recommend(checked) is None
+
+
+def test_replay_gives_the_flights_the_rule_saves():
+    rng = np.random.default_rng(3)
+    rows = []
+    for d, p in enumerate([1.0, 0.0, 0.9]):
+        for w in range(4):
+            for j in range(25):
+                rows.append({"design_index": d, "wind_index": w, "flight": j,
+                             "outcome": "landed" if rng.random() < p else "crash"})
+    replay = replay_sequential(pd.DataFrame(rows), [0, 2, 4, 6], 25, 5, 0.98).set_index(
+        "design_index")
+    assert replay.loc[0, "flights_sequential"] == 100  # 98 % cannot be shown above early
+    assert replay.loc[0, "verdict_sequential"] == replay.loc[0, "verdict_full"] == "meets"
+    assert replay.loc[1, "flights_sequential"] == 20   # one round: curtailed
+    assert replay.loc[1, "verdict_sequential"] == replay.loc[1, "verdict_full"] == "fails"
+    assert replay.loc[2, "verdict_full"] == "fails"
