@@ -58,7 +58,7 @@ from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients,
 from simulation.plant.dryden import DrydenTurbulence
 from simulation.plant.params import PlantParams
 from simulation.plant.presets import plant_preset
-from simulation.plant.wind import UniformHoldDisturbance, WindField, wind_at
+from simulation.plant.wind import UniformHoldDisturbance, WindField
 from simulation.result import Event, Outcome, Result
 from simulation.run import (
     RETURN_SPEED_MS,
@@ -588,77 +588,87 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     touchdown: dict[str, float] = {}
     flight_start = math.nan
 
-    def paid_out() -> float:
-        return l0_init + r1 * x[H.X_TH1]
+    # per-tick constants, looked up once
+    schedule, final_schedule = design.schedule, design.final_schedule
+    precise_limit = design.precise_heading_error_rad
+    heading_limit = setup.guidance.max_heading_error_rad
+    if precise:
+        heading_limit = min(heading_limit, precise_limit)
+    tan_glide = math.tan(cycle.glide_angle_rad)
+    pattern_z = pattern.corners[-1].z_m
+    stall_speed = design.stall_speed_ms
+    protect_speed = cycle.protect_speed_factor * stall_speed
+    lateral_velocity = not precise and cycle.chapter_ground_lateral_velocity
+    final_start_x = pattern.aim_x_m - cycle.final_distance_m
 
-    def set_final_refs(target: Waypoint, heading_ref: float, precise: bool) -> None:
-        """References of the approach and final (aircraft side)."""
-        px = x[H.X_PX]
-        vx, vy, _ = H.ground_velocity(x)
+    def set_final_refs(px: float, py: float, pz: float, theta: float, psi: float, vx: float,
+                       vy: float, vz: float, heading_ref: float) -> None:
+        """References of the approach and final (aircraft side) towards the aim point."""
         if precise:
             # track the glide line (through the aim point at the glide angle) at a point
             # glide_lookahead_m ahead, Eq. (20.17) towards it, rather than the aim itself
             ahead = px + cycle.glide_lookahead_m
-            z_line = target.z_m - (target.x_m - ahead) * math.tan(cycle.glide_angle_rad)
+            z_line = aim.z_m - (aim.x_m - ahead) * tan_glide
             if cycle.glide_from_below:
                 # not above the pattern altitude: the glide line is met from below, as a
                 # glide slope is, rather than climbed to (at the base corner it lies 6-7 m
                 # above the circuit, and the climb to it slowed the aircraft in its turn)
-                z_line = max(z_line, pattern.corners[-1].z_m)
-            out = final_guidance.update(x, Waypoint(ahead, 0.0, z_line), dt_hl)
+                z_line = max(z_line, pattern_z)
+            theta_ref, q_ref, _, _, _ = final_guidance.step(
+                px, py, pz, theta, psi, vx, vy, vz, ahead, 0.0, z_line, dt_hl)
             # heading_ref is a course over the ground: correct the heading by the drift angle
             # (floored along X so that a slow ground speed in a head wind keeps it defined)
             course = math.atan2(vy, max(vx, 1.0))
-            psi_ref = x[H.X_PSI] + heading_ref - course
-            if vx < -1.0 and math.cos(x[H.X_PSI]) < 0.0:
+            psi_ref = psi + heading_ref - course
+            if vx < -1.0 and math.cos(psi) < 0.0:
                 # flying away from the rails, nose too (a corner missed, a small aircraft held
                 # back by its tether): turn the circuit's way until the course points at them
                 # again; the floored course read about 0 and the aircraft flew on, and the true
                 # one, near +/-180 deg, flipped the turn from side to side. (Nose at the rails
                 # but blown backwards by a head wind above the airspeed: no turn.)
-                psi_ref = x[H.X_PSI] + 0.5 * math.pi * pattern_turn
+                psi_ref = psi + 0.5 * math.pi * pattern_turn
         else:
-            out = chapter_final.update(x, target, dt_hl)
+            theta_ref, q_ref, _, _, _ = chapter_final.step(
+                px, py, pz, theta, psi, vx, vy, vz, aim.x_m, aim.y_m, aim.z_m, dt_hl)
             psi_ref = heading_ref
-        err = (psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
-        lim = setup.guidance.max_heading_error_rad
-        if precise:
-            lim = min(lim, design.precise_heading_error_rad)
-        xref[4], xref[7] = out.theta_ref, out.q_ref
-        xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
+        err = (psi_ref - psi + math.pi) % (2 * math.pi) - math.pi
+        xref[4], xref[7] = theta_ref, q_ref
+        xref[5] = psi + min(max(err, -heading_limit), heading_limit)
 
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
     while not kernel.done:
         t = kernel.t
         ph = machine.phase
-        wx, wy, wz = wind_at(t, wind_t, wind_w)
+        # the tick's measurements, as Python floats (the state changes only in the kernel);
+        # the air velocity is the aircraft's (Eq. 20.13) in free flight, unused on the slide
+        th1, _, _, dth2, px, py, pz, _, v_body, _, _, theta, psi = x[:H.X_P].tolist()
+        wx, wy, wz, ur, vr, wr, vx, vy, vz = H.measure(x, t, wind_t, wind_w)
         if setup.ramp is not None and v_ramp < math.inf:
             v_ramp = setup.ramp.apply(v_ramp, dt_hl, xref, utrim0)
         free = kernel.mode == H.MODE_FREE
         if free:
-            ur, vr, wr = H.air_velocity_body(x, wx, wy, wz)
             airspeed = math.sqrt(ur * ur + vr * vr + wr * wr)
-            final_lqr = (design.final_schedule is not None and ph is Phase.FINAL)
-            if final_lqr:
-                design.final_schedule.gain_at(airspeed, gain)
-            elif design.schedule is not None:
-                design.schedule.gain_at(airspeed, gain)
+            if final_schedule is not None and ph is Phase.FINAL:
+                final_schedule.gain_at(airspeed, gain)
+            elif schedule is not None:
+                schedule.gain_at(airspeed, gain)
         if ph is not Phase.FINAL:
             utrim[:] = utrim0
             y_integral = 0.0
-        if ph not in (Phase.APPROACH, Phase.FINAL):
+        if ph is not Phase.APPROACH and ph is not Phase.FINAL:
             xref[1] = 0.0  # the trim's sideslip (the chapter's approach overrides it)
         # ---- aircraft high level
-        if ph in (Phase.CLIMB, Phase.PATTERN, Phase.GO_AROUND):
+        if ph is Phase.PATTERN or ph is Phase.CLIMB or ph is Phase.GO_AROUND:
             target = wps.active
-            out = guidance.update(x, target, dt_hl)
-            xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
+            theta_ref, q_ref, psi_ref, _, _ = guidance.step(
+                px, py, pz, theta, psi, vx, vy, vz, target.x_m, target.y_m, target.z_m, dt_hl)
+            xref[4], xref[7] = theta_ref, q_ref
             if precise:
-                lim = design.precise_heading_error_rad
-                err = (out.psi_ref - x[H.X_PSI] + math.pi) % (2 * math.pi) - math.pi
-                xref[5] = x[H.X_PSI] + min(max(err, -lim), lim)
-            switched = wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ])
-            if not switched and _passed(wps, leg_start, x):
+                err = (psi_ref - psi + math.pi) % (2 * math.pi) - math.pi
+                psi_ref = psi + min(max(err, -precise_limit), precise_limit)
+            xref[5] = psi_ref
+            switched = wps.update(px, py, pz)
+            if not switched and _passed(wps, leg_start, px, py):
                 wps.index += 1  # a missed corner: go on rather than circle back to it
                 switched = True
             if switched:
@@ -673,16 +683,15 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     final_guidance.reset(guidance.theta_ref, guidance.psi_filtered)
                     chapter_final.reset(guidance.theta_ref, guidance.psi_filtered)
                     align_integral = 0.0
-        elif ph in (Phase.APPROACH, Phase.FINAL):
-            k_beta = setup.guidance.k_beta
+        elif ph is Phase.APPROACH or ph is Phase.FINAL:
             if precise:
-                d_go = min(max(pattern.aim_x_m - x[H.X_PX], cycle.min_lookahead_precise_m),
+                d_go = min(max(pattern.aim_x_m - px, cycle.min_lookahead_precise_m),
                            cycle.max_lookahead_precise_m)  # fmt: skip
-                beta_y = math.atan2(x[H.X_PY], d_go)
+                beta_y = math.atan2(py, d_go)
                 k_i = cycle.k_align_integral_precise
             else:
-                beta_y = math.atan2(x[H.X_PY], max(-x[H.X_PX], 1.0))
-                k_i = 0.1 * k_beta
+                beta_y = math.atan2(py, max(-px, 1.0))
+                k_i = 0.1 * setup.guidance.k_beta
             if precise or abs(beta_y) < cycle.align_integral_window_rad:
                 # conditional integration: the turn onto the final leaves metres of offset,
                 # integrated from there the term overshot the axis by a metre (light)
@@ -691,25 +700,23 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             lookahead = cycle.min_lookahead_precise_m if precise else cycle.min_lookahead_m
             k_align = cycle.k_align_precise if precise else cycle.k_align
             cap = cycle.max_lookahead_precise_m if precise else math.inf
-            corr = alignment_heading(x[H.X_PX], x[H.X_PY], aim.x_m, align_integral, k_align,
-                                     lookahead, cap)  # fmt: skip
-            set_final_refs(aim, corr, precise)
-            if not precise and cycle.chapter_ground_lateral_velocity:
+            corr = alignment_heading(px, py, aim.x_m, align_integral, k_align, lookahead, cap)
+            set_final_refs(px, py, pz, theta, psi, vx, vy, vz, corr)
+            if lateral_velocity:
                 # the chapter's LQR tracks the state's velocity, which is over the ground:
                 # its lateral error is the drift over the ground, not the sideslip
-                xref[1] = vr - x[H.X_V]
-            if ph is Phase.FINAL and design.final_schedule is not None:
+                xref[1] = vr - v_body
+            if ph is Phase.FINAL and final_schedule is not None:
                 # the final LQR holds the rails' axis itself: heading reference = the crab
                 # angle of the measured cross wind, the offset and its integral fed back
-                y_err = min(max(x[H.X_PY], -cycle.final_max_offset_m), cycle.final_max_offset_m)
+                y_err = min(max(py, -cycle.final_max_offset_m), cycle.final_max_offset_m)
                 lim_i = cycle.final_integral_limit_m_s
                 y_integral = min(max(y_integral + y_err * dt_hl, -lim_i), lim_i)
-                kpos = design.final_schedule.position_gain_at(airspeed)
-                utrim[:] = utrim0 - kpos[:, 0] * y_err - kpos[:, 1] * y_integral
+                final_schedule.trim_with_position(airspeed, utrim0, y_err, y_integral, utrim)
                 xref[5] = -math.asin(min(max(wy / max(airspeed, 1.0), -0.5), 0.5))
             else:
                 utrim[:] = utrim0
-            if ph is Phase.APPROACH and x[H.X_PX] > pattern.aim_x_m - cycle.final_distance_m:
+            if ph is Phase.APPROACH and px > final_start_x:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
                 c[H.C_TD_ARMED] = 1.0
             if ph is Phase.FINAL and go_around_on and go_arounds < cycle.max_go_arounds:
@@ -727,33 +734,31 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     wps = WaypointList([climb, *pattern.corners[1:]])
                     leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
-        if precise and free and airspeed < cycle.protect_speed_factor * design.stall_speed_ms:
+        if precise and free and airspeed < protect_speed:
             # envelope protection of the better controllers: near the stall speed the pitch
             # reference may not exceed the present pitch (the LQR then trades height for speed)
-            xref[4] = min(xref[4], x[H.X_THETA] - 0.02)
+            xref[4] = min(xref[4], theta - 0.02)
         if precise and free and ph is not Phase.CLIMB:
-            ur_, _, wr_ = H.air_velocity_body(x, wx, wy, wz)
-            xref[4] = alpha_protected_pitch(xref[4], x[H.X_THETA], math.atan2(wr_, ur_),
-                                            alpha_stall, cycle.protect_alpha_margin_rad)
+            xref[4] = alpha_protected_pitch(xref[4], theta, math.atan2(wr, ur), alpha_stall,
+                                            cycle.protect_alpha_margin_rad)
         if free and ph is not Phase.TOUCHDOWN:
             alpha = math.atan2(wr, ur)
             a_lim = alpha_stall_to if ph is Phase.CLIMB else alpha_stall
             stall_time = stall_time + dt_hl if alpha > a_lim else 0.0
-            low = airspeed < design.stall_speed_ms and t > flight_start + 2.0
+            low = airspeed < stall_speed and t > flight_start + 2.0
             if stall_time > settings.stall_time_s or low:
                 outcome = "stall"
                 events.append(Event(t, "stall", {"alpha_rad": alpha, "airspeed_ms": airspeed}))
                 break
         # ---- ground station high level (local measurements only)
-        tension_now = H.tension_of(x, p)
+        slide_at_rest = abs(dth2) * r2 < 0.01
         if ph is Phase.ON_SLIDE and gs_state == "takeoff":
-            at_rest = abs(x[H.X_DTH2]) * r2 < 0.01
             travel = r2 * x[H.X_TH2]
-            if retrier.step(t, travel, at_rest, c, dt_hl, events):
+            if retrier.step(t, travel, slide_at_rest, c, dt_hl, events):
                 outcome = "crash"
                 events.append(Event(t, "no_liftoff"))
                 break
-        elif gs_state == "braking" and abs(x[H.X_DTH2]) * r2 < 0.01:
+        elif gs_state == "braking" and slide_at_rest:
             gs_state = "returning"
             c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
             c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
@@ -765,8 +770,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             c[H.C_SLIDE_REF] = max(home, ref - step) if ref > home else min(home, ref + step)
             if c[H.C_SLIDE_REF] == home:
                 gs_state = "waiting"
-        if gs_state in ("returning", "waiting"):
-            lp = paid_out()
+        if gs_state == "returning" or gs_state == "waiting":
+            lp = l0_init + r1 * th1  # the paid-out length
             armed_length = armed_length or lp > cycle.arm_length_m
             # the approach: from near the down-wind end back inside the approach range
             seen_far = seen_far or lp > design.approach_far_m
@@ -789,7 +794,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 c[H.C_SLIDE_MODE] = H.SLIDE_SPEED
                 c[H.C_SLIDE_REF] = 0.5 * reel_in
                 events.append(Event(t, "winch_stop", {"paid_out_m": lp, "reel_in_ms": reel_in}))
-        elif gs_state == "catch" and tension_now > hold_max_N and free:
+        elif gs_state == "catch" and free and H.tension_of(x, p) > hold_max_N:
             # the held winch pays out again: the aircraft is climbing away (a go-around)
             gs_state = "returning"
             armed_length = False
@@ -798,7 +803,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             c[H.C_SLIDE_REF] = rear + r2 * x[H.X_TH2]
             seen_far, approach_min_lp = False, math.inf
             events.append(Event(t, "catch_aborted"))
-        if ph is Phase.TOUCHDOWN and abs(x[H.X_DTH2]) * r2 < 0.01:
+        if ph is Phase.TOUCHDOWN and slide_at_rest:
             touchdown["slide_stop_x_m"] = rear + r2 * x[H.X_TH2]
             events.append(Event(t, "slide_stop", {"x_m": touchdown["slide_stop_x_m"]}))
             outcome = outcome or "landed"
@@ -904,9 +909,10 @@ def _sized(design):
     return plant_for_design(design)
 
 
-def _passed(wps: WaypointList, leg_start: tuple[float, float], x: np.ndarray) -> bool:
-    """True when the active way point lies behind the aircraft along its leg (a missed corner:
-    switching by proximity alone would make the aircraft circle back to it)."""
+def _passed(wps: WaypointList, leg_start: tuple[float, float], px: float, py: float) -> bool:
+    """True when the active way point lies behind the aircraft at ``(px, py)`` along its leg
+    (a missed corner: switching by proximity alone would make the aircraft circle back to
+    it)."""
     if wps.finished:
         return False
     wp = wps.active
@@ -914,7 +920,7 @@ def _passed(wps: WaypointList, leg_start: tuple[float, float], x: np.ndarray) ->
     n = math.hypot(lx, ly)
     if n < 1e-6:
         return False
-    return ((wp.x_m - x[H.X_PX]) * lx + (wp.y_m - x[H.X_PY]) * ly) / n < 0.0
+    return ((wp.x_m - px) * lx + (wp.y_m - py) * ly) / n < 0.0
 
 
 def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz) -> str:

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -164,17 +165,23 @@ class TrimTable:
     #: thrust trim while the ramp lasts (None: the level trims'); take-off power [N]
     thrust_N: float | None = None
 
+    @cached_property
+    def _columns(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:
+        # the tables as arrays once, not at every tick of the ramp
+        st, ip = np.asarray(self.states), np.asarray(self.inputs)
+        return (np.asarray(self.airspeeds_ms), st[:, 0].copy(), st[:, 2].copy(),
+                [ip[:, j].copy() for j in range(4)])
+
     def apply(self, v_ref: float, dt: float, xref: np.ndarray, utrim: np.ndarray) -> float:
         """Advance the airspeed reference ``v_ref`` by one period ``dt`` and write the
         interpolated trim into ``xref`` (u, w) and ``utrim``; returns the new reference
         (``inf`` once the climb trim is reached: the ramp is over)."""
-        v = np.asarray(self.airspeeds_ms)
+        v, u_col, w_col, input_cols = self._columns
         v_ref = min(max(v_ref, v[0]) + self.rate_ms2 * dt, v[-1])
-        st, ip = np.asarray(self.states), np.asarray(self.inputs)
-        xref[0] = np.interp(v_ref, v, st[:, 0])
-        xref[2] = np.interp(v_ref, v, st[:, 2])
+        xref[0] = np.interp(v_ref, v, u_col)
+        xref[2] = np.interp(v_ref, v, w_col)
         for j in range(4):
-            utrim[j] = np.interp(v_ref, v, ip[:, j])
+            utrim[j] = np.interp(v_ref, v, input_cols[j])
         if self.thrust_N is not None and v_ref < v[-1]:
             utrim[3] = self.thrust_N
         return math.inf if v_ref >= v[-1] else v_ref
@@ -419,6 +426,9 @@ class KernelRun:
         self.t, self.mode, self.row, self.steps = 0.0, H.MODE_ON_SLIDE, 0, 0
         self.n_total = plan.n_total
         self._left, self._row0 = 0, 0
+        # rows from _segment on are labelled with _phase once the phase changes (or at the
+        # end): one slice assignment per phase rather than one per kernel call
+        self._segment, self._phase = 0, machine.phase
 
     @property
     def done(self) -> bool:
@@ -441,9 +451,16 @@ class KernelRun:
                 self.plan.log, self.row, self.log_every, self.steps,
             )  # fmt: skip
             self._left -= self.steps - s0
-        self.plan.phase_of_row[self._row0:self.row] = self.plan.phase_codes[self.machine.phase]
+        if self.machine.phase is not self._phase:
+            self._label(self._row0)
+            self._phase = self.machine.phase
         self._row0 = self.row
         return ev
+
+    def _label(self, end: int) -> None:
+        """Label the rows from the present segment's start to ``end`` with its phase."""
+        self.plan.phase_of_row[self._segment:end] = self.plan.phase_codes[self._phase]
+        self._segment = end
 
     def stop(self) -> None:
         """End the run: no steps after the present one."""
@@ -452,6 +469,7 @@ class KernelRun:
 
     def timeseries(self) -> pd.DataFrame:
         """The logged rows as the run's time series."""
+        self._label(self.row)
         return _timeseries(self.plan.log[:self.row], self.plan.phase_of_row[:self.row])
 
 

@@ -186,21 +186,30 @@ class Guidance:
         state's ground-relative body velocities), so a vertical gust does not look like a
         climb; see :func:`ground_path_angle`.
         """
-        g = self.gains
-        px, py, pz = x[H.X_PX], x[H.X_PY], x[H.X_PZ]
-        theta, psi = x[H.X_THETA], x[H.X_PSI]
         vx, vy, vz = H.ground_velocity(x)
+        return GuidanceOutput(*self.step(
+            x[H.X_PX], x[H.X_PY], x[H.X_PZ], x[H.X_THETA], x[H.X_PSI], vx, vy, vz,
+            wp.x_m, wp.y_m, wp.z_m, dt))  # fmt: skip
+
+    def step(self, px: float, py: float, pz: float, theta: float, psi: float, vx: float,
+             vy: float, vz: float, wp_x: float, wp_y: float, wp_z: float,
+             dt: float) -> tuple[float, float, float, float, float]:
+        """:meth:`update` from the measurements themselves (position, pitch, heading, ground
+        velocity) and the way point's coordinates, the cycle's per-tick form (no state array
+        to index, no way point or output object to build): ``(theta_ref, q_ref, psi_ref,
+        gamma, gamma_ref)``, Eqs. (20.17)-(20.19)."""
+        g = self.gains
         gamma = ground_path_angle(vx, vy, vz, g.min_ground_speed_ms)
-        dh = math.hypot(wp.x_m - px, wp.y_m - py)
-        gamma_ref = path_angle_reference(wp.z_m, pz, dh)
+        dh = math.hypot(wp_x - px, wp_y - py)
+        gamma_ref = path_angle_reference(wp_z, pz, dh)
         q_ref = pitch_rate_reference(g.k_gamma, gamma_ref, gamma)
         q_ref = min(max(q_ref, -g.max_pitch_rate_rad_s), g.max_pitch_rate_rad_s)
         th = self.theta_ref + q_ref * dt
         th = min(max(th, theta - g.max_pitch_lead_rad), theta + g.max_pitch_lead_rad)
         self.theta_ref = min(max(th, g.min_pitch_rad), g.max_pitch_rad)
-        psi_ref = heading_reference(wp.x_m, wp.y_m, px, py)
+        psi_ref = heading_reference(wp_x, wp_y, px, py)
         a = dt / (g.heading_filter_s + dt)
         self.psi_filtered = _wrap(self.psi_filtered + a * _wrap(psi_ref - self.psi_filtered))
         err = _wrap(self.psi_filtered - psi)
         err = min(max(err, -g.max_heading_error_rad), g.max_heading_error_rad)
-        return GuidanceOutput(self.theta_ref, q_ref, _wrap(psi + err), gamma, gamma_ref)
+        return self.theta_ref, q_ref, _wrap(psi + err), gamma, gamma_ref

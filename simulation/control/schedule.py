@@ -10,11 +10,10 @@ those of the commanded flight condition; only the feedback gain is scheduled.
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
+from numba import njit
 
 from simulation.control.linearize import linearize
 from simulation.control.lqr import DEFAULT_STATE_SCALES, bryson_weights, lqr
@@ -22,7 +21,8 @@ from simulation.control.trim import TrimError, find_trim
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 
-__all__ = ["GainSchedule", "design_schedule", "design_final_schedule", "lateral_position_model"]
+__all__ = ["GainSchedule", "design_schedule", "design_final_schedule", "interpolate_gain",
+           "lateral_position_model", "position_trim"]
 
 
 @dataclass(frozen=True)
@@ -38,33 +38,63 @@ class GainSchedule:
     #: gains on the lateral position Y and its integral, shape (n, 4, 2), or None
     position_gains: np.ndarray | None = None
 
-    @cached_property
-    def _speeds(self) -> tuple[float, ...]:
-        return tuple(float(v) for v in self.airspeeds_ms)
-
-    def _weights(self, airspeed_ms: float) -> tuple[int, float]:
-        # plain Python on a handful of speeds: called every 40-ms tick, where numpy's
-        # per-call overhead on scalars cost a sixth of a flight's wall time
-        v = self._speeds
-        s = min(max(float(airspeed_ms), v[0]), v[-1])
-        k = min(max(bisect_right(v, s) - 1, 0), len(v) - 2)
-        return k, (s - v[k]) / (v[k + 1] - v[k])
-
     def position_gain_at(self, airspeed_ms: float) -> np.ndarray:
         """The interpolated gains (4 x 2) on ``[Y, integral of Y]`` at ``airspeed_ms``."""
         if self.position_gains is None:
             raise SimulationParameterError("position_gains", None, "a lateral tracker design")
-        k, a = self._weights(airspeed_ms)
-        return (1.0 - a) * self.position_gains[k] + a * self.position_gains[k + 1]
+        return interpolate_gain(self.airspeeds_ms, self.position_gains, float(airspeed_ms),
+                                np.empty(self.position_gains.shape[1:]))
 
     def gain_at(self, airspeed_ms: float, out: np.ndarray | None = None) -> np.ndarray:
         """The interpolated gain (4 x 9) at ``airspeed_ms`` (held outside the table)."""
-        k, a = self._weights(airspeed_ms)
         if out is None:
-            return (1.0 - a) * self.gains[k] + a * self.gains[k + 1]
-        np.multiply(self.gains[k], 1.0 - a, out=out)
-        out += a * self.gains[k + 1]
-        return out
+            out = np.empty(self.gains.shape[1:])
+        return interpolate_gain(self.airspeeds_ms, self.gains, float(airspeed_ms), out)
+
+    def trim_with_position(self, airspeed_ms: float, utrim0: np.ndarray, y_m: float,
+                           y_integral_m_s: float, out: np.ndarray) -> np.ndarray:
+        """``out = u_trim - K_Y Y - K_I integral(Y)``, the final LQR's feedback of the lateral
+        offset and its integral (gains at ``airspeed_ms``) folded into its trim input."""
+        if self.position_gains is None:
+            raise SimulationParameterError("position_gains", None, "a lateral tracker design")
+        return position_trim(self.airspeeds_ms, self.position_gains, float(airspeed_ms),
+                             utrim0, y_m, y_integral_m_s, out)
+
+
+@njit(cache=True)
+def _weights(speeds, airspeed):
+    """``(k, a)``: the design airspeeds ``speeds[k] <= airspeed <= speeds[k + 1]`` around
+    ``airspeed`` (held at the ends of the table) and its fraction of the way between them."""
+    n = speeds.shape[0]
+    s = min(max(airspeed, speeds[0]), speeds[n - 1])
+    k = 0
+    while k < n - 2 and speeds[k + 1] <= s:
+        k += 1
+    return k, (s - speeds[k]) / (speeds[k + 1] - speeds[k])
+
+
+@njit(cache=True)
+def interpolate_gain(speeds, gains, airspeed, out):
+    """``out = (1 - a) K_k + a K_(k+1)``: the gains ``gains`` (n, rows, cols) designed at
+    ``speeds`` interpolated linearly at ``airspeed`` (compiled: called at every tick, where
+    numpy's per-call overhead on a 4 x 9 array cost more than the arithmetic)."""
+    k, a = _weights(speeds, airspeed)
+    for i in range(gains.shape[1]):
+        for j in range(gains.shape[2]):
+            out[i, j] = gains[k, i, j] * (1.0 - a) + a * gains[k + 1, i, j]
+    return out
+
+
+@njit(cache=True)
+def position_trim(speeds, position_gains, airspeed, utrim0, y_m, y_integral, out):
+    """``out_j = u_trim,j - K_Y,j Y - K_I,j integral(Y)``, the position gains interpolated at
+    ``airspeed`` as in :func:`interpolate_gain`."""
+    k, a = _weights(speeds, airspeed)
+    for j in range(position_gains.shape[1]):
+        ky = (1.0 - a) * position_gains[k, j, 0] + a * position_gains[k + 1, j, 0]
+        ki = (1.0 - a) * position_gains[k, j, 1] + a * position_gains[k + 1, j, 1]
+        out[j] = utrim0[j] - ky * y_m - ki * y_integral
+    return out
 
 
 def design_schedule(

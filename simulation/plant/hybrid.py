@@ -195,6 +195,19 @@ def air_velocity_body(x, wx, wy, wz):
 
 
 @njit(cache=True)
+def measure(x, t, wind_t, wind_w):
+    """The high level's measurements at one tick, in one compiled call (each call from
+    Python costs about as much as the little it computes): ``(wx, wy, wz, ur, vr, wr, vx, vy,
+    vz)``, the wind at ``t`` (:func:`wind_at`), the air velocity in body axes
+    (:func:`air_velocity_body`, Eq. 20.13) and the ground velocity, inertial
+    (:func:`ground_velocity`)."""
+    wx, wy, wz = wind_at(t, wind_t, wind_w)
+    vx, vy, vz = ground_velocity(x)
+    ur, vr, wr = inertial_to_body(x[X_PHI], x[X_THETA], x[X_PSI], vx - wx, vy - wy, vz - wz)
+    return wx, wy, wz, ur, vr, wr, vx, vy, vz
+
+
+@njit(cache=True)
 def lift_minus_weight(x, u, wx, wy, wz, p, coeffs):
     """Upward aerodynamic force minus weight [N]; its zero crossing ends mode 1 (lift-off)."""
     ur, vr, wr = air_velocity_body(x, wx, wy, wz)
