@@ -295,6 +295,9 @@ def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results, fly) -
     planned = stop - start
     base = {"t": "flights", "d": d, "r": chunk["r"]}
     verdict = _decided(params, chunk, results or {})
+    if verdict == "unflyable":
+        return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "unflyable": planned},
+                           units=planned)
     if verdict is not None:  # decided by the earlier rounds: these flights are saved
         return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "saved": planned,
                                     "decided": verdict}, units=planned)
@@ -310,9 +313,9 @@ def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results, fly) -
         except Exception as err:
             raise JobFailed(f"flight {j} of design {d} (wind {wind:g} m/s, seed {seeds[j]}): "
                             f"{type(err).__name__}: {err}") from err
-        if row is None:
-            return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "saved": planned,
-                                        "unflyable": True}, units=planned)
+        if row is None:  # the design cannot be made a plant (its take-off row says why)
+            return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "unflyable": planned},
+                               units=planned)
         rows.append({"design_index": d, "wind_index": w, "wind_ms": wind, "flight": j,
                      "round": chunk["r"], "seed": int(seeds[j]), **row})
     landed = sum(r["outcome"] == "landed" for r in rows)
@@ -340,14 +343,21 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
     table = study_table(designs, takeoffs, flights, params)
     flown = int(sum(int(s.get("flown", 0)) for s in summaries))
     saved = int(sum(int(s.get("saved", 0)) for s in summaries))
+    unflyable = int(sum(int(s.get("unflyable", 0)) for s in summaries))
     full = int(table["feasible"].sum()) * params["flights"] * len(params["wind"])
+    cannot = table[table["verdict"] == "cannot fly"]
     out: dict[str, Any] = {
         "designs": int(len(table)), "feasible": int(table["feasible"].sum()),
+        "cannot_fly": int(len(cannot)),
         "meets_threshold": int(table["meets_threshold"].sum()),
         "in_region": int(table["in_region"].sum()),
         "flights_flown": flown, "flights_saved": saved, "flights_full_campaign": full,
-        "flights_not_flown": max(0, full - flown - saved),
+        "flights_of_designs_that_cannot_fly": unflyable,
+        "flights_not_flown": max(0, full - flown - saved - unflyable),
     }
+    if len(cannot):
+        out["cannot_fly_reason"] = (f"design {int(cannot['design_index'].iat[0])}: "
+                                    + str(cannot["simulation_error"].iat[0]))
     best = table[table["recommended"]]
     if len(best):
         row = best.iloc[0]
@@ -361,6 +371,9 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
     else:
         out["recommended"] = None
         out["message"] = _empty_region_message(table, params)
+    if len(cannot):
+        out["message"] += (f"; {len(cannot)} of the {out['feasible']} feasible designs cannot "
+                           f"be flown ({out['cannot_fly_reason']})")
     return ChunkOutput(tables={"designs": table}, summary=out)
 
 

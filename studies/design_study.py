@@ -237,7 +237,10 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
     table = table.merge(pd.DataFrame(rows), on="design_index", how="left")
     flyable = table["feasible"].to_numpy(dtype=bool).copy()
     if "simulation_error" in table:
-        flyable &= table["simulation_error"].fillna("").eq("").to_numpy()
+        table["simulation_error"] = table["simulation_error"].fillna("")
+        flyable &= table["simulation_error"].eq("").to_numpy()
+        table.loc[table["simulation_error"].ne(""), "verdict"] = "cannot fly"
+    table.loc[~table["feasible"].astype(bool), "verdict"] = "infeasible"
     table["meets_threshold"] = flyable & table["verdict"].eq("meets").to_numpy()
     table["in_region"] = table["meets_threshold"] & table["meets_budgets"]
     best = recommend(table, params.get("objective", "ground_power"))
