@@ -362,11 +362,11 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
     if len(best):
         row = best.iloc[0]
         out["recommended"] = _recommended(row, params)
-        column, label = OBJECTIVES[params["objective"]]
+        column, label, unit = OBJECTIVES[params["objective"]]
         out["message"] = (f"recommended: design {int(row['design_index'])} (wingspan "
                           f"{row['wingspan_m']:g} m, wing loading {row['wing_loading_kg_m2']:g} "
                           f"kg/m2, rail {row['rail_length_m']:g} m): the least {label} "
-                          f"= {row[column]:,.0f} among {out['in_region']} designs that land "
+                          f"= {row[column]:,.0f} {unit} among {out['in_region']} designs that land "
                           f"{100 * params['threshold']:g} % on the rails within the budgets")
     else:
         out["recommended"] = None

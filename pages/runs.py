@@ -21,7 +21,7 @@ from ._runs_core import (
     run_rows,
 )
 
-dash.register_page(__name__, path="/runs", name="Runs", order=5, title="Runs · AWE take-off",
+dash.register_page(__name__, path="/runs", name="Runs", order=6, title="Runs · AWE take-off",
                    description="Past simulations, campaigns and sweeps; compare two campaigns")
 
 P = "runs"

@@ -53,9 +53,9 @@ BUDGETS: dict[str, tuple[str, str, str]] = {
 }
 
 #: what the recommended design minimises: objective -> (sizing column, label)
-OBJECTIVES: dict[str, tuple[str, str]] = {
-    "ground_power": ("ground_power_W", "peak ground power P_g [W]"),
-    "ground_area": ("ground_area_m2", "ground area A_g [m2]"),
+OBJECTIVES: dict[str, tuple[str, str, str]] = {
+    "ground_power": ("ground_power_W", "peak ground power P_g", "W"),
+    "ground_area": ("ground_area_m2", "ground area A_g", "m2"),
 }
 
 #: a flight's outcomes (simulation.result.Outcome values), success first
@@ -251,7 +251,7 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
 def recommend(table: pd.DataFrame, objective: str = "ground_power") -> int | None:
     """The design index with the least ``objective`` inside the region (threshold and budgets
     met); ties go to the higher share landed, then the lower index. None: an empty region."""
-    column = OBJECTIVES[objective][0]
+    column = OBJECTIVES[objective][0]  # what is minimised
     region = table[table["in_region"].astype(bool)]
     if not len(region):
         return None

@@ -1,0 +1,290 @@
+"""What the Design study page shows, as plain Python: its inputs in, ``design_study`` job
+parameters or messages (one per input) out; a finished study's table in, the summary, the
+recommended design and its Simulate link out. The figures are in :mod:`study_figures`.
+
+A link with ``kind=selftest_design_study`` runs the job layer's test-only study of fake flights
+(when that kind is registered, ``AWE_JOBS_SELFTEST=1``), for the browser tests.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ._forms import as_text, format_value, parse_number
+from ._jobs_ui import JobInputs
+
+__all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "CONTROLLERS",
+           "DISTURBANCES", "OBJECTIVES", "parse_inputs", "parse_query", "query_of",
+           "texts_of_params", "simulate_link", "recommended_lines", "summary_lines",
+           "csv_name", "TABLE_COLUMNS"]
+
+KINDS = ("design_study", "selftest_design_study")
+#: the axes: page input -> (job parameter, label, unit)
+AXIS_INPUTS = {"wing_loading": ("wing loading w_l", "kg/m²"), "wingspan": ("wingspan d", "m"),
+               "rail_length": ("rail length L", "m")}
+#: the other sizing inputs the page offers (job parameter -> label, unit); the rest keep the
+#: sizing's defaults (Table 20.1's aircraft 2)
+BASE_INPUTS = {"aspect_ratio": ("aspect ratio AR", "–"),
+               "lift_coefficient": ("lift coefficient C_L", "–"),
+               "drag_coefficient": ("drag coefficient C_D,eq", "–"),
+               "target_height": ("target height h", "m")}
+#: budgets: job parameter -> (label, unit)
+BUDGET_INPUTS = {"max_ground_power": ("P_g at most", "W"),
+                 "max_onboard_power": ("P_ob at most", "W"),
+                 "max_ground_area": ("A_g at most", "m²"),
+                 "max_added_mass": ("Δm at most", "kg")}
+CONTROLLERS = {"scheduled+go-around": "gain-scheduled with go-around (the best)",
+               "scheduled": "gain-scheduled", "chapter": "the chapter's controller"}
+DISTURBANCES = {"uniform": "uniform (the chapter's)", "dryden": "Dryden (MIL-F-8785C)",
+                "none": "none"}
+OBJECTIVES = {"ground_power": "the least ground power P_g",
+              "ground_area": "the least ground area A_g"}
+#: the issue's reference study
+DEFAULTS: dict[str, str] = {
+    "wing_loading": "4:16:3", "wingspan": "1.5:10:2.125", "rail_length": "12",
+    "aspect_ratio": "10", "lift_coefficient": "1", "drag_coefficient": "0.1",
+    "target_height": "100", "winds": "0,2,4,6", "flights": "25", "round_flights": "5",
+    "controller": "scheduled+go-around", "disturbance": "uniform", "seed": "1",
+    "threshold": "98", "objective": "ground_power", **{k: "" for k in BUDGET_INPUTS},
+    "sequential": "on", "kind": "design_study", "sleep_ms": "0",
+}
+TEXT_INPUTS = [*AXIS_INPUTS, *BASE_INPUTS, "winds", "flights", "round_flights", "seed",
+               "threshold", *BUDGET_INPUTS]
+#: a job parameter's error shown at the page's input of that name
+_FIELD_OF_PARAM = {"wind": "winds", **{f"design.{k}": k for k in BASE_INPUTS}}
+
+
+def _integer(texts, errors, name: str, label: str, lo: int, hi: int) -> int | None:
+    try:
+        x = parse_number(texts[name])
+    except ValueError as err:
+        errors[name] = f"{label} {err}" + (f": {texts[name]!r}" if texts[name] else "")
+        return None
+    if not (x.is_integer() and lo <= x <= hi):
+        errors[name] = f"{label} = {texts[name]} is not allowed: an integer from {lo} to {hi}"
+        return None
+    return int(x)
+
+
+def _number(texts, errors, name: str, label: str, unit: str, lo: float, hi: float,
+            lo_open: bool = False) -> float | None:
+    try:
+        x = parse_number(texts[name])
+    except ValueError as err:
+        errors[name] = f"{label} {err}" + (f": {texts[name]!r}" if texts[name] else "")
+        return None
+    below = x <= lo if lo_open else x < lo
+    if not math.isfinite(x) or below or x > hi:
+        low = f"> {lo:g}" if lo_open else f"≥ {lo:g}"
+        errors[name] = (f"{label} = {texts[name]} {unit} is not allowed: must be {low}"
+                        + (f" and ≤ {hi:g}" if math.isfinite(hi) else "")).replace(" – ", " ")
+        return None
+    return x
+
+
+def parse_inputs(values: dict[str, object]) -> JobInputs:
+    """Check each input where it is typed; the job kind's own checks (ranges, grid size,
+    feasibility) run on top, their message placed beside the input they name."""
+    texts = {k: as_text(values.get(k, v)) for k, v in DEFAULTS.items()}
+    if isinstance(values.get("sequential"), list):  # the checklist's value
+        texts["sequential"] = "on" if "on" in values["sequential"] else "off"
+    errors: dict[str, str | None] = {k: None for k in DEFAULTS}
+    params: dict[str, Any] = {}
+    for name, (label, unit) in AXIS_INPUTS.items():
+        text = texts[name]
+        if not text:
+            errors[name] = f"{label}: give a value or START:STOP:STEP"
+            continue
+        parts = text.split(":")
+        try:
+            [parse_number(p) for p in parts]
+        except ValueError:
+            errors[name] = (f"{label} = {text!r} is not allowed: a number in {unit} or a range "
+                            "START:STOP:STEP, e.g. 4:16:3")
+            continue
+        if len(parts) not in (1, 3):
+            errors[name] = f"{label} = {text!r} is not allowed: VALUE or START:STOP:STEP"
+            continue
+        params[name] = text if len(parts) == 3 else parse_number(text)
+    design = {}
+    for name, (label, unit) in BASE_INPUTS.items():
+        x = _number(texts, errors, name, label, unit, 0.0, math.inf, lo_open=True)
+        if x is not None:
+            design[name] = x
+    params["design"] = design
+    winds = []
+    for part in texts["winds"].split(","):
+        try:
+            w = parse_number(part)
+        except ValueError as err:
+            errors["winds"] = (f"v_w {err}" + (f": {part.strip()!r}" if part.strip() else "")
+                               + "; give wind speeds in m/s separated by commas, e.g. 0,2,4,6")
+            break
+        if not (math.isfinite(w) and 0.0 <= w <= 20.0):
+            errors["winds"] = f"v_w = {part.strip()} m/s is not allowed: must be within [0, 20]"
+            break
+        winds.append(w)
+    params["wind"] = winds
+    for name, label, lo, hi in (("flights", "flights per wind", 1, 200),
+                                ("round_flights", "flights per wind in a round", 1, 200),
+                                ("seed", "seed", 0, 2**63 - 1), ("sleep_ms", "sleep", 0, 10_000)):
+        x = _integer(texts, errors, name, label, lo, hi)
+        if x is not None:
+            params[name] = x
+    threshold = _number(texts, errors, "threshold", "threshold", "%", 0.0, 100.0, lo_open=True)
+    if threshold is not None:
+        params["threshold"] = threshold / 100.0
+    for name, (label, unit) in BUDGET_INPUTS.items():
+        if texts[name]:
+            x = _number(texts, errors, name, label, unit, 0.0, math.inf, lo_open=True)
+            if x is not None:
+                params[name] = x
+    for name, allowed in (("controller", CONTROLLERS), ("disturbance", DISTURBANCES),
+                          ("objective", OBJECTIVES), ("kind", KINDS)):
+        if texts[name] not in allowed:
+            errors[name] = (f"{name} = {texts[name]!r} is not allowed: one of "
+                            + ", ".join(allowed))
+        elif name != "kind":
+            params[name] = texts[name]
+    params["sequential"] = texts["sequential"] != "off"
+    kind = texts["kind"] if texts["kind"] in KINDS else "design_study"
+    if kind == "design_study":
+        params.pop("sleep_ms", None)
+    return JobInputs(texts=texts, errors=errors, kind=kind, params=params)
+
+
+def field_of_param(field: str) -> str:
+    """The page input where a job parameter's error belongs."""
+    return _FIELD_OF_PARAM.get(field, field)
+
+
+def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
+    texts = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
+    unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
+    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
+    return texts, query.get("run") or None, notes
+
+
+def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
+    out = {k: as_text(texts.get(k)) for k, v in DEFAULTS.items()
+           if as_text(texts.get(k, v)) != v}
+    if run_id:
+        out["run"] = run_id
+    return out
+
+
+def _range_text(value: object) -> str:
+    if isinstance(value, list):
+        return ",".join(format_value(float(v)) for v in value)
+    if isinstance(value, int | float):
+        return format_value(float(value))
+    return as_text(value)
+
+
+def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
+    """The inputs that reproduce a study's parameters (reopening it by its id)."""
+    texts = dict(DEFAULTS, kind=kind if kind in KINDS else "design_study")
+    from sizing.inputs import SizingInputs
+    from studies import DESIGN_OPTIONS
+
+    defaults = SizingInputs()
+    design = params.get("design") or {}
+    for name in AXIS_INPUTS:
+        value = params.get(name, design.get(name))
+        texts[name] = _range_text(value) if value is not None else format_value(
+            float(getattr(defaults, DESIGN_OPTIONS[name])))
+    for name in BASE_INPUTS:
+        if isinstance(design.get(name), int | float):
+            texts[name] = format_value(float(design[name]))
+    if isinstance(params.get("wind"), list):
+        texts["winds"] = ",".join(format_value(float(w)) for w in params["wind"])
+    for name in ("flights", "round_flights", "seed", "sleep_ms"):
+        if isinstance(params.get(name), int):
+            texts[name] = str(params[name])
+    if isinstance(params.get("threshold"), int | float):
+        texts["threshold"] = format_value(100.0 * params["threshold"])
+    for name in BUDGET_INPUTS:
+        if isinstance(params.get(name), int | float):
+            texts[name] = format_value(float(params[name]))
+    for name in ("controller", "disturbance", "objective"):
+        if isinstance(params.get(name), str):
+            texts[name] = params[name]
+    texts["sequential"] = "off" if params.get("sequential") is False else "on"
+    return texts
+
+
+def simulate_link(recommended: dict[str, Any], mode: str = "flight") -> str:
+    """The Simulate page's link for the recommended design (its sizing inputs)."""
+    from studies import DESIGN_OPTIONS
+
+    from ._forms import DEFAULT_TEXTS
+    from ._simulate_core import design_link
+
+    texts = dict(DEFAULT_TEXTS)
+    for name, value in (recommended.get("design") or {}).items():
+        if name in DESIGN_OPTIONS:
+            texts[DESIGN_OPTIONS[name]] = format_value(float(value))
+    return design_link(texts, mode)
+
+
+def _pct(x: object) -> str:
+    return f"{100 * x:.1f} %" if isinstance(x, int | float) and math.isfinite(x) else "–"
+
+
+def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]:
+    """The recommended design in a few lines: what it is, what it costs, how it lands, its
+    margins to the threshold and to each budget."""
+    margins = best.get("margins") or {}
+    margin = 100 * margins.get("landed_share_minus_threshold", math.nan)
+    lines = [
+        f"wingspan d = {best['wingspan_m']:g} m, wing loading w_l = "
+        f"{best['wing_loading_kg_m2']:g} kg/m², rail length L = {best['rail_length_m']:g} m "
+        f"(m = {best['mass_kg']:.1f} kg + Δm = {best['added_mass_kg']:.2f} kg, v* = "
+        f"{best['takeoff_speed_ms']:.1f} m/s)",
+        f"P_g = {best['ground_power_W']:,.0f} W, P_ob = {best['onboard_power_W']:,.0f} W, "
+        f"A_g = {best['ground_area_m2']:,.0f} m²",
+        f"landed on the rails {best['landed']} of {best['flights_flown']} "
+        f"({_pct(best['landed_share'])}, {100 * params.get('confidence', 0.95):g} % interval "
+        f"{_pct(best['landed_ci_low'])} to {_pct(best['landed_ci_high'])}); threshold "
+        f"{_pct(params['threshold'])}: margin {margin:+.1f} points",
+    ]
+    budget_words = []
+    for name, (label, _unit) in BUDGET_INPUTS.items():
+        left = margins.get(f"{name}_fraction_left")
+        if left is not None:
+            budget_words.append(f"{label.split()[0]} {100 * left:.0f} % below its budget")
+    if budget_words:
+        lines.append("budgets: " + ", ".join(budget_words))
+    return lines
+
+
+def summary_lines(summary: dict[str, Any]) -> list[str]:
+    return [
+        summary.get("message", ""),
+        f"{summary.get('designs', 0)} designs, {summary.get('feasible', 0)} feasible, "
+        f"{summary.get('meets_threshold', 0)} meet the threshold, {summary.get('in_region', 0)}"
+        " meet threshold and budgets.",
+        f"{summary.get('flights_flown', 0):,} flights flown; the sequential rule saved "
+        f"{summary.get('flights_saved', 0):,} of the full campaigns' "
+        f"{summary.get('flights_full_campaign', 0):,}.",
+    ]
+
+
+#: the per-design table's columns on the page: column -> (header, format)
+TABLE_COLUMNS = {
+    "design_index": ("#", "d"), "wingspan_m": ("d [m]", ".3g"),
+    "wing_loading_kg_m2": ("w_l [kg/m²]", ".3g"), "rail_length_m": ("L [m]", ".3g"),
+    "ground_power_W": ("P_g [W]", ",.0f"), "ground_area_m2": ("A_g [m²]", ",.0f"),
+    "liftoff_speed_over_v_star": ("v/v*", ".3f"),
+    "slide_power_over_eq20_4": ("P_slide / P_g", ".2f"),
+    "slide_power_over_eq20_4_factored_plant": ("P_slide / Eq.20.4 fact.", ".2f"),
+    "onboard_power_over_eq20_7": ("P_ob,sim / P_ob", ".2f"),
+    "flights_flown": ("flown", "d"), "landed_share": ("landed", ".1%"),
+    "landed_ci_low": ("CI low", ".1%"), "landed_ci_high": ("CI high", ".1%"),
+    "verdict": ("verdict", ""), "limited_by": ("over budget", ""),
+}
+
+
+def csv_name(run_id: str) -> str:
+    return f"design-study-{run_id[:8]}.csv"

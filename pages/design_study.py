@@ -1,0 +1,338 @@
+"""Design study page: simulation across a grid of sized designs, in the background; ratio and
+landing-success maps, the region meeting threshold and budgets, the recommended design, a
+Pareto plot and the per-design CSV."""
+
+from __future__ import annotations
+
+import dash
+import dash_bootstrap_components as dbc
+import pandas as pd
+from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
+
+import figures
+import study_figures
+
+from . import _jobs_ui as jui
+from ._design_study_core import (
+    AXIS_INPUTS,
+    BASE_INPUTS,
+    BUDGET_INPUTS,
+    CONTROLLERS,
+    DEFAULTS,
+    DISTURBANCES,
+    KINDS,
+    OBJECTIVES,
+    TABLE_COLUMNS,
+    TEXT_INPUTS,
+    csv_name,
+    field_of_param,
+    parse_inputs,
+    parse_query,
+    query_of,
+    recommended_lines,
+    simulate_link,
+    summary_lines,
+    texts_of_params,
+)
+from ._forms import encode_query
+
+dash.register_page(__name__, path="/study", name="Design study", order=5,
+                   title="Design study · AWE take-off",
+                   description="Simulation across the design space and the robust design it "
+                   "recommends")
+
+P = "study"
+CHOICES = ["controller", "disturbance", "objective", "sequential"]
+INPUTS = [*TEXT_INPUTS, *CHOICES]
+HIDDEN = ["kind", "sleep_ms"]
+GRAPH_CONFIG = {"displaylogo": False}
+LABELS = {
+    "winds": ("winds v_w", "m/s", "Nominal winds along the rails, comma-separated; each gets "
+              "its flights per design."),
+    "flights": ("flights per wind (at most)", None, "The full campaign of one design: this "
+                "many flights per wind. The sequential rule stops a design earlier once it is "
+                "decided."),
+    "round_flights": ("flights per wind per round", None, "The sequential test looks at a "
+                      "design after each round of this many flights per wind."),
+    "seed": ("master seed", None, "Every flight's seed comes from it and the flight's design, "
+             "wind and number: a study re-run flies the same winds."),
+    "threshold": ("landing-success threshold", "%", "The share of flights that must land on "
+                  "the rails (default 98 %)."),
+}
+for _name, (_label, _unit) in {**AXIS_INPUTS, **BASE_INPUTS}.items():
+    LABELS[_name] = (_label, _unit, "VALUE or START:STOP:STEP (STOP included when it falls on "
+                     "the grid), as `sizing sweep`" if _name in AXIS_INPUTS else
+                     "one number for every design (the sizing's default otherwise)")
+for _name, (_label, _unit) in BUDGET_INPUTS.items():
+    LABELS[_name] = (_label, _unit, "optional budget on the analytic output; empty: none")
+
+
+def _text_row(name: str, value: str):
+    label, unit, tip = LABELS[name]
+    return dbc.Row([
+        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=6,
+                  class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            *([dbc.InputGroupText(unit, class_name="unit")] if unit and unit != "–" else []),
+            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=6),
+        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def _dropdown(name: str, label: str, value: str, choices: dict[str, str]) -> list:
+    return [dbc.Label(label, class_name="field-label mb-0 mt-1"),
+            dcc.Dropdown(id=f"{P}-{name}", value=value, clearable=False,
+                         options=[{"label": t, "value": k} for k, t in choices.items()]),
+            html.Div(id=f"{P}-{name}-feedback", className="small text-danger")]
+
+
+def _section(title: str, names: list[str], texts: dict) -> list:
+    return [html.H6(title, className="mt-2 mb-1"), *[_text_row(n, texts[n]) for n in names]]
+
+
+def layout(**query):
+    texts, run_id, notes = parse_query(query)
+    fill = bool(run_id) and not (set(query) & (set(DEFAULTS) - {"kind"}))
+    test_note = ([dbc.Alert(f"Test mode: this link runs the job layer's fake study "
+                            f"(kind={texts['kind']}), not the simulation.", color="info",
+                            class_name="py-2 small")] if texts["kind"] != "design_study" else [])
+    return dbc.Container([
+        html.H2("Design study"),
+        html.P("The take-off sizing checked by simulation across a grid of designs: for every "
+               "feasible design a still-air take-off (its lift-off speed, ground travel, peak "
+               "slide-motor and on-board power against Eqs. 20.3, 20.4 and 20.7) and a landing "
+               "campaign in turbulent wind, flown in the background with a ground station "
+               "sized for each design. The recommended design is the cheapest one that lands "
+               "reliably within the budgets.", className="lead-sm"),
+        html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes]
+                 + test_note),
+        dbc.Row([
+            dbc.Col([dbc.Card(dbc.CardBody([
+                *_section("Design axes", list(AXIS_INPUTS), texts),
+                *_section("Other sizing inputs (Table 20.1 otherwise)", list(BASE_INPUTS),
+                          texts),
+                *_section("Landing campaign", ["winds", "flights", "round_flights", "seed",
+                                               "threshold"], texts),
+                dbc.Checklist(id=f"{P}-sequential", value=["on"] if texts["sequential"] != "off"
+                              else [], options=[{"label": "stop a design once the sequential "
+                                                 "rule has decided it", "value": "on"}],
+                              class_name="small", switch=True),
+                html.Div(id=f"{P}-sequential-feedback", className="small text-danger"),
+                *_dropdown("controller", "Landing controller", texts["controller"],
+                           CONTROLLERS),
+                *_dropdown("disturbance", "Turbulence", texts["disturbance"], DISTURBANCES),
+                *_section("Budgets (optional)", list(BUDGET_INPUTS), texts),
+                *_dropdown("objective", "Recommend", texts["objective"], OBJECTIVES),
+                html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
+                html.Div(id=f"{P}-sleep_ms-feedback", className="small text-danger"),
+                *jui.run_and_download(P, run_id, "Download the per-design table (CSV)"),
+            ], class_name="py-2"), class_name="mb-2"), jui.view_link(P)], lg=3),
+            dbc.Col([
+                html.Div(id=f"{P}-outcome"),
+                html.Div(id=f"{P}-recommended"),
+                dbc.Row([
+                    dbc.Col([dbc.Label("Map", class_name="field-label mb-0"),
+                             dcc.Dropdown(id=f"{P}-map-value", value="landed_share",
+                                          clearable=False, options=[
+                                              {"label": v[0], "value": k}
+                                              for k, v in study_figures.MAP_VALUES.items()])],
+                            md=8),
+                    dbc.Col([dbc.Label("Third axis at", class_name="field-label mb-0"),
+                             dcc.Dropdown(id=f"{P}-slice", clearable=False, options=[])],
+                            md=4, id=f"{P}-slice-col"),
+                ], class_name="mb-1"),
+                dcc.Graph(id=f"{P}-map", config=GRAPH_CONFIG,
+                          figure=figures.empty_figure("no study yet", 420)),
+                dcc.Graph(id=f"{P}-analytic-map", config=GRAPH_CONFIG,
+                          figure=figures.empty_figure("no study yet", 420)),
+                dcc.Graph(id=f"{P}-pareto", config=GRAPH_CONFIG,
+                          figure=figures.empty_figure("no study yet", 420)),
+                html.H5("Every design"),
+                html.Div(id=f"{P}-table"),
+            ], lg=9),
+        ]),
+        dcc.Store(id=f"{P}-kind", data=texts["kind"]),
+        dcc.Store(id=f"{P}-sleep_ms", data=texts["sleep_ms"]),
+        dcc.Store(id=f"{P}-fill", data=fill),
+        dcc.Store(id=f"{P}-designs"),
+        dcc.Store(id=f"{P}-query"),
+        dcc.Store(id=f"{P}-query-sink"),
+    ], fluid=True, class_name="py-3")
+
+
+ALL = INPUTS + HIDDEN
+FEEDBACK = [*TEXT_INPUTS, "controller", "disturbance", "objective", "sequential", "kind",
+            "sleep_ms"]
+
+
+def check_view(values: dict[str, object], run_id: object) -> list:
+    """The validation callback's body: invalid flags, messages beside their inputs, Run
+    enabled, the link."""
+    inputs = parse_inputs(values)
+    errors = dict(inputs.errors)
+    ready = inputs.valid
+    if ready:
+        bad, message = jui.kind_problem(inputs.kind, inputs.params)
+        if bad is not None:
+            errors[field_of_param(bad) if field_of_param(bad) in errors else "kind"] = message
+            ready = False
+    query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
+    return [*[errors[k] is not None for k in TEXT_INPUTS], *[errors[k] or "" for k in FEEDBACK],
+            "", not ready, query, f"/study{query}"]
+
+
+@callback(
+    [Output(f"{P}-{k}", "invalid") for k in TEXT_INPUTS],
+    [Output(f"{P}-{k}-feedback", "children") for k in FEEDBACK],
+    Output(f"{P}-availability", "children"),
+    Output(f"{P}-run", "disabled"),
+    Output(f"{P}-query", "data"),
+    Output(f"{P}-link", "children"),
+    [Input(f"{P}-{k}", "value") for k in INPUTS],
+    [Input(f"{P}-{k}", "data") for k in HIDDEN],
+    Input(f"{P}-job", "data"),
+)
+def check(*args):
+    return check_view(dict(zip(ALL, args[:-1], strict=True)), args[-1])
+
+
+def _texts_of_params(kind, params):
+    texts = texts_of_params(kind, params)
+    texts["sequential"] = ["on"] if texts["sequential"] == "on" else []
+    return texts
+
+
+def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
+    return jui.choose_job(svc, n_clicks, values, ids, current, fill, parse_inputs=parse_inputs,
+                          texts_of_params=_texts_of_params, kinds=KINDS, inputs=INPUTS,
+                          noun="design study")
+
+
+choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job, hidden=HIDDEN)
+
+
+def _table(designs: pd.DataFrame):
+    cols = [c for c in TABLE_COLUMNS if c in designs]
+    frame = designs[cols].copy()
+    fmt = {c: TABLE_COLUMNS[c][1] for c in cols}
+    return dash_table.DataTable(
+        id=f"{P}-designs-table", data=frame.to_dict("records"), page_size=25,
+        sort_action="native",
+        columns=[{"name": TABLE_COLUMNS[c][0], "id": c, "type": "numeric" if fmt[c] else "text",
+                  **({"format": dash_table.FormatTemplate.percentage(1)} if "%" in fmt[c] else
+                     {"format": {"specifier": fmt[c]}} if fmt[c] else {})} for c in cols],
+        style_table={"overflowX": "auto"}, style_cell={"fontSize": 12, "padding": "2px 6px"},
+        style_data_conditional=[
+            {"if": {"filter_query": "{verdict} = meets"}, "backgroundColor": "#e8f5e9"},
+            {"if": {"filter_query": "{verdict} = fails"}, "backgroundColor": "#fdecea"}])
+
+
+def results_view(svc, done: dict | None) -> list:
+    """The results callback's body: the summary, the recommended design, the table and the
+    designs (for the maps), the download button's state."""
+    if not done:
+        return ["", "", "", None, True]
+    if not done.get("has_result"):
+        return [dbc.Alert(f"Run {done['id']} {done['status']} without designs to show.",
+                          color="secondary", class_name="py-2 small"), "", "", None, True]
+    res = svc.result(done["id"], tables=["designs"])
+    designs = res.tables["designs"]
+    summary = res.summary
+    lines = summary_lines(summary)
+    if res.partial:
+        lines.insert(0, "Cancelled: the results below are the designs' flights finished "
+                        "before the cancel.")
+    best = summary.get("recommended")
+    head = dbc.Alert([html.Div(line, className="mb-0") for line in lines],
+                     color="success" if best else "warning", class_name="py-2 mb-2 small",
+                     id=f"{P}-summary")
+    if best:
+        card = dbc.Card(dbc.CardBody([
+            html.H5("Recommended design", className="card-title mb-1"),
+            *[html.Div(line, className="small") for line in recommended_lines(best,
+                                                                               res.params)],
+            html.Div([dbc.Button("Fly it on the Simulate page (full cycle)", size="sm",
+                                 color="primary", href=simulate_link(best, "flight"),
+                                 id=f"{P}-simulate-link", class_name="me-2 mt-2"),
+                      dbc.Button("its take-off", size="sm", color="secondary",
+                                 href=simulate_link(best, "takeoff"), class_name="mt-2")]),
+        ]), class_name="mb-2 border-success", id=f"{P}-recommended-card")
+    else:
+        card = ""
+    return [head, card, _table(designs), designs.to_json(orient="split"), False]
+
+
+@callback(
+    Output(f"{P}-outcome", "children"),
+    Output(f"{P}-recommended", "children"),
+    Output(f"{P}-table", "children"),
+    Output(f"{P}-designs", "data"),
+    Output(f"{P}-download-button", "disabled"),
+    Input(f"{P}-done", "data"),
+)
+def results(done):
+    return results_view(jui.service(), done)
+
+
+def maps_view(designs_json: str | None, value: str, slice_value, threshold_text: str,
+              objective: str, params: dict | None = None) -> list:
+    """The three figures and the third axis' choices for the stored designs."""
+    if not designs_json:
+        empty = figures.empty_figure("no finished study yet", 420)
+        return [empty, empty, empty, [], None, {"display": "none"}]
+    import io
+
+    designs = pd.read_json(io.StringIO(designs_json), orient="split")
+    axes = study_figures.varying_axes(designs)
+    options, style = [], {"display": "none"}
+    if len(axes) > 2:
+        vals = sorted(designs[axes[2]].unique())
+        options = [{"label": f"{v:g}", "value": float(v)} for v in vals]
+        slice_value = slice_value if slice_value in [o["value"] for o in options] else \
+            options[0]["value"]
+        style = {}
+    threshold = (params or {}).get("threshold", 0.98)
+    analytic = "ground_area_m2" if objective == "ground_area" else "ground_power_W"
+    return [study_figures.study_map(designs, value, slice_value),
+            study_figures.study_map(designs, analytic, slice_value),
+            study_figures.pareto_figure(designs, objective, threshold),
+            options, slice_value if options else None, style]
+
+
+@callback(
+    Output(f"{P}-map", "figure"),
+    Output(f"{P}-analytic-map", "figure"),
+    Output(f"{P}-pareto", "figure"),
+    Output(f"{P}-slice", "options"),
+    Output(f"{P}-slice", "value"),
+    Output(f"{P}-slice-col", "style"),
+    Input(f"{P}-designs", "data"),
+    Input(f"{P}-map-value", "value"),
+    Input(f"{P}-slice", "value"),
+    State(f"{P}-threshold", "value"),
+    State(f"{P}-done", "data"),
+)
+def maps(designs_json, value, slice_value, threshold_text, done):
+    params, objective = None, "ground_power"
+    if done and done.get("id"):
+        try:
+            status = jui.service().status(done["id"])
+            params = status.get("params") or {}
+            objective = params.get("objective", objective)
+        except Exception:  # the figures still draw from the stored table
+            params = None
+    return maps_view(designs_json, value or "landed_share", slice_value, threshold_text,
+                     objective, params)
+
+
+def download_payload(svc, done: dict | None):
+    return jui.finished_table_download(svc, done, "designs", lambda res: csv_name(res.id),
+                                       "design study", "designs")
+
+
+jui.register_download_callback(P, download_payload)
+jui.register_url_sync(P)
+_ = no_update

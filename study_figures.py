@@ -1,0 +1,168 @@
+"""Figures of a design study (pure: the per-design table in, a plotly figure out).
+
+The maps are drawn over the grid's first two axes that vary (wing loading, wingspan, rail
+length, in that order); a third varying axis is shown one value at a time (``slice_value``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import plotly.graph_objects as go
+
+__all__ = ["AXIS_COLUMNS", "MAP_VALUES", "varying_axes", "study_map", "pareto_figure"]
+
+#: the grid's axes: sizing column -> axis title
+AXIS_COLUMNS = {"wing_loading_kg_m2": "wing loading w_l [kg/m²]",
+                "wingspan_m": "wingspan d [m]", "rail_length_m": "rail length L [m]"}
+#: what a map can show: column -> (title, colour-bar title, colour scale, format)
+MAP_VALUES = {
+    "landed_share": ("Landing success: share of flights on the rails", "landed [%]", "RdYlGn",
+                     ".0%"),
+    "slide_power_over_eq20_4": ("Peak slide-motor power / Eq. 20.4 (the design's P_g)",
+                                "simulated / P_g", "RdBu_r", ".2f"),
+    "slide_power_over_eq20_4_factored_plant": (
+        "Peak slide-motor power / Eq. 20.4 factored, on the simulated plant",
+        "simulated / Eq. 20.4", "RdBu_r", ".2f"),
+    "slide_power_over_eq20_4_expanded_plant": (
+        "Peak slide-motor power / Eq. 20.4 expanded, on the simulated plant",
+        "simulated / Eq. 20.4", "RdBu_r", ".2f"),
+    "liftoff_speed_over_v_star": ("Lift-off speed / v* (Eq. 20.3)", "simulated / v*", "RdBu_r",
+                                  ".3f"),
+    "travel_over_rail_length": ("Ground travel to lift-off / L", "simulated / L", "RdBu_r",
+                                ".3f"),
+    "onboard_power_over_eq20_7": ("Peak on-board power / Eq. 20.7 (P_ob)", "simulated / P_ob",
+                                  "Viridis", ".2f"),
+    "ground_power_W": ("Analytic peak ground power P_g (Eq. 20.4)", "P_g [W]", "Viridis",
+                       ",.0f"),
+    "ground_area_m2": ("Analytic ground area A_g (Eq. 20.5)", "A_g [m²]", "Viridis", ",.0f"),
+}
+
+
+def varying_axes(table: pd.DataFrame) -> list[str]:
+    """The grid's axes with more than one value, in the grid's order (at least one)."""
+    out = [c for c in AXIS_COLUMNS if c in table and table[c].nunique() > 1]
+    return out or ["wingspan_m"]
+
+
+def _slice(table: pd.DataFrame, slice_value: float | None) -> tuple[pd.DataFrame, str]:
+    axes = varying_axes(table)
+    if len(axes) < 3:
+        return table, ""
+    third = axes[2]
+    values = np.sort(table[third].unique())
+    value = values[0] if slice_value is None else values[np.argmin(np.abs(values - slice_value))]
+    return table[np.isclose(table[third], value)], f" ({AXIS_COLUMNS[third]} = {value:g})"
+
+
+def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
+              height: int = 420) -> go.Figure:
+    """A heat map of ``value`` over the grid; the designs that meet the threshold and the
+    budgets (the region) ringed, the recommended one starred, infeasible cells left blank."""
+    title, bar, scale, fmt = MAP_VALUES[value]
+    frame, where = _slice(table, slice_value)
+    axes = varying_axes(table)
+    x = axes[0]
+    y = axes[1] if len(axes) > 1 else None
+    xs = np.sort(frame[x].unique())
+    ys = np.sort(frame[y].unique()) if y else np.array([0.0])
+    z = np.full((len(ys), len(xs)), np.nan)
+    text = np.full(z.shape, "", dtype=object)
+    for _, row in frame.iterrows():
+        i = int(np.argmin(np.abs(ys - row[y]))) if y else 0
+        j = int(np.argmin(np.abs(xs - row[x])))
+        v = row.get(value)
+        if isinstance(v, int | float) and math.isfinite(v):
+            z[i, j] = v
+            text[i, j] = format(v, fmt)
+        else:
+            text[i, j] = "infeasible" if not row.get("feasible", True) else str(
+                row.get("verdict", ""))
+    pct = value == "landed_share"
+    fig = go.Figure(go.Heatmap(
+        x=xs, y=ys if y else ["all"], z=z * (100 if pct else 1), text=text,
+        texttemplate="%{text}", colorscale=scale, zmin=0 if pct else None,
+        zmax=100 if pct else None, colorbar={"title": {"text": bar}},
+        hovertemplate=f"{AXIS_COLUMNS[x]} %{{x}}<br>" + (f"{AXIS_COLUMNS[y]} %{{y}}<br>" if y
+                                                           else "") + f"{bar} %{{text}}"
+        "<extra></extra>"))
+    region = frame[frame.get("in_region", pd.Series(False, index=frame.index)).astype(bool)]
+    if len(region):
+        fig.add_trace(go.Scatter(
+            x=region[x], y=region[y] if y else ["all"] * len(region), mode="markers",
+            name="meets threshold and budgets", marker={"symbol": "square-open", "size": 34,
+                                                        "color": "black", "line": {"width": 2}},
+            hoverinfo="skip"))
+    best = frame[frame.get("recommended", pd.Series(False, index=frame.index)).astype(bool)]
+    if len(best):
+        fig.add_trace(go.Scatter(
+            x=best[x], y=best[y] if y else ["all"], mode="markers", name="recommended design",
+            marker={"symbol": "star", "size": 18, "color": "gold",
+                    "line": {"width": 1.5, "color": "black"}}, hoverinfo="skip"))
+    fig.update_layout(title={"text": title + where, "font": {"size": 14}}, height=height,
+                      margin={"l": 70, "r": 20, "t": 50, "b": 60},
+                      legend={"orientation": "h", "y": -0.22},
+                      xaxis={"title": AXIS_COLUMNS[x], "tickvals": list(xs)},
+                      yaxis={"title": AXIS_COLUMNS[y] if y else "",
+                             **({"tickvals": list(ys)} if y else {})})
+    return fig
+
+
+def pareto_figure(table: pd.DataFrame, objective: str, threshold: float,
+                  height: int = 420) -> go.Figure:
+    """The objective (P_g or A_g) against landing success, one point a design coloured by
+    span; the Pareto front (no design both cheaper and landing more often) drawn through."""
+    column, label, title = {
+        "ground_power": ("ground_power_W", "peak ground power P_g [W]", "Peak ground power P_g"),
+        "ground_area": ("ground_area_m2", "ground area A_g [m²]", "Ground area A_g"),
+    }[objective]
+    frame = table[np.isfinite(table["landed_share"].astype(float))].copy()
+    fig = go.Figure()
+    if not len(frame):
+        fig.add_annotation(text="no design was flown", showarrow=False, x=0.5, y=0.5,
+                           xref="paper", yref="paper")
+    else:
+        fig.add_trace(go.Scatter(
+            x=frame[column], y=100 * frame["landed_share"], mode="markers", name="designs",
+            marker={"size": 11, "color": frame["wingspan_m"], "colorscale": "Viridis",
+                    "colorbar": {"title": {"text": "d [m]"}},
+                    "line": {"width": 1, "color": "black"}},
+            customdata=np.stack([frame["wingspan_m"], frame["wing_loading_kg_m2"],
+                                 frame["rail_length_m"], 100 * frame["landed_ci_low"],
+                                 100 * frame["landed_ci_high"]], axis=1),
+            hovertemplate="d %{customdata[0]:g} m, w_l %{customdata[1]:g} kg/m², L "
+            "%{customdata[2]:g} m<br>" + label + " %{x:,.0f}<br>landed %{y:.1f} % "
+            "(%{customdata[3]:.1f} to %{customdata[4]:.1f})<extra></extra>",
+            error_y={"type": "data", "symmetric": False,
+                     "array": 100 * (frame["landed_ci_high"] - frame["landed_share"]),
+                     "arrayminus": 100 * (frame["landed_share"] - frame["landed_ci_low"]),
+                     "thickness": 1, "width": 0, "color": "rgba(0,0,0,0.3)"}))
+        order = frame.sort_values([column, "landed_share"], ascending=[True, False])
+        front, best = [], -1.0
+        for _, row in order.iterrows():
+            if row["landed_share"] > best:
+                front.append(row)
+                best = row["landed_share"]
+        front = pd.DataFrame(front)
+        fig.add_trace(go.Scatter(x=front[column], y=100 * front["landed_share"],
+                                 mode="lines", line={"shape": "hv", "dash": "dot",
+                                                     "color": "grey"},
+                                 name="Pareto front", hoverinfo="skip"))
+        rec = frame[frame["recommended"].astype(bool)]
+        if len(rec):
+            fig.add_trace(go.Scatter(x=rec[column], y=100 * rec["landed_share"],
+                                     mode="markers", name="recommended design",
+                                     marker={"symbol": "star", "size": 20, "color": "gold",
+                                             "line": {"width": 1.5, "color": "black"}}))
+    fig.add_hline(y=100 * threshold, line={"dash": "dash", "color": "firebrick"},
+                  annotation_text=f"threshold {100 * threshold:g} %",
+                  annotation_position="bottom right")
+    fig.update_layout(title={"text": f"{title} against landing success (Pareto plot)",
+                             "font": {"size": 14}}, height=height,
+                      xaxis={"title": label, "type": "log"},
+                      yaxis={"title": "landed on the rails [%]", "range": [-3, 103]},
+                      margin={"l": 70, "r": 20, "t": 50, "b": 60},
+                      legend={"orientation": "h", "y": -0.22})
+    return fig

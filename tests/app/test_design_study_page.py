@@ -1,0 +1,111 @@
+"""The Design study page without a browser: inputs, messages beside their fields, a finished
+study's summary, recommended design, maps, Pareto plot and CSV."""
+
+from __future__ import annotations
+
+from urllib.parse import parse_qs, urlparse
+
+import pytest
+
+from jobs import kinds
+from pages import _design_study_core as core
+
+kinds.register_selftest_kinds()
+
+FAKE = {"kind": "selftest_design_study", "wing_loading": "4:15:5.5", "wingspan": "3:5:2",
+        "winds": "0,6", "flights": "10", "round_flights": "2"}
+
+
+def test_the_defaults_are_the_reference_study():
+    inputs = core.parse_inputs({})
+    assert inputs.valid and inputs.kind == "design_study"
+    p = inputs.params
+    assert p["wing_loading"] == "4:16:3" and p["wingspan"] == "1.5:10:2.125"
+    assert p["rail_length"] == 12.0 and p["wind"] == [0, 2, 4, 6] and p["flights"] == 25
+    assert p["controller"] == "scheduled+go-around" and p["threshold"] == pytest.approx(0.98)
+    assert kinds.get("design_study").validate(p)["flights"] == 25
+
+
+@pytest.mark.parametrize("values, field, words", [
+    ({"wingspan": "3:x:1"}, "wingspan", "START:STOP:STEP"),
+    ({"winds": "0,,6"}, "winds", "v_w"),
+    ({"threshold": "150"}, "threshold", "≤ 100"),
+    ({"max_ground_power": "-5"}, "max_ground_power", "> 0"),
+    ({"flights": "2.5"}, "flights", "integer"),
+])
+def test_bad_inputs_are_reported_beside_their_field(values, field, words, page):
+    study = page("design_study")
+    out = study.check_view({**core.DEFAULTS, **values}, None)
+    feedback = dict(zip(study.FEEDBACK, out[len(core.TEXT_INPUTS):
+                                           len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                        strict=True))
+    assert words in feedback[field], feedback
+    assert out[-3] is True  # Run disabled
+
+
+def test_the_job_kinds_own_checks_land_beside_the_field(page):
+    study = page("design_study")
+    values = {**core.DEFAULTS, "wing_loading": "20:25:5", "target_height": "5000"}
+    out = study.check_view(values, None)
+    feedback = dict(zip(study.FEEDBACK, out[len(core.TEXT_INPUTS):
+                                           len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                        strict=True))
+    assert "none of the study" in feedback["wing_loading"]
+    big = study.check_view({**core.DEFAULTS, "wingspan": "1:20:0.5", "wing_loading": "2:20:1"},
+                           None)
+    assert any("more than 400" in str(x) for x in big)
+
+
+def test_a_finished_study_shows_its_recommendation_maps_and_table(svc, page):
+    study = page("design_study")
+    inputs = core.parse_inputs(FAKE)
+    assert inputs.valid, inputs.errors
+    job = svc.submit(inputs.kind, inputs.params)
+    done = {"id": job, "status": "succeeded", "has_result": True}
+    head, card, table, designs_json, disabled = study.results_view(svc, done)
+    assert disabled is False and designs_json
+    text = str(head)
+    assert "recommended: design 0" in text and "flights flown" in text
+    card_text = str(card)
+    assert "Recommended design" in card_text and "wingspan d = 3 m" in card_text
+    link = study.simulate_link(svc.result(job).summary["recommended"])
+    query = parse_qs(urlparse(link).query)
+    assert query["aircraft"] == ["design"] and query["mode"] == ["flight"]
+    assert query["design.wingspan_m"] == ["3"] and query["design.wing_loading_kg_m2"] == ["4"]
+    figs = study.maps_view(designs_json, "landed_share", None, "98", "ground_power",
+                           svc.result(job).params)
+    success, analytic, pareto = figs[:3]
+    names = [t.name for t in success.data]
+    assert "recommended design" in names and "meets threshold and budgets" in names
+    assert success.layout.xaxis.title.text.startswith("wing loading")
+    assert success.layout.yaxis.title.text.startswith("wingspan")
+    assert "P_g" in analytic.layout.title.text
+    assert pareto.layout.xaxis.title.text == "peak ground power P_g [W]"
+    assert "Pareto front" in [t.name for t in pareto.data]
+    assert figs[3] == []  # two varying axes: no third-axis choice
+    data, status = study.download_payload(svc, done)
+    assert data["filename"].endswith(".csv") and "6 designs" in status
+
+
+def test_a_third_axis_is_chosen_one_value_at_a_time(svc, page):
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "rail_length": "8:12:4", "winds": "0",
+                                "flights": "2"})
+    job = svc.submit(inputs.kind, inputs.params)
+    designs_json = study.results_view(svc, {"id": job, "status": "succeeded",
+                                            "has_result": True})[3]
+    figs = study.maps_view(designs_json, "landed_share", None, "98", "ground_power", None)
+    assert [o["value"] for o in figs[3]] == [8.0, 12.0] and figs[4] == 8.0
+    assert "rail length L [m] = 8" in figs[0].layout.title.text
+
+
+def test_reopening_a_study_restores_its_inputs(svc):
+    inputs = core.parse_inputs({**FAKE, "max_ground_area": "150", "objective": "ground_area",
+                                "threshold": "90"})
+    job = svc.submit(inputs.kind, inputs.params)
+    status = svc.status(job)
+    texts = core.texts_of_params(status["kind"], status["params"])
+    again = core.parse_inputs(texts)
+    assert again.valid and again.kind == "selftest_design_study"
+    assert kinds.get(again.kind).validate(again.params) == status["params"] | {
+        "seed": status["params"]["seed"]}

@@ -1,0 +1,68 @@
+"""The Design study page in headless Chromium: a study runs in the background (the job layer's
+fake study, then a tiny real one), its recommendation, maps, Pareto plot and CSV appear, and the
+Runs page lists it."""
+
+from __future__ import annotations
+
+import pytest
+
+from .conftest import click, screenshot, severe_logs
+from .test_jobs_pages import wait_download, wait_until
+
+FAKE = ("/study?kind=selftest_design_study&wing_loading=4:15:5.5&wingspan=3:5:2"
+        "&winds=0,6&flights=10&round_flights=2&sleep_ms=20")
+
+
+def test_a_study_runs_and_shows_its_recommended_design(app_duo):
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + FAKE)
+    duo.wait_for_element("#study-run")
+    wait_until(lambda: duo.find_element("#study-run").is_enabled(), 20, "Run enabled")
+    click(duo, "#study-run")
+    duo.wait_for_element("#study-recommended-card", timeout=90)
+    assert "Recommended design" in duo.find_element("#study-recommended-card").text
+    assert "wingspan d = 3 m" in duo.find_element("#study-recommended-card").text
+    summary = duo.find_element("#study-summary").text
+    assert "flights flown" in summary and "saved" in summary
+    wait_until(lambda: "Landing success" in duo.find_element("#study-map").text, 20,
+               "the landing-success map")
+    assert "Pareto" in duo.find_element("#study-pareto").text
+    assert "P_g" in duo.find_element("#study-analytic-map").text
+    href = duo.find_element("#study-simulate-link").get_attribute("href")
+    assert "/simulate?" in href and "design.wingspan_m=3" in href
+    assert "run=" in duo.driver.current_url
+    screenshot(duo, "design-study")
+    click(duo, "#study-download-button")
+    rows = wait_download(duo, next(n for n in [duo.find_element("#study-download-status").text
+                                                .split(":")[0]] if n.endswith(".csv")))
+    assert len(rows) == 6 and "landed_ci_low" in rows[0]
+    assert severe_logs(duo) == []
+    duo.wait_for_page(duo.server_url + "/runs")
+    wait_until(lambda: "selftest_design_study" in duo.find_element("body").text, 20,
+               "the study on the Runs page")
+
+
+def test_a_bad_range_is_reported_beside_its_field(app_duo):
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + "/study?wingspan=5:1:1")
+    wait_until(lambda: "reversed" in duo.find_element("#study-wingspan-feedback").text, 20,
+               "the wingspan's message")
+    assert not duo.find_element("#study-run").is_enabled()
+
+
+def test_a_tiny_real_study_flies(app_duo):
+    from pages._jobs_ui import kind_problem
+
+    field, message = kind_problem("design_study", {"wingspan": 3, "flights": 1, "wind": [4]})
+    if field is not None:
+        pytest.fail(message)
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + "/study?wing_loading=6&wingspan=3:5:2&winds=4&flights=1"
+                      "&round_flights=1&threshold=50")
+    wait_until(lambda: duo.find_element("#study-run").is_enabled(), 20, "Run enabled")
+    click(duo, "#study-run")
+    duo.wait_for_element("#study-summary", timeout=180)
+    wait_until(lambda: "Landing success" in duo.find_element("#study-map").text, 20,
+               "the landing-success map")
+    assert "2 designs, 2 feasible" in duo.find_element("#study-summary").text
+    screenshot(duo, "design-study-real")
