@@ -24,6 +24,10 @@ def reopen_href(kind: str, run_id: str) -> str | None:
         return f"/campaign?kind=selftest_campaign&run={run_id}"
     if kind == "sweep":
         return f"/design-space?run={run_id}"
+    if kind == "design_study":
+        return f"/study?run={run_id}"
+    if kind == "selftest_design_study":
+        return f"/study?kind=selftest_design_study&run={run_id}"
     return None
 
 

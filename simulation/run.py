@@ -212,6 +212,10 @@ def _trim_table(p: np.ndarray, coeffs: np.ndarray, flaps: float, v_low: float,
 RETURN_SPEED_MS = 1.0
 #: the return stops this far ahead of the rear end (the loop's overshoot stays on the rails) [m]
 RETURN_CLEARANCE_M = 0.03
+#: the return's reference slows down at this rate before the rear end [m/s^2]: a reference
+#: that stopped dead from 1 m/s made the slide loop of a light sized design (its slide heavy
+#: against the aircraft) overshoot the rear end by more than the 5 cm the rails allow
+RETURN_DECEL_MS2 = 0.25
 
 
 @dataclass
@@ -248,7 +252,9 @@ class TakeoffRetries:
             c[H.C_SLIDE_REF] = self.rear_m + travel_m
         elif self.state == "return":
             home = self.rear_m + RETURN_CLEARANCE_M
-            c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - RETURN_SPEED_MS * dt_hl)
+            left = max(0.0, c[H.C_SLIDE_REF] - home)
+            speed = min(RETURN_SPEED_MS, math.sqrt(2.0 * RETURN_DECEL_MS2 * left) + 0.02)
+            c[H.C_SLIDE_REF] = max(home, c[H.C_SLIDE_REF] - speed * dt_hl)
             if c[H.C_SLIDE_REF] == home and at_rest and travel_m < 2 * RETURN_CLEARANCE_M:
                 self.state, self.wait_until_s = "wait", t + self.wait_s
         elif self.state == "wait" and t >= self.wait_until_s:

@@ -109,3 +109,11 @@ def test_reopening_a_study_restores_its_inputs(svc):
     assert again.valid and again.kind == "selftest_design_study"
     assert kinds.get(again.kind).validate(again.params) == status["params"] | {
         "seed": status["params"]["seed"]}
+
+
+def test_the_runs_page_reopens_a_study_on_the_study_page():
+    from pages import _runs_core as rc
+
+    assert rc.reopen_href("design_study", "ab12") == "/study?run=ab12"
+    assert rc.reopen_href("selftest_design_study", "ab12") == \
+        "/study?kind=selftest_design_study&run=ab12"
