@@ -153,7 +153,11 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     out["sequential"] = sequential
     out["chunk_flights"] = _integer("chunk_flights", params.get(
         "chunk_flights", STUDY_DEFAULTS["chunk_flights"]), 1, MAX_FLIGHTS_PER_WIND)
-    designs = study_designs(out)
+    try:
+        designs = study_designs(out)
+    except ArithmeticError:  # the sizing's shared scalars overflow in Python's arithmetic
+        raise JobParamsError("design", "design is not allowed: the study's sizing overflows "
+                             "(an input far outside any aircraft's range)") from None
     feasible = designs[designs["feasible"].astype(bool)]
     total = len(feasible) * out["flights"] * len(winds)
     if total > MAX_STUDY_FLIGHTS:
@@ -163,9 +167,10 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     if not len(feasible):
         field = next((name for name in AXES if name in out), "design")
         raise JobParamsError(field, f"none of the study's {len(designs)} designs is feasible: "
-                             "the added-mass fixed point of Eqs. 20.3-20.8 has no solution for "
-                             "any of them (each kilogram of batteries and motors needs more than "
-                             "a kilogram more); lower the wing loading or the target height")
+                             "the added-mass fixed point of Eqs. 20.3-20.8 has no solution (each "
+                             "kilogram of batteries and motors needs more than a kilogram more) "
+                             "or the sizing no finite value for any of them; lower the wing "
+                             "loading or the target height")
     return out
 
 

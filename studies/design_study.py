@@ -6,19 +6,27 @@ other sizing inputs fixed. For every feasible design it flies one still-air take
 to the design's own Eqs. 20.3, 20.4 and 20.7) and a landing campaign over the given winds.
 
 **The sequential rule** (:func:`sequential_verdict`). The campaign is flown in rounds of
-``round_flights`` flights per wind. After each round, with ``k`` of ``n`` flights landed on the
-rails and the Wilson interval ``[lo, hi]`` of the share at ``confidence`` (95 %):
+``round_flights`` flights per wind. What the rule decides is the *full campaign's* verdict: the
+design meets the threshold when at most ``allowed = floor((1 - threshold) N)`` of its ``N``
+flights fail. After each round, with ``f`` failures in ``n`` flights and ``m = N - n`` to go,
+the failures still to come are predicted by the beta-binomial distribution of a Jeffreys prior
+(Beta(f + 1/2, n - f + 1/2) on the failure rate), and ``P_meet = P(f + F_rest <= allowed)``:
 
-1. *fails* when more flights have failed than the full campaign may lose
-   (``n - k > floor((1 - threshold) N)``, N the full campaign's flights): the full campaign
-   could no longer meet the threshold (curtailment; the same decision for certain);
-2. *fails* when ``hi < threshold``: the interval lies clearly below;
-3. *meets* when ``lo >= threshold``: the interval lies clearly above;
-4. at ``n = N``: *meets* when ``k / n >= threshold`` (the full campaign's own decision).
+1. *fails* when ``f > allowed``: the full campaign can no longer meet it (certain);
+2. *meets* when ``f + m <= allowed``: it can no longer miss it (certain);
+3. *meets* when ``P_meet >= confidence`` and *fails* when ``P_meet <= 1 - confidence``: the
+   full campaign's share lies, at that predictive probability, above or below the threshold
+   (a one-sided predictive interval of the full campaign's share, 95 % by default);
+4. at ``n = N``: *meets* when ``f <= allowed`` (the full campaign's own decision).
 
-Otherwise the design flies the next round: flights go to the designs whose interval still holds
-the threshold. Rules 2 and 3 are statistical (they can disagree with the full campaign, with a
-small probability that the benchmark measures); rule 1 never does.
+Otherwise the design flies the next round: flights go to the designs whose full campaign is still
+in doubt. Rules 1, 2 and 4 never disagree with the full campaign; rule 3 can, with a probability
+of about ``1 - confidence`` for a design near the threshold and far less for one clearly away
+from it (the benchmark counts the disagreements on the reference study). At 98 % and 100
+flights a design with no failure stops after 60 flights (``P_meet = 0.977``), one with two
+failures in its first 20 after 20 (``P_meet = 0.017``). The share landed is reported with its
+Wilson interval (:func:`wilson_interval`), which is not used to stop: with a 98 % threshold no
+design of 100 flights or fewer has a 95 % Wilson interval above it (100 of 100 gives 0.963).
 
 Seeds: flight ``j`` of wind ``w`` of design ``d`` has a seed of its own, from the master seed
 and ``(d, w, j)`` only, so a study flies the same winds in any order, on any backend, with any
@@ -36,6 +44,7 @@ import pandas as pd
 
 __all__ = [
     "AXES", "BUDGETS", "OBJECTIVES", "OUTCOMES", "wilson_interval", "sequential_verdict",
+    "full_campaign_meets_probability",
     "rounds", "design_seeds", "grid_designs", "budget_checks", "takeoff_ratios",
     "design_outcomes", "study_table", "recommend", "replay_sequential",
 ]
@@ -76,22 +85,42 @@ def wilson_interval(landed: int, flown: int, confidence: float = 0.95) -> tuple[
     return float(ci.low), float(ci.high)
 
 
+def full_campaign_meets_probability(failures: int, flown: int, full_flights: int,
+                                    threshold: float) -> float:
+    """``P_meet``: the predictive probability that the full campaign of ``full_flights`` ends
+    with at most ``floor((1 - threshold) N)`` failures, after ``failures`` in ``flown`` (the
+    beta-binomial of a Jeffreys prior; module docstring, rule 3)."""
+    from scipy.stats import betabinom
+
+    allowed = math.floor((1.0 - threshold) * full_flights + 1e-9)
+    rest = full_flights - flown
+    if failures > allowed:
+        return 0.0
+    if failures + rest <= allowed:
+        return 1.0
+    return float(betabinom.cdf(allowed - failures, rest, failures + 0.5,
+                               flown - failures + 0.5))
+
+
 def sequential_verdict(landed: int, flown: int, full_flights: int, threshold: float,
                        confidence: float = 0.95) -> tuple[str | None, str]:
     """``("meets" | "fails" | None, rule)`` after ``flown`` flights of a design whose full
     campaign is ``full_flights``; None: fly another round (module docstring, rules 1-4)."""
     if flown <= 0:
         return None, ""
+    failures = flown - landed
     allowed = math.floor((1.0 - threshold) * full_flights + 1e-9)
-    if flown - landed > allowed:
+    if failures > allowed:
         return "fails", "curtailed"
-    lo, hi = wilson_interval(landed, flown, confidence)
-    if hi < threshold:
-        return "fails", "interval below"
-    if lo >= threshold:
-        return "meets", "interval above"
     if flown >= full_flights:
-        return ("meets" if landed >= threshold * flown - 1e-9 else "fails"), "full campaign"
+        return ("meets" if failures <= allowed else "fails"), "full campaign"
+    if failures + (full_flights - flown) <= allowed:
+        return "meets", "curtailed"
+    p_meet = full_campaign_meets_probability(failures, flown, full_flights, threshold)
+    if p_meet >= confidence:
+        return "meets", "predicted"
+    if p_meet <= 1.0 - confidence:
+        return "fails", "predicted"
     return None, ""
 
 
@@ -278,7 +307,7 @@ def replay_sequential(flights: pd.DataFrame, winds: Sequence[float], flights_per
             if verdict is not None:
                 break
         k_all = int((group["outcome"] == "landed").sum())
-        full_verdict = "meets" if k_all >= threshold * len(group) - 1e-9 else "fails"
+        full_verdict = sequential_verdict(k_all, len(group), len(group), threshold)[0]
         out.append({"design_index": int(d), "flights_full": int(len(group)),
                     "flights_sequential": landed_at["flown"],
                     "verdict_sequential": landed_at["verdict"], "rule": landed_at["rule"],

@@ -96,7 +96,8 @@ def test_the_sequential_rule_saves_flights_and_keeps_every_decision(inline_servi
     s_full, d_full, f_full = _result(service, full)
     assert s_full["flights_flown"] == 600 and s_full["flights_saved"] == 0
     assert s_seq["flights_flown"] + s_seq["flights_saved"] == 600
-    assert s_seq["flights_saved"] >= 2 * 80  # the two never-landing designs: one round each
+    # the two never-landing designs stop after one round, the two always-landing ones after 3
+    assert s_seq["flights_saved"] >= 2 * 80 + 2 * 40
     # the same verdicts as the full campaign on every design ...
     assert list(d_seq.sort_values("design_index")["verdict"]) == \
         list(d_full.sort_values("design_index")["verdict"])
@@ -109,7 +110,8 @@ def test_the_sequential_rule_saves_flights_and_keeps_every_decision(inline_servi
     assert (merged["seed"] == merged["seed_full"]).all()
     by_design = d_seq.set_index("design_index")
     landing = by_design[by_design["wing_loading_kg_m2"] == 4.0]
-    assert (landing["flights_flown"] == 100).all() and (landing["verdict"] == "meets").all()
+    assert (landing["flights_flown"] == 60).all() and (landing["verdict"] == "meets").all()
+    assert (landing["decided_by"] == "predicted").all()
     never = by_design[by_design["wing_loading_kg_m2"] == 15.0]
     assert (never["flights_flown"] == 20).all() and (never["verdict"] == "fails").all()
     # the recommended design: the least P_g among those that land (the 3 m span at 4 kg/m2)

@@ -46,34 +46,65 @@ def test_wilson_interval_of_no_flight_is_nan():
 
 @given(st.integers(1, 200), st.floats(0.5, 0.999), st.data())
 @settings(max_examples=200, deadline=None)
-def test_a_curtailed_or_full_verdict_is_the_full_campaigns(full, threshold, data):
-    """Rules 1 and 4 decide exactly as the full campaign would, whatever the flights left."""
+def test_a_certain_verdict_is_the_full_campaigns(full, threshold, data):
+    """Rules 1, 2 and 4 decide exactly as the full campaign would, whatever the flights left."""
     flown = data.draw(st.integers(1, full))
     landed = data.draw(st.integers(0, flown))
     verdict, rule = sequential_verdict(landed, flown, full, threshold)
-    # the remaining flights, all landed and all failed: the extremes of the full campaign
+    # the remaining flights all landed, and all failed: the extremes of the full campaign
     best = (landed + full - flown) >= threshold * full - 1e-9
     worst = landed >= threshold * full - 1e-9
     if rule == "curtailed":
-        assert verdict == "fails" and not best
+        assert (verdict == "fails" and not best) or (verdict == "meets" and worst)
     if rule == "full campaign":
         assert flown == full and verdict == ("meets" if worst else "fails")
     if verdict is None:
-        assert flown < full
+        assert flown < full and best and not worst
 
 
-def test_the_interval_rules_use_the_interval():
-    # 0 of 20 landed: the interval lies clearly below any threshold above 17 %
-    assert sequential_verdict(0, 20, 100, 0.98) == ("fails", "curtailed")
-    assert sequential_verdict(0, 20, 100, 0.5)[0] == "fails"
-    assert sequential_verdict(0, 20, 100, 0.5)[1] in ("interval below", "curtailed")
-    # 20 of 20 against a 80 % threshold: the Wilson lower bound is 0.839 -> clearly above
-    assert sequential_verdict(20, 20, 100, 0.8) == ("meets", "interval above")
-    # 20 of 20 against 98 %: the lower bound 0.839 is below: fly on
-    assert sequential_verdict(20, 20, 100, 0.98) == (None, "")
-    # 100 of 100 against 98 %: the full campaign's verdict
-    assert sequential_verdict(100, 100, 100, 0.98) == ("meets", "full campaign")
+def _beta_binomial_cdf(k: int, n: int, a: float, b: float) -> float:
+    """The beta-binomial CDF from its definition (Beta functions by lgamma)."""
+    def lbeta(x, y):
+        return math.lgamma(x) + math.lgamma(y) - math.lgamma(x + y)
+    return sum(math.exp(math.lgamma(n + 1) - math.lgamma(j + 1) - math.lgamma(n - j + 1)
+                        + lbeta(j + a, n - j + b) - lbeta(a, b)) for j in range(k + 1))
+
+
+@given(st.integers(2, 150).flatmap(lambda n: st.tuples(st.just(n), st.integers(1, n - 1))),
+       st.floats(0.8, 0.999), st.data())
+@settings(max_examples=80, deadline=None)
+def test_the_predicted_probability_is_the_beta_binomials(nn, threshold, data):
+    from studies.design_study import full_campaign_meets_probability
+
+    full, flown = nn
+    failures = data.draw(st.integers(0, flown))
+    allowed = math.floor((1 - threshold) * full + 1e-9)
+    p = full_campaign_meets_probability(failures, flown, full, threshold)
+    if failures > allowed:
+        assert p == 0.0
+    elif failures + full - flown <= allowed:
+        assert p == 1.0
+    else:
+        want = _beta_binomial_cdf(allowed - failures, full - flown, failures + 0.5,
+                                  flown - failures + 0.5)
+        assert p == pytest.approx(want, rel=1e-9, abs=1e-12)
+    # more failures so far never make the full campaign likelier to meet the threshold
+    if failures < flown:
+        assert full_campaign_meets_probability(failures + 1, flown, full, threshold) <= p + 1e-12
+
+
+def test_the_rule_on_the_reference_campaign():
+    # 100 flights (4 winds x 25), threshold 98 %: at most 2 failures
+    assert sequential_verdict(20, 20, 100, 0.98) == (None, "")            # P_meet 0.74
+    assert sequential_verdict(40, 40, 100, 0.98) == (None, "")            # 0.91
+    assert sequential_verdict(60, 60, 100, 0.98) == ("meets", "predicted")  # 0.977
+    assert sequential_verdict(18, 20, 100, 0.98) == ("fails", "predicted")  # 0.017
+    assert sequential_verdict(19, 20, 100, 0.98) == (None, "")
+    assert sequential_verdict(17, 20, 100, 0.98) == ("fails", "curtailed")
     assert sequential_verdict(98, 100, 100, 0.98) == ("meets", "full campaign")
+    assert sequential_verdict(97, 100, 100, 0.98) == ("fails", "curtailed")
+    # a low threshold that the remaining flights can no longer miss
+    assert sequential_verdict(20, 20, 40, 0.5) == ("meets", "curtailed")
 
 
 def test_rounds_cover_the_campaign_once():
@@ -132,8 +163,8 @@ def test_replay_gives_the_flights_the_rule_saves():
                              "outcome": "landed" if rng.random() < p else "crash"})
     replay = replay_sequential(pd.DataFrame(rows), [0, 2, 4, 6], 25, 5, 0.98).set_index(
         "design_index")
-    assert replay.loc[0, "flights_sequential"] == 100  # 98 % cannot be shown above early
+    assert replay.loc[0, "flights_sequential"] == 60  # no failure in 60: P_meet 0.977
     assert replay.loc[0, "verdict_sequential"] == replay.loc[0, "verdict_full"] == "meets"
-    assert replay.loc[1, "flights_sequential"] == 20   # one round: curtailed
+    assert replay.loc[1, "flights_sequential"] == 20  # one round: curtailed
     assert replay.loc[1, "verdict_sequential"] == replay.loc[1, "verdict_full"] == "fails"
     assert replay.loc[2, "verdict_full"] == "fails"
