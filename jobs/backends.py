@@ -33,7 +33,13 @@ log = logging.getLogger("jobs.backends")
 
 
 def _init_embedded_worker(kind_names: list[str]) -> None:
+    import signal
+
     from . import kinds
+
+    # Ctrl-C in the terminal reaches the whole process group: the app (or the CLI) cancels
+    # its jobs; a worker that died of it mid-chunk would leave the chunk claimed for ever
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     if "selftest_campaign" in kind_names:
         kinds.register_selftest_kinds()

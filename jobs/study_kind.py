@@ -83,14 +83,15 @@ def _base_design(params: Mapping[str, Any]) -> dict[str, float]:
     from studies import DesignParamError, design_inputs_from_params
     from studies.design_study import AXES
 
-    given = params.get("design") or {}
+    given = params.get("design")
+    given = {} if given is None else given
     if not isinstance(given, Mapping):
         raise JobParamsError("design", f"design={given!r} is not allowed: must be an object of "
                              "the other sizing inputs by the sizing CLI's names")
-    for name in AXES:
-        if name in given:
-            raise JobParamsError(f"design.{name}", f"design.{name} is not allowed: {name} is "
-                                 f"a study axis, give it as {name} (VALUE or START:STOP:STEP)")
+    for name in AXES:  # one value of an axis not swept may come with the other inputs
+        if name in given and params.get(name) is not None:
+            raise JobParamsError(f"design.{name}", f"design.{name} is not allowed with {name}: "
+                                 f"{name} is a study axis here (VALUE or START:STOP:STEP)")
     try:
         return design_inputs_from_params(given)
     except DesignParamError as err:
@@ -104,6 +105,12 @@ def _optional_positive(params: Mapping[str, Any], name: str) -> float | None:
 
 def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     from studies.design_study import AXES, BUDGETS, OBJECTIVES
+
+    if not selftest:  # a build without the full cycle refuses at submission, as the others
+        from .kinds import _needs
+
+        _needs("simulation.cycle", "flight_row", "design_study")
+        _needs("simulation.run", "run_takeoff", "design_study")
 
     _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
                          "disturbance", "seed", "threshold", "confidence", *BUDGETS,
@@ -120,7 +127,10 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
             if n_designs > MAX_STUDY_DESIGNS:
                 raise JobParamsError(name, f"the study's grid is too large with {name}: more "
                                      f"than {MAX_STUDY_DESIGNS} designs")
-    out["design"] = {k: v for k, v in _base_design(params).items() if k not in out}
+    base = _base_design(params)
+    for name in AXES:  # every axis at the top, one value where it is not swept: one normal form
+        out.setdefault(name, base[name])
+    out["design"] = {k: v for k, v in base.items() if k not in AXES}
     winds = [_cli_check("wind", w, "_speed", 20.0)
              for w in _winds({"wind": params.get("wind", STUDY_DEFAULTS["wind"])})]
     out["wind"] = winds
@@ -456,7 +466,8 @@ def _schema() -> dict:
                       "description": "landing-success threshold, share on the rails (default "
                       "0.98)"},
         "confidence": {"type": "number", "minimum": 0.5, "maximum": 0.999,
-                       "description": "confidence of the Wilson interval (default 0.95)"},
+                       "description": "confidence of the reported Wilson interval and of the "
+                       "sequential rule's predicted verdicts (default 0.95)"},
         "objective": {"type": "string", "enum": ["ground_power", "ground_area"],
                       "description": "what the recommended design minimises"},
         "sequential": {"type": "boolean", "description": "stop a design's campaign once the "

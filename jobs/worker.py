@@ -8,9 +8,11 @@ succeeds once every chunk is final, and only once.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import socket
+import threading
 import time
 import traceback
 
@@ -82,6 +84,7 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     except Exception as err:  # a kind this worker does not know, or a stale plan
         fail_run(store, run_id, run.kind,
               f"cannot run chunk {index} of a {run.kind!r} run here: {err}")
+        store.skip_chunk(run_id, index)
         return "failed"
     store.mark_running(run_id, _message(run.units_done, run.units_total, run.unit_name))
     started = time.monotonic()
@@ -117,8 +120,9 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
         if kind.depends_on is None:
             output = kind.run_chunk(run.params, chunk, progress, should_cancel)
         else:
-            results = await_dependencies(store, run_id, kind.depends_on(run.params, index),
-                                         should_cancel)
+            with _beating(store, run_id, index):  # its own heartbeat while it runs others
+                results = await_dependencies(store, run_id,
+                                             kind.depends_on(run.params, index), should_cancel)
             if results is None:  # cancelled (or a dependency skipped) while waiting
                 store.skip_chunk(run_id, index)
                 try_finish(store, run_id)
@@ -138,6 +142,7 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
     if not isinstance(output, ChunkOutput):
         fail_run(store, run_id, run.kind,
               f"chunk {index}: the {run.kind!r} runner returned {type(output)!r}")
+        store.skip_chunk(run_id, index)
         return "failed"
     stored = store.complete_chunk(run_id, index, tables=output.tables, summary=output.summary,
                                   units=output.units, partial=output.partial)
@@ -158,10 +163,14 @@ def await_dependencies(store: Store, run_id: str, indices: list[int],
     a chunk queued behind it cannot deadlock it. Running it twice is harmless (stored once)."""
     wanted = sorted(set(int(i) for i in indices))
     while True:
+        run = store.get_run(run_id)
+        if run is None or run.finished or run.cancel_requested:
+            return None  # failed, cancelled or gone: nothing more to wait for
         rows = store.chunks_by_index(run_id, wanted)
         pending = [i for i in wanted if rows.get(i, {}).get("state") not in CHUNK_FINAL]
         if not pending:
-            if any(rows[i]["state"] == "skipped" for i in wanted):
+            # a skipped or partial dependency: the run was cancelled, or failed
+            if any(rows[i]["state"] != "done" for i in wanted):
                 return None
             return {i: rows[i]["summary"] or {} for i in wanted}
         t = now()
@@ -175,6 +184,28 @@ def await_dependencies(store: Store, run_id: str, indices: list[int],
             if should_cancel():
                 return None
             time.sleep(DEPENDENCY_POLL_S)
+
+
+@contextlib.contextmanager
+def _beating(store: Store, run_id: str, index: int):
+    """Beat chunk ``index``'s heartbeat every HEARTBEAT_S from a thread while the body runs
+    (a chunk waiting on, or running, its dependencies is alive)."""
+    stop = threading.Event()
+
+    def beat() -> None:
+        while not stop.wait(HEARTBEAT_S):
+            try:
+                store.heartbeat(run_id, index)
+            except Exception:  # a missed beat is not fatal; the next one may pass
+                log.debug("heartbeat of run %s chunk %d failed", run_id, index, exc_info=True)
+
+    thread = threading.Thread(target=beat, daemon=True, name=f"beat-{run_id[:8]}-{index}")
+    thread.start()
+    try:
+        yield
+    finally:
+        stop.set()
+        thread.join(HEARTBEAT_S + 1.0)
 
 
 def try_finish(store: Store, run_id: str) -> str | None:

@@ -16,7 +16,7 @@ import dash_bootstrap_components as dbc
 import pandas as pd
 from dash import html
 
-from ._forms import as_text, format_value, parse_number
+from ._forms import as_text, format_value, parse_number, parse_winds
 from ._jobs_ui import JobInputs
 
 __all__ = [
@@ -107,18 +107,7 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if bad:
             errors["aircraft"] = (f"the design's {next(iter(bad.values()))} (edit it on the "
                                   "Sizing page)")
-    winds: list[float] = []
-    for part in texts["winds"].split(","):
-        try:
-            w = parse_number(part)
-        except ValueError as err:
-            errors["winds"] = (f"v_w {err}" + (f": {part.strip()!r}" if part.strip() else "")
-                               + "; give wind speeds in m/s separated by commas, e.g. 0,2,4,6")
-            break
-        if not (math.isfinite(w) and 0.0 <= w <= 20.0):
-            errors["winds"] = f"v_w = {part.strip()} m/s is not allowed: must be within [0, 20]"
-            break
-        winds.append(w)
+    winds, errors["winds"] = parse_winds(texts["winds"])
     counts = {}
     for name, label, lo in (("flights", "flights per wind", 1), ("seed", "seed", 0),
                             ("sleep_ms", "sleep per fake flight", 0)):

@@ -11,13 +11,16 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from ._forms import as_text, format_value, parse_number
+from ._forms import as_text, format_value, parse_number, parse_winds
 from ._jobs_ui import JobInputs
 
 __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "CONTROLLERS",
            "DISTURBANCES", "OBJECTIVES", "parse_inputs", "parse_query", "query_of",
-           "texts_of_params", "simulate_link", "recommended_lines", "summary_lines",
-           "csv_name", "TABLE_COLUMNS"]
+           "texts_of_params", "design_extra_of_params", "simulate_link", "recommended_lines",
+           "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX"]
+
+#: the other sizing inputs (no field on the page) travel in the link as ``design.<name>``
+EXTRA_PREFIX = "design."
 
 KINDS = ("design_study", "selftest_design_study")
 #: the axes: page input -> (job parameter, label, unit)
@@ -86,7 +89,8 @@ def _number(texts, errors, name: str, label: str, unit: str, lo: float, hi: floa
 def parse_inputs(values: dict[str, object]) -> JobInputs:
     """Check each input where it is typed; the job kind's own checks (ranges, grid size,
     feasibility) run on top, their message placed beside the input they name."""
-    texts = {k: as_text(values.get(k, v)) for k, v in DEFAULTS.items()}
+    texts: dict[str, Any] = {k: as_text(values.get(k, v)) for k, v in DEFAULTS.items()}
+    texts["design_extra"] = values.get("design_extra") or {}
     if isinstance(values.get("sequential"), list):  # the checklist's value
         texts["sequential"] = "on" if "on" in values["sequential"] else "off"
     errors: dict[str, str | None] = {k: None for k in DEFAULTS}
@@ -96,12 +100,19 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if not text:
             errors[name] = f"{label}: give a value or START:STOP:STEP"
             continue
+        if "," in text:  # a list of values (what a run submitted with a list shows)
+            try:
+                params[name] = [parse_number(p) for p in text.split(",")]
+            except ValueError:
+                errors[name] = (f"{label} = {text!r} is not allowed: a list of numbers in {unit}"
+                                " separated by commas")
+            continue
         parts = text.split(":")
         try:
             [parse_number(p) for p in parts]
         except ValueError:
-            errors[name] = (f"{label} = {text!r} is not allowed: a number in {unit} or a range "
-                            "START:STOP:STEP, e.g. 4:16:3")
+            errors[name] = (f"{label} = {text!r} is not allowed: a number in {unit}, a range "
+                            "START:STOP:STEP (e.g. 4:16:3) or a comma list")
             continue
         if len(parts) not in (1, 3):
             errors[name] = f"{label} = {text!r} is not allowed: VALUE or START:STOP:STEP"
@@ -112,26 +123,25 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         x = _number(texts, errors, name, label, unit, 0.0, math.inf, lo_open=True)
         if x is not None:
             design[name] = x
+    extra = values.get("design_extra")
+    if isinstance(extra, dict):  # the other sizing inputs of a reopened run, kept as they were
+        design.update({k: float(v) for k, v in extra.items() if k not in design
+                       and k not in AXIS_INPUTS and isinstance(v, int | float)
+                       and not isinstance(v, bool)})
     params["design"] = design
-    winds = []
-    for part in texts["winds"].split(","):
-        try:
-            w = parse_number(part)
-        except ValueError as err:
-            errors["winds"] = (f"v_w {err}" + (f": {part.strip()!r}" if part.strip() else "")
-                               + "; give wind speeds in m/s separated by commas, e.g. 0,2,4,6")
-            break
-        if not (math.isfinite(w) and 0.0 <= w <= 20.0):
-            errors["winds"] = f"v_w = {part.strip()} m/s is not allowed: must be within [0, 20]"
-            break
-        winds.append(w)
-    params["wind"] = winds
+    params["wind"], errors["winds"] = parse_winds(texts["winds"])
     for name, label, lo, hi in (("flights", "flights per wind", 1, 200),
                                 ("round_flights", "flights per wind in a round", 1, 200),
-                                ("seed", "seed", 0, 2**63 - 1), ("sleep_ms", "sleep", 0, 10_000)):
+                                ("sleep_ms", "sleep", 0, 10_000)):
         x = _integer(texts, errors, name, label, lo, hi)
         if x is not None:
             params[name] = x
+    seed = texts["seed"].replace(",", "").replace("_", "")
+    if seed.isdigit() and int(seed) <= 2**63 - 1:  # exactly: a float would round big seeds
+        params["seed"] = int(seed)
+    else:
+        errors["seed"] = (f"seed = {texts['seed']} is not allowed: an integer from 0 to "
+                          f"{2**63 - 1:,}")
     threshold = _number(texts, errors, "threshold", "threshold", "%", 0.0, 100.0, lo_open=True)
     if threshold is not None:
         params["threshold"] = threshold / 100.0
@@ -159,16 +169,40 @@ def field_of_param(field: str) -> str:
     return _FIELD_OF_PARAM.get(field, field)
 
 
-def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
-    texts = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
-    unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
-    notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
+def _extra_names() -> set[str]:
+    from studies import DESIGN_OPTIONS
+
+    return set(DESIGN_OPTIONS) - set(AXIS_INPUTS) - set(BASE_INPUTS)
+
+
+def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list[str]]:
+    """The page's texts of a link, with ``design_extra`` (the other sizing inputs given as
+    ``design.<name>``; a value that is not a number is reported)."""
+    texts: dict[str, Any] = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
+    extra, notes = {}, []
+    for key, value in query.items():
+        name = key[len(EXTRA_PREFIX):] if key.startswith(EXTRA_PREFIX) else None
+        if name in _extra_names():
+            try:
+                extra[name] = parse_number(value)
+            except ValueError:
+                notes.append(f"Ignored {key}={value!r} in the link: not a number")
+    texts["design_extra"] = extra
+    unknown = sorted(k for k in set(query) - set(DEFAULTS) - {"run"}
+                     if not (k.startswith(EXTRA_PREFIX)
+                             and k[len(EXTRA_PREFIX):] in _extra_names()))
+    if unknown:
+        notes.append("Ignored unknown parameters in the link: " + ", ".join(unknown))
     return texts, query.get("run") or None, notes
 
 
 def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
     out = {k: as_text(texts.get(k)) for k, v in DEFAULTS.items()
            if as_text(texts.get(k, v)) != v}
+    extra = texts.get("design_extra")
+    if isinstance(extra, dict):
+        out.update({EXTRA_PREFIX + k: format_value(float(v)) for k, v in sorted(extra.items())
+                    if isinstance(v, int | float)})
     if run_id:
         out["run"] = run_id
     return out
@@ -180,6 +214,19 @@ def _range_text(value: object) -> str:
     if isinstance(value, int | float):
         return format_value(float(value))
     return as_text(value)
+
+
+def design_extra_of_params(params: dict[str, Any]) -> dict[str, float]:
+    """The sizing inputs of a run that the page has no field for (kept in a store, so the run
+    reopened and run again is the same study)."""
+    from sizing.inputs import SizingInputs
+    from studies import DESIGN_OPTIONS
+
+    defaults = SizingInputs()
+    design = params.get("design") or {}
+    return {k: float(v) for k, v in design.items() if k not in BASE_INPUTS
+            and k not in AXIS_INPUTS and isinstance(v, int | float) and not isinstance(v, bool)
+            and k in DESIGN_OPTIONS and float(v) != getattr(defaults, DESIGN_OPTIONS[k])}
 
 
 def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:

@@ -23,6 +23,7 @@ __all__ = [
     "format_value", "parse_number", "parse_field", "preset_texts", "parse_query_fields",
     "design_job_params",
     "encode_query", "field_query", "as_text", "DEFAULT_TEXTS", "field_row", "field_group_cards",
+    "text_row", "parse_winds",
 ]
 
 
@@ -236,6 +237,37 @@ def field_row(prefix: str, name: str, text: str):
         ], width=6),
         dbc.Tooltip(tip, target=label_id, placement="top"),
     ], class_name="mb-1 g-1 align-items-center")
+
+
+def text_row(prefix: str, name: str, value: str, label: str, unit: str | None, tip: str,
+             label_width: int = 5):
+    """A job page's labelled text input: label with tooltip, input, unit, feedback line."""
+    return dbc.Row([
+        dbc.Label(label, id=f"{prefix}-label-{name}", html_for=f"{prefix}-{name}",
+                  width=label_width, class_name="field-label"),
+        dbc.Col(dbc.InputGroup([
+            dbc.Input(id=f"{prefix}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            *([dbc.InputGroupText(unit, class_name="unit")] if unit and unit != "–" else []),
+            dbc.FormFeedback(id=f"{prefix}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"), width=12 - label_width),
+        dbc.Tooltip(tip, target=f"{prefix}-label-{name}", placement="top"),
+    ], class_name="mb-1 g-1 align-items-center")
+
+
+def parse_winds(text: str, hi: float = 20.0) -> tuple[list[float], str | None]:
+    """A comma list of wind speeds in m/s within [0, hi]: ``(winds, None)`` or ``([], message)``."""
+    winds = []
+    for part in text.split(","):
+        try:
+            w = parse_number(part)
+        except ValueError as err:
+            return [], (f"v_w {err}" + (f": {part.strip()!r}" if part.strip() else "")
+                        + "; give wind speeds in m/s separated by commas, e.g. 0,2,4,6")
+        if not (math.isfinite(w) and 0.0 <= w <= hi):
+            return [], f"v_w = {part.strip()} m/s is not allowed: must be within [0, {hi:g}]"
+        winds.append(w)
+    return winds, None
 
 
 def field_group_cards(prefix: str, texts: dict[str, str], groups=None):

@@ -27,7 +27,7 @@ from ._campaign_core import (
     table_203,
     texts_of_params,
 )
-from ._forms import encode_query
+from ._forms import encode_query, text_row
 
 dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
                    title="Landing campaign · AWE take-off",
@@ -52,17 +52,7 @@ LABELS = {
 
 def _text_row(name, value):
     label, unit, tip = LABELS[name]
-    return dbc.Row([
-        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=5,
-                  class_name="field-label"),
-        dbc.Col(dbc.InputGroup([
-            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
-                      autocomplete="off"),
-            *([dbc.InputGroupText(unit, class_name="unit")] if unit else []),
-            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
-        ], size="sm", class_name="has-validation"), width=7),
-        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
-    ], class_name="mb-1 g-1 align-items-center")
+    return text_row(P, name, value, label, unit, tip, label_width=5)
 
 
 def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip: str) -> list:

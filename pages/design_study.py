@@ -34,7 +34,7 @@ from ._design_study_core import (
     summary_lines,
     texts_of_params,
 )
-from ._forms import encode_query
+from ._forms import encode_query, text_row
 
 dash.register_page(__name__, path="/study", name="Design study", order=5,
                    title="Design study · AWE take-off",
@@ -44,7 +44,7 @@ dash.register_page(__name__, path="/study", name="Design study", order=5,
 P = "study"
 CHOICES = ["controller", "disturbance", "objective", "sequential"]
 INPUTS = [*TEXT_INPUTS, *CHOICES]
-HIDDEN = ["kind", "sleep_ms"]
+HIDDEN = ["kind", "sleep_ms", "design_extra"]
 GRAPH_CONFIG = {"displaylogo": False}
 LABELS = {
     "winds": ("winds v_w", "m/s", "Nominal winds along the rails, comma-separated; each gets "
@@ -67,19 +67,9 @@ for _name, (_label, _unit) in BUDGET_INPUTS.items():
     LABELS[_name] = (_label, _unit, "optional budget on the analytic output; empty: none")
 
 
-def _text_row(name: str, value: str):
+def _text_row(name, value):
     label, unit, tip = LABELS[name]
-    return dbc.Row([
-        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=6,
-                  class_name="field-label"),
-        dbc.Col(dbc.InputGroup([
-            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
-                      autocomplete="off"),
-            *([dbc.InputGroupText(unit, class_name="unit")] if unit and unit != "–" else []),
-            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
-        ], size="sm", class_name="has-validation"), width=6),
-        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
-    ], class_name="mb-1 g-1 align-items-center")
+    return text_row(P, name, value, label, unit, tip, label_width=6)
 
 
 def _dropdown(name: str, label: str, value: str, choices: dict[str, str]) -> list:
@@ -96,6 +86,11 @@ def _section(title: str, names: list[str], texts: dict) -> list:
 def layout(**query):
     texts, run_id, notes = parse_query(query)
     fill = bool(run_id) and not (set(query) & (set(DEFAULTS) - {"kind"}))
+    if fill:  # the other sizing inputs are no input the job panel writes back: the run's own
+        texts["design_extra"] = _run_design_extra(run_id) or texts["design_extra"]
+    extra_note = ([html.Div("Other sizing inputs from the link or the run: " + ", ".join(
+        f"{k} = {v:g}" for k, v in sorted(texts["design_extra"].items())),
+        className="small text-muted")] if texts["design_extra"] else [])
     test_note = ([dbc.Alert(f"Test mode: this link runs the job layer's fake study "
                             f"(kind={texts['kind']}), not the simulation.", color="info",
                             class_name="py-2 small")] if texts["kind"] != "design_study" else [])
@@ -114,6 +109,7 @@ def layout(**query):
                 *_section("Design axes", list(AXIS_INPUTS), texts),
                 *_section("Other sizing inputs (Table 20.1 otherwise)", list(BASE_INPUTS),
                           texts),
+                *extra_note,
                 *_section("Landing campaign", ["winds", "flights", "round_flights", "seed",
                                                "threshold"], texts),
                 dbc.Checklist(id=f"{P}-sequential", value=["on"] if texts["sequential"] != "off"
@@ -156,11 +152,28 @@ def layout(**query):
         ]),
         dcc.Store(id=f"{P}-kind", data=texts["kind"]),
         dcc.Store(id=f"{P}-sleep_ms", data=texts["sleep_ms"]),
+        dcc.Store(id=f"{P}-design_extra", data=texts["design_extra"]),
         dcc.Store(id=f"{P}-fill", data=fill),
         dcc.Store(id=f"{P}-designs"),
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
+
+
+def _run_design_extra(run_id: str) -> dict | None:
+    """The other sizing inputs of the stored study ``run_id`` (None: no such run)."""
+    from jobs.api import JobNotFound
+
+    from ._design_study_core import design_extra_of_params
+
+    rid = jui.check_run_id(run_id)
+    if rid is None:
+        return None
+    try:
+        status = jui.service().status(rid)
+    except JobNotFound:  # the job panel reports it
+        return None
+    return design_extra_of_params(status.get("params") or {})
 
 
 ALL = INPUTS + HIDDEN

@@ -62,8 +62,8 @@ def _parser() -> _Parser:
     st.add_argument("--seed", help="master seed (default: drawn and stored with the run)")
     st.add_argument("--threshold", default="0.98", help="landing-success threshold, the "
                     "share on the rails in (0, 1] (default 0.98)")
-    st.add_argument("--confidence", default="0.95", help="confidence of the Wilson interval "
-                    "(default 0.95)")
+    st.add_argument("--confidence", default="0.95", help="confidence of the reported Wilson "
+                    "interval and of the sequential rule's predicted verdicts (default 0.95)")
     for name, (_column, unit, symbol) in BUDGETS.items():
         st.add_argument("--" + name.replace("_", "-"), dest=name, metavar=unit.upper(),
                         help=f"[{unit}] budget on {symbol}")

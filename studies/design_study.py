@@ -13,14 +13,14 @@ the failures still to come are predicted by the beta-binomial distribution of a 
 (Beta(f + 1/2, n - f + 1/2) on the failure rate), and ``P_meet = P(f + F_rest <= allowed)``:
 
 1. *fails* when ``f > allowed``: the full campaign can no longer meet it (certain);
-2. *meets* when ``f + m <= allowed``: it can no longer miss it (certain);
-3. *meets* when ``P_meet >= confidence`` and *fails* when ``P_meet <= 1 - confidence``: the
+2. at ``n = N``: *meets* when ``f <= allowed`` (the full campaign's own decision);
+3. *meets* when ``f + m <= allowed``: it can no longer miss it (certain);
+4. *meets* when ``P_meet >= confidence`` and *fails* when ``P_meet <= 1 - confidence``: the
    full campaign's share lies, at that predictive probability, above or below the threshold
-   (a one-sided predictive interval of the full campaign's share, 95 % by default);
-4. at ``n = N``: *meets* when ``f <= allowed`` (the full campaign's own decision).
+   (a one-sided predictive interval of the full campaign's share, 95 % by default).
 
 Otherwise the design flies the next round: flights go to the designs whose full campaign is still
-in doubt. Rules 1, 2 and 4 never disagree with the full campaign; rule 3 can, with a probability
+in doubt. Rules 1-3 never disagree with the full campaign; rule 4 can, with a probability
 of about ``1 - confidence`` for a design near the threshold and far less for one clearly away
 from it (the benchmark counts the disagreements on the reference study). At 98 % and 100
 flights a design with no failure stops after 60 flights (``P_meet = 0.977``), one with two
@@ -89,7 +89,7 @@ def full_campaign_meets_probability(failures: int, flown: int, full_flights: int
                                     threshold: float) -> float:
     """``P_meet``: the predictive probability that the full campaign of ``full_flights`` ends
     with at most ``floor((1 - threshold) N)`` failures, after ``failures`` in ``flown`` (the
-    beta-binomial of a Jeffreys prior; module docstring, rule 3)."""
+    beta-binomial of a Jeffreys prior; module docstring, rule 4)."""
     from scipy.stats import betabinom
 
     allowed = math.floor((1.0 - threshold) * full_flights + 1e-9)
@@ -259,10 +259,16 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
         table = table.merge(takeoffs, on="design_index", how="left")
     rows = []
     groups = dict(tuple(flights.groupby("design_index"))) if len(flights) else {}
+    stops = {stop for _start, stop in rounds(int(params["flights"]),
+                                             int(params.get("round_flights", 1)))}
     for i in table["design_index"]:
         group = groups.get(int(i), pd.DataFrame(columns=["outcome"]))
-        rows.append({"design_index": int(i), **design_outcomes(group, threshold, full,
-                                                               confidence)})
+        out = design_outcomes(group, threshold, full, confidence)
+        if out["decided_by"] not in ("", "curtailed") and not _whole_rounds(
+                group, len(params["wind"]), stops):
+            # a cancelled study: the rule decides on whole rounds only (a certain verdict stands)
+            out["verdict"], out["decided_by"] = "undecided", ""
+        rows.append({"design_index": int(i), **out})
     table = table.merge(pd.DataFrame(rows), on="design_index", how="left")
     flyable = table["feasible"].to_numpy(dtype=bool).copy()
     if "simulation_error" in table:
@@ -275,6 +281,14 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
     best = recommend(table, params.get("objective", "ground_power"))
     table["recommended"] = table["design_index"] == (best if best is not None else -1)
     return table
+
+
+def _whole_rounds(group: pd.DataFrame, n_winds: int, stops: set[int]) -> bool:
+    """Whether a design's flights are whole rounds: every wind flown to the same round's end."""
+    if not len(group) or "wind_index" not in group:
+        return False
+    counts = group.groupby("wind_index").size()
+    return len(counts) == n_winds and counts.nunique() == 1 and int(counts.iat[0]) in stops
 
 
 def recommend(table: pd.DataFrame, objective: str = "ground_power") -> int | None:

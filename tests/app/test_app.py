@@ -16,7 +16,8 @@ def test_pages_registered_in_order_with_the_navbar():
     pages = sorted(dash.page_registry.values(), key=lambda p: p["order"])
     assert [(p["name"], p["path"]) for p in pages] == [
         ("Overview", "/"), ("Sizing", "/sizing"), ("Design space", "/design-space"),
-        ("Simulate", "/simulate"), ("Landing campaign", "/campaign"), ("Runs", "/runs")]
+        ("Simulate", "/simulate"), ("Landing campaign", "/campaign"), ("Design study", "/study"),
+        ("Runs", "/runs")]
     text = str(app.layout)
     for p in pages:
         assert f"'{p['relative_path']}'" in text

@@ -117,3 +117,26 @@ def test_the_runs_page_reopens_a_study_on_the_study_page():
     assert rc.reopen_href("design_study", "ab12") == "/study?run=ab12"
     assert rc.reopen_href("selftest_design_study", "ab12") == \
         "/study?kind=selftest_design_study&run=ab12"
+
+
+def test_a_study_of_other_sizing_inputs_reopens_as_it_was(svc, page):
+    """A study submitted with inputs the page has no field for (the API, the CLI's
+    --viscous-friction) keeps them when reopened, in the link and in a run again."""
+    params = kinds.get("selftest_design_study").validate({
+        "wing_loading": [3.8, 8.0], "wingspan": 1.68, "design": {"viscous_friction": 0.6},
+        "wind": [0], "flights": 2, "round_flights": 1, "seed": 2**63 - 1})
+    job = svc.submit("selftest_design_study", params)
+    status = svc.status(job)
+    texts = core.texts_of_params(status["kind"], status["params"])
+    texts["design_extra"] = core.design_extra_of_params(status["params"])
+    assert texts["design_extra"] == {"viscous_friction": 0.6}
+    assert texts["wing_loading"] == "3.8,8"
+    again = core.parse_inputs(texts)
+    assert again.valid, again.errors
+    assert kinds.get(again.kind).validate(again.params) == status["params"]
+    query = core.query_of(texts, None)
+    assert query["design.viscous_friction"] == "0.6"
+    reparsed, _, notes = core.parse_query(query)
+    assert reparsed["design_extra"] == {"viscous_friction": 0.6} and notes == []
+    _, _, bad = core.parse_query({"design.bogus": "1", "design.gravity": "x"})
+    assert any("design.gravity" in n for n in bad) and any("design.bogus" in n for n in bad)

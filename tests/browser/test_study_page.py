@@ -33,8 +33,9 @@ def test_a_study_runs_and_shows_its_recommended_design(app_duo):
     assert "run=" in duo.driver.current_url
     screenshot(duo, "design-study")
     click(duo, "#study-download-button")
-    rows = wait_download(duo, next(n for n in [duo.find_element("#study-download-status").text
-                                                .split(":")[0]] if n.endswith(".csv")))
+    status = wait_until(lambda: (t := duo.find_element("#study-download-status").text)
+                        and ".csv" in t and t, 20, "the download's status line")
+    rows = wait_download(duo, status.split(":")[0])
     assert len(rows) == 6 and "landed_ci_low" in rows[0]
     assert severe_logs(duo) == []
     duo.wait_for_page(duo.server_url + "/runs")

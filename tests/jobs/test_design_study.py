@@ -48,6 +48,12 @@ def _flights(flights: pd.DataFrame) -> pd.DataFrame:
     return flights.sort_values(["design_index", "wind_index", "flight"]).reset_index(drop=True)
 
 
+def test_normalised_parameters_validate_to_themselves():
+    for kind in ("design_study", "selftest_design_study"):
+        once = kinds.get(kind).validate(STUDY)
+        assert kinds.get(kind).validate(once) == once
+
+
 def test_plan_orders_takeoffs_then_rounds_and_depends_on_earlier_rounds_only():
     kind = _kind()
     params = kind.validate(STUDY)
@@ -72,7 +78,7 @@ def test_plan_orders_takeoffs_then_rounds_and_depends_on_earlier_rounds_only():
     ({"wing_loading": "20:25:5", "design": {"target_height": 5000}}, "wing_loading",
      "none of the study"),
     ({"wingspan": "1:20:0.5", "wing_loading": "2:20:1"}, "wingspan", "more than 400"),
-    ({"design": {"wingspan": 3}}, "design.wingspan", "study axis"),
+    ({"design": {"wingspan": 3}, "wingspan": "3:5:1"}, "design.wingspan", "study axis"),
     ({"threshold": 1.5}, "threshold", "<= 1"),
     ({"wingspan": "5:1:1"}, "wingspan", "reversed"),
     ({"flights": 200, "wingspan": "2:10:2", "wing_loading": "2:12:2"}, "flights",
@@ -284,3 +290,26 @@ def test_a_small_real_study_flies_and_compares_with_the_equations(inline_service
     assert designs["slide_power_over_eq20_4_factored_plant"].between(0.85, 1.1).all()
     assert (designs["landed"] <= designs["flights_flown"]).all()
     assert summary["flights_flown"] == 4
+
+
+def test_a_waiting_chunk_returns_when_the_run_fails_meanwhile(tmp_path):
+    """Dependencies nobody will ever store (the run failed while a chunk waited on them): the
+    wait gives up at once instead of running them again and again."""
+    import threading
+
+    from jobs.worker import await_dependencies
+
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    service = JobService(store, InlineBackend(store, run=False))
+    job = service.submit("selftest_design_study", {**STUDY, "flights": 4, "round_flights": 2,
+                                                    "wind": [0]})
+    params = store.get_run(job).params
+    last = len(study_plan(params)) - 1
+    deps = kinds.get("selftest_design_study").depends_on(params, last)
+    store.fail(job, "a flight raised")
+    outcome = []
+    waiter = threading.Thread(target=lambda: outcome.append(
+        await_dependencies(store, job, deps, lambda: False)), daemon=True)
+    waiter.start()
+    waiter.join(10)
+    assert outcome == [None] and not waiter.is_alive(), "the wait did not give up"
