@@ -313,3 +313,50 @@ def test_a_waiting_chunk_returns_when_the_run_fails_meanwhile(tmp_path):
     waiter.start()
     waiter.join(10)
     assert outcome == [None] and not waiter.is_alive(), "the wait did not give up"
+
+
+def test_the_api_serves_the_per_design_table(inline_service):
+    import io
+
+    import flask
+
+    from jobs.http import create_blueprint
+
+    app = flask.Flask("study-api")
+    app.register_blueprint(create_blueprint(inline_service))
+    client = app.test_client()
+    res = client.post("/api/jobs", json={"kind": "selftest_design_study", "params": {
+        **STUDY, "flights": 4, "round_flights": 2, "wind": [0]}})
+    assert res.status_code in (200, 201, 202), res.get_json()
+    job = res.get_json()["id"]
+    csv = client.get(f"/api/jobs/{job}/result.csv")
+    assert csv.status_code == 200
+    table = pd.read_csv(io.BytesIO(csv.data))
+    assert len(table) == 6 and {"landed_share", "verdict", "recommended"} <= set(table)
+    bad = client.post("/api/jobs", json={"kind": "design_study", "params": {"wingspan": "5:1:1"}})
+    assert bad.status_code == 400 and bad.get_json()["field"] == "wingspan"
+
+
+def test_a_cancelled_study_keeps_its_finished_rounds_and_decides_no_partial_one(tmp_path):
+    from jobs.worker import execute_chunk
+
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    backend = InlineBackend(store, run=False)
+    service = JobService(store, backend)
+    job = service.submit("selftest_design_study", {**STUDY, "flights": 10, "round_flights": 5,
+                                                    "wind": [0, 6]})
+    plan = study_plan(store.get_run(job).params)
+    # the take-offs, all of round 0, and one wind of round 1 of design 0: then the cancel
+    first = [i for i, c in enumerate(plan) if c["t"] == "takeoff" or c["r"] == 0]
+    for i in first + [next(i for i, c in enumerate(plan) if c["t"] == "flights"
+                           and c["r"] == 1 and c["d"] == 0)]:
+        execute_chunk(store, job, i)
+    status = service.cancel(job)
+    assert status["status"] == "cancelled" and status["partial"]
+    summary, designs, flights = _result(service, job)
+    by = designs.set_index("design_index")
+    assert by.loc[0, "flights_flown"] == 15 and by.loc[0, "verdict"] == "undecided"
+    # whole rounds stand: the never-landing designs were curtailed after round 0
+    never = by[by["wing_loading_kg_m2"] == 15.0]
+    assert (never["verdict"] == "fails").all() and (never["flights_flown"] == 10).all()
+    assert summary["flights_flown"] == len(flights) == 6 * 10 + 5
