@@ -1,4 +1,4 @@
-"""Command line of the sizing model: ``python -m sizing table | fig204 | sweep``.
+"""Command line of the sizing model: ``python -m sizing table | fig204 | sweep | solve``.
 
 Bad input never shows a traceback: one line on stderr naming the input, then exit status 2.
 """
@@ -17,6 +17,7 @@ import pandas as pd
 
 from .compare import QUANTITY_UNITS, fig204_frame, table201, table201_comparison
 from .inputs import SizingInputError, SizingInputs
+from .solve import BUDGETS, FREE_INPUTS, SEARCH_RANGES, SolveError, solve
 from .sweep import sweep
 
 __all__ = ["main", "parse_range", "OPTION_OF_INPUT"]
@@ -109,6 +110,33 @@ def _build_parser() -> _Parser:
                     default="expanded", help=form_help)
     sw.add_argument("--format", choices=["csv", "json"], default="csv")
     sw.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+
+    so = sub.add_parser("solve", help="the largest or smallest wing loading, wingspan or rail "
+                        "length within budgets, for every point of a grid of the other inputs",
+                        description="For every point of the grid of the other inputs (each "
+                        "VALUE or START:STOP:STEP), the largest (--max) or smallest (--min) "
+                        "value of the --for input that keeps every budget and a solution of "
+                        "the dm fixed point (Eqs. 20.1-20.8).")
+    so.add_argument("--for", dest="free", required=True, choices=list(FREE_INPUTS),
+                    help="the input solved for")
+    way = so.add_mutually_exclusive_group(required=True)
+    way.add_argument("--max", dest="direction", action="store_const", const="max")
+    way.add_argument("--min", dest="direction", action="store_const", const="min")
+    for name, (_column, symbol, unit) in BUDGETS.items():
+        so.add_argument("--" + name.replace("_", "-"), dest=name, metavar=unit.upper(),
+                        help=f"[{unit}] budget: {symbol} at most this")
+    so.add_argument("--within", metavar="LO:HI", help="the interval searched for the solved "
+                    "input (default: " + ", ".join(
+                        f"{k} {SEARCH_RANGES[v][0]:g}:{SEARCH_RANGES[v][1]:g}"
+                        for k, v in FREE_INPUTS.items()) + ")")
+    for f in fields(SizingInputs):
+        option, unit = OPTION_OF_INPUT[f.name]
+        so.add_argument(option, dest=f.name, metavar="RANGE",
+                        help=f"[{unit}] default {getattr(defaults, f.name):g}")
+    so.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                    default="expanded", help=form_help)
+    so.add_argument("--format", choices=["csv", "json"], default="csv")
+    so.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
     return parser
 
 
@@ -146,13 +174,23 @@ def _table_display(form: str) -> pd.DataFrame:
         row = {"quantity": f"{label} ({unit})"}
         for aircraft, part in long[long["quantity"] == quantity].groupby("aircraft", sort=False):
             r = part.iloc[0]
-            row[f"{aircraft} ours"] = f"{r['ours'] * scale:.3g}"
+            row[f"{aircraft} ours"] = _plain(r["ours"] * scale)
             row[f"{aircraft} chapter"] = "" if r["chapter"] is None or pd.isna(r["chapter"]) \
-                else f"{r['chapter'] * scale:g}"
+                else _plain(r["chapter"] * scale)
             diff = r["relative_difference"]
-            row[f"{aircraft} diff"] = "" if diff is None or pd.isna(diff) else f"{diff:+.1%}"
+            row[f"{aircraft} diff"] = "" if diff is None or pd.isna(diff) else (
+                "0.0%" if abs(diff) < 0.0005 else f"{diff:+.1%}")
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _plain(value: float) -> str:
+    """A figure as a reader writes it: three significant digits, never an exponent
+    (1200, 31.0, 0.0123)."""
+    if value == 0 or not math.isfinite(value):
+        return f"{value:g}"
+    digits = max(0, 2 - int(math.floor(math.log10(abs(value)))))
+    return f"{round(value, digits):,.{digits}f}"
 
 
 def _cmd_table(args) -> str:
@@ -187,7 +225,8 @@ def _cmd_fig204(args) -> str:
     if args.plot:
         from .plots import fig204_figure
 
-        fig204_figure(frame).write_html(args.plot, include_plotlyjs="cdn")
+        # plotly.js inside the file: the page works offline
+        fig204_figure(frame).write_html(args.plot, include_plotlyjs=True)
     cols = ["panel", "wingspan_m", "wing_loading_kg_m2", "mech_power_W", "ground_power_W",
             "onboard_power_W", "ground_power_frac", "onboard_power_frac", "added_mass_kg",
             "feasible"]
@@ -211,11 +250,53 @@ def _cmd_sweep(args) -> str:
     return text
 
 
+def _positive(option: str, text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise CliError(f"{option}={text!r} is not allowed: must be a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise CliError(f"{option}={text!r} is not allowed: must be a finite number > 0")
+    return value
+
+
+def _cmd_solve(args) -> str:
+    column = FREE_INPUTS[args.free]
+    if getattr(args, column) is not None:
+        raise CliError(f"{OPTION_OF_INPUT[column][0]} is not allowed with --for {args.free}: "
+                       "it is the input solved for (give its search interval as --within)")
+    budgets = {name: _positive("--" + name.replace("_", "-"), getattr(args, name))
+               for name in BUDGETS if getattr(args, name) is not None}
+    within = None
+    if args.within is not None:
+        parts = args.within.split(":")
+        if len(parts) != 2:
+            raise CliError(f"--within={args.within!r} is not allowed: must be LO:HI")
+        within = (_positive("--within", parts[0]), _positive("--within", parts[1]))
+        if within[0] >= within[1]:
+            raise CliError(f"--within={args.within!r} is not allowed: LO must be < HI")
+    axes = {}
+    for f in fields(SizingInputs):
+        text = getattr(args, f.name)
+        if text is not None:
+            axes[f.name] = parse_range(text, OPTION_OF_INPUT[f.name][0])
+    try:
+        frame = solve(None, args.free, args.direction, budgets, within, args.ground_power_form,
+                      **axes)
+    except SolveError as err:
+        raise CliError(str(err)) from None
+    text = frame.to_csv(index=False) if args.format == "csv" else _json_records(frame)
+    if args.output:
+        Path(args.output).write_text(text)
+        return ""
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = _build_parser().parse_args(argv)
-        text = {"table": _cmd_table, "fig204": _cmd_fig204, "sweep": _cmd_sweep}[args.command](
-            args)
+        text = {"table": _cmd_table, "fig204": _cmd_fig204, "sweep": _cmd_sweep,
+                "solve": _cmd_solve}[args.command](args)
     except CliError as err:
         message = str(err)
         prefix = "python -m sizing"

@@ -13,6 +13,7 @@ __all__ = ["table201", "table201_comparison", "fig204_frame", "QUANTITY_UNITS"]
 
 #: the quantities of Table 20.1 in print order, with the unit and scale the chapter prints them in
 QUANTITY_UNITS = {
+    "wingspan_m": ("wingspan d", "m", 1.0),
     "chord_m": ("chord", "m", 1.0),
     "wing_area_m2": ("area A", "m2", 1.0),
     "mass_kg": ("mass m", "kg", 1.0),

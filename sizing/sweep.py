@@ -11,14 +11,14 @@ import pandas as pd
 from .inputs import GroundPowerForm, SizingInputError, SizingInputs
 from .model import OUTPUT_NAMES, WH_TO_J, size
 
-__all__ = ["MAX_DESIGNS", "grid", "sweep", "write_csv", "INPUT_NAMES"]
+__all__ = ["MAX_DESIGNS", "grid", "sweep", "write_csv", "INPUT_NAMES", "BATTERY_COLUMNS"]
 
 #: the largest sweep one call sizes (about 1 GB of result columns)
 MAX_DESIGNS = 4_000_000
 INPUT_NAMES = tuple(f.name for f in fields(SizingInputs))
-# the data frame carries SI units only: the battery density goes in J/kg
-_COLUMN_OF_INPUT = {name: name for name in INPUT_NAMES}
-_COLUMN_OF_INPUT["battery_energy_density_Wh_kg"] = "battery_energy_density_J_kg"
+#: the battery density is given in Wh/kg and used in J/kg (SI): a sweep carries both columns,
+#: the input's unit first
+BATTERY_COLUMNS = ("battery_energy_density_Wh_kg", "battery_energy_density_J_kg")
 
 
 def grid(base: SizingInputs | None = None, **axes) -> SizingInputs:
@@ -45,17 +45,18 @@ def sweep(base: SizingInputs | None = None, ground_power_form: GroundPowerForm =
           **axes) -> pd.DataFrame:
     """Size every design of the grid of ``axes`` and return one row per design.
 
-    Columns: every input (SI units in the names) then every output of ``size``.
+    Columns: every input (units in the names; the battery density in Wh/kg as given and in
+    J/kg) then every output of ``size``.
     """
     designs = grid(base, **axes)
     n = int(np.prod(designs.shape)) if designs.shape else 1
     result = size(designs, ground_power_form).as_dict()
     columns = {}
     for name, values in designs.arrays().items():
-        col = np.broadcast_to(values, designs.shape).reshape(-1)
-        if name == "battery_energy_density_Wh_kg":
-            col = col * WH_TO_J
-        columns[_COLUMN_OF_INPUT[name]] = np.broadcast_to(col, (n,))
+        col = np.broadcast_to(np.broadcast_to(values, designs.shape).reshape(-1), (n,))
+        columns[name] = col
+        if name == BATTERY_COLUMNS[0]:
+            columns[BATTERY_COLUMNS[1]] = col * WH_TO_J
     for name in OUTPUT_NAMES:
         columns[name] = np.broadcast_to(result[name], designs.shape).reshape(-1)
     return pd.DataFrame(columns)

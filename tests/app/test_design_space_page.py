@@ -137,8 +137,9 @@ def test_download_is_the_sweep_as_shown():
     content = data["content"] if not data.get("base64") else base64.b64decode(data["content"])
     frame = pd.read_csv(io.StringIO(content if isinstance(content, str) else content.decode()))
     assert len(frame) == 24 and "24 designs" in status
-    expected = [n.replace("battery_energy_density_Wh_kg", "battery_energy_density_J_kg")
-                for n in INPUT_NAMES] + list(OUTPUT_NAMES)
+    expected = [c for n in INPUT_NAMES for c in ([n, "battery_energy_density_J_kg"]
+                                                 if n == "battery_energy_density_Wh_kg" else [n])
+                ] + list(OUTPUT_NAMES)
     assert list(frame.columns) == expected
     assert sorted(frame["rail_length_m"].unique()) == pytest.approx(np.linspace(2, 30, 4))
     c = parse_controls({"axes": "wl-L", "nx": "6", "ny": "4"})

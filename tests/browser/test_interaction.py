@@ -162,8 +162,9 @@ def test_design_space_csv_download_has_the_sweep_columns(app_duo):
     assert target.exists(), f"no download in {list(Path(app_duo.download_path).iterdir())}"
     with target.open() as f:
         rows = list(csv.DictReader(f))
-    expected = [n.replace("battery_energy_density_Wh_kg", "battery_energy_density_J_kg")
-                for n in INPUT_NAMES] + list(OUTPUT_NAMES)
+    expected = [c for n in INPUT_NAMES for c in ([n, "battery_energy_density_J_kg"]
+                                                 if n == "battery_energy_density_Wh_kg" else [n])
+                ] + list(OUTPUT_NAMES)
     assert list(rows[0]) == expected and len(rows) == 96
     assert len({r["rail_length_m"] for r in rows}) == 12
     app_duo.wait_for_contains_text("#ds-download-status", "96 designs")
