@@ -41,14 +41,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import fields, replace
+from dataclasses import fields
 
 import numpy as np
 import pandas as pd
 from numba import njit, prange
 
 from . import equations as eq
-from .inputs import GroundPowerForm, SizingInputError, SizingInputs
+from .inputs import GroundPowerForm, SizingInputs
 from .model import WH_TO_J, size
 
 __all__ = ["FREE_INPUTS", "BUDGETS", "SEARCH_RANGES", "solve", "SolveError", "MAX_POINTS"]
@@ -301,32 +301,39 @@ def solve(base: SizingInputs | None = None, free: str = "wing-loading", directio
     if column == "wing_loading_kg_m2":
         _solve_wing_loading(x, b, lo, hi, direction, drag_factor, value, label, reason, free)
     else:
-        _solve_closed_form(points, x, column, b, lo, hi, direction, ground_power_form, value,
-                           label, reason, free)
-    _inside(x, column, value, b, direction, ground_power_form)
-    return _frame(points, x, column, value, label, reason, ground_power_form)
+        _solve_closed_form(x, column, b, lo, hi, direction, ground_power_form, value, label,
+                           reason, free)
+    sized = _inside(x, column, value, b, direction, ground_power_form)
+    return _frame(x, column, value, label, reason, sized)
 
 
-def _inside(x, column, value, b, direction, form) -> None:
+def _inside(x, column, value, b, direction, form) -> dict[str, np.ndarray]:
     """Move each solved value by units in the last place until every budget holds exactly
-    (the root is accurate to 1e-12; the budget's own rounding may leave it 1 ulp over)."""
+    (the root is accurate to 1e-12; the budget's own rounding may leave it 1 ulp over), and
+    return the sizing at the solved values (flat arrays)."""
     step = -1.0 if direction == "max" else 1.0
+    ok = np.isfinite(value)
+    at = dict(x)
+    at[column] = np.where(ok, value, SEARCH_RANGES[column][0])
+    r = {k: np.asarray(v).reshape(-1) for k, v in size(SizingInputs(**at), form).as_dict().items()}
+    rows = np.flatnonzero(ok)
     for it in range(60):
-        ok = np.isfinite(value)
-        if not ok.any():
-            return
-        at = dict(x)
-        at[column] = np.where(ok, value, SEARCH_RANGES[column][0])
-        r = size(SizingInputs(**at), form).as_dict()
-        over = np.zeros(value.shape[0], dtype=bool)
+        over = np.zeros(rows.size, dtype=bool)
         for j, (output, _symbol, _unit) in enumerate(BUDGETS.values()):
             if np.isfinite(b[j]):
-                over |= np.asarray(r[output]).reshape(-1) > b[j]
-        over &= ok
-        if not over.any():
-            return
+                over |= r[output][rows] > b[j]
+        rows = rows[over]
+        if not rows.size:
+            break
         # steps that double: a few ulps first, at most the root's own 1e-12 after ~12 tries
-        value[over] = value[over] * (1.0 + step * 4.0 * np.finfo(float).eps * 2.0 ** it)
+        value[rows] *= 1.0 + step * 4.0 * np.finfo(float).eps * 2.0 ** it
+        sub = {k: v[rows] for k, v in x.items()}
+        sub[column] = value[rows]
+        again = size(SizingInputs(**sub), form).as_dict()
+        for k, v in again.items():
+            r[k] = r[k].copy() if not r[k].flags.writeable else r[k]
+            r[k][rows] = np.asarray(v).reshape(-1)
+    return r
 
 
 def _solve_wing_loading(x, b, lo, hi, direction, drag_factor, value, label, reason, free):
@@ -348,15 +355,13 @@ def _solve_wing_loading(x, b, lo, hi, direction, drag_factor, value, label, reas
     a_g = eq.ground_area(x["rail_length_m"], x["wingspan_m"])
     over = a_g > b[2]
     value[over], label[over] = np.nan, 3
-    for i in np.flatnonzero(code):
-        reason[i] = _reason_text(int(code[i]), free, lo, b)
-    for i in np.flatnonzero(over):
-        reason[i] = (f"A_g = {a_g[i]:g} m2 is over its budget {b[2]:g} for every wing loading "
-                     "(it depends on L and d only)")
+    for c in np.unique(code[code > 0]):  # one text per kind of failure, not per point
+        reason[code == c] = _reason_text(int(c), free, lo, b)
+    reason[over] = (f"A_g is over its budget {b[2]:g} m2 for every wing loading (it depends on "
+                    "L and d only)")
 
 
-def _solve_closed_form(points, x, column, b, lo, hi, direction, form, value, label, reason,
-                       free):
+def _solve_closed_form(x, column, b, lo, hi, direction, form, value, label, reason, free):
     """Wingspan or rail length: per point, lower and upper bounds from each budget."""
     ref = dict(x)
     ref[column] = np.ones_like(x[column])  # d = 1 m or L = 1 m: the reference sizing
@@ -417,47 +422,32 @@ def _solve_closed_form(points, x, column, b, lo, hi, direction, form, value, lab
                 never[(left <= 0) & (never == 0)] = 1
                 tighten_lower(r.total_mass_kg * v ** 3 / (2.0 * left), 1)
     symbol = {1: "P_g", 2: "P_ob", 3: "A_g", 4: "dm", 5: "v*", 6: "feasibility"}
-    name = free
-    for i in range(n):
-        if never[i]:
-            which = int(never[i])
-            label[i] = which
-            reason[i] = ("the dm fixed point has no solution for any " + name if which == 6
-                         else f"{symbol[which]} is over its budget for every {name}")
-            continue
-        if lower[i] > upper[i] * (1 + 1e-12):
-            label[i] = up_label[i] if direction == "max" else low_label[i]
-            reason[i] = (f"the budgets conflict: {symbol.get(int(low_label[i]), 'the range')} "
-                         f"needs {name} >= {lower[i]:.6g}, "
-                         f"{symbol.get(int(up_label[i]), 'the range')} allows at most "
-                         f"{upper[i]:.6g}")
-            continue
-        if direction == "max":
-            value[i], label[i] = upper[i], up_label[i]
-        else:
-            value[i], label[i] = lower[i], low_label[i]
+    conflict = (never == 0) & (lower > upper * (1 + 1e-12))
+    solved = (never == 0) & ~conflict
+    pick_upper = direction == "max"
+    value[solved] = (upper if pick_upper else lower)[solved]
+    label[solved] = (up_label if pick_upper else low_label)[solved]
+    label[never > 0] = never[never > 0]
+    label[conflict] = (up_label if pick_upper else low_label)[conflict]
+    # the reasons, written only where there is no value (usually few points)
+    for which in np.unique(never[never > 0]):  # one text per kind of failure
+        reason[never == which] = ("the dm fixed point has no solution for any " + free
+                                  if which == 6 else
+                                  f"{symbol[int(which)]} is over its budget for every {free}")
+    for i in np.flatnonzero(conflict):
+        reason[i] = (f"the budgets conflict: {symbol.get(int(low_label[i]), 'the range')} "
+                     f"needs {free} >= {lower[i]:.6g}, "
+                     f"{symbol.get(int(up_label[i]), 'the range')} allows at most "
+                     f"{upper[i]:.6g}")
 
 
-def _frame(points, x, column, value, label, reason, form) -> pd.DataFrame:
+def _frame(x, column, value, label, reason, sized) -> pd.DataFrame:
     """The solved designs: inputs, the solved value, what limits it, and the sizing there."""
-    solved = dict(x)
     ok = np.isfinite(value)
-    solved[column] = np.where(ok, value, SEARCH_RANGES[column][0])
-    try:
-        r = size(SizingInputs(**solved), form).as_dict()
-    except SizingInputError:  # cannot happen for values inside the ranges; keep the NaNs
-        r = {}
-    frame = pd.DataFrame({name: (v if name != column else value) for name, v in x.items()})
-    frame[column] = value
-    if "battery_energy_density_Wh_kg" in frame:
-        frame["battery_energy_density_Wh_kg"] = x["battery_energy_density_Wh_kg"]
-    for name, arr in r.items():
-        arr = np.asarray(arr, dtype=float if name != "feasible" else bool).reshape(-1)
-        frame[name] = np.where(ok, arr, np.nan) if name != "feasible" else arr & ok
-    frame["limited_by"] = [_LABELS[int(j)] if ok[i] else (_LABELS[int(j)] if j else "")
-                           for i, j in enumerate(label)]
-    frame["reason"] = reason
-    return frame
+    columns = {name: (value if name == column else v) for name, v in x.items()}
+    for name, arr in sized.items():
+        columns[name] = np.where(ok, arr, np.nan) if name != "feasible" else arr.astype(bool) & ok
+    columns["limited_by"] = np.asarray(_LABELS, dtype=object)[label]
+    columns["reason"] = reason
+    return pd.DataFrame(columns)
 
-
-_ = replace  # kept for callers that build bases with dataclasses.replace
