@@ -194,6 +194,54 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     return fig
 
 
+_BUDGET_COLOURS = ("#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b")
+
+
+def add_budgets(fig: go.Figure, frame: pd.DataFrame, x: str, y: str,
+                limits: dict[str, tuple[float, str, str]]) -> go.Figure:
+    """Each budget's boundary (the contour where the quantity equals its limit) on a design
+    map, and the designs that break any budget shaded. ``limits``: sizing column ->
+    (limit in the column's SI unit, symbol, unit)."""
+    xs, ys, order = _grid(frame, x, y)
+    shape = (ys.size, xs.size)
+    feasible = frame["feasible"].to_numpy()[order].reshape(shape).astype(bool)
+    broken = np.zeros(shape, dtype=bool)
+    for i, (column, (limit, symbol, unit)) in enumerate(limits.items()):
+        z = frame[column].to_numpy(dtype=float)[order].reshape(shape)
+        broken |= feasible & (z > limit)
+        colour = _BUDGET_COLOURS[i % len(_BUDGET_COLOURS)]
+        fig.add_trace(go.Contour(
+            x=xs, y=ys, z=np.where(feasible, z, np.nan), showscale=False, hoverinfo="skip",
+            contours=dict(start=limit, end=limit, size=1.0, coloring="none", showlabels=False),
+            line=dict(color=colour, width=3), name=f"{symbol} = {limit:g} {unit}",
+            showlegend=True))
+    if broken.any():
+        fig.add_trace(go.Heatmap(
+            x=xs, y=ys, z=np.where(broken, 1.0, np.nan), showscale=False, hoverongaps=False,
+            colorscale=[[0, "rgba(255,255,255,0.6)"], [1, "rgba(255,255,255,0.6)"]],
+            name="breaks a budget", hovertemplate="breaks a budget<extra></extra>"))
+        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="breaks a budget "
+                                 "(paler)", marker=dict(symbol="square", size=14,
+                                                        color="rgba(200,200,200,0.8)")))
+    return fig
+
+
+def add_solved_curve(fig: go.Figure, solved: pd.DataFrame, x: str, y: str, free: str,
+                     words: str) -> go.Figure:
+    """The solved curve of ``sizing.solve`` (one value of ``free`` for each value of the other
+    axis) on a design map, with what limits it in the hover."""
+    other = y if free == x else x
+    ok = solved[free].notna()
+    fig.add_trace(go.Scatter(
+        x=solved.loc[ok, x], y=solved.loc[ok, y], mode="lines", name=words,
+        line=dict(color="black", width=3, dash="dash"),
+        customdata=np.stack([solved.loc[ok, "limited_by"]], axis=-1),
+        hovertemplate=f"{AXIS_VARIABLES[other][0]} = %{{{'y' if other == y else 'x'}:.4g}}"
+        f"<br>{AXIS_VARIABLES[free][0]} = %{{{'x' if free == x else 'y'}:.4g}} "
+        f"{AXIS_VARIABLES[free][1]}<br>limited by %{{customdata[0]}}<extra></extra>"))
+    return fig
+
+
 def fig204_lines(frame: pd.DataFrame, as_fraction: bool = False) -> go.Figure:
     """Fig. 20.4 for any wingspans: P_g (solid) and P_ob (dashed) against wing loading.
 

@@ -35,7 +35,7 @@ __all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "CONTROL_LABELS", "GRID_LIM
            "design_space_frame", "control_query", "parse_query", "INLINE_MAX_DESIGNS",
            "PLOT_MAX_PER_AXIS", "JOB_INPUTS", "SweepJobInputs", "parse_job_inputs",
            "sweep_job_params", "texts_of_sweep_params", "job_matches", "job_plot_frame",
-           "plot_indices"]
+           "plot_indices", "BUDGET_CONTROLS", "solved_curve"]
 
 #: choices of the map's axes: key -> (x column, y column)
 AXES = {
@@ -72,12 +72,24 @@ CONTROL_DEFAULTS: dict[str, str] = {
     "form": "expanded",
     "wl_min": "2", "wl_max": "25", "d_min": "1", "d_max": "20", "L_min": "2", "L_max": "30",
     "nx": "100", "ny": "100", "spans": "1.6, 10", "lines": "absolute",
+    "b_pg": "", "b_pob": "", "b_ag": "", "b_dm": "", "b_v": "", "solve": "x-max",
 }
 CHOICES = {
     "axes": tuple(AXES), "quantity": tuple(figures.MAP_QUANTITIES),
     "kind": ("heatmap", "contour"), "scale": ("log", "linear"), "form": ("expanded", "factored"),
-    "lines": ("absolute", "fraction"),
+    "lines": ("absolute", "fraction"), "solve": ("x-max", "x-min", "y-max", "y-min"),
 }
+#: the budget controls: control -> (sizing.solve budget, sizing column, symbol, unit)
+BUDGET_CONTROLS = {
+    "b_pg": ("max_ground_power", "ground_power_W", "P_g", "W"),
+    "b_pob": ("max_onboard_power", "onboard_power_W", "P_ob", "W"),
+    "b_ag": ("max_ground_area", "ground_area_m2", "A_g", "m²"),
+    "b_dm": ("max_added_mass", "added_mass_kg", "Δm", "kg"),
+    "b_v": ("max_takeoff_speed", "takeoff_speed_ms", "v*", "m/s"),
+}
+#: sizing.solve's name of each axis variable
+SOLVE_FOR = {"wing_loading_kg_m2": "wing-loading", "wingspan_m": "wingspan",
+             "rail_length_m": "rail-length"}
 
 
 @dataclass
@@ -96,6 +108,9 @@ class Controls:
     spans: list[float] = field(default_factory=list)
     lines: str = "absolute"
     base: SizingInputs | None = None
+    solve: str = "x-max"
+    #: the budgets given: sizing.solve budget name -> limit (SI units)
+    budgets: dict[str, float] = field(default_factory=dict)
 
     @property
     def valid(self) -> bool:
@@ -130,7 +145,24 @@ CONTROL_LABELS = {
     "nx": "grid points along x", "ny": "grid points along y",
     "wl_min": "minimum w_l", "wl_max": "maximum w_l", "d_min": "minimum d",
     "d_max": "maximum d", "L_min": "minimum L", "L_max": "maximum L",
+    "b_pg": "P_g budget", "b_pob": "P_ob budget", "b_ag": "A_g budget", "b_dm": "Δm budget",
+    "b_v": "v* budget", "solve": "solved curve",
 }
+
+
+def _parse_budget(key: str, text) -> tuple[float | None, str | None]:
+    """An empty budget is none; else a finite number > 0 in the budget's unit."""
+    text = as_text(text)
+    if not text:
+        return None, None
+    unit = BUDGET_CONTROLS[key][3]
+    try:
+        value = parse_number(text)
+    except ValueError as err:
+        return None, f"{CONTROL_LABELS[key]} {err}: {text!r}; a number in {unit}, or empty"
+    if not (math.isfinite(value) and value > 0):
+        return None, f"{CONTROL_LABELS[key]} = {text} {unit} is not allowed: must be > 0"
+    return value, None
 
 
 def _parse_grid(key: str, text) -> tuple[int | None, str | None]:
@@ -195,6 +227,10 @@ def parse_controls(values: dict[str, object]) -> Controls:
         value, c.errors[key] = _parse_grid(key, get[key])
         if value is not None:
             setattr(c, key, value)
+    for key, (name, *_rest) in BUDGET_CONTROLS.items():
+        value, c.errors[key] = _parse_budget(key, get[key])
+        if value is not None:
+            c.budgets[name] = value
     spans, c.errors["spans"] = _parse_spans(get["spans"])
     c.spans = spans or []
     field_values = {}
@@ -262,6 +298,25 @@ class DesignSpaceView:
     controls: Controls
     map_figure: go.Figure | None = None
     summary: str = ""
+    #: the solved curve (sizing.solve) when budgets are given
+    solved: pd.DataFrame | None = None
+
+
+def solved_curve(c: Controls) -> tuple[pd.DataFrame, str, str]:
+    """``(frame, free column, words)``: the largest (or smallest) value of one map axis
+    within the budgets for each value of the other (``sizing.solve``), over the map's ranges."""
+    from sizing.solve import solve
+
+    x, y = AXES[c.axes]
+    free, other = (x, y) if c.solve.startswith("x") else (y, x)
+    n = c.ny if other == y else c.nx
+    direction = c.solve.split("-")[1]
+    frame = solve(c.base, SOLVE_FOR[free], direction, c.budgets, c.ranges[free], c.form,
+                  **{other: np.linspace(*c.ranges[other], n)})
+    (label, unit) = figures.AXIS_VARIABLES[free]
+    words = (f"{'largest' if direction == 'max' else 'smallest'} {label} within the budgets "
+             f"for each {figures.AXIS_VARIABLES[other][0]}")
+    return frame, free, words
 
 
 def _map_texts(c: Controls) -> tuple[str, str, str]:
@@ -306,6 +361,13 @@ def design_space_view(values: dict[str, object],
     view.map_figure = figures.design_space_figure(
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title,
         of_designs=total)
+    if c.budgets:
+        limits = {column: (c.budgets[name], symbol, unit)
+                  for name, column, symbol, unit in BUDGET_CONTROLS.values()
+                  if name in c.budgets}
+        figures.add_budgets(view.map_figure, frame, x, y, limits)
+        view.solved, free, words = solved_curve(c)
+        figures.add_solved_curve(view.map_figure, view.solved, x, y, free, words)
     if c.background:
         n_bad = int((job_summary or {}).get("infeasible_designs", 0))
         nx_shown, ny_shown = frame[x].nunique(), frame[y].nunique()

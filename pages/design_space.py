@@ -11,6 +11,7 @@ import figures
 from . import _jobs_ui as jui
 from ._design_space_core import (
     AXES_LABELS,
+    BUDGET_CONTROLS,
     CHOICES,
     CONTROL_DEFAULTS,
     CONTROL_LABELS,
@@ -38,7 +39,8 @@ dash.register_page(__name__, path="/design-space", name="Design space", order=2,
 
 P = "ds"
 FIELD_NAMES = list(FIELDS)
-TEXT_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny", "spans"]
+TEXT_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny", "spans",
+                 *BUDGET_CONTROLS]
 CHOICE_CONTROLS = list(CHOICES)  # axes, quantity, kind, scale, form, lines
 CONTROLS = CHOICE_CONTROLS + TEXT_CONTROLS
 LINE_CONTROLS = ["spans", "lines"]  # the lines callback's own; the map does not need them
@@ -111,6 +113,27 @@ def _controls_card(v, run_id):
                  f"{PLOT_MAX_PER_AXIS} × {PLOT_MAX_PER_AXIS} points (the CSV has them all).",
                  className="small text-muted mb-1", id=f"{P}-grid-note"),
         jui.job_panel(P, run_id, what="Run in background"),
+        html.Hr(className="my-2"),
+        *_label("Budgets (optional)", "budgets", "Upper limits on the analytic outputs: each "
+                "one's boundary is drawn on the map, the designs that break any are paler, and "
+                "the solved curve is the largest (or smallest) value of one axis within all of "
+                "them for each value of the other (sizing.solve; also `python -m sizing "
+                "solve`). Empty: no budget."),
+        *[dbc.Row([
+            dbc.Col(html.Span(symbol, className="small"), width=4),
+            dbc.Col(_text_input(key, v[key], unit), width=8),
+        ], class_name="g-1 mb-1 align-items-center")
+            for key, (_name, _column, symbol, unit) in BUDGET_CONTROLS.items()],
+        dcc.Dropdown(id=f"{P}-solve", value=v["solve"], clearable=False, options=[
+            {"label": "solved curve: largest x for each y", "value": "x-max"},
+            {"label": "solved curve: smallest x for each y", "value": "x-min"},
+            {"label": "solved curve: largest y for each x", "value": "y-max"},
+            {"label": "solved curve: smallest y for each x", "value": "y-min"}]),
+        _choice_feedback("solve"),
+        dbc.Button("Download the solved curve (CSV)", id=f"{P}-solved-button",
+                   color="secondary", size="sm", class_name="mt-1"),
+        html.Div(id=f"{P}-solved-status", className="small text-muted"),
+        dcc.Download(id=f"{P}-solved-download"),
         html.Hr(className="my-2"),
         *_label("Eq. (20.4) form", "form", "Expanded (default, as Table 20.1): drag term "
                 "ρ C_D,eq A v*³. Factored: v* F_D, half as large. The chapter prints both."),
@@ -471,6 +494,35 @@ def download_payload(values: dict[str, object], done=None, svc=None):
 def download(_n_clicks, *args):
     values = dict(zip(CONTROLS + FIELD_NAMES, args[:-1], strict=True))
     data, status = download_payload(values, args[-1], jui.service())
+    return (data if data is not None else no_update), status
+
+
+def solved_payload(values: dict[str, object]):
+    """``(dcc.send_data_frame or None, status)``: the solved curve of these controls as CSV."""
+    from ._design_space_core import solved_curve
+
+    c = parse_controls(values)
+    if not c.budgets:
+        return None, "Give at least one budget: the solved curve is drawn within them."
+    if not c.map_valid:
+        return None, "Fix the marked inputs first."
+    frame, free, _words = solved_curve(c)
+    name = f"solved_{free}_{c.solve}_{c.axes}.csv"
+    solved = int(frame[free].notna().sum())
+    return (dcc.send_data_frame(frame.to_csv, name, index=False),
+            f"{name}: {len(frame):,} points, {solved:,} solved.")
+
+
+@callback(
+    Output(f"{P}-solved-download", "data"),
+    Output(f"{P}-solved-status", "children"),
+    Input(f"{P}-solved-button", "n_clicks"),
+    [State(f"{P}-{k}", "value") for k in CONTROLS],
+    [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    prevent_initial_call=True,
+)
+def solved_download(_n_clicks, *args):
+    data, status = solved_payload(dict(zip(CONTROLS + FIELD_NAMES, args, strict=True)))
     return (data if data is not None else no_update), status
 
 
