@@ -80,8 +80,9 @@ OUTPUT_NAMES = tuple(f.name for f in fields(SizingResult))
 #: the Newton stopping rule: |g(dm)| <= RTOL dm at the dm returned, and its iteration budget
 RTOL, MAX_ITER = 1e-9, 100
 #: designs from which ``size`` runs the ``prange`` kernel (when numba has more than one thread);
-#: below it the thread start-up costs more than it saves
-PARALLEL_MIN_DESIGNS = 50_000
+#: below it waking the other threads costs more than it saves (milliseconds when another
+#: process holds their cores; about 20k designs would pay on an idle machine)
+PARALLEL_MIN_DESIGNS = 250_000
 #: runs of consecutive designs per thread in the ``prange`` kernel
 BLOCKS_PER_THREAD = 16
 #: the input fields in the kernel's argument order
@@ -187,6 +188,18 @@ def solve_added_mass(mass, k, area, disc_area, lift, drag, climb, eff, rho, g,
 
 
 @njit(cache=True, error_model="numpy")
+def _gather(dst, src, start, stride, nb):
+    """dst[:nb] = src[start], or src[start:start + nb] (``stride`` 0 or 1)."""
+    if stride == 0:
+        value = src[start]
+        for j in range(nb):
+            dst[j] = value
+    else:
+        for j in range(nb):
+            dst[j] = src[start + j]
+
+
+@njit(cache=True, error_model="numpy")
 def _size_range(lo, hi, ncol, rows, cols, span, ar, w_l, cl, cd, v_c, eta, rail, h, c_v,
                 e_batt, e_mot, v_w, rho, g, drag_factor, rtol, max_iter, out, feasible):
     """Size designs ``lo`` to ``hi - 1`` (flat C order) into ``out`` and ``feasible``.
@@ -209,26 +222,47 @@ def _size_range(lo, hi, ncol, rows, cols, span, ar, w_l, cl, cd, v_c, eta, rail,
     c = lo - r * ncol
     for start in range(lo, hi, BLOCK):
         nb = min(BLOCK, hi - start)
-        for j in range(nb):
-            x[0, j] = span[rows[0, r] + c * cols[0]]
-            x[1, j] = ar[rows[1, r] + c * cols[1]]
-            x[2, j] = w_l[rows[2, r] + c * cols[2]]
-            x[3, j] = cl[rows[3, r] + c * cols[3]]
-            x[4, j] = cd[rows[4, r] + c * cols[4]]
-            x[5, j] = v_c[rows[5, r] + c * cols[5]]
-            x[6, j] = eta[rows[6, r] + c * cols[6]]
-            x[7, j] = rail[rows[7, r] + c * cols[7]]
-            x[8, j] = h[rows[8, r] + c * cols[8]]
-            x[9, j] = c_v[rows[9, r] + c * cols[9]]
-            x[10, j] = e_batt[rows[10, r] + c * cols[10]]
-            x[11, j] = e_mot[rows[11, r] + c * cols[11]]
-            x[12, j] = v_w[rows[12, r] + c * cols[12]]
-            x[13, j] = rho[rows[13, r] + c * cols[13]]
-            x[14, j] = g[rows[14, r] + c * cols[14]]
-            c += 1
+        if c + nb <= ncol:  # inside one row: each input a constant or a contiguous run
+            _gather(x[0], span, rows[0, r] + c * cols[0], cols[0], nb)
+            _gather(x[1], ar, rows[1, r] + c * cols[1], cols[1], nb)
+            _gather(x[2], w_l, rows[2, r] + c * cols[2], cols[2], nb)
+            _gather(x[3], cl, rows[3, r] + c * cols[3], cols[3], nb)
+            _gather(x[4], cd, rows[4, r] + c * cols[4], cols[4], nb)
+            _gather(x[5], v_c, rows[5, r] + c * cols[5], cols[5], nb)
+            _gather(x[6], eta, rows[6, r] + c * cols[6], cols[6], nb)
+            _gather(x[7], rail, rows[7, r] + c * cols[7], cols[7], nb)
+            _gather(x[8], h, rows[8, r] + c * cols[8], cols[8], nb)
+            _gather(x[9], c_v, rows[9, r] + c * cols[9], cols[9], nb)
+            _gather(x[10], e_batt, rows[10, r] + c * cols[10], cols[10], nb)
+            _gather(x[11], e_mot, rows[11, r] + c * cols[11], cols[11], nb)
+            _gather(x[12], v_w, rows[12, r] + c * cols[12], cols[12], nb)
+            _gather(x[13], rho, rows[13, r] + c * cols[13], cols[13], nb)
+            _gather(x[14], g, rows[14, r] + c * cols[14], cols[14], nb)
+            c += nb
             if c == ncol:
                 c = 0
                 r += 1
+        else:
+            for j in range(nb):
+                x[0, j] = span[rows[0, r] + c * cols[0]]
+                x[1, j] = ar[rows[1, r] + c * cols[1]]
+                x[2, j] = w_l[rows[2, r] + c * cols[2]]
+                x[3, j] = cl[rows[3, r] + c * cols[3]]
+                x[4, j] = cd[rows[4, r] + c * cols[4]]
+                x[5, j] = v_c[rows[5, r] + c * cols[5]]
+                x[6, j] = eta[rows[6, r] + c * cols[6]]
+                x[7, j] = rail[rows[7, r] + c * cols[7]]
+                x[8, j] = h[rows[8, r] + c * cols[8]]
+                x[9, j] = c_v[rows[9, r] + c * cols[9]]
+                x[10, j] = e_batt[rows[10, r] + c * cols[10]]
+                x[11, j] = e_mot[rows[11, r] + c * cols[11]]
+                x[12, j] = v_w[rows[12, r] + c * cols[12]]
+                x[13, j] = rho[rows[13, r] + c * cols[13]]
+                x[14, j] = g[rows[14, r] + c * cols[14]]
+                c += 1
+                if c == ncol:
+                    c = 0
+                    r += 1
         for j in range(nb):
             d, aspect, lift, dens, grav = x[0, j], x[1, j], x[3, j], x[13, j], x[14, j]
             area = d * d / aspect
