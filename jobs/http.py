@@ -8,6 +8,7 @@
     GET  /api/jobs/<id>/result.json     summary and tables (?table=NAME, ?limit=ROWS)
     GET  /api/jobs/<id>/result.csv      one table as CSV (?table=NAME, default the kind's main)
     GET  /api/runs                      ?kind=&status=&limit=&offset=, newest first
+    POST /api/solve                     inverse sizing of a small grid (?format=json|csv)
     GET  /api/kinds                     the job kinds and their parameters (JSON schema)
     GET  /api/openapi.json              the OpenAPI 3.1 document of all of it
 
@@ -206,6 +207,24 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
                         "total": service_.store.count_runs(kind, status),
                         "limit": limit, "offset": offset})
 
+    @bp.post("/solve")
+    def solve_inverse():
+        """The inverse sizing (``sizing.solve``) of a small grid, answered at once."""
+        if request.content_length is not None and request.content_length > MAX_BODY_BYTES:
+            return _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
+        try:
+            body = json.loads(request.stream.read(MAX_BODY_BYTES + 1),
+                              parse_constant=_reject_constant)
+        except (ValueError, UnicodeDecodeError, RecursionError) as err:
+            return _error(400, f"the body is not valid JSON: {err}", "body")
+        frame = solve_request(body)
+        if request.args.get("format", "json") == "csv":
+            return Response(frame.to_csv(index=False), mimetype="text/csv")
+        if request.args.get("format", "json") != "json":
+            return _error(400, "format is not allowed: json or csv", "format")
+        return Response(json.dumps({"count": len(frame), "rows": json.loads(frame.to_json(
+            orient="records", double_precision=15))}), mimetype="application/json")
+
     @bp.get("/kinds")
     def list_kinds():
         return jsonify({"kinds": [{"name": k.name, "description": k.description,
@@ -220,8 +239,102 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     return bp
 
 
+#: the most grid points ``POST /solve`` answers at once (larger grids: ``python -m sizing solve``)
+MAX_SOLVE_POINTS = 40_000
+_SOLVE_KEYS = ("for", "direction", "within", "ground_power_form")
+
+
+def solve_request(body: object):
+    """``sizing.solve`` for a JSON body: ``for`` (wing-loading | wingspan | rail-length),
+    ``direction`` (max | min), the budgets (``max_ground_power`` ...), ``within`` ([lo, hi],
+    optional), ``ground_power_form``, and the grid's inputs by the sweep job's names (a number,
+    "START:STOP:STEP" or a list each). A bad value raises JobParamsError naming it."""
+    import math
+
+    from sizing.inputs import SizingInputError
+    from sizing.solve import BUDGETS, FREE_INPUTS, SolveError, solve
+
+    from .kinds import _sizing_options, _sweep_axis
+
+    if not isinstance(body, dict):
+        raise JobParamsError("body", 'the body must be a JSON object {"for": ..., "direction": '
+                             "..., budgets and grid inputs}")
+    options = _sizing_options()
+    for key in body:
+        if key not in (*_SOLVE_KEYS, *BUDGETS, *options):
+            raise JobParamsError(str(key), f"unknown key {key!r}: allowed are "
+                                 + ", ".join((*_SOLVE_KEYS, *BUDGETS, *options)))
+    free = body.get("for")
+    if not isinstance(free, str) or free not in FREE_INPUTS:
+        raise JobParamsError("for", f"for={free!r} is not allowed: one of "
+                             + ", ".join(FREE_INPUTS))
+    direction = body.get("direction", "max")
+    if not isinstance(direction, str) or direction not in ("max", "min"):
+        raise JobParamsError("direction", f"direction={direction!r} is not allowed: max or min")
+    form = body.get("ground_power_form", "expanded")
+    if not isinstance(form, str) or form not in ("expanded", "factored"):
+        raise JobParamsError("ground_power_form", f"ground_power_form={form!r} is not "
+                             "allowed: expanded or factored")
+    budgets = {}
+    for name in BUDGETS:
+        value = body.get(name)
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, int | float) or not (
+                math.isfinite(value) and value > 0):
+            raise JobParamsError(name, f"{name}={value!r} is not allowed: a finite number > 0")
+        budgets[name] = float(value)
+    within = body.get("within")
+    if within is not None:
+        if not (isinstance(within, list) and len(within) == 2 and all(
+                isinstance(v, int | float) and not isinstance(v, bool) for v in within)):
+            raise JobParamsError("within", "within is not allowed: [lo, hi], two numbers")
+        within = (float(within[0]), float(within[1]))
+    axes, n = {}, 1
+    for param, field_name in options.items():
+        if body.get(param) is not None:
+            _normal, values = _sweep_axis(param, field_name, body[param])
+            n *= values.size
+            if n > MAX_SOLVE_POINTS:
+                raise JobParamsError(param, f"the grid is too large with {param}: at most "
+                                     f"{MAX_SOLVE_POINTS:,} points here (python -m sizing "
+                                     "solve takes millions)")
+            axes[field_name] = values
+    try:
+        return solve(None, free, direction, budgets, within, form, **axes)
+    except SolveError as err:
+        field = {"grid": "for"}.get(err.name, err.name)
+        param = {v: k for k, v in options.items()}.get(field, field)
+        raise JobParamsError(param, str(err)) from None
+    except SizingInputError as err:
+        raise JobParamsError(str(err.name), str(err)) from None
+    except ArithmeticError:
+        raise JobParamsError("body", "the inputs overflow the sizing (a value far outside "
+                             "any aircraft's range)") from None
+
+
 def _reject_constant(name: str):
     raise ValueError(f"{name} is not a JSON number")
+
+
+def _solve_schema() -> dict:
+    from sizing.solve import BUDGETS, FREE_INPUTS
+
+    from .kinds import _sizing_options
+
+    axis = {"oneOf": [{"type": "number"}, {"type": "string"},
+                      {"type": "array", "items": {"type": "number"}, "minItems": 1}]}
+    props = {"for": {"type": "string", "enum": list(FREE_INPUTS)},
+             "direction": {"type": "string", "enum": ["max", "min"]},
+             "within": {"type": "array", "items": {"type": "number"}, "minItems": 2,
+                        "maxItems": 2},
+             "ground_power_form": {"type": "string", "enum": ["expanded", "factored"]},
+             **{name: {"type": "number", "exclusiveMinimum": 0,
+                       "description": f"[{unit}] {symbol} at most this"}
+                for name, (_c, symbol, unit) in BUDGETS.items()},
+             **{param: axis for param in _sizing_options()}}
+    return {"type": "object", "required": ["for"], "additionalProperties": False,
+            "properties": props}
 
 
 def openapi_document(prefix: str = "/api") -> dict:
@@ -328,6 +441,18 @@ def openapi_document(prefix: str = "/api") -> dict:
                             "total": {"type": "integer"}, "limit": {"type": "integer"},
                             "offset": {"type": "integer"}}}}}},
                     "400": err("bad filter")}}},
+            f"{prefix}/solve": {"post": {
+                "operationId": "solveInverse", "summary": "inverse sizing of a small grid: the "
+                "largest or smallest wing loading, wingspan or rail length within budgets",
+                "parameters": [{"name": "format", "in": "query", "required": False,
+                                "schema": {"type": "string", "enum": ["json", "csv"]}}],
+                "requestBody": {"required": True, "content": {"application/json": {
+                    "schema": _solve_schema()}}},
+                "responses": {"200": {"description": "one row a grid point", "content": {
+                    "application/json": {"schema": {"type": "object",
+                                                    "required": ["count", "rows"]}},
+                    "text/csv": {"schema": {"type": "string"}}}},
+                    "400": err("bad input"), "413": err("body too large")}}},
             f"{prefix}/kinds": {"get": {
                 "operationId": "listKinds", "summary": "job kinds and their parameters",
                 "responses": {"200": {"description": "kinds", "content": {"application/json": {

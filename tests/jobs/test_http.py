@@ -227,3 +227,28 @@ def test_the_presets_ground_station_is_a_checked_choice(client):
     status = client.get(f"/api/jobs/{job}").json
     assert status["params"]["ground_station"] == "chapter-calibrated"
     assert status["summary"]["liftoff_distance_m"] == pytest.approx(1.08, abs=0.01)
+
+
+def test_solve_answers_a_small_grid_at_once(client):
+    res = client.post("/api/solve", json={"for": "wing-loading", "direction": "max",
+                                          "max_ground_power": 30000, "wingspan": "5:20:5"})
+    assert res.status_code == 200, res.get_json()
+    body = res.get_json()
+    assert body["count"] == 4 and [r["limited_by"] for r in body["rows"]] == ["P_g"] * 4
+    assert all(r["ground_power_W"] <= 30000 for r in body["rows"])
+    csv = client.post("/api/solve?format=csv", json={"for": "rail-length", "direction": "min",
+                                                     "max_ground_power": 30000})
+    assert csv.status_code == 200 and csv.data.decode().startswith("wingspan_m,")
+
+
+@pytest.mark.parametrize("body, field", [
+    ({"for": "chord"}, "for"), ({"for": "wingspan", "direction": "up"}, "direction"),
+    ({"for": "wingspan", "max_ground_power": -3}, "max_ground_power"),
+    ({"for": "wingspan", "wingspan": 3}, "wingspan"),
+    ({"for": "wingspan", "wing_loading": "1:10000:0.01"}, "wing_loading"),
+    ({"for": "wingspan", "bogus": 1}, "bogus"), ([1, 2], "body"),
+    ({"for": "wingspan", "within": [5, 1]}, "within"),
+])
+def test_bad_solve_requests_are_400_naming_the_field(client, body, field):
+    res = client.post("/api/solve", json=body)
+    assert res.status_code == 400 and res.get_json()["field"] == field, res.get_json()
