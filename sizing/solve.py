@@ -108,15 +108,27 @@ def _dpower(M, two_q0, gg, cg, ia, ie):
 
 @njit(cache=True)
 def _quantity(which, M, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv, drag_factor):
-    """Budget quantity ``which`` (1 P_g, 2 P_ob, 4 dm, 5 v*) of total mass M."""
-    v, _t, p = _power(M, two_q0, gg, cg, ia, ie)
-    if which == 2:
-        return p
-    if which == 4:
-        return k * p
+    """``(q, dq/dM)`` of budget quantity ``which`` (1 P_g, 2 P_ob, 4 dm, 5 v*) at total mass M
+    for a fixed geometry: Eqs. (20.3), (20.4), (20.6)-(20.8) and their analytic slopes."""
+    v = math.sqrt(two_q0 * M)
+    dv = 0.5 * v / M
     if which == 5:
-        return v
-    return v * (M * v * v / (2.0 * rail) + drag_factor * 0.5 * rho * cd * area * v * v + cv * v)
+        return v, dv
+    thrust = M * (gg + cg / v)
+    induced = math.sqrt(thrust * ia + 0.25 * v * v)
+    if which == 1:
+        drag = drag_factor * 0.5 * rho * cd * area
+        q = M * v ** 3 / (2.0 * rail) + drag * v ** 3 + cv * v * v
+        dq = v ** 3 / (2.0 * rail) + (1.5 * M * v * v / rail + 3.0 * drag * v * v
+                                      + 2.0 * cv * v) * dv
+        return q, dq
+    p = thrust * (induced + 0.5 * v) * ie
+    d_thrust = gg + 0.5 * cg / v
+    d_induced = (d_thrust * ia + 0.25 * two_q0) / (2.0 * induced)
+    dp = (d_thrust * (induced + 0.5 * v) + thrust * (d_induced + 0.25 * v / M)) * ie
+    if which == 4:
+        return k * p, k * dp
+    return p, dp
 
 
 @njit(cache=True)
@@ -140,36 +152,54 @@ def _fixed_point_mass(m, two_q0, gg, cg, ia, ie, k):
 
 
 @njit(cache=True)
-def _root(lo, hi, which, target, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv,
-          drag_factor):
-    """M in [lo, hi] where the increasing quantity ``which`` equals ``target`` (f(lo) <= target
-    <= f(hi)); ``which = 0``: the root of 1 - k P_ob'(M) (decreasing). Safeguarded Newton:
-    a step that leaves the bracket is replaced by bisection."""
-    x = 0.5 * (lo + hi)
-    for _ in range(200):
-        if which == 0:
-            f = 1.0 - k * _dpower(x, two_q0, gg, cg, ia, ie)
-            up = f > 0.0  # still rising: the root lies above
-        else:
-            f = _quantity(which, x, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv,
-                          drag_factor) - target
-            up = f < 0.0
-        if up:
-            lo = x
-        else:
+def _budget_root(which, target, lo, hi, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv,
+                 drag_factor):
+    """M in [lo, hi] where the increasing quantity ``which`` equals ``target`` (q(lo) <=
+    target < q(hi)): Newton with the analytic slope from the upper end (the quantities are
+    convex there: it approaches from above), a bisection whenever a step leaves the bracket."""
+    x = hi
+    for _ in range(100):
+        q, dq = _quantity(which, x, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv,
+                          drag_factor)
+        f = q - target
+        if f > 0.0:
             hi = x
+        else:
+            lo = x
+        step = x - f / dq if dq > 0.0 else math.nan
+        if not lo < step < hi:
+            step = 0.5 * (lo + hi)
+        if abs(step - x) <= _RTOL * x or hi - lo <= _RTOL * hi:
+            return step
+        x = step
+    return x
+
+
+@njit(cache=True)
+def _limit_root(lo, hi, two_q0, gg, cg, ia, ie, k):
+    """The fixed point's limit: M in [lo, hi] where 1 - k dP_ob/dM crosses zero (positive at
+    lo, negative at hi), by the Illinois variant of regula falsi."""
+    f_lo = 1.0 - k * _dpower(lo, two_q0, gg, cg, ia, ie)
+    f_hi = 1.0 - k * _dpower(hi, two_q0, gg, cg, ia, ie)
+    side = 0
+    x = lo
+    for _ in range(200):
+        x = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+        if not lo < x < hi:
+            x = 0.5 * (lo + hi)
+        f = 1.0 - k * _dpower(x, two_q0, gg, cg, ia, ie)
+        if f > 0.0:
+            lo, f_lo = x, f
+            if side == 1:
+                f_hi *= 0.5
+            side = 1
+        else:
+            hi, f_hi = x, f
+            if side == -1:
+                f_lo *= 0.5
+            side = -1
         if hi - lo <= _RTOL * hi:
             break
-        # a secant-free Newton step from a numerical slope, kept inside the bracket
-        h = 1e-7 * x
-        if which == 0:
-            f2 = 1.0 - k * _dpower(x + h, two_q0, gg, cg, ia, ie)
-        else:
-            f2 = _quantity(which, x + h, two_q0, gg, cg, ia, ie, k, area, rail, rho, cd, cv,
-                           drag_factor) - target
-        slope = (f2 - f) / h
-        step = x - f / slope if slope != 0.0 and math.isfinite(slope) else math.nan
-        x = step if lo < step < hi else 0.5 * (lo + hi)
     return 0.5 * (lo + hi)
 
 
@@ -181,50 +211,57 @@ def _wing_loading_kernel(area, disc, k, two_q0, gg, cg, rho, cd, cv, rail, eta, 
     checked by the caller). ``reason``: 0 ok, 1 infeasible at the range's low end, 10 + b the
     budget b broken at the low end."""
     for i in prange(area.shape[0]):
-        a, ia, ie = area[i], 1.0 / (2.0 * rho[i] * disc[i]), 1.0 / eta[i]
-        m_lo = _fixed_point_mass(wl_lo * a, two_q0[i], gg[i], cg[i], ia, ie, k[i])
+        a, ia, ie, ki = area[i], 1.0 / (2.0 * rho[i] * disc[i]), 1.0 / eta[i], k[i]
+        tq, g1, c1, r1, cd1, cv1, L1 = two_q0[i], gg[i], cg[i], rho[i], cd[i], cv[i], rail[i]
+        m_lo = _fixed_point_mass(wl_lo * a, tq, g1, c1, ia, ie, ki)
         if not math.isfinite(m_lo):
             value[i], label[i], reason[i] = math.nan, 6, 1
             continue
         broken = -1
         for b in (1, 2, 4, 5):
-            q = _quantity(b, m_lo, two_q0[i], gg[i], cg[i], ia, ie, k[i], a, rail[i], rho[i],
-                          cd[i], cv[i], drag_factor)
+            q = _quantity(b, m_lo, tq, g1, c1, ia, ie, ki, a, L1, r1, cd1, cv1, drag_factor)[0]
             if q > budgets[b - 1]:
                 broken = b
                 break
         if broken >= 0:
             value[i], label[i], reason[i] = math.nan, broken, 10 + broken
             continue
+        reason[i] = 0
         if not find_max:
-            value[i], label[i], reason[i] = wl_lo, 0, 0
+            value[i], label[i] = wl_lo, 0
             continue
-        # the top of the range, or the fixed point's limit (the peak of M - k P_ob(M))
-        m_up = _fixed_point_mass(wl_hi * a, two_q0[i], gg[i], cg[i], ia, ie, k[i])
-        lab = 0
-        if not math.isfinite(m_up):
-            hi = 2.0 * m_lo
-            while 1.0 - k[i] * _dpower(hi, two_q0[i], gg[i], cg[i], ia, ie) > 0.0 \
-                    and hi < 1e12 * m_lo:
-                hi *= 2.0
-            m_up = _root(m_lo, hi, 0, 0.0, two_q0[i], gg[i], cg[i], ia, ie, k[i], a,
-                         rail[i], rho[i], cd[i], cv[i], drag_factor)
-            lab = 6
+        # the top of the range if it is feasible; each budget's root below it (or, past an
+        # infeasible top, below the first mass where the budget is broken)
+        m_top = _fixed_point_mass(wl_hi * a, tq, g1, c1, ia, ie, ki)
+        best, lab = (m_top, 0) if math.isfinite(m_top) else (math.inf, 0)
         for b in (1, 2, 4, 5):
             target = budgets[b - 1]
             if not math.isfinite(target):
                 continue
-            q_up = _quantity(b, m_up, two_q0[i], gg[i], cg[i], ia, ie, k[i], a, rail[i], rho[i],
-                             cd[i], cv[i], drag_factor)
-            if q_up <= target:
-                continue
-            m_up = _root(m_lo, m_up, b, target, two_q0[i], gg[i], cg[i], ia, ie, k[i], a,
-                         rail[i], rho[i], cd[i], cv[i], drag_factor)
-            lab = b
-        dm = k[i] * _power(m_up, two_q0[i], gg[i], cg[i], ia, ie)[2]
-        value[i] = wl_hi if lab == 0 else min(wl_hi, (m_up - dm) / a)
+            hi = best if math.isfinite(best) else 2.0 * m_lo
+            q_hi = _quantity(b, hi, tq, g1, c1, ia, ie, ki, a, L1, r1, cd1, cv1,
+                             drag_factor)[0]
+            if math.isfinite(best) and q_hi <= target:
+                continue  # this budget is met up to the current bound
+            while q_hi <= target and hi < 1e15 * m_lo:
+                hi *= 2.0
+                q_hi = _quantity(b, hi, tq, g1, c1, ia, ie, ki, a, L1, r1, cd1, cv1,
+                                 drag_factor)[0]
+            root = _budget_root(b, target, m_lo, hi, tq, g1, c1, ia, ie, ki, a, L1, r1, cd1,
+                                cv1, drag_factor)
+            if root < best:
+                best, lab = root, b
+        if not math.isfinite(m_top):
+            # the top is infeasible: the fixed point's limit binds if it comes first
+            slope_ok = math.isfinite(best) and 1.0 - ki * _dpower(best, tq, g1, c1, ia, ie) > 0.0
+            if not slope_ok:
+                hi = best if math.isfinite(best) else 2.0 * m_lo
+                while 1.0 - ki * _dpower(hi, tq, g1, c1, ia, ie) > 0.0 and hi < 1e15 * m_lo:
+                    hi *= 2.0
+                best, lab = _limit_root(m_lo, hi, tq, g1, c1, ia, ie, ki), 6
+        dm = ki * _power(best, tq, g1, c1, ia, ie)[2]
+        value[i] = wl_hi if lab == 0 else min(wl_hi, (best - dm) / a)
         label[i] = lab
-        reason[i] = 0
 
 
 # -- the solve ----------------------------------------------------------------------------------
@@ -259,14 +296,16 @@ def _grid(base: SizingInputs, axes: Mapping[str, np.ndarray]) -> SizingInputs:
 def solve(base: SizingInputs | None = None, free: str = "wing-loading", direction: str = "max",
           budgets: Mapping[str, float | None] | None = None,
           within: tuple[float, float] | None = None,
-          ground_power_form: GroundPowerForm = "expanded", **axes) -> pd.DataFrame:
+          ground_power_form: GroundPowerForm = "expanded", table: bool = True,
+          **axes) -> pd.DataFrame:
     """For every point of the grid of ``axes`` (SizingInputs fields -> values, other inputs
     from ``base``), the largest (``direction="max"``) or smallest value of ``free`` that keeps
     every budget (``budgets``: ``max_ground_power`` [W], ``max_onboard_power`` [W],
     ``max_ground_area`` [m2], ``max_added_mass`` [kg], ``max_takeoff_speed`` [m/s]) and a
     solution of the dm fixed point. One row a point: the point's inputs, the solved value (in
     ``free``'s column), ``limited_by``, ``reason`` (empty where solved) and every sizing output
-    at the solved design."""
+    at the solved design. ``table=False`` returns only ``(values, limited-by codes)`` (the
+    benchmark's "solve" without building the table; codes index ``_LABELS``)."""
     base = base or SizingInputs()
     if free not in FREE_INPUTS:
         raise SolveError("for", f"for={free!r} is not allowed: must be one of "
@@ -304,6 +343,8 @@ def solve(base: SizingInputs | None = None, free: str = "wing-loading", directio
         _solve_closed_form(x, column, b, lo, hi, direction, ground_power_form, value, label,
                            reason, free)
     sized = _inside(x, column, value, b, direction, ground_power_form)
+    if not table:
+        return value, label
     return _frame(x, column, value, label, reason, sized)
 
 
@@ -447,7 +488,8 @@ def _frame(x, column, value, label, reason, sized) -> pd.DataFrame:
     columns = {name: (value if name == column else v) for name, v in x.items()}
     for name, arr in sized.items():
         columns[name] = np.where(ok, arr, np.nan) if name != "feasible" else arr.astype(bool) & ok
-    columns["limited_by"] = np.asarray(_LABELS, dtype=object)[label]
-    columns["reason"] = reason
+    # a few distinct texts over a million rows: categorical columns (cheap to build and store)
+    columns["limited_by"] = pd.Categorical.from_codes(label, categories=list(_LABELS))
+    columns["reason"] = pd.Categorical(reason)
     return pd.DataFrame(columns)
 
