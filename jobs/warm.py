@@ -58,6 +58,14 @@ def _workload() -> None:
         run_flight("light", wind_ms=2.0, seed=1, disturbance=disturbance)
     size(SizingInputs(wing_loading_kg_m2=np.linspace(2.0, 25.0, 8),
                       wingspan_m=np.linspace(1.0, 20.0, 8)))
+    # a grid past the fused kernel's threshold compiles its parallel variant too
+    size(SizingInputs(wing_loading_kg_m2=np.linspace(2.0, 25.0, 600)[:, None],
+                      wingspan_m=np.linspace(1.0, 20.0, 500)[None, :]))
+    from sizing.solve import FREE_INPUTS, solve
+
+    for free, column in FREE_INPUTS.items():  # the inverse solve's compiled pass
+        axis = "aspect_ratio" if column != "aspect_ratio" else "lift_coefficient"
+        solve(None, free, "max", {"max_ground_power": 3e4}, **{axis: np.array([8.0, 10.0])})
 
 
 def warm() -> dict:
