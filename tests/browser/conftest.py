@@ -112,3 +112,14 @@ def click(duo, selector: str) -> None:
     elem = duo.find_element(selector)
     duo.driver.execute_script("arguments[0].scrollIntoView({block: 'center'}); "
                               "arguments[0].click();", elem)
+
+
+def text_of(duo, selector: str) -> str:
+    """An element's text, or "" while it is being replaced (a graph or a table re-rendering
+    makes the element found a moment ago stale)."""
+    from selenium.common.exceptions import NoSuchElementException, StaleElementReferenceException
+
+    try:
+        return duo.find_element(selector).text
+    except (StaleElementReferenceException, NoSuchElementException):
+        return ""

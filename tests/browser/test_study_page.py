@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from .conftest import click, screenshot, severe_logs
+from .conftest import click, screenshot, severe_logs, text_of
 from .test_jobs_pages import wait_download, wait_until
 
 FAKE = ("/study?kind=selftest_design_study&wing_loading=4:15:5.5&wingspan=3:5:2"
@@ -24,10 +24,10 @@ def test_a_study_runs_and_shows_its_recommended_design(app_duo):
     assert "wingspan d = 3 m" in duo.find_element("#study-recommended-card").text
     summary = duo.find_element("#study-summary").text
     assert "flights flown" in summary and "saved" in summary
-    wait_until(lambda: "Landing success" in duo.find_element("#study-map").text, 20,
+    wait_until(lambda: "Landing success" in text_of(duo, "#study-map"), 20,
                "the landing-success map")
-    assert "Pareto" in duo.find_element("#study-pareto").text
-    assert "P_g" in duo.find_element("#study-analytic-map").text
+    wait_until(lambda: "Pareto" in text_of(duo, "#study-pareto")
+               and "P_g" in text_of(duo, "#study-analytic-map"), 20, "the other figures")
     href = duo.find_element("#study-simulate-link").get_attribute("href")
     assert "/simulate?" in href and "design.wingspan_m=3" in href
     assert "run=" in duo.driver.current_url
@@ -63,7 +63,7 @@ def test_a_tiny_real_study_flies(app_duo):
     wait_until(lambda: duo.find_element("#study-run").is_enabled(), 20, "Run enabled")
     click(duo, "#study-run")
     duo.wait_for_element("#study-summary", timeout=180)
-    wait_until(lambda: "Landing success" in duo.find_element("#study-map").text, 20,
+    wait_until(lambda: "Landing success" in text_of(duo, "#study-map"), 20,
                "the landing-success map")
-    assert "2 designs, 2 feasible" in duo.find_element("#study-summary").text
+    assert "2 designs, 2 feasible" in text_of(duo, "#study-summary")
     screenshot(duo, "design-study-real")
