@@ -65,7 +65,7 @@ def _healthz(job_service):
     return jsonify(health), 200 if health.get("ok") else 503
 
 
-def create_app(job_backend=None) -> Dash:
+def create_app(job_backend=None, auth="env") -> Dash:
     """Build the Dash app (pages from ``pages/``); mount ``job_backend`` when one is given.
 
     Each call builds a fresh app. Dash collects ``dash.callback`` registrations in a global list
@@ -91,9 +91,76 @@ def create_app(job_backend=None) -> Dash:
             "Landing of a Rigid Aircraft for Airborne Wind Energy Extraction', Airborne Wind "
             "Energy (Springer, 2018), ch. 20.", className="footer small text-muted"),
     ])
+    # access control first: it must run before every other request hook and route
+    import webauth
+
+    if auth == "env":
+        webauth.install_from_env(app.server)
+    else:
+        webauth.install(app.server, auth)
+    _reject_junk_callbacks(app)
     if job_backend is not None:
         mount_job_backend(app, job_backend)
     return app
+
+
+def _reject_junk_callbacks(app: Dash) -> None:
+    """A request to Dash's callback route that is not a callback of this app (malformed JSON,
+    an unknown output, inputs that are not a list of id/property objects) answers 400 with a
+    JSON error instead of the 500 and the traceback Dash would give."""
+    from flask import jsonify, request
+
+    def bad(message: str):
+        return jsonify({"error": message, "field": "body"}), 400
+
+    @app.server.before_request
+    def _check_callback_request():
+        if request.path != "/_dash-update-component":
+            return None
+        if request.method != "POST":
+            return bad("the callback route takes POST")
+        body = request.get_json(silent=True)
+        if not isinstance(body, dict):
+            return bad("the body is not a JSON object")
+        output = body.get("output")
+        if not isinstance(output, str) or output not in app.callback_map:
+            return bad("output is not a callback of this app")
+        spec = app.callback_map[output]
+        for key in ("inputs", "state"):
+            items = body.get(key, [])
+            declared = spec.get(key) or []
+            if not isinstance(items, list) or len(items) != len(declared):
+                return bad(f"{key} must be a list of the callback's {len(declared)} {key}")
+            for item, want in zip(items, declared, strict=True):
+                group = item if isinstance(item, list) else [item]
+                if not all(isinstance(i, dict) and "id" in i and isinstance(
+                        i.get("property"), str) for i in group):
+                    return bad(f"{key} must hold objects with id and property")
+                if isinstance(want, dict) and isinstance(want.get("id"), str) and (
+                        isinstance(item, list) or item["id"] != want["id"]
+                        or item["property"] != want["property"]):
+                    return bad(f"{key} do not match the callback's {key}")
+        changed = body.get("changedPropIds", [])
+        if not isinstance(changed, list) or not all(isinstance(c, str) for c in changed):
+            return bad("changedPropIds must be a list of strings")
+        return None
+
+    @app.server.errorhandler(Exception)
+    def _callback_failed(err):
+        """A callback that raised on values it was sent: 400 and one log line naming the
+        callback, not a 500 and a traceback (DASH_DEBUG=1 keeps Flask's own handling)."""
+        from werkzeug.exceptions import HTTPException
+
+        if isinstance(err, HTTPException):
+            return err
+        if request.path != "/_dash-update-component" or os.environ.get("DASH_DEBUG") == "1":
+            raise err
+        body = request.get_json(silent=True) or {}
+        output = str(body.get("output", "?"))[:120] if isinstance(body, dict) else "?"
+        app.logger.warning("callback %s could not handle its request: %s: %s", output,
+                           type(err).__name__, str(err)[:200])
+        return jsonify({"error": "the callback could not handle these values",
+                        "field": "body"}), 400
 
 
 _APP: Dash | None = None
