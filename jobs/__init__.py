@@ -8,6 +8,7 @@ each job kind accepts and runs), :mod:`jobs.store` (the run store), :mod:`jobs.b
 from .api import (
     JobNotFound,
     JobService,
+    QueueFull,
     ResultNotReady,
     RunResult,
     cancel,
@@ -21,7 +22,8 @@ from .api import (
 from .kinds import JobFailed, JobParamsError
 
 __all__ = [
-    "JobService", "JobNotFound", "JobParamsError", "JobFailed", "ResultNotReady", "RunResult",
+    "JobService", "JobNotFound", "JobParamsError", "JobFailed", "QueueFull", "ResultNotReady",
+    "RunResult",
     "submit", "status", "cancel", "result", "list_runs", "default_service",
     "set_default_service",
 ]

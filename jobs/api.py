@@ -26,7 +26,8 @@ from .logsetup import event
 from .store import STATES, RunRecord, Store, now
 from .worker import try_finish
 
-__all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "RunResult",
+__all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "QueueFull",
+           "RunResult",
            "JobParamsError", "submit", "status", "cancel", "result", "list_runs", "default_service",
            "set_default_service"]
 
@@ -44,6 +45,16 @@ class JobNotFound(LookupError):
 
 class BackendUnavailable(RuntimeError):
     """The job could not be handed to the backend (e.g. the broker is down); it is failed."""
+
+
+class QueueFull(RuntimeError):
+    """Too many jobs queued or running (all of them, or of this submitter): try later."""
+
+    def __init__(self, active: int, limit: int, whose: str = ""):
+        self.active, self.limit, self.retry_after_s = active, limit, 30
+        who = f" for {whose}" if whose else ""
+        super().__init__(f"the queue is full ({active} jobs waiting or running{who}, at most "
+                         f"{limit}): try again when one has finished")
 
 
 class ResultNotReady(Exception):
@@ -85,7 +96,7 @@ def run_status(run: RunRecord) -> dict[str, Any]:
         "finished_at": _iso(run.finished_at), "updated_at": _iso(run.updated_at),
         "error": run.error, "partial": bool(run.partial),
         "cancel_requested": bool(run.cancel_requested), "summary": run.summary,
-        "backend": run.backend,
+        "backend": run.backend, "submitter": run.submitter,
     }
 
 
@@ -93,7 +104,8 @@ class JobService:
     """The job API over one store and one backend."""
 
     def __init__(self, store: Store | None = None, backend=None,
-                 stale_after_s: float | None = None):
+                 stale_after_s: float | None = None, max_active: int | None = None,
+                 max_active_per_user: int | None = None):
         self.store = store or Store()
         #: a Celery run with no sign of life for this long has its lost chunks sent again
         self.stale_after_s = float(stale_after_s if stale_after_s is not None else
@@ -103,6 +115,11 @@ class JobService:
 
             backend = backend_from_env(self.store)
         self.backend = backend
+        # MAX_ACTIVE_JOBS / MAX_ACTIVE_JOBS_PER_USER unless given (0: no limit)
+        env_active, env_per_user = _limits(backend)
+        self.max_active = env_active if max_active is None else int(max_active)
+        self.max_active_per_user = (env_per_user if max_active_per_user is None
+                                    else int(max_active_per_user))
         # creation and hand-over under one lock: the backend's queue order is creation order
         self._submit_lock = threading.Lock()
 
@@ -115,15 +132,20 @@ class JobService:
             raise JobParamsError("params", "params must be a JSON object")
         return job_kind, job_kind.validate(params)
 
-    def submit(self, kind: str, params: Mapping[str, Any] | None = None) -> str:
-        """Validate, store a queued run, hand its chunks to the backend; returns the job id."""
+    def submit(self, kind: str, params: Mapping[str, Any] | None = None,
+               submitter: str = "") -> str:
+        """Validate, store a queued run, hand its chunks to the backend; returns the job id.
+        Raises :class:`QueueFull` (nothing stored) when MAX_ACTIVE_JOBS jobs, or
+        MAX_ACTIVE_JOBS_PER_USER of this submitter's, are queued or running."""
         job_kind, normal = self.validate(kind, params)
         plan = job_kind.plan(normal)
         units = int(sum(job_kind.units(normal, c) for c in plan))
         with self._submit_lock:
+            self._check_limits(submitter)
             run_id = self.store.create_run(
                 job_kind.name, normal, seed=job_kind.seed_of(normal), n_chunks=len(plan),
-                units_total=units, unit_name=job_kind.unit_name, backend=self.backend.name)
+                units_total=units, unit_name=job_kind.unit_name, backend=self.backend.name,
+                submitter=submitter)
             try:
                 self.backend.enqueue(run_id, range(len(plan)))
             except Exception as err:  # a broker that is down must not leave a queued ghost
@@ -133,8 +155,18 @@ class JobService:
                       error=message)
                 raise BackendUnavailable(message) from err
         event(log, "job_submitted", run=run_id, kind=job_kind.name, chunks=len(plan),
-              units=units, backend=self.backend.name)
+              units=units, backend=self.backend.name, submitter=submitter or "-")
         return run_id
+
+    def _check_limits(self, submitter: str) -> None:
+        if self.max_active:
+            active = self.store.count_active()
+            if active >= self.max_active:
+                raise QueueFull(active, self.max_active)
+        if self.max_active_per_user and submitter:
+            mine = self.store.count_active(submitter)
+            if mine >= self.max_active_per_user:
+                raise QueueFull(mine, self.max_active_per_user, submitter)
 
     def _run(self, job_id: str) -> RunRecord:
         run = self.store.get_run(job_id) if isinstance(job_id, str) and job_id else None
@@ -235,6 +267,31 @@ class JobService:
         self.store.dispose()
 
 
+def _limits(backend) -> tuple[int, int]:
+    """``(MAX_ACTIVE_JOBS, MAX_ACTIVE_JOBS_PER_USER)`` from the environment; 0 is no limit.
+
+    MAX_ACTIVE_JOBS defaults to 4 jobs per worker process of the embedded backend (a queue a
+    few jobs deep per worker keeps every worker busy, and one visitor cannot queue hours of
+    work), 16 for Celery (whose workers the web app cannot count) and none inline (tests,
+    scripts); the per-user limit is off unless set."""
+    def number(name: str, default: int) -> int:
+        text = os.environ.get(name, "").strip()
+        if not text:
+            return default
+        try:
+            value = int(text)
+        except ValueError:
+            raise ValueError(f"{name}={text!r} is not allowed: a whole number >= 0") from None
+        if value < 0:
+            raise ValueError(f"{name}={text!r} is not allowed: a whole number >= 0")
+        return value
+
+    name = getattr(backend, "name", "")
+    default = 4 * int(getattr(backend, "workers", 1)) if name == "embedded" else (
+        16 if name == "celery" else 0)
+    return number("MAX_ACTIVE_JOBS", default), number("MAX_ACTIVE_JOBS_PER_USER", 0)
+
+
 _DEFAULT: JobService | None = None
 _DEFAULT_LOCK = threading.Lock()
 
@@ -254,8 +311,8 @@ def set_default_service(service: JobService | None) -> None:
         _DEFAULT = service
 
 
-def submit(kind: str, params: Mapping[str, Any] | None = None) -> str:
-    return default_service().submit(kind, params)
+def submit(kind: str, params: Mapping[str, Any] | None = None, submitter: str = "") -> str:
+    return default_service().submit(kind, params, submitter)
 
 
 def status(job_id: str) -> dict[str, Any]:

@@ -24,11 +24,18 @@ import json
 import re
 from collections.abc import Iterator
 
-from flask import Blueprint, Response, jsonify, request, stream_with_context
+from flask import Blueprint, Response, g, jsonify, request, stream_with_context
 from sqlalchemy.exc import OperationalError
 
 from . import kinds as kinds_module
-from .api import BackendUnavailable, JobNotFound, JobService, ResultNotReady, default_service
+from .api import (
+    BackendUnavailable,
+    JobNotFound,
+    JobService,
+    QueueFull,
+    ResultNotReady,
+    default_service,
+)
 from .kinds import JobParamsError
 from .store import STATES
 
@@ -78,6 +85,12 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     def _not_ready(err: ResultNotReady):
         return _error(409, str(err), None)
 
+    @bp.errorhandler(QueueFull)
+    def _queue_full(err: QueueFull):
+        response, status = _error(429, str(err), None)
+        response.headers["Retry-After"] = str(err.retry_after_s)
+        return response, status
+
     @bp.errorhandler(BackendUnavailable)
     def _no_backend(err: BackendUnavailable):
         return _error(503, str(err), None)
@@ -109,7 +122,8 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
         params = body.get("params", {})
         if params is not None and not isinstance(params, dict):
             return _error(400, "params must be a JSON object", "params")
-        job_id = svc().submit(body["kind"], params)
+        # the user the app's access control (webauth) let in, "" when it is off
+        job_id = svc().submit(body["kind"], params, submitter=str(g.get("awe_user", "") or ""))
         response = jsonify({"id": job_id, "status": "queued",
                             "status_url": f"{bp.url_prefix}/jobs/{job_id}"})
         response.headers["Location"] = f"{bp.url_prefix}/jobs/{job_id}"

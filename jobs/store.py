@@ -168,6 +168,8 @@ class RunRecord:
     cancel_requested: bool
     backend: str
     owner: str
+    #: who submitted it: the user, ``token:<name>``, or "" (access control off)
+    submitter: str = ""
 
     @property
     def progress(self) -> float:
@@ -230,6 +232,7 @@ class Store:
             Column("cancel_requested", Boolean, nullable=False, default=False),
             Column("backend", String(32), nullable=False, default=""),
             Column("owner", String(255), nullable=False, default=""),
+            Column("submitter", String(255), nullable=False, default="", index=True),
         )
         self.chunks = Table(
             "jobs_chunks", meta,
@@ -268,6 +271,18 @@ class Store:
             if self.schema:
                 conn.execute(CreateSchema(self.schema, if_not_exists=True))
             self.metadata.create_all(conn)
+            self._add_missing_columns(conn)
+
+    def _add_missing_columns(self, conn) -> None:
+        """Columns added since a store was created (``submitter``): added in place, with
+        their default, so an older store keeps every run."""
+        from sqlalchemy import inspect
+
+        have = {c["name"] for c in inspect(conn).get_columns("jobs_runs", schema=self.schema)}
+        if "submitter" not in have:
+            table = f'"{self.schema}".jobs_runs' if self.schema else "jobs_runs"
+            conn.exec_driver_sql(f"ALTER TABLE {table} ADD COLUMN submitter VARCHAR(255) "
+                                 "NOT NULL DEFAULT ''")
 
     def drop(self) -> None:
         """Drop the tables (and the schema, when the store has its own). Tests use it."""
@@ -282,7 +297,7 @@ class Store:
     # -- runs ----------------------------------------------------------------------------------
 
     def create_run(self, kind: str, params: dict, *, seed: int | None, n_chunks: int,
-                   units_total: int, unit_name: str, backend: str) -> str:
+                   units_total: int, unit_name: str, backend: str, submitter: str = "") -> str:
         run_id = uuid.uuid4().hex
         t = now()
         with self.engine.begin() as conn:
@@ -291,8 +306,18 @@ class Store:
                 seed=seed, status="queued", units_done=0.0, units_total=units_total,
                 unit_name=unit_name, n_chunks=n_chunks, message=f"0 / {units_total:,} "
                 f"{unit_name}, queued", created_at=t, updated_at=t, partial=False,
-                cancel_requested=False, backend=backend, owner=_owner()))
+                cancel_requested=False, backend=backend, owner=_owner(),
+                submitter=submitter[:255]))
         return run_id
+
+    def count_active(self, submitter: str | None = None) -> int:
+        """Runs queued or running (of one submitter, when given)."""
+        query = select(func.count()).select_from(self.runs).where(
+            self.runs.c.status.in_(("queued", "running")))
+        if submitter is not None:
+            query = query.where(self.runs.c.submitter == submitter)
+        with self.engine.connect() as conn:
+            return int(conn.execute(query).scalar_one())
 
     def get_run(self, run_id: str) -> RunRecord | None:
         with self.engine.connect() as conn:

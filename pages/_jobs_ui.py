@@ -219,7 +219,7 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
     run's parameters when it is reopened without them)."""
     from dash import no_update
 
-    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError
+    from jobs.api import BackendUnavailable, JobNotFound, JobParamsError, QueueFull
 
     keep = [no_update] * len(inputs)
     if n_clicks:  # Run
@@ -231,9 +231,14 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
             if twin is not None:  # Run pressed again while the same job is under way
                 return [no_update, no_update, f"This {noun} is already under way (run "
                         f"{twin}): its progress is below.", *keep]
-            run_id = svc.submit(checked.kind, checked.params)
+            from webauth import current_user
+
+            run_id = svc.submit(checked.kind, checked.params, submitter=current_user())
         except JobParamsError as err:
             return [no_update, no_update, str(err), *keep]
+        except QueueFull as err:
+            return [no_update, no_update, f"The queue is full ({err.active} jobs waiting or "
+                    f"running, at most {err.limit}): try again when one has finished.", *keep]
         except BackendUnavailable as err:
             return [no_update, no_update, f"The job could not be started: {err}", *keep]
         return [run_id, remember(ids, run_id), "", *keep]

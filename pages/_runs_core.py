@@ -84,6 +84,7 @@ def run_rows(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
             "when": when_text(r.get("created_at")), "finished": when_text(r.get("finished_at")),
             "href": reopen_href(r["kind"], r["id"]), "downloadable": bool(downloadable),
             "error": r.get("error") or "", "partial": bool(r.get("partial")),
+            "submitter": r.get("submitter") or "",
         })
     return out
 

@@ -86,8 +86,10 @@ def runs_table(rows: list[dict]):
     if not rows:
         return html.P("No runs in the store yet (with these filters).",
                       className="small text-muted", id=f"{P}-empty")
+    by = any(r["submitter"] for r in rows)  # only with access control on: who ran it
     head = html.Thead(html.Tr([html.Th(t) for t in (
-        "started", "kind", "parameters", "status", "open", "download")]))
+        "started", *(["by"] if by else []), "kind", "parameters", "status", "open",
+        "download")]))
     body = []
     for r in rows:
         status = [dbc.Badge(r["status"], color=_BADGE[r["status"]], class_name="me-1"),
@@ -98,6 +100,7 @@ def runs_table(rows: list[dict]):
             status.append(html.Div(r["error"], className="small text-danger run-error"))
         body.append(html.Tr([
             html.Td(r["when"], className="small num text-nowrap"),
+            *([html.Td(r["submitter"] or "–", className="small")] if by else []),
             html.Td(r["kind"], className="small"),
             html.Td(r["params"], className="small text-break"),
             html.Td(status),
