@@ -45,8 +45,17 @@ services:
       PORT: "8050"
       WEB_CONCURRENCY: ${WEB_CONCURRENCY:-2}
       WEB_THREADS: ${WEB_THREADS:-4}
-    # on the host's loopback unless WEB_BIND says otherwise (the app has no login: put a
-    # reverse proxy with TLS and authentication in front before publishing it wider)
+      # published beyond loopback only with a login: gunicorn.conf.py refuses to start
+      # otherwise (README, "Deploy": making the users file)
+      WEB_BIND: ${WEB_BIND:-127.0.0.1}
+      AUTH_USERS_FILE: ${AUTH_USERS_FILE:-}
+      API_TOKENS_FILE: ${API_TOKENS_FILE:-}
+      MAX_ACTIVE_JOBS: ${MAX_ACTIVE_JOBS:-16}
+      MAX_ACTIVE_JOBS_PER_USER: ${MAX_ACTIVE_JOBS_PER_USER:-0}
+    # the users and tokens files, read-only (AUTH_USERS_FILE=/run/awe-auth/users in .env)
+    volumes:
+      - ${AUTH_DIR:-./auth}:/run/awe-auth:ro
+    # on the host's loopback unless WEB_BIND says otherwise; TLS belongs to a reverse proxy
     ports:
       - "${WEB_BIND:-127.0.0.1}:${WEB_PORT:-8050}:8050"
     healthcheck:

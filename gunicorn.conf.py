@@ -16,8 +16,30 @@ own checks, answered 400 before the app sees the request); bodies are limited by
 """
 
 import os
+import sys
 
 from jobs.logsetup import dict_config
+
+LOOPBACK = ("127.0.0.1", "localhost", "::1", "[::1]")
+
+
+def on_starting(server):
+    """Refuse to serve a deployment published beyond loopback without a login, or with a
+    users or tokens file that cannot be used: one line on stderr, exit status 2."""
+    import webauth
+
+    bind_to = (os.environ.get("WEB_BIND") or "127.0.0.1").strip()
+    users = os.environ.get("AUTH_USERS_FILE") or None
+    if bind_to not in LOOPBACK and not users:
+        sys.stderr.write(f"gunicorn.conf.py: WEB_BIND={bind_to} publishes the app beyond this "
+                         "machine: set AUTH_USERS_FILE (README, 'Deploy') or WEB_BIND=127.0.0.1"
+                         "\n")
+        sys.exit(2)
+    try:
+        webauth.load(users, os.environ.get("API_TOKENS_FILE") or None)
+    except webauth.AuthConfigError as err:
+        sys.stderr.write(f"gunicorn.conf.py: {err}\n")
+        sys.exit(2)
 
 bind = f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8050')}"
 workers = int(os.environ.get("WEB_CONCURRENCY") or 2)

@@ -274,8 +274,8 @@ def _limits(backend) -> tuple[int, int]:
     few jobs deep per worker keeps every worker busy, and one visitor cannot queue hours of
     work), 16 for Celery (whose workers the web app cannot count) and none inline (tests,
     scripts); the per-user limit is off unless set."""
-    def number(name: str, default: int) -> int:
-        text = os.environ.get(name, "").strip()
+    def number(name: str, text: str, default: int) -> int:
+        text = text.strip()
         if not text:
             return default
         try:
@@ -289,7 +289,9 @@ def _limits(backend) -> tuple[int, int]:
     name = getattr(backend, "name", "")
     default = 4 * int(getattr(backend, "workers", 1)) if name == "embedded" else (
         16 if name == "celery" else 0)
-    return number("MAX_ACTIVE_JOBS", default), number("MAX_ACTIVE_JOBS_PER_USER", 0)
+    return (number("MAX_ACTIVE_JOBS", os.environ.get("MAX_ACTIVE_JOBS", ""), default),
+            number("MAX_ACTIVE_JOBS_PER_USER", os.environ.get("MAX_ACTIVE_JOBS_PER_USER", ""),
+                   0))
 
 
 _DEFAULT: JobService | None = None

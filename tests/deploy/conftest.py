@@ -60,7 +60,7 @@ def variables_read_by_code() -> set[str]:
     pattern = re.compile(r"""(?:os\.environ\.get|os\.getenv|os\.environ\.setdefault)\(\s*["']"""
                          r"""([A-Z][A-Z0-9_]*)["']|os\.environ\[\s*["']([A-Z][A-Z0-9_]*)["']\s*\]""")
     files = [ROOT / "app.py", ROOT / "gunicorn.conf.py", ROOT / "figures.py",
-             ROOT / "flight_figures.py"]
+             ROOT / "flight_figures.py", ROOT / "study_figures.py", ROOT / "webauth.py"]
     for package in ("jobs", "simulation", "sizing", "pages"):
         files += sorted((ROOT / package).rglob("*.py"))
     names: set[str] = set()

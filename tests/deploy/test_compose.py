@@ -223,6 +223,8 @@ def test_no_literal_credentials(name):
     keys = re.compile(r"(?im)^\s*(?:ENV\s+|ARG\s+)?(\w*(?:PASSWORD|SECRET|TOKEN|API_KEY)\w*)"
                       r"\s*[=:]\s*(\S*)")
     for m in keys.finditer(text):
+        if m.group(1).endswith("_FILE"):  # a path to a file of hashes, not a secret itself
+            continue
         value = m.group(2).strip("\"'")
         assert value.startswith("${") or value == "change-me", f"{name}: {m.group(0)!r}"
     for m in re.finditer(r"://([^/@\s:]*):([^/@\s]*)@", text):  # user:password@ in a URL

@@ -31,6 +31,9 @@ from .conftest import BIN, ROOT
 
 TOKEN = secrets.token_hex(4)
 SCHEMA = f"awe_deploy_{TOKEN}"
+#: the team deployment: published beyond loopback (WEB_BIND), so with a login
+USER, PASSWORD = "team", f"pw-{TOKEN}-{secrets.token_hex(8)}"
+API_TOKEN = secrets.token_urlsafe(32)
 CAMPAIGN = {"aircraft": "light", "wind": [0, 2], "flights": 20, "seed": 11, "chunk_flights": 2}
 N_CHUNKS, N_FLIGHTS = 20, 40
 
@@ -92,7 +95,21 @@ class Topology:
             "LOG_LEVEL": "info", "LOG_FORMAT": "kv", "DASH_DEBUG": "1",
             "PYTHONPATH": str(ROOT), "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
         })
+        import hashlib
+
+        import bcrypt
+
+        users, tokens = log_dir / "users", log_dir / "tokens"
+        users.write_text(f"{USER}:" + bcrypt.hashpw(PASSWORD.encode(), bcrypt.gensalt(4))
+                         .decode() + "\n")
+        tokens.write_text(f"ci:sha256:{hashlib.sha256(API_TOKEN.encode()).hexdigest()}\n")
+        env.update({"WEB_BIND": "0.0.0.0", "AUTH_USERS_FILE": str(users),
+                    "API_TOKENS_FILE": str(tokens), "MAX_ACTIVE_JOBS": "16",
+                    "MAX_ACTIVE_JOBS_PER_USER": "0"})
         self.env = env
+        #: requests as the team's user (every route but /healthz needs a login)
+        self.http = requests.Session()
+        self.http.auth = (USER, PASSWORD)
         self.log_dir = log_dir
         self.procs: list[Proc] = []
         self.web: Proc | None = None
@@ -158,7 +175,7 @@ def topology(compose, tmp_path_factory):
 
 
 def _status(topo: Topology, job: str) -> dict:
-    r = requests.get(f"{topo.base}/api/jobs/{job}", timeout=10)
+    r = topo.http.get(f"{topo.base}/api/jobs/{job}", timeout=10)
     assert r.status_code == 200, r.text
     return r.json()
 
@@ -192,8 +209,10 @@ def test_compose_healthchecks_pass_natively(topology):
 
 def test_limits_through_gunicorn(topology):
     url = topology.base + "/api/jobs"
+    login = (USER, PASSWORD)  # fresh connections: a refused body closes its connection
     big = json.dumps({"kind": "sweep", "params": {"pad": "x" * 1_100_000}}).encode()
-    r = requests.post(url, data=big, headers={"Content-Type": "application/json"}, timeout=30)
+    r = requests.post(url, data=big, headers={"Content-Type": "application/json"},
+                      auth=login, timeout=30)
     assert r.status_code == 413 and r.json()["field"] == "body"
 
     def chunks():  # no Content-Length: Transfer-Encoding chunked
@@ -201,17 +220,56 @@ def test_limits_through_gunicorn(topology):
             yield big[i:i + 65536]
 
     r = requests.post(url, data=chunks(), headers={"Content-Type": "application/json"},
-                      timeout=30)
+                      auth=login, timeout=30)
     assert r.status_code == 413, r.text[:300]
-    r = requests.post(url, json={"kind": "campaign", "params": {"flights": 2001}}, timeout=30)
+    r = requests.post(url, json={"kind": "campaign", "params": {"flights": 2001}},
+                      auth=login, timeout=30)
     assert r.status_code == 400 and r.json()["field"] == "flights"
-    r = requests.get(topology.base + "/" + "a" * 5000, timeout=30)  # request line > 4094
+    r = requests.get(topology.base + "/" + "a" * 5000, auth=login, timeout=30)  # > 4094
     assert r.status_code == 414
+
+
+def test_the_team_deployment_needs_a_login_and_records_the_submitter(topology):
+    base = topology.base
+    for path in ("/", "/runs", "/api/runs", "/api/openapi.json"):
+        r = requests.get(base + path, timeout=30)
+        assert r.status_code == 401 and "WWW-Authenticate" in r.headers, path
+        assert "run" not in r.text.lower() or path.startswith("/api"), path
+    assert requests.get(base + "/", auth=(USER, "wrong"), timeout=30).status_code == 401
+    assert requests.get(base + "/healthz", timeout=30).status_code == 200  # open
+    bearer = {"Authorization": f"Bearer {API_TOKEN}"}
+    r = requests.post(base + "/api/jobs", json={"kind": "sweep", "params": {"wingspan": 5}},
+                      headers=bearer, timeout=30)
+    assert r.status_code == 202, r.text
+    status = requests.get(f"{base}/api/jobs/{r.json()['id']}", headers=bearer, timeout=30)
+    assert status.json()["submitter"] == "token:ci"
+    web_log = topology.web.text()
+    assert f"event=job_submitted run={r.json()['id']}" in web_log
+    assert "submitter=token:ci" in web_log
+    junk = topology.http.post(base + "/_dash-update-component", json={"output": "nope"},
+                              timeout=30)
+    assert junk.status_code == 400 and "Traceback" not in topology.web.text()
+
+
+def test_gunicorn_refuses_a_public_bind_without_a_login(topology, tmp_path):
+    """compose's web command, WEB_BIND beyond loopback and no AUTH_USERS_FILE: one line and
+    exit 2 before it serves anything; a broken users file the same."""
+    web = _resolve(topology.compose["services"]["web"]["command"])
+    env = {**topology.env, "PORT": "0", "AUTH_USERS_FILE": "", "API_TOKENS_FILE": ""}
+    out = subprocess.run(web, cwd=ROOT, env=env, capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0
+    lines = [x for x in out.stderr.splitlines() if x.startswith("gunicorn.conf.py:")]
+    assert len(lines) == 1 and "WEB_BIND=0.0.0.0" in lines[0], out.stderr[-2000:]
+    bad = tmp_path / "users"
+    bad.write_text("team:not-a-hash\n")
+    out = subprocess.run(web, cwd=ROOT, env={**env, "AUTH_USERS_FILE": str(bad)},
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and "is not bcrypt" in out.stderr
 
 
 def test_debug_is_off_under_gunicorn_even_with_dash_debug_set(topology):
     assert topology.env["DASH_DEBUG"] == "1"
-    page = requests.get(topology.base + "/", timeout=30).text
+    page = topology.http.get(topology.base + "/", timeout=30).text
     assert '"ui":false' in page and '"props_check":false' in page
 
 
@@ -219,8 +277,8 @@ def test_campaign_survives_scaling_down_to_one_worker_and_is_stored_in_postgresq
     import psycopg
 
     t0 = time.monotonic()
-    r = requests.post(topology.base + "/api/jobs", json={"kind": "campaign", "params": CAMPAIGN},
-                      timeout=30)
+    r = topology.http.post(topology.base + "/api/jobs",
+                           json={"kind": "campaign", "params": CAMPAIGN}, timeout=30)
     assert r.status_code == 202, r.text
     job = r.json()["id"]
     (w1, _), (w2, _) = topology.workers
@@ -259,7 +317,7 @@ def test_campaign_survives_scaling_down_to_one_worker_and_is_stored_in_postgresq
     assert len({worker for _, worker in chunks}) == 2  # one process of each worker
     assert tuple(rows) == (N_CHUNKS, N_FLIGHTS)
 
-    result = requests.get(f"{topology.base}/api/jobs/{job}/result.json?table=flights",
+    result = topology.http.get(f"{topology.base}/api/jobs/{job}/result.json?table=flights",
                           timeout=60).json()
     assert len(result["tables"]["flights"]) == N_FLIGHTS
 
