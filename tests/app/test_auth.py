@@ -110,3 +110,22 @@ def test_the_helper_writes_lines_the_app_accepts(tmp_path):
                            input="short\n", capture_output=True, text=True, cwd=ROOT,
                            timeout=60)
     assert short.returncode == 2 and len(short.stderr.strip().splitlines()) == 1
+
+
+def test_the_page_says_the_queue_is_full_beside_run(tmp_path, page):
+    from jobs import kinds
+
+    kinds.register_selftest_kinds()
+    store = Store(f"sqlite:///{tmp_path}/q.sqlite")
+    service = JobService(store, InlineBackend(store, run=False), max_active=1)
+    campaign = page("campaign")
+    values = {"aircraft": ["heavy"], "winds": "0", "flights": "2", "seed": "1",
+              "controller": "chapter", "disturbance": "uniform", "kind": "selftest_campaign",
+              "sleep_ms": "1", "design": None}
+    first = campaign.choose_job(service, 1, values, [], None, False)
+    assert first[0] and first[2] == ""
+    second = campaign.choose_job(service, 2, {**values, "seed": "2"}, [first[0]], None, False)
+    assert "The queue is full (1 jobs waiting or running, at most 1)" \
+        in second[2]
+    assert store.count_runs() == 1
+    store.dispose()
