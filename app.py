@@ -111,6 +111,7 @@ def _reject_junk_callbacks(app: Dash) -> None:
     from flask import jsonify, request
 
     def bad(message: str):
+        app.logger.warning("callback request refused: %s", message)
         return jsonify({"error": message, "field": "body"}), 400
 
     @app.server.before_request
@@ -136,9 +137,12 @@ def _reject_junk_callbacks(app: Dash) -> None:
                 if not all(isinstance(i, dict) and "id" in i and isinstance(
                         i.get("property"), str) for i in group):
                     return bad(f"{key} must hold objects with id and property")
-                if isinstance(want, dict) and isinstance(want.get("id"), str) and (
-                        isinstance(item, list) or item["id"] != want["id"]
-                        or item["property"] != want["property"]):
+                # a pattern-matching id is kept as its JSON text in the map: compare plain
+                # ids only
+                plain = isinstance(want, dict) and isinstance(want.get("id"), str) and \
+                    not want["id"].startswith("{")
+                if plain and (isinstance(item, list) or item["id"] != want["id"]
+                              or item["property"] != want["property"]):
                     return bad(f"{key} do not match the callback's {key}")
         changed = body.get("changedPropIds", [])
         if not isinstance(changed, list) or not all(isinstance(c, str) for c in changed):
