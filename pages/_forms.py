@@ -100,8 +100,9 @@ PRESETS: dict[str, tuple[str, SizingInputs]] = {
 PRESET_NOTES = {
     "table202-light": "Table 20.2 gives the span (1.68 m), aspect ratio (8.9), wing loading and "
     "the rails' viscous friction (0.6 kg/s); every other input is the shared value of Table "
-    "20.1 (C_L = 1, C_D,eq = 0.1, L = 12 m, h = 100 m, ...). The simulated aircraft lifts off "
-    "after about 3 m of rail at C_L ≈ 0.77 (SPEC Sect. 5): set L and C_L to compare.",
+    "20.1 (C_L = 1, C_D,eq = 0.1, L = 12 m, h = 100 m, ...). The simulated aircraft, on Table "
+    "20.2's ground station, lifts off after 2.28 m of rail at 12.99 m/s (heavy) or 0.80 m at "
+    "8.93 m/s (light), at C_L ≈ 0.77 (docs/simulation.md): set L and C_L to compare.",
 }
 PRESET_NOTES["table202-heavy"] = PRESET_NOTES["table202-light"]
 

@@ -98,7 +98,22 @@ def infeasible_explanation(inputs: SizingInputs) -> str:
         f"{m:.3g} kg. Each kilogram added to carry this raises the power needed by more than "
         f"its own kilogram's worth, so the iteration runs away. Lower the target height h or "
         f"the wing loading, or raise the battery and motor densities."
+        + _drag_words(float(inputs.drag_coefficient), float(inputs.lift_coefficient))
     )
+
+
+#: C_D,eq / C_L above this (twice Table 20.1's 0.1) is named as the cause: the climb thrust
+#: of Eq. (20.6) is then mostly drag
+HIGH_DRAG_RATIO = 0.2
+
+
+def _drag_words(cd: float, cl: float) -> str:
+    """What drag has to do with an infeasible design (Eq. 20.6: F_T = M g (C_D,eq / C_L + c_r))."""
+    if cd / cl > HIGH_DRAG_RATIO:
+        return (f" The equivalent drag coefficient C_D,eq = {cd:g} is high: drag sets the climb "
+                f"thrust (Eq. 20.6, F_T grows with C_D,eq / C_L = {cd / cl:.3g}), so a lower "
+                "C_D,eq or a higher C_L helps most.")
+    return f" Drag is not the cause here (C_D,eq / C_L = {cd / cl:.3g})."
 
 
 def matching_preset(values: dict[str, float]) -> str | None:

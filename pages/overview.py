@@ -62,21 +62,30 @@ def layout(**_query):
                 "Design space", "/design-space",
                 "Maps over wing loading, wingspan and rail length of ground power, on-board "
                 "power, added mass, ground area and take-off speed, with the infeasible region "
-                "masked; Fig. 20.4 for any wingspans; the sweep as CSV."), md=6),
+                "masked; budgets with their boundaries and the solved curve (the largest "
+                "design they allow); Fig. 20.4 for any wingspans; the sweep as CSV."), md=6),
         ], class_name="g-2 mb-3"),
         dbc.Row([
             dbc.Col(_page_card(
                 "Simulate", "/simulate",
-                "One take-off and climb-out of a Table 20.2 aircraft (a full cycle once the "
-                "landing is built) in the background: the 3-D path, the take-off time series, "
-                "tension and tether length, Eq. (20.4) beside the simulation; CSV."), md=4),
+                "One take-off and climb-out, or one full cycle (take-off, pattern, landing "
+                "on the rails), of a Table 20.2 aircraft, a custom one or a sized design, in "
+                "the background: the 3-D path, the time series, tension and tether length, "
+                "Eq. (20.4) beside the simulation; CSV."), md=4),
             dbc.Col(_page_card(
                 "Landing campaign", "/campaign",
                 "Monte Carlo landings per aircraft and wind, summarised as Table 20.3 beside "
                 "the chapter's values, with the touch-down points of Fig. 20.11; CSV."), md=4),
             dbc.Col(_page_card(
+                "Design study", "/study",
+                "A grid of sized designs simulated: take-off against Eqs. 20.3-20.7, landing "
+                "campaigns with a sequential test, the region that lands reliably within the "
+                "budgets and the recommended design; CSV."), md=4),
+        ], class_name="g-2 mb-3"),
+        dbc.Row([
+            dbc.Col(_page_card(
                 "Runs", "/runs",
-                "Every past simulation, campaign and sweep: reopen it in its page, download "
-                "it, or compare two campaigns side by side."), md=4),
+                "Every past simulation, campaign, sweep and study: reopen it in its page, "
+                "download it, or compare two campaigns side by side."), md=4),
         ], class_name="g-2 mb-3"),
     ], fluid=True, class_name="py-3")

@@ -130,6 +130,8 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--seed", type=_seed, default=0, metavar="S", help="master seed")
     cp.add_argument("--workers", type=_workers, default=None, metavar="N",
                     help="processes (default: one per core)")  # fmt: skip
+    cp.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
+                    help="the progress bar on stderr (default auto: when it is a terminal)")
     _add_cycle_options(cp)
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
@@ -210,8 +212,16 @@ def _workers(text: str) -> int:
     return _positive_int(text, 256, "number of processes")
 
 
+def _items(text: str, what: str) -> list[str]:
+    """The items of a comma list; an empty item (``0,,6``) is an error, not skipped."""
+    parts = [t.strip() for t in text.split(",")]
+    if any(not p for p in parts):
+        raise argparse.ArgumentTypeError(f"an empty item in the list of {what}: {text!r}")
+    return parts
+
+
 def _aircraft_list(text: str) -> list[str]:
-    names = [t.strip() for t in text.split(",") if t.strip()]
+    names = _items(text, "aircraft")
     bad = [n for n in names if n not in AIRCRAFT]
     if not names or bad:
         raise argparse.ArgumentTypeError(
@@ -221,7 +231,7 @@ def _aircraft_list(text: str) -> list[str]:
 
 
 def _speed_list(text: str) -> list[float]:
-    parts = [t.strip() for t in text.split(",") if t.strip()]
+    parts = _items(text, "speeds")
     if not parts:
         raise argparse.ArgumentTypeError(f"must be a comma-separated list of speeds, got {text!r}")
     return list(dict.fromkeys(_speed(t) for t in parts))
@@ -312,19 +322,22 @@ def _run_report(args: argparse.Namespace) -> dict:
 
 
 class _Progress:
-    """A one-line progress bar on stderr."""
+    """The campaign's progress bar on stderr (tqdm: rate and ETA), quiet when stderr is not a
+    terminal unless ``--progress always``."""
 
-    def __init__(self) -> None:
-        self.last = -1
+    def __init__(self, mode: str = "auto") -> None:
+        self.mode, self.bar = mode, None
 
     def __call__(self, done: int, total: int) -> None:
-        pct = int(100 * done / max(total, 1))
-        if pct == self.last and done != total:
-            return
-        self.last = pct
-        bar = "#" * (pct // 4)
-        end = "\n" if done == total else ""
-        print(f"\r[{bar:<25}] {done}/{total} flights", end=end, file=sys.stderr, flush=True)
+        if self.bar is None:
+            from tqdm import tqdm
+
+            disable = True if self.mode == "never" else None if self.mode == "auto" else False
+            self.bar = tqdm(total=total, unit="flight", file=sys.stderr, disable=disable,
+                            dynamic_ncols=True, desc="campaign")
+        self.bar.update(done - self.bar.n)
+        if done == total:
+            self.bar.close()
 
 
 def _campaign(args: argparse.Namespace) -> str:
@@ -338,7 +351,7 @@ def _campaign(args: argparse.Namespace) -> str:
     tasks = campaign_tasks(aircraft, args.wind, args.flights, args.seed, args.controller,
                            args.disturbance, args.gust_period,
                            sized.design if sized is not None else None)  # fmt: skip
-    res = run_campaign(tasks, workers=args.workers, progress=_Progress())
+    res = run_campaign(tasks, workers=args.workers, progress=_Progress(args.progress))
     if args.format == "json":
         doc = {
             "controller": args.controller, "master_seed": args.seed,

@@ -34,11 +34,11 @@ def test_run_json_and_csv(capsys, tmp_path):
 def test_campaign_json_with_progress(capsys, tmp_path):
     out_file = tmp_path / "c.json"
     code = main(["campaign", "--aircraft", "light", "--wind", "0,2", "--flights", "2",
-                 "--seed", "5", "--workers", "2", "--format", "json",
+                 "--seed", "5", "--workers", "2", "--format", "json", "--progress", "always",
                  "-o", str(out_file)])  # fmt: skip
     assert code == 0
     err = capsys.readouterr().err
-    assert "4/4 flights" in err
+    assert "4/4" in err and "flight/s" in err  # tqdm's count and rate
     doc = json.loads(out_file.read_text())
     assert len(doc["summary"]) == 2 and SUMMARY_KEYS <= set(doc["summary"][0])
     assert len(doc["flights"]) == 4 and {"seed", "outcome"} <= set(doc["flights"][0])
@@ -103,3 +103,13 @@ def test_bad_arguments_one_line_exit_2(capsys, argv, arg):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and arg in err
+
+
+def test_campaign_is_quiet_off_a_terminal_and_refuses_empty_list_items(capsys):
+    assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
+                 "--workers", "1", "--format", "json"]) == 0  # fmt: skip
+    assert capsys.readouterr().err == ""  # stderr is not a terminal here: no bar
+    for args in (["--wind", "0,,6"], ["--aircraft", "light,"]):
+        assert main(["campaign", *args, "--flights", "1"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "an empty item" in err[0]
