@@ -101,15 +101,7 @@ def _build_parser() -> _Parser:
     sw = sub.add_parser("sweep", help="the full grid of the given inputs",
                         description="Every input takes VALUE or START:STOP:STEP (STOP included "
                         "when it falls on the grid); the sweep is the full grid of all ranges.")
-    defaults = SizingInputs()
-    for f in fields(SizingInputs):
-        option, unit = OPTION_OF_INPUT[f.name]
-        sw.add_argument(option, dest=f.name, metavar="RANGE",
-                        help=f"[{unit}] default {getattr(defaults, f.name):g}")
-    sw.add_argument("--ground-power-form", choices=["expanded", "factored"],
-                    default="expanded", help=form_help)
-    sw.add_argument("--format", choices=["csv", "json"], default="csv")
-    sw.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    _grid_options(sw, form_help)
 
     so = sub.add_parser("solve", help="the largest or smallest wing loading, wingspan or rail "
                         "length within budgets, for every point of a grid of the other inputs",
@@ -129,15 +121,22 @@ def _build_parser() -> _Parser:
                     "input (default: " + ", ".join(
                         f"{k} {SEARCH_RANGES[v][0]:g}:{SEARCH_RANGES[v][1]:g}"
                         for k, v in FREE_INPUTS.items()) + ")")
+    _grid_options(so, form_help)
+    return parser
+
+
+def _grid_options(parser, form_help: str) -> None:
+    """Every sizing input as a RANGE option, the Eq. (20.4) form, the format and the output
+    (``sweep`` and ``solve`` share them)."""
+    defaults = SizingInputs()
     for f in fields(SizingInputs):
         option, unit = OPTION_OF_INPUT[f.name]
-        so.add_argument(option, dest=f.name, metavar="RANGE",
-                        help=f"[{unit}] default {getattr(defaults, f.name):g}")
-    so.add_argument("--ground-power-form", choices=["expanded", "factored"],
-                    default="expanded", help=form_help)
-    so.add_argument("--format", choices=["csv", "json"], default="csv")
-    so.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
-    return parser
+        parser.add_argument(option, dest=f.name, metavar="RANGE",
+                            help=f"[{unit}] default {getattr(defaults, f.name):g}")
+    parser.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                        default="expanded", help=form_help)
+    parser.add_argument("--format", choices=["csv", "json"], default="csv")
+    parser.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
 
 
 def _json_records(frame: pd.DataFrame) -> str:
