@@ -21,7 +21,7 @@ from dash import dcc, html
 
 __all__ = [
     "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
-    "check_run_id", "choose_job", "job_panel", "panel_state", "register_url_sync",
+    "check_run_id", "stored_run", "choose_job", "job_panel", "panel_state", "register_url_sync",
     "register_job_callbacks", "JobInputs", "finished_table_download",
     "register_download_callback", "run_and_download", "view_link",
     "JOB_STORE", "FINAL",
@@ -115,6 +115,20 @@ def _count(x: object) -> str:
 def check_run_id(run_id: object) -> str | None:
     """The id if it looks like one of the store's, else None (never looked up)."""
     return run_id if isinstance(run_id, str) and RUN_ID_RE.match(run_id) else None
+
+
+def stored_run(run_id: object) -> dict[str, Any] | None:
+    """The status of the stored run ``run_id`` (``jobs.status``), or None for an id that is
+    malformed or not in the store (the job panel reports those)."""
+    from jobs.api import JobNotFound
+
+    rid = check_run_id(run_id)
+    if rid is None:
+        return None
+    try:
+        return service().status(rid)
+    except JobNotFound:
+        return None
 
 
 def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) -> JobView:

@@ -69,14 +69,8 @@ def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip:
 def _run_design_texts(run_id: str) -> dict | None:
     """The sized design's field texts of the stored run ``run_id``, or None (no such run, or
     a campaign of the presets)."""
-    from jobs.api import JobNotFound
-
-    rid = jui.check_run_id(run_id)
-    if rid is None:
-        return None
-    try:
-        status = jui.service().status(rid)
-    except JobNotFound:  # the job panel reports it
+    status = jui.stored_run(run_id)
+    if status is None:
         return None
     params = status.get("params") or {}
     if not isinstance(params.get("design"), dict):

@@ -7,7 +7,7 @@ from __future__ import annotations
 import dash
 import dash_bootstrap_components as dbc
 import pandas as pd
-from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
+from dash import Input, Output, State, callback, dash_table, dcc, html
 
 import figures
 import study_figures
@@ -162,18 +162,10 @@ def layout(**query):
 
 def _run_design_extra(run_id: str) -> dict | None:
     """The other sizing inputs of the stored study ``run_id`` (None: no such run)."""
-    from jobs.api import JobNotFound
-
     from ._design_study_core import design_extra_of_params
 
-    rid = jui.check_run_id(run_id)
-    if rid is None:
-        return None
-    try:
-        status = jui.service().status(rid)
-    except JobNotFound:  # the job panel reports it
-        return None
-    return design_extra_of_params(status.get("params") or {})
+    status = jui.stored_run(run_id)
+    return None if status is None else design_extra_of_params(status.get("params") or {})
 
 
 ALL = INPUTS + HIDDEN
@@ -348,4 +340,3 @@ def download_payload(svc, done: dict | None):
 
 jui.register_download_callback(P, download_payload)
 jui.register_url_sync(P)
-_ = no_update
