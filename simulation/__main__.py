@@ -8,12 +8,16 @@
   table-20.2|chapter-calibrated`` for the presets;
 * ``python -m simulation run --aircraft heavy|light [--wind SPEED] [--seed N]
   [--controller chapter|scheduled|scheduled+go-around] [--disturbance uniform|dryden|none]
-  [--gust-period S] [--format text|json] [--csv FILE]``: one full cycle (take-off, pattern,
+  [--gust-period S] [--gust-amplitude F] [--turbulence LEVEL|W20] [--format text|json]
+  [--csv FILE]``: one full cycle (take-off, pattern,
   landing);
 * ``python -m simulation campaign --aircraft light,heavy --wind 0,2,4,6 --flights 50 --seed S
   [--workers N] [--controller ...] [--disturbance uniform|dryden|none] [--gust-period S]
-  [--format text|json|csv] [-o FILE]``: the Monte Carlo
-  landing campaign of Table 20.3, with a progress bar on stderr.
+  [--gust-amplitude F] [--turbulence LIST] [--threshold P] [--format text|json|csv]
+  [-o FILE]``: the Monte Carlo landing campaign of Table 20.3, with a progress bar on stderr;
+  several Dryden intensities (``--turbulence light,moderate,severe`` or W20 values in m/s)
+  add the landing envelope: each outcome's share against W20 and where the landed share
+  falls below ``--threshold``.
 
 Bad arguments print one line on stderr naming the argument and what is allowed, exit status 2.
 """
@@ -60,6 +64,10 @@ def _number_in(text: str, lo: float, hi: float, what: str, unit: str) -> float:
     return v
 
 
+def _share(text: str) -> float:
+    return _number_in(text, 0.0, 1.0, "a share between 0 and 1", "")
+
+
 def _speed(text: str) -> float:
     return _number_in(text, 0.0, 20.0, "a number in m/s", "m/s")
 
@@ -84,13 +92,44 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
                    "calibrated to the chapter's take-off figures (3.5 kg slide, 6 m rails)")
 
 
-def _add_cycle_options(p: argparse.ArgumentParser) -> None:
+def _gust_amplitude(text: str) -> float:
+    return _number_in(text, 0.0, 1.0, "a fraction of the wind", "(a fraction of the wind)")
+
+
+def _intensity(text: str) -> float | None:
+    from simulation.turbulence import parse_intensity
+
+    try:
+        return parse_intensity(text)
+    except SimulationParameterError as err:
+        raise argparse.ArgumentTypeError(f"must be {err.allowed}, got {text!r}") from None
+
+
+def _intensity_list(text: str) -> list[float | None]:
+    parts = _items(text, "intensities")
+    if not parts:
+        raise argparse.ArgumentTypeError(f"must be a comma-separated list of intensities, "
+                                         f"got {text!r}")
+    return list(dict.fromkeys(_intensity(t) for t in parts))
+
+
+def _add_cycle_options(p: argparse.ArgumentParser, intensity_list: bool = False) -> None:
     """The options ``run`` and ``campaign`` share: controller and random wind."""
     p.add_argument("--controller", choices=CONTROLLERS, default="chapter")
     p.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
                    help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
     p.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
                    help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
+    p.add_argument("--gust-amplitude", type=_gust_amplitude, default=0.3, metavar="F",
+                   help="uniform wind: half-width of the samples, a fraction of the wind "
+                   "(at least 1 m/s), 0-1 (default 0.3)")
+    p.add_argument("--turbulence", default=[None] if intensity_list else None,
+                   type=_intensity_list if intensity_list else _intensity,
+                   metavar="LIST" if intensity_list else "LEVEL",
+                   help="Dryden wind: MIL-F-8785C level light, moderate or severe (W20 15, 30, "
+                   "45 kt), or W20 in m/s 0-40, or auto = max(wind, 3 m/s) (default auto)"
+                   + ("; a comma-separated list flies each: the landing envelope"
+                      if intensity_list else ""))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -132,7 +171,10 @@ def build_parser() -> argparse.ArgumentParser:
                     help="processes (default: one per core)")  # fmt: skip
     cp.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                     help="the progress bar on stderr (default auto: when it is a terminal)")
-    _add_cycle_options(cp)
+    _add_cycle_options(cp, intensity_list=True)
+    cp.add_argument("--threshold", type=_share, default=0.98, metavar="P",
+                    help="with several --turbulence values: the landed share that marks the "
+                    "envelope's edge, 0-1 (default 0.98)")
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     _add_design_options(cp)
@@ -289,6 +331,19 @@ RUN_KEYS = (
 )  # fmt: skip
 
 
+def _turbulence(args: argparse.Namespace, w20_ms: float | None = None):
+    """The stated random wind of ``run`` (or one intensity of ``campaign``)."""
+    from simulation.turbulence import Turbulence
+
+    w20 = args.turbulence if not isinstance(args.turbulence, list) else w20_ms
+    return Turbulence(args.disturbance, args.gust_period, args.gust_amplitude, w20)
+
+
+def _turbulence_kwargs(args: argparse.Namespace) -> dict:
+    return {"gust_period_s": args.gust_period, "gust_amplitude": args.gust_amplitude,
+            "w20_ms": args.turbulence}
+
+
 def _run_report(args: argparse.Namespace) -> dict:
     from simulation.cycle import run_flight
     from simulation.plant.presets import plant_preset
@@ -300,17 +355,17 @@ def _run_report(args: argparse.Namespace) -> dict:
                          settings=dataclasses.replace(sized.run_settings, log_every=10),
                          cycle=sized.cycle_settings,
                          plant=sized.plant, airframe=sized.airframe,
-                         gust_period_s=args.gust_period)  # fmt: skip
+                         **_turbulence_kwargs(args))  # fmt: skip
     else:
         res = run_flight(args.aircraft, args.wind, args.seed, args.controller,
-                         args.disturbance, gust_period_s=args.gust_period,
+                         args.disturbance, **_turbulence_kwargs(args),
                          plant=plant_preset(args.aircraft, args.ground_station))  # fmt: skip
     if args.csv:
         res.timeseries.to_csv(args.csv)
     out = {"aircraft": "design" if sized else args.aircraft, "wind_ms": args.wind,
            "seed": args.seed,
-           "controller": args.controller, "disturbance": args.disturbance,
-           "gust_period_s": args.gust_period}  # fmt: skip
+           "controller": args.controller, **_turbulence(args).as_params(),
+           "turbulence": _turbulence(args).label()}  # fmt: skip
     out["outcome"] = res.outcome.value
     out.update({k: res.metrics[k] for k in RUN_KEYS if k != "outcome"})
     out["invariants"] = res.invariants.as_dict()
@@ -341,33 +396,59 @@ class _Progress:
 
 
 def _campaign(args: argparse.Namespace) -> str:
-    from simulation.campaign import campaign_tasks, run_campaign
+    from simulation.campaign import campaign_tasks, intensity_axis, run_campaign
+    from simulation.envelope import envelope_edges, envelope_table
+    from simulation.turbulence import intensity_label
 
     sized = _sized_from(args)
     if args.ground_station != "table-20.2":
         raise UsageError("argument --ground-station: campaigns fly Table 20.2's ground station "
                          "(use run or takeoff for the calibrated one)")
+    if len(args.turbulence) > 1 and args.disturbance != "dryden":
+        raise UsageError("argument --turbulence: several intensities need --disturbance dryden")
     aircraft = ["design"] if sized is not None else args.aircraft
     tasks = campaign_tasks(aircraft, args.wind, args.flights, args.seed, args.controller,
                            args.disturbance, args.gust_period,
-                           sized.design if sized is not None else None)  # fmt: skip
+                           sized.design if sized is not None else None,
+                           gust_amplitude=args.gust_amplitude,
+                           w20s_ms=args.turbulence)  # fmt: skip
     res = run_campaign(tasks, workers=args.workers, progress=_Progress(args.progress))
+    envelope = None
+    if intensity_axis(res.flights):
+        table = envelope_table(res.flights)
+        envelope = (table, envelope_edges(table, args.threshold))
+    turbulence = [_turbulence(args, w).label() for w in args.turbulence]
     if args.format == "json":
         doc = {
             "controller": args.controller, "master_seed": args.seed,
-            "disturbance": args.disturbance, "gust_period_s": args.gust_period,
+            **_turbulence(args, args.turbulence[0]).as_params(),
+            "turbulence": turbulence,
+            "w20_ms": args.turbulence if len(args.turbulence) > 1 else args.turbulence[0],
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
         }  # fmt: skip
+        if envelope is not None:
+            doc["envelope"] = envelope[0].to_dict(orient="records")
+            doc["envelope_threshold"] = args.threshold
+            doc["envelope_edge_w20_ms"] = envelope[1]
         if sized is not None:
             doc["sized_plant"] = sized.report
         return json.dumps(_clean(doc), indent=2)
     if args.format == "csv":
         return res.flights.to_csv(index=False)
-    return (
-        f"controller {args.controller}, master seed {args.seed}, {args.disturbance} wind\n"
-        + res.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}")
-    )
+    text = (f"controller {args.controller}, master seed {args.seed}, "
+            f"{'; '.join(turbulence)}\n"
+            + res.summary.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+    if envelope is not None:
+        table, edges = envelope
+        text += ("\n\nlanding envelope (all winds): share of each outcome against W20 [m/s]\n"
+                 + table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+        top = float(table["w20_ms"].max())
+        for a, edge in edges.items():
+            where = (f"at W20 = {edge:.1f} m/s ({intensity_label(edge)})" if edge is not None
+                     else f"not within the intensities flown (up to {top:.1f} m/s)")
+            text += f"\n{a}: the landed share falls below {args.threshold:.0%} {where}"
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -55,6 +55,10 @@ class FlightTask:
     #: a sized design flown instead of the preset (its plain numbers,
     #: :class:`simulation.plant.scaling.DesignInputs`); ``aircraft`` is then its label
     design: object | None = None
+    #: the uniform model's half-width, a fraction of the nominal wind [-]
+    gust_amplitude: float = 0.3
+    #: the Dryden model's W20 [m/s] (None: max(wind, 3 m/s)); NaN in tables when None
+    w20_ms: float | None = None
 
 
 def derive_seeds(master_seed: int, count: int) -> list[int]:
@@ -66,27 +70,40 @@ def derive_seeds(master_seed: int, count: int) -> list[int]:
 def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: int,
                    master_seed: int, controller: str = "chapter",
                    disturbance: str = "uniform", gust_period_s: float = 2.0,
-                   design: object | None = None) -> list[FlightTask]:
-    """The flights of a campaign, aircraft-major then wind then flight, each with its own seed.
+                   design: object | None = None, gust_amplitude: float = 0.3,
+                   w20s_ms: Sequence[float | None] = (None,)) -> list[FlightTask]:
+    """The flights of a campaign, aircraft-major, then turbulence intensity, then wind, then
+    flight, each with its own seed.
 
-    Seeds depend only on the master seed and the flight's position, so a campaign re-run with
-    the same arguments flies exactly the same winds, in any number of processes. ``design``:
-    a sized design (:class:`simulation.plant.scaling.DesignInputs`) flown by every task, with
-    ``aircraft`` its label.
+    Seeds depend only on the master seed and the flight's (aircraft, wind, flight) position, so
+    a campaign re-run with the same arguments flies exactly the same winds, in any number of
+    processes, and every intensity of ``w20s_ms`` (the Dryden W20 axis of a landing envelope)
+    flies the same random sequences scaled (common random numbers: the envelope's steps are
+    the intensity's, not the seeds'). ``design``: a sized design
+    (:class:`simulation.plant.scaling.DesignInputs`) flown by every task, with ``aircraft``
+    its label.
     """
-    combos = [(a, float(w)) for a in aircraft for w in winds_ms]
-    seeds = derive_seeds(master_seed, len(combos) * flights)
-    return [
-        FlightTask(i, a, w, seeds[i], controller, disturbance, float(gust_period_s), design)
-        for i, (a, w) in enumerate((a, w) for a, w in combos for _ in range(flights))
-    ]
+    winds = [float(w) for w in winds_ms]
+    seeds = derive_seeds(master_seed, len(aircraft) * len(winds) * flights)
+    tasks = []
+    for ia, a in enumerate(aircraft):
+        for w20 in w20s_ms:
+            for iw, w in enumerate(winds):
+                for k in range(flights):
+                    seed = seeds[(ia * len(winds) + iw) * flights + k]
+                    tasks.append(FlightTask(len(tasks), a, w, seed, controller, disturbance,
+                                            float(gust_period_s), design,
+                                            float(gust_amplitude),
+                                            None if w20 is None else float(w20)))
+    return tasks
 
 
 def _default_flight(task: FlightTask) -> dict:
     from simulation.cycle import flight_row
 
     return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
-                      task.gust_period_s, design=task.design)
+                      task.gust_period_s, design=task.design,
+                      gust_amplitude=task.gust_amplitude, w20_ms=task.w20_ms)
 
 
 def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:
@@ -167,28 +184,38 @@ def _stat(values: pd.Series, fn: str) -> float:
     return float(values.mean() if fn == "mean" else values.std(ddof=1) if len(values) > 1 else 0.0)
 
 
+def intensity_axis(flights: pd.DataFrame) -> bool:
+    """Whether the flights span several turbulence intensities (a landing envelope)."""
+    return "w20_ms" in flights and flights["w20_ms"].nunique(dropna=False) > 1
+
+
 def summarise(flights: pd.DataFrame) -> pd.DataFrame:
-    """Table 20.3 layout, one row per (aircraft, nominal wind).
+    """Table 20.3 layout, one row per (aircraft, nominal wind), and per Dryden intensity
+    ``w20_ms`` when the campaign flew several.
 
     Mean and standard deviation of the touch-down point X, Y and the horizontal landing speed V
     over the flights that touched down (on or off the rails); % landed on the rails; % off the
-    rails; % failures (stall, crash, tether break, timeout).
+    rails; % failures (stall, crash, tether break, timeout); % aborted (given up safely: the
+    aircraft climbed away to a hold, see :mod:`simulation.cycle`; neither a success nor a
+    failure).
     """
-    columns = ["aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct", "failure_pct",
+    keys = ["aircraft", "w20_ms", "wind_ms"] if intensity_axis(flights) else ["aircraft",
+                                                                              "wind_ms"]
+    columns = [*keys, "flights", "landed_pct", "off_rails_pct", "failure_pct", "aborted_pct",
                "mean_x_m", "std_x_m", "mean_y_m", "std_y_m", "mean_speed_ms", "std_speed_ms"]
     if len(flights) == 0:
         return pd.DataFrame(columns=columns)
     rows = []
-    for (aircraft, wind), group in flights.groupby(["aircraft", "wind_ms"], sort=False):
+    for key, group in flights.groupby(keys, sort=False, dropna=False):
         n = len(group)
         down = group[group["outcome"].isin(TOUCHED_DOWN)]
         rows.append({
-            "aircraft": aircraft,
-            "wind_ms": float(wind),
+            **{k: (float(v) if k != "aircraft" else v) for k, v in zip(keys, key, strict=True)},
             "flights": n,
             "landed_pct": 100.0 * float((group["outcome"] == "landed").sum()) / n,
             "off_rails_pct": 100.0 * float((group["outcome"] == "off_rails").sum()) / n,
             "failure_pct": 100.0 * float(group["outcome"].isin(FAILURES).sum()) / n,
+            "aborted_pct": 100.0 * float((group["outcome"] == "aborted").sum()) / n,
             "mean_x_m": _stat(down["touchdown_x_m"], "mean"),
             "std_x_m": _stat(down["touchdown_x_m"], "std"),
             "mean_y_m": _stat(down["touchdown_y_m"], "mean"),

@@ -55,10 +55,9 @@ from simulation.control.schedule import (
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, Airframe, airframe_coefficients, cl_max
-from simulation.plant.dryden import DrydenTurbulence
 from simulation.plant.params import PlantParams
 from simulation.plant.presets import plant_preset
-from simulation.plant.wind import UniformHoldDisturbance, WindField
+from simulation.plant.wind import WindField
 from simulation.result import Event, Outcome, Result
 from simulation.run import (
     RETURN_SPEED_MS,
@@ -74,6 +73,7 @@ from simulation.run import (
     start_free_flight,
     step_plan,
 )
+from simulation.turbulence import Turbulence
 
 __all__ = [
     "CONTROLLERS",
@@ -458,18 +458,17 @@ def classify_touchdown(plant: PlantParams, x_m: float, y_m: float, sink_rate_ms:
     return "landed" if on_rails(plant, x_m, y_m) else "off_rails"
 
 
-def _disturbance(name, gust_period_s: float = 2.0):
+def _disturbance(name, gust_period_s: float = 2.0, gust_amplitude: float = 0.3,
+                 w20_ms: float | str | None = None):
+    """The wind disturbance model: an object with ``table`` as it is, a :class:`Turbulence`,
+    or a model name with its intensity (validated by :class:`Turbulence`)."""
     if hasattr(name, "table"):  # a disturbance model object (see plant.wind.Disturbance)
         return name
-    if name == "none":
-        return None
-    if name == "uniform":
-        if not (isinstance(gust_period_s, int | float) and 0.05 <= gust_period_s <= 60.0):
-            raise SimulationParameterError("gust_period_s", gust_period_s, "within [0.05, 60] s")
-        return UniformHoldDisturbance(period_s=float(gust_period_s))
-    if name == "dryden":
-        return DrydenTurbulence()
-    raise SimulationParameterError("disturbance", name, f"one of {DISTURBANCES}")
+    if isinstance(name, Turbulence):
+        return name.disturbance()
+    if name not in DISTURBANCES:
+        raise SimulationParameterError("disturbance", name, f"one of {DISTURBANCES}")
+    return Turbulence(name, gust_period_s, gust_amplitude, w20_ms).disturbance()
 
 
 def run_flight(
@@ -484,6 +483,8 @@ def run_flight(
     design: CycleDesign | None = None,
     airframe: Airframe = FOAM_168,
     gust_period_s: float = 2.0,
+    gust_amplitude: float = 0.3,
+    w20_ms: float | str | None = None,
 ) -> Result:
     """One full cycle of the ``aircraft`` preset in ``wind_ms`` of nominal head wind.
 
@@ -493,14 +494,17 @@ def run_flight(
     by ``seed``. ``controller``: ``"chapter"`` (one LQR, no go-around), ``"scheduled"`` (LQR gain
     scheduled on airspeed) or ``"scheduled+go-around"``. ``plant`` and ``airframe``: another
     aircraft than the preset (e.g. :func:`simulation.plant.presets.custom_plant`).
-    ``gust_period_s``: the uniform disturbance's time between samples [s].
+    ``gust_period_s``, ``gust_amplitude``: the uniform disturbance's time between samples [s]
+    and half-width (fraction of the wind); ``w20_ms``: the Dryden intensity W20 [m/s] or level
+    (``light``, ``moderate``, ``severe``; None: max(wind, 3 m/s)), see
+    :class:`simulation.turbulence.Turbulence`.
     """
     if controller not in CONTROLLERS:
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
     plant = plant or plant_preset(aircraft)
     settings = settings or RunSettings(log_every=10)
     cycle = cycle or CycleSettings()
-    dist = _disturbance(disturbance, gust_period_s)
+    dist = _disturbance(disturbance, gust_period_s, gust_amplitude, w20_ms)
     if dist is not None and seed is None:
         raise SimulationParameterError("seed", seed, "an integer when the wind is disturbed")
     wind = WindField(speed_ms=float(wind_ms), disturbance=dist)
@@ -959,7 +963,8 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
 
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
                disturbance: str = "uniform", gust_period_s: float = 2.0,
-               design: object | None = None) -> dict:  # fmt: skip
+               design: object | None = None, gust_amplitude: float = 0.3,
+               w20_ms: float | None = None) -> dict:  # fmt: skip
     """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
     ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`)."""
     settings, sized_plant = RunSettings(log_every=50), {}
@@ -969,7 +974,8 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
         sized_plant = {"cycle": sized.cycle_settings, "plant": sized.plant,
                        "airframe": sized.airframe}
     res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
-                     gust_period_s=gust_period_s, **sized_plant)  # fmt: skip
+                     gust_period_s=gust_period_s, gust_amplitude=gust_amplitude, w20_ms=w20_ms,
+                     **sized_plant)  # fmt: skip
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",

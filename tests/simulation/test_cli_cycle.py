@@ -76,7 +76,8 @@ def test_campaign_csv_and_text(capsys):
                  "--workers", "1", "--format", "csv"]) == 0  # fmt: skip
     out = capsys.readouterr().out
     assert out.splitlines()[0].startswith(
-        "index,aircraft,wind_ms,seed,controller,disturbance,gust_period_s,outcome")
+        "index,aircraft,wind_ms,seed,controller,disturbance,gust_period_s,gust_amplitude,w20_ms,"
+        "outcome")
     assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
                  "--workers", "1"]) == 0  # fmt: skip
     assert "landed_pct" in capsys.readouterr().out
