@@ -29,7 +29,7 @@ from .worker import try_finish
 __all__ = ["JobService", "JobNotFound", "ResultNotReady", "BackendUnavailable", "QueueFull",
            "RunResult",
            "JobParamsError", "submit", "status", "cancel", "result", "list_runs", "default_service",
-           "set_default_service"]
+           "set_default_service", "compact", "evenly_spaced"]
 
 
 log = logging.getLogger("jobs.api")
@@ -98,6 +98,44 @@ def run_status(run: RunRecord) -> dict[str, Any]:
         "cancel_requested": bool(run.cancel_requested), "summary": run.summary,
         "backend": run.backend, "submitter": run.submitter,
     }
+
+
+#: lists longer than this are described, not listed, by :func:`compact`
+COMPACT_LIST = 8
+
+
+def evenly_spaced(values: list) -> tuple[float, float, float] | None:
+    """``(start, stop, step)`` of a list of three or more numbers on one grid (within float
+    tolerance: a ``numpy.linspace`` written out as JSON qualifies), else None."""
+    if len(values) < 3 or not all(isinstance(v, int | float) and not isinstance(v, bool)
+                                  for v in values):
+        return None
+    start, stop = float(values[0]), float(values[-1])
+    step = (stop - start) / (len(values) - 1)
+    scale = max(abs(start), abs(stop))
+    if not step or not scale < float("inf"):
+        return None
+    tolerance = 1e-6 * abs(step) + 1e-12 * scale
+    if any(abs(float(v) - (start + i * step)) > tolerance for i, v in enumerate(values)):
+        return None
+    return start, stop, step
+
+
+def compact(value: Any) -> Any:
+    """``value`` with every list over :data:`COMPACT_LIST` items replaced by a description:
+    ``{"start", "stop", "step", "n"}`` for an evenly spaced range of numbers, else
+    ``{"n", "first", "last"}`` (nested dicts and lists too). What ``GET /api/runs`` lists: a
+    sweep's axes of 2,000 grid values each stay on the run's own status."""
+    if isinstance(value, dict):
+        return {k: compact(v) for k, v in value.items()}
+    if not isinstance(value, list):
+        return value
+    if len(value) <= COMPACT_LIST:
+        return [compact(v) for v in value]
+    grid = evenly_spaced(value)
+    if grid:
+        return {"start": grid[0], "stop": grid[1], "step": grid[2], "n": len(value)}
+    return {"n": len(value), "first": compact(value[0]), "last": compact(value[-1])}
 
 
 class JobService:

@@ -7,10 +7,15 @@
     POST /api/jobs/<id>/cancel          status after the cancel request
     GET  /api/jobs/<id>/result.json     summary and tables (?table=NAME, ?limit=ROWS)
     GET  /api/jobs/<id>/result.csv      one table as CSV (?table=NAME, default the kind's main)
-    GET  /api/runs                      ?kind=&status=&limit=&offset=, newest first
+    GET  /api/runs                      ?kind=&status=&limit=&offset=, newest first (compact)
     POST /api/solve                     inverse sizing of a small grid (?format=json|csv)
     GET  /api/kinds                     the job kinds and their parameters (JSON schema)
     GET  /api/openapi.json              the OpenAPI 3.1 document of all of it
+
+``GET /api/runs`` lists each run's status in compact form: in ``params`` and ``summary`` a list
+of more than 8 items is replaced by ``{"start", "stop", "step", "n"}`` when its numbers are evenly
+spaced, else by ``{"n", "first", "last"}`` (a sweep's axes hold thousands of grid values); the full
+values are on ``GET /api/jobs/<id>``.
 
 Every error is JSON ``{"error": "...", "field": "..." or null}``: 400 for bad input (the field is
 named), 404 for an unknown id, 409 for a result that does not exist yet (queued, running, failed),
@@ -34,6 +39,7 @@ from .api import (
     JobService,
     QueueFull,
     ResultNotReady,
+    compact,
     default_service,
 )
 from .kinds import JobParamsError
@@ -217,7 +223,9 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
         limit = _int_arg("limit", 50, 1, MAX_LIST_LIMIT)
         offset = _int_arg("offset", 0, 0, 10**9)
         service_ = svc()
-        return jsonify({"runs": service_.list_runs(kind, status, limit, offset),
+        # compact: a list of 100 sweeps would otherwise carry every grid value of every axis
+        return jsonify({"runs": [compact(r) for r in service_.list_runs(kind, status, limit,
+                                                                         offset)],
                         "total": service_.store.count_runs(kind, status),
                         "limit": limit, "offset": offset})
 
@@ -437,7 +445,9 @@ def openapi_document(prefix: str = "/api") -> dict:
                     "400": err("unknown table"), "404": err("unknown id"),
                     "409": err("no result: queued, running or failed")}}},
             f"{prefix}/runs": {"get": {
-                "operationId": "listRuns", "summary": "runs, newest first",
+                "operationId": "listRuns", "summary": "runs, newest first; in params and "
+                "summary a list of over 8 items is {start, stop, step, n} (evenly spaced "
+                "numbers) or {n, first, last}: the full values are on GET /jobs/{job_id}",
                 "parameters": [
                     {"name": "kind", "in": "query", "required": False,
                      "schema": {"type": "string", "enum": kinds_module.names()}},

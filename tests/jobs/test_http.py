@@ -252,3 +252,42 @@ def test_solve_answers_a_small_grid_at_once(client):
 def test_bad_solve_requests_are_400_naming_the_field(client, body, field):
     res = client.post("/api/solve", json=body)
     assert res.status_code == 400 and res.get_json()["field"] == field, res.get_json()
+
+
+def test_the_runs_list_is_compact_and_the_run_keeps_its_full_params(tmp_path):
+    """Sweeps of two 2,000-value axes (as the Design space submits them: every grid value
+    written out) list in well under 1 kB each; GET /api/jobs/<id> has every value."""
+    import json
+
+    import numpy as np
+
+    from jobs import JobService
+    from jobs.api import compact
+    from jobs.backends import InlineBackend
+    from jobs.store import Store
+
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    service = JobService(store, InlineBackend(store, run=False))  # stored, never run
+    app = flask.Flask("jobs-list-test")
+    app.register_blueprint(create_blueprint(service))
+    client = app.test_client()
+    axis = [float(v) for v in np.linspace(2.0, 25.0, 2000)]
+    uneven = [float(v) for v in np.geomspace(1.0, 20.0, 2000)]
+    ids = [client.post("/api/jobs", json={"kind": "sweep", "params": {
+        "wing_loading": axis, "wingspan": uneven}}).json["id"]
+           for _ in range(4)]
+    listed = client.get("/api/runs")
+    assert listed.status_code == 200 and listed.json["total"] == 4
+    assert len(listed.data) < 4 * 1500, len(listed.data)  # 245 kB before, for four
+    run = listed.json["runs"][0]
+    assert run["params"]["wing_loading"] == {"start": 2.0, "stop": 25.0,
+                                             "step": pytest.approx(23 / 1999), "n": 2000}
+    assert run["params"]["wingspan"] == {"n": 2000, "first": 1.0, "last": pytest.approx(20.0)}
+    # short lists stay as they are, nested ones too; a list of equal values is no range
+    assert compact({"wind": [0, 2, 4], "design": {"x": list(range(9))}, "y": [1.0] * 9}) == {
+        "wind": [0, 2, 4], "design": {"x": {"start": 0.0, "stop": 8.0, "step": 1.0, "n": 9}},
+        "y": {"n": 9, "first": 1.0, "last": 1.0}}
+    full = client.get(f"/api/jobs/{ids[0]}")
+    assert full.json["params"]["wing_loading"] == axis and len(full.data) > 40_000
+    assert json.loads(full.data)["params"]["wingspan"] == uneven
+    service.close()
