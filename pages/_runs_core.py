@@ -5,13 +5,18 @@ from __future__ import annotations
 from typing import Any
 
 __all__ = ["reopen_href", "params_text", "when_text", "run_rows", "campaign_choices",
-           "parse_query", "query_of", "STATUSES", "COMPARABLE", "LIST_LIMIT"]
+           "parse_query", "query_of", "wind_colours", "difference_frame", "number_text",
+           "STATUSES", "COMPARABLE", "LIST_LIMIT", "HIDDEN", "DIFFERENCED"]
 
 STATUSES = ("queued", "running", "succeeded", "failed", "cancelled")
 #: kinds whose runs can be compared side by side (flights tables with touch-downs)
 COMPARABLE = ("campaign", "selftest_campaign")
 #: newest runs listed
 LIST_LIMIT = 100
+#: parameters that only say how a run is cut into chunks: not shown
+HIDDEN = ("chunk_flights",)
+#: a long list that is no range shows this many values, "…" and its last
+_FIRST = 3
 
 
 def reopen_href(kind: str, run_id: str) -> str | None:
@@ -35,10 +40,28 @@ def _value_text(value: Any) -> str:
     if isinstance(value, dict):  # a custom aircraft's aircraft_params
         return "(" + ", ".join(f"{k}={_value_text(v)}" for k, v in value.items()) + ")"
     if isinstance(value, list):
-        return ",".join(_value_text(v) for v in value)
+        return _list_text(value)
     if isinstance(value, float):
         return f"{value:g}"
     return str(value)
+
+
+def _list_text(values: list) -> str:
+    """A list as written, or shorter: an evenly spaced one as ``START:STOP:STEP (N points)``
+    when that is shorter (a sweep's axis of 2,000 grid values), another long one as its first
+    values, ``…``, its last and ``(N values)``."""
+    from jobs.api import COMPACT_LIST, evenly_spaced
+
+    plain = ",".join(_value_text(v) for v in values)
+    grid = evenly_spaced(values)
+    if grid:
+        ranged = f"{grid[0]:g}:{grid[1]:g}:{grid[2]:.6g} ({len(values)} points)"
+        if len(ranged) < len(plain):
+            return ranged
+    if len(values) > COMPACT_LIST:
+        return (",".join(_value_text(v) for v in values[:_FIRST])
+                + f",…,{_value_text(values[-1])} ({len(values)} values)")
+    return plain
 
 
 def _design_text(design: dict[str, Any]) -> str:
@@ -58,10 +81,11 @@ def _design_text(design: dict[str, Any]) -> str:
 
 
 def params_text(params: dict[str, Any] | None) -> str:
-    """``aircraft=heavy,light · wind=0,2 · flights=10`` (None values left out)."""
+    """``aircraft=heavy,light · wind=0,2 · flights=10`` (None values and :data:`HIDDEN` ones
+    left out; long lists shortened)."""
     return " · ".join(
         f"{k}={_design_text(v) if k == 'design' and isinstance(v, dict) else _value_text(v)}"
-        for k, v in (params or {}).items() if v is not None)
+        for k, v in (params or {}).items() if v is not None and k not in HIDDEN)
 
 
 def when_text(iso: str | None) -> str:
@@ -127,3 +151,44 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, str | None], list[str]
 
 def query_of(values: dict[str, str | None]) -> dict[str, str]:
     return {k: v for k, v in values.items() if v}
+
+
+# ----------------------------------------------------------------------------- comparison
+
+#: the metrics compared between two campaigns, per aircraft and wind: column -> (label, unit)
+DIFFERENCED = {
+    "landed_pct": ("landed", "%"), "mean_x_m": ("X mean", "m"), "std_x_m": ("X std", "m"),
+    "mean_y_m": ("Y mean", "m"), "std_y_m": ("Y std", "m"),
+    "mean_speed_ms": ("V mean", "m/s"), "std_speed_ms": ("V std", "m/s"),
+}
+
+
+def wind_colours(*winds) -> dict[float, str]:
+    """One colour per nominal wind [m/s] of all the campaigns given (iterables of winds), in
+    increasing wind: both sides of a comparison draw a wind in the same colour."""
+    from flight_figures import _WIND_COLOURS
+
+    every = sorted({float(w) for side in winds for w in side})
+    return {w: _WIND_COLOURS[k % len(_WIND_COLOURS)] for k, w in enumerate(every)}
+
+
+def difference_frame(a, b):
+    """Two Table 20.3 summaries (``simulation.campaign.summarise``) -> one row per aircraft and
+    wind flown by either: ``flights_a``, ``flights_b`` and, per :data:`DIFFERENCED` column,
+    ``<col>_a``, ``<col>_b`` and ``<col>_diff`` = B - A (NaN where one side did not fly it)."""
+    keys, cols = ["aircraft", "wind_ms"], ["flights", *DIFFERENCED]
+    merged = a[keys + cols].merge(b[keys + cols], on=keys, how="outer", suffixes=("_a", "_b"))
+    for c in DIFFERENCED:
+        merged[f"{c}_diff"] = merged[f"{c}_b"].astype(float) - merged[f"{c}_a"].astype(float)
+    return merged.sort_values(keys, ignore_index=True)
+
+
+def number_text(value: Any, digits: int = 3, signed: bool = False) -> str:
+    """``0.123``, ``+0.123`` (signed, for a difference), ``–`` for a missing value."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return str(value)
+    if x != x or x in (float("inf"), float("-inf")):
+        return "–"
+    return f"{x:+.{digits}g}" if signed else f"{x:.{digits}g}"

@@ -2,23 +2,31 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import dash
 import dash_bootstrap_components as dbc
+import pandas as pd
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html, no_update
 
 import figures
 import flight_figures
 
 from . import _jobs_ui as jui
-from ._campaign_core import csv_name, flights_frame, summary_frame, table_203
+from ._campaign_core import COMPARED, comparison_frame, csv_name, flights_frame, summary_frame
 from ._forms import encode_query
 from ._runs_core import (
+    COMPARABLE,
+    DIFFERENCED,
     LIST_LIMIT,
     STATUSES,
     campaign_choices,
+    difference_frame,
+    number_text,
     parse_query,
     query_of,
     run_rows,
+    wind_colours,
 )
 
 dash.register_page(__name__, path="/runs", name="Runs", order=6, title="Runs · AWE take-off",
@@ -62,8 +70,9 @@ def layout(**query):
         dcc.Interval(id=f"{P}-refresh", interval=REFRESH_MS),
         html.Hr(),
         html.H3("Compare two campaigns"),
-        html.P("Table 20.3 of each (the chapter's values after ours) and its touch-down points "
-               "(Fig. 20.11), side by side.", className="small"),
+        html.P("B − A per aircraft and wind, then Table 20.3 of each (the chapter's value "
+               "under ours) and its touch-down points (Fig. 20.11) side by side, a wind in "
+               "one colour on both sides.", className="small"),
         dbc.Row([
             dbc.Col([dcc.Dropdown(id=f"{P}-a", value=values["a"], options=chosen,
                                   placeholder="campaign A…",
@@ -74,6 +83,7 @@ def layout(**query):
                                   optionHeight=50),
                      html.Div(id=f"{P}-b-feedback", className="small text-danger")], md=6),
         ], class_name="g-2 mb-2"),
+        html.Div(id=f"{P}-diff"),
         dbc.Row([dbc.Col(html.Div(id=f"{P}-a-view"), md=6),
                  dbc.Col(html.Div(id=f"{P}-b-view"), md=6)], class_name="g-2"),
         dcc.Store(id=f"{P}-signature"),
@@ -165,37 +175,146 @@ def update_query(kind, status, a, b):
     return encode_query(query_of({"kind": kind, "status": status, "a": a, "b": b}))
 
 
-def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[object, str]:
-    """One side of the comparison: (view, message beside its menu). ``ranges``: the
-    touch-down figure's ``(x_range, y_range)``, shared by both sides."""
+class _Campaign(NamedTuple):
+    """One side of the comparison, loaded once (no dataclass: Dash's page loader leaves the
+    module out of sys.modules while it runs, which dataclasses look up)."""
+
+    id: str
+    kind: str
+    partial: bool
+    flights: pd.DataFrame
+    summary: pd.DataFrame  # Table 20.3 layout
+    rails: tuple[float, float]  # length, width [m]
+
+
+def load_campaign(svc, run_id: str | None, side: str) -> tuple[_Campaign | None, str]:
+    """The chosen campaign, or None and why (beside its menu; "" when none is chosen)."""
     from jobs.api import JobNotFound, ResultNotReady
 
     if not run_id:
-        return html.P("Choose a campaign.", className="small text-muted"), ""
+        return None, ""
     rid = jui.check_run_id(run_id)
     if rid is None:
-        return "", f"{side}={run_id!r} is not a run id"
+        return None, f"{side}={run_id!r} is not a run id"
     try:
         res = svc.result(rid, tables=["flights"])
     except JobNotFound:
-        return "", f"no run with id {rid!r} in the run store"
+        return None, f"no run with id {rid!r} in the run store"
     except ResultNotReady as err:
-        return "", f"run {rid} has no flights to compare: {err}"
-    if "flights" not in res.tables or res.kind not in ("campaign", "selftest_campaign"):
-        return "", f"run {rid} is a {res.kind!r} run, not a campaign"
+        return None, f"run {rid} has no flights to compare: {err}"
+    if "flights" not in res.tables or res.kind not in COMPARABLE:
+        return None, f"run {rid} is a {res.kind!r} run, not a campaign"
     flights = flights_frame(res.tables["flights"])
-    fig = (flight_figures.touchdown_figure(flights, title=f"Touch-down points, {rid[:8]}",
-                                           rails_m=jui.rails_of_run(res.params, res.summary))
-           if len(flights) else figures.empty_figure("no flights", 300))
-    if ranges and len(flights):
-        fig.update_xaxes(range=ranges[0])
-        fig.update_yaxes(range=ranges[1])
+    return _Campaign(rid, res.kind, res.partial, flights, summary_frame(flights),
+                     jui.rails_of_run(res.params, res.summary)), ""
+
+
+#: the comparison's tables: small type, headers wrap between words (two tables fit side by
+#: side in a 1400 px window; Table 20.3's own class keeps every cell on one line)
+_COMPACT = {"fontSize": "0.75rem"}
+
+
+def _wind_cell(wind: float, colours: dict[float, str]):
+    """The wind with its dot in the figures' colour."""
+    return html.Td([html.Span("● ", style={"color": colours.get(float(wind), "inherit")}),
+                    number_text(wind)], className="num text-nowrap")
+
+
+def side_table(summary: pd.DataFrame, colours: dict[float, str], table_id: str):
+    """Table 20.3 of one campaign, narrow enough for half the page: the chapter's value in
+    small type under ours instead of a column of its own."""
+    frame = comparison_frame(summary)
+    columns = {"landed_pct": ("landed", "%"), "off_rails_pct": ("off rails", "%"), **COMPARED}
+    head = html.Thead(html.Tr([html.Th(t) for t in (
+        "aircraft", "v_w [m/s]", "flights",
+        *(f"{label} [{unit}]" for label, unit in columns.values()))]))
+
+    def cell(row, col):
+        chapter = row.get(f"{col}_chapter")
+        under = ([html.Br(), html.Span(f"ch. {number_text(chapter)}", className="text-muted")]
+                 if chapter is not None and chapter == chapter else [])
+        return html.Td([number_text(row[col]), *under], className="num")
+
+    body = html.Tbody([html.Tr([
+        html.Td(r["aircraft"]), _wind_cell(r["wind_ms"], colours), html.Td(int(r["flights"])),
+        *[cell(r, c) for c in columns]]) for _, r in frame.iterrows()])
+    return dbc.Table([head, body], size="sm", bordered=True, class_name="mb-1 runs-compare",
+                     style=_COMPACT, id=table_id)
+
+
+def difference_table(a: _Campaign, b: _Campaign, colours: dict[float, str]):
+    """B - A per aircraft and wind, for every metric of :data:`DIFFERENCED`."""
+    frame = difference_frame(a.summary, b.summary)
+    head = html.Thead([
+        html.Tr([html.Th("aircraft", rowSpan=2), html.Th("v_w [m/s]", rowSpan=2),
+                 html.Th("flights", colSpan=2, className="text-center"),
+                 html.Th("B − A", colSpan=len(DIFFERENCED), className="text-center")]),
+        html.Tr([html.Th("A"), html.Th("B"),
+                 *[html.Th(f"{label} [{'% points' if unit == '%' else unit}]")
+                   for label, unit in DIFFERENCED.values()]]),
+    ])
+    body = html.Tbody([html.Tr([
+        html.Td(r["aircraft"]), _wind_cell(r["wind_ms"], colours),
+        html.Td(number_text(r["flights_a"]), className="num"),
+        html.Td(number_text(r["flights_b"]), className="num"),
+        *[html.Td(number_text(r[f"{c}_diff"], signed=True), className="num")
+          for c in DIFFERENCED]]) for _, r in frame.iterrows()])
     return html.Div([
-        html.P([html.Strong(f"{res.kind} {rid[:8]}"), f": {len(flights)} flights"
-                + (" (partial)" if res.partial else "")], className="small mb-1"),
-        table_203(summary_frame(flights), f"{P}-{side}-table"),
+        html.P([html.Strong("Difference"), f": B ({b.id[:8]}) minus A ({a.id[:8]}) per aircraft "
+                "and wind; – where only one of them flew it."], className="small mb-1"),
+        dbc.Table([head, body], size="sm", bordered=True, striped=True, style=_COMPACT,
+                  class_name="mb-3 runs-compare", id=f"{P}-diff-table"),
+    ])
+
+
+def side_view(c: _Campaign, side: str, ranges=None, colours=None):
+    """One side of the comparison: its Table 20.3 and touch-down figure, winds coloured by
+    ``colours`` (shared by both sides), axes at ``ranges`` (shared too)."""
+    colours = colours or wind_colours(c.flights["wind_ms"])
+    if len(c.flights):
+        fig = flight_figures.touchdown_figure(c.flights, title=f"Touch-down points, {c.id[:8]}",
+                                              rails_m=c.rails)
+        for trace in fig.data:  # the figure colours its own winds in order: use the shared map
+            wind = float(trace.legendgroup[1:])
+            trace.marker.color = colours.get(wind, trace.marker.color)
+        if ranges:
+            fig.update_xaxes(range=ranges[0])
+            fig.update_yaxes(range=ranges[1])
+    else:
+        fig = figures.empty_figure("no flights", 300)
+    return html.Div([
+        html.P([html.Strong(f"{c.kind} {c.id[:8]}"), f": {len(c.flights)} flights"
+                + (" (partial)" if c.partial else "")], className="small mb-1"),
+        side_table(c.summary, colours, f"{P}-{side}-table"),
         dcc.Graph(figure=fig, config={"displaylogo": False}, id=f"{P}-{side}-figure"),
-    ]), ""
+    ])
+
+
+def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[object, str]:
+    """One side of the comparison on its own: (view, message beside its menu)."""
+    c, message = load_campaign(svc, run_id, side)
+    if c is None:
+        return (html.P("Choose a campaign.", className="small text-muted")
+                if not run_id else ""), message
+    return side_view(c, side, ranges), ""
+
+
+def compare_view(svc, a: str | None, b: str | None) -> list:
+    """Both sides (view, message each) and their difference: one wind colour map and one
+    scale for both figures."""
+    sides = [load_campaign(svc, run_id, side) for run_id, side in ((a, "a"), (b, "b"))]
+    loaded = [c for c, _ in sides if c is not None]
+    colours = wind_colours(*(c.flights["wind_ms"] for c in loaded))
+    ranges = shared_ranges(loaded)
+    out = []
+    for (c, message), run_id, side in zip(sides, (a, b), ("a", "b"), strict=True):
+        view = (side_view(c, side, ranges, colours) if c is not None else
+                "" if run_id else html.P("Choose a campaign.", className="small text-muted"))
+        out += [view, message]
+    both = [c for c, _ in sides]
+    diff = (difference_table(*both, colours) if None not in both else
+            html.P("Choose two campaigns to see B − A.", className="small text-muted"))
+    return [*out, diff]
 
 
 @callback(
@@ -203,34 +322,24 @@ def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[obje
     Output(f"{P}-a-feedback", "children"),
     Output(f"{P}-b-view", "children"),
     Output(f"{P}-b-feedback", "children"),
+    Output(f"{P}-diff", "children"),
     Input(f"{P}-a", "value"),
     Input(f"{P}-b", "value"),
 )
 def compare(a, b):
-    svc = jui.service()
-    ranges = shared_ranges(svc, [a, b])
-    return [*campaign_view(svc, a, "a", ranges), *campaign_view(svc, b, "b", ranges)]
+    return compare_view(jui.service(), a, b)
 
 
-def shared_ranges(svc, run_ids) -> tuple[list[float], list[float]] | None:
-    """Axis ranges holding the rails and every touch-down of the chosen campaigns, so the two
-    figures compare at one scale (None when there is nothing to plot)."""
+def shared_ranges(campaigns: list[_Campaign]) -> tuple[list[float], list[float]]:
+    """Axis ranges holding the rails and every touch-down of the campaigns, so the two figures
+    compare at one scale."""
     xs, ys = [-flight_figures.RAILS_LENGTH_M / 2, flight_figures.RAILS_LENGTH_M / 2], \
         [-flight_figures.RAILS_WIDTH_M / 2, flight_figures.RAILS_WIDTH_M / 2]
-    for run_id in run_ids:
-        rid = jui.check_run_id(run_id)
-        if rid is None:
-            continue
-        from jobs.api import JobNotFound, ResultNotReady
-
-        try:
-            flights = svc.result(rid, tables=["flights"]).tables.get("flights")
-        except (JobNotFound, ResultNotReady):  # campaign_view says why beside the menu
-            continue
-        if flights is None or "touchdown_x_m" not in flights:
-            continue
-        xs += [float(flights["touchdown_x_m"].min()), float(flights["touchdown_x_m"].max())]
-        ys += [float(flights["touchdown_y_m"].min()), float(flights["touchdown_y_m"].max())]
+    for c in campaigns:
+        xs += [-c.rails[0] / 2, c.rails[0] / 2,
+               *c.flights["touchdown_x_m"].agg(["min", "max"]).astype(float)]
+        ys += [-c.rails[1] / 2, c.rails[1] / 2,
+               *c.flights["touchdown_y_m"].agg(["min", "max"]).astype(float)]
     xs = [x for x in xs if x == x]
     ys = [y for y in ys if y == y]
     pad_x, pad_y = 0.05 * (max(xs) - min(xs)) + 0.1, 0.05 * (max(ys) - min(ys)) + 0.05

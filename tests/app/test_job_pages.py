@@ -405,3 +405,72 @@ def test_simulate_runs_a_custom_takeoff_and_reopens_it(svc, page):
         "propeller_power_W": "700", "peak_thrust_N": "18"}
     row = rc.run_rows(svc.list_runs(kind="takeoff"))[0]
     assert "aircraft_params=(base=heavy, mass_kg=2, wingspan_m=2" in row["params"]
+
+
+def test_runs_params_text_shortens_long_lists_and_hides_internal_ones():
+    axis = [float(v) for v in np.linspace(2.0, 25.0, 2000)]  # as the Design space submits
+    assert rc.params_text({"wing_loading": axis}) == \
+        "wing_loading=2:25:0.0115058 (2000 points)"
+    # a long list that is no range: its first values, the last and how many
+    uneven = [float(v) for v in np.geomspace(1.0, 20.0, 1000)]
+    assert rc.params_text({"wingspan": uneven}) == "wingspan=1,1.003,1.00602,…,20 (1000 values)"
+    # short lists stay as written, also when they are ranges (the range text is not shorter)
+    assert rc.params_text({"wind": [0.0, 2.0, 4.0], "aircraft": ["heavy", "light"]}) == \
+        "wind=0,2,4 · aircraft=heavy,light"
+    assert rc.params_text({"wind": [0.0, 1.0, 5.0, 6.0]}) == "wind=0,1,5,6"
+    assert rc.params_text({"x": [1.0] * 20}) == "x=1,1,1,…,1 (20 values)"  # step 0: no range
+    # chunking is internal; a study's round_flights is the user's
+    text = rc.params_text({"flights": 10, "chunk_flights": 5, "round_flights": 2})
+    assert text == "flights=10 · round_flights=2"
+
+
+def test_runs_list_of_large_sweeps_stays_short(svc):
+    """A sweep's params of 2,000-value axes make a row of one line, not thousands of numbers."""
+    for n in (1000, 2000):
+        svc.store.create_run("sweep", {"wing_loading": list(np.linspace(2, 25, n)),
+                                       "wingspan": list(np.linspace(1, 20, n)),
+                                       "ground_power_form": "expanded"},
+                             seed=None, n_chunks=1, units_total=n * n, unit_name="designs",
+                             backend="inline")
+    rows = rc.run_rows(svc.list_runs())
+    assert rows[0]["params"] == ("wing_loading=2:25:0.0115058 (2000 points) · "
+                                 "wingspan=1:20:0.00950475 (2000 points) · "
+                                 "ground_power_form=expanded")
+    assert "(1000 points)" in rows[1]["params"] and len(rows[1]["params"]) < 120
+
+
+def test_runs_compare_shares_wind_colours_and_shows_b_minus_a(svc, page):
+    runs = page("runs")
+    a = svc.submit("selftest_campaign", {"wind": [0, 4], "flights": 3, "seed": 1,
+                                         "sleep_ms": 0})
+    b = svc.submit("selftest_campaign", {"wind": [4, 8], "flights": 5, "seed": 2,
+                                         "sleep_ms": 0})
+    a_view, a_msg, b_view, b_msg, diff = runs.compare_view(svc, a, b)
+    assert a_msg == b_msg == ""
+    colours = rc.wind_colours([0, 4], [4, 8])
+    for view, winds in ((a_view, (0.0, 4.0)), (b_view, (4.0, 8.0))):
+        figure = next(c for c in _walk(view) if getattr(c, "id", "").endswith("-figure")).figure
+        assert {float(t.legendgroup[1:]): t.marker.color for t in figure.data} == \
+            {w: colours[w] for w in winds}
+    assert "runs-diff-table" in str(diff) and "B − A" in str(diff)
+    # the difference: B - A where both flew the wind, missing where only one did
+    frame = rc.difference_frame(runs.load_campaign(svc, a, "a")[0].summary,
+                                runs.load_campaign(svc, b, "b")[0].summary)
+    assert list(frame["wind_ms"]) == [0.0, 4.0, 8.0]
+    both = frame[frame["wind_ms"] == 4.0].iloc[0]
+    assert both["flights_a"] == 3 and both["flights_b"] == 5
+    assert both["mean_x_m_diff"] == pytest.approx(both["mean_x_m_b"] - both["mean_x_m_a"])
+    assert frame["landed_pct_diff"].isna().tolist() == [True, False, True]
+    assert rc.number_text(0.1234, signed=True) == "+0.123" and rc.number_text(np.nan) == "–"
+    # one side missing or wrong: no difference, the reason beside the menu
+    out = runs.compare_view(svc, a, "zz")
+    assert "not a run id" in out[3] and "Choose two campaigns" in str(out[4])
+
+
+def _walk(component):
+    """A Dash component and every component inside it."""
+    yield component
+    children = getattr(component, "children", None)
+    for child in children if isinstance(children, list) else [children]:
+        if hasattr(child, "to_plotly_json"):
+            yield from _walk(child)
