@@ -555,6 +555,70 @@ def register_selftest_kinds() -> None:
 CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
 #: random wind models of a campaign (simulation.campaign.FlightTask.disturbance)
 DISTURBANCES = ("uniform", "dryden", "none")
+#: the landed share that marks a landing envelope's edge in a campaign's summary (the design
+#: studies' default threshold; the page redraws the edge at any other)
+ENVELOPE_THRESHOLD = 0.98
+#: the job parameters that state the turbulence (simulation.turbulence.Turbulence)
+TURBULENCE_KEYS = ("disturbance", "turbulence", "gust_amplitude", "gust_period")
+
+
+def turbulence_params(params: Mapping[str, Any], many: bool = False) -> dict:
+    """The stated turbulence of a job: ``disturbance`` (model), ``turbulence`` (Dryden W20 in
+    m/s or a MIL-F-8785C level, None = max(wind, 3 m/s); with ``many`` a list, the landing
+    envelope's axis), ``gust_amplitude`` and ``gust_period`` (uniform model), each checked as
+    :class:`simulation.turbulence.Turbulence` does, errors naming the job field."""
+    from simulation.errors import SimulationParameterError
+    from simulation.turbulence import Turbulence, parse_intensity
+
+    model = _choice("disturbance", params.get("disturbance", "uniform"), DISTURBANCES)
+    raw = params.get("turbulence")
+    values = [raw]
+    if many and isinstance(raw, str):
+        values = raw.split(",")
+    elif many and isinstance(raw, list):
+        values = raw
+    if not isinstance(values, list) or not values:
+        raise JobParamsError("turbulence", f"turbulence={raw!r} is not allowed: a list of "
+                             "levels (light, moderate, severe) or W20 values in m/s")
+    try:
+        w20s = list(dict.fromkeys(parse_intensity(v) for v in values))
+    except SimulationParameterError as err:
+        raise JobParamsError("turbulence", f"turbulence={err.value!r} is not allowed: must be "
+                             f"{err.allowed}") from None
+    if len(w20s) > 1 and model != "dryden":
+        raise JobParamsError("turbulence", "several turbulence intensities need "
+                             "disturbance='dryden'")
+    amp = _number("gust_amplitude", params.get("gust_amplitude", 0.3), lo=0.0, hi=1.0)
+    period = _number("gust_period", params.get("gust_period", 2.0), lo=0.05, hi=60.0)
+    Turbulence(model, period, amp, None)
+    return {"disturbance": model, "turbulence": w20s if many else w20s[0],
+            "gust_amplitude": amp, "gust_period": period}
+
+
+def turbulence_kwargs(params: Mapping[str, Any]) -> dict:
+    """run_flight's keywords of a validated job (runs stored before the choice: the chapter's
+    uniform wind)."""
+    w20 = params.get("turbulence")
+    return {"disturbance": params.get("disturbance", "uniform"),
+            "gust_period_s": params.get("gust_period", 2.0),
+            "gust_amplitude": params.get("gust_amplitude", 0.3),
+            "w20_ms": w20[0] if isinstance(w20, list) else w20}
+
+
+TURBULENCE_SCHEMA = {
+    "disturbance": {"type": "string", "enum": list(DISTURBANCES),
+                    "description": "random wind: 'uniform' (the chapter's: +/- gust_amplitude "
+                    "x the wind, at least 1 m/s, a new sample every gust_period), 'dryden' "
+                    "(MIL-F-8785C, intensity 'turbulence') or 'none'"},
+    "turbulence": {"description": "Dryden intensity: W20 [m/s] 0-40, or 'light' (15 kt), "
+                   "'moderate' (30 kt), 'severe' (45 kt), or null/'auto' = max(wind, 3 m/s)",
+                   "anyOf": [{"type": "number", "minimum": 0, "maximum": 40},
+                             {"type": "string"}, {"type": "null"}]},
+    "gust_amplitude": {"type": "number", "minimum": 0, "maximum": 1,
+                       "description": "[-] uniform model: half-width, a fraction of the wind"},
+    "gust_period": {"type": "number", "minimum": 0.05, "maximum": 60,
+                    "description": "[s] uniform model: time between samples"},
+}
 
 
 def _cli_check(name: str, value: object, check_name: str, fallback_hi: float,
@@ -808,7 +872,7 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
 
 def _flight_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
-                         "controller", "ground_station"])
+                         "controller", "ground_station", *TURBULENCE_KEYS])
     _needs("simulation.cycle", "run_flight", "flight")
     design = _design_params(params)
     station = _ground_station(params)
@@ -823,6 +887,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
                             hi=MAX_FLIGHT_DURATION_S, lo_open=True),
         "seed": _seed(params),
         "controller": _choice("controller", params.get("controller", "chapter"), CONTROLLERS),
+        **turbulence_params(params),
         **station,
     }
 
@@ -860,6 +925,8 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
                      settings=dataclasses.replace(sized.run_settings, log_every=10),
                      cycle=dataclasses.replace(sized.cycle_settings,
                                                max_flight_s=params["duration"]))
+    if "w20_ms" in accepted:
+        extra.update(turbulence_kwargs(params))
     result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],
                                     seed=params["seed"], **extra)
     out = _result_output(result)
@@ -879,7 +946,7 @@ def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
 
 def _campaign_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
-                         "disturbance", "chunk_flights"])
+                         *TURBULENCE_KEYS, "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
     _needs("simulation.cycle", "flight_row", "campaign")
     design = _design_params(params)
@@ -887,23 +954,25 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
         "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
     winds = [_cli_check("wind", w, "_speed", 20.0) for w in _winds(params)]
     flights = _integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
-    total = flights * len(winds) * len(aircraft)
+    turbulence = turbulence_params(params, many=True)
+    levels = len(turbulence["turbulence"])
+    total = flights * len(winds) * len(aircraft) * levels
     if total > MAX_FLIGHTS:
         raise JobParamsError("flights", f"flights={flights} for {len(aircraft)} aircraft x "
-                             f"{len(winds)} winds is {total:,} flights: at most "
-                             f"{MAX_FLIGHTS:,} per job")
+                             f"{len(winds)} winds x {levels} intensities is {total:,} flights: "
+                             f"at most {MAX_FLIGHTS:,} per job")
     return {"aircraft": aircraft, **({"design": design} if design is not None else {}),
             "wind": winds, "flights": flights, "seed": _seed(params),
             "controller": _choice("controller", params.get("controller", "chapter"),
                                   CONTROLLERS),
-            "disturbance": _choice("disturbance", params.get("disturbance", "uniform"),
-                                   DISTURBANCES),
+            **turbulence,
             "chunk_flights": _integer("chunk_flights", params.get("chunk_flights", 5), 1,
                                       MAX_FLIGHTS)}
 
 
 def _campaign_total(params: dict) -> int:
-    return params["flights"] * len(params["wind"]) * len(params["aircraft"])
+    return (params["flights"] * len(params["wind"]) * len(params["aircraft"])
+            * len(params.get("turbulence") or [None]))
 
 
 def _campaign_tasks(params: dict):
@@ -915,8 +984,9 @@ def _campaign_tasks(params: dict):
     # runs stored before the turbulence choice flew the uniform wind
     return campaign_tasks(params["aircraft"], params["wind"], params["flights"],
                           params["seed"], params["controller"],
-                          params.get("disturbance", "uniform"),
-                          **({"design": design} if design is not None else {}))
+                          params.get("disturbance", "uniform"), params.get("gust_period", 2.0),
+                          design, gust_amplitude=params.get("gust_amplitude", 0.3),
+                          w20s_ms=params.get("turbulence") or [None])
 
 
 def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
@@ -941,6 +1011,13 @@ def _sim_campaign_summarize(params, summaries, load_table) -> dict:
     if len(flights) and "outcome" in flights:
         out["outcomes"] = {str(k): int(v) for k, v in flights["outcome"].value_counts().items()}
         out["table_20_3"] = json.loads(summarise(flights).to_json(orient="records"))
+        if len(params.get("turbulence") or []) > 1:
+            from simulation.envelope import envelope_edges, envelope_table
+
+            table = envelope_table(flights)
+            out["envelope"] = json.loads(table.to_json(orient="records"))
+            out["envelope_threshold"] = ENVELOPE_THRESHOLD
+            out["envelope_edge_w20_ms"] = envelope_edges(table, ENVELOPE_THRESHOLD)
     if params.get("design") is not None:
         row, sized = design_setup(params["design"])
         out["design"] = row
@@ -1018,7 +1095,7 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             _flight_validate, _flight_run, units=1, unit_name="simulations",
             primary_table="timeseries", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False,
-                           "properties": dict(_SIM_PROPS)}))
+                           "properties": {**_SIM_PROPS, **TURBULENCE_SCHEMA}}))
         added += ["takeoff", "flight"]
     if force or _importable("simulation.campaign"):
         preset = {"type": "string", "enum": [*AIRCRAFT, "design"], "description": "Table 20.2 "
@@ -1037,11 +1114,12 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             primary_table="flights", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"],
-                "design": _DESIGN_SCHEMA,
-                "disturbance": {"type": "string", "enum": list(DISTURBANCES),
-                                "description": "random wind: 'uniform' (the chapter's, +/-30 % "
-                                "or +/-1 m/s, a new sample every 2 s), 'dryden' (MIL-F-8785C) "
-                                "or 'none'"}}}))
+                "design": _DESIGN_SCHEMA, **TURBULENCE_SCHEMA,
+                "turbulence": {"description": "Dryden intensities, one or a list (the landing "
+                               "envelope's axis): W20 [m/s] 0-40 or 'light', 'moderate', "
+                               "'severe', or null/'auto' = max(wind, 3 m/s)",
+                               "anyOf": [{"type": "array"}, {"type": "number"},
+                                         {"type": "string"}, {"type": "null"}]}}}))
         added.append("campaign")
     return added
 

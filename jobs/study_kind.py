@@ -28,8 +28,9 @@ import pandas as pd
 
 from .kinds import (
     CONTROLLERS,
-    DISTURBANCES,
     MAX_SEED,
+    TURBULENCE_KEYS,
+    TURBULENCE_SCHEMA,
     ChunkOutput,
     JobFailed,
     JobKind,
@@ -43,6 +44,8 @@ from .kinds import (
     _sweep_axis,
     _winds,
     register,
+    turbulence_kwargs,
+    turbulence_params,
 )
 
 __all__ = ["MAX_STUDY_DESIGNS", "MAX_STUDY_FLIGHTS", "STUDY_DEFAULTS", "study_designs",
@@ -113,7 +116,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
         _needs("simulation.run", "run_takeoff", "design_study")
 
     _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
-                         "disturbance", "seed", "threshold", "confidence", *BUDGETS,
+                         *TURBULENCE_KEYS, "seed", "threshold", "confidence", *BUDGETS,
                          "objective", "sequential", "chunk_flights",
                          *(["sleep_ms"] if selftest else [])])
     out: dict[str, Any] = {}
@@ -140,8 +143,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
         "round_flights", STUDY_DEFAULTS["round_flights"]), 1, MAX_FLIGHTS_PER_WIND)
     out["controller"] = _choice("controller", params.get(
         "controller", STUDY_DEFAULTS["controller"]), CONTROLLERS)
-    out["disturbance"] = _choice("disturbance", params.get(
-        "disturbance", STUDY_DEFAULTS["disturbance"]), DISTURBANCES)
+    out.update(turbulence_params({"disturbance": STUDY_DEFAULTS["disturbance"], **params}))
     out["seed"] = _seed(params)
     out["threshold"] = _number("threshold", params.get("threshold",
                                                        STUDY_DEFAULTS["threshold"]),
@@ -252,7 +254,7 @@ def _study_takeoff(params: dict, inputs: dict) -> dict:
 def _study_flight(params: dict, inputs: dict, wind: float, seed: int) -> dict | None:
     from studies.study_flights import study_flight
 
-    return study_flight(inputs, wind, seed, params["controller"], params["disturbance"])
+    return study_flight(inputs, wind, seed, params["controller"], **turbulence_kwargs(params))
 
 
 def _selftest_takeoff(params: dict, inputs: dict) -> dict:
@@ -460,7 +462,7 @@ def _schema() -> dict:
                           "test (default 5)"},
         "controller": {"type": "string", "enum": list(CONTROLLERS),
                        "description": "default scheduled+go-around (the best)"},
-        "disturbance": {"type": "string", "enum": list(DISTURBANCES)},
+        **TURBULENCE_SCHEMA,
         "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED},
         "threshold": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
                       "description": "landing-success threshold, share on the rails (default "

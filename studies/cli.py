@@ -59,6 +59,11 @@ def _parser() -> _Parser:
                     help="chapter | scheduled | scheduled+go-around (default, the best)")
     st.add_argument("--disturbance", default="uniform", help="uniform (default) | dryden | "
                     "none")
+    st.add_argument("--turbulence", help="dryden: light | moderate | severe (MIL-F-8785C, "
+                    "W20 15, 30, 45 kt) or W20 in m/s (default: max(wind, 3 m/s))")
+    st.add_argument("--gust-amplitude", help="uniform: half-width of the samples, a fraction "
+                    "of the wind (default 0.3)")
+    st.add_argument("--gust-period", help="uniform: seconds between samples (default 2)")
     st.add_argument("--seed", help="master seed (default: drawn and stored with the run)")
     st.add_argument("--threshold", default="0.98", help="landing-success threshold, the "
                     "share on the rails in (0, 1] (default 0.98)")
@@ -116,6 +121,11 @@ def study_params(args: argparse.Namespace) -> dict:
     params["round_flights"] = _number_text("--round-flights", args.round_flights, integer=True)
     params["controller"] = args.controller
     params["disturbance"] = args.disturbance
+    if args.turbulence is not None:
+        params["turbulence"] = args.turbulence
+    for name in ("gust_amplitude", "gust_period"):
+        if getattr(args, name) is not None:
+            params[name] = _number_text("--" + name.replace("_", "-"), getattr(args, name))
     if args.seed is not None:
         params["seed"] = _number_text("--seed", args.seed, integer=True)
     params["threshold"] = _number_text("--threshold", args.threshold)

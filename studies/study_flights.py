@@ -48,7 +48,9 @@ def study_takeoff(inputs: Mapping[str, float], duration_s: float = 30.0) -> dict
 
 
 def study_flight(inputs: Mapping[str, float], wind_ms: float, seed: int, controller: str,
-                 disturbance: str) -> dict[str, Any] | None:
+                 disturbance: str = "uniform", gust_period_s: float = 2.0,
+                 gust_amplitude: float = 0.3,
+                 w20_ms: float | None = None) -> dict[str, Any] | None:
     """One full cycle of the design (:func:`simulation.cycle.flight_row`); None when the
     design cannot be made a plant (its take-off row says why)."""
     from simulation.cycle import flight_row
@@ -57,5 +59,5 @@ def study_flight(inputs: Mapping[str, float], wind_ms: float, seed: int, control
         _row, sized = sized_design_of(inputs)
     except DesignParamError:
         return None
-    return flight_row("design", wind_ms, int(seed), controller, disturbance,
-                      design=sized.design)
+    return flight_row("design", wind_ms, int(seed), controller, disturbance, gust_period_s,
+                      design=sized.design, gust_amplitude=gust_amplitude, w20_ms=w20_ms)

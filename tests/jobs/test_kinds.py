@@ -124,7 +124,8 @@ def fake_simulation(monkeypatch):
         return {"outcome": "landed" if seed % 2 else "off_rails", "touchdown_x_m": seed % 7}
 
     def campaign_tasks(aircraft, winds_ms, flights, master_seed, controller="chapter",
-                       disturbance="uniform"):
+                       disturbance="uniform", gust_period_s=2.0, design=None,
+                       gust_amplitude=0.3, w20s_ms=(None,)):
         combos = [(a, float(w)) for a in aircraft for w in winds_ms]
         seeds = kinds.derive_seeds(master_seed, len(combos) * flights)
         return [types.SimpleNamespace(index=i, aircraft=a, wind_ms=w, seed=seeds[i],

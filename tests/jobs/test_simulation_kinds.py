@@ -258,3 +258,50 @@ def test_custom_flight_flies_the_custom_plant():
     larger = takeoff({"aircraft": "custom", "aircraft_params": {"base": "heavy",
                                                                  "wingspan_m": 2.1}})
     assert larger[1] < preset - 0.5
+
+
+@pytest.mark.skipif(not _has("simulation.envelope"), reason="simulation.envelope not here yet")
+def test_campaign_over_intensities_stores_them_and_its_envelope(inline_service):
+    from jobs import JobParamsError
+    from simulation.campaign import campaign_tasks, run_campaign
+    from simulation.turbulence import LEVELS_W20_MS
+
+    params = {"aircraft": "light", "wind": [0], "flights": 1, "seed": 8,
+              "controller": "scheduled+go-around", "disturbance": "dryden",
+              "turbulence": "light,4"}
+    job = inline_service.submit("campaign", params)
+    status = wait_finished(inline_service, job, 600)
+    assert status["status"] == "succeeded", status
+    assert status["params"]["turbulence"] == [LEVELS_W20_MS["light"], 4.0]
+    flights = inline_service.result(job).tables["flights"]
+    direct = run_campaign(campaign_tasks(["light"], [0.0], 1, 8, "scheduled+go-around",
+                                         "dryden", w20s_ms=[LEVELS_W20_MS["light"], 4.0]),
+                          workers=1).flights
+    pd.testing.assert_frame_equal(flights, direct, check_dtype=False)
+    envelope = status["summary"]["envelope"]
+    assert [row["w20_ms"] for row in envelope] == [4.0, LEVELS_W20_MS["light"]]
+    assert set(status["summary"]["envelope_edge_w20_ms"]) == {"light"}
+    for bad, field in [({"turbulence": "gale"}, "turbulence"),
+                       ({"disturbance": "uniform", "turbulence": [2, 4]}, "turbulence"),
+                       ({"gust_amplitude": 2}, "gust_amplitude"),
+                       ({"gust_period": 0}, "gust_period")]:
+        with pytest.raises(JobParamsError) as err:
+            inline_service.submit("campaign", {**params, **bad})
+        assert err.value.field == field
+
+
+def test_flight_job_flies_the_stated_turbulence(inline_service):
+    from simulation.cycle import run_flight
+
+    params = {"aircraft": "light", "wind": 2, "seed": 3, "controller": "scheduled+go-around",
+              "disturbance": "uniform", "gust_period": 0.5, "gust_amplitude": 0.5,
+              "duration": 900}
+    job = inline_service.submit("flight", params)
+    status = wait_finished(inline_service, job, 600)
+    assert status["status"] == "succeeded", status
+    direct = run_flight("light", 2.0, 3, "scheduled+go-around", "uniform", gust_period_s=0.5,
+                        gust_amplitude=0.5)
+    assert status["summary"]["outcome"] == direct.outcome.value
+    series = inline_service.result(job).tables["timeseries"]
+    assert series["altitude_m"].to_numpy() == pytest.approx(
+        direct.timeseries["altitude_m"].to_numpy())
