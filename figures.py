@@ -112,7 +112,8 @@ def _log_ticks(lo: float, hi: float) -> list[float]:
 def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                         kind: str = "heatmap", title: str | None = None,
                         log_colour: bool = False,
-                        of_designs: int | None = None) -> go.Figure:
+                        of_designs: int | None = None,
+                        sized_designs: int | None = None) -> go.Figure:
     """A map of ``quantity`` over the grid ``x`` x ``y`` of a ``sizing.sweep`` frame.
 
     Infeasible designs (``feasible`` False) are masked in grey, labelled on the map and in the
@@ -120,6 +121,9 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     ``kind`` is "heatmap" or "contour"; ``log_colour`` spaces the colours logarithmically (the
     colour bar is labelled in the quantity's unit). ``of_designs``: the frame is a thinned
     grid of this many designs (a large background sweep); the subtitle says so.
+    ``sized_designs``: a cancelled sweep sized only this many of the ``of_designs``; the
+    frame's ``sized`` column is False where it did not reach (left blank, neither coloured
+    nor grey), and the subtitle says how many were sized.
     """
     if quantity not in MAP_QUANTITIES:
         raise ValueError(f"quantity={quantity!r} is not allowed: must be one of "
@@ -130,6 +134,9 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     shape = (ys.size, xs.size)
     label, unit, scale = MAP_QUANTITIES[quantity]
     feasible = frame["feasible"].to_numpy()[order].reshape(shape).astype(bool)
+    sized = (frame["sized"].to_numpy()[order].reshape(shape).astype(bool)
+             if "sized" in frame else np.ones(shape, dtype=bool))
+    infeasible = sized & ~feasible  # grey; a design not sized is blank
     z = (_column(frame, quantity)[order] * scale).reshape(shape)
     z = np.where(feasible, z, np.nan)
     colorbar = dict(title=dict(text=f"{label.split(',')[0]}<br>({unit})", side="right"))
@@ -159,9 +166,9 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         fig = go.Figure(go.Contour(**common, connectgaps=False, ncontours=15,
                                    contours=dict(showlabels=not log_colour,
                                                  labelfont=dict(size=11, color="white"))))
-    n_bad = int((~feasible).sum())
+    n_bad = int(infeasible.sum())
     if n_bad:
-        mask = np.where(feasible, np.nan, 1.0)
+        mask = np.where(infeasible, 1.0, np.nan)
         fig.add_trace(go.Heatmap(
             x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
             showscale=False, hoverongaps=False, name="infeasible",
@@ -173,17 +180,22 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="infeasible region",
                                  marker=dict(symbol="square", size=14,
                                              color=_INFEASIBLE_COLOUR)))
-        iy, ix = np.nonzero(~feasible)
+        iy, ix = np.nonzero(infeasible)
         cx, cy = xs[int(np.median(ix))], ys[int(np.median(iy))]
         fig.add_annotation(x=cx, y=cy, text="infeasible<br>(no fixed point of Eq. 20.8)",
                            showarrow=False, bgcolor="rgba(255,255,255,0.85)",
                            bordercolor=_INFEASIBLE_COLOUR, font=dict(size=12))
-    share = 100.0 * n_bad / feasible.size
-    subtitle = (f"{feasible.size:,} designs, {share:.1f} % infeasible" if n_bad
-                else f"{feasible.size:,} designs, all feasible")
-    if of_designs and of_designs != feasible.size:
-        subtitle = (f"{feasible.size:,} of {of_designs:,} designs drawn, "
+    n_drawn = int(sized.sum())
+    share = 100.0 * n_bad / max(n_drawn, 1)
+    subtitle = (f"{n_drawn:,} designs, {share:.1f} % infeasible" if n_bad
+                else f"{n_drawn:,} designs, all feasible")
+    if of_designs and of_designs != n_drawn:
+        subtitle = (f"{n_drawn:,} of {of_designs:,} designs drawn, "
                     + (f"{share:.1f} % of them infeasible" if n_bad else "all feasible"))
+    if of_designs and sized_designs is not None:
+        subtitle = (f"cancelled run: {sized_designs:,} of {of_designs:,} designs sized, "
+                    f"{n_drawn:,} of them drawn (blank: not sized), "
+                    + (f"{share:.1f} % infeasible" if n_bad else "all feasible"))
     fig.update_layout(
         title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
         margin=dict(l=70, r=20, t=80, b=60),

@@ -338,13 +338,15 @@ def _map_texts(c: Controls) -> tuple[str, str, str]:
 
 def design_space_view(values: dict[str, object],
                       job_frame: pd.DataFrame | None = None,
-                      job_summary: dict | None = None) -> DesignSpaceView:
+                      job_summary: dict | None = None,
+                      job_partial: bool = False) -> DesignSpaceView:
     """Validate, size the grid, build the map (the Fig. 20.4 lines: ``lines_figure``).
 
     A grid larger than INLINE_MAX_DESIGNS is not sized here: the map comes from a finished
     background sweep, ``job_frame`` (its designs thinned by :func:`job_plot_frame`) with
-    ``job_summary`` (the job's own counts, over every design); without one the view has no
-    map (``map_figure`` None)."""
+    ``job_summary`` (the job's own counts, over every design it sized); without one the view
+    has no map (``map_figure`` None). ``job_partial``: the sweep was cancelled and sized only
+    ``job_summary["designs"]`` of the grid's designs; the map and the summary say so."""
     c = parse_controls(values)
     view = DesignSpaceView(controls=c)
     if not c.map_valid:
@@ -357,10 +359,12 @@ def design_space_view(values: dict[str, object],
     else:
         frame = design_space_frame(c)
     fixed_text, title, other = _map_texts(c)
-    total = int((job_summary or {}).get("designs", c.designs)) if c.background else None
+    sized = int((job_summary or {}).get("designs", c.designs)) if c.background else None
+    partial = bool(c.background and job_partial)
+    total = c.designs if partial else sized
     view.map_figure = figures.design_space_figure(
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title,
-        of_designs=total)
+        of_designs=total, sized_designs=sized if partial else None)
     if c.budgets:
         limits = {column: (c.budgets[name], symbol, unit)
                   for name, column, symbol, unit in BUDGET_CONTROLS.values()
@@ -372,10 +376,15 @@ def design_space_view(values: dict[str, object],
         n_bad = int((job_summary or {}).get("infeasible_designs", 0))
         nx_shown, ny_shown = frame[x].nunique(), frame[y].nunique()
         shown = "" if (nx_shown, ny_shown) == (c.nx, c.ny) else (
-            f" (shown on {nx_shown} × {ny_shown} of them; the CSV holds every design)")
-        view.summary = (f"{total:,} designs ({c.nx} × {c.ny}, sized in the background)"
-                        f"{shown}; {fixed_text}{other}; "
-                        + (f"{n_bad:,} infeasible (grey)." if n_bad else "all feasible."))
+            f" (shown on {nx_shown} × {ny_shown} of them; the CSV holds every design"
+            + (" sized)" if partial else ")"))
+        what = (f"{sized:,} of {total:,} designs ({c.nx} × {c.ny}) sized in the background "
+                "before the run was cancelled, blank on the map where it had not got to"
+                if partial else f"{total:,} designs ({c.nx} × {c.ny}, sized in the background)")
+        them = " of those sized" if partial else ""
+        view.summary = (f"{what}{shown}; {fixed_text}{other}; "
+                        + (f"{n_bad:,}{them} infeasible (grey)." if n_bad
+                           else f"all{them} feasible."))
         return view
     n_bad = int((~frame["feasible"]).sum())
     view.summary = (f"{len(frame):,} designs ({c.nx} × {c.ny}); {fixed_text}{other}; "
@@ -489,33 +498,62 @@ _PLOT_CACHE_SIZE = 2
 _PLOT_CACHE_LOCK = threading.Lock()  # the server answers callbacks from several threads
 
 
-def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
-    """The designs of a finished sweep run on at most PLOT_MAX_PER_AXIS points per axis.
+def _grid_axes(params: dict) -> dict[str, np.ndarray]:
+    """The sweep's axes: sizing column -> its grid values, for each input given as a list of
+    more than one value (as the page submits them)."""
+    from jobs.kinds import sizing_job_param
 
-    Reads the run's ``designs`` table chunk by chunk (rows in grid order, first axis slowest,
-    as ``jobs.kinds.sweep_designs`` writes them), keeping every k-th grid value of each axis;
-    the last few runs' thinned frames are kept in memory (a finished run never changes)."""
+    out = {}
+    for name in FIELDS:
+        value = params.get(sizing_job_param(name))
+        if isinstance(value, list) and len(value) > 1:
+            out[name] = np.asarray(value, dtype=float)
+    return out
+
+
+def job_plot_frame(store, run_id: str, params: dict) -> pd.DataFrame:
+    """The designs of a finished (or cancelled) sweep run on at most PLOT_MAX_PER_AXIS points
+    per axis.
+
+    Reads the run's ``designs`` table chunk by chunk and keeps the rows at every k-th grid
+    value of each axis, found by value (a cancelled run's chunks stop at different rows, so
+    a row's place in the table does not give its grid point). When designs are missing (a
+    cancelled run) the frame is padded to the full thinned grid: the missing designs have
+    NaN outputs, ``feasible`` False and ``sized`` False (the map leaves them blank). The last
+    few runs' frames are kept in memory (a finished or cancelled run never changes)."""
     with _PLOT_CACHE_LOCK:
         if run_id in _PLOT_CACHE:
             return _PLOT_CACHE[run_id]
-    from jobs.kinds import sweep_grid_shape
-
-    shape = sweep_grid_shape(params)
-    keep = [np.zeros(n, dtype=bool) for n in shape]
-    for mask, n in zip(keep, shape, strict=True):
-        mask[plot_indices(n)] = True
-    parts, offset = [], 0
+    kept = {name: values[plot_indices(values.size)]
+            for name, values in _grid_axes(params).items()}
+    parts = []
     for frame in store.iter_table(run_id, "designs"):
-        rows = np.arange(offset, offset + len(frame))
-        offset += len(frame)
-        index = np.unravel_index(rows, shape)
+        if not len(frame):
+            continue
         sel = np.ones(len(frame), dtype=bool)
-        for mask, i in zip(keep, index, strict=True):
-            sel &= mask[i]
+        for name, values in kept.items():
+            sel &= np.isin(frame[name].to_numpy(), values)
         parts.append(frame.loc[sel])
     out = pd.concat(parts, ignore_index=True) if parts else pd.DataFrame()
+    if kept and len(out) < math.prod(v.size for v in kept.values()):
+        out = _pad_to_grid(out, kept)
     with _PLOT_CACHE_LOCK:
         while len(_PLOT_CACHE) >= _PLOT_CACHE_SIZE:
             _PLOT_CACHE.pop(next(iter(_PLOT_CACHE)))
         _PLOT_CACHE[run_id] = out
+    return out
+
+
+def _pad_to_grid(frame: pd.DataFrame, axes: dict[str, np.ndarray]) -> pd.DataFrame:
+    """``frame`` on the full grid of ``axes``: rows it lacks added with NaN outputs,
+    ``feasible`` False and ``sized`` False (``sized`` True on its own rows)."""
+    names = list(axes)
+    full = pd.MultiIndex.from_product(list(axes.values()), names=names)
+    have = frame.set_index(names) if len(frame) else pd.DataFrame(
+        index=pd.MultiIndex.from_arrays([[]] * len(names), names=names),
+        columns=["feasible"])
+    sized = full.isin(have.index)
+    out = have.reindex(full).reset_index()
+    out["feasible"] = np.where(sized, out["feasible"].to_numpy(), False).astype(bool)
+    out["sized"] = sized
     return out

@@ -11,6 +11,7 @@ a browser; :func:`service` finds the app's one (``app.server.extensions["job_bac
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -20,11 +21,11 @@ import dash_bootstrap_components as dbc
 from dash import dcc, html
 
 __all__ = [
-    "service", "JobView", "job_view", "kind_problem", "remember", "latest_job",
+    "service", "JobView", "job_view", "percent_done", "kind_problem", "remember", "latest_job",
     "check_run_id", "stored_run", "choose_job", "job_panel", "panel_state", "register_url_sync",
-    "register_job_callbacks", "JobInputs", "finished_table_download",
+    "register_job_callbacks", "stale_feedback", "JobInputs", "finished_table_download",
     "register_download_callback", "run_and_download", "view_link",
-    "JOB_STORE", "FINAL",
+    "JOB_STORE", "FINAL", "UNDER_WAY",
     "RUN_ID_RE", "POLL_MS", "MAX_REMEMBERED",
 ]
 
@@ -38,6 +39,8 @@ RUN_ID_RE = re.compile(r"^[0-9a-f]{8,64}$")
 POLL_MS = 400
 #: ids kept in the app-level store (oldest dropped first)
 MAX_REMEMBERED = 50
+#: the words of the note beside Run when it was pressed again for the job under way
+UNDER_WAY = "is already under way"
 
 _COLOURS = {"queued": "secondary", "running": "info", "succeeded": "success",
             "failed": "danger", "cancelled": "warning"}
@@ -112,6 +115,16 @@ def _count(x: object) -> str:
     return f"{x:g}" if isinstance(x, int | float) else str(x)
 
 
+def percent_done(fraction: float) -> float:
+    """The whole percent of ``fraction`` done, rounded down: 99 % until every unit is done
+    (799,999 of 800,000 is not "100 %")."""
+    if not fraction > 0.0:
+        return 0.0
+    if fraction >= 1.0:
+        return 100.0
+    return float(min(99, math.floor(100.0 * fraction)))
+
+
 def check_run_id(run_id: object) -> str | None:
     """The id if it looks like one of the store's, else None (never looked up)."""
     return run_id if isinstance(run_id, str) and RUN_ID_RE.match(run_id) else None
@@ -140,21 +153,26 @@ def job_view(status: Mapping[str, Any] | None, unknown_id: str | None = None) ->
     if status is None:
         return JobView(None, label="", message="No run yet: set the inputs and press Run.")
     state = status["status"]
-    pct = 100.0 * float(status.get("progress") or 0.0)
     done, total = status.get("units_done"), status.get("units_total")
     unit = status.get("unit") or ""
-    count = f"{_count(done)} / {_count(total)} {unit}" if isinstance(total, int | float) \
-        and total else ""
+    counted = isinstance(total, int | float) and total > 0 and isinstance(done, int | float)
+    # whole units done of a whole total, as the worker writes them (2 / 5 s, not 2.35 / 5 s)
+    shown = math.floor(done) if counted and float(total).is_integer() else done
+    count = f"{_count(shown)} / {_count(total)} {unit}" if counted else ""
+    pct = 100.0 if state == "succeeded" else percent_done(
+        done / total if counted else float(status.get("progress") or 0.0))
+    # the words use the same counts as the bar (the worker's message may lag a chunk behind)
     words = {
         "queued": "Queued: waiting for a worker.",
-        "running": "Running" + (f": {status['message']}" if status.get("message") else "") + ".",
+        "running": "Running" + (f": {count}" if count else f": {status['message']}"
+                                if status.get("message") else "") + ".",
         "succeeded": "Finished.",
-        "cancelled": "Cancelled" + (": the results below are the part finished before the "
-                                    "cancel." if status.get("partial") else
-                                    ", before any result was finished."),
+        "cancelled": "Cancelled" + (f" after {count}" if count else "") + (
+            ": the results shown are the part finished before the cancel."
+            if status.get("partial") else ", before any result was finished."),
         "failed": "Failed.",
     }[state]
-    if state in ("running", "cancelled") and pct > 0:
+    if state == "running" and pct > 0:
         words += f" {pct:.0f} % done."
     message: Any = f"Run {status['id']} ({status['kind']}): {words}"
     if state == "failed":
@@ -243,7 +261,7 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
         try:
             twin = unfinished_twin(svc, current, checked.kind, checked.params)
             if twin is not None:  # Run pressed again while the same job is under way
-                return [no_update, no_update, f"This {noun} is already under way (run "
+                return [no_update, no_update, f"This {noun} {UNDER_WAY} (run "
                         f"{twin}): its progress is below.", *keep]
             from webauth import current_user
 
@@ -315,9 +333,9 @@ def panel_state(svc, run_id: object, done: object) -> list:
             view = job_view(svc.status(rid))
         except JobNotFound:
             view = job_view(None, unknown_id=rid)
+    # the label runs on past the bar's end over the empty track (assets/jobs.css), so a
+    # narrow bar keeps its whole label
     value, label = view.progress_pct, view.label
-    if value < 35.0:  # too narrow a bar for its label: the status line says it
-        label = f"{value:.0f} %" if value >= 12.0 else ""
     if view.status == "running" and value == 0.0 and not view.counts_units:
         value, label = 100.0, "running (this kind reports no progress until it ends)"
     if view.status == "queued":
@@ -329,11 +347,22 @@ def panel_state(svc, run_id: object, done: object) -> list:
             no_update if new_done == done else new_done]
 
 
+def stale_feedback(feedback: object, idle: bool):
+    """The note beside Run once the job is no longer queued or running: the 'already under
+    way' note is cleared (it spoke of that job), any other note stays (``no_update``)."""
+    from dash import no_update
+
+    if idle and isinstance(feedback, str) and UNDER_WAY in feedback:
+        return ""
+    return no_update
+
+
 def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: Sequence[str] = (),
                            inputs_shared: bool = False, component_id=None):
     """The job panel's three callbacks of a page: submit on Run or restore the page's job
     (``choose(svc, n_clicks, values, ids, current, fill)``, writing the inputs back), the
-    progress poll (:func:`panel_state`) and Cancel. ``hidden``: values read from
+    progress poll (:func:`panel_state`; it clears the 'already under way' note once the job
+    has ended) and Cancel (which clears that note at once). ``hidden``: values read from
     ``<prefix>-<name>`` stores (``data``), not written back; ``inputs_shared``: another
     callback also writes the inputs; ``component_id(name)``: the id of an input's component
     (default ``<prefix>-<name>``). Returns the three callback functions."""
@@ -370,15 +399,20 @@ def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: S
         Output(f"{P}-poll", "disabled"),
         Output(f"{P}-cancel", "disabled"),
         Output(f"{P}-done", "data"),
+        Output(f"{P}-run-feedback", "children", allow_duplicate=True),
         Input(f"{P}-job", "data"),
         Input(f"{P}-poll", "n_intervals"),
         State(f"{P}-done", "data"),
+        State(f"{P}-run-feedback", "children"),
+        prevent_initial_call="initial_duplicate",  # the initial call shows the page's job
     )
-    def poll(run_id, _n, done):
-        return panel_state(service(), run_id, done)
+    def poll(run_id, _n, done, feedback):
+        state = panel_state(service(), run_id, done)
+        return [*state, stale_feedback(feedback, idle=state[5])]
 
     @callback(
         Output(f"{P}-cancel", "children"),
+        Output(f"{P}-run-feedback", "children", allow_duplicate=True),
         Input(f"{P}-cancel", "n_clicks"),
         State(f"{P}-job", "data"),
         prevent_initial_call=True,
@@ -387,7 +421,7 @@ def register_job_callbacks(prefix: str, inputs: Sequence[str], choose, hidden: S
         rid = check_run_id(run_id)
         if rid:
             service().cancel(rid)
-        return "Cancel"
+        return "Cancel", ""  # the 'already under way' note is about the job just cancelled
 
     return choose_callback, poll, cancel
 

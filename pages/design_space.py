@@ -297,10 +297,13 @@ def apply_preset(preset):
     return [texts[n] for n in FIELD_NAMES]
 
 
-def _job_map(svc, c, done, run_id=None) -> tuple[object, object, object, bool]:
-    """For a background-sized grid: ``(plot frame, job summary, None, False)`` from the
-    finished sweep ``done`` when it is this grid, else ``(None, None, notice, running)``,
-    ``running`` when the page's job ``run_id`` is still sizing this grid."""
+def _job_map(svc, c, done, run_id=None) -> tuple[object, object, object, bool, bool]:
+    """For a background-sized grid: ``(plot frame, job summary, notice, running, partial)``.
+
+    The frame comes from the page's sweep (``done``, else ``run_id``) when it is this grid and
+    it succeeded, or was cancelled with designs finished (``partial``: the map shows those,
+    the notice says so); otherwise the frame is None and the notice says why there is no
+    map, ``running`` when that sweep is still sizing this grid."""
     from jobs.api import JobNotFound
 
     status = None
@@ -310,24 +313,32 @@ def _job_map(svc, c, done, run_id=None) -> tuple[object, object, object, bool]:
             status = svc.status(wanted)
         except JobNotFound:
             status = None
-    if status and status["status"] == "succeeded" and job_matches(status, c):
+    matches = bool(status) and job_matches(status, c)
+    if matches and status["status"] == "succeeded":
         return job_plot_frame(svc.store, status["id"], status["params"]), \
-            status.get("summary") or {}, None, False
-    if status and status["status"] in ("queued", "running") and job_matches(status, c):
+            status.get("summary") or {}, None, False, False
+    if matches and status["status"] == "cancelled" and status.get("partial"):
+        summary = status.get("summary") or {}
+        sized = int(summary.get("designs", status.get("units_done") or 0))
+        return job_plot_frame(svc.store, status["id"], status["params"]), summary, dbc.Alert(
+            f"Run {status['id']} of this grid was cancelled after {sized:,} / {c.designs:,} "
+            "designs: the map shows the designs it finished (blank where it had not got to). "
+            "Press 'Run in background' to size the whole grid.", color="warning",
+            class_name="py-2 small", id=f"{P}-background-note"), False, True
+    if matches and status["status"] in ("queued", "running"):
         return None, None, dbc.Alert(
             f"Run {status['id']} is sizing this grid's {c.designs:,} designs in the "
             "background (progress under 'Run in background'); the map appears when it has "
-            "finished.", color="info", class_name="py-2 small", id=f"{P}-background-note"), True
+            "finished.", color="info", class_name="py-2 small", id=f"{P}-background-note"), \
+            True, False
     words = (f"This grid has {c.designs:,} designs, more than the {INLINE_MAX_DESIGNS:,} sized "
              "at once: it is sized as a background sweep job. Press 'Run in background'; the "
              "progress bar follows it and the map appears when it has finished.")
-    if status and job_matches(status, c) and status["status"] == "cancelled":
-        words = (f"Run {status['id']} of this grid was cancelled before it finished: no map. "
-                 "Press 'Run in background' to size it again" + (
-                     "; the designs it finished are in its CSV on the Runs page."
-                     if status.get("partial") else "."))
+    if matches and status["status"] == "cancelled":
+        words = (f"Run {status['id']} of this grid was cancelled before it had finished any "
+                 "design: no map. Press 'Run in background' to size it again.")
     return None, None, dbc.Alert(words, color="info", class_name="py-2 small",
-                                 id=f"{P}-background-note"), False
+                                 id=f"{P}-background-note"), False, False
 
 
 def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
@@ -336,13 +347,14 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
 
     A grid larger than INLINE_MAX_DESIGNS is mapped from the finished background sweep
     ``done`` (``{"id", "status", "has_result"}`` of the page's job) when it is the same grid,
-    read from ``svc``'s run store; otherwise the map says to run it in the background."""
+    read from ``svc``'s run store (a cancelled sweep: the designs it finished); otherwise the
+    map says to run it in the background."""
     c = parse_controls(values)
     job_frame = job_summary = bg_notice = None
-    running = False
+    running = partial = False
     if c.map_valid and c.background:
-        job_frame, job_summary, bg_notice, running = _job_map(svc, c, done, run_id)
-    view = design_space_view(values, job_frame, job_summary)
+        job_frame, job_summary, bg_notice, running, partial = _job_map(svc, c, done, run_id)
+    view = design_space_view(values, job_frame, job_summary, job_partial=partial)
     c = view.controls
     text_invalid = [c.errors[k] is not None for k in MAP_TEXT]
     feedback = [c.errors[k] or "" for k in MAP_FEEDBACK]
@@ -354,7 +366,7 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
             "sizing in the background…" if running else "press 'Run in background'")),
             bg_notice, ""]
     elif c.map_valid:
-        rest = [view.map_figure, None, view.summary]
+        rest = [view.map_figure, bg_notice, view.summary]  # a cancelled sweep's note
     else:
         bad = [k for k in MAP_FEEDBACK + FIELD_NAMES if c.errors[k]]
         names = ", ".join(FIELDS[k].symbol if k in FIELDS else CONTROL_LABELS[k] for k in bad)
@@ -467,7 +479,9 @@ def download_payload(values: dict[str, object], done=None, svc=None):
                 status = svc.status(done["id"])
             except JobNotFound:
                 status = None
-        if not (status and status["status"] == "succeeded" and job_matches(status, c)):
+        partial = bool(status and status["status"] == "cancelled" and status.get("partial"))
+        if not (status and (status["status"] == "succeeded" or partial)
+                and job_matches(status, c)):
             return None, ("This grid is sized in the background: press 'Run in background' "
                           "first; its CSV is offered when it has finished.")
         n = int((status.get("summary") or {}).get("designs", c.designs))
@@ -475,6 +489,8 @@ def download_payload(values: dict[str, object], done=None, svc=None):
             html.A(f"design_space_{c.axes}_{c.nx}x{c.ny}.csv",
                    href=f"/api/jobs/{status['id']}/result.csv?table=designs",
                    id=f"{P}-job-csv", download=f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"),
+            f": the {n:,} of {c.designs:,} designs sized before the cancel, streamed from the "
+            "job store." if partial else
             f": every one of the {n:,} designs, streamed from the job store."])
     frame = design_space_frame(c)
     name = f"design_space_{c.axes}_{c.nx}x{c.ny}.csv"

@@ -174,3 +174,112 @@ def test_any_link_round_trips_and_never_raises(values):
     assert control_query(parsed) == query
     c = parse_controls(parsed)
     assert all(isinstance(m, str) for m in c.errors.values() if m)
+
+
+# ------------------------------------------------------------ a cancelled background sweep
+
+
+def _cancelled_sweep(svc, values):
+    """A sweep of ``values``'s grid cancelled after part of chunk 0 (its first block of
+    designs) and all of chunk 1: the finished designs are not the table's first rows."""
+    from jobs import kinds
+    from pages._design_space_core import sweep_job_params
+
+    kind = kinds.get("sweep")
+    params = kind.validate(sweep_job_params(parse_controls(values)))
+    plan = kind.plan(params)
+    run_id = svc.store.create_run("sweep", params, seed=None, n_chunks=len(plan),
+                                  units_total=int(plan[-1][1]), unit_name="designs",
+                                  backend="inline")
+    calls = iter([False] + [True] * 10)  # one block of chunk 0, then the cancel
+    for index, stop_early in ((1, False), (0, True)):
+        assert svc.store.claim_chunk(run_id, index)
+        out = kind.run_chunk(params, plan[index], lambda _done: None,
+                             (lambda: next(calls)) if stop_early else (lambda: False))
+        svc.store.complete_chunk(run_id, index, tables=out.tables, summary=out.summary,
+                                 units=out.units, partial=out.partial)
+    svc.cancel(run_id)
+    return run_id
+
+
+def test_a_cancelled_sweep_maps_the_designs_it_finished(svc):
+    from jobs.kinds import SWEEP_BLOCK_DESIGNS, SWEEP_CHUNK_DESIGNS
+    from pages import _jobs_ui as jui
+
+    p = page()
+    values = {"nx": "450", "ny": "500", "scale": "linear"}  # 225,000 designs: two chunks
+    run_id = _cancelled_sweep(svc, values)
+    status = svc.status(run_id)
+    sized = SWEEP_BLOCK_DESIGNS + (225_000 - SWEEP_CHUNK_DESIGNS)
+    assert status["status"] == "cancelled" and status["partial"]
+    assert status["summary"]["designs"] == sized == 75_000
+    done = jui.panel_state(svc, run_id, None)[-1]
+    assert done == {"id": run_id, "status": "cancelled", "has_result": True}
+    out = p.update_view(values, initial=False, done=done, svc=svc)
+    fig, notice, summary = out[-4], out[-3], out[-2]
+    heat = fig.data[0]
+    z = np.asarray(heat.z, dtype=float)
+    assert z.shape == (400, 400)  # the whole grid's extent, thinned as a finished run's
+    assert heat.y[0] == 1.0 and heat.y[-1] == 20.0 and heat.x[-1] == 25.0
+    assert "75,000 of 225,000 designs sized" in fig.layout.title.text
+    assert "cancelled after 75,000 / 225,000 designs" in str(notice)
+    assert summary.startswith("75,000 of 225,000 designs (450 × 500) sized in the background "
+                              "before the run was cancelled")
+    assert "the CSV holds every design sized" in summary
+    assert "infeasible" not in [t.name for t in fig.data]  # the missing designs are not grey
+    # each drawn cell holds the run's own value; the cells it had not reached are blank
+    finished = svc.result(run_id, tables=["designs"]).tables["designs"]
+    xs, ys = np.meshgrid(np.asarray(heat.x, dtype=float), np.asarray(heat.y, dtype=float))
+    drawn = pd.DataFrame({"wing_loading_kg_m2": xs.ravel(), "wingspan_m": ys.ravel(),
+                          "z": z.ravel()})
+    merged = drawn.merge(finished, on=["wing_loading_kg_m2", "wingspan_m"], how="left")
+    has = merged["ground_power_W"].notna()
+    assert 0 < has.sum() < len(merged)
+    assert np.allclose(merged.loc[has, "z"], merged.loc[has, "ground_power_W"] / 1e3)
+    assert merged.loc[~has, "z"].isna().all()
+    # the rows of chunk 1 (the wingspans near 20 m) are drawn: they are no table prefix
+    assert np.isfinite(z[-1]).all() and np.isnan(z[200]).all()
+    # reopened by its id (the link's run, no done yet): the same map
+    again = p.update_view(values, initial=True, done=None, svc=svc, run_id=run_id)
+    assert "75,000 of 225,000 designs sized" in again[-4].layout.title.text
+    # the CSV link serves the designs it finished
+    data, link = p.download_payload(values, done, svc)
+    assert data is None and f"/api/jobs/{run_id}/result.csv?table=designs" in str(link)
+    assert "75,000 of 225,000 designs sized before the cancel" in str(link)
+
+
+def test_a_sweep_cancelled_before_any_design_has_no_map(svc):
+    from jobs import kinds
+    from pages import _jobs_ui as jui
+    from pages._design_space_core import sweep_job_params
+
+    p = page()
+    values = {"nx": "450", "ny": "500"}
+    params = kinds.get("sweep").validate(sweep_job_params(parse_controls(values)))
+    run_id = svc.store.create_run("sweep", params, seed=None, n_chunks=2, units_total=225_000,
+                                  unit_name="designs", backend="inline")
+    svc.cancel(run_id)
+    done = jui.panel_state(svc, run_id, None)[-1]
+    assert done["has_result"] is False
+    out = p.update_view(values, initial=False, done=done, svc=svc)
+    assert "cancelled before it had finished any design" in str(out[-3])
+    assert "press 'Run in background'" in out[-4].layout.annotations[0].text
+
+
+def test_partial_map_figure_leaves_designs_not_sized_blank_not_grey():
+    from pages._design_space_core import _pad_to_grid
+
+    c = parse_controls({"nx": "6", "ny": "4", "battery_energy_density_Wh_kg": "3"})
+    full = design_space_frame(c)
+    part = _pad_to_grid(full.iloc[:10], {"wing_loading_kg_m2": np.linspace(2, 25, 6),
+                                         "wingspan_m": np.linspace(1, 20, 4)})
+    assert len(part) == 24 and part["sized"].sum() == 10
+    assert not part.loc[~part["sized"], "feasible"].any()
+    fig = figures.design_space_figure(part, "wing_loading_kg_m2", "wingspan_m",
+                                      "ground_power_W", of_designs=24, sized_designs=10)
+    z = np.asarray(fig.data[0].z, dtype=float)
+    grey = [t for t in fig.data if t.name == "infeasible"]
+    mask = np.isfinite(np.asarray(grey[0].z, dtype=float)) if grey else np.zeros_like(z, bool)
+    sized = part.sort_values(["wingspan_m", "wing_loading_kg_m2"])["sized"].to_numpy()
+    assert not mask.ravel()[~sized].any() and np.isnan(z.ravel()[~sized]).all()
+    assert "10 of 24 designs sized" in fig.layout.title.text
