@@ -209,8 +209,8 @@ def load_campaign(svc, run_id: str | None, side: str) -> tuple[_Campaign | None,
                      jui.rails_of_run(res.params, res.summary)), ""
 
 
-#: the comparison's tables: small type, headers wrap between words (two tables fit side by
-#: side in a 1400 px window; Table 20.3's own class keeps every cell on one line)
+#: the comparison's tables: small type, cells wrap between words (two tables fit side by
+#: side in a 1400 px window)
 _COMPACT = {"fontSize": "0.75rem"}
 
 
