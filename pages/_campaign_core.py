@@ -9,12 +9,14 @@ job layer's test-only fake campaign instead, when that kind is registered
 
 from __future__ import annotations
 
+import functools
 import math
+from pathlib import Path
 from typing import Any
 
 import dash_bootstrap_components as dbc
 import pandas as pd
-from dash import html
+from dash import dcc, html
 
 from ._forms import as_text, format_value, parse_number, parse_winds
 from ._jobs_ui import JobInputs
@@ -24,6 +26,7 @@ __all__ = [
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
     "chapter_only", "design_campaign_link", "design_summary_text", "DESIGN_PREFIX",
+    "DIFFERENCES", "full_note", "differences_note",
 ]
 
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)",
@@ -278,13 +281,34 @@ def _fmt(value: object, digits: int = 3) -> str:
     return "–" if not math.isfinite(x) else f"{x:.{digits}g}"
 
 
+#: decimals of each compared column: fixed places keep the columns narrow (X and V to the
+#: chapter's own 2 places, Y to its 3) where 3 significant digits would print -0.00482
+DECIMALS = {"mean_x_m": 2, "std_x_m": 2, "mean_y_m": 3, "std_y_m": 3, "mean_speed_ms": 1,
+            "std_speed_ms": 2}
+
+
+def _fixed(value: object, column: str) -> str:
+    """A compared value to its column's decimals ('–' when missing; no '-0.00')."""
+    if column not in DECIMALS:
+        return _fmt(value)
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return str(value)
+    if not math.isfinite(x):
+        return "–"
+    text = f"{x:.{DECIMALS[column]}f}"
+    return text.lstrip("-") if float(text) == 0.0 else text
+
+
 def table_203(summary, table_id: str):
-    """Our Table 20.3 beside the chapter's, as an HTML table."""
+    """Our Table 20.3 beside the chapter's, as an HTML table narrow enough for the page's
+    results column (assets/jobs.css wraps its headers)."""
     frame = comparison_frame(summary)
     head = html.Thead([
-        html.Tr([html.Th("aircraft", rowSpan=2), html.Th("v_w [m/s]", rowSpan=2),
-                 html.Th("flights", rowSpan=2), html.Th("landed [%]", rowSpan=2),
-                 html.Th("off rails [%]", rowSpan=2),
+        html.Tr([html.Th("aircraft", rowSpan=2), html.Th(["v_w", html.Br(), "[m/s]"], rowSpan=2),
+                 html.Th("flights", rowSpan=2), html.Th(["landed", html.Br(), "[%]"], rowSpan=2),
+                 html.Th(["off rails", html.Br(), "[%]"], rowSpan=2),
                  *[html.Th(f"{label} [{unit}]", colSpan=2, className="text-center")
                    for label, unit in COMPARED.values()]]),
         html.Tr([html.Th(t, className="small") for _ in COMPARED for t in ("ours", "ch.")]),
@@ -293,9 +317,71 @@ def table_203(summary, table_id: str):
         html.Td(r["aircraft"]), html.Td(_fmt(r["wind_ms"])), html.Td(int(r["flights"])),
         html.Td(_fmt(r["landed_pct"])), html.Td(_fmt(r["off_rails_pct"])),
         *[cell for c in COMPARED for cell in (
-            html.Td(_fmt(r[c]), className="num"),
-            html.Td(_fmt(r[f"{c}_chapter"]), className="num text-muted"))],
+            html.Td(_fixed(r[c], c), className="num"),
+            html.Td(_fixed(r[f"{c}_chapter"], c), className="num text-muted"))],
     ]) for _, r in frame.iterrows()])
     return html.Div(dbc.Table([head, body], size="sm", bordered=True, hover=True,
                               class_name="small table-203 mb-1", id=table_id),
-                    className="table-responsive")
+                    className="table-responsive", id=f"{table_id}-box")
+
+
+# ------------------------------------------------------------ why ours differs from Table 20.3
+
+#: docs/simulation.md, where the differences from Table 20.3 are measured and explained
+SIMULATION_NOTE = Path(__file__).resolve().parents[1] / "docs" / "simulation.md"
+#: the note's passages shown in full on the page: (first line starts with, ends before)
+NOTE_PASSAGES = (
+    ("* **Landing speed** over the ground", "## Figures of the full cycle"),
+    ("* The chapter controller lands wider along the rails than Table 20.3", "\n* "),
+)
+
+#: the reasons, in a few lines (the figures are the note's, docs/simulation.md)
+DIFFERENCES = (
+    ("Landing speed: ", "ours lands near the trim airspeed (10-11 m/s light, 15-15.6 m/s heavy "
+     "at zero wind); the chapter's 16.2 and 17.1 m/s suggest its aircraft sped up on the "
+     "glide, as ours did before the approach tension was added."),
+    ("Spread along the rails (std X): ", "Eq. (20.17) aims at a point, so height errors in "
+     "the last metres move the touch-down: ours 0.3-0.95 m; the chapter's 0.03 m (light, "
+     "0 m/s) is a 2-mm height error at the end of a 4.5° glide, out of reach in our gusts."),
+    ("Across the rails and failures: ", "std Y 0.006-0.069 m against 0.013-0.034 m; the "
+     "chapter's heavy aircraft stalls in 4 % at 4-6 m/s, ours not. Its failures are stalls, "
+     "ours every stall, crash, tether break and timeout."),
+    ("Controller: ", "the chapter's laws with LQR weights and gains of our own (it prints "
+     "none), a heading-error limit and our approach guidance constants."),
+)
+
+
+@functools.lru_cache(maxsize=1)
+def full_note() -> str:
+    """The passages of docs/simulation.md on Table 20.3, as Markdown ('' when the file or a
+    passage is missing: the page then names the file instead)."""
+    try:
+        text = SIMULATION_NOTE.read_text(encoding="utf-8")
+    except OSError:
+        return ""
+    parts = []
+    for first, end in NOTE_PASSAGES:
+        start = text.find(first)
+        if start < 0:
+            return ""
+        stop = text.find(end, start + len(first))
+        parts.append(text[start:stop if stop >= 0 else len(text)].rstrip())
+    # the passages speak of "the figures below": say where they are
+    return "\n".join(parts) + ("\n\nEvery campaign's figures: docs/simulation.md, 'Figures "
+                               "of the full cycle'.")
+
+
+def differences_note(prefix: str):
+    """Why ours differs from Table 20.3, in a few lines, and the full note folded beneath."""
+    note = full_note()
+    full = (dcc.Markdown(note, className="small mb-0 mt-1", id=f"{prefix}-note-text")
+            if note else html.P("See docs/simulation.md ('What differs from the issue and "
+                                "why') in the repository.", className="small mb-0"))
+    return html.Div([
+        html.H6("Why ours differs from the chapter's", className="mb-1 mt-2"),
+        html.Ul([html.Li([html.Strong(head), text]) for head, text in DIFFERENCES],
+                className="small mb-1 ps-3"),
+        html.Details([html.Summary("The full note (docs/simulation.md)", className="small"),
+                      full],
+                     id=f"{prefix}-note", className="mb-2"),
+    ], id=f"{prefix}-differences")

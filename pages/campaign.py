@@ -19,6 +19,7 @@ from ._campaign_core import (
     chapter_only,
     csv_name,
     design_summary_text,
+    differences_note,
     flights_frame,
     parse_inputs,
     parse_query,
@@ -149,6 +150,7 @@ def layout(**query):
                        "failures are stalls; ours count stall, crash, tether break and "
                        "timeout.", className="small"),
                 html.Div(id=f"{P}-table"),
+                differences_note(P),
                 html.Div(dcc.Graph(id=f"{P}-touchdown", config=GRAPH_CONFIG,
                                    figure=figures.empty_figure("no campaign yet", 360)),
                          id=f"{P}-touchdown-area", style={"display": "none"}),
