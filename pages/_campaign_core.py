@@ -281,8 +281,8 @@ def _fmt(value: object, digits: int = 3) -> str:
     return "–" if not math.isfinite(x) else f"{x:.{digits}g}"
 
 
-#: decimals of each compared column: fixed places keep the columns narrow (X and V to the
-#: chapter's own 2 places, Y to its 3) where 3 significant digits would print -0.00482
+#: decimals of each compared column, as the chapter prints them (X 2, Y 3, V 1, std V 2):
+#: fixed places keep the columns narrow where 3 significant digits would print -0.00482
 DECIMALS = {"mean_x_m": 2, "std_x_m": 2, "mean_y_m": 3, "std_y_m": 3, "mean_speed_ms": 1,
             "std_speed_ms": 2}
 
