@@ -19,6 +19,14 @@ __all__ = [
     "tension_figure",
     "takeoff_figure",
     "touchdown_figure",
+    "approach_figure",
+    "winch_figure",
+    "catch_figure",
+    "top_view_figure",
+    "side_view_figure",
+    "landing_window",
+    "glide_height",
+    "sink_rate",
     "RAILS_LENGTH_M",
     "RAILS_WIDTH_M",
 ]
@@ -179,4 +187,387 @@ def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points",
                      f"{rails_m[1]:.3g} m", row=len(aircraft), col=1)
     fig.update_layout(title=title, height=260 * len(aircraft) + 120,
                       legend=dict(orientation="h", y=-0.2))
+    return fig
+
+
+# ------------------------------------------------------------------ the landing of a full cycle
+#
+# A full cycle's ``Result.timeseries`` has, besides the take-off's columns, the phase of each
+# row (climb, pattern, approach, final, go_around, touchdown), the winch's paid-out length and
+# the slide's position and speed; its events (``Event.as_dict()``: ``t_s``, ``kind`` and the
+# values) mark the winch stop, the touch-down (the catch) and the slide's stop.  The glide line
+# is the cycle's: through the aim point at the glide angle, capped at the pattern altitude.
+
+#: the phases of the landing, in the order they are flown
+LANDING_PHASES = ("approach", "final", "go_around", "touchdown")
+
+
+def _no_data(message: str, height: int = 300) -> go.Figure:
+    fig = go.Figure()
+    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
+                       yref="paper", font=dict(size=14))
+    fig.update_layout(xaxis_visible=False, yaxis_visible=False, height=height)
+    return fig
+
+
+def _thin(ts: pd.DataFrame, max_points: int) -> pd.DataFrame:
+    """Every k-th row and the last: a long window plots quickly."""
+    if len(ts) <= max_points:
+        return ts
+    step = int(np.ceil(len(ts) / max_points))
+    return ts.iloc[np.unique(np.r_[np.arange(0, len(ts), step), len(ts) - 1])]
+
+
+def _event(events, kind: str, last: bool = True) -> dict | None:
+    """The last (or first) event of ``kind`` among ``events`` (dicts with ``t_s``, ``kind``)."""
+    found = [e for e in events or [] if e.get("kind") == kind]
+    return (found[-1] if last else found[0]) if found else None
+
+
+def landing_window(ts: pd.DataFrame) -> pd.DataFrame:
+    """The rows from the first approach on (go-arounds and their new approaches included);
+    empty when the flight never reached the approach."""
+    if "phase" not in ts or not len(ts):
+        return ts.iloc[:0]
+    on = np.flatnonzero(ts["phase"].astype(str).isin(LANDING_PHASES).to_numpy())
+    return ts.iloc[on[0]:] if on.size else ts.iloc[:0]
+
+
+def glide_height(x_m, aim_m, glide_angle_rad: float, cap_m: float | None = None) -> np.ndarray:
+    """Height [m] of the glide line above the ground at X = ``x_m``: through the aim point
+    ``aim_m`` (X, Y, Z; Z down) at the glide angle, not above ``cap_m`` (the pattern altitude;
+    the better controllers meet it from below), not below the ground."""
+    x = np.asarray(x_m, dtype=float)
+    h = -float(aim_m[2]) + (float(aim_m[0]) - x) * np.tan(glide_angle_rad)
+    if cap_m is not None:
+        h = np.minimum(h, cap_m)
+    return np.maximum(h, 0.0)
+
+
+def inertial_velocity(ts: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The aircraft's velocity over the ground along X, Y, Z [m/s] (Z down): its body
+    velocity (u, v, w) turned by the Euler angles (ZYX). Not differences of positions: at the
+    catch the aircraft is moved into the cradle (by ``catch_gap_m``) within one sample."""
+    u, v, w, phi, theta, psi = (ts[c].to_numpy(dtype=float) for c in (
+        "u_ms", "v_ms", "w_ms", "phi_rad", "theta_rad", "psi_rad"))
+    cf, sf, ct, st, cp, sp = (np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta),
+                              np.cos(psi), np.sin(psi))
+    vx = u * ct * cp + v * (sf * st * cp - cf * sp) + w * (cf * st * cp + sf * sp)
+    vy = u * ct * sp + v * (sf * st * sp + cf * cp) + w * (cf * st * sp - sf * cp)
+    vz = -u * st + v * sf * ct + w * cf * ct
+    return vx, vy, vz
+
+
+def sink_rate(ts: pd.DataFrame) -> np.ndarray:
+    """Sink rate [m/s], positive down: the aircraft's velocity along Z (Z down)."""
+    return inertial_velocity(ts)[2]
+
+
+def _heading_deg(ts: pd.DataFrame) -> np.ndarray:
+    """Heading psi [deg] wrapped to [-180, 180): 0 is along +X, towards the rails' front."""
+    psi = np.degrees(ts["psi_rad"].to_numpy(dtype=float))
+    return (psi + 180.0) % 360.0 - 180.0
+
+
+def _shade_phases(fig: go.Figure, ts: pd.DataFrame, phases=("final", "go_around")) -> None:
+    """Bands behind every panel where the flight was in ``phases``, named once at the top."""
+    if "phase" not in ts or not len(ts):
+        return
+    t = _time(ts)
+    named = set()
+    for phase, part in _segments_by(ts, "phase"):
+        if phase not in phases or len(part) < 2:
+            continue
+        t0, t1 = float(_time(part)[0]), float(_time(part)[-1])
+        fig.add_vrect(x0=t0, x1=t1, fillcolor=_PHASE_COLOURS.get(phase, "#999"), opacity=0.08,
+                      line_width=0, layer="below", row="all", col=1)
+        if phase not in named and t1 > t[0]:
+            fig.add_annotation(x=t0, y=1.0, xref="x", yref="paper", yanchor="bottom",
+                               xanchor="left", showarrow=False, text=phase.replace("_", " "),
+                               font=dict(size=11, color=_PHASE_COLOURS.get(phase, "#999")))
+            named.add(phase)
+
+
+def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
+                    pattern_altitude_m: float | None = None,
+                    rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
+                    max_sink_rate_ms: float | None = None, max_points: int = 3000,
+                    title: str = "Approach and final") -> go.Figure:
+    """The approach and final against time: height beside the glide line, airspeed and ground
+    speed, sink rate (with the touch-down limit), lateral offset Y from the rails' axis (the
+    rails' half-width marked) and heading; the final and any go-around shaded."""
+    part = _thin(landing_window(ts), max_points)
+    if not len(part):
+        return _no_data("the flight did not reach the approach", 400)
+    t = _time(part)
+    x = part["pX_m"].to_numpy(dtype=float)
+    to_go = float(aim_m[0]) - x
+    fig = make_subplots(rows=5, cols=1, shared_xaxes=True, vertical_spacing=0.035)
+    hover = "%{y:.2f} UNIT<br>%{customdata:.0f} m before the aim point<extra>NAME</extra>"
+
+    def line(row, y, name, colour, unit, dash="solid"):
+        fig.add_trace(go.Scatter(x=t, y=y, name=name, customdata=to_go, legendgroup=name,
+                                 line=dict(color=colour, dash=dash, width=1.8),
+                                 hovertemplate=hover.replace("UNIT", unit).replace("NAME", name)),
+                      row=row, col=1)
+
+    line(1, part["altitude_m"], "height", "#1f5fa8", "m")
+    line(1, glide_height(x, aim_m, glide_angle_rad, pattern_altitude_m),
+         f"glide line ({np.degrees(glide_angle_rad):.3g}°)", "#7f8c8d", "m", "dash")
+    line(2, part["airspeed_ms"], "airspeed", "#16a085", "m/s")
+    vx, vy, _vz = inertial_velocity(part)
+    line(2, np.hypot(vx, vy), "ground speed", "#16a085", "m/s", "dot")
+    line(3, sink_rate(part), "sink rate", "#d35400", "m/s")
+    if max_sink_rate_ms is not None:
+        fig.add_hline(y=max_sink_rate_ms, line=dict(color="#c0392b", dash="dash", width=1),
+                      annotation_text=f"touch-down limit {max_sink_rate_ms:g} m/s",
+                      annotation_font_size=10, row=3, col=1)
+    half_w = rails_m[1] / 2
+    fig.add_hrect(y0=-half_w, y1=half_w, fillcolor="#2c3e50", opacity=0.12, line_width=0,
+                  row=4, col=1)
+    line(4, part["pY_m"], "lateral offset Y", "#8e44ad", "m")
+    # Y on the final's scale (centimetres, against the rails' width): the turn onto the final
+    # (tens of metres) runs off it; the plot's autoscale shows it whole
+    final = part[part["phase"].astype(str).isin(("final", "touchdown")).to_numpy()] \
+        if "phase" in part else part
+    if len(final):
+        y_max = max(1.5 * half_w, 1.3 * float(final["pY_m"].abs().max()))
+        fig.update_yaxes(range=[-y_max, y_max], row=4, col=1)
+    line(5, _heading_deg(part), "heading ψ", "#2c3e50", "deg")
+    _shade_phases(fig, part)
+    for row, text in enumerate(("height (m)", "speed (m/s)", "sink rate (m/s)",
+                                f"Y (m), rails ±{half_w:.2g} m", "heading ψ (deg)"), start=1):
+        fig.update_yaxes(title_text=text, row=row, col=1)
+    fig.update_xaxes(title_text="time (s)", row=5, col=1)
+    fig.update_layout(title=title, height=860, legend=dict(orientation="h", y=-0.07),
+                      margin=dict(l=70, r=20, t=60, b=60), hovermode="x unified")
+    return fig
+
+
+def winch_figure(ts: pd.DataFrame, events=None,
+                 tension_setpoints_N: dict[str, float] | None = None,
+                 max_points: int = 4000, title: str = "Winch") -> go.Figure:
+    """The winch over the flight: paid-out length, reel speed (positive paying out, negative
+    reeling in) and tether tension beside its set-points (``tension_setpoints_N``: name ->
+    tension [N], drawn as levels: the time series does not log which one is in force); the
+    winch's stop for the catch marked."""
+    ts = _thin(ts, max_points)
+    t = _time(ts)
+    if not len(t) or "tether_paid_out_m" not in ts:
+        return _no_data("no winch data in this run", 400)
+    paid = ts["tether_paid_out_m"].to_numpy(dtype=float)
+    reel = np.gradient(paid, t) if len(t) > 1 else np.zeros(len(t))
+    fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.05)
+    fig.add_trace(go.Scatter(x=t, y=paid, name="paid-out length", line=dict(color="#1f5fa8"),
+                             hovertemplate="%{y:.1f} m<extra>paid out</extra>"), row=1, col=1)
+    fig.add_trace(go.Scatter(x=t, y=reel, name="reel speed (+ out, − in)",
+                             line=dict(color="#8e44ad"),
+                             hovertemplate="%{y:.2f} m/s<extra>reel speed</extra>"), row=2, col=1)
+    fig.add_trace(go.Scatter(x=t, y=ts["tension_N"], name="tension",
+                             line=dict(color="#c0392b"),
+                             hovertemplate="%{y:.1f} N<extra>tension</extra>"), row=3, col=1)
+    # the tension on the flight's scale: the take-off's peak (the slide's pull on the tether,
+    # tens of newtons) would flatten the flight's few newtons; the peak is written on it
+    tension = ts["tension_N"].to_numpy(dtype=float)
+    later = tension[t > t[0] + 0.1 * (t[-1] - t[0])]
+    levels = list((tension_setpoints_N or {}).values())
+    top = 1.25 * max([float(np.max(later)) if later.size else 0.0, *levels, 0.1])
+    if tension.max() > top:
+        fig.update_yaxes(range=[0, top], row=3, col=1)
+        fig.add_annotation(x=float(t[int(np.argmax(tension))]), y=top, xref="x3", yref="y3",
+                           xanchor="left", yanchor="top", showarrow=False,
+                           font=dict(size=10, color="#c0392b"),
+                           text=f"  take-off peak {tension.max():.0f} N (off the scale)")
+    for k, (name, value) in enumerate((tension_setpoints_N or {}).items()):
+        fig.add_trace(go.Scatter(x=[t[0], t[-1]], y=[value, value], mode="lines", name=name,
+                                 line=dict(color=["#16a085", "#d35400", "#7f8c8d"][k % 3],
+                                           dash="dash", width=1.5),
+                                 hovertemplate=f"{value:.2f} N<extra>{name}</extra>"),
+                      row=3, col=1)
+    stop = _event(events, "winch_stop")
+    if stop is not None:
+        fig.add_vline(x=float(stop["t_s"]), line=dict(color="#2c3e50", dash="dot", width=1),
+                      row="all", col=1)
+        fig.add_annotation(x=float(stop["t_s"]), y=1.0, xref="x", yref="paper",
+                           yanchor="bottom", showarrow=False, font=dict(size=11),
+                           text=f"winch holds for the catch at {float(stop['paid_out_m']):.1f} m")
+    fig.update_yaxes(title_text="paid out (m)", row=1, col=1)
+    fig.update_yaxes(title_text="reel speed (m/s)", row=2, col=1)
+    fig.update_yaxes(title_text="tension (N)", row=3, col=1)
+    fig.update_xaxes(title_text="time (s)", row=3, col=1)
+    fig.update_layout(title=title, height=560, legend=dict(orientation="h", y=-0.12),
+                      margin=dict(l=70, r=20, t=60, b=60))
+    return fig
+
+
+def catch_figure(ts: pd.DataFrame, events=None,
+                 rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
+                 before_s: float = 1.5, title: str = "The catch") -> go.Figure:
+    """The slide's catch: slide and aircraft X, their speeds along X (the relative speed at
+    engagement written on it), and the slide motor's torque while it brakes; from
+    ``before_s`` before the winch stops (or the touch-down) to the end of the run."""
+    t_all = _time(ts)
+    down = _event(events, "touchdown")
+    start = _event(events, "winch_stop") or down
+    if start is None or not len(t_all):
+        return _no_data("no catch: the flight did not touch down", 400)
+    part = ts[t_all >= float(start["t_s"]) - before_s]
+    t = _time(part)
+    fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06)
+    for row, y, name, colour, dash, unit in (
+            (1, part["pX_m"], "aircraft X", "#1f5fa8", "solid", "m"),
+            (1, part["slide_x_m"], "slide X", "#7f8c8d", "dash", "m"),
+            (2, inertial_velocity(part)[0], "aircraft speed along X", "#1f5fa8", "solid", "m/s"),
+            (2, part["slide_speed_ms"], "slide speed", "#7f8c8d", "dash", "m/s"),
+            (3, part["torque_M2_Nm"], "slide-motor torque M2 (− brakes)", "#d35400", "solid",
+             "N m")):
+        fig.add_trace(go.Scatter(x=t, y=y, name=name, line=dict(color=colour, dash=dash),
+                                 hovertemplate="%{y:.3g} " + unit + f"<extra>{name}</extra>"),
+                      row=row, col=1)
+    half_l = rails_m[0] / 2
+    for end, label in ((-half_l, "rails' rear end"), (half_l, "rails' front end")):
+        fig.add_hline(y=end, line=dict(color="#2c3e50", dash="dot", width=1), row=1, col=1,
+                      annotation_text=label, annotation_font_size=10,
+                      annotation_position="bottom left" if end < 0 else "top left")
+    if down is not None:
+        t_down = float(down["t_s"])
+        fig.add_vline(x=t_down, line=dict(color="#8e44ad", width=1), row="all", col=1)
+        v_a, v_s = float(down.get("landing_speed_ms", np.nan)), float(
+            down.get("slide_speed_at_touchdown_ms", np.nan))
+        fig.add_annotation(x=t_down, y=1.0, xref="x", yref="paper", yanchor="bottom",
+                           showarrow=False, font=dict(size=11),
+                           text=f"engaged at {t_down:.2f} s: relative speed {v_a - v_s:.2f} m/s "
+                           f"(aircraft {v_a:.2f}, slide {v_s:.2f} m/s)")
+    stop = _event(events, "slide_stop")
+    if stop is not None and down is not None and float(stop["t_s"]) >= float(down["t_s"]):
+        fig.add_vline(x=float(stop["t_s"]), line=dict(color="#2c3e50", dash="dot", width=1),
+                      row="all", col=1)
+        fig.add_annotation(x=float(stop["t_s"]), y=0.0, xref="x", yref="paper",
+                           xanchor="left", yanchor="bottom", showarrow=False,
+                           font=dict(size=10), text=f" slide at rest at X = "
+                           f"{float(stop.get('x_m', np.nan)):.2f} m")
+    fig.update_yaxes(title_text="X (m)", row=1, col=1)
+    fig.update_yaxes(title_text="speed (m/s)", row=2, col=1)
+    fig.update_yaxes(title_text="torque (N m)", row=3, col=1)
+    fig.update_xaxes(title_text="time (s)", row=3, col=1)
+    fig.update_layout(title=title, height=560, legend=dict(orientation="h", y=-0.12),
+                      margin=dict(l=70, r=20, t=60, b=60))
+    return fig
+
+
+def _rails_xy(rails_m):
+    half_l, half_w = rails_m[0] / 2, rails_m[1] / 2
+    return [-half_l, half_l, half_l, -half_l, -half_l], [-half_w, -half_w, half_w, half_w, -half_w]
+
+
+def top_view_figure(ts: pd.DataFrame, waypoints=None,
+                    rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
+                    touchdown_xy: tuple[float, float] | None = None, final_m: float = 60.0,
+                    max_points: int = 4000, title: str = "Top view") -> go.Figure:
+    """The ground track seen from above, by phase: the whole circuit with its way points and
+    the rails (to scale), and the last ``final_m`` before the rails with Y magnified."""
+    ts = _thin(ts, max_points)
+    fig = make_subplots(rows=1, cols=2, column_widths=[0.6, 0.4], horizontal_spacing=0.09,
+                        subplot_titles=("circuit (to scale)",
+                                        f"the last {final_m:g} m to the rails (Y magnified)"))
+    rx, ry = _rails_xy(rails_m)
+    # the close-up: the way in from the first approach (the take-off crosses the same X);
+    # the axis ranges clip it to the last metres
+    near = landing_window(ts)
+    shown = set()
+    for col, frame in ((1, ts), (2, near)):
+        if "phase" in frame and len(frame):
+            parts = list(_segments_by(frame, "phase"))
+        else:
+            parts = [("flight", frame)]
+        for phase, part in parts:
+            fig.add_trace(go.Scatter(
+                x=part["pX_m"], y=part["pY_m"], mode="lines", name=phase.replace("_", " "),
+                legendgroup=phase, showlegend=phase not in shown,
+                line=dict(color=_PHASE_COLOURS.get(phase, "#34495e"), width=2),
+                hovertemplate="X %{x:.1f} m<br>Y %{y:.2f} m<extra>" + phase + "</extra>"),
+                row=1, col=col)
+            shown.add(phase)
+        fig.add_trace(go.Scatter(x=rx, y=ry, mode="lines", fill="toself", name="rails",
+                                 legendgroup="rails", showlegend=col == 1,
+                                 line=dict(color="black", width=2),
+                                 fillcolor="rgba(0,0,0,0.15)", hoverinfo="name"), row=1, col=col)
+    if waypoints is not None and len(waypoints):
+        wp = np.asarray(waypoints, dtype=float)
+        fig.add_trace(go.Scatter(x=wp[:, 0], y=wp[:, 1], mode="markers+text", name="way points",
+                                 text=[f"WP{i + 1}" for i in range(len(wp))],
+                                 textposition="top center",
+                                 marker=dict(size=9, color="#e74c3c", symbol="diamond"),
+                                 hovertemplate="X %{x:.0f} m<br>Y %{y:.0f} m<extra>%{text}"
+                                 "</extra>"), row=1, col=1)
+    if touchdown_xy is not None and all(np.isfinite(touchdown_xy)):
+        fig.add_trace(go.Scatter(x=[touchdown_xy[0]], y=[touchdown_xy[1]], mode="markers",
+                                 name="touch-down", marker=dict(size=10, color="#8e44ad",
+                                                                symbol="x"),
+                                 hovertemplate="X %{x:.2f} m<br>Y %{y:.3f} m<extra>touch-down"
+                                 "</extra>"), row=1, col=2)
+    # seen from above with X to the right, +Y (to the right of the take-off) points down
+    fig.update_yaxes(autorange="reversed", title_text="Y (m), + to the right of the take-off")
+    fig.update_yaxes(scaleanchor="x", scaleratio=1, row=1, col=1)
+    fig.update_xaxes(title_text="X along the rails (m)")
+    x0 = -rails_m[0] / 2 - final_m
+    fig.update_xaxes(range=[x0, rails_m[0] / 2 + 3], row=1, col=2)
+    inside = near["pY_m"][near["pX_m"] >= x0].abs() if len(near) else pd.Series(dtype=float)
+    y_max = min(max(1.5 * rails_m[1] / 2, 1.2 * float(inside.max()) if len(inside) else 0.0),
+                max(10.0, rails_m[1]))
+    fig.update_yaxes(range=[y_max, -y_max], autorange=False, row=1, col=2)
+    fig.update_layout(title=title, height=480, legend=dict(orientation="h", y=-0.18),
+                      margin=dict(l=70, r=20, t=70, b=60))
+    return fig
+
+
+def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
+                     pattern_altitude_m: float | None = None,
+                     rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
+                     final_m: float = 60.0, max_points: int = 4000,
+                     title: str = "Side view of the approach") -> go.Figure:
+    """Height against X from the first approach on, beside the glide line: the whole approach,
+    and the last ``final_m`` before the rails (the aim point and the rails marked)."""
+    part = _thin(landing_window(ts), max_points)
+    if not len(part):
+        return _no_data("the flight did not reach the approach", 400)
+    fig = make_subplots(rows=1, cols=2, column_widths=[0.55, 0.45], horizontal_spacing=0.08,
+                        subplot_titles=("approach", f"the last {final_m:g} m"))
+    x_lo = min(float(part["pX_m"].min()), -final_m)
+    x_line = np.linspace(x_lo, float(aim_m[0]), 200)
+    h_line = glide_height(x_line, aim_m, glide_angle_rad, pattern_altitude_m)
+    half_l = rails_m[0] / 2
+    shown = set()
+    for col in (1, 2):
+        for phase, seg in _segments_by(part, "phase"):
+            fig.add_trace(go.Scatter(
+                x=seg["pX_m"], y=seg["altitude_m"], mode="lines", name=phase.replace("_", " "),
+                legendgroup=phase, showlegend=phase not in shown,
+                line=dict(color=_PHASE_COLOURS.get(phase, "#34495e"), width=2),
+                hovertemplate="X %{x:.1f} m<br>height %{y:.2f} m<extra>" + phase + "</extra>"),
+                row=1, col=col)
+            shown.add(phase)
+        fig.add_trace(go.Scatter(x=x_line, y=h_line, mode="lines", legendgroup="glide",
+                                 name=f"glide line ({np.degrees(glide_angle_rad):.3g}°)",
+                                 showlegend=col == 1, line=dict(color="#7f8c8d", dash="dash"),
+                                 hovertemplate="X %{x:.1f} m<br>%{y:.2f} m<extra>glide line"
+                                 "</extra>"), row=1, col=col)
+        fig.add_trace(go.Scatter(x=[-half_l, half_l], y=[0, 0], mode="lines", name="rails",
+                                 legendgroup="rails", showlegend=col == 1,
+                                 line=dict(color="black", width=6), hoverinfo="name"),
+                      row=1, col=col)
+    fig.add_trace(go.Scatter(x=[aim_m[0]], y=[-aim_m[2]], mode="markers", name="aim point",
+                             marker=dict(size=9, color="#e74c3c", symbol="cross"),
+                             hovertemplate="X %{x:.2f} m<br>%{y:.2f} m<extra>aim point</extra>"),
+                  row=1, col=2)
+    near = part[part["pX_m"] >= -half_l - final_m]
+    top = max(float(near["altitude_m"].max()) if len(near) else 0.0,
+              float(glide_height(-half_l - final_m, aim_m, glide_angle_rad,
+                                 pattern_altitude_m))) * 1.15 + 0.2
+    fig.update_xaxes(title_text="X along the rails (m)")
+    fig.update_xaxes(range=[-half_l - final_m, half_l + 1], row=1, col=2)
+    fig.update_yaxes(title_text="height (m)", rangemode="tozero")
+    fig.update_yaxes(range=[-0.2, top], row=1, col=2)
+    fig.update_layout(title=title, height=440, legend=dict(orientation="h", y=-0.2),
+                      margin=dict(l=70, r=20, t=70, b=60))
     return fig

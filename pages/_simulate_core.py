@@ -25,7 +25,10 @@ __all__ = [
     "liftoff_time", "takeoff_summary", "TAKEOFF_WINDOW_S", "CUSTOM_FIELDS", "BASES",
     "preset_custom_texts", "custom_geometry_text", "aircraft_text", "DESIGN_PREFIX",
     "DESIGN_INPUTS", "design_link", "sized_plant_rows", "design_comparison_frame",
-    "design_problem",
+    "design_problem", "DURATION_DEFAULTS", "default_duration", "duration_for_mode",
+    "DISTURBANCES", "TURBULENCE_TEXTS", "job_message", "wing_loading_messages",
+    "outcome_groups", "landing_metrics", "turbulence_text", "where_flight_ended",
+    "cycle_geometry", "events_of",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
@@ -78,19 +81,64 @@ def _design_defaults() -> dict[str, str]:
 
 #: the design inputs (prefixed names), in the Sizing page's order
 DESIGN_INPUTS = tuple(_design_defaults())
-DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "20",
+#: the simulated time of each mode [s]: a take-off's 20 s show the climb-out; a full cycle ends
+#: by itself when it lands, and its duration is the time-out, the cycle's own
+#: (``simulation.cycle.CycleSettings.max_flight_s`` and the flight job's default: 900 s)
+DURATION_DEFAULTS = {"takeoff": "20", "flight": "900"}
+#: the simulated time allowed per mode [s]: the take-off CLI's and the flight job's limits
+DURATION_LIMITS = {"takeoff": (0.05, 600.0), "flight": (0.0, 3600.0)}
+#: the turbulence models of a full cycle (the flight job's ``disturbance``, the CLI's
+#: ``--disturbance``)
+DISTURBANCES = {"uniform": "uniform (the chapter's): a new random wind every gust period",
+                "dryden": "Dryden (MIL-F-8785C low-altitude turbulence)",
+                "none": "none: the constant nominal wind"}
+DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1",
+            "duration": DURATION_DEFAULTS["takeoff"],
             "controller": "chapter", "base": "heavy", "ground_station": "table-20.2",
-            **_PRESET_CUSTOM["heavy"], **_design_defaults()}
+            **_PRESET_CUSTOM["heavy"], **_design_defaults(),
+            "disturbance": "uniform", "turbulence": "auto", "gust_amplitude": "0.3",
+            "gust_period": "2"}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
     "seed": ("seed", "an integer from 0 to 2⁶³ − 1 (the random wind draws from it)"),
-    "duration": ("simulated time [s]", "0.05 to 600 s for a take-off, up to 3600 s for a "
-                 "full cycle (which needs a few hundred seconds to come back and land)"),
+    "duration": ("simulated time [s]", "0.05 to 600 s for a take-off (default 20 s), up to "
+                 "3600 s for a full cycle, which ends by itself when it lands: there it is the "
+                 "time limit (default 900 s, the cycle's own)"),
+    "turbulence": ("Dryden intensity W20", "auto (W20 = max(v_w, 3 m/s)), light (15 kt = "
+                   "7.7 m/s), moderate (30 kt = 15.4 m/s), severe (45 kt = 23.2 m/s), or W20, "
+                   "the wind at 20 ft, in m/s from 0 to 40"),
+    "gust_amplitude": ("gust amplitude [× v_w]", "0 to 1: the half-width of the uniform random "
+                       "wind as a fraction of the nominal wind (at least 1 m/s); the chapter's "
+                       "0.3 is the default"),
+    "gust_period": ("gust period [s]", "0.05 to 60 s between the uniform model's samples "
+                    "(cosine-interpolated); the chapter's 2 s is the default"),
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
+#: the turbulence inputs (a full cycle's only)
+TURBULENCE_TEXTS = ("turbulence", "gust_amplitude", "gust_period")
 CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS,
-                 "ground_station": GROUND_STATIONS}
+                 "ground_station": GROUND_STATIONS, "disturbance": DISTURBANCES}
+#: the range of each number a full cycle's turbulence takes (simulation.turbulence)
+_TURBULENCE_RANGES = {"gust_amplitude": (0.0, 1.0, ""), "gust_period": (0.05, 60.0, "s"),
+                      "turbulence": (0.0, 40.0, "m/s")}
+
+
+def default_duration(mode: object) -> str:
+    """The simulated time [s] a mode starts with (a take-off's for an unknown mode)."""
+    return DURATION_DEFAULTS.get(as_text(mode), DURATION_DEFAULTS["takeoff"])
+
+
+def duration_for_mode(mode: object, duration: object,
+                      run: dict[str, Any] | None = None) -> str | None:
+    """The duration once the mode has changed: the mode's default, or None (keep the field)
+    when the field holds the duration of the open run ``run`` (a status dict) of that mode, as
+    when the run is reopened and its inputs are written back (mode and duration at once)."""
+    mode = as_text(mode)
+    if run and run.get("kind") == mode and as_text(duration) == texts_of_params(
+            mode, run.get("params") or {})["duration"]:
+        return None
+    return default_duration(mode)
 #: the inputs only a custom aircraft uses (left out of the link otherwise)
 CUSTOM_INPUTS = ("base", *CUSTOM_FIELDS)
 
@@ -169,24 +217,120 @@ def aircraft_text(params: dict[str, Any]) -> str:
     return f"custom aircraft from the {custom.get('base')} preset ({', '.join(parts)})"
 
 
+def _word(name: str) -> str:
+    """A field's name in messages: its label without the unit (``wind speed v_w``)."""
+    if name in CUSTOM_FIELDS:
+        return CUSTOM_FIELDS[name][0].split(" [")[0]
+    return FIELD_LABELS[name][0].split(" [")[0] if name in FIELD_LABELS else name
+
+
+def _range_text(lo: float, hi: float, unit: str) -> str:
+    return f"within [{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
+
+
+def _number_message(name: str, text: str, err: ValueError) -> str:
+    return (f"{_word(name)} {err}" + (f": {text!r}" if text else "")
+            + f"; allowed: {FIELD_LABELS[name][1]}")
+
+
+def wing_loading_messages(mass_kg: float, span_m: float) -> dict[str, str]:
+    """A custom aircraft whose wing loading m / S the simulation refuses
+    (``simulation.plant.presets.CUSTOM_WING_LOADING_LIMITS``): one message for each of the two
+    fields that set it, naming the values of that field that would do; empty when allowed."""
+    from simulation.plant.presets import CUSTOM_WING_LOADING_LIMITS
+
+    lo, hi = CUSTOM_WING_LOADING_LIMITS
+    area = span_m**2 / _ASPECT_RATIO
+    loading = mass_kg / area
+    if lo <= loading <= hi:
+        return {}
+    said = (f"the wing loading m / S = {mass_kg:g} kg / {area:.3g} m² = {loading:.3g} kg/m² "
+            f"(S = b²/8.9 with b = {span_m:g} m) is not allowed: must be {lo:g} to {hi:g} kg/m²")
+
+    def within(name: str, a: float, b: float) -> str:
+        _label, unit, f_lo, f_hi, _what = CUSTOM_FIELDS[name]
+        a, b = max(a, f_lo), min(b, f_hi)
+        return (f"{_word(name)} from {a:.3g} to {b:.3g} {unit} would do" if a <= b else
+                f"no {_word(name)} within {f_lo:g} to {f_hi:g} {unit} does")
+
+    return {"mass_kg": f"{said}; with this wingspan, {within('mass_kg', lo * area, hi * area)}",
+            "wingspan_m": f"{said}; with this mass, " + within(
+                "wingspan_m", math.sqrt(_ASPECT_RATIO * mass_kg / hi),
+                math.sqrt(_ASPECT_RATIO * mass_kg / lo))}
+
+
+def _turbulence_inputs(texts: dict[str, str], errors: dict[str, str | None]) -> dict[str, Any]:
+    """A full cycle's turbulence as the flight job's params (the chosen model's own inputs);
+    messages into ``errors``."""
+    model = texts["disturbance"]
+    if model not in DISTURBANCES:
+        return {}
+    out: dict[str, Any] = {"disturbance": model}
+    wanted = {"uniform": ("gust_amplitude", "gust_period"), "dryden": ("turbulence",),
+              "none": ()}[model]
+    for name in wanted:
+        text = texts[name]
+        if name == "turbulence" and text.lower() in ("", "auto"):
+            continue  # W20 follows the wind: the job's default
+        if name == "turbulence" and text.lower() in ("light", "moderate", "severe"):
+            out[name] = text.lower()
+            continue
+        lo, hi, unit = _TURBULENCE_RANGES[name]
+        try:
+            value = parse_number(text.removesuffix("m/s").strip() if name == "turbulence"
+                                 else text)
+        except ValueError as err:
+            errors[name] = _number_message(name, text, err)
+            continue
+        if not (math.isfinite(value) and lo <= value <= hi):
+            what = ("must be light, moderate, severe, auto or a W20 "
+                    if name == "turbulence" else "must be ")
+            errors[name] = (f"{_word(name)} = {text} is not allowed: {what}"
+                            f"{_range_text(lo, hi, unit)}"
+                            + (" (a fraction of the wind)" if name == "gust_amplitude" else ""))
+            continue
+        out[name] = value
+    return out
+
+
 def parse_inputs(values: dict[str, object]) -> JobInputs:
-    """Check each input on its own (numbers, integer seed, known choices); the job layer's
-    own validation (ranges, availability of the kind) is applied by the page on top."""
+    """Check each input: numbers and their ranges (wind, simulated time for the mode, seed,
+    the custom aircraft's values and wing loading, a full cycle's turbulence), known choices;
+    messages name the input as its label does. The job layer's own validation (and the kind's
+    availability) is applied by the page on top."""
     texts = {k: as_text(values.get(k, DEFAULTS[k])) for k in DEFAULTS}
+    if "duration" not in values and "mode" in values:
+        texts["duration"] = default_duration(texts["mode"])
     errors: dict[str, str | None] = {k: None for k in DEFAULTS}
+    flight = texts["mode"] == "flight"
     for name, choices in CHOICE_FIELDS.items():
+        if name == "disturbance" and not flight:
+            continue  # a take-off flies the chapter's wind; the choice is hidden
         if texts[name] not in choices:
             errors[name] = (f"{name}={texts[name]!r} is not allowed: must be one of "
                             + ", ".join(choices))
     numbers: dict[str, float] = {}
     for name in TEXT_FIELDS:
-        label, allowed = FIELD_LABELS[name]
         try:
             numbers[name] = parse_number(texts[name])
         except ValueError as err:
-            errors[name] = f"{label.split(' [')[0]} {err}" + (
-                f": {texts[name]!r}" if texts[name] else "") + f"; allowed: {allowed}"
-    if "seed" in numbers and not (numbers["seed"].is_integer() and numbers["seed"] >= 0):
+            errors[name] = _number_message(name, texts[name], err)
+    if "wind" in numbers and not (math.isfinite(numbers["wind"])
+                                  and 0.0 <= numbers["wind"] <= 20.0):
+        errors["wind"] = (f"{_word('wind')} = {texts['wind']} is not allowed: must be within "
+                          "[0, 20] m/s (along the rails, against the take-off)")
+    lo, hi = DURATION_LIMITS.get(texts["mode"], DURATION_LIMITS["takeoff"])
+    if "duration" in numbers and not (math.isfinite(numbers["duration"]) and (
+            lo <= numbers["duration"] <= hi if lo > 0 else 0 < numbers["duration"] <= hi)):
+        errors["duration"] = (
+            f"{_word('duration')} = {texts['duration']} s is not allowed: must be "
+            + (f"within [{lo:g}, {hi:g}] s for a take-off" if not flight else
+               f"above 0 and at most {hi:g} s for a full cycle (it ends when it lands; "
+               f"{DURATION_DEFAULTS['flight']} s is the cycle's own limit)"))
+    if texts["seed"].isdigit():  # exact: a float loses the last digits of a large seed
+        numbers["seed"] = int(texts["seed"])
+    if "seed" in numbers and not (float(numbers["seed"]).is_integer()
+                                  and 0 <= numbers["seed"] <= 2**63 - 1):
         errors["seed"] = f"seed = {texts['seed']} is not allowed: must be {FIELD_LABELS['seed'][1]}"
     custom = texts["aircraft"] == "custom"
     if custom:
@@ -205,6 +349,10 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
                 errors[name] = (f"{word} = {texts[name]} is not allowed: must be {lo:g} to "
                                 f"{hi:g} {unit}")
             numbers[name] = value
+        if not (errors["mass_kg"] or errors["wingspan_m"]):
+            # m / S is set by both fields: said beside each, with the values that would do
+            errors.update(wing_loading_messages(numbers["mass_kg"], numbers["wingspan_m"]))
+    turbulence = _turbulence_inputs(texts, errors) if flight else {}
     design: dict[str, float] = {}
     errors["design"] = None
     if texts["aircraft"] == "design":
@@ -227,7 +375,20 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
                 name: numbers[name] for name in CUSTOM_FIELDS}}
         if out.kind == "flight":
             out.params["controller"] = texts["controller"]
+            out.params.update(turbulence)
     return out
+
+
+def job_message(field: str, text: object, message: str) -> str:
+    """A job-layer message (``wind=25.0 is not allowed: must be within [0, 20] m/s, got
+    '25.0'``) as the page's fields phrase theirs: the input's label, the text as typed, what
+    is allowed (any other message as it is)."""
+    import re
+
+    found = re.match(r"^[\w.]+=.*? is not allowed: (must be .*?)(?:, got '.*')?$", message)
+    if not found:
+        return message
+    return f"{_word(field)} = {as_text(text)} is not allowed: {found.group(1)}"
 
 
 def input_of_field(field: str | None) -> str | None:
@@ -241,13 +402,17 @@ def input_of_field(field: str | None) -> str | None:
 
         name = DESIGN_OPTIONS.get(field.split(".", 1)[1])
         return DESIGN_PREFIX + name if name else "design"
+    if field == "gust_period_s":
+        return "gust_period"
     return field.split(".", 1)[1] if field.startswith("aircraft_params.") else field
 
 
 def parse_query(query: dict[str, str]) -> tuple[dict[str, str], str | None, list[str]]:
-    """Field texts from a link (defaults where it says nothing), the run id it names (or None),
-    and notes about what was ignored."""
+    """Field texts from a link (defaults where it says nothing: the simulated time is the
+    mode's), the run id it names (or None), and notes about what was ignored."""
     texts = {k: str(query.get(k, v)) for k, v in DEFAULTS.items()}
+    if "duration" not in query:
+        texts["duration"] = default_duration(texts["mode"])
     unknown = sorted(set(query) - set(DEFAULTS) - {"run"})
     notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
     return texts, query.get("run") or None, notes
@@ -257,7 +422,15 @@ def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
     """The link's parameters: the inputs that differ from the defaults, then the run id (an
     input the texts do not hold at all, e.g. the newer ground station, is its default)."""
     shown = {k: as_text(texts[k]) if k in texts else DEFAULTS[k] for k in DEFAULTS}
-    out = {k: v for k, v in shown.items() if v != DEFAULTS[k]}
+    defaults = dict(DEFAULTS, duration=default_duration(shown["mode"]))
+    out = {k: v for k, v in shown.items() if v != defaults[k]}
+    # the turbulence of a full cycle, only the chosen model's own inputs
+    model = shown["disturbance"] if shown["mode"] == "flight" else None
+    for name in ("disturbance", *TURBULENCE_TEXTS):
+        used = model is not None and (name == "disturbance" or name == "turbulence" and (
+            model == "dryden") or name.startswith("gust_") and model == "uniform")
+        if not used:
+            out.pop(name, None)
     if as_text(texts.get("aircraft")) != "custom":
         out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
     if as_text(texts.get("aircraft")) != "design":
@@ -273,13 +446,24 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     """The field texts that reproduce a run's parameters (reopening a run)."""
     from ._forms import format_value
 
-    texts = dict(DEFAULTS, mode=kind if kind in MODES else "takeoff")
-    for name in ("aircraft", "controller", "ground_station"):
+    mode = kind if kind in MODES else "takeoff"
+    texts = dict(DEFAULTS, mode=mode, duration=default_duration(mode))
+    for name in ("aircraft", "controller", "ground_station", "disturbance"):
         if isinstance(params.get(name), str):
             texts[name] = params[name]
-    for name in TEXT_FIELDS:
+    for name in (*TEXT_FIELDS, "gust_amplitude", "gust_period"):
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
+    w20 = params.get("turbulence")
+    if isinstance(w20, list):  # as a campaign stores it
+        w20 = w20[0] if w20 else None
+    if isinstance(w20, str):
+        texts["turbulence"] = w20
+    elif isinstance(w20, int | float):
+        from simulation.turbulence import LEVELS_W20_MS
+
+        level = [n for n, w in LEVELS_W20_MS.items() if abs(w - float(w20)) < 1e-6]
+        texts["turbulence"] = level[0] if level else format_value(float(w20))
     design = params.get("design")
     if isinstance(design, dict):
         from studies import DESIGN_OPTIONS
@@ -546,35 +730,232 @@ def eq20_4_inputs_text(summary: dict[str, Any]) -> str:
     return ("Eq. (20.4) evaluated with " + ", ".join(shown) + ".") if shown else ""
 
 
-#: summary metrics shown under the outcome: key -> (label, unit, scale)
+#: summary metrics shown under the outcome, by group: key -> (label, unit, scale); a count
+#: has no unit. What a run reports beyond these is shown too, under "other"
 OUTCOME_METRICS = {
-    "liftoff_time_s": ("lift-off at", "s", 1.0),
-    "liftoff_distance_m": ("lift-off after a ground travel of", "m", 1.0),
-    "liftoff_speed_ms": ("lift-off speed", "m/s", 1.0),
-    "climb_rate_ms": ("climb rate", "m/s", 1.0),
-    "final_altitude_m": ("final height", "m", 1.0),
-    "max_tension_N": ("peak tether tension", "N", 1.0),
-    "breaking_tension_N": ("tether breaking tension", "N", 1.0),
-    "touchdown_x_m": ("touch-down X", "m", 1.0),
-    "touchdown_y_m": ("touch-down Y", "m", 1.0),
-    "landing_speed_ms": ("horizontal landing speed", "m/s", 1.0),
+    "take-off": {
+        "liftoff_time_s": ("lift-off at", "s", 1.0),
+        "liftoff_distance_m": ("ground travel to lift-off", "m", 1.0),
+        "liftoff_speed_ms": ("lift-off speed", "m/s", 1.0),
+        "takeoff_retries": ("take-off retries (aborted runs)", "", 1.0),
+        "slide_travel_m": ("slide travel (acceleration and braking)", "m", 1.0),
+        "peak_slide_power_accelerating_W": ("peak slide-motor power, accelerating", "kW", 1e-3),
+        "peak_slide_power_W": ("peak slide-motor power", "kW", 1e-3),
+        "peak_slide_torque_Nm": ("peak slide-motor torque", "N m", 1.0),
+        "peak_winch_power_W": ("peak winch power", "kW", 1e-3),
+        "peak_onboard_power_W": ("peak on-board power", "kW", 1e-3),
+        "peak_thrust_N": ("peak thrust", "N", 1.0),
+        "climb_rate_ms": ("climb rate", "m/s", 1.0),
+        "final_altitude_m": ("height at the end", "m", 1.0),
+        "final_airspeed_ms": ("airspeed at the end", "m/s", 1.0),
+        "final_onboard_power_W": ("on-board power at the end", "kW", 1e-3),
+        "max_lateral_deviation_m": ("largest lateral deviation", "m", 1.0),
+    },
+    "flight": {
+        "flight_time_s": ("flight time (to the slide's stop)", "s", 1.0),
+        "turn_radius_m": ("turn radius of the circuit", "m", 1.0),
+        "max_tether_paid_out_m": ("longest tether paid out", "m", 1.0),
+        "peak_tension_N": ("peak tether tension", "N", 1.0),
+        "max_tension_N": ("peak tether tension", "N", 1.0),
+        "mean_tension_flight_N": ("mean tether tension in flight", "N", 1.0),
+        "mean_tension_after_liftoff_N": ("mean tether tension after lift-off", "N", 1.0),
+        "breaking_tension_N": ("tether breaking tension", "N", 1.0),
+        "go_arounds": ("go-arounds", "", 1.0),
+    },
+    "landing": {
+        "touchdown_x_m": ("touch-down X", "m", 1.0),
+        "touchdown_y_m": ("touch-down Y", "m", 1.0),
+        "landing_speed_ms": ("horizontal landing speed", "m/s", 1.0),
+        "sink_rate_ms": ("sink rate at touch-down", "m/s", 1.0),
+        "relative_speed_ms": ("speed relative to the slide at engagement", "m/s", 1.0),
+        "catch_gap_m": ("catch gap (aircraft − cradle X at touch-down)", "m", 1.0),
+        "slide_braking_m": ("slide travel while braking the aircraft", "m", 1.0),
+        "slide_stop_x_m": ("slide at rest at X", "m", 1.0),
+    },
 }
+#: summary entries that are no metric (tables, settings, comparisons shown elsewhere)
+_NOT_METRICS = {"outcome", "invariants", "events", "settings", "eq20_4", "design",
+                "sized_plant", "design_comparison"}
+_SUFFIX_UNITS = (("_ms", "m/s"), ("_Nm", "N m"), ("_m", "m"), ("_s", "s"), ("_N", "N"),
+                 ("_W", "W"), ("_J", "J"), ("_kg", "kg"))
 
 
-def outcome_rows(summary: dict[str, Any]) -> list[tuple[str, str]]:
-    """(label, value with unit) for the metrics the run reports, in a fixed order."""
-    out = []
-    for key, (label, unit, scale) in OUTCOME_METRICS.items():
-        value = _num(summary.get(key))
-        if math.isfinite(value):
-            out.append((label, f"{value * scale:.4g} {unit}"))
+def _event_of(events: list[dict[str, Any]] | None, kind: str) -> dict[str, Any] | None:
+    found = [e for e in events or [] if e.get("kind") == kind]
+    return found[-1] if found else None
+
+
+def landing_metrics(summary: dict[str, Any], events: list[dict[str, Any]] | None,
+                    ts: pd.DataFrame | None = None) -> dict[str, float]:
+    """What the run's events add to its metrics: the speed relative to the slide at the
+    engagement (aircraft minus slide along X) and the slide's travel while it brakes the
+    aircraft (from its X at the touch-down to its stop)."""
+    out: dict[str, float] = {}
+    down = _event_of(events, "touchdown")
+    if down is None:
+        return out
+    rel = _num(down.get("landing_speed_ms")) - _num(down.get("slide_speed_at_touchdown_ms"))
+    if math.isfinite(rel):
+        out["relative_speed_ms"] = rel
+    stop = _num(summary.get("slide_stop_x_m"))
+    if ts is not None and "slide_x_m" in ts and len(ts) and math.isfinite(stop):
+        times = np.asarray(ts.index if ts.index.name == "t_s" else ts["t_s"], dtype=float)
+        at = np.flatnonzero(times >= _num(down.get("t_s")))
+        if at.size:
+            out["slide_braking_m"] = stop - float(ts["slide_x_m"].iloc[at[0]])
+    return out
+
+
+def _value_text(value: float, unit: str, scale: float) -> str:
+    if not unit and float(value).is_integer():
+        return f"{int(value)}"
+    return f"{value * scale:.4g}" + (f" {unit}" if unit else "")
+
+
+def outcome_groups(summary: dict[str, Any], events: list[dict[str, Any]] | None = None,
+                   ts: pd.DataFrame | None = None) -> dict[str, list[tuple[str, str]]]:
+    """Every metric the run reports, by group (take-off, flight, landing, other, checks):
+    (label, value with unit); peak tension once, whichever name the run gives it."""
+    values = {**summary, **landing_metrics(summary, events, ts)}
+    out: dict[str, list[tuple[str, str]]] = {}
+    seen: set[str] = set()
+    for group, metrics in OUTCOME_METRICS.items():
+        for key, (label, unit, scale) in metrics.items():
+            value = _num(values.get(key))
+            if math.isfinite(value) and label not in seen:
+                out.setdefault(group, []).append((label, _value_text(value, unit, scale)))
+                seen.add(label)
+    known = {k for metrics in OUTCOME_METRICS.values() for k in metrics} | _NOT_METRICS
+    for key in sorted(set(summary) - known):
+        value = summary[key]
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(
+                value):
+            continue
+        suffix, unit = next(((f, u) for f, u in _SUFFIX_UNITS if key.endswith(f)), ("", ""))
+        out.setdefault("other", []).append((key.removesuffix(suffix).replace("_", " "),
+                                            _value_text(float(value), unit, 1.0)))
     inv = summary.get("invariants") or {}
     if "energy_balance_rel_error" in inv:
-        out.append(("energy balance (relative error; tolerance "
-                    f"{_num(inv.get('energy_balance_tolerance')):.2g})",
-                    f"{_num(inv['energy_balance_rel_error']):.2g} "
-                    + ("passed" if inv.get("passed") else "FAILED")))
+        out.setdefault("checks", []).append((
+            "energy balance (relative error; tolerance "
+            f"{_num(inv.get('energy_balance_tolerance')):.2g})",
+            f"{_num(inv['energy_balance_rel_error']):.2g} "
+            + ("passed" if inv.get("passed") else "FAILED")))
     return out
+
+
+def outcome_rows(summary: dict[str, Any], events: list[dict[str, Any]] | None = None,
+                 ts: pd.DataFrame | None = None) -> list[tuple[str, str]]:
+    """(label, value with unit) for every metric the run reports, in a fixed order."""
+    return [row for rows in outcome_groups(summary, events, ts).values() for row in rows]
+
+
+def turbulence_text(params: dict[str, Any]) -> str:
+    """A full cycle's turbulence in words (``simulation.turbulence.Turbulence.label``): a run
+    stored before the choice flew the chapter's uniform model; Dryden's automatic W20 with
+    the value this wind gives."""
+    from simulation.turbulence import Turbulence
+
+    w20 = params.get("turbulence")
+    w20 = (w20[0] if w20 else None) if isinstance(w20, list) else w20
+    try:
+        turb = Turbulence(str(params.get("disturbance", "uniform")),
+                          float(params.get("gust_period", 2.0)),
+                          float(params.get("gust_amplitude", 0.3)), w20)
+    except (TypeError, ValueError):
+        return ""
+    text = turb.label().replace("+/-", "±")
+    if turb.model == "dryden" and turb.w20_ms is None:
+        text += f" = {turb.w20_at(_num(params.get('wind', 0.0))):.3g} m/s"
+    return text
+
+
+def events_of(frame: pd.DataFrame | None) -> list[dict[str, Any]]:
+    """A run's stored events table (``t_s``, ``kind`` and one column per value) as the
+    result's events (``Event.as_dict()``: each with its own values only)."""
+    if frame is None or not len(frame) or "kind" not in frame:
+        return []
+    return [{k: v for k, v in row.items() if not (isinstance(v, float) and math.isnan(v))}
+            for row in frame.to_dict("records")]
+
+
+def _rails_distance(x: float, y: float, rails_m: tuple[float, float]) -> float:
+    """Horizontal distance [m] from (x, y) to the rails' footprint (0 above it)."""
+    half_l, half_w = rails_m[0] / 2, rails_m[1] / 2
+    return math.hypot(max(abs(x) - half_l, 0.0), max(abs(y) - half_w, 0.0))
+
+
+def where_flight_ended(ts: pd.DataFrame, summary: dict[str, Any],
+                       rails_m: tuple[float, float]) -> str:
+    """Where a full cycle that did not land was when it ended: the phase (the last one before
+    'done'), the time simulated, the distance to the rails and the height."""
+    if not len(ts) or not {"pX_m", "pY_m", "altitude_m"} <= set(ts):
+        return ""
+    times = np.asarray(ts.index if ts.index.name == "t_s" else ts["t_s"], dtype=float)
+    phases = (summary.get("settings") or {}).get("phases") or []
+    phase = next((str(p[1]) for p in reversed(phases)
+                  if isinstance(p, list | tuple) and len(p) >= 3 and p[2] == "done"), None)
+    if phase is None and "phase" in ts:
+        phase = str(ts["phase"].iloc[-1])
+    last = ts.iloc[-1]
+    x, y, h = float(last["pX_m"]), float(last["pY_m"]), float(last["altitude_m"])
+    phase = (phase or "flight").replace("_", " ")
+    return (f"It ended in the {phase} phase after {times[-1]:.1f} s simulated, "
+            f"{_rails_distance(x, y, rails_m):.0f} m from the rails (at X = {x:.0f} m, "
+            f"Y = {y:.0f} m) and {h:.1f} m high.")
+
+
+def cycle_geometry(params: dict[str, Any], summary: dict[str, Any]) -> dict[str, Any]:
+    """What the landing figures draw of the cycle: the aim point (X, Y, Z; Z down) [m], the
+    glide angle [rad], the pattern altitude [m], the final's length [m], the largest sink rate
+    at touch-down [m/s] and the winch's tension set-points [N] (10 % of the weight in flight,
+    ``approach_tension_fraction`` of it in the approach): a sized design's from its sized
+    plant, else ``simulation.cycle.CycleSettings``'s."""
+    from simulation.cycle import CycleSettings
+
+    cycle = CycleSettings()
+    settings = summary.get("settings") or {}
+    pattern = (summary.get("sized_plant") or {}).get("pattern") or {}
+    aim = settings.get("aim_m")
+    try:
+        aim = [float(v) for v in aim][:3] if aim is not None else None
+    except (TypeError, ValueError):
+        aim = None
+    if not aim or len(aim) != 3:
+        aim = [cycle.catch_x_m - cycle.aim_lead_m, 0.0, 0.0]
+    glide = math.radians(_num(pattern["glide_angle_deg"])) if "glide_angle_deg" in pattern \
+        else cycle.glide_angle_rad
+    altitude = _num(pattern.get("pattern_altitude_m", cycle.pattern_altitude_m))
+    waypoints = settings.get("waypoints")
+    if waypoints:
+        try:
+            altitude = -float(np.asarray(waypoints, dtype=float)[-1, 2])
+        except (TypeError, ValueError, IndexError):
+            pass
+    weight = _aircraft_mass(params, summary) * 9.81
+    setpoints = {}
+    if math.isfinite(weight):
+        setpoints = {"flight set-point (10 % of the weight)": 0.1 * weight,
+                     f"approach set-point ({100 * cycle.approach_tension_fraction:g} % of the "
+                     "weight)": cycle.approach_tension_fraction * weight}
+    return {"aim_m": aim, "glide_angle_rad": glide, "pattern_altitude_m": altitude,
+            "final_distance_m": _num(pattern.get("final_distance_m", cycle.final_distance_m)),
+            "max_sink_rate_ms": cycle.max_sink_rate_ms, "tension_setpoints_N": setpoints}
+
+
+def _aircraft_mass(params: dict[str, Any], summary: dict[str, Any]) -> float:
+    """The flown aircraft's mass [kg]: the custom value, the sized design's, the preset's."""
+    custom = params.get("aircraft_params")
+    if params.get("aircraft") == "custom" and isinstance(custom, dict):
+        return _num(custom.get("mass_kg"))
+    sized = ((summary.get("sized_plant") or {}).get("aircraft") or {}).get("mass_kg")
+    if params.get("aircraft") == "design":
+        return _num(sized)
+    if params.get("aircraft") in BASES:
+        from simulation.plant.presets import plant_preset
+
+        return plant_preset(str(params["aircraft"])).aircraft.mass_kg
+    return math.nan
 
 
 def timeseries_csv_name(kind: str, params: dict[str, Any], run_id: str) -> str:

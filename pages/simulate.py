@@ -6,6 +6,7 @@ import math
 
 import dash
 import dash_bootstrap_components as dbc
+import numpy as np
 from dash import Input, Output, State, callback, dcc, html, no_update
 
 import figures
@@ -21,6 +22,7 @@ from ._simulate_core import (
     DEFAULTS,
     DESIGN_INPUTS,
     DESIGN_PREFIX,
+    DISTURBANCES,
     FIELD_LABELS,
     GROUND_STATIONS,
     MODES,
@@ -29,11 +31,15 @@ from ._simulate_core import (
     aircraft_text,
     comparison_frame,
     custom_geometry_text,
+    cycle_geometry,
     design_comparison_frame,
+    duration_for_mode,
     eq20_4_inputs_text,
+    events_of,
     input_of_field,
+    job_message,
     liftoff_time,
-    outcome_rows,
+    outcome_groups,
     parse_inputs,
     parse_query,
     preset_custom_texts,
@@ -43,8 +49,10 @@ from ._simulate_core import (
     texts_of_params,
     thin,
     timeseries_csv_name,
+    turbulence_text,
     waypoints_in_view,
     waypoints_of,
+    where_flight_ended,
 )
 
 dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
@@ -52,9 +60,11 @@ dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
                    description="Simulate the take-off (or a full cycle) of a Table 20.2 aircraft")
 
 P = "sim"
-TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS]
+#: the turbulence of a full cycle: its model (a choice) and the model's numbers
+TURBULENCE = ["turbulence", "gust_amplitude", "gust_period"]
+TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS, *TURBULENCE]
 CHOICES = ["mode", "aircraft", "controller", "base", "ground_station"]
-INPUTS = CHOICES + TEXTS
+INPUTS = CHOICES + TEXTS + ["disturbance"]
 GRAPH_CONFIG = {"displaylogo": False}
 HIDDEN, SHOWN = {"display": "none"}, {}
 PLACEHOLDER = dbc.Card(dbc.CardBody([
@@ -62,11 +72,14 @@ PLACEHOLDER = dbc.Card(dbc.CardBody([
     html.P("When a run finishes, this shows its outcome, the 3-D flight path with the way "
            "points and the rails, tension and tether length, Eq. (20.4) beside the simulated "
            "take-off and the chapter's numbers, and the take-off time series (heights, slide "
-           "position, torques, thrust, powers).", className="small text-muted mb-0"),
+           "position, torques, thrust, powers); a full cycle also its landing: top and side "
+           "views, the approach and final, the winch and the slide's catch.",
+           className="small text-muted mb-0"),
 ]), class_name="placeholder-card", id=f"{P}-placeholder")
 
 
 def _text_row(name, value, unit):
+    """A labelled text input with its unit, the allowed values in its tooltip."""
     label, allowed = FIELD_LABELS[name]
     return dbc.Row([
         dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}", width=5,
@@ -91,6 +104,29 @@ def _dropdown(name, label, value, choices, tip):
 
 def _choice_feedback(name):
     return html.Div(id=f"{P}-{name}-feedback", className="small text-danger")
+
+
+def _turbulence_card(texts):
+    """A full cycle's turbulence (the flight job's disturbance, turbulence, gust_amplitude,
+    gust_period; the CLI's --disturbance, --turbulence, --gust-amplitude, --gust-period): the
+    chosen model's own inputs shown, the choice in words below them."""
+    model = texts["disturbance"]
+    return html.Div([
+        *_dropdown("disturbance", "Turbulence (full cycle)", model, DISTURBANCES,
+                   "The random wind of the full cycle: the chapter's uniform model (a new "
+                   "sample within ± the gust amplitude times the wind, at least ± 1 m/s, on each "
+                   "axis every gust period, cosine-interpolated), MIL-F-8785C Dryden turbulence "
+                   "of intensity W20 (the wind at 20 ft), or none (the constant nominal wind). "
+                   "The take-off run flies the chapter's model."),
+        _choice_feedback("disturbance"),
+        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"], "× v_w"),
+                  _text_row("gust_period", texts["gust_period"], "s")], id=f"{P}-uniform",
+                 style=SHOWN if model == "uniform" else HIDDEN),
+        html.Div([_text_row("turbulence", texts["turbulence"], "m/s or level")],
+                 id=f"{P}-dryden", style=SHOWN if model == "dryden" else HIDDEN),
+        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+    ], id=f"{P}-turbulence-card", className="mt-1",
+        style=SHOWN if texts["mode"] == "flight" else HIDDEN)
 
 
 def _custom_row(name, value):
@@ -181,6 +217,27 @@ def _design_card(texts):
         style=SHOWN if texts["aircraft"] == "design" else HIDDEN)
 
 
+def _landing_section():
+    """A full cycle's landing figures (hidden for a take-off)."""
+    def graph(name, height):
+        return dcc.Graph(id=f"{P}-{name}", config=GRAPH_CONFIG,
+                         figure=figures.empty_figure("no landing yet", height))
+
+    return html.Div([
+        html.H4("Landing", className="mt-2"),
+        html.P("The way home and onto the rails: the ground track with the circuit's way "
+               "points (to scale, and the last metres with Y magnified), the height against X "
+               "beside the glide line, the approach and final against time (the final shaded), "
+               "the winch reeling the tether in and holding it for the catch, and the slide "
+               "meeting the aircraft and braking it.", className="small"),
+        graph("topview", 480),
+        graph("sideview", 440),
+        graph("approach", 860),
+        dbc.Row([dbc.Col(graph("winch", 560), md=6), dbc.Col(graph("catch", 560), md=6)],
+                class_name="g-2"),
+    ], id=f"{P}-landing", style=HIDDEN)
+
+
 def layout(**query):
     """The page for a link (inputs, ``run=<id>``); cheap: results come from callbacks."""
     texts, run_id, notes = parse_query(query)
@@ -227,12 +284,14 @@ def layout(**query):
                     _text_row("wind", texts["wind"], "m/s"),
                     _text_row("seed", texts["seed"], None),
                     _text_row("duration", texts["duration"], "s"),
+                    html.Div(id=f"{P}-duration-hint", className="small text-muted"),
                     *_dropdown("controller", "Controller (full cycle only)",
                                texts["controller"], CONTROLLERS,
                                "The landing controller of a full cycle: the chapter's, or "
                                "gain-scheduled (with a go-around when the approach is off). The "
                                "take-off uses the same controller in each."),
                     _choice_feedback("controller"),
+                    _turbulence_card(texts),
                     *jui.run_and_download(P, run_id, "Download time series (CSV)"),
                 ], class_name="py-2"), class_name="mb-2"),
                 jui.view_link(P),
@@ -242,10 +301,13 @@ def layout(**query):
                 html.Div(id=f"{P}-results-area", style=HIDDEN, children=[
                     dbc.Row([
                         dbc.Col(dcc.Graph(id=f"{P}-path", config=GRAPH_CONFIG,
-                                          figure=figures.empty_figure("no run yet", 420)), md=6),
+                                          figure=figures.empty_figure("no run yet", 420)), md=6,
+                                id=f"{P}-path-col"),
                         dbc.Col(dcc.Graph(id=f"{P}-tension", config=GRAPH_CONFIG,
-                                          figure=figures.empty_figure("no run yet", 420)), md=6),
+                                          figure=figures.empty_figure("no run yet", 420)), md=6,
+                                id=f"{P}-tension-col"),
                     ], class_name="g-2"),
+                    _landing_section(),
                     html.H4("Analytic against simulated", className="mt-2"),
                     html.P([
                         "A preset or custom aircraft: Eq. (20.4) evaluated with the simulated "
@@ -270,8 +332,14 @@ def layout(**query):
     ], fluid=True, class_name="py-3")
 
 
+#: the inputs whose job-layer message the page rewrites in its own words (a design's and the
+#: aircraft's messages are the page's already)
+_OWN_WORDS = ("wind", "seed", "duration", *CUSTOM_FIELDS, *TURBULENCE, "disturbance")
+
+
 def check_view(values: dict[str, object], run_id: object) -> list:
-    """The validation callback's body: invalid flags and messages, availability, link."""
+    """The validation callback's body: invalid flags and messages, what is shown of the
+    custom aircraft, the design, the turbulence, availability, link."""
     inputs = parse_inputs(values)
     errors = dict(inputs.errors)
     note, ready = "", inputs.valid
@@ -279,7 +347,12 @@ def check_view(values: dict[str, object], run_id: object) -> list:
         bad_field, message = jui.kind_problem(inputs.kind, inputs.params)
         bad_field = input_of_field(bad_field)
         if bad_field in errors:
-            errors[bad_field] = message
+            shown = job_message(bad_field, inputs.texts.get(bad_field), message) \
+                if bad_field in _OWN_WORDS else message
+            errors[bad_field] = shown
+            if bad_field in ("mass_kg", "wingspan_m") and "wing loading" in message:
+                # both fields set m / S: the message goes where either can fix it
+                errors["mass_kg"] = errors["wingspan_m"] = shown
             ready = False
         elif bad_field is not None:
             what = MODES.get(inputs.kind, inputs.kind)
@@ -293,15 +366,24 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
     custom = inputs.texts["aircraft"] == "custom"
     design = inputs.texts["aircraft"] == "design"
+    flight = inputs.texts["mode"] == "flight"
+    model = inputs.texts["disturbance"]
     geometry = custom_geometry_text(inputs.params.get("aircraft_params")) if custom else ""
     sizing_link = "/sizing" + encode_query({k[len(DESIGN_PREFIX):]: inputs.texts[k]
                                             for k in DESIGN_INPUTS
                                             if inputs.texts[k] != DEFAULTS[k]})
     preset = inputs.texts["aircraft"] in ("heavy", "light")
+    turbulence = ""
+    if flight and inputs.valid:
+        turbulence = f"The flight's wind: {turbulence_text(inputs.params)}."
+    hint = ("A full cycle ends by itself once it has landed; this is its time limit "
+            "(the cycle's own is 900 s)." if flight else "")
     return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
             *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
             SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
-            note, not ready, query, f"/simulate{query}", SHOWN if custom else HIDDEN, geometry]
+            errors.get("disturbance") or "", SHOWN if flight else HIDDEN,
+            SHOWN if model == "uniform" else HIDDEN, SHOWN if model == "dryden" else HIDDEN,
+            turbulence, hint, note, not ready, query, f"/simulate{query}", SHOWN if custom else HIDDEN, geometry]
 
 
 @callback(
@@ -312,6 +394,12 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     Output(f"{P}-design", "style"),
     Output(f"{P}-design-sizing-link", "href"),
     Output(f"{P}-ground-station-row", "style"),
+    Output(f"{P}-disturbance-feedback", "children"),
+    Output(f"{P}-turbulence-card", "style"),
+    Output(f"{P}-uniform", "style"),
+    Output(f"{P}-dryden", "style"),
+    Output(f"{P}-turbulence-text", "children"),
+    Output(f"{P}-duration-hint", "children"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
@@ -323,6 +411,26 @@ def check_view(values: dict[str, object], run_id: object) -> list:
 )
 def check(*args):
     return check_view(dict(zip(INPUTS, args[:-1], strict=True)), args[-1])
+
+
+def follow_mode(mode, duration, run_id):
+    """The mode-change callback's body: the simulated time becomes the new mode's default,
+    except when the page has just reopened a run of that mode with its own duration (the run's
+    inputs are written back together, and the mode's change calls this after them)."""
+    run = jui.stored_run(run_id) if run_id else None
+    out = duration_for_mode(mode, duration, run)
+    return no_update if out is None else out
+
+
+@callback(
+    Output(cid("duration"), "value", allow_duplicate=True),
+    Input(cid("mode"), "value"),
+    State(cid("duration"), "value"),
+    State(f"{P}-job", "data"),
+    prevent_initial_call=True,
+)
+def mode_duration(mode, duration, run_id):
+    return follow_mode(mode, duration, run_id)
 
 
 @callback(
@@ -412,6 +520,50 @@ def sized_plant_table(report: dict | None):
     ])
 
 
+def _header(res, ts, summary) -> list:
+    """The outcome line: what flew in which wind and for how long; for a full cycle that did
+    not land, where it was when it ended (and, on a time-out, what to change)."""
+    params = res.params
+    outcome = summary.get("outcome", "?")
+    times = np.asarray(ts.index if ts.index.name == "t_s" else ts.get("t_s", []), dtype=float)
+    simulated = float(times[-1]) if times.size else math.nan
+    limit = float(params.get("duration", 0) or 0)
+    flight = res.kind == "flight"
+    words = [html.Strong(f"Outcome: {outcome}"),
+             f" · {aircraft_text(params)}, wind {params.get('wind', 0):g} m/s, "
+             f"seed {params.get('seed')}"]
+    if flight:
+        words.append(f", {CONTROLLERS.get(params.get('controller'), params.get('controller'))}"
+                     f", turbulence: {turbulence_text(params)}; {simulated:.1f} s simulated "
+                     f"(limit {limit:g} s)")
+    else:
+        words.append(f", {limit:g} s simulated")
+    if res.partial:
+        words.append(" (cancelled: partial)")
+    if flight and outcome != "landed":
+        where = where_flight_ended(ts, summary, jui.rails_of_run(params, summary))
+        more = ""
+        if outcome == "timeout":
+            more = (f" Not landed within the {limit:g} s limit"
+                    + (": a full cycle needs a few hundred seconds to fly its circuit and "
+                       "land; raise the simulated time (the cycle's own limit is 900 s)."
+                       if limit < 900 else "."))
+        words += [html.Br(), html.Span(where + more, id=f"{P}-where")]
+    return words
+
+
+def _metrics(summary, events, ts):
+    """Every metric of the run, by group, in columns."""
+    groups = outcome_groups(summary, events, ts)
+    return html.Div([
+        html.Div([html.Div(group, className="small fw-semibold"),
+                  html.Ul([html.Li([f"{label}: ", html.Span(value, className="num")])
+                           for label, value in rows], className="small mb-1 ps-3")],
+                 className="metric-group")
+        for group, rows in groups.items()
+    ], className="columns-3 mb-2", id=f"{P}-metrics")
+
+
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: outcome, path, tension, comparison, take-off figure,
     download button disabled, the results area's style (hidden until there is a result)."""
@@ -421,46 +573,48 @@ def results_view(svc, done: dict | None) -> list:
     if not done.get("has_result"):
         return [dbc.Alert(f"Run {done['id']} {done['status']} without a result to show.",
                           color="secondary", class_name="py-2 small"), *empty]
-    res = svc.result(done["id"], tables=["timeseries"])
+    res = svc.result(done["id"], tables=["timeseries", "events"])
     ts = res.tables["timeseries"]
     if "t_s" in ts:
         ts = ts.set_index("t_s")
+    events = events_of(res.tables.get("events"))
     shown = thin(ts)
     params = res.params
     summary = takeoff_summary(ts, res.summary, str(params.get("aircraft")),
                               params.get("aircraft_params"),
                               params.get("ground_station") or "table-20.2")
     outcome = summary.get("outcome", "?")
-    rows = outcome_rows(summary)
     colour = "success" if outcome in ("ok", "landed") else "warning"
-    header = dbc.Alert([
-        html.Strong(f"Outcome: {outcome}"),
-        f" · {aircraft_text(params)}, wind {params.get('wind', 0):g} m/s, "
-        f"seed {params.get('seed')}, {params.get('duration', 0):g} s simulated"
-        + (" (cancelled: partial)" if res.partial else ""),
-    ], color=colour, class_name="py-2 mb-1", id=f"{P}-outcome-alert")
-    metrics = html.Ul([html.Li([f"{label}: ", html.Span(value, className="num")])
-                       for label, value in rows], className="small columns-3 mb-2",
-                      id=f"{P}-metrics")
+    header = dbc.Alert(_header(res, ts, summary), color=colour, class_name="py-2 mb-1",
+                       id=f"{P}-outcome-alert")
     until, title = None, "Take-off: positions, torques and thrust, powers"
     t_lo = liftoff_time(ts, summary)
-    if res.kind == "flight" and math.isfinite(t_lo):
+    flight = res.kind == "flight"
+    if flight and math.isfinite(t_lo):
         until = t_lo + TAKEOFF_WINDOW_S
         title = (f"Take-off (to {TAKEOFF_WINDOW_S:g} s after lift-off): positions, torques and "
                  "thrust, powers")
+    waypoints = waypoints_of(summary)
     path = flight_figures.flight_path_figure(
-        shown, waypoints_in_view(shown, waypoints_of(summary)),
+        shown, waypoints if flight else waypoints_in_view(shown, waypoints),
         title="Flight path", rails_m=jui.rails_of_run(params, summary))
-    # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
-    path.update_scenes(aspectmode="auto")
-    path.update_layout(height=460)
+    if flight:
+        # the circuit is long and flat: stretched so that the height reads, seen from behind
+        # the take-off's right; the margins leave room for the axis titles
+        path.update_scenes(aspectmode="manual", aspectratio=dict(x=2.2, y=1.0, z=0.45),
+                           camera=dict(eye=dict(x=-1.1, y=-1.9, z=0.9)))
+        path.update_layout(height=640, margin=dict(l=10, r=10, t=40, b=10))
+    else:
+        # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
+        path.update_scenes(aspectmode="auto")
+        path.update_layout(height=460)
     takeoff = flight_figures.takeoff_figure(shown, until_s=until, title=title)
     # the legend below the time axis' title, whatever width the column has
     takeoff.update_layout(legend=dict(orientation="h", yanchor="top", y=-0.1),
                           margin=dict(b=120))
     design = params.get("aircraft") == "design"
     return [
-        html.Div([header, metrics]),
+        html.Div([header, _metrics(summary, events, ts)]),
         path,
         flight_figures.tension_figure(shown),
         html.Div([design_comparison_table(summary),
@@ -483,6 +637,62 @@ def results_view(svc, done: dict | None) -> list:
 )
 def results(done):
     return results_view(jui.service(), done)
+
+
+def landing_view(svc, done: dict | None) -> list:
+    """The landing callback's body: the landing section's style, the widths of the path's and
+    the tension's columns (a full cycle's path spans the row; its tension is in the winch
+    panel), then the top view, side view, approach, winch and catch figures."""
+    keep = [no_update] * 5
+    if not done or not done.get("has_result"):
+        return [HIDDEN, 6, SHOWN, *keep]
+    status = svc.status(done["id"])
+    if status.get("kind") != "flight":
+        return [HIDDEN, 6, SHOWN, *keep]
+    res = svc.result(done["id"], tables=["timeseries", "events"])
+    ts = res.tables["timeseries"]
+    if "t_s" in ts:
+        ts = ts.set_index("t_s")
+    events = events_of(res.tables.get("events"))
+    summary, params = res.summary, res.params
+    rails = jui.rails_of_run(params, summary)
+    geo = cycle_geometry(params, summary)
+    down = (summary.get("touchdown_x_m"), summary.get("touchdown_y_m"))
+    down = tuple(float(v) for v in down) if all(isinstance(v, int | float) for v in down) \
+        else None
+    final = geo["final_distance_m"] if math.isfinite(geo["final_distance_m"]) else 60.0
+    return [
+        SHOWN, 12, HIDDEN,
+        flight_figures.top_view_figure(ts, waypoints_of(summary), rails, touchdown_xy=down,
+                                       final_m=final, title="Top view: ground track"),
+        flight_figures.side_view_figure(ts, geo["aim_m"], geo["glide_angle_rad"],
+                                        geo["pattern_altitude_m"], rails, final_m=final,
+                                        title="Side view: height against X"),
+        flight_figures.approach_figure(ts, geo["aim_m"], geo["glide_angle_rad"],
+                                       geo["pattern_altitude_m"], rails,
+                                       max_sink_rate_ms=geo["max_sink_rate_ms"],
+                                       title="Approach and final: height, speeds, sink rate, "
+                                       "lateral offset, heading"),
+        flight_figures.winch_figure(ts, events, geo["tension_setpoints_N"],
+                                    title="Winch: paid-out length, reel speed, tension"),
+        flight_figures.catch_figure(ts, events, rails,
+                                    title="The catch: slide and aircraft, braking"),
+    ]
+
+
+@callback(
+    Output(f"{P}-landing", "style"),
+    Output(f"{P}-path-col", "md"),
+    Output(f"{P}-tension-col", "style"),
+    Output(f"{P}-topview", "figure"),
+    Output(f"{P}-sideview", "figure"),
+    Output(f"{P}-approach", "figure"),
+    Output(f"{P}-winch", "figure"),
+    Output(f"{P}-catch", "figure"),
+    Input(f"{P}-done", "data"),
+)
+def landing(done):
+    return landing_view(jui.service(), done)
 
 
 def download_payload(svc, done: dict | None):

@@ -76,7 +76,7 @@ def test_simulate_runs_a_takeoff_and_shows_it(svc, page):
                                                          "table-20.2", "0", "1", "1", "2.54",
                                                          "1.68", "600", "16.6"]
     # a preset's run leaves the design inputs at the sizing's defaults
-    assert restored[15:] == [sim.DEFAULTS[k] for k in sim.DESIGN_INPUTS]
+    assert restored[15:15 + len(sim.DESIGN_INPUTS)] == [sim.DEFAULTS[k] for k in sim.DESIGN_INPUTS]
 
 
 def test_simulate_bad_or_unknown_run_ids_are_reported(svc, page):
