@@ -23,6 +23,7 @@ from ._simulate_core import (
     DESIGN_INPUTS,
     DESIGN_PREFIX,
     DISTURBANCES,
+    DURATION_DEFAULTS,
     FIELD_LABELS,
     GROUND_STATIONS,
     MODES,
@@ -377,35 +378,42 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     if flight and inputs.valid:
         turbulence = f"The flight's wind: {turbulence_text(inputs.params)}."
     hint = ("A full cycle ends by itself once it has landed; this is its time limit "
-            "(the cycle's own is 900 s)." if flight else "")
+            f"(the cycle's own is {DURATION_DEFAULTS['flight']} s)." if flight else "")
     return [*[errors[k] is not None for k in TEXTS], *[errors[k] or "" for k in TEXTS],
             *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
             SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
             errors.get("disturbance") or "", SHOWN if flight else HIDDEN,
             SHOWN if model == "uniform" else HIDDEN, SHOWN if model == "dryden" else HIDDEN,
-            turbulence, hint, note, not ready, query, f"/simulate{query}", SHOWN if custom else HIDDEN, geometry]
+            turbulence, hint, note, not ready, query, f"/simulate{query}",
+            SHOWN if custom else HIDDEN, geometry]
+
+
+#: what the validation callback writes, in the order of :func:`check_view`'s list
+CHECK_OUTPUTS = [
+    *[(cid(k), "invalid") for k in TEXTS],
+    *[(f"{cid(k)}-feedback", "children") for k in TEXTS],
+    *[(f"{cid(k)}-feedback", "children") for k in CHOICES],
+    (f"{P}-design-feedback", "children"),
+    (f"{P}-design", "style"),
+    (f"{P}-design-sizing-link", "href"),
+    (f"{P}-ground-station-row", "style"),
+    (f"{P}-disturbance-feedback", "children"),
+    (f"{P}-turbulence-card", "style"),
+    (f"{P}-uniform", "style"),
+    (f"{P}-dryden", "style"),
+    (f"{P}-turbulence-text", "children"),
+    (f"{P}-duration-hint", "children"),
+    (f"{P}-availability", "children"),
+    (f"{P}-run", "disabled"),
+    (f"{P}-query", "data"),
+    (f"{P}-link", "children"),
+    (f"{P}-custom", "style"),
+    (f"{P}-custom-geometry", "children"),
+]
 
 
 @callback(
-    [Output(cid(k), "invalid") for k in TEXTS],
-    [Output(f"{cid(k)}-feedback", "children") for k in TEXTS],
-    [Output(f"{cid(k)}-feedback", "children") for k in CHOICES],
-    Output(f"{P}-design-feedback", "children"),
-    Output(f"{P}-design", "style"),
-    Output(f"{P}-design-sizing-link", "href"),
-    Output(f"{P}-ground-station-row", "style"),
-    Output(f"{P}-disturbance-feedback", "children"),
-    Output(f"{P}-turbulence-card", "style"),
-    Output(f"{P}-uniform", "style"),
-    Output(f"{P}-dryden", "style"),
-    Output(f"{P}-turbulence-text", "children"),
-    Output(f"{P}-duration-hint", "children"),
-    Output(f"{P}-availability", "children"),
-    Output(f"{P}-run", "disabled"),
-    Output(f"{P}-query", "data"),
-    Output(f"{P}-link", "children"),
-    Output(f"{P}-custom", "style"),
-    Output(f"{P}-custom-geometry", "children"),
+    [Output(i, prop) for i, prop in CHECK_OUTPUTS],
     [Input(cid(k), "value") for k in INPUTS],
     Input(f"{P}-job", "data"),
 )
@@ -544,10 +552,11 @@ def _header(res, ts, summary) -> list:
         where = where_flight_ended(ts, summary, jui.rails_of_run(params, summary))
         more = ""
         if outcome == "timeout":
+            own = float(DURATION_DEFAULTS["flight"])
             more = (f" Not landed within the {limit:g} s limit"
                     + (": a full cycle needs a few hundred seconds to fly its circuit and "
-                       "land; raise the simulated time (the cycle's own limit is 900 s)."
-                       if limit < 900 else "."))
+                       f"land; raise the simulated time (the cycle's own limit is {own:g} s)."
+                       if limit < own else "."))
         words += [html.Br(), html.Span(where + more, id=f"{P}-where")]
     return words
 

@@ -1,0 +1,274 @@
+"""The Simulate page's full cycle without a browser (issue 15): the duration follows the mode,
+the turbulence inputs, messages in the page's words, a full cycle and a time-out through an
+inline job service, the landing figures and a reopened run's inputs."""
+
+from __future__ import annotations
+
+import pytest
+from dash import no_update
+
+import jobs
+from pages import _jobs_ui as jui
+from pages import _simulate_core as sc
+
+FLIGHT = {"mode": "flight", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "900",
+          "controller": "chapter"}
+
+
+def _out(sim, values, component, prop="children"):
+    """One output of the validation callback, by its component id and property."""
+    return sim.check_view(values, None)[sim.CHECK_OUTPUTS.index((component, prop))]
+
+
+@pytest.fixture
+def default_svc(svc):
+    """The inline service as the process default (what ``jui.service()`` finds outside a
+    request), for the callbacks that look a run up themselves."""
+    jobs.set_default_service(svc)
+    yield svc
+    jobs.set_default_service(None)
+
+
+# ------------------------------------------------------------------ mode and duration
+
+
+def test_the_duration_follows_the_mode_unless_a_reopened_run_set_it():
+    from simulation.cycle import CycleSettings
+
+    assert float(sc.DURATION_DEFAULTS["flight"]) == CycleSettings().max_flight_s
+    assert sc.default_duration("flight") == "900" and sc.default_duration("takeoff") == "20"
+    # a change of mode sets the new mode's default, whatever was typed
+    assert sc.duration_for_mode("flight", "20") == "900"
+    assert sc.duration_for_mode("takeoff", "300") == "20"
+    # a reopened run writes mode and duration at once: its own duration stays
+    run = {"kind": "flight", "params": {"duration": 600.0}}
+    assert sc.duration_for_mode("flight", "600", run) is None
+    assert sc.duration_for_mode("flight", "20", run) == "900"
+    assert sc.duration_for_mode("takeoff", "600", run) == "20"
+    # a link: the mode's default when it names none, and the link leaves it out again
+    texts, _, _ = sc.parse_query({"mode": "flight"})
+    assert texts["duration"] == "900" and sc.query_of(texts, None) == {"mode": "flight"}
+    assert sc.parse_query({"mode": "flight", "duration": "300"})[0]["duration"] == "300"
+    assert sc.query_of({**texts, "duration": "20"}, None)["duration"] == "20"
+    assert sc.parse_inputs({"mode": "flight"}).params["duration"] == 900.0
+
+
+def test_the_mode_callback_keeps_a_reopened_runs_duration(default_svc, page):
+    sim = page("simulate")
+    run_id = default_svc.submit("takeoff", {"aircraft": "heavy", "duration": 0.2, "seed": 1})
+    assert sim.follow_mode("takeoff", "0.2", run_id) is no_update  # the run's own, restored
+    assert sim.follow_mode("flight", "0.2", run_id) == "900"  # the user changed the mode
+    assert sim.follow_mode("takeoff", "900", None) == "20"
+
+
+# ------------------------------------------------------------------ turbulence
+
+
+def test_turbulence_inputs_become_the_flight_jobs_params():
+    uniform = sc.parse_inputs({**FLIGHT, "gust_amplitude": "0.5", "gust_period": "0.5"})
+    assert uniform.params["disturbance"] == "uniform"
+    assert uniform.params["gust_amplitude"] == 0.5 and uniform.params["gust_period"] == 0.5
+    assert "turbulence" not in uniform.params
+    dryden = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "Moderate",
+                              "gust_amplitude": "junk"})  # the hidden uniform field is ignored
+    assert dryden.valid and dryden.params["turbulence"] == "moderate"
+    assert not {"gust_amplitude", "gust_period"} & set(dryden.params)
+    assert sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "5 m/s"}) \
+        .params["turbulence"] == 5.0
+    auto = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "auto"})
+    assert "turbulence" not in auto.params  # W20 = max(wind, 3 m/s): the job's default
+    assert sc.parse_inputs({**FLIGHT, "disturbance": "none"}).params["disturbance"] == "none"
+    # a take-off has no turbulence choice: its fields neither count nor travel
+    takeoff = sc.parse_inputs({**FLIGHT, "mode": "takeoff", "duration": "5",
+                               "disturbance": "?", "gust_period": "x"})
+    assert takeoff.valid and "disturbance" not in takeoff.params
+    # each is accepted by the job layer as it is
+    for inputs in (uniform, dryden, auto):
+        assert jui.kind_problem("flight", inputs.params) == (None, None)
+    # the link carries the chosen model's inputs only
+    assert sc.query_of({**dryden.texts, "turbulence": "severe"}, None) == {
+        "mode": "flight", "disturbance": "dryden", "turbulence": "severe"}
+    assert sc.query_of(uniform.texts, None) == {"mode": "flight", "gust_amplitude": "0.5",
+                                                "gust_period": "0.5"}
+
+
+def test_turbulence_messages_name_the_field_and_what_is_allowed():
+    bad = sc.parse_inputs({**FLIGHT, "gust_amplitude": "2", "gust_period": "0"})
+    assert bad.errors["gust_amplitude"] == ("gust amplitude = 2 is not allowed: must be "
+                                            "within [0, 1] (a fraction of the wind)")
+    assert bad.errors["gust_period"] == ("gust period = 0 is not allowed: must be within "
+                                         "[0.05, 60] s")
+    w20 = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "heavy"})
+    assert "Dryden intensity W20 is not a number: 'heavy'" in w20.errors["turbulence"]
+    assert "light (15 kt = 7.7 m/s)" in w20.errors["turbulence"]
+    assert "must be light, moderate, severe, auto or a W20 within [0, 40] m/s" in \
+        sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "50"}).errors[
+            "turbulence"]
+    assert "disturbance='gusty'" in sc.parse_inputs(
+        {**FLIGHT, "disturbance": "gusty"}).errors["disturbance"]
+
+
+def test_the_turbulence_card_shows_the_chosen_models_inputs(page):
+    sim = page("simulate")
+    assert _out(sim, FLIGHT, "sim-turbulence-card", "style") == {}
+    assert _out(sim, {**FLIGHT, "mode": "takeoff"}, "sim-turbulence-card", "style") == \
+        {"display": "none"}
+    assert _out(sim, FLIGHT, "sim-uniform", "style") == {}
+    assert _out(sim, FLIGHT, "sim-dryden", "style") == {"display": "none"}
+    dryden = {**FLIGHT, "disturbance": "dryden", "turbulence": "light"}
+    assert _out(sim, dryden, "sim-dryden", "style") == {}
+    assert _out(sim, dryden, "sim-turbulence-text") == \
+        "The flight's wind: Dryden, light (W20 7.7 m/s)."
+    assert _out(sim, FLIGHT, "sim-turbulence-text") == ("The flight's wind: uniform ±30 % "
+                                                        "(at least 1 m/s), new sample every 2 s.")
+    assert "time limit" in _out(sim, FLIGHT, "sim-duration-hint")
+    bad = {**FLIGHT, "gust_period": "99"}
+    assert _out(sim, bad, "sim-gust_period", "invalid") is True
+    assert "within [0.05, 60] s" in _out(sim, bad, "sim-gust_period-feedback")
+    assert _out(sim, bad, "sim-run", "disabled") is True
+
+
+def test_a_stored_runs_turbulence_comes_back_as_its_texts():
+    light = sc.texts_of_params("flight", {"disturbance": "dryden", "turbulence": 15 * 0.514444})
+    assert light["disturbance"] == "dryden" and light["turbulence"] == "light"
+    assert sc.texts_of_params("flight", {"turbulence": 5.0})["turbulence"] == "5"
+    assert sc.texts_of_params("flight", {"turbulence": None})["turbulence"] == "auto"
+    uniform = sc.texts_of_params("flight", {"disturbance": "uniform", "gust_period": 0.5,
+                                            "gust_amplitude": 0.1, "duration": 900.0})
+    assert (uniform["gust_period"], uniform["gust_amplitude"], uniform["duration"]) == \
+        ("0.5", "0.1", "900")
+    # a run stored before the choice flew the chapter's uniform wind
+    assert sc.turbulence_text({}) == "uniform ±30 % (at least 1 m/s), new sample every 2 s"
+    assert sc.turbulence_text({"disturbance": "dryden", "wind": 6.0}) == \
+        "Dryden, W20 = max(wind, 3 m/s) = 6 m/s"
+    assert sc.turbulence_text({"disturbance": "none"}) == "no turbulence"
+
+
+# ------------------------------------------------------------------ messages
+
+
+def test_job_layer_messages_are_written_as_the_fields_write_theirs(page):
+    assert sc.job_message("wind", "25", "wind=25.0 is not allowed: must be within [0, 20] "
+                          "m/s, got '25.0'") == \
+        "wind speed v_w = 25 is not allowed: must be within [0, 20] m/s"
+    assert sc.job_message("duration", "4000", "duration=4000.0 is not allowed: must be a "
+                          "finite number > 0 and <= 3600") == \
+        "simulated time = 4000 is not allowed: must be a finite number > 0 and <= 3600"
+    assert sc.job_message("wind", "x", "something else") == "something else"
+    sim = page("simulate")
+    n = len(sim.TEXTS)
+    for values, name, expected in (
+            ({**FLIGHT, "mode": "takeoff", "wind": "25"}, "wind",
+             "wind speed v_w = 25 is not allowed: must be within [0, 20] m/s (along the rails, "
+             "against the take-off)"),
+            ({**FLIGHT, "mode": "takeoff", "duration": "700"}, "duration",
+             "simulated time = 700 s is not allowed: must be within [0.05, 600] s for a "
+             "take-off"),
+            ({**FLIGHT, "duration": "4000"}, "duration",
+             "simulated time = 4000 s is not allowed: must be above 0 and at most 3600 s for a "
+             "full cycle (it ends when it lands; 900 s is the cycle's own limit)")):
+        out = sim.check_view(values, None)
+        message = out[n + sim.TEXTS.index(name)]
+        assert message == expected and "got '" not in message and f"{name}=" not in message
+
+
+def test_a_wing_loading_set_by_the_wingspan_is_said_beside_both_fields(page):
+    sim = page("simulate")
+    n = len(sim.TEXTS)
+    custom = {**FLIGHT, "mode": "takeoff", "duration": "5", "aircraft": "custom",
+              "base": "heavy", "mass_kg": "5.5", "wingspan_m": "1.2",
+              "propeller_power_W": "600", "peak_thrust_N": "16.6"}
+    out = sim.check_view(custom, None)
+    i_mass, i_span = sim.TEXTS.index("mass_kg"), sim.TEXTS.index("wingspan_m")
+    assert out[i_mass] is True and out[i_span] is True
+    mass, span = out[n + i_mass], out[n + i_span]
+    assert mass.startswith("the wing loading m / S = 5.5 kg / 0.162 m² = 34 kg/m²")
+    assert mass.endswith("with this wingspan, mass m from 0.5 to 2.43 kg would do")
+    assert span.endswith("with this mass, wingspan b from 1.81 to 3 m would do")
+    assert "is not allowed: must be 2 to 15 kg/m²" in span
+    # a light wing on a long span: the same, from below
+    low = sc.wing_loading_messages(0.6, 3.0)
+    assert "mass m from 2.02 to 6 kg" in low["mass_kg"] and "b from 1 to 1.63 m" in \
+        low["wingspan_m"]
+    assert sc.wing_loading_messages(2.0, 2.0) == {}
+    assert sim.check_view({**custom, "wingspan_m": "2"}, None)[i_span] is False
+
+
+# ------------------------------------------------------------------ a full cycle and a time-out
+
+
+def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(default_svc, page):
+    """Choose 'full cycle', keep every default (the duration becomes 900 s), run: it lands, and
+    the outcome box has every metric, the landing figures are built."""
+    sim = page("simulate")
+    values = dict(sc.DEFAULTS, mode="flight",
+                  duration=sim.follow_mode("flight", sc.DEFAULTS["duration"], None))
+    run_id, _ids, message, *_ = sim.choose_job(default_svc, 1, values, [], None, False)
+    assert message == ""
+    done = jui.panel_state(default_svc, run_id, None)[-1]
+    assert done["has_result"]
+    params = default_svc.status(run_id)["params"]
+    assert params["duration"] == 900.0 and params["disturbance"] == "uniform"
+    outcome, path, _tension, _cmp, takeoff, _disabled, _style = sim.results_view(default_svc,
+                                                                                 done)
+    text = str(outcome)
+    assert "Outcome: landed" in text and "turbulence: uniform ±30 %" in text
+    assert "s simulated (limit 900 s)" in text
+    for label in ("sink rate at touch-down", "go-arounds", "take-off retries", "flight time",
+                  "peak tether tension", "slide travel while braking", "horizontal landing "
+                  "speed", "touch-down X", "touch-down Y", "catch gap",
+                  "speed relative to the slide at engagement", "energy balance"):
+        assert label in text, label
+    assert path.layout.height == 640 and path.layout.scene.aspectmode == "manual"
+    assert "Take-off (to 15 s after lift-off)" in takeoff.layout.title.text
+    style, path_md, tension_style, top, side, approach, winch, catch = sim.landing_view(
+        default_svc, done)
+    assert style == {} and path_md == 12 and tension_style == {"display": "none"}
+    assert "way points" in [t.name for t in top.data] and "rails" in [t.name for t in side.data]
+    assert {"height", "sink rate", "lateral offset Y", "heading ψ"} <= {t.name for t in
+                                                                       approach.data}
+    assert "paid-out length" in [t.name for t in winch.data]
+    assert any("flight set-point" in (t.name or "") for t in winch.data)
+    assert any("relative speed" in a.text for a in catch.layout.annotations)
+    # reopened: the turbulence and the full cycle's duration come back
+    restored = sim.choose_job(default_svc, None, {}, [], run_id, True)
+    filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
+    assert (filled["mode"], filled["duration"], filled["disturbance"], filled["gust_period"]) \
+        == ("flight", "900", "uniform", "2")
+    assert sim.follow_mode(filled["mode"], filled["duration"], run_id) is no_update
+
+
+def test_a_time_out_says_where_the_flight_was(default_svc, page):
+    sim = page("simulate")
+    values = {**FLIGHT, "duration": "20", "disturbance": "dryden", "turbulence": "moderate"}
+    run_id, *_ = sim.choose_job(default_svc, 1, values, [], None, False)
+    done = jui.panel_state(default_svc, run_id, None)[-1]
+    outcome, *_ = sim.results_view(default_svc, done)
+    text = str(outcome)
+    assert "Outcome: timeout" in text and "Dryden, moderate (W20 15.4 m/s)" in text
+    phases = default_svc.status(run_id)["summary"]["settings"]["phases"]
+    assert phases[-1][1:] == [phases[-1][1], "done", "timeout"]  # the phase it was in
+    assert f"It ended in the {phases[-1][1]} phase after 20.0 s simulated" in text
+    assert "m from the rails (at X = " in text
+    assert "raise the simulated time (the cycle's own limit is 900 s)" in text
+    # no approach flown: the landing figures say so rather than plot nothing
+    _style, _md, _t, _top, side, approach, _winch, catch = sim.landing_view(default_svc, done)
+    assert "did not reach the approach" in approach.layout.annotations[0].text
+    assert "did not reach the approach" in side.layout.annotations[0].text
+    assert "did not touch down" in catch.layout.annotations[0].text
+    # reopened: the Dryden level comes back by its name
+    restored = dict(zip(sim.INPUTS, sim.choose_job(default_svc, None, {}, [], run_id,
+                                                   True)[3:], strict=True))
+    assert (restored["disturbance"], restored["turbulence"], restored["duration"]) == \
+        ("dryden", "moderate", "20")
+
+
+def test_a_takeoff_keeps_the_landing_section_hidden(default_svc, page):
+    sim = page("simulate")
+    run_id, *_ = sim.choose_job(default_svc, 1, {**FLIGHT, "mode": "takeoff", "duration": "1"},
+                                [], None, False)
+    done = jui.panel_state(default_svc, run_id, None)[-1]
+    assert sim.landing_view(default_svc, done)[:3] == [{"display": "none"}, 6, {}]
+    assert sim.landing_view(default_svc, None)[0] == {"display": "none"}
+    outcome, *_ = sim.results_view(default_svc, done)
+    assert "1 s simulated" in str(outcome) and "turbulence" not in str(outcome)
