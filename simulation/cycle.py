@@ -43,6 +43,7 @@ from functools import lru_cache
 import numpy as np
 
 from simulation.control.guidance import Guidance, Waypoint, WaypointList
+from simulation.control.gusts import GustMonitor, record_sigma
 from simulation.control.linearize import linearize
 from simulation.control.pattern import PatternGeometry, pattern_geometry, turn_radius
 from simulation.control.phases import Phase, PhaseMachine
@@ -66,10 +67,12 @@ from simulation.run import (
     KernelRun,
     RunSettings,
     TakeoffRetries,
+    TrimTable,
     _invariants,
     controller_arrays,
     design_controllers,
     liftoff_airspeed,
+    speed_table,
     start_free_flight,
     step_plan,
 )
@@ -106,6 +109,13 @@ class CycleSettings:
     climb_angle_rad: float = math.radians(7.0)
     #: glide angle of the approach [rad]
     glide_angle_rad: float = math.radians(4.5)
+    #: better controllers: the last ``flare_distance_m`` before the aim point are flown on a
+    #: shallower line of ``flare_angle_rad`` (the line above joins it, lowered by the
+    #: difference): a vertical gust adds its speed to the sink rate at touch-down, and on the
+    #: 4.5-deg line the heavy aircraft's 1.2-1.3 m/s sink left 0.7 m/s to the 2 m/s limit,
+    #: less than the +/-1 m/s of the chapter's zero-wind gusts [m], [rad] (0 m: no flare)
+    flare_distance_m: float = 10.0
+    flare_angle_rad: float = math.radians(2.0)
     #: design catch point on the rails (the pulley meets the aircraft there) [m]
     catch_x_m: float = 1.5
     #: the cradle engages an aircraft whose centre of mass comes within this distance of the
@@ -228,8 +238,31 @@ class CycleSettings:
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
-    #: go-around: maximum number of aborted approaches, then the next one lands regardless
+    #: go-around: maximum number of aborted approaches; after them a further reason to go
+    #: around aborts the landing (``abort_after_go_arounds``) or is ignored (it lands)
     max_go_arounds: int = 2
+    #: go-around: past ``max_go_arounds`` the aircraft climbs away once more and the flight
+    #: ends ``aborted`` at the pattern altitude (a safe hold: landed elsewhere or retried
+    #: later), rather than landing regardless into what made it go around
+    abort_after_go_arounds: bool = True
+    #: better controllers, an option (off: 0): the airspeed reference rises above the pattern
+    #: trim by this many measured horizontal gust intensities sigma
+    #: (:mod:`simulation.control.gusts`) [-]. Measured with 2.5 (docs/simulation.md,
+    #: "Turbulence"): the light aircraft's stalls in 0.5-s gusts at 6 m/s are thrust-limited
+    #: at the circuit's far corner, where a faster flight needs more of the thrust it lacks;
+    #: the presets' turns degrade above 1.1-1.2 times the trim speed, and the 10 m sized
+    #: design's final drifted 1.5 m off the axis; so the default leaves it off
+    gust_margin_sigmas: float = 0.0
+    #: ... and never above this multiple of the pattern trim's airspeed [-]
+    gust_margin_max_factor: float = 1.1
+    #: the ground station's record of the wind before the take-off, the gust estimate's start
+    #: [s]
+    gust_record_s: float = 60.0
+    #: better controllers: the cradle's latch opens at this fraction of the still-air lift-off
+    #: speed less the nominal head wind (never below the take-off run's latch,
+    #: ``RunSettings.release_speed_fraction`` of it): at 0.6 a gust lifted the light aircraft
+    #: off at 6.5 m/s in still air and it sank back onto the ground [-]
+    release_airspeed_fraction: float = 0.9
     #: go-around: the monitor checks the approach from this far before the catch point [m]
     go_around_window_m: float = 40.0
     #: go-around: height off the glide line above this aborts [m]
@@ -293,6 +326,11 @@ class CycleSettings:
             raise SimulationParameterError("max_flight_s", self.max_flight_s, "> 0")
 
 
+#: an abandoned landing ends ``aborted`` once the aircraft is back in the circuit above this
+#: fraction of its altitude (climbing away, clear of the ground) [-]
+ABORT_HEIGHT_FRACTION = 0.8
+
+
 @dataclass(frozen=True)
 class CycleDesign:
     """Everything designed before a cycle."""
@@ -319,6 +357,8 @@ class CycleDesign:
     controller: str = "chapter"
     #: better controllers: limit of the heading error passed to the LQR [rad]
     precise_heading_error_rad: float = 0.2
+    #: better controllers: level trims above the pattern trim's airspeed (the gust margin)
+    speed_table: TrimTable | None = None
 
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
@@ -340,13 +380,9 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         setup = design_controllers(plant, settings, airframe)
     v = setup.trim.airspeed_ms
     g = plant.environment.gravity_m_s2
-    radius = turn_radius(v, cycle.bank_limit_rad, g)
     gs = plant.ground_station
     cradle = math.hypot(gs.cg_offset_on_slide_m, gs.cg_height_on_slide_m)
-    aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
-    lead = cycle.aim_lead_m if controller == "chapter" else cycle.aim_lead_precise_m
-    pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
-                               cycle.glide_angle_rad, cycle.catch_x_m - lead, aim_z)  # fmt: skip
+    pattern, approach_range, approach_far = circuit(plant, cycle, controller, v)
     flaps = setup.trim.flaps_rad
     clmax, alpha_stall = cl_max(airframe, flaps)
     env = plant.environment
@@ -367,17 +403,6 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         )  # fmt: skip
     hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
-    dist = [math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0)) for w in pattern.corners]
-    if max(dist) > dist[-2]:
-        raise SimulationParameterError(
-            "pattern", [round(d, 1) for d in dist],
-            "a circuit whose down-wind end is its farthest corner from the winch (the ground "
-            "station tells the approach by the paid-out length)")
-    approach_range = cycle.approach_range_fraction * dist[-1]
-    approach_far = cycle.approach_far_fraction * dist[-2]
-    if not approach_range < approach_far:
-        raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
-                                       f"below {approach_far / dist[-1]:.3f} for this circuit")
     precise_limit = cycle.precise_heading_error_rad
     bank = cycle.chapter_turn_bank_rad if controller == "chapter" else cycle.turn_bank_rad
     if bank is not None:
@@ -391,10 +416,41 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
             gain = np.zeros((4, 9))
             schedule.gain_at(setup.trim.airspeed_ms, gain)
             precise_limit = bank / steady_turn_bank(a, b, gain)
+    table = None
+    if controller != "chapter" and cycle.gust_margin_sigmas > 0.0:
+        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
+        table = speed_table(p, airframe_coefficients(airframe), setup.trim,
+                            cycle.gust_margin_max_factor * setup.trim.airspeed_ms)
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller,
-                       precise_heading_error_rad=precise_limit)  # fmt: skip
+                       precise_heading_error_rad=precise_limit,
+                       speed_table=table)  # fmt: skip
+
+
+def circuit(plant: PlantParams, cycle: CycleSettings, controller: str,
+            airspeed_ms: float) -> tuple[PatternGeometry, float, float]:
+    """The circuit flown at ``airspeed_ms`` (its turn radius V^2 / (g tan phi)) and the
+    paid-out lengths that tell the ground station the approach: ``(pattern, approach range,
+    approach far end)`` [-, m, m]."""
+    gs = plant.ground_station
+    radius = turn_radius(airspeed_ms, cycle.bank_limit_rad, plant.environment.gravity_m_s2)
+    aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
+    lead = cycle.aim_lead_m if controller == "chapter" else cycle.aim_lead_precise_m
+    pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
+                               cycle.glide_angle_rad, cycle.catch_x_m - lead, aim_z)  # fmt: skip
+    dist = [math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0)) for w in pattern.corners]
+    if max(dist) > dist[-2]:
+        raise SimulationParameterError(
+            "pattern", [round(d, 1) for d in dist],
+            "a circuit whose down-wind end is its farthest corner from the winch (the ground "
+            "station tells the approach by the paid-out length)")
+    approach_range = cycle.approach_range_fraction * dist[-1]
+    approach_far = cycle.approach_far_fraction * dist[-2]
+    if not approach_range < approach_far:
+        raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
+                                       f"below {approach_far / dist[-1]:.3f} for this circuit")
+    return pattern, approach_range, approach_far
 
 
 @lru_cache(maxsize=32)
@@ -441,6 +497,17 @@ def alpha_protected_pitch(theta_ref: float, theta: float, alpha: float, alpha_st
     without it, 28 with it; at the 2 s period nothing changed)."""
     excess = alpha - (alpha_stall - margin)
     return min(theta_ref, theta - excess) if excess > 0.0 else theta_ref
+
+
+def glide_rise(cycle: CycleSettings, to_go_m: float) -> float:
+    """Height of the better controllers' glide path above the aim point ``to_go_m`` before
+    it [m]: the flare's shallow line over its last ``flare_distance_m``, the glide angle's
+    line beyond (continuous; the chapter controller flies the straight line)."""
+    d_f = cycle.flare_distance_m
+    if to_go_m <= d_f:
+        return to_go_m * math.tan(cycle.flare_angle_rad)
+    return d_f * math.tan(cycle.flare_angle_rad) + (to_go_m - d_f) * math.tan(
+        cycle.glide_angle_rad)
 
 
 def on_rails(plant: PlantParams, x_m: float, y_m: float) -> bool:
@@ -560,6 +627,18 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     chapter_final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter_final_k_gamma,
                                      max_pitch_rate_rad_s=0.6,
                                      min_ground_speed_ms=cycle.final_min_ground_speed_ms))
+    # the better controllers' gust margin: the airspeed reference rises with the measured
+    # turbulence (the ground station's record before the take-off, then the aircraft's)
+    speeds = design.speed_table if precise else None
+    gusts = GustMonitor()
+    if speeds is not None:
+        rec_t, rec_w = wind.table(cycle.gust_record_s, np.random.default_rng(
+            [int(seed), 0x6775]) if seed is not None else None)
+        gusts.start(float(rec_w[:, 0].mean()), float(rec_w[:, 1].mean()),
+                    record_sigma(rec_t, rec_w))
+        v_trim, v_top = speeds.airspeeds_ms[0], speeds.airspeeds_ms[-1]
+        if setup.ramp is None:
+            speeds.write(v_trim, xref, utrim0)
     pattern = design.pattern
     # the circuit's turning sense: +1 when its corners turn the heading positive (right)
     c0, c1, c2 = pattern.corners[:3]
@@ -598,7 +677,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     heading_limit = setup.guidance.max_heading_error_rad
     if precise:
         heading_limit = min(heading_limit, precise_limit)
-    tan_glide = math.tan(cycle.glide_angle_rad)
     pattern_z = pattern.corners[-1].z_m
     stall_speed = design.stall_speed_ms
     protect_speed = cycle.protect_speed_factor * stall_speed
@@ -612,7 +690,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # track the glide line (through the aim point at the glide angle) at a point
             # glide_lookahead_m ahead, Eq. (20.17) towards it, rather than the aim itself
             ahead = px + cycle.glide_lookahead_m
-            z_line = aim.z_m - (aim.x_m - ahead) * tan_glide
+            z_line = aim.z_m - glide_rise(cycle, aim.x_m - ahead)
             if cycle.glide_from_below:
                 # not above the pattern altitude: the glide line is met from below, as a
                 # glide slope is, rather than climbed to (at the base corner it lies 6-7 m
@@ -639,6 +717,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         xref[4], xref[7] = theta_ref, q_ref
         xref[5] = psi + min(max(err, -heading_limit), heading_limit)
 
+    v_margin_ref = -1.0  # the margin's airspeed reference last written (-1: none yet)
+    k_gust = cycle.gust_margin_sigmas
+    if precise and settings.release_speed_fraction > 0.0:
+        # the latch opens later in light winds: a gust cannot lift the aircraft off early
+        v_lo = setup.release_speed_ms / settings.release_speed_fraction
+        c[H.C_V_RELEASE] = max(setup.release_speed_ms,
+                               cycle.release_airspeed_fraction * v_lo - wind.speed_ms)
+    aborting = False  # a go-around past max_go_arounds: the flight ends at the pattern
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
     while not kernel.done:
         t = kernel.t
@@ -650,6 +736,13 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if setup.ramp is not None and v_ramp < math.inf:
             v_ramp = setup.ramp.apply(v_ramp, dt_hl, xref, utrim0)
         free = kernel.mode == H.MODE_FREE
+        if speeds is not None:
+            sigma = gusts.update(wx, wy, dt_hl)
+            if free and v_ramp == math.inf and ph is not Phase.TOUCHDOWN:
+                v_want = min(v_trim + k_gust * sigma, v_top)
+                if abs(v_want - v_margin_ref) > 0.02:  # rewrite the trims only on a change
+                    speeds.write(v_want, xref, utrim0)
+                    v_margin_ref = v_want
         if free:
             airspeed = math.sqrt(ur * ur + vr * vr + wr * wr)
             if final_schedule is not None and ph is Phase.FINAL:
@@ -687,6 +780,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     final_guidance.reset(guidance.theta_ref, guidance.psi_filtered)
                     chapter_final.reset(guidance.theta_ref, guidance.psi_filtered)
                     align_integral = 0.0
+            if aborting and ph is Phase.PATTERN and -pz >= ABORT_HEIGHT_FRACTION * -pattern_z:
+                # the landing given up: back in the circuit at its height, a safe hold
+                outcome = "aborted"
+                events.append(Event(t, "aborted", {"go_arounds": float(go_arounds),
+                                                   "altitude_m": -pz}))
+                break
         elif ph is Phase.APPROACH or ph is Phase.FINAL:
             if precise:
                 d_go = min(max(pattern.aim_x_m - px, cycle.min_lookahead_precise_m),
@@ -723,10 +822,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             if ph is Phase.APPROACH and px > final_start_x:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
                 c[H.C_TD_ARMED] = 1.0
-            if ph is Phase.FINAL and go_around_on and go_arounds < cycle.max_go_arounds:
+            if ph is Phase.FINAL and go_around_on and (
+                    go_arounds < cycle.max_go_arounds or cycle.abort_after_go_arounds):
                 why = _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy,
                                         wz)  # fmt: skip
                 if why:
+                    if go_arounds >= cycle.max_go_arounds:
+                        aborting = True
+                        why += "; the landing is given up"
                     go_arounds += 1
                     utrim[:] = utrim0  # the final's lateral tracker ends here
                     y_integral = 0.0
@@ -759,7 +862,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if ph is Phase.ON_SLIDE and gs_state == "takeoff":
             travel = r2 * x[H.X_TH2]
             if retrier.step(t, travel, slide_at_rest, c, dt_hl, events):
-                outcome = "crash"
+                # every attempt stopped on the rails: the aircraft never left the slide, the
+                # take-off is given up safely
+                outcome = "aborted"
                 events.append(Event(t, "no_liftoff"))
                 break
         elif gs_state == "braking" and slide_at_rest:
@@ -949,7 +1054,7 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     before_catch = cycle.catch_x_m - x[H.X_PX]
     if not cycle.go_around_last_m <= before_catch <= cycle.go_around_window_m:
         return ""
-    z_line = design.pattern.aim_z_m - to_go * math.tan(cycle.glide_angle_rad)
+    z_line = design.pattern.aim_z_m - glide_rise(cycle, to_go)
     dh = z_line - x[H.X_PZ]  # > 0: above the line
     if abs(dh) > cycle.go_around_dh_m:
         return f"{dh:+.2f} m off the glide line"

@@ -29,6 +29,10 @@ class Outcome(Enum):
     OFF_RAILS = "off_rails"
     #: full cycle: not landed within the longest flight time
     TIMEOUT = "timeout"
+    #: full cycle: given up safely, neither a success nor a failure: the take-off retries
+    #: all stopped on the rails, or the landing was abandoned after the allowed go-arounds
+    #: and the aircraft climbed back to the pattern altitude (a hold)
+    ABORTED = "aborted"
 
 
 @dataclass(frozen=True)

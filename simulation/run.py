@@ -172,6 +172,15 @@ class TrimTable:
         return (np.asarray(self.airspeeds_ms), st[:, 0].copy(), st[:, 2].copy(),
                 [ip[:, j].copy() for j in range(4)])
 
+    def write(self, v_ref: float, xref: np.ndarray, utrim: np.ndarray) -> None:
+        """The trim interpolated at the airspeed ``v_ref`` (held at the table's ends) into
+        ``xref`` (u, w) and ``utrim``."""
+        v, u_col, w_col, input_cols = self._columns
+        xref[0] = np.interp(v_ref, v, u_col)
+        xref[2] = np.interp(v_ref, v, w_col)
+        for j in range(4):
+            utrim[j] = np.interp(v_ref, v, input_cols[j])
+
     def apply(self, v_ref: float, dt: float, xref: np.ndarray, utrim: np.ndarray) -> float:
         """Advance the airspeed reference ``v_ref`` by one period ``dt`` and write the
         interpolated trim into ``xref`` (u, w) and ``utrim``; returns the new reference
@@ -185,6 +194,24 @@ class TrimTable:
         if self.thrust_N is not None and v_ref < v[-1]:
             utrim[3] = self.thrust_N
         return math.inf if v_ref >= v[-1] else v_ref
+
+
+def speed_table(p: np.ndarray, coeffs: np.ndarray, trim: Trim, top_ms: float,
+                n: int = 6) -> TrimTable:
+    """Level trims from ``trim``'s airspeed up to ``top_ms`` (those without a trim skipped):
+    the references of a faster flight (the cycle's gust margin)."""
+    speeds = [trim.airspeed_ms]
+    states = [tuple(float(a) for a in trim.aircraft_state)]
+    inputs = [tuple(float(a) for a in trim.aircraft_input)]
+    for v in np.linspace(trim.airspeed_ms, top_ms, n)[1:]:
+        try:
+            t = find_trim(p, coeffs, float(v), trim.flaps_rad)
+        except SimulationParameterError:
+            continue
+        speeds.append(float(v))
+        states.append(tuple(float(a) for a in t.aircraft_state))
+        inputs.append(tuple(float(a) for a in t.aircraft_input))
+    return TrimTable(tuple(speeds), tuple(states), tuple(inputs), 0.0)
 
 
 def _trim_table(p: np.ndarray, coeffs: np.ndarray, flaps: float, v_low: float,

@@ -68,7 +68,7 @@ OBJECTIVES: dict[str, tuple[str, str, str]] = {
 }
 
 #: a flight's outcomes (simulation.result.Outcome values), success first
-OUTCOMES = ("landed", "off_rails", "stall", "crash", "tether_break", "timeout")
+OUTCOMES = ("landed", "off_rails", "aborted", "stall", "crash", "tether_break", "timeout")
 
 
 # -- statistics -------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ from simulation.cycle import (
     classify_touchdown,
     cycle_design,
     flight_row,
+    glide_rise,
     on_rails,
     run_flight,
 )
@@ -283,7 +284,7 @@ def test_go_around_monitor_on_constructed_approaches():
     aim_x, aim_z = d.pattern.aim_x_m, d.pattern.aim_z_m
     x = np.zeros(H.NX)
     x[H.X_PX] = cs.catch_x_m - 0.5 * (cs.go_around_window_m + cs.go_around_last_m)
-    x[H.X_PZ] = aim_z - (aim_x - x[H.X_PX]) * math.tan(cs.glide_angle_rad)  # on the line
+    x[H.X_PZ] = aim_z - glide_rise(cs, aim_x - x[H.X_PX])  # on the line (flare included)
     x[H.X_U] = 14.0  # along X, level attitude
 
     def why(airspeed=14.0):
@@ -301,8 +302,8 @@ def test_go_around_monitor_on_constructed_approaches():
 
 def test_go_around_triggers_and_is_bounded():
     # a monitor that rejects every approach: the aircraft goes around the stated number of times
-    # and then lands regardless
-    cs = CycleSettings(go_around_y_m=-1.0, max_go_arounds=1)
+    # and then, told not to give up (the default aborts: test_protections.py), lands regardless
+    cs = CycleSettings(go_around_y_m=-1.0, max_go_arounds=1, abort_after_go_arounds=False)
     res = run_flight("light", 0.0, None, "scheduled+go-around", "none", cycle=cs)
     assert res.metrics["go_arounds"] == 1
     assert len(res.events_of("go_around")) == 1
@@ -437,7 +438,8 @@ def test_final_lqr_brings_a_large_offset_back_in_the_full_model():
 
 
 def test_approach_tension_released_by_a_go_around_and_pattern_checked():
-    cs = CycleSettings(go_around_stall_margin=3.0, max_go_arounds=1)  # aborts the first final
+    cs = CycleSettings(go_around_stall_margin=3.0, max_go_arounds=1,  # aborts the first final
+                       abort_after_go_arounds=False)
     res = run_flight("heavy", 0.0, None, "scheduled+go-around", "none", cycle=cs)
     assert res.metrics["go_arounds"] == 1 and res.outcome.value == "landed"
     df = res.timeseries

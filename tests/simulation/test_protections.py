@@ -1,0 +1,116 @@
+"""The better controllers' protections beyond the envelope (issue 17): the latch, the flare,
+the gust margin, and the safe give-ups that end a flight ``aborted``."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from simulation.control.gusts import GustMonitor, record_sigma
+from simulation.cycle import CycleSettings, cycle_design, glide_rise, run_flight
+from simulation.plant.presets import plant_preset
+from simulation.plant.wind import UniformHoldDisturbance, WindField
+from simulation.result import Outcome
+from simulation.run import RunSettings
+
+BEST = "scheduled+go-around"
+
+
+def test_glide_path_is_continuous_and_shallow_over_the_flare():
+    cycle = CycleSettings()
+    d_f, t_f, t_g = (cycle.flare_distance_m, math.tan(cycle.flare_angle_rad),
+                     math.tan(cycle.glide_angle_rad))
+    assert glide_rise(cycle, 0.0) == 0.0
+    assert glide_rise(cycle, 0.5 * d_f) == pytest.approx(0.5 * d_f * t_f)
+    below, above = glide_rise(cycle, d_f - 1e-9), glide_rise(cycle, d_f + 1e-9)
+    assert above == pytest.approx(below, abs=1e-8)
+    assert glide_rise(cycle, d_f + 30.0) - glide_rise(cycle, d_f) == pytest.approx(30.0 * t_g)
+    no_flare = CycleSettings(flare_distance_m=0.0)
+    assert glide_rise(no_flare, 40.0) == pytest.approx(40.0 * t_g)
+
+
+def test_gust_monitor_converges_to_the_turbulence_intensity():
+    wind = WindField(6.0, UniformHoldDisturbance(fraction=0.3, period_s=0.5))
+    t, w = wind.table(3000.0, np.random.default_rng(4))
+    # uniform samples within +/-1.8 m/s: sigma of the knots sqrt(3) / 3 x 1.8, a little less
+    # between them (the cosine blend of two independent samples)
+    sigma = record_sigma(t, w)
+    assert 0.75 < sigma / (1.8 / math.sqrt(3.0)) < 1.0
+    monitor = GustMonitor()
+    monitor.start(-6.0, 0.0, 0.0)
+    estimates = [monitor.update(wx, wy, 0.04) for wx, wy in w[::1, :2][:60_000]]
+    assert np.mean(estimates[10_000:]) == pytest.approx(sigma, rel=0.15)
+    assert record_sigma(t, np.tile([-6.0, 0.0, 0.0], (len(t), 1))) == 0.0
+
+
+def test_latch_holds_the_aircraft_until_most_of_its_lift_off_speed():
+    plant = plant_preset("light")
+    settings = RunSettings(log_every=10)
+    design = cycle_design(plant, BEST, settings, CycleSettings(max_flight_s=1.0))
+    v_lo = design.setup.release_speed_ms / settings.release_speed_fraction
+    for seed in range(4):
+        res = run_flight("light", 0.0, seed, BEST, "dryden", w20_ms="light",
+                         cycle=CycleSettings(max_flight_s=30.0))
+        lift = next(e for e in res.events if e.kind == "liftoff")
+        assert lift.data["speed_ms"] >= CycleSettings().release_airspeed_fraction * v_lo - 1e-6
+
+
+def test_flare_lowers_the_sink_rate_at_touch_down():
+    flare = run_flight("heavy", 0.0, 1, BEST, "none")
+    straight = run_flight("heavy", 0.0, 1, BEST, "none",
+                          cycle=CycleSettings(flare_distance_m=0.0))
+    assert flare.outcome is Outcome.LANDED and straight.outcome is Outcome.LANDED
+    v = flare.metrics["landing_speed_ms"]
+    # the sink rate follows the line flown at the last metres: 2 deg against 4.5 deg
+    assert flare.metrics["sink_rate_ms"] == pytest.approx(v * math.tan(math.radians(2.0)),
+                                                          rel=0.35)
+    v = straight.metrics["landing_speed_ms"]
+    assert straight.metrics["sink_rate_ms"] == pytest.approx(
+        v * math.tan(math.radians(4.5)), rel=0.35)
+    assert flare.metrics["sink_rate_ms"] < 0.7 * straight.metrics["sink_rate_ms"]
+
+
+def test_gust_margin_raises_the_airspeed_with_the_measured_turbulence():
+    # an option, off by default (CycleSettings.gust_margin_sigmas says why)
+    assert CycleSettings().gust_margin_sigmas == 0.0
+    on = CycleSettings(max_flight_s=60.0, gust_margin_sigmas=2.5)
+    calm = run_flight("light", 6.0, 3, BEST, "none", cycle=on)
+    gusty = run_flight("light", 6.0, 3, BEST, "uniform", gust_period_s=0.5, cycle=on)
+    none = run_flight("light", 6.0, 3, BEST, "uniform", gust_period_s=0.5,
+                      cycle=CycleSettings(max_flight_s=60.0))
+
+    def pattern_speed(res):
+        ts = res.timeseries
+        return ts.loc[ts["phase"] == "pattern", "airspeed_ms"].mean()
+
+    cap = CycleSettings().gust_margin_max_factor
+    assert pattern_speed(gusty) > pattern_speed(none) + 0.4
+    assert pattern_speed(gusty) < cap * pattern_speed(calm) + 0.5
+
+
+def test_go_arounds_past_the_allowed_end_the_flight_aborted_at_the_pattern():
+    # every final is off its glide line by more than 0 m: each approach goes around
+    picky = CycleSettings(go_around_dh_m=0.0, max_go_arounds=1)
+    res = run_flight("heavy", 2.0, 5, BEST, "uniform", cycle=picky)
+    assert res.outcome is Outcome.ABORTED
+    kinds = [e.kind for e in res.events]
+    assert kinds.count("go_around") == 2 and kinds[-1] == "aborted"
+    assert res.timeseries["altitude_m"].iloc[-1] > 0.8 * picky.pattern_altitude_m
+    assert res.metrics["go_arounds"] == 2
+    # without the give-up the last approach lands regardless (the earlier behaviour)
+    regardless = run_flight("heavy", 2.0, 5, BEST, "uniform",
+                            cycle=CycleSettings(go_around_dh_m=0.0, max_go_arounds=1,
+                                                abort_after_go_arounds=False))
+    assert regardless.outcome is not Outcome.ABORTED
+    assert [e.kind for e in regardless.events].count("go_around") == 1
+
+
+def test_a_take_off_given_up_on_the_rails_is_aborted_not_a_crash():
+    # a latch that never opens: every run stops on the rails
+    res = run_flight("light", 0.0, 2, BEST, "none",
+                     cycle=CycleSettings(release_airspeed_fraction=3.0, takeoff_retries=1))
+    assert res.outcome is Outcome.ABORTED
+    assert res.metrics["takeoff_retries"] == 1
+    assert [e.kind for e in res.events][-1] == "no_liftoff"
