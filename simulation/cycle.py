@@ -238,6 +238,9 @@ class CycleSettings:
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
+    #: airspeed below the 1-g stall speed (after the first 2 s of flight) for longer than
+    #: this ends the flight as a stall, whatever the angle of attack [s]
+    low_speed_time_s: float = 0.0
     #: go-around: maximum number of aborted approaches; after them a further reason to go
     #: around aborts the landing (``abort_after_go_arounds``) or is ignored (it lands)
     max_go_arounds: int = 2
@@ -271,6 +274,11 @@ class CycleSettings:
     go_around_climb_m: float = 100.0
     #: go-around: the monitor decides no later than this far before the catch point [m]
     go_around_last_m: float = 30.0
+    #: go-around: time constant of the low-pass of the height error and the lateral ground
+    #: speed the monitor decides on (0: their instant values). In 0.5-s gusts the instant
+    #: values crossed the thresholds on most finals of the light aircraft at 6 m/s, and it
+    #: went around until it gave up, while 7 of those 10 landed when made to [s]
+    go_around_filter_s: float = 1.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
     #: extrapolates the lateral ground speed over the time to go, at most this long [s]
     go_around_y_m: float = 0.2
@@ -650,6 +658,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     events: list[Event] = []
     outcome = None
     stall_time = 0.0
+    slow_time = 0.0
     rear = gs.rear_end_x_m
     r1, r2 = gs.winch_radius_m, gs.drum_radius_m
     l0_init = p[H.P_L0_INIT]
@@ -725,6 +734,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         c[H.C_V_RELEASE] = max(setup.release_speed_ms,
                                cycle.release_airspeed_fraction * v_lo - wind.speed_ms)
     aborting = False  # a go-around past max_go_arounds: the flight ends at the pattern
+    ga_filtered = [math.nan, math.nan]  # the go-around monitor's low-passed dh and vy
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
     while not kernel.done:
         t = kernel.t
@@ -821,11 +831,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                 utrim[:] = utrim0
             if ph is Phase.APPROACH and px > final_start_x:
                 machine.go(t, Phase.FINAL, "final: aligned approach to the rails")
+                ga_filtered = [math.nan, math.nan]  # the monitor's filters start afresh
                 c[H.C_TD_ARMED] = 1.0
             if ph is Phase.FINAL and go_around_on and (
                     go_arounds < cycle.max_go_arounds or cycle.abort_after_go_arounds):
                 why = _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy,
-                                        wz)  # fmt: skip
+                                        wz, ga_filtered, dt_hl)  # fmt: skip
                 if why:
                     if go_arounds >= cycle.max_go_arounds:
                         aborting = True
@@ -852,8 +863,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             alpha = math.atan2(wr, ur)
             a_lim = alpha_stall_to if ph is Phase.CLIMB else alpha_stall
             stall_time = stall_time + dt_hl if alpha > a_lim else 0.0
-            low = airspeed < stall_speed and t > flight_start + 2.0
-            if stall_time > settings.stall_time_s or low:
+            slow = airspeed < stall_speed and t > flight_start + 2.0
+            slow_time = slow_time + dt_hl if slow else 0.0
+            if stall_time > settings.stall_time_s or (slow and slow_time > cycle.low_speed_time_s):
                 outcome = "stall"
                 events.append(Event(t, "stall", {"alpha_rad": alpha, "airspeed_ms": airspeed}))
                 break
@@ -1032,7 +1044,8 @@ def _passed(wps: WaypointList, leg_start: tuple[float, float], px: float, py: fl
     return ((wp.x_m - px) * lx + (wp.y_m - py) * ly) / n < 0.0
 
 
-def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz) -> str:
+def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz,
+                      filtered: list | None = None, dt: float = 0.04) -> str:
     """Why the final should be aborted now, or '' (the go-around monitor, aircraft side).
 
     Near the stall (airspeed below ``go_around_stall_margin`` times the stall speed, or the
@@ -1044,21 +1057,30 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     and break the held tether), or when the touch-down predicted by extrapolating its lateral
     position and ground velocity over the time to go lies more than ``go_around_y_m`` off the
     axis.
+
+    ``filtered``: ``[dh, vy]`` low-passed over ``go_around_filter_s`` (updated here at every
+    tick of the final, ``dt`` apart; NaN to start): the height error and the lateral ground
+    speed the decision uses are then those, not a gust's instant (None: instantaneous).
     """
+    to_go = design.pattern.aim_x_m - x[H.X_PX]
+    z_line = design.pattern.aim_z_m - glide_rise(cycle, to_go)
+    dh = z_line - x[H.X_PZ]  # > 0: above the line
+    vx, vy, _ = H.ground_velocity(x)
+    if filtered is not None:
+        a = min(dt / cycle.go_around_filter_s, 1.0) if cycle.go_around_filter_s > 0 else 1.0
+        for k, raw in enumerate((dh, vy)):
+            filtered[k] = raw if math.isnan(filtered[k]) else filtered[k] + a * (raw - filtered[k])
+        dh, vy = filtered
     if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
         return "near the stall speed"
     ur, _, wr = H.air_velocity_body(x, wx, wy, wz)
     if math.atan2(wr, ur) > alpha_stall - math.radians(2.0):
         return "angle of attack near the stall"
-    to_go = design.pattern.aim_x_m - x[H.X_PX]
     before_catch = cycle.catch_x_m - x[H.X_PX]
     if not cycle.go_around_last_m <= before_catch <= cycle.go_around_window_m:
         return ""
-    z_line = design.pattern.aim_z_m - glide_rise(cycle, to_go)
-    dh = z_line - x[H.X_PZ]  # > 0: above the line
     if abs(dh) > cycle.go_around_dh_m:
         return f"{dh:+.2f} m off the glide line"
-    vx, vy, _ = H.ground_velocity(x)
     tgo = min(max(to_go, 0.0) / max(vx, 1.0), cycle.go_around_horizon_s)
     yp = x[H.X_PY] + vy * tgo
     if abs(yp) > cycle.go_around_y_m:
