@@ -1,5 +1,9 @@
 """What the Landing campaign page shows, as plain Python: inputs in, job params or messages out;
-a finished campaign's flights in, the Table 20.3 comparison and the touch-down figure out.
+a finished campaign's flights in, the Table 20.3 comparison, the touch-down figure and, for a
+campaign over several turbulence intensities, the landing envelope out.
+
+The turbulence inputs (model; the uniform model's amplitude and period; Dryden's intensities) are
+parsed here for this page and the Design study page (:func:`parse_turbulence`).
 
 The page submits the ``campaign`` job kind (needs ``simulation.cycle.flight_row``; until it exists
 the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the
@@ -26,7 +30,10 @@ __all__ = [
     "parse_inputs", "parse_query", "query_of", "texts_of_params", "flights_frame",
     "summary_frame", "comparison_frame", "COMPARED", "csv_name", "table_203",
     "chapter_only", "design_campaign_link", "design_summary_text", "DESIGN_PREFIX",
-    "DIFFERENCES", "full_note", "differences_note",
+    "DIFFERENCES", "full_note", "differences_note", "TURBULENCE_TEXTS", "TURBULENCE_DEFAULTS",
+    "TURBULENCE_FIELDS", "parse_turbulence", "turbulence_query", "turbulence_texts_of_params",
+    "turbulence_words", "parse_threshold", "envelope_of_run", "envelope_edge_lines",
+    "envelope_table_view", "ENVELOPE_HINT", "VIEW_DEFAULTS",
 ]
 
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)",
@@ -39,9 +46,17 @@ DISTURBANCES = {"uniform": "uniform (the chapter's)", "dryden": "Dryden (MIL-F-8
                 "none": "none"}
 KINDS = ("campaign", "selftest_campaign")
 PAGE_KINDS = KINDS
+#: the turbulence inputs' texts: the uniform model's amplitude [% of v_w] and period [s], the
+#: Dryden intensities (levels or W20 in m/s; auto = max(v_w, 3 m/s)); the job kinds' defaults,
+#: which are also what a run stored before the choice flew
+TURBULENCE_DEFAULTS = {"gust_amplitude": "30", "gust_period": "2", "turbulence": "auto"}
+TURBULENCE_TEXTS = tuple(TURBULENCE_DEFAULTS)
 DEFAULTS = {"aircraft": "heavy,light", "winds": "0,2,4,6", "flights": "10", "seed": "1",
-            "controller": "chapter", "disturbance": "uniform", "kind": "campaign",
-            "sleep_ms": "5"}
+            "controller": "chapter", "disturbance": "uniform", **TURBULENCE_DEFAULTS,
+            "kind": "campaign", "sleep_ms": "5"}
+#: what the link carries besides the job's inputs: the envelope's threshold [%], which redraws
+#: the edge of a finished campaign without running it again
+VIEW_DEFAULTS = {"threshold": "98"}
 MAX_FLIGHTS = 2000
 #: the columns simulation.campaign.summarise needs, filled with NaN when a kind lacks them
 FLIGHT_COLUMNS = ("aircraft", "wind_ms", "outcome", "touchdown_x_m", "touchdown_y_m",
@@ -123,18 +138,19 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             errors[name] = f"{label} = {texts[name]} is not allowed: must be an integer ≥ {lo}"
             continue
         counts[name] = int(x)
+    turbulence = parse_turbulence(texts, errors, many=True)
+    levels = len(turbulence.get("turbulence") or [None])
     if "flights" in counts and winds and aircraft and errors["aircraft"] is None:
-        total = counts["flights"] * len(winds) * len(aircraft)
+        total = counts["flights"] * len(winds) * len(aircraft) * levels
         if total > MAX_FLIGHTS:
             errors["flights"] = (f"{counts['flights']} flights × {len(winds)} winds × "
-                                 f"{len(aircraft)} aircraft is {total:,} flights: at most "
-                                 f"{MAX_FLIGHTS:,} per campaign")
+                                 f"{len(aircraft)} aircraft"
+                                 + (f" × {levels} intensities" if levels > 1 else "")
+                                 + f" is {total:,} flights: at most {MAX_FLIGHTS:,} per "
+                                 "campaign")
     if texts["controller"] not in CONTROLLERS:
         errors["controller"] = (f"controller={texts['controller']!r} is not allowed: must be one "
                                 "of " + ", ".join(CONTROLLERS))
-    if texts["disturbance"] not in DISTURBANCES:
-        errors["disturbance"] = (f"disturbance={texts['disturbance']!r} is not allowed: must be "
-                                 "one of " + ", ".join(DISTURBANCES))
     if texts["kind"] not in KINDS:
         errors["kind"] = f"kind={texts['kind']!r} is not allowed: must be one of " + ", ".join(
             KINDS)
@@ -144,7 +160,7 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if out.kind == "campaign":
             out.params = {"aircraft": aircraft, "wind": winds, "flights": counts["flights"],
                           "seed": counts["seed"], "controller": texts["controller"],
-                          "disturbance": texts["disturbance"]}
+                          **turbulence}
             if design:
                 out.params["design"] = design
         else:  # the fake campaign has no aircraft or controller; one flight a chunk
@@ -159,7 +175,8 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list
     texts["aircraft"] = _aircraft_list(texts["aircraft"])
     texts["design"] = _design_texts({k[len(DESIGN_PREFIX):]: v for k, v in query.items()
                                      if k.startswith(DESIGN_PREFIX)})
-    unknown = sorted(k for k in set(query) - set(DEFAULTS) - {"run"}
+    texts.update({k: str(query.get(k, v)) for k, v in VIEW_DEFAULTS.items()})
+    unknown = sorted(k for k in set(query) - set(DEFAULTS) - set(VIEW_DEFAULTS) - {"run"}
                      if not (k.startswith(DESIGN_PREFIX)
                              and k[len(DESIGN_PREFIX):] in texts["design"]))
     notes = ["Ignored unknown parameters in the link: " + ", ".join(unknown)] if unknown else []
@@ -167,11 +184,17 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list
 
 
 def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
+    """The link's parameters: the inputs that differ from the defaults (of the turbulence,
+    the chosen model's own only), the envelope's threshold, then the run id."""
     out = {}
-    for k, default in DEFAULTS.items():
-        value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(texts.get(k))
+    for k, default in {**DEFAULTS, **VIEW_DEFAULTS}.items():
+        if k in TURBULENCE_TEXTS:
+            continue
+        value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(
+            texts.get(k, default))
         if value != default:
             out[k] = value
+    out.update(turbulence_query(texts))
     if "design" in _aircraft_list(texts.get("aircraft")):
         from ._forms import field_query
 
@@ -195,8 +218,7 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
             texts["aircraft"] = _aircraft_list(params["aircraft"])
         if isinstance(params.get("controller"), str):
             texts["controller"] = params["controller"]
-        if isinstance(params.get("disturbance"), str):
-            texts["disturbance"] = params["disturbance"]
+        texts.update(turbulence_texts_of_params(params))
         if isinstance(params.get("design"), dict):
             from studies import DESIGN_OPTIONS
 
@@ -214,6 +236,163 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
     if isinstance(params.get("seed"), int):
         texts["seed"] = str(params["seed"])
     return texts
+
+
+# ------------------------------------------------------------------------- the stated turbulence
+
+#: the turbulence inputs: name -> (label, unit, what is allowed in words); the Dryden field's
+#: words are the campaign's (several intensities) and the study's (one)
+TURBULENCE_FIELDS = {
+    "gust_amplitude": ("gust amplitude", "% of v_w", "from 0 to 100 % of the wind (the "
+                       "chapter's 30 %)"),
+    "gust_period": ("gust period", "s", "from 0.05 to 60 s (the chapter's 2 s)"),
+    "turbulence": ("Dryden intensity W20", "m/s or level", "light (15 kt = 7.7 m/s), moderate "
+                   "(30 kt = 15.4 m/s), severe (45 kt = 23.2 m/s), a W20 from 0 to 40 m/s, or "
+                   "auto (W20 = max(v_w, 3 m/s))"),
+}
+#: which turbulence inputs each model reads
+MODEL_INPUTS = {"uniform": ("gust_amplitude", "gust_period"), "dryden": ("turbulence",),
+                "none": ()}
+_NUMBER_RANGES = {"gust_amplitude": (0.0, 100.0), "gust_period": (0.05, 60.0)}
+
+
+def _intensity(part: str) -> float | str | None:
+    """One Dryden intensity as the job takes it: a level's name, W20 in m/s, None for auto;
+    raises ValueError."""
+    from simulation.turbulence import LEVELS_W20_MS, MAX_W20_MS
+
+    text = part.strip().lower()
+    if text == "auto":
+        return None
+    if text in LEVELS_W20_MS:
+        return text
+    x = parse_number(text.removesuffix("m/s").strip())
+    if not (math.isfinite(x) and 0.0 <= x <= MAX_W20_MS):
+        raise ValueError("out of range")
+    return x
+
+
+def parse_turbulence(texts: dict[str, Any], errors: dict[str, str | None],
+                     many: bool) -> dict[str, Any]:
+    """The stated turbulence as job params (``disturbance``, ``gust_amplitude`` as a fraction,
+    ``gust_period``, ``turbulence``: a list with ``many``, one value otherwise); a message beside
+    each bad input in ``errors``. Only the chosen model's inputs are read, and a value equal
+    to the job kind's default is left out (the kind fills it in and stores it with the run)."""
+    model = texts["disturbance"]
+    if model not in DISTURBANCES:
+        errors["disturbance"] = (f"turbulence model {model!r} is not allowed: one of "
+                                 + ", ".join(DISTURBANCES))
+        return {}
+    out: dict[str, Any] = {"disturbance": model}
+    for name in MODEL_INPUTS[model]:
+        label, unit, allowed = TURBULENCE_FIELDS[name]
+        text = as_text(texts.get(name))
+        if name == "turbulence":
+            parts = text.split(",") if text else ["auto"]
+            try:
+                values = list(dict.fromkeys(_intensity(p) for p in parts))
+            except ValueError:
+                bad = next(p.strip() for p in parts if not _is_intensity(p))
+                many_words = ("; one or several, separated by commas (e.g. 0,light,moderate)"
+                              if many else "")
+                errors[name] = (f"{label} {bad!r} is not allowed: must be {allowed}"
+                                f"{many_words}" if bad else f"{label}: an intensity is empty "
+                                f"in {text!r}; each must be {allowed}{many_words}")
+                continue
+            if not many and len(values) > 1:
+                errors[name] = (f"{label} = {text}: a design study flies one intensity (the "
+                                "Landing campaign page flies several)")
+                continue
+            if values != [None]:  # auto alone: the job's default
+                out[name] = values if many else values[0]
+            continue
+        lo, hi = _NUMBER_RANGES[name]
+        try:
+            x = parse_number(text)
+        except ValueError as err:
+            errors[name] = (f"{label} {err}" + (f": {text!r}" if text else "")
+                            + f"; must be a number {allowed}")
+            continue
+        if not (math.isfinite(x) and lo <= x <= hi):
+            errors[name] = f"{label} = {text} {unit} is not allowed: must be {allowed}"
+            continue
+        value = x / 100.0 if name == "gust_amplitude" else x
+        if value != {"gust_amplitude": 0.3, "gust_period": 2.0}[name]:
+            out[name] = value
+    return out
+
+
+def _is_intensity(part: str) -> bool:
+    try:
+        _intensity(part)
+    except ValueError:
+        return False
+    return True
+
+
+def turbulence_query(texts: dict[str, Any]) -> dict[str, str]:
+    """The link's turbulence parameters: the model when not the default, and the chosen
+    model's own inputs that differ from their defaults."""
+    model = as_text(texts.get("disturbance", DEFAULTS["disturbance"]))
+    out = {"disturbance": model} if model != DEFAULTS["disturbance"] else {}
+    for name in MODEL_INPUTS.get(model, ()):
+        value = as_text(texts.get(name, TURBULENCE_DEFAULTS[name]))
+        if value != TURBULENCE_DEFAULTS[name]:
+            out[name] = value
+    return out
+
+
+def _intensity_text(w20: object) -> str:
+    """A stored W20 [m/s] as the field shows it: a level's name where it is one."""
+    from simulation.turbulence import LEVELS_W20_MS
+
+    if w20 is None:
+        return "auto"
+    if isinstance(w20, str):
+        return w20
+    level = [n for n, w in LEVELS_W20_MS.items() if abs(w - float(w20)) < 1e-6]
+    return level[0] if level else format_value(float(w20))
+
+
+def turbulence_texts_of_params(params: dict[str, Any]) -> dict[str, str]:
+    """The turbulence inputs' texts of a run (one stored before the choice: the chapter's
+    uniform model, 30 %, 2 s)."""
+    texts = {"disturbance": DEFAULTS["disturbance"], **TURBULENCE_DEFAULTS}
+    if isinstance(params.get("disturbance"), str):
+        texts["disturbance"] = params["disturbance"]
+    amp, period = params.get("gust_amplitude"), params.get("gust_period")
+    if isinstance(amp, int | float) and not isinstance(amp, bool):
+        texts["gust_amplitude"] = format_value(round(100.0 * amp, 10))
+    if isinstance(period, int | float) and not isinstance(period, bool):
+        texts["gust_period"] = format_value(float(period))
+    w20 = params.get("turbulence")
+    values = w20 if isinstance(w20, list) else [w20]
+    if values and all(v is None or isinstance(v, str | int | float) for v in values):
+        texts["turbulence"] = ",".join(_intensity_text(v) for v in values) or "auto"
+    return texts
+
+
+def turbulence_words(params: dict[str, Any]) -> str:
+    """A run's stated turbulence in words (``simulation.turbulence``'s labels), as the page
+    shows it beside the results: 'Dryden, light (W20 7.7 m/s)', 'uniform ±30 % ...'; several
+    Dryden intensities listed; a run stored before the choice flew the uniform 30 %, 2 s."""
+    from simulation.errors import SimulationParameterError
+    from simulation.turbulence import Turbulence, intensity_label, parse_intensity
+
+    model = str(params.get("disturbance", "uniform"))
+    w20 = params.get("turbulence")
+    values = w20 if isinstance(w20, list) else [w20]
+    try:
+        w20s = [parse_intensity(v) for v in values] or [None]
+        turb = Turbulence(model, float(params.get("gust_period", 2.0)),
+                          float(params.get("gust_amplitude", 0.3)), w20s[0])
+    except (SimulationParameterError, TypeError, ValueError):
+        return ""
+    if model == "dryden" and len(w20s) > 1:
+        return "Dryden (MIL-F-8785C) at " + ", ".join(intensity_label(w) for w in w20s)
+    if model == "none":
+        return "no turbulence (the constant nominal wind)"
+    return turb.label().replace("+/-", "±").replace("Dryden,", "Dryden (MIL-F-8785C),")
 
 
 def flights_frame(flights: pd.DataFrame) -> pd.DataFrame:
@@ -249,7 +428,9 @@ def comparison_frame(ours: pd.DataFrame) -> pd.DataFrame:
 
     chapter = table_20_3().rename(columns={c: f"{c}_chapter" for c in COMPARED})
     merged = ours.merge(chapter, on=["aircraft", "wind_ms"], how="left")
-    cols = ["aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct"]
+    # a campaign over several turbulence intensities has a row per intensity (W20)
+    cols = ["aircraft", *(["w20_ms"] if "w20_ms" in ours else []), "wind_ms", "flights",
+            "landed_pct", "off_rails_pct"]
     for c in COMPARED:
         cols += [c, f"{c}_chapter"]
     return merged[cols]
@@ -305,8 +486,11 @@ def table_203(summary, table_id: str):
     """Our Table 20.3 beside the chapter's, as an HTML table narrow enough for the page's
     results column (assets/jobs.css wraps its headers)."""
     frame = comparison_frame(summary)
+    w20 = "w20_ms" in frame
     head = html.Thead([
-        html.Tr([html.Th("aircraft", rowSpan=2), html.Th(["v_w", html.Br(), "[m/s]"], rowSpan=2),
+        html.Tr([html.Th("aircraft", rowSpan=2),
+                 *([html.Th(["W20", html.Br(), "[m/s]"], rowSpan=2)] if w20 else []),
+                 html.Th(["v_w", html.Br(), "[m/s]"], rowSpan=2),
                  html.Th("flights", rowSpan=2), html.Th(["landed", html.Br(), "[%]"], rowSpan=2),
                  html.Th(["off rails", html.Br(), "[%]"], rowSpan=2),
                  *[html.Th(f"{label} [{unit}]", colSpan=2, className="text-center")
@@ -314,7 +498,8 @@ def table_203(summary, table_id: str):
         html.Tr([html.Th(t, className="small") for _ in COMPARED for t in ("ours", "ch.")]),
     ])
     body = html.Tbody([html.Tr([
-        html.Td(r["aircraft"]), html.Td(_fmt(r["wind_ms"])), html.Td(int(r["flights"])),
+        html.Td(r["aircraft"]), *([html.Td(_fmt(r["w20_ms"]))] if w20 else []),
+        html.Td(_fmt(r["wind_ms"])), html.Td(int(r["flights"])),
         html.Td(_fmt(r["landed_pct"])), html.Td(_fmt(r["off_rails_pct"])),
         *[cell for c in COMPARED for cell in (
             html.Td(_fixed(r[c], c), className="num"),
@@ -385,3 +570,102 @@ def differences_note(prefix: str):
                       full],
                      id=f"{prefix}-note", className="mb-2"),
     ], id=f"{prefix}-differences")
+
+
+# ------------------------------------------------------------------------ the landing envelope
+
+#: shown where the envelope would be when a campaign flew one turbulence intensity
+ENVELOPE_HINT = ("One turbulence intensity flown: no landing envelope. For one, choose Dryden "
+                 "turbulence and give several intensities, e.g. 0,light,moderate,severe or "
+                 "3,6,9,12 (m/s): the same seeds fly at each, and the page draws the landing "
+                 "success against W20.")
+#: the envelope table's outcome columns: (envelope_table column, header)
+ENVELOPE_OUTCOMES = (("off_rails_share", "off rails"), ("aborted_share", "aborted"),
+                     ("stall_share", "stall"), ("crash_share", "crash"),
+                     ("tether_break_share", "tether break"), ("timeout_share", "timeout"))
+
+
+def parse_threshold(text: object) -> tuple[float | None, str | None]:
+    """The envelope's threshold: ``(fraction, None)`` from a percentage in (0, 100], or
+    ``(None, message)``."""
+    shown = as_text(text)
+    try:
+        x = parse_number(text)
+    except ValueError as err:
+        return None, (f"threshold {err}" + (f": {shown!r}" if shown else "")
+                      + "; the landed share in %, e.g. 98")
+    if not (math.isfinite(x) and 0.0 < x <= 100.0):
+        return None, (f"threshold = {shown} % is not allowed: must be > 0 and ≤ 100 % (the "
+                      "landed share where the envelope ends)")
+    return x / 100.0, None
+
+
+def envelope_of_run(params: dict[str, Any], summary: dict[str, Any],
+                    load_flights) -> pd.DataFrame | None:
+    """The envelope table of a finished campaign (``simulation.envelope.envelope_table``), or
+    None when it flew one intensity: the summary's, or computed from the flights
+    (``load_flights()``) of a run whose summary lacks it."""
+    w20 = params.get("turbulence")
+    if not (isinstance(w20, list) and len(w20) > 1):
+        return None
+    records = summary.get("envelope")
+    if isinstance(records, list) and records:
+        return pd.DataFrame.from_records(records)
+    from simulation.envelope import envelope_table
+
+    flights = load_flights()
+    return envelope_table(flights_frame(flights)) if len(flights) else None
+
+
+def envelope_edge_lines(table: pd.DataFrame, edges: dict[str, float | None],
+                        threshold: float) -> list[str]:
+    """Each aircraft's edge in words: where its landed share falls below the threshold."""
+    lines = []
+    for aircraft, group in table.groupby("aircraft", sort=False):
+        g = group.sort_values("w20_ms")
+        edge = edges.get(aircraft)
+        pct = f"{100 * threshold:g} %"
+        if edge is None:
+            lines.append(f"{aircraft}: landed ≥ {pct} at every W20 flown (up to "
+                         f"{g['w20_ms'].max():.3g} m/s): the edge lies beyond.")
+        elif g["landed_share"].iloc[0] < threshold:
+            lines.append(f"{aircraft}: landed below {pct} already at the lowest W20 flown, "
+                         f"{edge:.3g} m/s.")
+        else:
+            lines.append(f"{aircraft}: the landed share falls below {pct} at W20 = "
+                         f"{edge:.3g} m/s (interpolated between the intensities flown).")
+    return lines
+
+
+def _pct(share: object, digits: int = 0) -> str:
+    try:
+        x = 100.0 * float(share)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        return "–"
+    return "–" if not math.isfinite(x) else f"{x:.{digits}f}"
+
+
+def envelope_table_view(table: pd.DataFrame, table_id: str):
+    """The envelope as an HTML table: per aircraft and W20 the flights, landed % with its
+    Wilson 95 % interval, and every other outcome's %."""
+    from simulation.turbulence import intensity_label
+
+    head = html.Thead(html.Tr([
+        html.Th("aircraft"), html.Th(["W20", html.Br(), "[m/s]"]), html.Th("flights"),
+        html.Th(["landed", html.Br(), "[%]"]), html.Th(["95 % interval", html.Br(), "[%]"]),
+        *[html.Th([h, html.Br(), "[%]"]) for _, h in ENVELOPE_OUTCOMES]]))
+    rows = []
+    for _, r in table.sort_values(["aircraft", "w20_ms"], kind="stable").iterrows():
+        level = intensity_label(float(r["w20_ms"])).split(" (")[0]
+        rows.append(html.Tr([
+            html.Td(r["aircraft"]),
+            html.Td(f"{r['w20_ms']:.3g}" + (f" ({level})" if not level.startswith("W20")
+                                            else ""), className="num"),
+            html.Td(int(r["flights"]), className="num"),
+            html.Td(_pct(r["landed_share"], 1), className="num"),
+            html.Td(f"{_pct(r['ci_low'])} to {_pct(r['ci_high'])}", className="num"),
+            *[html.Td(_pct(r.get(c, math.nan), 1), className="num")
+              for c, _ in ENVELOPE_OUTCOMES]]))
+    return html.Div(dbc.Table([head, html.Tbody(rows)], size="sm", bordered=True, hover=True,
+                              class_name="small mb-1", id=table_id),
+                    className="table-responsive", id=f"{table_id}-box")

@@ -1,4 +1,5 @@
-"""Landing campaign page: Monte Carlo landings in the background; Table 20.3; Fig. 20.11; CSV."""
+"""Landing campaign page: Monte Carlo landings in the background; the stated turbulence; Table
+20.3; Fig. 20.11; the landing envelope over several turbulence intensities; CSV."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, callback, dcc, html, no_update
 
+import envelope_figures
 import figures
 import flight_figures
 
@@ -15,18 +17,27 @@ from ._campaign_core import (
     CONTROLLERS,
     DEFAULTS,
     DISTURBANCES,
+    ENVELOPE_HINT,
     PAGE_KINDS,
+    TURBULENCE_TEXTS,
+    VIEW_DEFAULTS,
     chapter_only,
     csv_name,
     design_summary_text,
     differences_note,
+    envelope_edge_lines,
+    envelope_of_run,
+    envelope_table_view,
     flights_frame,
     parse_inputs,
     parse_query,
+    parse_threshold,
+    parse_turbulence,
     query_of,
     summary_frame,
     table_203,
     texts_of_params,
+    turbulence_words,
 )
 from ._forms import encode_query, text_row
 
@@ -36,7 +47,12 @@ dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
 
 P = "cmp"
 TEXTS = ["winds", "flights", "seed"]
-INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance"]
+#: the turbulence model's numbers (gust amplitude and period; Dryden intensities)
+TURBULENCE = list(TURBULENCE_TEXTS)
+INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance", *TURBULENCE]
+#: inputs of the view only (in the link, not the job's): the envelope's threshold
+VIEW = list(VIEW_DEFAULTS)
+SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
 #: from the link only: the test-only fake campaign's kind and sleep, and a sized design
 HIDDEN = ["kind", "sleep_ms", "design"]
 GRAPH_CONFIG = {"displaylogo": False}
@@ -48,6 +64,19 @@ LABELS = {
                 "most 2,000 flights per campaign."),
     "seed": ("master seed", None, "Every flight's seed is derived from this one, so a "
              "campaign re-run with the same inputs flies the same winds."),
+    "gust_amplitude": ("gust amplitude", "% of v_w", "Uniform model: each axis' random wind "
+                       "within ± this share of the nominal wind, at least ± 1 m/s (the "
+                       "chapter's 30 %)."),
+    "gust_period": ("gust period", "s", "Uniform model: time between its samples, "
+                    "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
+    "turbulence": ("Dryden intensities W20", "m/s or level", "MIL-F-8785C intensity by W20, "
+                   "the wind at 20 ft: light (7.7 m/s), moderate (15.4 m/s), severe "
+                   "(23.2 m/s), a value in m/s (0 to 40), or auto = max(v_w, 3 m/s). Several, "
+                   "separated by commas (e.g. 0,light,moderate,severe), fly the same seeds at "
+                   "each and draw the landing envelope."),
+    "threshold": ("landing-success threshold", "%", "The landed share where the envelope "
+                  "ends: its edge is the W20 where the landed share falls below this, "
+                  "interpolated between the intensities flown. Redraws without running again."),
 }
 
 
@@ -65,6 +94,44 @@ def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip:
                      options=[{"label": t, "value": k} for k, t in choices.items()]),
         html.Div(id=f"{P}-{name}-feedback", className="small text-danger"),
     ]
+
+
+def _turbulence_card(texts) -> html.Div:
+    """The stated turbulence: model, and the chosen model's own inputs only; in words below."""
+    model = texts["disturbance"]
+    return html.Div([
+        *_choice_row("disturbance", "Turbulence", model, DISTURBANCES,
+                     "The random wind on top of the nominal wind v_w: the chapter's uniform "
+                     "model (a new sample within ± the gust amplitude times v_w, at least "
+                     "± 1 m/s, on each axis every gust period), MIL-F-8785C Dryden turbulence "
+                     "at one or several intensities W20 (several: the landing envelope), or "
+                     "none (the constant nominal wind)."),
+        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"]),
+                  _text_row("gust_period", texts["gust_period"])], id=f"{P}-uniform",
+                 style=SHOWN if model == "uniform" else HIDDEN_STYLE),
+        html.Div([_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
+                 style=SHOWN if model == "dryden" else HIDDEN_STYLE),
+        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+    ], id=f"{P}-turbulence-card")
+
+
+def _envelope_section(texts) -> html.Div:
+    """The landing envelope (shown for a campaign over several intensities) and its hint."""
+    return html.Div([
+        html.Div(id=f"{P}-envelope-hint", className="small text-muted mb-1"),
+        html.Div([
+            html.H4("Landing envelope: landing success against turbulence"),
+            html.P("Per aircraft and Dryden intensity W20, over every wind flown: the share "
+                   "landed on the rails with its Wilson 95 % interval, and how the other "
+                   "flights ended. The edge is where the landed share falls below the "
+                   "threshold.", className="small mb-1"),
+            dbc.Row(dbc.Col(_text_row("threshold", texts["threshold"]), md=6, lg=5)),
+            dcc.Graph(id=f"{P}-envelope", config=GRAPH_CONFIG,
+                      figure=figures.empty_figure("no envelope yet", 400)),
+            html.Ul(id=f"{P}-envelope-edges", className="small mb-1 ps-3"),
+            html.Div(id=f"{P}-envelope-table"),
+        ], id=f"{P}-envelope-area", style=HIDDEN_STYLE, className="mb-2"),
+    ])
 
 
 def _run_design_texts(run_id: str) -> dict | None:
@@ -131,11 +198,7 @@ def layout(**query):
                     *_choice_row("controller", "Landing controller", texts["controller"],
                                  CONTROLLERS, "The chapter's controller, or gain-scheduled "
                                  "(with a go-around when the approach is off)."),
-                    *_choice_row("disturbance", "Turbulence", texts["disturbance"], DISTURBANCES,
-                                 "The random wind on top of the nominal wind v_w: the "
-                                 "chapter's uniform disturbances (±30 % of v_w on each axis, "
-                                 "±1 m/s at zero wind, a new sample every 2 s), Dryden "
-                                 "turbulence (MIL-F-8785C), or none."),
+                    _turbulence_card(texts),
                     html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
                     html.Div(id=f"{P}-sleep_ms-feedback", className="small text-danger"),
                     *jui.run_and_download(P, run_id, "Download all flights (CSV)"),
@@ -144,6 +207,7 @@ def layout(**query):
             ], lg=3),
             dbc.Col([
                 html.Div(id=f"{P}-outcome"),
+                _envelope_section(texts),
                 html.H4("Table 20.3: ours beside the chapter's"),
                 html.P("Mean and standard deviation over the flights that touched down (on or "
                        "off the rails); the chapter's value after each of ours ('ch.'). Its "
@@ -165,13 +229,29 @@ def layout(**query):
     ], fluid=True, class_name="py-3")
 
 
-ALL = INPUTS + HIDDEN
+ALL = INPUTS + HIDDEN + VIEW
+#: the text inputs with an invalid flag, and every input with a message beside it
+FLAGGED = TEXTS + TURBULENCE + VIEW
+FEEDBACK = FLAGGED + ["aircraft", "controller", "disturbance", "kind", "sleep_ms"]
+
+
+def _turbulence_line(texts: dict) -> str:
+    """The chosen turbulence in words under its inputs ('' while one of them is wrong)."""
+    errors: dict = {}
+    params = parse_turbulence(texts, errors, many=True)
+    if any(errors.values()):
+        return ""
+    words = turbulence_words(params)
+    return f"The campaign's random wind: {words}." if words else ""
 
 
 def check_view(values: dict[str, object], run_id: object) -> list:
-    """The validation callback's body: invalid flags, messages, availability, link."""
+    """The validation callback's body: invalid flags, messages, what is shown of the
+    turbulence, availability, link (the last four in that order)."""
     inputs = parse_inputs(values)
     errors = dict(inputs.errors)
+    threshold = values.get("threshold", VIEW_DEFAULTS["threshold"])
+    errors["threshold"] = parse_threshold(threshold)[1]
     note, ready = "", inputs.valid
     if inputs.valid:
         bad_field, message = jui.kind_problem(inputs.kind, inputs.params)
@@ -187,23 +267,28 @@ def check_view(values: dict[str, object], run_id: object) -> list:
                              color="warning", class_name="py-2 small mb-1",
                              id=f"{P}-unavailable")
             ready = False
-    query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
-    return [*[errors[k] is not None for k in TEXTS],
-            *[errors[k] or "" for k in TEXTS + ["aircraft", "controller", "disturbance", "kind",
-                                                "sleep_ms"]],
+    query = encode_query(query_of({**inputs.texts, "threshold": threshold},
+                                  jui.check_run_id(run_id)))
+    model = inputs.texts["disturbance"]
+    return [*[errors[k] is not None for k in FLAGGED], *[errors[k] or "" for k in FEEDBACK],
+            SHOWN if model == "uniform" else HIDDEN_STYLE,
+            SHOWN if model == "dryden" else HIDDEN_STYLE, _turbulence_line(inputs.texts),
             note, not ready, query, f"/campaign{query}"]
 
 
 @callback(
-    [Output(f"{P}-{k}", "invalid") for k in TEXTS],
-    [Output(f"{P}-{k}-feedback", "children")
-     for k in TEXTS + ["aircraft", "controller", "disturbance", "kind", "sleep_ms"]],
+    [Output(f"{P}-{k}", "invalid") for k in FLAGGED],
+    [Output(f"{P}-{k}-feedback", "children") for k in FEEDBACK],
+    Output(f"{P}-uniform", "style"),
+    Output(f"{P}-dryden", "style"),
+    Output(f"{P}-turbulence-text", "children"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
     Output(f"{P}-link", "children"),
     [Input(f"{P}-{k}", "value") for k in INPUTS],
     [Input(f"{P}-{k}", "data") for k in HIDDEN],
+    [Input(f"{P}-{k}", "value") for k in VIEW],
     Input(f"{P}-job", "data"),
 )
 def check(*args):
@@ -238,11 +323,15 @@ def results_view(svc, done: dict | None) -> list:
     counts = flights["outcome"].value_counts().to_dict() if len(flights) else {}
     words = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in counts.items())
     planned = res.summary.get("flights_planned", len(flights))
+    turbulence = turbulence_words(res.params)
     header = dbc.Alert([
         html.Strong(f"{len(flights)} of {planned} flights"
                     + (" (cancelled: the flights finished before the cancel)" if res.partial
                        else "")),
         f": {words}." if words else ".",
+        *([html.Div(f"Turbulence: {turbulence}.", className="small",
+                    id=f"{P}-turbulence-stated")] if turbulence and res.kind == "campaign"
+          else []),
     ], color="success" if counts.get("landed", 0) == len(flights) and not res.partial
         else "warning", class_name="py-2 mb-1",
         id=f"{P}-outcome-alert")
@@ -263,6 +352,49 @@ def results_view(svc, done: dict | None) -> list:
 )
 def results(done):
     return results_view(jui.service(), done)
+
+
+def envelope_view(svc, done: dict | None, threshold_text: object) -> list:
+    """The envelope callback's body: the area's style, the hint for a campaign of one
+    intensity, the figure, the edges in words and the table. The edge is drawn at the
+    threshold typed (at the job's own, 98 %, while the typed one is not valid: its message
+    stands beside it)."""
+    hidden = [HIDDEN_STYLE, "", no_update, [], ""]
+    if not done or not done.get("has_result"):
+        return hidden
+    res = svc.result(done["id"], tables=[])
+    if res.kind != "campaign":
+        return hidden
+    table = envelope_of_run(res.params, res.summary,
+                            lambda: svc.result(done["id"], tables=["flights"]).tables["flights"])
+    if table is None or not len(table):
+        return [HIDDEN_STYLE, ENVELOPE_HINT, no_update, [], ""]
+    from simulation.envelope import envelope_edges
+
+    threshold, bad = parse_threshold(threshold_text)
+    if bad:
+        threshold = float(res.summary.get("envelope_threshold", 0.98))
+    edges = envelope_edges(table, threshold)
+    title = (f"Landing envelope, {res.summary.get('flights', len(table))} flights: the edge "
+             f"where landed < {100 * threshold:g} %"
+             + (" (the job's threshold: the one typed is not valid)" if bad else ""))
+    fig = envelope_figures.envelope_figure(table, edges, threshold, title=title)
+    return [SHOWN, "", fig, [html.Li(line) for line in envelope_edge_lines(table, edges,
+                                                                            threshold)],
+            envelope_table_view(table, f"{P}-envelope-tbl")]
+
+
+@callback(
+    Output(f"{P}-envelope-area", "style"),
+    Output(f"{P}-envelope-hint", "children"),
+    Output(f"{P}-envelope", "figure"),
+    Output(f"{P}-envelope-edges", "children"),
+    Output(f"{P}-envelope-table", "children"),
+    Input(f"{P}-done", "data"),
+    Input(f"{P}-threshold", "value"),
+)
+def envelope(done, threshold):
+    return envelope_view(jui.service(), done, threshold)
 
 
 def download_payload(svc, done: dict | None):
