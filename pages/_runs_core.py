@@ -43,6 +43,8 @@ def _value_text(value: Any) -> str:
         return _list_text(value)
     if isinstance(value, float):
         return f"{value:g}"
+    if value is None:  # in a list: a Dryden intensity that follows the wind
+        return "auto"
     return str(value)
 
 

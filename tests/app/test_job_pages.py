@@ -422,6 +422,8 @@ def test_runs_params_text_shortens_long_lists_and_hides_internal_ones():
     # chunking is internal; a study's round_flights is the user's
     text = rc.params_text({"flights": 10, "chunk_flights": 5, "round_flights": 2})
     assert text == "flights=10 · round_flights=2"
+    # a campaign's Dryden intensities: None follows the wind
+    assert rc.params_text({"turbulence": [None, 7.5]}) == "turbulence=auto,7.5"
 
 
 def test_runs_list_of_large_sweeps_stays_short(svc):
