@@ -288,6 +288,17 @@ def _shade_phases(fig: go.Figure, ts: pd.DataFrame, phases=("final", "go_around"
             named.add(phase)
 
 
+def _legend_below(fig: go.Figure, height: int, rows: int = 1, top: int = 60) -> None:
+    """Height and margins of a landing figure with its legend under the x axis' title: the
+    legend sits at the figure's bottom edge (``yref="container"``), in a margin that holds
+    the title and ``rows`` rows of legend. (Below the plot area in its fractions, it came out
+    over the axis' title when Dash replaced a placeholder figure by it: plotly.js placed it
+    before the margins had grown.)"""
+    fig.update_layout(height=height, margin=dict(l=70, r=20, t=top, b=60 + 22 * rows),
+                      legend=dict(orientation="h", yref="container", yanchor="bottom", y=0.0,
+                                  x=0))
+
+
 def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                     pattern_altitude_m: float | None = None,
                     rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
@@ -339,8 +350,8 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                                 f"Y (m), rails ±{half_w:.2g} m", "heading ψ (deg)"), start=1):
         fig.update_yaxes(title_text=text, row=row, col=1)
     fig.update_xaxes(title_text="time (s)", row=5, col=1)
-    fig.update_layout(title=title, height=860, legend=dict(orientation="h", y=-0.07),
-                      margin=dict(l=70, r=20, t=60, b=60), hovermode="x unified")
+    fig.update_layout(title=title, hovermode="x unified")
+    _legend_below(fig, 880)
     return fig
 
 
@@ -351,10 +362,12 @@ def winch_figure(ts: pd.DataFrame, events=None,
     reeling in) and tether tension beside its set-points (``tension_setpoints_N``: name ->
     tension [N], drawn as levels: the time series does not log which one is in force); the
     winch's stop for the catch marked."""
+    if not len(ts) or "tether_paid_out_m" not in ts:
+        return _no_data("no winch data in this run", 400)
+    full_tension = ts["tension_N"].to_numpy(dtype=float)  # its peak, which thinning may skip
+    t_peak = float(_time(ts)[int(np.argmax(full_tension))])
     ts = _thin(ts, max_points)
     t = _time(ts)
-    if not len(t) or "tether_paid_out_m" not in ts:
-        return _no_data("no winch data in this run", 400)
     paid = ts["tether_paid_out_m"].to_numpy(dtype=float)
     reel = np.gradient(paid, t) if len(t) > 1 else np.zeros(len(t))
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.05)
@@ -372,12 +385,12 @@ def winch_figure(ts: pd.DataFrame, events=None,
     later = tension[t > t[0] + 0.1 * (t[-1] - t[0])]
     levels = list((tension_setpoints_N or {}).values())
     top = 1.25 * max([float(np.max(later)) if later.size else 0.0, *levels, 0.1])
-    if tension.max() > top:
+    if full_tension.max() > top:
         fig.update_yaxes(range=[0, top], row=3, col=1)
-        fig.add_annotation(x=float(t[int(np.argmax(tension))]), y=top, xref="x3", yref="y3",
-                           xanchor="left", yanchor="top", showarrow=False,
-                           font=dict(size=10, color="#c0392b"),
-                           text=f"  take-off peak {tension.max():.0f} N (off the scale)")
+        fig.add_annotation(x=t_peak, y=top, xref="x3", yref="y3", xanchor="left",
+                           yanchor="top", showarrow=False, font=dict(size=10, color="#c0392b"),
+                           text=f"  peak {full_tension.max():.0f} N at {t_peak:.1f} s "
+                           "(off the scale)")
     for k, (name, value) in enumerate((tension_setpoints_N or {}).items()):
         fig.add_trace(go.Scatter(x=[t[0], t[-1]], y=[value, value], mode="lines", name=name,
                                  line=dict(color=["#16a085", "#d35400", "#7f8c8d"][k % 3],
@@ -395,8 +408,8 @@ def winch_figure(ts: pd.DataFrame, events=None,
     fig.update_yaxes(title_text="reel speed (m/s)", row=2, col=1)
     fig.update_yaxes(title_text="tension (N)", row=3, col=1)
     fig.update_xaxes(title_text="time (s)", row=3, col=1)
-    fig.update_layout(title=title, height=560, legend=dict(orientation="h", y=-0.12),
-                      margin=dict(l=70, r=20, t=60, b=60))
+    fig.update_layout(title=title)
+    _legend_below(fig, 600, rows=3)
     return fig
 
 
@@ -450,8 +463,8 @@ def catch_figure(ts: pd.DataFrame, events=None,
     fig.update_yaxes(title_text="speed (m/s)", row=2, col=1)
     fig.update_yaxes(title_text="torque (N m)", row=3, col=1)
     fig.update_xaxes(title_text="time (s)", row=3, col=1)
-    fig.update_layout(title=title, height=560, legend=dict(orientation="h", y=-0.12),
-                      margin=dict(l=70, r=20, t=60, b=60))
+    fig.update_layout(title=title)
+    _legend_below(fig, 600, rows=3)
     return fig
 
 
@@ -516,8 +529,8 @@ def top_view_figure(ts: pd.DataFrame, waypoints=None,
     y_max = min(max(1.5 * rails_m[1] / 2, 1.2 * float(inside.max()) if len(inside) else 0.0),
                 max(10.0, rails_m[1]))
     fig.update_yaxes(range=[y_max, -y_max], autorange=False, row=1, col=2)
-    fig.update_layout(title=title, height=480, legend=dict(orientation="h", y=-0.18),
-                      margin=dict(l=70, r=20, t=70, b=60))
+    fig.update_layout(title=title)
+    _legend_below(fig, 500, top=70)
     return fig
 
 
@@ -568,6 +581,6 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
     fig.update_xaxes(range=[-half_l - final_m, half_l + 1], row=1, col=2)
     fig.update_yaxes(title_text="height (m)", rangemode="tozero")
     fig.update_yaxes(range=[-0.2, top], row=1, col=2)
-    fig.update_layout(title=title, height=440, legend=dict(orientation="h", y=-0.2),
-                      margin=dict(l=70, r=20, t=70, b=60))
+    fig.update_layout(title=title)
+    _legend_below(fig, 460, top=70)
     return fig

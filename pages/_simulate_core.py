@@ -89,9 +89,8 @@ DURATION_DEFAULTS = {"takeoff": "20", "flight": "900"}
 DURATION_LIMITS = {"takeoff": (0.05, 600.0), "flight": (0.0, 3600.0)}
 #: the turbulence models of a full cycle (the flight job's ``disturbance``, the CLI's
 #: ``--disturbance``)
-DISTURBANCES = {"uniform": "uniform (the chapter's): a new random wind every gust period",
-                "dryden": "Dryden (MIL-F-8785C low-altitude turbulence)",
-                "none": "none: the constant nominal wind"}
+DISTURBANCES = {"uniform": "uniform (the chapter's)", "dryden": "Dryden (MIL-F-8785C)",
+                "none": "none (constant wind)"}
 DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1",
             "duration": DURATION_DEFAULTS["takeoff"],
             "controller": "chapter", "base": "heavy", "ground_station": "table-20.2",

@@ -231,10 +231,10 @@ def _landing_section():
                "beside the glide line, the approach and final against time (the final shaded), "
                "the winch reeling the tether in and holding it for the catch, and the slide "
                "meeting the aircraft and braking it.", className="small"),
-        graph("topview", 480),
-        graph("sideview", 440),
-        graph("approach", 860),
-        dbc.Row([dbc.Col(graph("winch", 560), md=6), dbc.Col(graph("catch", 560), md=6)],
+        graph("topview", 500),
+        graph("sideview", 460),
+        graph("approach", 880),
+        dbc.Row([dbc.Col(graph("winch", 600), md=6), dbc.Col(graph("catch", 600), md=6)],
                 class_name="g-2"),
     ], id=f"{P}-landing", style=HIDDEN)
 
@@ -568,7 +568,7 @@ def _metrics(summary, events, ts):
         html.Div([html.Div(group, className="small fw-semibold"),
                   html.Ul([html.Li([f"{label}: ", html.Span(value, className="num")])
                            for label, value in rows], className="small mb-1 ps-3")],
-                 className="metric-group")
+                 className="metric-group", style={"breakInside": "avoid"})
         for group, rows in groups.items()
     ], className="columns-3 mb-2", id=f"{P}-metrics")
 
@@ -683,9 +683,9 @@ def landing_view(svc, done: dict | None) -> list:
                                        title="Approach and final: height, speeds, sink rate, "
                                        "lateral offset, heading"),
         flight_figures.winch_figure(ts, events, geo["tension_setpoints_N"],
-                                    title="Winch: paid-out length, reel speed, tension"),
+                                    title="Winch"),
         flight_figures.catch_figure(ts, events, rails,
-                                    title="The catch: slide and aircraft, braking"),
+                                    title="The catch"),
     ]
 
 

@@ -152,7 +152,7 @@ def test_winch_figure_reels_in_on_the_approach_and_marks_the_hold(cycle, geometr
     assert any("winch holds for the catch" in (a.text or "") for a in fig.layout.annotations)
     # the take-off's peak is off the flight's scale, and written on it
     assert fig.layout.yaxis3.range[1] < max(tension.y)
-    assert any("take-off peak 40 N" in (a.text or "") for a in fig.layout.annotations)
+    assert any("peak 40 N at 0." in (a.text or "") for a in fig.layout.annotations)
     _axis_titles_have_units(fig)
 
 
