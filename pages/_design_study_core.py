@@ -11,13 +11,22 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from ._campaign_core import (
+    TURBULENCE_DEFAULTS,
+    TURBULENCE_TEXTS,
+    parse_turbulence,
+    turbulence_query,
+    turbulence_texts_of_params,
+    turbulence_words,
+)
 from ._forms import as_text, format_value, parse_number, parse_winds
 from ._jobs_ui import JobInputs
 
 __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "CONTROLLERS",
            "DISTURBANCES", "OBJECTIVES", "parse_inputs", "parse_query", "query_of",
            "texts_of_params", "design_extra_of_params", "simulate_link", "recommended_lines",
-           "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX"]
+           "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX", "TURBULENCE_TEXTS",
+           "turbulence_words"]
 
 #: the other sizing inputs (no field on the page) travel in the link as ``design.<name>``
 EXTRA_PREFIX = "design."
@@ -48,12 +57,13 @@ DEFAULTS: dict[str, str] = {
     "wing_loading": "4:16:3", "wingspan": "1.5:10:2.125", "rail_length": "12",
     "aspect_ratio": "10", "lift_coefficient": "1", "drag_coefficient": "0.1",
     "target_height": "100", "winds": "0,2,4,6", "flights": "25", "round_flights": "5",
-    "controller": "scheduled+go-around", "disturbance": "uniform", "seed": "1",
+    "controller": "scheduled+go-around", "disturbance": "uniform", **TURBULENCE_DEFAULTS,
+    "seed": "1",
     "threshold": "98", "objective": "ground_power", **{k: "" for k in BUDGET_INPUTS},
     "sequential": "on", "kind": "design_study", "sleep_ms": "0",
 }
 TEXT_INPUTS = [*AXIS_INPUTS, *BASE_INPUTS, "winds", "flights", "round_flights", "seed",
-               "threshold", *BUDGET_INPUTS]
+               "threshold", *TURBULENCE_TEXTS, *BUDGET_INPUTS]
 #: a job parameter's error shown at the page's input of that name
 _FIELD_OF_PARAM = {"wind": "winds", **{f"design.{k}": k for k in BASE_INPUTS}}
 
@@ -150,8 +160,11 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             x = _number(texts, errors, name, label, unit, 0.0, math.inf, lo_open=True)
             if x is not None:
                 params[name] = x
-    for name, allowed in (("controller", CONTROLLERS), ("disturbance", DISTURBANCES),
-                          ("objective", OBJECTIVES), ("kind", KINDS)):
+    # the stated turbulence, one Dryden intensity (the campaign page flies several), as the
+    # Landing campaign page reads it
+    params.update(parse_turbulence(texts, errors, many=False))
+    for name, allowed in (("controller", CONTROLLERS), ("objective", OBJECTIVES),
+                          ("kind", KINDS)):
         if texts[name] not in allowed:
             errors[name] = (f"{name} = {texts[name]!r} is not allowed: one of "
                             + ", ".join(allowed))
@@ -197,8 +210,11 @@ def parse_query(query: dict[str, str]) -> tuple[dict[str, Any], str | None, list
 
 
 def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
+    """The link's parameters: the inputs that differ from the defaults (of the turbulence,
+    the chosen model's own only), the other sizing inputs, then the run id."""
     out = {k: as_text(texts.get(k)) for k, v in DEFAULTS.items()
-           if as_text(texts.get(k, v)) != v}
+           if as_text(texts.get(k, v)) != v and k not in ("disturbance", *TURBULENCE_TEXTS)}
+    out.update(turbulence_query(texts))
     extra = texts.get("design_extra")
     if isinstance(extra, dict):
         out.update({EXTRA_PREFIX + k: format_value(float(v)) for k, v in sorted(extra.items())
@@ -254,9 +270,10 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     for name in BUDGET_INPUTS:
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
-    for name in ("controller", "disturbance", "objective"):
+    for name in ("controller", "objective"):
         if isinstance(params.get(name), str):
             texts[name] = params[name]
+    texts.update(turbulence_texts_of_params(params))
     texts["sequential"] = "off" if params.get("sequential") is False else "on"
     return texts
 

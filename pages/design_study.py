@@ -24,6 +24,7 @@ from ._design_study_core import (
     OBJECTIVES,
     TABLE_COLUMNS,
     TEXT_INPUTS,
+    TURBULENCE_TEXTS,
     csv_name,
     field_of_param,
     parse_inputs,
@@ -33,6 +34,7 @@ from ._design_study_core import (
     simulate_link,
     summary_lines,
     texts_of_params,
+    turbulence_words,
 )
 from ._forms import encode_query, text_row
 
@@ -46,6 +48,7 @@ CHOICES = ["controller", "disturbance", "objective", "sequential"]
 INPUTS = [*TEXT_INPUTS, *CHOICES]
 HIDDEN = ["kind", "sleep_ms", "design_extra"]
 GRAPH_CONFIG = {"displaylogo": False}
+SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
 LABELS = {
     "winds": ("winds v_w", "m/s", "Nominal winds along the rails, comma-separated; each gets "
               "its flights per design."),
@@ -58,6 +61,15 @@ LABELS = {
              "wind and number: a study re-run flies the same winds."),
     "threshold": ("landing-success threshold", "%", "The share of flights that must land on "
                   "the rails (default 98 %)."),
+    "gust_amplitude": ("gust amplitude", "% of v_w", "Uniform model: each axis' random wind "
+                       "within ± this share of the nominal wind, at least ± 1 m/s (the "
+                       "chapter's 30 %)."),
+    "gust_period": ("gust period", "s", "Uniform model: time between its samples, "
+                    "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
+    "turbulence": ("Dryden intensity W20", "m/s or level", "MIL-F-8785C intensity by W20, the "
+                   "wind at 20 ft: light (7.7 m/s), moderate (15.4 m/s), severe (23.2 m/s), a "
+                   "value in m/s (0 to 40), or auto = max(v_w, 3 m/s). One here: several, "
+                   "the landing envelope, fly on the Landing campaign page."),
 }
 for _name, (_label, _unit) in {**AXIS_INPUTS, **BASE_INPUTS}.items():
     LABELS[_name] = (_label, _unit, "VALUE or START:STOP:STEP (STOP included when it falls on "
@@ -77,6 +89,20 @@ def _dropdown(name: str, label: str, value: str, choices: dict[str, str]) -> lis
             dcc.Dropdown(id=f"{P}-{name}", value=value, clearable=False,
                          options=[{"label": t, "value": k} for k, t in choices.items()]),
             html.Div(id=f"{P}-{name}-feedback", className="small text-danger")]
+
+
+def _turbulence_inputs(texts: dict) -> list:
+    """The stated turbulence: model, the chosen model's own inputs only, in words below."""
+    model = texts["disturbance"]
+    return [
+        *_dropdown("disturbance", "Turbulence", model, DISTURBANCES),
+        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"]),
+                  _text_row("gust_period", texts["gust_period"])], id=f"{P}-uniform",
+                 style=SHOWN if model == "uniform" else HIDDEN_STYLE),
+        html.Div([_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
+                 style=SHOWN if model == "dryden" else HIDDEN_STYLE),
+        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+    ]
 
 
 def _section(title: str, names: list[str], texts: dict) -> list:
@@ -119,7 +145,7 @@ def layout(**query):
                 html.Div(id=f"{P}-sequential-feedback", className="small text-danger"),
                 *_dropdown("controller", "Landing controller", texts["controller"],
                            CONTROLLERS),
-                *_dropdown("disturbance", "Turbulence", texts["disturbance"], DISTURBANCES),
+                *_turbulence_inputs(texts),
                 *_section("Budgets (optional)", list(BUDGET_INPUTS), texts),
                 *_dropdown("objective", "Recommend", texts["objective"], OBJECTIVES),
                 html.Div(id=f"{P}-kind-feedback", className="small text-danger"),
@@ -185,13 +211,22 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             errors[field_of_param(bad) if field_of_param(bad) in errors else "kind"] = message
             ready = False
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
+    model = inputs.texts["disturbance"]
+    turbulence = not any(errors.get(k) for k in ("disturbance", *TURBULENCE_TEXTS))
+    words = turbulence_words(inputs.params) if turbulence else ""
     return [*[errors[k] is not None for k in TEXT_INPUTS], *[errors[k] or "" for k in FEEDBACK],
+            SHOWN if model == "uniform" else HIDDEN_STYLE,
+            SHOWN if model == "dryden" else HIDDEN_STYLE,
+            f"The flights' random wind: {words}." if words else "",
             "", not ready, query, f"/study{query}"]
 
 
 @callback(
     [Output(f"{P}-{k}", "invalid") for k in TEXT_INPUTS],
     [Output(f"{P}-{k}-feedback", "children") for k in FEEDBACK],
+    Output(f"{P}-uniform", "style"),
+    Output(f"{P}-dryden", "style"),
+    Output(f"{P}-turbulence-text", "children"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
@@ -247,6 +282,9 @@ def results_view(svc, done: dict | None) -> list:
     designs = res.tables["designs"]
     summary = res.summary
     lines = summary_lines(summary)
+    words = turbulence_words(res.params)
+    if words:
+        lines.append(f"Turbulence: {words}.")
     if res.partial:
         lines.insert(0, "Cancelled: the results below are the designs' flights finished "
                         "before the cancel.")

@@ -140,3 +140,72 @@ def test_a_study_of_other_sizing_inputs_reopens_as_it_was(svc, page):
     assert reparsed["design_extra"] == {"viscous_friction": 0.6} and notes == []
     _, _, bad = core.parse_query({"design.bogus": "1", "design.gravity": "x"})
     assert any("design.gravity" in n for n in bad) and any("design.bogus" in n for n in bad)
+
+
+def _study_outputs(study, out) -> tuple[dict, dict, dict, str]:
+    """Messages beside each input, the uniform and Dryden inputs' styles, the words."""
+    start = len(core.TEXT_INPUTS)
+    feedback = dict(zip(study.FEEDBACK, out[start:start + len(study.FEEDBACK)], strict=True))
+    rest = out[start + len(study.FEEDBACK):]
+    return feedback, rest[0], rest[1], rest[2]
+
+
+def test_the_stated_turbulence_goes_to_the_study_job():
+    dryden = core.parse_inputs({"disturbance": "dryden", "turbulence": "moderate"})
+    assert dryden.valid, dryden.errors
+    assert dryden.params["disturbance"] == "dryden" and dryden.params["turbulence"] == "moderate"
+    stored = kinds.get("design_study").validate(dryden.params)
+    assert stored["turbulence"] == pytest.approx(15.433, abs=1e-3)
+    uniform = core.parse_inputs({"gust_amplitude": "20", "gust_period": "1"})
+    assert (uniform.params["disturbance"], uniform.params["gust_amplitude"],
+            uniform.params["gust_period"]) == ("uniform", pytest.approx(0.2), 1.0)
+    stored = kinds.get("design_study").validate(uniform.params)
+    assert (stored["gust_amplitude"], stored["gust_period"]) == (pytest.approx(0.2), 1.0)
+    assert stored["turbulence"] is None  # the uniform model reads no Dryden intensity
+
+
+@pytest.mark.parametrize("values, field, words", [
+    ({"disturbance": "dryden", "turbulence": "0,light"}, "turbulence", "flies one intensity"),
+    ({"disturbance": "dryden", "turbulence": "gale"}, "turbulence", "'gale' is not allowed"),
+    ({"gust_amplitude": "-5"}, "gust_amplitude", "from 0 to 100 % of the wind"),
+    ({"gust_period": "100"}, "gust_period", "from 0.05 to 60 s"),
+])
+def test_bad_turbulence_is_reported_beside_its_field(values, field, words, page):
+    study = page("design_study")
+    out = study.check_view({**core.DEFAULTS, **values}, None)
+    feedback = _study_outputs(study, out)[0]
+    assert words in feedback[field], feedback
+    assert out[core.TEXT_INPUTS.index(field)] is True and out[-3] is True
+
+
+def test_the_study_page_shows_the_chosen_models_inputs_in_words(page):
+    study = page("design_study")
+    _, uniform, dryden, words = _study_outputs(study, study.check_view(core.DEFAULTS, None))
+    assert (uniform, dryden) == ({}, {"display": "none"})
+    assert words == ("The flights' random wind: uniform ±30 % (at least 1 m/s), new sample "
+                     "every 2 s.")
+    out = study.check_view({**core.DEFAULTS, "disturbance": "dryden", "turbulence": "5"}, None)
+    _, uniform, dryden, words = _study_outputs(study, out)
+    assert (uniform, dryden) == ({"display": "none"}, {})
+    assert words == "The flights' random wind: Dryden (MIL-F-8785C), W20 5.0 m/s."
+    assert "disturbance=dryden" in out[-2] and "turbulence=5" in out[-2]
+
+
+def test_reopening_a_study_restores_its_turbulence(svc, page):
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "disturbance": "dryden", "turbulence": "light",
+                                "winds": "0", "flights": "2", "round_flights": "2"})
+    job = svc.submit(inputs.kind, inputs.params)
+    status = svc.status(job)
+    assert status["params"]["turbulence"] == pytest.approx(7.7167, abs=1e-3)
+    texts = core.texts_of_params(status["kind"], status["params"])
+    assert (texts["disturbance"], texts["turbulence"]) == ("dryden", "light")
+    assert core.query_of(texts, None)["turbulence"] == "light"
+    again = core.parse_inputs(texts)
+    assert kinds.get(again.kind).validate(again.params) == status["params"]
+    head = study.results_view(svc, {"id": job, "status": "succeeded", "has_result": True})[0]
+    assert "Turbulence: Dryden (MIL-F-8785C), light (W20 7.7 m/s)." in str(head)
+    # a study stored before the choice: the chapter's uniform 30 %, 2 s
+    old = core.texts_of_params("design_study", {"wing_loading": 4.0, "wingspan": 3.0})
+    assert (old["disturbance"], old["gust_amplitude"], old["gust_period"]) == (
+        "uniform", "30", "2")
