@@ -114,3 +114,29 @@ def test_campaign_is_quiet_off_a_terminal_and_refuses_empty_list_items(capsys):
         assert main(["campaign", *args, "--flights", "1"]) == 2
         err = capsys.readouterr().err.strip().splitlines()
         assert len(err) == 1 and "an empty item" in err[0]
+
+
+def test_campaign_over_intensities_prints_the_envelope(capsys):
+    assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
+                 "--workers", "1", "--controller", "scheduled+go-around", "--disturbance",
+                 "dryden", "--turbulence", "2,moderate", "--format", "json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert [r["w20_ms"] for r in doc["envelope"]] == pytest.approx([2.0, 30 * 0.514444])
+    assert doc["turbulence"] == ["Dryden, W20 2.0 m/s", "Dryden, moderate (W20 15.4 m/s)"]
+    assert set(doc["envelope_edge_w20_ms"]) == {"light"} and doc["envelope_threshold"] == 0.98
+    assert [f["w20_ms"] for f in doc["flights"]] == pytest.approx([2.0, 30 * 0.514444])
+    assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
+                 "--workers", "1", "--disturbance", "dryden", "--turbulence", "2,4"]) == 0
+    assert "landing envelope" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, word", [
+    (["--turbulence", "gale", "--disturbance", "dryden"], "--turbulence"),
+    (["--turbulence", "2,4"], "--turbulence"),  # several intensities need Dryden
+    (["--gust-amplitude", "1.5"], "--gust-amplitude"),
+    (["--turbulence", "0,,4", "--disturbance", "dryden"], "--turbulence"),
+])
+def test_bad_turbulence_is_one_line_and_exit_2(capsys, argv, word):
+    assert main(["campaign", "--aircraft", "light", "--flights", "1", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and word in err
