@@ -243,17 +243,18 @@ def wing_loading_messages(mass_kg: float, span_m: float) -> dict[str, str]:
     loading = mass_kg / area
     if lo <= loading <= hi:
         return {}
-    said = (f"the wing loading m / S = {mass_kg:g} kg / {area:.3g} m² = {loading:.3g} kg/m² "
-            f"(S = b²/8.9 with b = {span_m:g} m) is not allowed: must be {lo:g} to {hi:g} kg/m²")
+    said = (f"wing loading m/S = {loading:.3g} kg/m² (S = b²/8.9 = {area:.3g} m²) is not "
+            f"allowed: must be {lo:g} to {hi:g} kg/m²")
 
     def within(name: str, a: float, b: float) -> str:
         _label, unit, f_lo, f_hi, _what = CUSTOM_FIELDS[name]
         a, b = max(a, f_lo), min(b, f_hi)
-        return (f"{_word(name)} from {a:.3g} to {b:.3g} {unit} would do" if a <= b else
+        return (f"a {_word(name)} from {a:.3g} to {b:.3g} {unit} would do" if a <= b else
                 f"no {_word(name)} within {f_lo:g} to {f_hi:g} {unit} does")
 
-    return {"mass_kg": f"{said}; with this wingspan, {within('mass_kg', lo * area, hi * area)}",
-            "wingspan_m": f"{said}; with this mass, " + within(
+    return {"mass_kg": f"{said}; with b = {span_m:g} m, "
+                       + within("mass_kg", lo * area, hi * area),
+            "wingspan_m": f"{said}; with m = {mass_kg:g} kg, " + within(
                 "wingspan_m", math.sqrt(_ASPECT_RATIO * mass_kg / hi),
                 math.sqrt(_ASPECT_RATIO * mass_kg / lo))}
 
@@ -751,7 +752,7 @@ OUTCOME_METRICS = {
         "max_lateral_deviation_m": ("largest lateral deviation", "m", 1.0),
     },
     "flight": {
-        "flight_time_s": ("flight time (to the slide's stop)", "s", 1.0),
+        "flight_time_s": ("flight time", "s", 1.0),
         "turn_radius_m": ("turn radius of the circuit", "m", 1.0),
         "max_tether_paid_out_m": ("longest tether paid out", "m", 1.0),
         "peak_tension_N": ("peak tether tension", "N", 1.0),

@@ -182,9 +182,9 @@ def test_a_wing_loading_set_by_the_wingspan_is_said_beside_both_fields(page):
     i_mass, i_span = sim.TEXTS.index("mass_kg"), sim.TEXTS.index("wingspan_m")
     assert out[i_mass] is True and out[i_span] is True
     mass, span = out[n + i_mass], out[n + i_span]
-    assert mass.startswith("the wing loading m / S = 5.5 kg / 0.162 m² = 34 kg/m²")
-    assert mass.endswith("with this wingspan, mass m from 0.5 to 2.43 kg would do")
-    assert span.endswith("with this mass, wingspan b from 1.81 to 3 m would do")
+    assert mass == ("wing loading m/S = 34 kg/m² (S = b²/8.9 = 0.162 m²) is not allowed: "
+                    "must be 2 to 15 kg/m²; with b = 1.2 m, a mass m from 0.5 to 2.43 kg would do")
+    assert span.endswith("with m = 5.5 kg, a wingspan b from 1.81 to 3 m would do")
     assert "is not allowed: must be 2 to 15 kg/m²" in span
     # a light wing on a long span: the same, from below
     low = sc.wing_loading_messages(0.6, 3.0)
