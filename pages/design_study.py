@@ -84,6 +84,23 @@ def _text_row(name, value):
     return text_row(P, name, value, label, unit, tip, label_width=6)
 
 
+def _wide_text_row(name, value):
+    """A text input under its label, the column's full width: a list of intensities
+    (0,light,moderate,severe) does not fit beside its label."""
+    label, unit, tip = LABELS[name]
+    return html.Div([
+        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}",
+                  class_name="field-label mb-0"),
+        dbc.InputGroup([
+            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            dbc.InputGroupText(unit, class_name="unit"),
+            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"),
+        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
+    ], className="mb-1")
+
+
 def _dropdown(name: str, label: str, value: str, choices: dict[str, str]) -> list:
     return [dbc.Label(label, class_name="field-label mb-0 mt-1"),
             dcc.Dropdown(id=f"{P}-{name}", value=value, clearable=False,
@@ -99,7 +116,7 @@ def _turbulence_inputs(texts: dict) -> list:
         html.Div([_text_row("gust_amplitude", texts["gust_amplitude"]),
                   _text_row("gust_period", texts["gust_period"])], id=f"{P}-uniform",
                  style=SHOWN if model == "uniform" else HIDDEN_STYLE),
-        html.Div([_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
+        html.Div([_wide_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
                  style=SHOWN if model == "dryden" else HIDDEN_STYLE),
         html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
     ]
