@@ -187,14 +187,16 @@ def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
     """The link's parameters: the inputs that differ from the defaults (of the turbulence,
     the chosen model's own only), the envelope's threshold, then the run id."""
     out = {}
-    for k, default in {**DEFAULTS, **VIEW_DEFAULTS}.items():
-        if k in TURBULENCE_TEXTS:
+    for k, default in DEFAULTS.items():
+        if k in ("disturbance", *TURBULENCE_TEXTS):
             continue
         value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(
             texts.get(k, default))
         if value != default:
             out[k] = value
     out.update(turbulence_query(texts))
+    out.update({k: as_text(texts.get(k, v)) for k, v in VIEW_DEFAULTS.items()
+                if as_text(texts.get(k, v)) != v})
     if "design" in _aircraft_list(texts.get("aircraft")):
         from ._forms import field_query
 
