@@ -95,7 +95,7 @@ DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1",
             "duration": DURATION_DEFAULTS["takeoff"],
             "controller": "chapter", "base": "heavy", "ground_station": "table-20.2",
             **_PRESET_CUSTOM["heavy"], **_design_defaults(),
-            "disturbance": "uniform", "turbulence": "auto", "gust_amplitude": "0.3",
+            "disturbance": "uniform", "turbulence": "auto", "gust_amplitude": "30",
             "gust_period": "2"}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
@@ -107,9 +107,9 @@ FIELD_LABELS = {
     "turbulence": ("Dryden intensity W20", "auto (W20 = max(v_w, 3 m/s)), light (15 kt = "
                    "7.7 m/s), moderate (30 kt = 15.4 m/s), severe (45 kt = 23.2 m/s), or W20, "
                    "the wind at 20 ft, in m/s from 0 to 40"),
-    "gust_amplitude": ("gust amplitude [× v_w]", "0 to 1: the half-width of the uniform random "
-                       "wind as a fraction of the nominal wind (at least 1 m/s); the chapter's "
-                       "0.3 is the default"),
+    "gust_amplitude": ("gust amplitude [% of v_w]", "0 to 100 % of the nominal wind: the "
+                       "half-width of the uniform random wind (at least 1 m/s); the chapter's "
+                       "30 % is the default"),
     "gust_period": ("gust period [s]", "0.05 to 60 s between the uniform model's samples "
                     "(cosine-interpolated); the chapter's 2 s is the default"),
 }
@@ -119,7 +119,7 @@ TURBULENCE_TEXTS = ("turbulence", "gust_amplitude", "gust_period")
 CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS,
                  "ground_station": GROUND_STATIONS, "disturbance": DISTURBANCES}
 #: the range of each number a full cycle's turbulence takes (simulation.turbulence)
-_TURBULENCE_RANGES = {"gust_amplitude": (0.0, 1.0, ""), "gust_period": (0.05, 60.0, "s"),
+_TURBULENCE_RANGES = {"gust_amplitude": (0.0, 100.0, "%"), "gust_period": (0.05, 60.0, "s"),
                       "turbulence": (0.0, 40.0, "m/s")}
 
 
@@ -287,9 +287,11 @@ def _turbulence_inputs(texts: dict[str, str], errors: dict[str, str | None]) -> 
                     if name == "turbulence" else "must be ")
             errors[name] = (f"{_word(name)} = {text} is not allowed: {what}"
                             f"{_range_text(lo, hi, unit)}"
-                            + (" (a fraction of the wind)" if name == "gust_amplitude" else ""))
+                            + (" of the wind" if name == "gust_amplitude" else ""))
             continue
-        out[name] = value
+        # the job takes the amplitude as a fraction of the wind; the page shows per cent, as
+        # the campaign and study pages do
+        out[name] = value / 100.0 if name == "gust_amplitude" else value
     return out
 
 
@@ -451,9 +453,11 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     for name in ("aircraft", "controller", "ground_station", "disturbance"):
         if isinstance(params.get(name), str):
             texts[name] = params[name]
-    for name in (*TEXT_FIELDS, "gust_amplitude", "gust_period"):
+    for name in (*TEXT_FIELDS, "gust_period"):
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
+    if isinstance(params.get("gust_amplitude"), int | float):  # a fraction, shown in per cent
+        texts["gust_amplitude"] = format_value(round(100.0 * float(params["gust_amplitude"]), 10))
     w20 = params.get("turbulence")
     if isinstance(w20, list):  # as a campaign stores it
         w20 = w20[0] if w20 else None

@@ -120,7 +120,7 @@ def _turbulence_card(texts):
                    "of intensity W20 (the wind at 20 ft), or none (the constant nominal wind). "
                    "The take-off run flies the chapter's model."),
         _choice_feedback("disturbance"),
-        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"], "× v_w"),
+        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"], "% of v_w"),
                   _text_row("gust_period", texts["gust_period"], "s")], id=f"{P}-uniform",
                  style=SHOWN if model == "uniform" else HIDDEN),
         html.Div([_text_row("turbulence", texts["turbulence"], "m/s or level")],

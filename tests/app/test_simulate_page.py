@@ -65,7 +65,7 @@ def test_the_mode_callback_keeps_a_reopened_runs_duration(default_svc, page):
 
 
 def test_turbulence_inputs_become_the_flight_jobs_params():
-    uniform = sc.parse_inputs({**FLIGHT, "gust_amplitude": "0.5", "gust_period": "0.5"})
+    uniform = sc.parse_inputs({**FLIGHT, "gust_amplitude": "50", "gust_period": "0.5"})
     assert uniform.params["disturbance"] == "uniform"
     assert uniform.params["gust_amplitude"] == 0.5 and uniform.params["gust_period"] == 0.5
     assert "turbulence" not in uniform.params
@@ -88,14 +88,14 @@ def test_turbulence_inputs_become_the_flight_jobs_params():
     # the link carries the chosen model's inputs only
     assert sc.query_of({**dryden.texts, "turbulence": "severe"}, None) == {
         "mode": "flight", "disturbance": "dryden", "turbulence": "severe"}
-    assert sc.query_of(uniform.texts, None) == {"mode": "flight", "gust_amplitude": "0.5",
+    assert sc.query_of(uniform.texts, None) == {"mode": "flight", "gust_amplitude": "50",
                                                 "gust_period": "0.5"}
 
 
 def test_turbulence_messages_name_the_field_and_what_is_allowed():
-    bad = sc.parse_inputs({**FLIGHT, "gust_amplitude": "2", "gust_period": "0"})
-    assert bad.errors["gust_amplitude"] == ("gust amplitude = 2 is not allowed: must be "
-                                            "within [0, 1] (a fraction of the wind)")
+    bad = sc.parse_inputs({**FLIGHT, "gust_amplitude": "200", "gust_period": "0"})
+    assert bad.errors["gust_amplitude"] == ("gust amplitude = 200 is not allowed: must be "
+                                            "within [0, 100] % of the wind")
     assert bad.errors["gust_period"] == ("gust period = 0 is not allowed: must be within "
                                          "[0.05, 60] s")
     w20 = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "heavy"})
@@ -136,7 +136,7 @@ def test_a_stored_runs_turbulence_comes_back_as_its_texts():
     uniform = sc.texts_of_params("flight", {"disturbance": "uniform", "gust_period": 0.5,
                                             "gust_amplitude": 0.1, "duration": 900.0})
     assert (uniform["gust_period"], uniform["gust_amplitude"], uniform["duration"]) == \
-        ("0.5", "0.1", "900")
+        ("0.5", "10", "900")
     # a run stored before the choice flew the chapter's uniform wind
     assert sc.turbulence_text({}) == "uniform ±30 % (at least 1 m/s), new sample every 2 s"
     assert sc.turbulence_text({"disturbance": "dryden", "wind": 6.0}) == \
@@ -233,8 +233,8 @@ def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(defaul
     # reopened: the turbulence and the full cycle's duration come back
     restored = sim.choose_job(default_svc, None, {}, [], run_id, True)
     filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
-    assert (filled["mode"], filled["duration"], filled["disturbance"], filled["gust_period"]) \
-        == ("flight", "900", "uniform", "2")
+    assert (filled["mode"], filled["duration"], filled["disturbance"], filled["gust_period"],
+            filled["gust_amplitude"]) == ("flight", "900", "uniform", "2", "30")
     assert sim.follow_mode(filled["mode"], filled["duration"], run_id) is no_update
 
 

@@ -31,7 +31,7 @@ def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(app_du
     assert duo.find_element("#sim-turbulence-card").is_displayed()
     assert duo.find_element("#sim-gust_period").is_displayed()
     assert value_of(duo, "#sim-gust_period") == "2"
-    assert value_of(duo, "#sim-gust_amplitude") == "0.3"
+    assert value_of(duo, "#sim-gust_amplitude") == "30"
     assert not duo.find_element("#sim-turbulence").is_displayed()
     duo.wait_for_contains_text("#sim-turbulence-text", "uniform ±30 %")
     # the Dryden model shows its intensity instead, and says what it is
@@ -88,7 +88,7 @@ def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(app_du
     time.sleep(1.0)  # the mode's callback has run after the restored inputs
     assert duo.find_element("#sim-mode input[value='flight']").is_selected()
     assert value_of(duo, "#sim-duration") == "900"
-    assert value_of(duo, "#sim-gust_amplitude") == "0.3"
+    assert value_of(duo, "#sim-gust_amplitude") == "30"
     # a typed duration is kept, until the mode changes
     type_into(duo, "#sim-duration", "300")
     wait_until(lambda: query(duo).get("duration") == "300", 10, "the typed duration")
