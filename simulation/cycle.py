@@ -238,6 +238,15 @@ class CycleSettings:
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
+    #: better controllers, the launch decision: when the ground station's record of the wind
+    #: before the take-off (``gust_record_s``) has a horizontal gust intensity sigma above
+    #: this, the aircraft stays on the rails and the flight ends ``aborted`` (0: always
+    #: launch) [m/s]. Measured on the presets (docs/simulation.md, "Turbulence"): both land
+    #: about 95 % of their flights in MIL-F-8785C light turbulence (the record's sigma
+    #: 1.05-1.61 m/s in 199 of 200 records), while in moderate (2.1-3.2 m/s) a third to a
+    #: half of their flights stalled, crashed or broke the tether; 1.8 m/s lies between.
+    #: An absolute figure: a larger sized design tolerates more and may raise it
+    launch_gust_limit_ms: float = 1.8
     #: airspeed below the 1-g stall speed (after the first 2 s of flight) for longer than
     #: this ends the flight as a stall, whatever the angle of attack [s]
     low_speed_time_s: float = 0.0
@@ -258,9 +267,10 @@ class CycleSettings:
     gust_margin_sigmas: float = 0.0
     #: ... and never above this multiple of the pattern trim's airspeed [-]
     gust_margin_max_factor: float = 1.1
-    #: the ground station's record of the wind before the take-off, the gust estimate's start
-    #: [s]
-    gust_record_s: float = 60.0
+    #: the ground station's record of the wind before the take-off: the launch decision's and
+    #: the gust estimate's; over 60 s the sigma of MIL-F-8785C light and moderate records
+    #: overlapped (1-99 %: 0.81-1.73 and 1.62-3.46 m/s), over 300 s they do not [s]
+    gust_record_s: float = 300.0
     #: better controllers: the cradle's latch opens at this fraction of the still-air lift-off
     #: speed less the nominal head wind (never below the take-off run's latch,
     #: ``RunSettings.release_speed_fraction`` of it): at 0.6 a gust lifted the light aircraft
@@ -275,10 +285,11 @@ class CycleSettings:
     #: go-around: the monitor decides no later than this far before the catch point [m]
     go_around_last_m: float = 30.0
     #: go-around: time constant of the low-pass of the height error and the lateral ground
-    #: speed the monitor decides on (0: their instant values). In 0.5-s gusts the instant
-    #: values crossed the thresholds on most finals of the light aircraft at 6 m/s, and it
-    #: went around until it gave up, while 7 of those 10 landed when made to [s]
-    go_around_filter_s: float = 1.0
+    #: speed the monitor decides on (0: their instant values, the default) [s]. Measured on
+    #: the light aircraft's ten 0.5-s-gust flights at 6 m/s (docs/simulation.md,
+    #: "Turbulence"): 1 s let 5 land and 4 touch down off the rails, 0.3 s and 0 s aborted 9
+    #: and 10 of them; an off-rails touch-down is a failure, an abort is safe
+    go_around_filter_s: float = 0.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
     #: extrapolates the lateral ground speed over the time to go, at most this long [s]
     go_around_y_m: float = 0.2
@@ -639,11 +650,15 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     # turbulence (the ground station's record before the take-off, then the aircraft's)
     speeds = design.speed_table if precise else None
     gusts = GustMonitor()
-    if speeds is not None:
+    gust_limit = cycle.launch_gust_limit_ms
+    if precise and (speeds is not None or gust_limit > 0.0):
         rec_t, rec_w = wind.table(cycle.gust_record_s, np.random.default_rng(
             [int(seed), 0x6775]) if seed is not None else None)
         gusts.start(float(rec_w[:, 0].mean()), float(rec_w[:, 1].mean()),
                     record_sigma(rec_t, rec_w))
+    # the launch decision: past its turbulence limit the aircraft stays on the rails
+    launch_refused = precise and gust_limit > 0.0 and gusts.sigma > gust_limit
+    if speeds is not None:
         v_trim, v_top = speeds.airspeeds_ms[0], speeds.airspeeds_ms[-1]
         if setup.ramp is None:
             speeds.write(v_trim, xref, utrim0)
@@ -736,7 +751,11 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     aborting = False  # a go-around past max_go_arounds: the flight ends at the pattern
     ga_filtered = [math.nan, math.nan]  # the go-around monitor's low-passed dh and vy
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
-    while not kernel.done:
+    if launch_refused:
+        outcome = "aborted"
+        events.append(Event(0.0, "launch_refused", {"gust_sigma_ms": gusts.sigma,
+                                                    "limit_ms": gust_limit}))
+    while not kernel.done and not launch_refused:
         t = kernel.t
         ph = machine.phase
         # the tick's measurements, as Python floats (the state changes only in the kernel);

@@ -147,8 +147,12 @@ def _propagate(ad, x0, noise):
     """States of x_{k+1} = Ad x_k + noise_k from x0, one row per sample."""
     n, m = noise.shape
     states = np.empty((n, m))
-    x = x0.copy()
-    for k in range(n):
-        states[k] = x
-        x = ad @ x + noise[k]
+    states[0] = x0
+    # element by element: ``ad @ x`` allocated a vector per sample (2 us a sample)
+    for k in range(n - 1):
+        for i in range(m):
+            acc = 0.0
+            for j in range(m):
+                acc += ad[i, j] * states[k, j]
+            states[k + 1, i] = acc + noise[k, i]
     return states

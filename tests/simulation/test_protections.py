@@ -114,3 +114,31 @@ def test_a_take_off_given_up_on_the_rails_is_aborted_not_a_crash():
     assert res.outcome is Outcome.ABORTED
     assert res.metrics["takeoff_retries"] == 1
     assert [e.kind for e in res.events][-1] == "no_liftoff"
+
+
+def test_launch_is_refused_beyond_the_turbulence_limit_only():
+    from simulation.turbulence import Turbulence
+
+    limit = CycleSettings().launch_gust_limit_ms
+    refused = run_flight("heavy", 0.0, 11, BEST, "dryden", w20_ms="moderate")
+    assert refused.outcome is Outcome.ABORTED
+    event = refused.events[0]
+    assert event.kind == "launch_refused" and event.data["gust_sigma_ms"] > limit
+    assert len(refused.events) == 1 and refused.metrics["flight_time_s"] == 0.0
+    # the record the decision reads is an independent one of the same turbulence: light
+    # turbulence's stays below the limit (the limit lies between the levels' records)
+    light = WindField(0.0, Turbulence("dryden", w20_ms="light").disturbance())
+    moderate = WindField(0.0, Turbulence("dryden", w20_ms="moderate").disturbance())
+    record = CycleSettings().gust_record_s
+    for seed in range(40):
+        rng = [seed, 0x6775]
+        assert record_sigma(*light.table(record, np.random.default_rng(rng))) < limit
+        assert record_sigma(*moderate.table(record, np.random.default_rng(rng))) > limit
+    # the limit off: it launches
+    flown = run_flight("heavy", 0.0, 11, BEST, "dryden", w20_ms="moderate",
+                       cycle=CycleSettings(launch_gust_limit_ms=0.0, max_flight_s=20.0))
+    assert "launch_refused" not in [e.kind for e in flown.events]
+    # the chapter controller has no launch decision
+    chapter = run_flight("heavy", 0.0, 11, "chapter", "dryden", w20_ms="moderate",
+                         cycle=CycleSettings(max_flight_s=20.0))
+    assert chapter.events[0].kind != "launch_refused"
