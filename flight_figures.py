@@ -233,15 +233,32 @@ def landing_window(ts: pd.DataFrame) -> pd.DataFrame:
     return ts.iloc[on[0]:] if on.size else ts.iloc[:0]
 
 
-def glide_height(x_m, aim_m, glide_angle_rad: float, cap_m: float | None = None) -> np.ndarray:
+def glide_height(x_m, aim_m, glide_angle_rad: float, cap_m: float | None = None,
+                 flare: tuple[float, float] | None = None) -> np.ndarray:
     """Height [m] of the glide line above the ground at X = ``x_m``: through the aim point
     ``aim_m`` (X, Y, Z; Z down) at the glide angle, not above ``cap_m`` (the pattern altitude;
-    the better controllers meet it from below), not below the ground."""
+    the better controllers meet it from below), not below the ground. ``flare``: (distance
+    [m], angle [rad]), the better controllers' shallower last metres before the aim point
+    (``simulation.cycle.glide_rise``)."""
     x = np.asarray(x_m, dtype=float)
-    h = -float(aim_m[2]) + (float(aim_m[0]) - x) * np.tan(glide_angle_rad)
+    to_go = float(aim_m[0]) - x
+    if flare is not None and flare[0] > 0.0:
+        d_f, t_f = float(flare[0]), np.tan(float(flare[1]))
+        rise = np.where(to_go <= d_f, to_go * t_f,
+                        d_f * t_f + (to_go - d_f) * np.tan(glide_angle_rad))
+    else:
+        rise = to_go * np.tan(glide_angle_rad)
+    h = -float(aim_m[2]) + rise
     if cap_m is not None:
         h = np.minimum(h, cap_m)
     return np.maximum(h, 0.0)
+
+
+def _glide_name(glide_angle_rad: float, flare: tuple[float, float] | None) -> str:
+    name = f"glide line ({np.degrees(glide_angle_rad):.3g}°"
+    if flare is not None and flare[0] > 0.0:
+        name += f", {np.degrees(flare[1]):.3g}° over the last {flare[0]:g} m"
+    return name + ")"
 
 
 def inertial_velocity(ts: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -303,7 +320,8 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                     pattern_altitude_m: float | None = None,
                     rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
                     max_sink_rate_ms: float | None = None, max_points: int = 3000,
-                    title: str = "Approach and final") -> go.Figure:
+                    title: str = "Approach and final",
+                    flare: tuple[float, float] | None = None) -> go.Figure:
     """The approach and final against time: height beside the glide line, airspeed and ground
     speed, sink rate (with the touch-down limit), lateral offset Y from the rails' axis (the
     rails' half-width marked) and heading; the final and any go-around shaded."""
@@ -323,8 +341,8 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                       row=row, col=1)
 
     line(1, part["altitude_m"], "height", "#1f5fa8", "m")
-    line(1, glide_height(x, aim_m, glide_angle_rad, pattern_altitude_m),
-         f"glide line ({np.degrees(glide_angle_rad):.3g}°)", "#7f8c8d", "m", "dash")
+    line(1, glide_height(x, aim_m, glide_angle_rad, pattern_altitude_m, flare),
+         _glide_name(glide_angle_rad, flare), "#7f8c8d", "m", "dash")
     line(2, part["airspeed_ms"], "airspeed", "#16a085", "m/s")
     vx, vy, _vz = inertial_velocity(part)
     line(2, np.hypot(vx, vy), "ground speed", "#16a085", "m/s", "dot")
@@ -538,7 +556,8 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                      pattern_altitude_m: float | None = None,
                      rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M),
                      final_m: float = 60.0, max_points: int = 4000,
-                     title: str = "Side view of the approach") -> go.Figure:
+                     title: str = "Side view of the approach",
+                     flare: tuple[float, float] | None = None) -> go.Figure:
     """Height against X from the first approach on, beside the glide line: the whole approach,
     and the last ``final_m`` before the rails (the aim point and the rails marked)."""
     part = _thin(landing_window(ts), max_points)
@@ -548,7 +567,7 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                         subplot_titles=("approach", f"the last {final_m:g} m"))
     x_lo = min(float(part["pX_m"].min()), -final_m)
     x_line = np.linspace(x_lo, float(aim_m[0]), 200)
-    h_line = glide_height(x_line, aim_m, glide_angle_rad, pattern_altitude_m)
+    h_line = glide_height(x_line, aim_m, glide_angle_rad, pattern_altitude_m, flare)
     half_l = rails_m[0] / 2
     shown = set()
     for col in (1, 2):
@@ -561,7 +580,7 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
                 row=1, col=col)
             shown.add(phase)
         fig.add_trace(go.Scatter(x=x_line, y=h_line, mode="lines", legendgroup="glide",
-                                 name=f"glide line ({np.degrees(glide_angle_rad):.3g}°)",
+                                 name=_glide_name(glide_angle_rad, flare),
                                  showlegend=col == 1, line=dict(color="#7f8c8d", dash="dash"),
                                  hovertemplate="X %{x:.1f} m<br>%{y:.2f} m<extra>glide line"
                                  "</extra>"), row=1, col=col)

@@ -928,7 +928,12 @@ def cycle_geometry(params: dict[str, Any], summary: dict[str, Any]) -> dict[str,
     if not aim or len(aim) != 3:
         aim = [cycle.catch_x_m - cycle.aim_lead_m, 0.0, 0.0]
     glide = math.radians(_num(pattern["glide_angle_deg"])) if "glide_angle_deg" in pattern \
-        else cycle.glide_angle_rad
+        else _num(settings.get("glide_angle_rad", cycle.glide_angle_rad))
+    flare = settings.get("flare_m_rad")  # runs stored before the flare: a straight line
+    try:
+        flare = (float(flare[0]), float(flare[1])) if flare is not None else None
+    except (TypeError, ValueError, IndexError):
+        flare = None
     altitude = _num(pattern.get("pattern_altitude_m", cycle.pattern_altitude_m))
     waypoints = settings.get("waypoints")
     if waypoints:
@@ -942,7 +947,8 @@ def cycle_geometry(params: dict[str, Any], summary: dict[str, Any]) -> dict[str,
         setpoints = {"flight set-point (10 % of the weight)": 0.1 * weight,
                      f"approach set-point ({100 * cycle.approach_tension_fraction:g} % of the "
                      "weight)": cycle.approach_tension_fraction * weight}
-    return {"aim_m": aim, "glide_angle_rad": glide, "pattern_altitude_m": altitude,
+    return {"aim_m": aim, "glide_angle_rad": glide, "flare": flare,
+            "pattern_altitude_m": altitude,
             "final_distance_m": _num(pattern.get("final_distance_m", cycle.final_distance_m)),
             "max_sink_rate_ms": cycle.max_sink_rate_ms, "tension_setpoints_N": setpoints}
 

@@ -676,10 +676,12 @@ def landing_view(svc, done: dict | None) -> list:
                                        final_m=final, title="Top view: ground track"),
         flight_figures.side_view_figure(ts, geo["aim_m"], geo["glide_angle_rad"],
                                         geo["pattern_altitude_m"], rails, final_m=final,
-                                        title="Side view: height against X"),
+                                        title="Side view: height against X",
+                                        flare=geo.get("flare")),
         flight_figures.approach_figure(ts, geo["aim_m"], geo["glide_angle_rad"],
                                        geo["pattern_altitude_m"], rails,
                                        max_sink_rate_ms=geo["max_sink_rate_ms"],
+                                       flare=geo.get("flare"),
                                        title="Approach and final: height, speeds, sink rate, "
                                        "lateral offset, heading"),
         flight_figures.winch_figure(ts, events, geo["tension_setpoints_N"],

@@ -1036,6 +1036,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             "controller": controller, "dt_s": plan.dt, "high_level_hz": settings.high_level_hz,
             "waypoints": [(w.x_m, w.y_m, w.z_m) for w in pattern.corners],
             "aim_m": (pattern.aim_x_m, 0.0, pattern.aim_z_m),
+            # the glide path flown (the better controllers' flare: glide_rise)
+            "glide_angle_rad": cycle.glide_angle_rad,
+            "flare_m_rad": (cycle.flare_distance_m if precise else 0.0, cycle.flare_angle_rad),
             "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],
         },
     )

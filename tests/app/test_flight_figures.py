@@ -204,3 +204,20 @@ def test_landing_figures_of_a_flight_that_never_reached_the_approach(takeoff):
                 ff.catch_figure(ts, [])):
         assert not fig.data and fig.layout.annotations[0].text.startswith(
             ("the flight did not", "no catch"))
+
+
+def test_glide_height_follows_the_flare_the_cycle_flies():
+    import math
+
+    from flight_figures import glide_height
+    from simulation.cycle import CycleSettings, glide_rise
+
+    cycle = CycleSettings()
+    aim = (1.0, 0.0, -0.2)
+    x = np.linspace(-300.0, 1.0, 301)
+    flare = (cycle.flare_distance_m, cycle.flare_angle_rad)
+    expected = [0.2 + glide_rise(cycle, 1.0 - xi) for xi in x]
+    np.testing.assert_allclose(glide_height(x, aim, cycle.glide_angle_rad, None, flare),
+                               expected, rtol=1e-12)
+    straight = glide_height(x, aim, cycle.glide_angle_rad)
+    np.testing.assert_allclose(straight, 0.2 + (1.0 - x) * math.tan(cycle.glide_angle_rad))
