@@ -110,12 +110,16 @@ class CycleSettings:
     #: glide angle of the approach [rad]
     glide_angle_rad: float = math.radians(4.5)
     #: better controllers: the last ``flare_distance_m`` before the aim point are flown on a
-    #: shallower line of ``flare_angle_rad`` (the line above joins it, lowered by the
-    #: difference): a vertical gust adds its speed to the sink rate at touch-down, and on the
-    #: 4.5-deg line the heavy aircraft's 1.2-1.3 m/s sink left 0.7 m/s to the 2 m/s limit,
-    #: less than the +/-1 m/s of the chapter's zero-wind gusts [m], [rad] (0 m: no flare)
+    #: shallower line, at the angle that sinks ``flare_sink_rate_ms`` at the nominal ground
+    #: speed (trim airspeed less the measured mean wind; never steeper than the glide; the
+    #: line above joins it, lowered by the difference): a vertical gust adds its speed to the
+    #: sink rate at touch-down, and on the 4.5-deg line the heavy aircraft's 1.2-1.3 m/s sink
+    #: in still air left 0.7 m/s to the 2 m/s limit, less than the +/-1 m/s of the chapter's
+    #: zero-wind gusts; in a 6 m/s head wind the light aircraft sinks 0.35 m/s on the glide
+    #: line, and a fixed 2-deg flare (0.16 m/s) let down-gusts put it 3-4 m short of the rails
+    #: [m], [m/s] (0 m: no flare)
     flare_distance_m: float = 10.0
-    flare_angle_rad: float = math.radians(2.0)
+    flare_sink_rate_ms: float = 0.55
     #: design catch point on the rails (the pulley meets the aircraft there) [m]
     catch_x_m: float = 1.5
     #: the cradle engages an aircraft whose centre of mass comes within this distance of the
@@ -518,15 +522,24 @@ def alpha_protected_pitch(theta_ref: float, theta: float, alpha: float, alpha_st
     return min(theta_ref, theta - excess) if excess > 0.0 else theta_ref
 
 
-def glide_rise(cycle: CycleSettings, to_go_m: float) -> float:
+def flare_angle(cycle: CycleSettings, ground_speed_ms: float) -> float:
+    """The flare's angle [rad]: the one that sinks ``flare_sink_rate_ms`` at this ground
+    speed, never steeper than the glide angle."""
+    return min(cycle.glide_angle_rad,
+               math.atan(cycle.flare_sink_rate_ms / max(ground_speed_ms, 1.0)))
+
+
+def glide_rise(cycle: CycleSettings, to_go_m: float, flare_rad: float | None = None) -> float:
     """Height of the better controllers' glide path above the aim point ``to_go_m`` before
-    it [m]: the flare's shallow line over its last ``flare_distance_m``, the glide angle's
-    line beyond (continuous; the chapter controller flies the straight line)."""
+    it [m]: the flare's line at ``flare_rad`` (None: the glide angle, no flare) over its last
+    ``flare_distance_m``, the glide angle's line beyond (continuous; the chapter controller
+    flies the straight line)."""
     d_f = cycle.flare_distance_m
+    t_g = math.tan(cycle.glide_angle_rad)
+    t_f = t_g if flare_rad is None else math.tan(flare_rad)
     if to_go_m <= d_f:
-        return to_go_m * math.tan(cycle.flare_angle_rad)
-    return d_f * math.tan(cycle.flare_angle_rad) + (to_go_m - d_f) * math.tan(
-        cycle.glide_angle_rad)
+        return to_go_m * t_f
+    return d_f * t_f + (to_go_m - d_f) * t_g
 
 
 def on_rails(plant: PlantParams, x_m: float, y_m: float) -> bool:
@@ -714,7 +727,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # track the glide line (through the aim point at the glide angle) at a point
             # glide_lookahead_m ahead, Eq. (20.17) towards it, rather than the aim itself
             ahead = px + cycle.glide_lookahead_m
-            z_line = aim.z_m - glide_rise(cycle, aim.x_m - ahead)
+            z_line = aim.z_m - glide_rise(cycle, aim.x_m - ahead, flare_rad)
             if cycle.glide_from_below:
                 # not above the pattern altitude: the glide line is met from below, as a
                 # glide slope is, rather than climbed to (at the base corner it lies 6-7 m
@@ -748,6 +761,9 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         v_lo = setup.release_speed_ms / settings.release_speed_fraction
         c[H.C_V_RELEASE] = max(setup.release_speed_ms,
                                cycle.release_airspeed_fraction * v_lo - wind.speed_ms)
+    # the flare's angle, from the nominal ground speed (trim airspeed less the mean wind)
+    flare_rad = flare_angle(cycle, setup.trim.airspeed_ms - wind.speed_ms) if precise \
+        and cycle.flare_distance_m > 0.0 else None
     aborting = False  # a go-around past max_go_arounds: the flight ends at the pattern
     ga_filtered = [math.nan, math.nan]  # the go-around monitor's low-passed dh and vy
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
@@ -855,7 +871,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             if ph is Phase.FINAL and go_around_on and (
                     go_arounds < cycle.max_go_arounds or cycle.abort_after_go_arounds):
                 why = _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy,
-                                        wz, ga_filtered, dt_hl)  # fmt: skip
+                                        wz, ga_filtered, dt_hl, flare_rad)  # fmt: skip
                 if why:
                     if go_arounds >= cycle.max_go_arounds:
                         aborting = True
@@ -1038,7 +1054,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             "aim_m": (pattern.aim_x_m, 0.0, pattern.aim_z_m),
             # the glide path flown (the better controllers' flare: glide_rise)
             "glide_angle_rad": cycle.glide_angle_rad,
-            "flare_m_rad": (cycle.flare_distance_m if precise else 0.0, cycle.flare_angle_rad),
+            "flare_m_rad": (cycle.flare_distance_m if precise else 0.0,
+                            cycle.glide_angle_rad if flare_rad is None else flare_rad),
             "phases": [(t_, a.value, b.value, why) for t_, a, b, why in machine.history],
         },
     )
@@ -1067,7 +1084,8 @@ def _passed(wps: WaypointList, leg_start: tuple[float, float], px: float, py: fl
 
 
 def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz,
-                      filtered: list | None = None, dt: float = 0.04) -> str:
+                      filtered: list | None = None, dt: float = 0.04,
+                      flare_rad: float | None = None) -> str:
     """Why the final should be aborted now, or '' (the go-around monitor, aircraft side).
 
     Near the stall (airspeed below ``go_around_stall_margin`` times the stall speed, or the
@@ -1085,7 +1103,7 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     speed the decision uses are then those, not a gust's instant (None: instantaneous).
     """
     to_go = design.pattern.aim_x_m - x[H.X_PX]
-    z_line = design.pattern.aim_z_m - glide_rise(cycle, to_go)
+    z_line = design.pattern.aim_z_m - glide_rise(cycle, to_go, flare_rad)
     dh = z_line - x[H.X_PZ]  # > 0: above the line
     vx, vy, _ = H.ground_velocity(x)
     if filtered is not None:

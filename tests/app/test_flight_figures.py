@@ -210,13 +210,13 @@ def test_glide_height_follows_the_flare_the_cycle_flies():
     import math
 
     from flight_figures import glide_height
-    from simulation.cycle import CycleSettings, glide_rise
+    from simulation.cycle import CycleSettings, flare_angle, glide_rise
 
     cycle = CycleSettings()
     aim = (1.0, 0.0, -0.2)
     x = np.linspace(-300.0, 1.0, 301)
-    flare = (cycle.flare_distance_m, cycle.flare_angle_rad)
-    expected = [0.2 + glide_rise(cycle, 1.0 - xi) for xi in x]
+    flare = (cycle.flare_distance_m, flare_angle(cycle, 15.0))
+    expected = [0.2 + glide_rise(cycle, 1.0 - xi, flare[1]) for xi in x]
     np.testing.assert_allclose(glide_height(x, aim, cycle.glide_angle_rad, None, flare),
                                expected, rtol=1e-12)
     straight = glide_height(x, aim, cycle.glide_angle_rad)

@@ -284,7 +284,7 @@ def test_go_around_monitor_on_constructed_approaches():
     aim_x, aim_z = d.pattern.aim_x_m, d.pattern.aim_z_m
     x = np.zeros(H.NX)
     x[H.X_PX] = cs.catch_x_m - 0.5 * (cs.go_around_window_m + cs.go_around_last_m)
-    x[H.X_PZ] = aim_z - glide_rise(cs, aim_x - x[H.X_PX])  # on the line (flare included)
+    x[H.X_PZ] = aim_z - glide_rise(cs, aim_x - x[H.X_PX])  # on the line (no flare given)
     x[H.X_U] = 14.0  # along X, level attitude
 
     def why(airspeed=14.0):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from simulation.control.gusts import GustMonitor, record_sigma
-from simulation.cycle import CycleSettings, cycle_design, glide_rise, run_flight
+from simulation.cycle import CycleSettings, cycle_design, flare_angle, glide_rise, run_flight
 from simulation.plant.presets import plant_preset
 from simulation.plant.wind import UniformHoldDisturbance, WindField
 from simulation.result import Outcome
@@ -20,15 +20,18 @@ BEST = "scheduled+go-around"
 
 def test_glide_path_is_continuous_and_shallow_over_the_flare():
     cycle = CycleSettings()
-    d_f, t_f, t_g = (cycle.flare_distance_m, math.tan(cycle.flare_angle_rad),
-                     math.tan(cycle.glide_angle_rad))
-    assert glide_rise(cycle, 0.0) == 0.0
-    assert glide_rise(cycle, 0.5 * d_f) == pytest.approx(0.5 * d_f * t_f)
-    below, above = glide_rise(cycle, d_f - 1e-9), glide_rise(cycle, d_f + 1e-9)
+    flare = flare_angle(cycle, 15.0)
+    # the flare sinks flare_sink_rate_ms at the ground speed, never steeper than the glide
+    assert 15.0 * math.tan(flare) == pytest.approx(cycle.flare_sink_rate_ms)
+    assert flare_angle(cycle, 2.0) == cycle.glide_angle_rad
+    d_f, t_f, t_g = cycle.flare_distance_m, math.tan(flare), math.tan(cycle.glide_angle_rad)
+    assert glide_rise(cycle, 0.0, flare) == 0.0
+    assert glide_rise(cycle, 0.5 * d_f, flare) == pytest.approx(0.5 * d_f * t_f)
+    below, above = glide_rise(cycle, d_f - 1e-9, flare), glide_rise(cycle, d_f + 1e-9, flare)
     assert above == pytest.approx(below, abs=1e-8)
-    assert glide_rise(cycle, d_f + 30.0) - glide_rise(cycle, d_f) == pytest.approx(30.0 * t_g)
-    no_flare = CycleSettings(flare_distance_m=0.0)
-    assert glide_rise(no_flare, 40.0) == pytest.approx(40.0 * t_g)
+    assert glide_rise(cycle, d_f + 30.0, flare) - glide_rise(cycle, d_f, flare) == \
+        pytest.approx(30.0 * t_g)
+    assert glide_rise(cycle, 40.0) == pytest.approx(40.0 * t_g)  # no flare: one line
 
 
 def test_gust_monitor_converges_to_the_turbulence_intensity():
@@ -63,8 +66,8 @@ def test_flare_lowers_the_sink_rate_at_touch_down():
                           cycle=CycleSettings(flare_distance_m=0.0))
     assert flare.outcome is Outcome.LANDED and straight.outcome is Outcome.LANDED
     v = flare.metrics["landing_speed_ms"]
-    # the sink rate follows the line flown at the last metres: 2 deg against 4.5 deg
-    assert flare.metrics["sink_rate_ms"] == pytest.approx(v * math.tan(math.radians(2.0)),
+    # the sink rate follows the line flown at the last metres: the flare's sink rate
+    assert flare.metrics["sink_rate_ms"] == pytest.approx(CycleSettings().flare_sink_rate_ms,
                                                           rel=0.35)
     v = straight.metrics["landing_speed_ms"]
     assert straight.metrics["sink_rate_ms"] == pytest.approx(
