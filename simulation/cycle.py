@@ -251,6 +251,11 @@ class CycleSettings:
     #: half of their flights stalled, crashed or broke the tether; 1.8 m/s lies between.
     #: An absolute figure: a larger sized design tolerates more and may raise it
     launch_gust_limit_ms: float = 1.8
+    #: better controllers: in the climb below this height the pitch reference is at least
+    #: the lift-off pitch (angle-of-attack protected) and the low-speed protection, which
+    #: trades height for speed, waits: a gust lifted the heavy aircraft off at 9.3 m/s in
+    #: still air, the protection pitched it down and it sank from 0.15 m onto the ground [m]
+    climb_ground_height_m: float = 3.0
     #: airspeed below the 1-g stall speed (after the first 2 s of flight) for longer than
     #: this ends the flight as a stall, whatever the angle of attack [s]
     low_speed_time_s: float = 0.0
@@ -276,9 +281,10 @@ class CycleSettings:
     #: overlapped (1-99 %: 0.81-1.73 and 1.62-3.46 m/s), over 300 s they do not [s]
     gust_record_s: float = 300.0
     #: better controllers: the cradle's latch opens at this fraction of the still-air lift-off
-    #: speed less the nominal head wind (never below the take-off run's latch,
-    #: ``RunSettings.release_speed_fraction`` of it): at 0.6 a gust lifted the light aircraft
-    #: off at 6.5 m/s in still air and it sank back onto the ground [-]
+    #: speed as airspeed along the rails (never below the take-off run's latch,
+    #: ``RunSettings.release_speed_fraction`` of it as slide speed in the nominal wind): at
+    #: 0.6 a gust lifted the light aircraft off at 6.5 m/s in still air and it sank back
+    #: onto the ground [-]
     release_airspeed_fraction: float = 0.9
     #: go-around: the monitor checks the approach from this far before the catch point [m]
     go_around_window_m: float = 40.0
@@ -759,11 +765,16 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     if precise and settings.release_speed_fraction > 0.0:
         # the latch opens later in light winds: a gust cannot lift the aircraft off early
         v_lo = setup.release_speed_ms / settings.release_speed_fraction
-        c[H.C_V_RELEASE] = max(setup.release_speed_ms,
-                               cycle.release_airspeed_fraction * v_lo - wind.speed_ms)
+        # at an airspeed along the rails (the aircraft's air data), so that a tail gust keeps
+        # it shut: the slide speed alone let a 2.4 m/s tail gust and an up-gust lift the
+        # heavy aircraft off at 9.3 m/s airspeed in still air, and it sank back
+        c[H.C_V_RELEASE] = max(setup.release_speed_ms + wind.speed_ms,
+                               cycle.release_airspeed_fraction * v_lo)
+        c[H.C_LATCH_AIR] = 1.0
     # the flare's angle, from the nominal ground speed (trim airspeed less the mean wind)
     flare_rad = flare_angle(cycle, setup.trim.airspeed_ms - wind.speed_ms) if precise \
         and cycle.flare_distance_m > 0.0 else None
+    theta_liftoff = 0.0  # the pitch at lift-off, held near the ground [rad]
     aborting = False  # a go-around past max_go_arounds: the flight ends at the pattern
     ga_filtered = [math.nan, math.nan]  # the go-around monitor's low-passed dh and vy
     v_ramp = math.inf  # the lift-off speed ramp's airspeed reference (inf: none)
@@ -887,7 +898,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     wps = WaypointList([climb, *pattern.corners[1:]])
                     leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
-        if precise and free and airspeed < protect_speed:
+        near_ground = ph is Phase.CLIMB and -pz < cycle.climb_ground_height_m
+        if precise and free and near_ground:
+            # just off the rails (a gust may have lifted it off early): no height to trade
+            # for speed; hold at least the lift-off pitch, within the angle-of-attack margin
+            xref[4] = alpha_protected_pitch(max(xref[4], theta_liftoff), theta,
+                                            math.atan2(wr, ur), alpha_stall_to,
+                                            cycle.protect_alpha_margin_rad)
+        elif precise and free and airspeed < protect_speed:
             # envelope protection of the better controllers: near the stall speed the pitch
             # reference may not exceed the present pitch (the LQR then trades height for speed)
             xref[4] = min(xref[4], theta - 0.02)
@@ -972,6 +990,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             t = kernel.t
             if ev == H.EV_LIFTOFF:
                 start_free_flight(t, x, c, xref, guidance, machine, events, rear, r2)
+                theta_liftoff = float(x[H.X_THETA])
                 v_ramp = liftoff_airspeed(setup, x, t, wind_t, wind_w, xref, utrim0)
                 utrim[:] = utrim0  # the ramp's first trim from this step on
                 flight_start = t

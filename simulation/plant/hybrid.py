@@ -219,16 +219,18 @@ def lift_minus_weight(x, u, wx, wy, wz, p, coeffs):
 
 
 @njit(cache=True)
-def liftoff_residual(x, u, wx, wy, wz, p, coeffs, release_speed):
+def liftoff_residual(x, u, wx, wy, wz, p, coeffs, release_speed, air=0.0):
     """Lift-off when this turns >= 0: lift >= weight and the cradle's latch open.
 
     ``min(lift - weight, 10 m (v_s - v_release))`` [N]; the latch opens at the slide speed
-    ``release_speed`` (0 = no latch: the chapter's condition, lift equals weight, alone).
+    ``release_speed`` (0 = no latch: the chapter's condition, lift equals weight, alone);
+    with ``air`` 1 at that airspeed along the rails instead, ``v_s - w_x`` (a tail gust keeps
+    it shut).
     """
     lmw = lift_minus_weight(x, u, wx, wy, wz, p, coeffs)
     if release_speed <= 0.0:
         return lmw
-    latch = 10.0 * p[P_M] * (p[P_R2] * x[X_DTH2] - release_speed)
+    latch = 10.0 * p[P_M] * (p[P_R2] * x[X_DTH2] - air * wx - release_speed)
     return min(lmw, latch)
 
 
@@ -377,7 +379,9 @@ C_SLIDE_MODE, C_SLIDE_REF, C_SLIDE_KP, C_SLIDE_KD, C_SLIDE_LIMIT, C_BRAKE_ON = r
 C_WINCH_MODE, C_WINCH_KP, C_WINCH_KD, C_T_REF, C_T_GAIN, C_T_ZETA = range(6, 12)
 C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
 C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED, C_CATCH_REACH, C_HOLD_BRAKE = range(17, 22)
-NC = 22
+#: the cradle's latch opens at an airspeed (1) rather than a slide speed (0)
+C_LATCH_AIR = 22
+NC = 23
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 #: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
@@ -683,15 +687,15 @@ def advance(
         h_done = dt
         if mode == MODE_ON_SLIDE:
             wx1, wy1, wz1 = wind_at(t + dt, wind_t, wind_w)
-            v_rel = c[C_V_RELEASE]
-            if liftoff_residual(xn, u, wx1, wy1, wz1, p, coeffs, v_rel) >= 0.0:
+            v_rel, l_air = c[C_V_RELEASE], c[C_LATCH_AIR]
+            if liftoff_residual(xn, u, wx1, wy1, wz1, p, coeffs, v_rel, l_air) >= 0.0:
                 # bisection on the step length for the zero of lift - weight
                 lo, hi = 0.0, dt
                 for _it in range(60):
                     mid = 0.5 * (lo + hi)
                     _rk4(t, x, u, mode, mid, p, coeffs, wind_t, wind_w, k1, k2, k3, k4, tmp, xh)
                     wxm, wym, wzm = wind_at(t + mid, wind_t, wind_w)
-                    if liftoff_residual(xh, u, wxm, wym, wzm, p, coeffs, v_rel) >= 0.0:
+                    if liftoff_residual(xh, u, wxm, wym, wzm, p, coeffs, v_rel, l_air) >= 0.0:
                         hi = mid
                     else:
                         lo = mid

@@ -48,16 +48,21 @@ def test_gust_monitor_converges_to_the_turbulence_intensity():
     assert record_sigma(t, np.tile([-6.0, 0.0, 0.0], (len(t), 1))) == 0.0
 
 
-def test_latch_holds_the_aircraft_until_most_of_its_lift_off_speed():
+def test_latch_holds_the_aircraft_until_most_of_its_lift_off_airspeed():
     plant = plant_preset("light")
-    settings = RunSettings(log_every=10)
+    settings = RunSettings(log_every=1)
     design = cycle_design(plant, BEST, settings, CycleSettings(max_flight_s=1.0))
     v_lo = design.setup.release_speed_ms / settings.release_speed_fraction
+    latch = CycleSettings().release_airspeed_fraction * v_lo
+    lifts = []
     for seed in range(4):
-        res = run_flight("light", 0.0, seed, BEST, "dryden", w20_ms="light",
+        res = run_flight("light", 0.0, seed, BEST, "dryden", w20_ms="light", settings=settings,
                          cycle=CycleSettings(max_flight_s=30.0))
-        lift = next(e for e in res.events if e.kind == "liftoff")
-        assert lift.data["speed_ms"] >= CycleSettings().release_airspeed_fraction * v_lo - 1e-6
+        t_lift = next(e for e in res.events if e.kind == "liftoff").t_s
+        ts = res.timeseries
+        # the airspeed (its along-rails part is what the latch reads) when the latch opened
+        lifts.append(float(ts.loc[ts.index >= t_lift - 1e-9, "airspeed_ms"].iloc[0]))
+    assert min(lifts) >= latch - 0.05, (lifts, latch)
 
 
 def test_flare_lowers_the_sink_rate_at_touch_down():
