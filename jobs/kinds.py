@@ -605,6 +605,22 @@ def turbulence_kwargs(params: Mapping[str, Any]) -> dict:
             "w20_ms": w20[0] if isinstance(w20, list) else w20}
 
 
+def launch_limit_param(params: Mapping[str, Any]) -> dict:
+    """``{"launch_gust_limit": m/s}`` when the job sets the best controllers' launch decision
+    (0-10 m/s, 0: always launch), else ``{}`` (the default, ``CycleSettings``')."""
+    if params.get("launch_gust_limit") is None:
+        return {}
+    return {"launch_gust_limit": _number("launch_gust_limit", params["launch_gust_limit"],
+                                         lo=0.0, hi=10.0)}
+
+
+LAUNCH_LIMIT_SCHEMA = {"launch_gust_limit": {
+    "type": "number", "minimum": 0, "maximum": 10,
+    "description": "[m/s] the best controllers' launch decision: the largest gust sigma of the "
+    "ground station's wind record at which the aircraft takes off (0: always launch; default "
+    "1.8, simulation.cycle.CycleSettings.launch_gust_limit_ms)"}}
+
+
 TURBULENCE_SCHEMA = {
     "disturbance": {"type": "string", "enum": list(DISTURBANCES),
                     "description": "random wind: 'uniform' (the chapter's: +/- gust_amplitude "
@@ -872,7 +888,8 @@ def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
 
 def _flight_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
-                         "controller", "ground_station", *TURBULENCE_KEYS])
+                         "controller", "ground_station", *TURBULENCE_KEYS,
+                         "launch_gust_limit"])
     _needs("simulation.cycle", "run_flight", "flight")
     design = _design_params(params)
     station = _ground_station(params)
@@ -888,6 +905,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
         "seed": _seed(params),
         "controller": _choice("controller", params.get("controller", "chapter"), CONTROLLERS),
         **turbulence_params(params),
+        **launch_limit_param(params),
         **station,
     }
 
@@ -927,6 +945,10 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
                                                max_flight_s=params["duration"]))
     if "w20_ms" in accepted:
         extra.update(turbulence_kwargs(params))
+    if params.get("launch_gust_limit") is not None:
+        from simulation.cycle import with_launch_limit
+
+        extra["cycle"] = with_launch_limit(extra.get("cycle"), params["launch_gust_limit"])
     result = _wrap_simulation_error(run_flight, aircraft, wind_ms=params["wind"],
                                     seed=params["seed"], **extra)
     out = _result_output(result)
@@ -946,7 +968,7 @@ def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
 
 def _campaign_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
-                         *TURBULENCE_KEYS, "chunk_flights"])
+                         *TURBULENCE_KEYS, "launch_gust_limit", "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
     _needs("simulation.cycle", "flight_row", "campaign")
     design = _design_params(params)
@@ -965,7 +987,7 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
             "wind": winds, "flights": flights, "seed": _seed(params),
             "controller": _choice("controller", params.get("controller", "chapter"),
                                   CONTROLLERS),
-            **turbulence,
+            **turbulence, **launch_limit_param(params),
             "chunk_flights": _integer("chunk_flights", params.get("chunk_flights", 5), 1,
                                       MAX_FLIGHTS)}
 
@@ -986,7 +1008,9 @@ def _campaign_tasks(params: dict):
                           params["seed"], params["controller"],
                           params.get("disturbance", "uniform"), params.get("gust_period", 2.0),
                           design, gust_amplitude=params.get("gust_amplitude", 0.3),
-                          w20s_ms=params.get("turbulence") or [None])
+                          w20s_ms=params.get("turbulence") or [None],
+                          **({"launch_gust_limit_ms": params["launch_gust_limit"]}
+                             if params.get("launch_gust_limit") is not None else {}))
 
 
 def _sim_campaign_run_chunk(params, chunk, progress, should_cancel) -> ChunkOutput:
@@ -1095,7 +1119,8 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             _flight_validate, _flight_run, units=1, unit_name="simulations",
             primary_table="timeseries", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False,
-                           "properties": {**_SIM_PROPS, **TURBULENCE_SCHEMA}}))
+                           "properties": {**_SIM_PROPS, **TURBULENCE_SCHEMA,
+                                          **LAUNCH_LIMIT_SCHEMA}}))
         added += ["takeoff", "flight"]
     if force or _importable("simulation.campaign"):
         preset = {"type": "string", "enum": [*AIRCRAFT, "design"], "description": "Table 20.2 "
@@ -1114,7 +1139,7 @@ def register_simulation_kinds(force: bool = False) -> list[str]:
             primary_table="flights", seed_of=lambda p: p["seed"],
             params_schema={"type": "object", "additionalProperties": False, "properties": {
                 **_CAMPAIGN_SCHEMA_PROPS, **list_of, "controller": _SIM_PROPS["controller"],
-                "design": _DESIGN_SCHEMA, **TURBULENCE_SCHEMA,
+                "design": _DESIGN_SCHEMA, **TURBULENCE_SCHEMA, **LAUNCH_LIMIT_SCHEMA,
                 "turbulence": {"description": "Dryden intensities, one or a list (the landing "
                                "envelope's axis): W20 [m/s] 0-40 or 'light', 'moderate', "
                                "'severe', or null/'auto' = max(wind, 3 m/s)",

@@ -92,6 +92,12 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
                    "calibrated to the chapter's take-off figures (3.5 kg slide, 6 m rails)")
 
 
+def _launch_limit(text: str) -> float:
+    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS
+
+    return _number_in(text, 0.0, MAX_LAUNCH_GUST_LIMIT_MS, "a gust sigma in m/s", "m/s")
+
+
 def _gust_amplitude(text: str) -> float:
     return _number_in(text, 0.0, 1.0, "a fraction of the wind", "(a fraction of the wind)")
 
@@ -123,6 +129,10 @@ def _add_cycle_options(p: argparse.ArgumentParser, intensity_list: bool = False)
     p.add_argument("--gust-amplitude", type=_gust_amplitude, default=0.3, metavar="F",
                    help="uniform wind: half-width of the samples, a fraction of the wind "
                    "(at least 1 m/s), 0-1 (default 0.3)")
+    p.add_argument("--launch-gust-limit", type=_launch_limit, default=None, metavar="S",
+                   help="best controllers: the launch decision, the largest gust sigma of the "
+                   "ground station's wind record at which the aircraft takes off, m/s 0-10 "
+                   "(0: always launch; default 1.8, docs/simulation.md 'Turbulence')")
     p.add_argument("--turbulence", default=[None] if intensity_list else None,
                    type=_intensity_list if intensity_list else _intensity,
                    metavar="LIST" if intensity_list else "LEVEL",
@@ -344,8 +354,16 @@ def _turbulence_kwargs(args: argparse.Namespace) -> dict:
             "w20_ms": args.turbulence}
 
 
+def _launch_limit_of(args: argparse.Namespace, sized) -> float:
+    """The launch decision flown: the option's, else the (sized design's) cycle's [m/s]."""
+    from simulation.cycle import with_launch_limit
+
+    base = sized.cycle_settings if sized is not None else None
+    return with_launch_limit(base, args.launch_gust_limit).launch_gust_limit_ms
+
+
 def _run_report(args: argparse.Namespace) -> dict:
-    from simulation.cycle import run_flight
+    from simulation.cycle import run_flight, with_launch_limit
     from simulation.plant.presets import plant_preset
 
     sized = _sized_from(args)
@@ -353,19 +371,21 @@ def _run_report(args: argparse.Namespace) -> dict:
         # one log row per 20 ms, as the presets' cycles
         res = run_flight("design", args.wind, args.seed, args.controller, args.disturbance,
                          settings=dataclasses.replace(sized.run_settings, log_every=10),
-                         cycle=sized.cycle_settings,
+                         cycle=with_launch_limit(sized.cycle_settings, args.launch_gust_limit),
                          plant=sized.plant, airframe=sized.airframe,
                          **_turbulence_kwargs(args))  # fmt: skip
     else:
         res = run_flight(args.aircraft, args.wind, args.seed, args.controller,
                          args.disturbance, **_turbulence_kwargs(args),
+                         cycle=with_launch_limit(None, args.launch_gust_limit),
                          plant=plant_preset(args.aircraft, args.ground_station))  # fmt: skip
     if args.csv:
         res.timeseries.to_csv(args.csv)
     out = {"aircraft": "design" if sized else args.aircraft, "wind_ms": args.wind,
            "seed": args.seed,
            "controller": args.controller, **_turbulence(args).as_params(),
-           "turbulence": _turbulence(args).label()}  # fmt: skip
+           "turbulence": _turbulence(args).label(),
+           "launch_gust_limit_ms": _launch_limit_of(args, sized)}  # fmt: skip
     out["outcome"] = res.outcome.value
     out.update({k: res.metrics[k] for k in RUN_KEYS if k != "outcome"})
     out["invariants"] = res.invariants.as_dict()
@@ -411,7 +431,8 @@ def _campaign(args: argparse.Namespace) -> str:
                            args.disturbance, args.gust_period,
                            sized.design if sized is not None else None,
                            gust_amplitude=args.gust_amplitude,
-                           w20s_ms=args.turbulence)  # fmt: skip
+                           w20s_ms=args.turbulence,
+                           launch_gust_limit_ms=args.launch_gust_limit)  # fmt: skip
     res = run_campaign(tasks, workers=args.workers, progress=_Progress(args.progress))
     envelope = None
     if intensity_axis(res.flights):
@@ -424,6 +445,7 @@ def _campaign(args: argparse.Namespace) -> str:
             **_turbulence(args, args.turbulence[0]).as_params(),
             "turbulence": turbulence,
             "w20_ms": args.turbulence if len(args.turbulence) > 1 else args.turbulence[0],
+            "launch_gust_limit_ms": _launch_limit_of(args, sized),
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
         }  # fmt: skip

@@ -59,6 +59,9 @@ class FlightTask:
     gust_amplitude: float = 0.3
     #: the Dryden model's W20 [m/s] (None: max(wind, 3 m/s)); NaN in tables when None
     w20_ms: float | None = None
+    #: the best controllers' launch decision, another than the default (None: the default,
+    #: ``CycleSettings.launch_gust_limit_ms``) [m/s]; a campaign's, not in its rows
+    launch_gust_limit_ms: float | None = None
 
 
 def derive_seeds(master_seed: int, count: int) -> list[int]:
@@ -71,7 +74,8 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
                    master_seed: int, controller: str = "chapter",
                    disturbance: str = "uniform", gust_period_s: float = 2.0,
                    design: object | None = None, gust_amplitude: float = 0.3,
-                   w20s_ms: Sequence[float | None] = (None,)) -> list[FlightTask]:
+                   w20s_ms: Sequence[float | None] = (None,),
+                   launch_gust_limit_ms: float | None = None) -> list[FlightTask]:
     """The flights of a campaign, aircraft-major, then turbulence intensity, then wind, then
     flight, each with its own seed.
 
@@ -94,7 +98,8 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
                     tasks.append(FlightTask(len(tasks), a, w, seed, controller, disturbance,
                                             float(gust_period_s), design,
                                             float(gust_amplitude),
-                                            None if w20 is None else float(w20)))
+                                            None if w20 is None else float(w20),
+                                            launch_gust_limit_ms))
     return tasks
 
 
@@ -103,13 +108,16 @@ def _default_flight(task: FlightTask) -> dict:
 
     return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
                       task.gust_period_s, design=task.design,
-                      gust_amplitude=task.gust_amplitude, w20_ms=task.w20_ms)
+                      gust_amplitude=task.gust_amplitude, w20_ms=task.w20_ms,
+                      launch_gust_limit_ms=task.launch_gust_limit_ms)
 
 
 def _run_one(flight: Callable[[FlightTask], dict], task: FlightTask) -> dict:
     row = flight(task)
     fields = asdict(task)
-    fields.pop("design")  # the design's numbers stay with the campaign, not every row
+    # the design's numbers and the launch decision stay with the campaign, not every row
+    fields.pop("design")
+    fields.pop("launch_gust_limit_ms")
     return {**fields, **row}
 
 

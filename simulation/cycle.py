@@ -349,12 +349,19 @@ class CycleSettings:
             value = getattr(self, name)
             if value is not None and not 0.0 < value < self.bank_limit_rad:
                 raise SimulationParameterError(name, value, "within (0, bank_limit_rad) or None")
+        if not (math.isfinite(self.launch_gust_limit_ms)
+                and 0.0 <= self.launch_gust_limit_ms <= MAX_LAUNCH_GUST_LIMIT_MS):
+            raise SimulationParameterError(
+                "launch_gust_limit_ms", self.launch_gust_limit_ms,
+                f"within [0, {MAX_LAUNCH_GUST_LIMIT_MS:g}] m/s (0: always launch)")
         if self.max_go_arounds < 0:
             raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
         if not self.max_flight_s > 0.0:
             raise SimulationParameterError("max_flight_s", self.max_flight_s, "> 0")
 
 
+#: the largest launch decision's gust limit accepted (above MIL-F-8785C severe's sigma) [m/s]
+MAX_LAUNCH_GUST_LIMIT_MS = 10.0
 #: an abandoned landing ends ``aborted`` once the aircraft is back in the circuit above this
 #: fraction of its altitude (climbing away, clear of the ground) [-]
 ABORT_HEIGHT_FRACTION = 0.8
@@ -1147,18 +1154,31 @@ def _go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz
     return ""
 
 
+def with_launch_limit(cycle: CycleSettings | None, limit_ms: float | None) -> CycleSettings:
+    """``cycle`` (None: the defaults) with another launch decision (None: as it is)."""
+    cycle = cycle or CycleSettings()
+    if limit_ms is None:
+        return cycle
+    return replace(cycle, launch_gust_limit_ms=float(limit_ms))
+
+
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
                disturbance: str = "uniform", gust_period_s: float = 2.0,
                design: object | None = None, gust_amplitude: float = 0.3,
-               w20_ms: float | None = None) -> dict:  # fmt: skip
+               w20_ms: float | None = None,
+               launch_gust_limit_ms: float | None = None) -> dict:  # fmt: skip
     """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
-    ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`)."""
+    ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
+    ``launch_gust_limit_ms``: another launch decision than
+    ``CycleSettings.launch_gust_limit_ms`` (None: that one)."""
     settings, sized_plant = RunSettings(log_every=50), {}
     if design is not None:
         sized = _sized(design)
         settings = replace(sized.run_settings, log_every=50)
         sized_plant = {"cycle": sized.cycle_settings, "plant": sized.plant,
                        "airframe": sized.airframe}
+    if launch_gust_limit_ms is not None:
+        sized_plant["cycle"] = with_launch_limit(sized_plant.get("cycle"), launch_gust_limit_ms)
     res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
                      gust_period_s=gust_period_s, gust_amplitude=gust_amplitude, w20_ms=w20_ms,
                      **sized_plant)  # fmt: skip

@@ -305,3 +305,21 @@ def test_flight_job_flies_the_stated_turbulence(inline_service):
     series = inline_service.result(job).tables["timeseries"]
     assert series["altitude_m"].to_numpy() == pytest.approx(
         direct.timeseries["altitude_m"].to_numpy())
+
+
+def test_campaign_job_takes_the_launch_limit(inline_service):
+    from jobs import JobParamsError
+
+    params = {"aircraft": "light", "wind": [0], "flights": 1, "seed": 3,
+              "controller": "scheduled+go-around", "disturbance": "dryden",
+              "turbulence": "moderate"}
+    refused = wait_finished(inline_service, inline_service.submit("campaign", params), 600)
+    flown = wait_finished(inline_service, inline_service.submit(
+        "campaign", {**params, "launch_gust_limit": 10}), 600)
+    assert flown["params"]["launch_gust_limit"] == 10.0
+    assert "launch_gust_limit" not in refused["params"]
+    assert refused["summary"]["outcomes"] == {"aborted": 1}
+    assert "aborted" not in flown["summary"]["outcomes"]
+    with pytest.raises(JobParamsError) as err:
+        inline_service.submit("campaign", {**params, "launch_gust_limit": 11})
+    assert err.value.field == "launch_gust_limit"

@@ -140,3 +140,16 @@ def test_bad_turbulence_is_one_line_and_exit_2(capsys, argv, word):
     assert main(["campaign", "--aircraft", "light", "--flights", "1", *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and word in err
+
+
+def test_launch_gust_limit_option(capsys):
+    base = ["run", "--aircraft", "light", "--controller", "scheduled+go-around",
+            "--disturbance", "dryden", "--turbulence", "moderate", "--format", "json"]
+    assert main(base) == 0
+    refused = json.loads(capsys.readouterr().out)
+    assert refused["outcome"] == "aborted" and refused["launch_gust_limit_ms"] == 1.8
+    assert main([*base, "--launch-gust-limit", "0"]) == 0
+    flown = json.loads(capsys.readouterr().out)
+    assert flown["launch_gust_limit_ms"] == 0.0 and flown["outcome"] != "aborted"
+    assert main(["run", "--launch-gust-limit", "20"]) == 2
+    assert "--launch-gust-limit" in capsys.readouterr().err

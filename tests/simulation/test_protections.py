@@ -10,6 +10,7 @@ import pytest
 
 from simulation.control.gusts import GustMonitor, record_sigma
 from simulation.cycle import CycleSettings, cycle_design, flare_angle, glide_rise, run_flight
+from simulation.errors import SimulationParameterError
 from simulation.plant.presets import plant_preset
 from simulation.plant.wind import UniformHoldDisturbance, WindField
 from simulation.result import Outcome
@@ -150,3 +151,21 @@ def test_launch_is_refused_beyond_the_turbulence_limit_only():
     chapter = run_flight("heavy", 0.0, 11, "chapter", "dryden", w20_ms="moderate",
                          cycle=CycleSettings(max_flight_s=20.0))
     assert chapter.events[0].kind != "launch_refused"
+
+
+def test_the_launch_limit_can_be_overridden_from_a_campaign_and_is_checked():
+    from simulation.campaign import campaign_tasks, run_campaign
+    from simulation.cycle import flight_row, with_launch_limit
+
+    from simulation.turbulence import LEVELS_W20_MS
+
+    tasks = campaign_tasks(["light"], [0.0], 1, 3, BEST, "dryden",
+                           w20s_ms=[LEVELS_W20_MS["moderate"]], launch_gust_limit_ms=10.0)
+    assert tasks[0].launch_gust_limit_ms == 10.0
+    row = run_campaign(tasks, workers=1).flights.iloc[0]
+    assert "launch_gust_limit_ms" not in row  # the campaign's, not each row's
+    default = flight_row("light", 0.0, tasks[0].seed, BEST, "dryden", w20_ms=tasks[0].w20_ms)
+    assert default["outcome"] == "aborted" and row["outcome"] != "aborted"
+    assert with_launch_limit(None, None) == CycleSettings()
+    with pytest.raises(SimulationParameterError, match="launch_gust_limit_ms"):
+        CycleSettings(launch_gust_limit_ms=-1.0)
