@@ -256,6 +256,49 @@ def text_row(prefix: str, name: str, value: str, label: str, unit: str | None, t
     ], class_name="mb-1 g-1 align-items-center")
 
 
+def wide_text_row(prefix: str, name: str, value: str, label: str, unit: str, tip: str):
+    """:func:`text_row` with the input under its label at the column's full width: a list of
+    intensities (0,light,moderate,severe) does not fit beside its label."""
+    return html.Div([
+        dbc.Label(label, id=f"{prefix}-label-{name}", html_for=f"{prefix}-{name}",
+                  class_name="field-label mb-0"),
+        dbc.InputGroup([
+            dbc.Input(id=f"{prefix}-{name}", value=value, type="text", debounce=0.4, size="sm",
+                      autocomplete="off"),
+            dbc.InputGroupText(unit, class_name="unit"),
+            dbc.FormFeedback(id=f"{prefix}-{name}-feedback", type="invalid"),
+        ], size="sm", class_name="has-validation"),
+        dbc.Tooltip(tip, target=f"{prefix}-label-{name}", placement="top"),
+    ], className="mb-1")
+
+
+#: a page block shown, and hidden
+SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
+
+
+def turbulence_styles(model: str) -> tuple[dict, dict]:
+    """The styles of the uniform model's and the Dryden model's input blocks: the chosen
+    model's shown only."""
+    return (SHOWN if model == "uniform" else HIDDEN_STYLE,
+            SHOWN if model == "dryden" else HIDDEN_STYLE)
+
+
+def turbulence_fields(prefix: str, texts: dict, row, wide_row) -> list:
+    """The inputs of the stated turbulence below its model's dropdown: the uniform model's
+    amplitude and period, the Dryden intensity (``wide_row``), the chosen model's only, and
+    the line that says it in words (ids ``{prefix}-uniform``, ``-dryden``,
+    ``-turbulence-text``)."""
+    uniform, dryden = turbulence_styles(texts["disturbance"])
+    return [
+        html.Div([row("gust_amplitude", texts["gust_amplitude"]),
+                  row("gust_period", texts["gust_period"])], id=f"{prefix}-uniform",
+                 style=uniform),
+        html.Div([wide_row("turbulence", texts["turbulence"])], id=f"{prefix}-dryden",
+                 style=dryden),
+        html.Div(id=f"{prefix}-turbulence-text", className="small text-muted"),
+    ]
+
+
 def parse_winds(text: str, hi: float = 20.0) -> tuple[list[float], str | None]:
     """A comma list of wind speeds in m/s within [0, hi]: ``(winds, None)`` or ``([], message)``."""
     winds = []

@@ -453,21 +453,17 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     for name in ("aircraft", "controller", "ground_station", "disturbance"):
         if isinstance(params.get(name), str):
             texts[name] = params[name]
-    for name in (*TEXT_FIELDS, "gust_period"):
+    for name in TEXT_FIELDS:
         if isinstance(params.get(name), int | float):
             texts[name] = format_value(float(params[name]))
-    if isinstance(params.get("gust_amplitude"), int | float):  # a fraction, shown in per cent
-        texts["gust_amplitude"] = format_value(round(100.0 * float(params["gust_amplitude"]), 10))
-    w20 = params.get("turbulence")
-    if isinstance(w20, list):  # as a campaign stores it
-        w20 = w20[0] if w20 else None
-    if isinstance(w20, str):
-        texts["turbulence"] = w20
-    elif isinstance(w20, int | float):
-        from simulation.turbulence import LEVELS_W20_MS
+    # the turbulence inputs as the Landing campaign page writes them back (one W20 here: the
+    # first, as a campaign stores a list)
+    from ._campaign_core import turbulence_texts_of_params
 
-        level = [n for n, w in LEVELS_W20_MS.items() if abs(w - float(w20)) < 1e-6]
-        texts["turbulence"] = level[0] if level else format_value(float(w20))
+    w20 = params.get("turbulence")
+    if isinstance(w20, list):
+        w20 = w20[0] if w20 else None
+    texts.update(turbulence_texts_of_params({**params, "turbulence": w20}))
     design = params.get("design")
     if isinstance(design, dict):
         from studies import DESIGN_OPTIONS

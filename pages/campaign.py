@@ -39,7 +39,15 @@ from ._campaign_core import (
     texts_of_params,
     turbulence_words,
 )
-from ._forms import encode_query, text_row
+from ._forms import (
+    HIDDEN_STYLE,
+    SHOWN,
+    encode_query,
+    text_row,
+    turbulence_fields,
+    turbulence_styles,
+    wide_text_row,
+)
 
 dash.register_page(__name__, path="/campaign", name="Landing campaign", order=4,
                    title="Landing campaign · AWE take-off",
@@ -52,7 +60,6 @@ TURBULENCE = list(TURBULENCE_TEXTS)
 INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance", *TURBULENCE]
 #: inputs of the view only (in the link, not the job's): the envelope's threshold
 VIEW = list(VIEW_DEFAULTS)
-SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
 #: from the link only: the test-only fake campaign's kind and sleep, and a sized design
 HIDDEN = ["kind", "sleep_ms", "design"]
 GRAPH_CONFIG = {"displaylogo": False}
@@ -86,20 +93,7 @@ def _text_row(name, value):
 
 
 def _wide_text_row(name, value):
-    """A text input under its label, the column's full width: a list of intensities
-    (0,light,moderate,severe) does not fit beside its label."""
-    label, unit, tip = LABELS[name]
-    return html.Div([
-        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}",
-                  class_name="field-label mb-0"),
-        dbc.InputGroup([
-            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
-                      autocomplete="off"),
-            dbc.InputGroupText(unit, class_name="unit"),
-            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
-        ], size="sm", class_name="has-validation"),
-        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
-    ], className="mb-1")
+    return wide_text_row(P, name, value, *LABELS[name])
 
 
 def _choice_row(name: str, label: str, value: str, choices: dict[str, str], tip: str) -> list:
@@ -123,12 +117,7 @@ def _turbulence_card(texts) -> html.Div:
                      "± 1 m/s, on each axis every gust period), MIL-F-8785C Dryden turbulence "
                      "at one or several intensities W20 (several: the landing envelope), or "
                      "none (the constant nominal wind)."),
-        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"]),
-                  _text_row("gust_period", texts["gust_period"])], id=f"{P}-uniform",
-                 style=SHOWN if model == "uniform" else HIDDEN_STYLE),
-        html.Div([_wide_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
-                 style=SHOWN if model == "dryden" else HIDDEN_STYLE),
-        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+        *turbulence_fields(P, texts, _text_row, _wide_text_row),
     ], id=f"{P}-turbulence-card")
 
 
@@ -288,8 +277,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
                                   jui.check_run_id(run_id)))
     model = inputs.texts["disturbance"]
     return [*[errors[k] is not None for k in FLAGGED], *[errors[k] or "" for k in FEEDBACK],
-            SHOWN if model == "uniform" else HIDDEN_STYLE,
-            SHOWN if model == "dryden" else HIDDEN_STYLE, _turbulence_line(inputs.texts),
+            *turbulence_styles(model), _turbulence_line(inputs.texts),
             note, not ready, query, f"/campaign{query}"]
 
 

@@ -36,7 +36,13 @@ from ._design_study_core import (
     texts_of_params,
     turbulence_words,
 )
-from ._forms import encode_query, text_row
+from ._forms import (
+    encode_query,
+    text_row,
+    turbulence_fields,
+    turbulence_styles,
+    wide_text_row,
+)
 
 dash.register_page(__name__, path="/study", name="Design study", order=5,
                    title="Design study · AWE take-off",
@@ -48,7 +54,6 @@ CHOICES = ["controller", "disturbance", "objective", "sequential"]
 INPUTS = [*TEXT_INPUTS, *CHOICES]
 HIDDEN = ["kind", "sleep_ms", "design_extra"]
 GRAPH_CONFIG = {"displaylogo": False}
-SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
 LABELS = {
     "winds": ("winds v_w", "m/s", "Nominal winds along the rails, comma-separated; each gets "
               "its flights per design."),
@@ -85,20 +90,7 @@ def _text_row(name, value):
 
 
 def _wide_text_row(name, value):
-    """A text input under its label, the column's full width: a list of intensities
-    (0,light,moderate,severe) does not fit beside its label."""
-    label, unit, tip = LABELS[name]
-    return html.Div([
-        dbc.Label(label, id=f"{P}-label-{name}", html_for=f"{P}-{name}",
-                  class_name="field-label mb-0"),
-        dbc.InputGroup([
-            dbc.Input(id=f"{P}-{name}", value=value, type="text", debounce=0.4, size="sm",
-                      autocomplete="off"),
-            dbc.InputGroupText(unit, class_name="unit"),
-            dbc.FormFeedback(id=f"{P}-{name}-feedback", type="invalid"),
-        ], size="sm", class_name="has-validation"),
-        dbc.Tooltip(tip, target=f"{P}-label-{name}", placement="top"),
-    ], className="mb-1")
+    return wide_text_row(P, name, value, *LABELS[name])
 
 
 def _dropdown(name: str, label: str, value: str, choices: dict[str, str]) -> list:
@@ -113,12 +105,7 @@ def _turbulence_inputs(texts: dict) -> list:
     model = texts["disturbance"]
     return [
         *_dropdown("disturbance", "Turbulence", model, DISTURBANCES),
-        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"]),
-                  _text_row("gust_period", texts["gust_period"])], id=f"{P}-uniform",
-                 style=SHOWN if model == "uniform" else HIDDEN_STYLE),
-        html.Div([_wide_text_row("turbulence", texts["turbulence"])], id=f"{P}-dryden",
-                 style=SHOWN if model == "dryden" else HIDDEN_STYLE),
-        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+        *turbulence_fields(P, texts, _text_row, _wide_text_row),
     ]
 
 
@@ -232,8 +219,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     turbulence = not any(errors.get(k) for k in ("disturbance", *TURBULENCE_TEXTS))
     words = turbulence_words(inputs.params) if turbulence else ""
     return [*[errors[k] is not None for k in TEXT_INPUTS], *[errors[k] or "" for k in FEEDBACK],
-            SHOWN if model == "uniform" else HIDDEN_STYLE,
-            SHOWN if model == "dryden" else HIDDEN_STYLE,
+            *turbulence_styles(model),
             f"The flights' random wind: {words}." if words else "",
             "", not ready, query, f"/study{query}"]
 

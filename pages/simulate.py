@@ -13,7 +13,7 @@ import figures
 import flight_figures
 
 from . import _jobs_ui as jui
-from ._forms import FIELD_GROUPS, FIELDS, encode_query
+from ._forms import FIELD_GROUPS, FIELDS, encode_query, turbulence_fields, turbulence_styles
 from ._simulate_core import (
     AIRCRAFT,
     BASES,
@@ -68,6 +68,9 @@ CHOICES = ["mode", "aircraft", "controller", "base", "ground_station"]
 INPUTS = CHOICES + TEXTS + ["disturbance"]
 GRAPH_CONFIG = {"displaylogo": False}
 HIDDEN, SHOWN = {"display": "none"}, {}
+#: the units shown beside the turbulence inputs
+TURBULENCE_UNITS = {"gust_amplitude": "% of v_w", "gust_period": "s",
+                    "turbulence": "m/s or level"}
 PLACEHOLDER = dbc.Card(dbc.CardBody([
     html.H5("No results yet", className="text-muted"),
     html.P("When a run finishes, this shows its outcome, the 3-D flight path with the way "
@@ -112,6 +115,10 @@ def _turbulence_card(texts):
     gust_period; the CLI's --disturbance, --turbulence, --gust-amplitude, --gust-period): the
     chosen model's own inputs shown, the choice in words below them."""
     model = texts["disturbance"]
+
+    def row(name, value):
+        return _text_row(name, value, TURBULENCE_UNITS[name])
+
     return html.Div([
         *_dropdown("disturbance", "Turbulence (full cycle)", model, DISTURBANCES,
                    "The random wind of the full cycle: the chapter's uniform model (a new "
@@ -120,12 +127,7 @@ def _turbulence_card(texts):
                    "of intensity W20 (the wind at 20 ft), or none (the constant nominal wind). "
                    "The take-off run flies the chapter's model."),
         _choice_feedback("disturbance"),
-        html.Div([_text_row("gust_amplitude", texts["gust_amplitude"], "% of v_w"),
-                  _text_row("gust_period", texts["gust_period"], "s")], id=f"{P}-uniform",
-                 style=SHOWN if model == "uniform" else HIDDEN),
-        html.Div([_text_row("turbulence", texts["turbulence"], "m/s or level")],
-                 id=f"{P}-dryden", style=SHOWN if model == "dryden" else HIDDEN),
-        html.Div(id=f"{P}-turbulence-text", className="small text-muted"),
+        *turbulence_fields(P, texts, row, row),  # one W20 here: beside its label
     ], id=f"{P}-turbulence-card", className="mt-1",
         style=SHOWN if texts["mode"] == "flight" else HIDDEN)
 
@@ -383,7 +385,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
             SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
             errors.get("disturbance") or "", SHOWN if flight else HIDDEN,
-            SHOWN if model == "uniform" else HIDDEN, SHOWN if model == "dryden" else HIDDEN,
+            *turbulence_styles(model),
             turbulence, hint, note, not ready, query, f"/simulate{query}",
             SHOWN if custom else HIDDEN, geometry]
 
