@@ -23,16 +23,15 @@ CONFIDENCE = 0.95
 
 
 def wilson_interval(successes: int, n: int, confidence: float = CONFIDENCE) -> tuple[float, float]:
-    """Wilson score interval of a binomial share (closed form)."""
+    """The Wilson score interval of a share ``successes / n`` (``scipy.stats.binomtest``);
+    ``(nan, nan)`` with no flight. The design studies report the same one."""
     if n <= 0:
         return math.nan, math.nan
-    from scipy.stats import norm
+    from scipy.stats import binomtest
 
-    z = float(norm.ppf(0.5 + confidence / 2.0))
-    p = successes / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return max(0.0, centre - half), min(1.0, centre + half)
+    ci = binomtest(int(successes), int(n)).proportion_ci(confidence_level=confidence,
+                                                         method="wilson")
+    return float(ci.low), float(ci.high)
 
 
 def _effective_w20(flights: pd.DataFrame) -> pd.Series:

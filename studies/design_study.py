@@ -74,15 +74,11 @@ OUTCOMES = ("landed", "off_rails", "aborted", "stall", "crash", "tether_break", 
 # -- statistics -------------------------------------------------------------------------------
 
 def wilson_interval(landed: int, flown: int, confidence: float = 0.95) -> tuple[float, float]:
-    """The Wilson score interval of a share ``landed / flown`` (``scipy.stats.binomtest``);
-    ``(nan, nan)`` with no flight."""
-    if flown <= 0:
-        return math.nan, math.nan
-    from scipy.stats import binomtest
+    """The Wilson score interval of a share ``landed / flown``
+    (:func:`simulation.envelope.wilson_interval`); ``(nan, nan)`` with no flight."""
+    from simulation.envelope import wilson_interval as interval
 
-    ci = binomtest(int(landed), int(flown)).proportion_ci(confidence_level=confidence,
-                                                          method="wilson")
-    return float(ci.low), float(ci.high)
+    return interval(landed, flown, confidence)
 
 
 def full_campaign_meets_probability(failures: int, flown: int, full_flights: int,

@@ -8,7 +8,6 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from scipy.stats import binomtest
 
 from simulation.campaign import campaign_tasks, summarise
 from simulation.envelope import envelope_edges, envelope_table, wilson_interval
@@ -68,10 +67,15 @@ def test_intensities_share_seeds_and_one_intensity_keeps_the_old_order():
     assert [t.index for t in two] == list(range(12))
 
 
-def test_wilson_matches_scipy():
+def test_wilson_interval_is_its_closed_form():
+    z = 1.959963984540054
     for k, n in [(0, 10), (7, 10), (100, 100), (57, 60)]:
-        ci = binomtest(k, n).proportion_ci(0.95, method="wilson")
-        assert wilson_interval(k, n) == pytest.approx((ci.low, ci.high), abs=1e-12)
+        p = k / n
+        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+        half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+        assert wilson_interval(k, n) == pytest.approx((max(0.0, centre - half),
+                                                       min(1.0, centre + half)), abs=1e-12)
+    assert all(math.isnan(v) for v in wilson_interval(0, 0))
 
 
 def _flights(shares: dict[float, list[str]]) -> pd.DataFrame:
