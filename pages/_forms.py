@@ -23,7 +23,8 @@ __all__ = [
     "format_value", "parse_number", "parse_field", "preset_texts", "parse_query_fields",
     "design_job_params",
     "encode_query", "field_query", "as_text", "DEFAULT_TEXTS", "field_row", "field_group_cards",
-    "text_row", "parse_winds",
+    "text_row", "parse_winds", "LAUNCH_LIMIT", "LAUNCH_CONTROLLERS", "launch_limits",
+    "parse_launch_limit", "launch_limit_styles", "launch_limit_field", "launch_limit_words",
 ]
 
 
@@ -241,14 +242,15 @@ def field_row(prefix: str, name: str, text: str):
 
 
 def text_row(prefix: str, name: str, value: str, label: str, unit: str | None, tip: str,
-             label_width: int = 5):
-    """A job page's labelled text input: label with tooltip, input, unit, feedback line."""
+             label_width: int = 5, placeholder: str | None = None):
+    """A job page's labelled text input: label with tooltip, input, unit, feedback line;
+    ``placeholder``: what the empty input shows (its default)."""
     return dbc.Row([
         dbc.Label(label, id=f"{prefix}-label-{name}", html_for=f"{prefix}-{name}",
                   width=label_width, class_name="field-label"),
         dbc.Col(dbc.InputGroup([
             dbc.Input(id=f"{prefix}-{name}", value=value, type="text", debounce=0.4, size="sm",
-                      autocomplete="off"),
+                      autocomplete="off", placeholder=placeholder),
             *([dbc.InputGroupText(unit, class_name="unit")] if unit and unit != "–" else []),
             dbc.FormFeedback(id=f"{prefix}-{name}-feedback", type="invalid"),
         ], size="sm", class_name="has-validation"), width=12 - label_width),
@@ -297,6 +299,100 @@ def turbulence_fields(prefix: str, texts: dict, row, wide_row) -> list:
                  style=dryden),
         html.Div(id=f"{prefix}-turbulence-text", className="small text-muted"),
     ]
+
+
+# ------------------------------------------------------------------ the launch decision
+
+#: the launch decision's input: its name, the flight and campaign jobs' param
+#: (``jobs.kinds.launch_limit_param``)
+LAUNCH_LIMIT = "launch_gust_limit"
+#: the controllers with a launch decision (``simulation.cycle.run_flight``: every controller
+#: but the chapter's, which always launches)
+LAUNCH_CONTROLLERS = ("scheduled", "scheduled+go-around")
+#: what the input says for the chapter's controller, in its place
+NO_LAUNCH_DECISION = ("The chapter's controller has no launch decision: it always launches "
+                      "(the gain-scheduled ones have a launch gust limit).")
+
+
+def launch_limits() -> tuple[float, float, float]:
+    """The launch decision's default gust limit and the largest allowed [m/s], and the length
+    of the ground station's wind record it reads [s]
+    (``simulation.cycle.CycleSettings.launch_gust_limit_ms``, ``MAX_LAUNCH_GUST_LIMIT_MS``,
+    ``CycleSettings.gust_record_s``)."""
+    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings
+
+    cycle = CycleSettings()
+    return cycle.launch_gust_limit_ms, MAX_LAUNCH_GUST_LIMIT_MS, cycle.gust_record_s
+
+
+def _launch_limit_help() -> str:
+    default, top, record = launch_limits()
+    return (f"Empty: the default, {default:g} m/s. 0: always launch; the flight stays on the "
+            f"rails when the ground station's {record:g}-s wind record has a gust sigma above "
+            f"this (at most {top:g} m/s).")
+
+
+def parse_launch_limit(text: object) -> tuple[float | None, str | None]:
+    """The launch gust limit typed: ``(None, None)`` when empty (the default), ``(limit, None)``
+    in m/s, or ``(None, message)`` naming the input, the text and the allowed range."""
+    shown = as_text(text)
+    if not shown:
+        return None, None
+    _default, top, _record = launch_limits()
+    allowed = f"within [0, {top:g}] m/s (0: always launch; empty: the default)"
+    try:
+        value = parse_number(shown.removesuffix("m/s").strip())
+    except ValueError as err:
+        return None, f"launch gust limit {err}: {shown!r}; must be a number {allowed}"
+    if not (math.isfinite(value) and 0.0 <= value <= top):
+        return None, (f"launch gust limit = {shown} m/s is not allowed: must be {allowed}")
+    return value, None
+
+
+def launch_limit_styles(controller: object) -> tuple[dict, dict]:
+    """The styles of the launch gust limit's block and of the note that replaces it: the
+    input for the controllers with a launch decision, the note for the chapter's."""
+    shown = as_text(controller) in LAUNCH_CONTROLLERS
+    return (SHOWN if shown else HIDDEN_STYLE,
+            HIDDEN_STYLE if shown or as_text(controller) != "chapter" else SHOWN)
+
+
+def launch_limit_field(prefix: str, text: str, controller: object, label_width: int = 5):
+    """The launch gust limit's input (id ``{prefix}-launch_gust_limit``, its feedback
+    ``-feedback``), empty for the default (its placeholder), with its meaning beneath, in a
+    block ``{prefix}-launch`` shown for the controllers with a launch decision; for the
+    chapter's, the note ``{prefix}-launch-note`` in its place."""
+    default, top, record = launch_limits()
+    block, note = launch_limit_styles(controller)
+    tip = ("The launch decision of the gain-scheduled controllers: before the take-off the "
+           f"ground station records {record:g} s of wind; when the record's horizontal gust "
+           "intensity sigma is above this limit the aircraft stays on the rails and the "
+           f"flight ends 'aborted' (launch refused). Default {default:g} m/s (between the "
+           "sigma of MIL-F-8785C light and moderate turbulence), 0: always launch, at most "
+           f"{top:g} m/s.")
+    return html.Div([
+        html.Div([
+            text_row(prefix, LAUNCH_LIMIT, text, "launch gust limit [m/s]", "m/s", tip,
+                     label_width=label_width, placeholder=f"default {default:g}"),
+            html.Div(_launch_limit_help(), id=f"{prefix}-launch-help",
+                     className="small text-muted"),
+        ], id=f"{prefix}-launch", style=block),
+        html.Div(NO_LAUNCH_DECISION, id=f"{prefix}-launch-note", className="small text-muted",
+                 style=note),
+    ], className="mt-1")
+
+
+def launch_limit_words(controller: object, limit: object) -> str:
+    """The launch decision a run flew with, in words (``limit``: its ``launch_gust_limit``
+    param, None for the default)."""
+    if as_text(controller) not in LAUNCH_CONTROLLERS:
+        return "no launch decision (the chapter's controller always launches)"
+    default = launch_limits()[0]
+    if not isinstance(limit, int | float) or isinstance(limit, bool):
+        return f"launch gust limit {default:g} m/s (the default)"
+    if float(limit) == 0.0:
+        return "launch gust limit 0 (always launch)"
+    return f"launch gust limit {float(limit):g} m/s"
 
 
 def parse_winds(text: str, hi: float = 20.0) -> tuple[list[float], str | None]:

@@ -14,7 +14,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ._forms import as_text, parse_number
+from ._forms import (
+    LAUNCH_CONTROLLERS,
+    LAUNCH_LIMIT,
+    as_text,
+    launch_limits,
+    parse_launch_limit,
+    parse_number,
+)
 from ._jobs_ui import JobInputs
 
 __all__ = [
@@ -28,7 +35,7 @@ __all__ = [
     "design_problem", "DURATION_DEFAULTS", "default_duration", "duration_for_mode",
     "DISTURBANCES", "TURBULENCE_TEXTS", "job_message", "wing_loading_messages",
     "outcome_groups", "landing_metrics", "turbulence_text", "where_flight_ended",
-    "cycle_geometry", "events_of",
+    "cycle_geometry", "events_of", "launch_refused_text",
 ]
 
 MODES = {"takeoff": "take-off and climb-out", "flight": "full cycle (take-off, pattern, landing)"}
@@ -96,7 +103,9 @@ DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1",
             "controller": "chapter", "base": "heavy", "ground_station": "table-20.2",
             **_PRESET_CUSTOM["heavy"], **_design_defaults(),
             "disturbance": "uniform", "turbulence": "auto", "gust_amplitude": "30",
-            "gust_period": "2"}
+            "gust_period": "2",
+            # empty: the launch decision's default (a full cycle's better controllers only)
+            LAUNCH_LIMIT: ""}
 #: input -> (label with symbol and unit, allowed range in words)
 FIELD_LABELS = {
     "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
@@ -112,6 +121,9 @@ FIELD_LABELS = {
                        "30 % is the default"),
     "gust_period": ("gust period [s]", "0.05 to 60 s between the uniform model's samples "
                     "(cosine-interpolated); the chapter's 2 s is the default"),
+    # its own words, range and default: pages._forms.launch_limit_field
+    LAUNCH_LIMIT: ("launch gust limit [m/s]", "the gain-scheduled controllers' launch "
+                   "decision (0: always launch; empty: the default)"),
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
 #: the turbulence inputs (a full cycle's only)
@@ -355,6 +367,10 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             # m / S is set by both fields: said beside each, with the values that would do
             errors.update(wing_loading_messages(numbers["mass_kg"], numbers["wingspan_m"]))
     turbulence = _turbulence_inputs(texts, errors) if flight else {}
+    # the launch decision: a full cycle's gain-scheduled controllers only (hidden otherwise)
+    launch_limit = None
+    if flight and texts["controller"] in LAUNCH_CONTROLLERS:
+        launch_limit, errors[LAUNCH_LIMIT] = parse_launch_limit(texts[LAUNCH_LIMIT])
     design: dict[str, float] = {}
     errors["design"] = None
     if texts["aircraft"] == "design":
@@ -378,6 +394,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if out.kind == "flight":
             out.params["controller"] = texts["controller"]
             out.params.update(turbulence)
+            if launch_limit is not None:
+                out.params[LAUNCH_LIMIT] = launch_limit
     return out
 
 
@@ -433,6 +451,8 @@ def query_of(texts: dict[str, object], run_id: str | None) -> dict[str, str]:
             model == "dryden") or name.startswith("gust_") and model == "uniform")
         if not used:
             out.pop(name, None)
+    if not (shown["mode"] == "flight" and shown["controller"] in LAUNCH_CONTROLLERS):
+        out.pop(LAUNCH_LIMIT, None)  # no launch decision: the field is hidden
     if as_text(texts.get("aircraft")) != "custom":
         out = {k: v for k, v in out.items() if k not in CUSTOM_INPUTS}
     if as_text(texts.get("aircraft")) != "design":
@@ -464,6 +484,9 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, str]:
     if isinstance(w20, list):
         w20 = w20[0] if w20 else None
     texts.update(turbulence_texts_of_params({**params, "turbulence": w20}))
+    limit = params.get(LAUNCH_LIMIT)
+    if isinstance(limit, int | float) and not isinstance(limit, bool):
+        texts[LAUNCH_LIMIT] = format_value(float(limit))
     design = params.get("design")
     if isinstance(design, dict):
         from studies import DESIGN_OPTIONS
@@ -868,6 +891,20 @@ def turbulence_text(params: dict[str, Any]) -> str:
     if turb.model == "dryden" and turb.w20_ms is None:
         text += f" = {turb.w20_at(_num(params.get('wind', 0.0))):.3g} m/s"
     return text
+
+
+def launch_refused_text(events: list[dict[str, Any]] | None) -> str:
+    """A refused launch in words, with the gust sigma the ground station measured and the
+    limit it was above (the flight's ``launch_refused`` event); empty when it launched."""
+    refused = _event_of(events, "launch_refused")
+    if refused is None:
+        return ""
+    sigma, limit = _num(refused.get("gust_sigma_ms")), _num(refused.get("limit_ms"))
+    record = launch_limits()[2]
+    return (f"Launch refused: the ground station's {record:g}-s wind record before the take-off "
+            f"had a gust sigma of {sigma:.2f} m/s, above the launch gust limit of {limit:g} m/s, "
+            "so the aircraft stayed on the rails (nothing flew; set a higher limit, or 0 to "
+            "always launch).")
 
 
 def events_of(frame: pd.DataFrame | None) -> list[dict[str, Any]]:

@@ -13,7 +13,17 @@ import figures
 import flight_figures
 
 from . import _jobs_ui as jui
-from ._forms import FIELD_GROUPS, FIELDS, encode_query, turbulence_fields, turbulence_styles
+from ._forms import (
+    FIELD_GROUPS,
+    FIELDS,
+    LAUNCH_LIMIT,
+    encode_query,
+    launch_limit_field,
+    launch_limit_styles,
+    launch_limit_words,
+    turbulence_fields,
+    turbulence_styles,
+)
 from ._simulate_core import (
     AIRCRAFT,
     BASES,
@@ -39,6 +49,7 @@ from ._simulate_core import (
     events_of,
     input_of_field,
     job_message,
+    launch_refused_text,
     liftoff_time,
     outcome_groups,
     parse_inputs,
@@ -63,7 +74,8 @@ dash.register_page(__name__, path="/simulate", name="Simulate", order=3,
 P = "sim"
 #: the turbulence of a full cycle: its model (a choice) and the model's numbers
 TURBULENCE = ["turbulence", "gust_amplitude", "gust_period"]
-TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS, *TURBULENCE]
+TEXTS = ["wind", "seed", "duration", *CUSTOM_FIELDS, *DESIGN_INPUTS, *TURBULENCE,
+         LAUNCH_LIMIT]
 CHOICES = ["mode", "aircraft", "controller", "base", "ground_station"]
 INPUTS = CHOICES + TEXTS + ["disturbance"]
 GRAPH_CONFIG = {"displaylogo": False}
@@ -128,6 +140,8 @@ def _turbulence_card(texts):
                    "The take-off run flies the chapter's model."),
         _choice_feedback("disturbance"),
         *turbulence_fields(P, texts, row, row),  # one W20 here: beside its label
+        # the launch decision reads the ground station's record of this wind
+        launch_limit_field(P, texts[LAUNCH_LIMIT], texts["controller"]),
     ], id=f"{P}-turbulence-card", className="mt-1",
         style=SHOWN if texts["mode"] == "flight" else HIDDEN)
 
@@ -337,7 +351,8 @@ def layout(**query):
 
 #: the inputs whose job-layer message the page rewrites in its own words (a design's and the
 #: aircraft's messages are the page's already)
-_OWN_WORDS = ("wind", "seed", "duration", *CUSTOM_FIELDS, *TURBULENCE, "disturbance")
+_OWN_WORDS = ("wind", "seed", "duration", *CUSTOM_FIELDS, *TURBULENCE, "disturbance",
+              LAUNCH_LIMIT)
 
 
 def check_view(values: dict[str, object], run_id: object) -> list:
@@ -386,7 +401,8 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
             errors.get("disturbance") or "", SHOWN if flight else HIDDEN,
             *turbulence_styles(model),
-            turbulence, hint, note, not ready, query, f"/simulate{query}",
+            turbulence, *launch_limit_styles(inputs.texts["controller"]), hint, note,
+            not ready, query, f"/simulate{query}",
             SHOWN if custom else HIDDEN, geometry]
 
 
@@ -404,6 +420,8 @@ CHECK_OUTPUTS = [
     (f"{P}-uniform", "style"),
     (f"{P}-dryden", "style"),
     (f"{P}-turbulence-text", "children"),
+    (f"{P}-launch", "style"),
+    (f"{P}-launch-note", "style"),
     (f"{P}-duration-hint", "children"),
     (f"{P}-availability", "children"),
     (f"{P}-run", "disabled"),
@@ -530,9 +548,10 @@ def sized_plant_table(report: dict | None):
     ])
 
 
-def _header(res, ts, summary) -> list:
-    """The outcome line: what flew in which wind and for how long; for a full cycle that did
-    not land, where it was when it ended (and, on a time-out, what to change)."""
+def _header(res, ts, summary, events=None) -> list:
+    """The outcome line: what flew in which wind and for how long, and a full cycle's launch
+    decision; for a full cycle that did not land, where it was when it ended (and, on a
+    time-out, what to change; on a refused launch, the gust sigma measured and the limit)."""
     params = res.params
     outcome = summary.get("outcome", "?")
     times = np.asarray(ts.index if ts.index.name == "t_s" else ts.get("t_s", []), dtype=float)
@@ -544,13 +563,18 @@ def _header(res, ts, summary) -> list:
              f"seed {params.get('seed')}"]
     if flight:
         words.append(f", {CONTROLLERS.get(params.get('controller'), params.get('controller'))}"
-                     f", turbulence: {turbulence_text(params)}; {simulated:.1f} s simulated "
-                     f"(limit {limit:g} s)")
+                     f", turbulence: {turbulence_text(params)}, "
+                     f"{launch_limit_words(params.get('controller'), params.get(LAUNCH_LIMIT))}"
+                     + (f"; {simulated:.1f} s simulated (limit {limit:g} s)"
+                        if math.isfinite(simulated) else "; nothing simulated"))
     else:
         words.append(f", {limit:g} s simulated")
     if res.partial:
         words.append(" (cancelled: partial)")
-    if flight and outcome != "landed":
+    refused = launch_refused_text(events) if flight else ""
+    if refused:
+        words += [html.Br(), html.Span(refused, id=f"{P}-launch-refused")]
+    elif flight and outcome != "landed":
         where = where_flight_ended(ts, summary, jui.rails_of_run(params, summary))
         more = ""
         if outcome == "timeout":
@@ -596,8 +620,10 @@ def results_view(svc, done: dict | None) -> list:
                               params.get("ground_station") or "table-20.2")
     outcome = summary.get("outcome", "?")
     colour = "success" if outcome in ("ok", "landed") else "warning"
-    header = dbc.Alert(_header(res, ts, summary), color=colour, class_name="py-2 mb-1",
-                       id=f"{P}-outcome-alert")
+    header = dbc.Alert(_header(res, ts, summary, events), color=colour,
+                       class_name="py-2 mb-1", id=f"{P}-outcome-alert")
+    if not len(ts):  # a refused launch: the outcome and its reason, no flight to draw
+        return [html.Div([header, _metrics(summary, events, ts)]), *empty]
     until, title = None, "Take-off: positions, torques and thrust, powers"
     t_lo = liftoff_time(ts, summary)
     flight = res.kind == "flight"
@@ -662,6 +688,8 @@ def landing_view(svc, done: dict | None) -> list:
         return [HIDDEN, 6, SHOWN, *keep]
     res = svc.result(done["id"], tables=["timeseries", "events"])
     ts = res.tables["timeseries"]
+    if not len(ts):  # a refused launch: no landing to draw
+        return [HIDDEN, 6, SHOWN, *keep]
     if "t_s" in ts:
         ts = ts.set_index("t_s")
     events = events_of(res.tables.get("events"))
