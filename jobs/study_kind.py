@@ -6,13 +6,17 @@ Chunks, in this order (the queue's order is the order they run in):
 1. one still-air take-off per feasible design (``{"t": "takeoff", "d": i}``);
 2. round 0 of every design's landing campaign, then round 1, ...: one chunk per design, round,
    wind and at most ``chunk_flights`` flights (``{"t": "flights", "d": i, "r": r, "w": w,
-   "f": [start, stop]}``).
+   "f": [start, stop]}``); a study of several Dryden intensities (``turbulence`` a list) has
+   one per design, round, intensity ``k``, wind and flights (``{"t": "flights", "d": i, "r": r,
+   "k": k, "w": w, "f": [start, stop]}``), the same seeds at every intensity.
 
 With ``sequential`` (the default), a chunk of round ``r >= 1`` depends on the design's chunks
-of the earlier rounds (:attr:`jobs.kinds.JobKind.depends_on`): it reads their landed counts and,
-when the sequential rule has decided the design, stores no flight ("saved"). The decision is a
-function of seeded flights only, so a study's results do not depend on the backend, the number
-of workers or the order the chunks ran in.
+of the earlier rounds at its intensity (:attr:`jobs.kinds.JobKind.depends_on`): it reads their
+landed counts and, when the sequential rule has decided the design at that intensity, stores no
+flight ("saved"). The decision is a function of seeded flights only, so a study's results do
+not depend on the backend, the number of workers or the order the chunks ran in. A design
+meets the threshold only if it does at every listed intensity
+(:func:`studies.design_study.combined_verdict`).
 """
 
 from __future__ import annotations
@@ -53,8 +57,8 @@ __all__ = ["MAX_STUDY_DESIGNS", "MAX_STUDY_FLIGHTS", "STUDY_DEFAULTS", "study_de
 
 #: at most this many designs in one study's grid
 MAX_STUDY_DESIGNS = 400
-#: at most this many flights in one study's full campaigns (all designs, winds and rounds):
-#: about an hour and a half on two cores at 0.5 s a flight
+#: at most this many flights in one study's full campaigns (all designs, winds, intensities and
+#: rounds): about an hour and a half on two cores at 0.5 s a flight
 MAX_STUDY_FLIGHTS = 20_000
 #: at most this many flights per wind and design
 MAX_FLIGHTS_PER_WIND = 200
@@ -143,7 +147,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
         "round_flights", STUDY_DEFAULTS["round_flights"]), 1, MAX_FLIGHTS_PER_WIND)
     out["controller"] = _choice("controller", params.get(
         "controller", STUDY_DEFAULTS["controller"]), CONTROLLERS)
-    out.update(turbulence_params({"disturbance": STUDY_DEFAULTS["disturbance"], **params}))
+    out.update(_turbulence(params))
     out["seed"] = _seed(params)
     out["threshold"] = _number("threshold", params.get("threshold",
                                                        STUDY_DEFAULTS["threshold"]),
@@ -171,10 +175,12 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
         raise JobParamsError("design", "design is not allowed: the study's sizing overflows "
                              "(an input far outside any aircraft's range)") from None
     feasible = designs[designs["feasible"].astype(bool)]
-    total = len(feasible) * out["flights"] * len(winds)
+    levels = len(_intensities(out))
+    total = len(feasible) * out["flights"] * len(winds) * levels
     if total > MAX_STUDY_FLIGHTS:
+        many = f" x {levels} intensities" if levels > 1 else ""
         raise JobParamsError("flights", f"flights={out['flights']} for {len(feasible)} feasible "
-                             f"designs x {len(winds)} winds is {total:,} flights: at most "
+                             f"designs x {len(winds)} winds{many} is {total:,} flights: at most "
                              f"{MAX_STUDY_FLIGHTS:,} per study")
     if not len(feasible):
         field = next((name for name in AXES if name in out), "design")
@@ -184,6 +190,21 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
                              "or the sizing no finite value for any of them; lower the wing "
                              "loading or the target height")
     return out
+
+
+def _turbulence(params: Mapping[str, Any]) -> dict:
+    """The stated turbulence (:func:`jobs.kinds.turbulence_params`, errors naming the field):
+    ``turbulence`` one intensity as before, or with the Dryden model a list of several (the
+    study's turbulence axis); a list of one is that one."""
+    out = turbulence_params({"disturbance": STUDY_DEFAULTS["disturbance"], **params}, many=True)
+    if len(out["turbulence"]) == 1:
+        out["turbulence"] = out["turbulence"][0]
+    return out
+
+
+def _intensities(params: Mapping[str, Any]) -> list:
+    w20 = params.get("turbulence")
+    return list(w20) if isinstance(w20, list) else [w20]
 
 
 def _key(params: Mapping[str, Any]) -> str:
@@ -213,14 +234,17 @@ def _plan_of(key: str) -> tuple[list, dict]:
     params = json.loads(key)
     feasible = [int(i) for i in _designs_of(key).query("feasible")["design_index"]]
     chunks: list[dict] = [{"t": "takeoff", "d": d} for d in feasible]
-    by_design_round: dict[tuple[int, int], list[int]] = {}
+    by_design_round: dict[tuple[int, int, int], list[int]] = {}
+    levels = len(_intensities(params))
     for r, (start, stop) in enumerate(rounds(params["flights"], params["round_flights"])):
         for d in feasible:
-            for w in range(len(params["wind"])):
-                for a in range(start, stop, params["chunk_flights"]):
-                    by_design_round.setdefault((d, r), []).append(len(chunks))
-                    chunks.append({"t": "flights", "d": d, "r": r, "w": w,
-                                   "f": [a, min(a + params["chunk_flights"], stop)]})
+            for k in range(levels):
+                at = {"k": k} if levels > 1 else {}  # a study of one intensity: as before
+                for w in range(len(params["wind"])):
+                    for a in range(start, stop, params["chunk_flights"]):
+                        by_design_round.setdefault((d, k, r), []).append(len(chunks))
+                        chunks.append({"t": "flights", "d": d, "r": r, **at, "w": w,
+                                       "f": [a, min(a + params["chunk_flights"], stop)]})
     return chunks, by_design_round
 
 
@@ -234,7 +258,8 @@ def _depends_on(params: dict, index: int) -> list[int]:
     chunk = chunks[index]
     if not params["sequential"] or chunk["t"] != "flights":
         return []
-    return [i for r in range(chunk["r"]) for i in by_design_round[(chunk["d"], r)]]
+    return [i for r in range(chunk["r"])
+            for i in by_design_round[(chunk["d"], chunk.get("k", 0), r)]]
 
 
 def _units(params: dict, chunk: dict) -> int:
@@ -251,10 +276,19 @@ def _study_takeoff(params: dict, inputs: dict) -> dict:
     return study_takeoff(inputs)
 
 
-def _study_flight(params: dict, inputs: dict, wind: float, seed: int) -> dict | None:
+def _flight_kwargs(params: dict, k: int | None) -> dict:
+    """run_flight's turbulence keywords of the study's ``k``-th intensity (None: its one)."""
+    kwargs = turbulence_kwargs(params)
+    if k is not None:
+        kwargs["w20_ms"] = _intensities(params)[k]
+    return kwargs
+
+
+def _study_flight(params: dict, inputs: dict, wind: float, seed: int,
+                  k: int | None = None) -> dict | None:
     from studies.study_flights import study_flight
 
-    return study_flight(inputs, wind, seed, params["controller"], **turbulence_kwargs(params))
+    return study_flight(inputs, wind, seed, params["controller"], **_flight_kwargs(params, k))
 
 
 def _selftest_takeoff(params: dict, inputs: dict) -> dict:
@@ -266,13 +300,17 @@ def _selftest_takeoff(params: dict, inputs: dict) -> dict:
             "slide_power_over_eq20_4": 1.0, "simulation_error": ""}
 
 
-def _selftest_flight(params: dict, inputs: dict, wind: float, seed: int) -> dict:
-    """A fake flight: landed with probability 1.5 - wing loading / 10 (clipped to [0, 1]),
-    drawn from the flight's seed, so a study's verdicts are known without simulating."""
+def _selftest_flight(params: dict, inputs: dict, wind: float, seed: int,
+                     k: int | None = None) -> dict:
+    """A fake flight: landed with probability 1.5 - wing loading / 10 - W20 / 50 (W20 [m/s]
+    of a stated Dryden intensity, else 0; clipped to [0, 1]), drawn from the flight's seed, so
+    a study's verdicts are known without simulating."""
     import time
 
     time.sleep(params["sleep_ms"] / 1000.0)
-    p = min(1.0, max(0.0, 1.5 - inputs["wing_loading"] / 10.0))
+    kwargs = _flight_kwargs(params, k)
+    w20 = kwargs["w20_ms"] if kwargs["disturbance"] == "dryden" else None
+    p = min(1.0, max(0.0, 1.5 - inputs["wing_loading"] / 10.0 - (w20 or 0.0) / 50.0))
     u = np.random.default_rng(seed).random()
     return {"outcome": "landed" if u < p else "crash", "touchdown_x_m": u - 0.5,
             "touchdown_y_m": 0.0, "landing_speed_ms": 10.0 + u, "sink_rate_ms": 1.0}
@@ -298,7 +336,7 @@ def _decided(params: dict, chunk: dict, results: dict[int, dict]) -> str | None:
     landed = sum(int(s.get("landed", 0)) for s in results.values())
     if any(s.get("unflyable") for s in results.values()):
         return "unflyable"
-    full = params["flights"] * len(params["wind"])
+    full = params["flights"] * len(params["wind"])  # of this intensity
     verdict, _rule = sequential_verdict(landed, flown, full, params["threshold"],
                                         params["confidence"])
     return verdict
@@ -307,10 +345,10 @@ def _decided(params: dict, chunk: dict, results: dict[int, dict]) -> str | None:
 def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results, fly) -> ChunkOutput:
     from studies.design_study import design_seeds
 
-    d, w = chunk["d"], chunk["w"]
+    d, w, k = chunk["d"], chunk["w"], chunk.get("k")
     start, stop = chunk["f"]
     planned = stop - start
-    base = {"t": "flights", "d": d, "r": chunk["r"]}
+    base = {"t": "flights", "d": d, "r": chunk["r"], **({"k": k} if k is not None else {})}
     verdict = _decided(params, chunk, results or {})
     if verdict == "unflyable":
         return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "unflyable": planned},
@@ -321,25 +359,33 @@ def _run_flights_chunk(params: dict, chunk: dict, should_cancel, results, fly) -
     inputs = _inputs_of(params, d)
     seeds = design_seeds(params["seed"], d, len(params["wind"]), params["flights"])[w]
     wind = params["wind"][w]
+    # a study of several intensities: the same seeds at each, the intensity in the row
+    at = {} if k is None else {"intensity_index": k, "w20_ms": _intensities(params)[k]}
+    where = "" if k is None else f", W20 {_w20_text(at['w20_ms'])}"
     rows = []
     for j in range(start, stop):
         if should_cancel():
             break
         try:
-            row = fly(params, inputs, wind, int(seeds[j]))
+            row = fly(params, inputs, wind, int(seeds[j])) if k is None else \
+                fly(params, inputs, wind, int(seeds[j]), k)
         except Exception as err:
-            raise JobFailed(f"flight {j} of design {d} (wind {wind:g} m/s, seed {seeds[j]}): "
-                            f"{type(err).__name__}: {err}") from err
+            raise JobFailed(f"flight {j} of design {d} (wind {wind:g} m/s{where}, seed "
+                            f"{seeds[j]}): {type(err).__name__}: {err}") from err
         if row is None:  # the design cannot be made a plant (its take-off row says why)
             return ChunkOutput(summary={**base, "flown": 0, "landed": 0, "unflyable": planned},
                                units=planned)
-        rows.append({"design_index": d, "wind_index": w, "wind_ms": wind, "flight": j,
+        rows.append({"design_index": d, "wind_index": w, "wind_ms": wind, **at, "flight": j,
                      "round": chunk["r"], "seed": int(seeds[j]), **row})
     landed = sum(r["outcome"] == "landed" for r in rows)
     partial = len(rows) < planned
     return ChunkOutput(tables={"flights": pd.DataFrame(rows)} if rows else {},
                        summary={**base, "flown": len(rows), "landed": int(landed), "saved": 0},
                        units=len(rows), partial=partial)
+
+
+def _w20_text(w20: float | None) -> str:
+    return "auto" if w20 is None else f"{w20:g} m/s"
 
 
 def _chunk_runner(takeoff, fly):
@@ -351,7 +397,7 @@ def _chunk_runner(takeoff, fly):
 
 
 def _summarize(params, summaries, load_table) -> ChunkOutput:
-    from studies.design_study import OBJECTIVES, study_table
+    from studies.design_study import OBJECTIVES, intensity_columns, study_table
 
     designs = study_designs(params)
     takeoffs, flights = load_table("takeoffs"), load_table("flights")
@@ -361,7 +407,8 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
     flown = int(sum(int(s.get("flown", 0)) for s in summaries))
     saved = int(sum(int(s.get("saved", 0)) for s in summaries))
     unflyable = int(sum(int(s.get("unflyable", 0)) for s in summaries))
-    full = int(table["feasible"].sum()) * params["flights"] * len(params["wind"])
+    levels = len(_intensities(params))
+    full = int(table["feasible"].sum()) * params["flights"] * len(params["wind"]) * levels
     cannot = table[table["verdict"] == "cannot fly"]
     out: dict[str, Any] = {
         "designs": int(len(table)), "feasible": int(table["feasible"].sum()),
@@ -375,6 +422,15 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
     if len(cannot):
         out["cannot_fly_reason"] = (f"design {int(cannot['design_index'].iat[0])}: "
                                     + str(cannot["simulation_error"].iat[0]))
+    columns = intensity_columns(params)
+    if columns:  # the turbulence axis: what the table's per-intensity columns are
+        out["intensities"] = [{"w20_ms": c["w20_ms"], "label": c["label"],
+                               "landed_share_column": c["share"],
+                               "verdict_column": c["verdict"],
+                               "meets_threshold": int(table[c["verdict"]].eq("meets").sum())}
+                              for c in columns]
+        out["envelope_threshold"] = params["threshold"]
+    every = " at every intensity" if columns else ""
     best = table[table["recommended"]]
     if len(best):
         row = best.iloc[0]
@@ -384,7 +440,8 @@ def _summarize(params, summaries, load_table) -> ChunkOutput:
                           f"{row['wingspan_m']:g} m, wing loading {row['wing_loading_kg_m2']:g} "
                           f"kg/m2, rail {row['rail_length_m']:g} m): the least {label} "
                           f"= {row[column]:,.0f} {unit} among {out['in_region']} designs that land "
-                          f"{100 * params['threshold']:g} % on the rails within the budgets")
+                          f"{100 * params['threshold']:g} % on the rails{every} within the "
+                          "budgets")
     else:
         out["recommended"] = None
         out["message"] = _empty_region_message(table, params)
@@ -410,7 +467,19 @@ def _recommended(row: pd.Series, params: dict) -> dict[str, Any]:
             "added_mass_kg", "takeoff_speed_ms", "ground_power_W", "onboard_power_W",
             "ground_area_m2", "flights_flown", "landed", "landed_share", "landed_ci_low",
             "landed_ci_high")
-    return {"design": design, **{k: _plain(row[k]) for k in keep}, "margins": margins}
+    out = {"design": design, **{k: _plain(row[k]) for k in keep}, "margins": margins}
+    from studies.design_study import intensity_columns
+
+    columns = intensity_columns(params)
+    if columns:  # its share landed at each intensity (it meets the threshold at every one)
+        out["landed_share_at"] = [{"w20_ms": c["w20_ms"], "label": c["label"],
+                                   "flights_flown": _plain(row[c["flights"]]),
+                                   "landed": _plain(row[c["landed"]]),
+                                   "landed_share": _plain(row[c["share"]])} for c in columns]
+        out["envelope_edge_w20_ms"] = _plain(row["envelope_edge_w20_ms"])
+        margins["least_landed_share_minus_threshold"] = float(
+            min(row[c["share"]] for c in columns) - params["threshold"])
+    return out
 
 
 def _plain(value):
@@ -423,15 +492,16 @@ def _plain(value):
 
 def _empty_region_message(table: pd.DataFrame, params: dict) -> str:
     threshold = f"{100 * params['threshold']:g} %"
+    rails = "on the rails" + (" at every intensity" if len(_intensities(params)) > 1 else "")
     if not table["meets_threshold"].any():
         best = table[table["feasible"]].sort_values("landed_share", ascending=False)
         if len(best) and math.isfinite(best["landed_share"].iat[0]):
             b = best.iloc[0]
-            return (f"no design lands {threshold} on the rails: the best, design "
+            return (f"no design lands {threshold} {rails}: the best, design "
                     f"{int(b['design_index'])}, landed {int(b['landed'])} of "
                     f"{int(b['flights_flown'])}")
-        return f"no design lands {threshold} on the rails"
-    return (f"{int(table['meets_threshold'].sum())} designs land {threshold} on the rails, but "
+        return f"no design lands {threshold} {rails}"
+    return (f"{int(table['meets_threshold'].sum())} designs land {threshold} {rails}, but "
             "none of them is within the budgets: "
             + "; ".join(sorted(set(table.loc[table['meets_threshold'], 'limited_by']))) + " break")
 
@@ -463,6 +533,17 @@ def _schema() -> dict:
         "controller": {"type": "string", "enum": list(CONTROLLERS),
                        "description": "default scheduled+go-around (the best)"},
         **TURBULENCE_SCHEMA,
+        "turbulence": {"description": "Dryden intensities, one or a list (the study's "
+                       "turbulence axis: every design flies every intensity with the same seeds "
+                       "and meets the threshold only if it does at each): W20 [m/s] 0-40 or "
+                       "'light', 'moderate', 'severe', or null/'auto' = max(wind, 3 m/s); "
+                       "several need disturbance 'dryden'",
+                       "anyOf": [{"type": "array", "minItems": 1,
+                                  "items": {"anyOf": [{"type": "number", "minimum": 0,
+                                                       "maximum": 40}, {"type": "string"},
+                                                      {"type": "null"}]}},
+                                 {"type": "number", "minimum": 0, "maximum": 40},
+                                 {"type": "string"}, {"type": "null"}]},
         "seed": {"type": "integer", "minimum": 0, "maximum": MAX_SEED},
         "threshold": {"type": "number", "exclusiveMinimum": 0, "maximum": 1,
                       "description": "landing-success threshold, share on the rails (default "

@@ -31,6 +31,19 @@ design of 100 flights or fewer has a 95 % Wilson interval above it (100 of 100 g
 Seeds: flight ``j`` of wind ``w`` of design ``d`` has a seed of its own, from the master seed
 and ``(d, w, j)`` only, so a study flies the same winds in any order, on any backend, with any
 number of workers, and its sequential flights are a prefix of the full campaign's.
+
+**Turbulence as an axis.** With the Dryden model a study may list several intensities W20
+(``turbulence``: levels, numbers in m/s or auto). Every design then flies its campaign at every
+listed intensity with the same seeds (common random numbers, as a landing campaign does: flight
+``(d, w, j)`` keeps its seed at every W20), and the sequential rule runs on each
+(design, intensity) on its own, so one intensity's flights and verdict are those of a study of
+that intensity alone. **A design lands reliably (meets the threshold) only if it meets it at
+every listed intensity**; it fails when it fails at any one; otherwise it is undecided. The
+table gives per design the share landed at each intensity (``landed_share_w20_<label>``,
+:func:`intensity_columns`) and the envelope's edge ``envelope_edge_w20_ms``
+(:func:`simulation.envelope.envelope_edges`: the W20 where the share landed falls below the
+threshold, linear between the bracketing intensities; NaN when no intensity flown misses it,
+the edge lies beyond the largest). ``landed_share`` and its interval pool every intensity.
 """
 
 from __future__ import annotations
@@ -46,7 +59,8 @@ __all__ = [
     "AXES", "BUDGETS", "OBJECTIVES", "OUTCOMES", "wilson_interval", "sequential_verdict",
     "full_campaign_meets_probability",
     "rounds", "design_seeds", "grid_designs", "budget_checks", "takeoff_ratios",
-    "design_outcomes", "study_table", "recommend", "replay_sequential",
+    "design_outcomes", "study_intensities", "intensity_label", "intensity_columns",
+    "combined_verdict", "study_table", "recommend", "replay_sequential",
 ]
 
 #: the study's design axes: parameter (the sizing CLI's name) -> sizing column
@@ -243,12 +257,116 @@ def design_outcomes(flights: pd.DataFrame, threshold: float, full_flights: int,
     return out
 
 
+# -- the turbulence axis ----------------------------------------------------------------------
+
+def study_intensities(params: Mapping[str, Any]) -> list[float | None]:
+    """The study's Dryden intensities W20 [m/s] (None: auto, max(wind, 3 m/s)): the list of a
+    study of several, else its one stated value (None for the other models) as a list of one."""
+    w20 = params.get("turbulence")
+    return list(w20) if isinstance(w20, list) else [w20]
+
+
+def intensity_label(w20_ms: float | None) -> str:
+    """An intensity as a column's tag: a MIL-F-8785C level's name (``light``), ``auto``, or
+    W20 in m/s with ``p`` for the decimal point (``2p5`` is 2.5 m/s)."""
+    from simulation.turbulence import LEVELS_W20_MS
+
+    if w20_ms is None:
+        return "auto"
+    for name, w in LEVELS_W20_MS.items():
+        if abs(w - float(w20_ms)) < 1e-6:
+            return name
+    return f"{float(w20_ms):g}".replace(".", "p").replace("-", "m").replace("+", "")
+
+
+def intensity_columns(params: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """Per listed intensity of a study of several (none for a study of one): its ``w20_ms``
+    (None: auto), ``label`` (:func:`intensity_label`) and its columns in the study table,
+    ``flights`` (flown), ``landed``, ``share`` (landed share) and ``verdict``."""
+    intensities = study_intensities(params)
+    if len(intensities) < 2:
+        return []
+    out, seen = [], set()
+    for k, w20 in enumerate(intensities):
+        label = intensity_label(w20)
+        label = label if label not in seen else f"{label}_{k}"
+        seen.add(label)
+        out.append({"index": k, "w20_ms": w20, "label": label,
+                    "flights": f"flights_w20_{label}", "landed": f"landed_w20_{label}",
+                    "share": f"landed_share_w20_{label}", "verdict": f"verdict_w20_{label}"})
+    return out
+
+
+def combined_verdict(verdicts: Sequence[str]) -> str:
+    """A design's verdict over the listed intensities: ``meets`` only when it meets the
+    threshold at every one, ``fails`` when it fails at any, otherwise ``undecided``."""
+    if any(v == "fails" for v in verdicts):
+        return "fails"
+    if verdicts and all(v == "meets" for v in verdicts):
+        return "meets"
+    return "undecided"
+
+
+def _campaign_outcomes(group: pd.DataFrame, params: Mapping[str, Any],
+                       stops: set[int]) -> dict[str, Any]:
+    """One design's campaign at one intensity (or a study's only one): outcomes and the
+    sequential rule's verdict, decided on whole rounds only."""
+    full = int(params["flights"]) * len(params["wind"])
+    out = design_outcomes(group, float(params["threshold"]), full,
+                          float(params.get("confidence", 0.95)))
+    if out["decided_by"] not in ("", "curtailed") and not _whole_rounds(
+            group, len(params["wind"]), stops):
+        # a cancelled study: the rule decides on whole rounds only (a certain verdict stands)
+        out["verdict"], out["decided_by"] = "undecided", ""
+    return out
+
+
+def _outcomes_over_intensities(group: pd.DataFrame, params: Mapping[str, Any],
+                               stops: set[int], columns: list[dict]) -> dict[str, Any]:
+    """One design's campaigns at every listed intensity: the pooled share, each intensity's
+    share and verdict, and the combined verdict (:func:`combined_verdict`)."""
+    full = int(params["flights"]) * len(params["wind"]) * len(columns)
+    out = design_outcomes(group, float(params["threshold"]), full,
+                          float(params.get("confidence", 0.95)))
+    verdicts, rules = [], []
+    for col in columns:
+        at = (group[group["intensity_index"] == col["index"]]
+              if len(group) and "intensity_index" in group else group)
+        one = _campaign_outcomes(at, params, stops)
+        out[col["flights"]], out[col["landed"]] = one["flights_flown"], one["landed"]
+        out[col["share"]], out[col["verdict"]] = one["landed_share"], one["verdict"]
+        verdicts.append(one["verdict"])
+        rules.append((col["label"], one["verdict"], one["decided_by"]))
+    out["verdict"] = combined_verdict(verdicts)
+    if out["verdict"] == "fails":
+        label, _v, rule = next(r for r in rules if r[1] == "fails")
+        out["decided_by"] = f"{rule} at {label}"
+    elif out["verdict"] == "meets":
+        out["decided_by"] = ", ".join(dict.fromkeys(r[2] for r in rules))
+    else:
+        out["decided_by"] = ""
+    return out
+
+
+def _envelope_edges(flights: pd.DataFrame, threshold: float) -> dict[int, float]:
+    """Per design, the W20 [m/s] where its landed share falls below ``threshold``
+    (:func:`simulation.envelope.envelope_edges` over its flights); NaN beyond the largest."""
+    from simulation.envelope import envelope_edges, envelope_table
+
+    if not len(flights) or "w20_ms" not in flights:
+        return {}
+    frame = flights.assign(aircraft=flights["design_index"].astype(int),
+                           w20_ms=pd.to_numeric(flights["w20_ms"], errors="coerce"))
+    edges = envelope_edges(envelope_table(frame), threshold)
+    return {int(d): math.nan if e is None else float(e) for d, e in edges.items()}
+
+
 def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataFrame,
                 params: Mapping[str, Any]) -> pd.DataFrame:
     """The per-design table of a study: sizing, budgets, take-off ratios, landing campaign,
-    ``meets_threshold``, ``in_region`` (threshold and budgets) and ``recommended``."""
-    full = int(params["flights"]) * len(params["wind"])
-    threshold, confidence = float(params["threshold"]), float(params.get("confidence", 0.95))
+    ``meets_threshold``, ``in_region`` (threshold and budgets) and ``recommended``; with
+    several intensities also each intensity's flights, share and verdict
+    (:func:`intensity_columns`) and ``envelope_edge_w20_ms`` (module docstring)."""
     table = budget_checks(designs, {k: params.get(k) for k in BUDGETS})
     table = table.drop(columns=["inputs"], errors="ignore")
     if len(takeoffs):
@@ -257,15 +375,17 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
     groups = dict(tuple(flights.groupby("design_index"))) if len(flights) else {}
     stops = {stop for _start, stop in rounds(int(params["flights"]),
                                              int(params.get("round_flights", 1)))}
+    columns = intensity_columns(params)
     for i in table["design_index"]:
         group = groups.get(int(i), pd.DataFrame(columns=["outcome"]))
-        out = design_outcomes(group, threshold, full, confidence)
-        if out["decided_by"] not in ("", "curtailed") and not _whole_rounds(
-                group, len(params["wind"]), stops):
-            # a cancelled study: the rule decides on whole rounds only (a certain verdict stands)
-            out["verdict"], out["decided_by"] = "undecided", ""
+        out = (_outcomes_over_intensities(group, params, stops, columns) if columns
+               else _campaign_outcomes(group, params, stops))
         rows.append({"design_index": int(i), **out})
     table = table.merge(pd.DataFrame(rows), on="design_index", how="left")
+    if columns:
+        edges = _envelope_edges(flights, float(params["threshold"]))
+        table["envelope_edge_w20_ms"] = [edges.get(int(i), math.nan)
+                                         for i in table["design_index"]]
     flyable = table["feasible"].to_numpy(dtype=bool).copy()
     if "simulation_error" in table:
         table["simulation_error"] = table["simulation_error"].fillna("")
