@@ -22,7 +22,15 @@ import dash_bootstrap_components as dbc
 import pandas as pd
 from dash import dcc, html
 
-from ._forms import as_text, format_value, parse_number, parse_winds
+from ._forms import (
+    LAUNCH_CONTROLLERS,
+    LAUNCH_LIMIT,
+    as_text,
+    format_value,
+    parse_launch_limit,
+    parse_number,
+    parse_winds,
+)
 from ._jobs_ui import JobInputs
 
 __all__ = [
@@ -33,7 +41,7 @@ __all__ = [
     "DIFFERENCES", "full_note", "differences_note", "TURBULENCE_TEXTS", "TURBULENCE_DEFAULTS",
     "TURBULENCE_FIELDS", "parse_turbulence", "turbulence_query", "turbulence_texts_of_params",
     "turbulence_words", "parse_threshold", "envelope_of_run", "envelope_edge_lines",
-    "envelope_table_view", "ENVELOPE_HINT", "VIEW_DEFAULTS",
+    "envelope_table_view", "ENVELOPE_HINT", "VIEW_DEFAULTS", "launch_refusals",
 ]
 
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)",
@@ -53,6 +61,8 @@ TURBULENCE_DEFAULTS = {"gust_amplitude": "30", "gust_period": "2", "turbulence":
 TURBULENCE_TEXTS = tuple(TURBULENCE_DEFAULTS)
 DEFAULTS = {"aircraft": "heavy,light", "winds": "0,2,4,6", "flights": "10", "seed": "1",
             "controller": "chapter", "disturbance": "uniform", **TURBULENCE_DEFAULTS,
+            # empty: the launch decision's default (the gain-scheduled controllers only)
+            LAUNCH_LIMIT: "",
             "kind": "campaign", "sleep_ms": "5"}
 #: what the link carries besides the job's inputs: the envelope's threshold [%], which redraws
 #: the edge of a finished campaign without running it again
@@ -151,6 +161,10 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     if texts["controller"] not in CONTROLLERS:
         errors["controller"] = (f"controller={texts['controller']!r} is not allowed: must be one "
                                 "of " + ", ".join(CONTROLLERS))
+    # the launch decision: the gain-scheduled controllers' only (the field is hidden otherwise)
+    launch_limit = None
+    if texts["controller"] in LAUNCH_CONTROLLERS and texts["kind"] == "campaign":
+        launch_limit, errors[LAUNCH_LIMIT] = parse_launch_limit(texts[LAUNCH_LIMIT])
     if texts["kind"] not in KINDS:
         errors["kind"] = f"kind={texts['kind']!r} is not allowed: must be one of " + ", ".join(
             KINDS)
@@ -161,6 +175,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             out.params = {"aircraft": aircraft, "wind": winds, "flights": counts["flights"],
                           "seed": counts["seed"], "controller": texts["controller"],
                           **turbulence}
+            if launch_limit is not None:
+                out.params[LAUNCH_LIMIT] = launch_limit
             if design:
                 out.params["design"] = design
         else:  # the fake campaign has no aircraft or controller; one flight a chunk
@@ -190,6 +206,8 @@ def query_of(texts: dict[str, Any], run_id: str | None) -> dict[str, str]:
     for k, default in DEFAULTS.items():
         if k in ("disturbance", *TURBULENCE_TEXTS):
             continue
+        if k == LAUNCH_LIMIT and as_text(texts.get("controller")) not in LAUNCH_CONTROLLERS:
+            continue  # no launch decision: the field is hidden
         value = ",".join(_aircraft_list(texts.get(k))) if k == "aircraft" else as_text(
             texts.get(k, default))
         if value != default:
@@ -221,6 +239,9 @@ def texts_of_params(kind: str, params: dict[str, Any]) -> dict[str, Any]:
         if isinstance(params.get("controller"), str):
             texts["controller"] = params["controller"]
         texts.update(turbulence_texts_of_params(params))
+        limit = params.get(LAUNCH_LIMIT)
+        if isinstance(limit, int | float) and not isinstance(limit, bool):
+            texts[LAUNCH_LIMIT] = format_value(float(limit))
         if isinstance(params.get("design"), dict):
             from studies import DESIGN_OPTIONS
 
@@ -395,6 +416,15 @@ def turbulence_words(params: dict[str, Any]) -> str:
     if model == "none":
         return "no turbulence (the constant nominal wind)"
     return turb.label().replace("+/-", "±").replace("Dryden,", "Dryden (MIL-F-8785C),")
+
+
+def launch_refusals(flights: pd.DataFrame) -> int:
+    """How many flights the launch decision kept on the rails: the aborted ones that never
+    flew (flight time 0; a go-around's abort ends in the air, later)."""
+    if not len(flights) or not {"outcome", "flight_time_s"} <= set(flights):
+        return 0
+    time = pd.to_numeric(flights["flight_time_s"], errors="coerce")
+    return int(((flights["outcome"] == "aborted") & (time == 0.0)).sum())
 
 
 def flights_frame(flights: pd.DataFrame) -> pd.DataFrame:

@@ -29,6 +29,7 @@ from ._campaign_core import (
     envelope_of_run,
     envelope_table_view,
     flights_frame,
+    launch_refusals,
     parse_inputs,
     parse_query,
     parse_threshold,
@@ -41,8 +42,12 @@ from ._campaign_core import (
 )
 from ._forms import (
     HIDDEN_STYLE,
+    LAUNCH_LIMIT,
     SHOWN,
     encode_query,
+    launch_limit_field,
+    launch_limit_styles,
+    launch_limit_words,
     text_row,
     turbulence_fields,
     turbulence_styles,
@@ -57,7 +62,8 @@ P = "cmp"
 TEXTS = ["winds", "flights", "seed"]
 #: the turbulence model's numbers (gust amplitude and period; Dryden intensities)
 TURBULENCE = list(TURBULENCE_TEXTS)
-INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance", *TURBULENCE]
+INPUTS = ["aircraft", "winds", "flights", "seed", "controller", "disturbance", *TURBULENCE,
+          LAUNCH_LIMIT]
 #: inputs of the view only (in the link, not the job's): the envelope's threshold
 VIEW = list(VIEW_DEFAULTS)
 #: from the link only: the test-only fake campaign's kind and sleep, and a sized design
@@ -118,6 +124,8 @@ def _turbulence_card(texts) -> html.Div:
                      "at one or several intensities W20 (several: the landing envelope), or "
                      "none (the constant nominal wind)."),
         *turbulence_fields(P, texts, _text_row, _wide_text_row),
+        # the launch decision reads the ground station's record of this wind
+        launch_limit_field(P, texts[LAUNCH_LIMIT], texts["controller"]),
     ], id=f"{P}-turbulence-card")
 
 
@@ -237,7 +245,7 @@ def layout(**query):
 
 ALL = INPUTS + HIDDEN + VIEW
 #: the text inputs with an invalid flag, and every input with a message beside it
-FLAGGED = TEXTS + TURBULENCE + VIEW
+FLAGGED = TEXTS + TURBULENCE + [LAUNCH_LIMIT] + VIEW
 FEEDBACK = FLAGGED + ["aircraft", "controller", "disturbance", "kind", "sleep_ms"]
 
 
@@ -253,7 +261,8 @@ def _turbulence_line(texts: dict) -> str:
 
 def check_view(values: dict[str, object], run_id: object) -> list:
     """The validation callback's body: invalid flags, messages, what is shown of the
-    turbulence, availability, link (the last four in that order)."""
+    turbulence and of the launch decision, availability, link (the last four in that
+    order)."""
     inputs = parse_inputs(values)
     errors = dict(inputs.errors)
     threshold = values.get("threshold", VIEW_DEFAULTS["threshold"])
@@ -278,7 +287,8 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     model = inputs.texts["disturbance"]
     return [*[errors[k] is not None for k in FLAGGED], *[errors[k] or "" for k in FEEDBACK],
             *turbulence_styles(model), _turbulence_line(inputs.texts),
-            note, not ready, query, f"/campaign{query}"]
+            *launch_limit_styles(inputs.texts["controller"]), note, not ready, query,
+            f"/campaign{query}"]
 
 
 @callback(
@@ -287,6 +297,8 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     Output(f"{P}-uniform", "style"),
     Output(f"{P}-dryden", "style"),
     Output(f"{P}-turbulence-text", "children"),
+    Output(f"{P}-launch", "style"),
+    Output(f"{P}-launch-note", "style"),
     Output(f"{P}-availability", "children"),
     Output(f"{P}-run", "disabled"),
     Output(f"{P}-query", "data"),
@@ -329,6 +341,18 @@ def results_view(svc, done: dict | None) -> list:
     words = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in counts.items())
     planned = res.summary.get("flights_planned", len(flights))
     turbulence = turbulence_words(res.params)
+    launch = ""
+    if res.kind == "campaign":  # the launch decision flown, and what it refused
+        controller = res.params.get("controller")
+        launch = f"Launch decision: {launch_limit_words(controller, res.params.get(LAUNCH_LIMIT))}"
+        refused = launch_refusals(flights)
+        if refused:
+            launch += (f"; {refused} of {len(flights)} launches refused (the ground station's "
+                       "wind record had a gust sigma above the limit: those flights stayed on "
+                       "the rails and count as aborted)")
+        elif controller != "chapter" and len(flights):
+            launch += "; no launch refused"
+        launch += "."
     header = dbc.Alert([
         html.Strong(f"{len(flights)} of {planned} flights"
                     + (" (cancelled: the flights finished before the cancel)" if res.partial
@@ -337,6 +361,7 @@ def results_view(svc, done: dict | None) -> list:
         *([html.Div(f"Turbulence: {turbulence}.", className="small",
                     id=f"{P}-turbulence-stated")] if turbulence and res.kind == "campaign"
           else []),
+        *([html.Div(launch, className="small", id=f"{P}-launch-stated")] if launch else []),
     ], color="success" if counts.get("landed", 0) == len(flights) and not res.partial
         else "warning", class_name="py-2 mb-1",
         id=f"{P}-outcome-alert")
