@@ -60,7 +60,10 @@ def _parser() -> _Parser:
     st.add_argument("--disturbance", default="uniform", help="uniform (default) | dryden | "
                     "none")
     st.add_argument("--turbulence", help="dryden: light | moderate | severe (MIL-F-8785C, "
-                    "W20 15, 30, 45 kt) or W20 in m/s (default: max(wind, 3 m/s))")
+                    "W20 15, 30, 45 kt), W20 in m/s or auto (default: max(wind, 3 m/s)); a "
+                    "comma list flies every design at each, the same seeds at every one, and a "
+                    "design meets the threshold only if it does at each (the table adds the "
+                    "share landed at each and the envelope's edge W20)")
     st.add_argument("--gust-amplitude", help="uniform: half-width of the samples, a fraction "
                     "of the wind (default 0.3)")
     st.add_argument("--gust-period", help="uniform: seconds between samples (default 2)")
@@ -104,6 +107,23 @@ def _winds(text: str) -> list[float]:
     return [_number_text("--wind", item.strip()) for item in items]
 
 
+_INTENSITIES = "light, moderate, severe, auto or W20 in m/s within [0, 40]"
+
+
+def _intensities(text: str, disturbance: str) -> str | list[str]:
+    """``--turbulence``: one intensity as typed, or a comma list of several (Dryden only)."""
+    items = [item.strip() for item in text.split(",")]
+    if any(not item for item in items):
+        raise UsageError(f"--turbulence={text!r} is not allowed: an empty item in the list; "
+                         f"each must be {_INTENSITIES}")
+    if len(items) == 1:
+        return items[0]
+    if disturbance != "dryden":
+        raise UsageError(f"--turbulence={text!r} is not allowed with --disturbance "
+                         f"{disturbance}: several intensities need --disturbance dryden")
+    return items
+
+
 def study_params(args: argparse.Namespace) -> dict:
     """The ``design_study`` job parameters of the parsed command line."""
     from studies.design_study import AXES, BUDGETS
@@ -122,7 +142,7 @@ def study_params(args: argparse.Namespace) -> dict:
     params["controller"] = args.controller
     params["disturbance"] = args.disturbance
     if args.turbulence is not None:
-        params["turbulence"] = args.turbulence
+        params["turbulence"] = _intensities(args.turbulence, args.disturbance)
     for name in ("gust_amplitude", "gust_period"):
         if getattr(args, name) is not None:
             params[name] = _number_text("--" + name.replace("_", "-"), getattr(args, name))
@@ -202,17 +222,55 @@ def _cell(value, fmt: str) -> str:
         return str(value)
 
 
+def _text_columns(summary: dict) -> list[tuple[str, str, str]]:
+    """The report's columns; a study of several intensities adds the share landed at each
+    (``W20 light``, ``W20 5``) and the envelope's edge before the verdict."""
+    axis = summary.get("intensities") or []
+    if not axis:
+        return _TEXT_COLUMNS
+    def head(a: dict) -> str:  # a level's name, auto, or the number in m/s
+        w20 = a["w20_ms"]
+        return "W20 " + (a["label"] if w20 is None or a["label"].isalpha() else f"{w20:g}")
+
+    added = [(a["landed_share_column"], head(a), "{:.1%}") for a in axis] + [
+        ("envelope_edge_w20_ms", "edge m/s", "{:.1f}")]
+    return _TEXT_COLUMNS[:-1] + added + _TEXT_COLUMNS[-1:]
+
+
+def _intensity_lines(summary: dict) -> list[str]:
+    from simulation.turbulence import intensity_label
+
+    axis = summary.get("intensities") or []
+    if not axis:
+        return []
+    threshold = summary.get("envelope_threshold", 0.98)
+    return [
+        "turbulence: Dryden at " + ", ".join(intensity_label(a["w20_ms"]) for a in axis)
+        + "; a design meets the threshold only if it does at every intensity ("
+        + ", ".join(f"{a['meets_threshold']} at {a['label']}" for a in axis) + ")",
+        f"edge m/s: the W20 where the share landed falls below {100 * threshold:g} % (linear "
+        "between the intensities flown); beyond: not below it at any",
+    ]
+
+
 def text_report(summary: dict, designs) -> str:
-    """The study as text: its summary lines and one row a design."""
+    """The study as text: its summary lines and one row a design (with several intensities,
+    the share landed at each and the envelope's edge)."""
     lines = [summary.get("message", ""),
              f"designs {summary['designs']}, feasible {summary['feasible']}, meeting the "
              f"threshold {summary['meets_threshold']}, in the region {summary['in_region']}",
              f"flights flown {summary['flights_flown']:,}, saved by the sequential rule "
-             f"{summary['flights_saved']:,} of {summary['flights_full_campaign']:,}", ""]
-    header = [h for _c, h, _f in _TEXT_COLUMNS] + [""]
+             f"{summary['flights_saved']:,} of {summary['flights_full_campaign']:,}",
+             *_intensity_lines(summary), ""]
+    columns = _text_columns(summary)
+    names = [c for c, _h, _f in columns]
+    header = [h for _c, h, _f in columns] + [""]
     rows = []
     for _i, row in designs.iterrows():
-        cells = [_cell(row.get(c), f) for c, _h, f in _TEXT_COLUMNS]
+        cells = [_cell(row.get(c), f) for c, _h, f in columns]
+        if "envelope_edge_w20_ms" in names and (row.get("flights_flown") or 0) > 0:
+            edge = names.index("envelope_edge_w20_ms")  # flown, never below the threshold
+            cells[edge] = "beyond" if cells[edge] == "-" else cells[edge]
         marks = ("recommended" if row.get("recommended") else
                  "in region" if row.get("in_region") else
                  ("over " + row["limited_by"]) if row.get("limited_by") else "")
