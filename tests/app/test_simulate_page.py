@@ -144,6 +144,146 @@ def test_a_stored_runs_turbulence_comes_back_as_its_texts():
     assert sc.turbulence_text({"disturbance": "none"}) == "no turbulence"
 
 
+# ------------------------------------------------------------------ the launch decision
+
+SCHEDULED = {**FLIGHT, "controller": "scheduled"}
+
+
+def _find(component, wanted_id):
+    """The component of id ``wanted_id`` in a layout tree (None when absent)."""
+    if getattr(component, "id", None) == wanted_id:
+        return component
+    children = getattr(component, "children", None)
+    for child in children if isinstance(children, list | tuple) else [children]:
+        if child is not None and not isinstance(child, str | int | float):
+            found = _find(child, wanted_id)
+            if found is not None:
+                return found
+    return None
+
+
+def test_the_launch_gust_limit_reaches_the_flight_job_only_when_set():
+    from simulation.cycle import CycleSettings
+
+    assert CycleSettings().launch_gust_limit_ms == 1.8
+    set_ = sc.parse_inputs({**SCHEDULED, "launch_gust_limit": " 2.5 "})
+    assert set_.valid and set_.params["launch_gust_limit"] == 2.5
+    assert sc.parse_inputs({**SCHEDULED, "launch_gust_limit": "0"}).params[
+        "launch_gust_limit"] == 0.0  # 0: always launch
+    assert sc.parse_inputs({**SCHEDULED, "launch_gust_limit": "10 m/s"}).params[
+        "launch_gust_limit"] == 10.0
+    empty = sc.parse_inputs({**SCHEDULED, "controller": "scheduled+go-around",
+                             "launch_gust_limit": ""})
+    assert empty.valid and "launch_gust_limit" not in empty.params  # the default: not sent
+    # the chapter's controller and a take-off have no launch decision: the field is ignored
+    chapter = sc.parse_inputs({**FLIGHT, "launch_gust_limit": "junk"})
+    assert chapter.valid and "launch_gust_limit" not in chapter.params
+    takeoff = sc.parse_inputs({**SCHEDULED, "mode": "takeoff", "duration": "5",
+                               "launch_gust_limit": "3"})
+    assert takeoff.valid and "launch_gust_limit" not in takeoff.params
+    # the job layer takes it as it is and stores it
+    assert jui.kind_problem("flight", set_.params) == (None, None)
+    assert jobs.kinds.get("flight").validate(set_.params)["launch_gust_limit"] == 2.5
+    # in the link with a gain-scheduled controller only
+    assert sc.query_of(set_.texts, None) == {"mode": "flight", "controller": "scheduled",
+                                             "launch_gust_limit": "2.5"}
+    assert "launch_gust_limit" not in sc.query_of({**set_.texts, "controller": "chapter"}, None)
+    assert "launch_gust_limit" not in sc.query_of(empty.texts, None)
+    texts, _run, notes = sc.parse_query({"mode": "flight", "controller": "scheduled",
+                                         "launch_gust_limit": "2.5"})
+    assert notes == [] and texts["launch_gust_limit"] == "2.5"
+    assert sc.parse_query({})[0]["launch_gust_limit"] == ""
+
+
+@pytest.mark.parametrize("text, message", [
+    ("12", "launch gust limit = 12 m/s is not allowed: must be within [0, 10] m/s (0: always "
+           "launch; empty: the default)"),
+    ("-1", "launch gust limit = -1 m/s is not allowed: must be within [0, 10] m/s"),
+    ("abc", "launch gust limit is not a number: 'abc'; must be a number within [0, 10] m/s"),
+    ("1,5", "launch gust limit is not a number (use a dot as the decimal separator): '1,5'"),
+    ("nan", "launch gust limit = nan m/s is not allowed"),
+])
+def test_a_bad_launch_gust_limit_is_said_beside_the_field_and_nothing_runs(page, svc, text,
+                                                                          message):
+    sim = page("simulate")
+    values = {**SCHEDULED, "launch_gust_limit": text}
+    assert message in sc.parse_inputs(values).errors["launch_gust_limit"]
+    assert _out(sim, values, "sim-launch_gust_limit", "invalid") is True
+    assert message in _out(sim, values, "sim-launch_gust_limit-feedback")
+    assert _out(sim, values, "sim-run", "disabled") is True
+    # Run pressed all the same: no job
+    _rid, _ids, said, *_ = sim.choose_job(svc, 1, values, [], None, False)
+    assert said == "Fix the marked inputs first." and svc.store.count_runs() == 0
+
+
+def test_the_launch_gust_limit_shows_for_the_gain_scheduled_controllers_only(page):
+    sim = page("simulate")
+    for controller in ("scheduled", "scheduled+go-around"):
+        values = {**FLIGHT, "controller": controller}
+        assert _out(sim, values, "sim-launch", "style") == {}
+        assert _out(sim, values, "sim-launch-note", "style") == {"display": "none"}
+    assert _out(sim, FLIGHT, "sim-launch", "style") == {"display": "none"}
+    assert _out(sim, FLIGHT, "sim-launch-note", "style") == {}
+    assert _out(sim, {**FLIGHT, "launch_gust_limit": "99"}, "sim-launch_gust_limit",
+                "invalid") is False  # hidden: not checked
+    # the empty field shows the default; its meaning beneath it; the chapter's note
+    layout = sim.layout(mode="flight", controller="scheduled")
+    field = _find(layout, "sim-launch_gust_limit")
+    assert field.placeholder == "default 1.8" and field.value == ""
+    assert _find(layout, "sim-launch").style == {}
+    help_text = _find(layout, "sim-launch-help").children
+    assert help_text.startswith("Empty: the default, 1.8 m/s. 0: always launch; the flight "
+                                "stays on the rails when the ground station's 300-s wind "
+                                "record has a gust sigma above this")
+    assert "no launch decision" in _find(layout, "sim-launch-note").children
+    assert _find(sim.layout(mode="flight"), "sim-launch").style == {"display": "none"}
+    assert _find(sim.layout(mode="flight", controller="scheduled", launch_gust_limit="3"),
+                 "sim-launch_gust_limit").value == "3"
+
+
+def test_a_refused_launch_says_why_and_the_run_reopens_with_its_limit(default_svc, page):
+    """A gust limit below the record's sigma: the flight ends aborted on the rails at once; the
+    outcome gives the sigma measured and the limit; no figures (nothing flew); reopened, the
+    limit comes back."""
+    sim = page("simulate")
+    values = {**SCHEDULED, "aircraft": "light", "disturbance": "dryden",
+              "turbulence": "moderate", "launch_gust_limit": "0.5"}
+    run_id, _ids, message, *_ = sim.choose_job(default_svc, 1, values, [], None, False)
+    assert message == ""
+    assert default_svc.status(run_id)["params"]["launch_gust_limit"] == 0.5
+    done = jui.panel_state(default_svc, run_id, None)[-1]
+    assert done["has_result"]
+    events = sc.events_of(default_svc.result(run_id, tables=["events"]).tables["events"])
+    refused = [e for e in events if e["kind"] == "launch_refused"]
+    assert len(refused) == 1 and refused[0]["limit_ms"] == 0.5
+    sigma = refused[0]["gust_sigma_ms"]
+    assert sigma > 0.5
+    outcome, *_figures, disabled, style = sim.results_view(default_svc, done)
+    text = str(outcome)
+    assert "Outcome: aborted" in text and "launch gust limit 0.5 m/s" in text
+    assert (f"Launch refused: the ground station's 300-s wind record before the take-off had "
+            f"a gust sigma of {sigma:.2f} m/s, above the launch gust limit of 0.5 m/s, so the "
+            "aircraft stayed on the rails") in text
+    assert disabled is True and style == {"display": "none"}  # no time series to show
+    assert sim.landing_view(default_svc, done)[0] == {"display": "none"}
+    restored = sim.choose_job(default_svc, None, {}, [], run_id, True)
+    filled = dict(zip(sim.INPUTS, restored[3:], strict=True))
+    assert (filled["controller"], filled["launch_gust_limit"]) == ("scheduled", "0.5")
+    again = sc.parse_inputs(filled)
+    assert again.params["launch_gust_limit"] == 0.5
+    assert sc.texts_of_params("flight", {"controller": "scheduled"})["launch_gust_limit"] == ""
+
+
+def test_the_outcome_states_the_launch_decision_flown():
+    from pages._forms import launch_limit_words
+
+    assert launch_limit_words("scheduled", None) == "launch gust limit 1.8 m/s (the default)"
+    assert launch_limit_words("scheduled+go-around", 2.5) == "launch gust limit 2.5 m/s"
+    assert launch_limit_words("scheduled", 0.0) == "launch gust limit 0 (always launch)"
+    assert launch_limit_words("chapter", None).startswith("no launch decision")
+    assert sc.launch_refused_text([{"kind": "takeoff"}]) == ""
+
+
 # ------------------------------------------------------------------ messages
 
 
@@ -213,6 +353,7 @@ def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(defaul
                                                                                  done)
     text = str(outcome)
     assert "Outcome: landed" in text and "turbulence: uniform ±30 %" in text
+    assert "no launch decision (the chapter's controller always launches)" in text
     assert "s simulated (limit 900 s)" in text
     for label in ("sink rate at touch-down", "go-arounds", "take-off retries", "flight time",
                   "peak tether tension", "slide travel while braking", "horizontal landing "
