@@ -42,6 +42,7 @@ from ._campaign_core import (
 )
 from ._forms import (
     HIDDEN_STYLE,
+    LAUNCH_CONTROLLERS,
     LAUNCH_LIMIT,
     SHOWN,
     encode_query,
@@ -344,13 +345,14 @@ def results_view(svc, done: dict | None) -> list:
     launch = ""
     if res.kind == "campaign":  # the launch decision flown, and what it refused
         controller = res.params.get("controller")
-        launch = f"Launch decision: {launch_limit_words(controller, res.params.get(LAUNCH_LIMIT))}"
-        refused = launch_refusals(flights)
+        words = launch_limit_words(controller, res.params.get(LAUNCH_LIMIT))
+        launch = words[0].upper() + words[1:]
+        refused = launch_refusals(flights) if controller in LAUNCH_CONTROLLERS else 0
         if refused:
             launch += (f"; {refused} of {len(flights)} launches refused (the ground station's "
                        "wind record had a gust sigma above the limit: those flights stayed on "
                        "the rails and count as aborted)")
-        elif controller != "chapter" and len(flights):
+        elif controller in LAUNCH_CONTROLLERS and len(flights):
             launch += "; no launch refused"
         launch += "."
     header = dbc.Alert([

@@ -78,6 +78,11 @@ def test_the_uniform_amplitude_is_a_percentage_of_the_wind():
     ({"disturbance": "storm"}, "disturbance", ["'storm' is not allowed", "dryden"]),
     ({"threshold": "0"}, "threshold", ["threshold = 0 % is not allowed", "≤ 100 %"]),
     ({"threshold": "x"}, "threshold", ["threshold is not a number: 'x'"]),
+    ({"launch_gust_limit": "11"}, "launch_gust_limit",
+     ["launch gust limit = 11 m/s is not allowed: must be within [0, 10] m/s (0: always "
+      "launch; empty: the default)"]),
+    ({"launch_gust_limit": "fast"}, "launch_gust_limit",
+     ["launch gust limit is not a number: 'fast'", "within [0, 10] m/s"]),
 ])
 def test_bad_turbulence_inputs_are_reported_beside_their_field(page, values, field, words):
     cmp = page("campaign")
@@ -163,6 +168,114 @@ def test_a_run_stored_before_the_choice_flew_the_uniform_30_percent_2_s():
     assert (texts["disturbance"], texts["gust_amplitude"], texts["gust_period"],
             texts["turbulence"]) == ("uniform", "30", "2", "auto")
     assert cc.turbulence_words(old) == "uniform ±30 % (at least 1 m/s), new sample every 2 s"
+
+
+# ----------------------------------------------------------------------- the launch decision
+
+
+def launch_styles_of(cmp, out) -> tuple[dict, dict]:
+    """The launch gust limit's block and the chapter's note in its place: their styles."""
+    start = len(cmp.FLAGGED) + len(cmp.FEEDBACK) + 3
+    return out[start], out[start + 1]
+
+
+def component_of(component, wanted_id):
+    """The component of id ``wanted_id`` in a layout tree (None when absent)."""
+    if getattr(component, "id", None) == wanted_id:
+        return component
+    children = getattr(component, "children", None)
+    for child in children if isinstance(children, list | tuple) else [children]:
+        if child is not None and not isinstance(child, str | int | float):
+            found = component_of(child, wanted_id)
+            if found is not None:
+                return found
+    return None
+
+
+def test_the_launch_gust_limit_reaches_the_campaign_job_only_when_set(page, svc):
+    out = cc.parse_inputs({**BASE, "launch_gust_limit": "2.5"})
+    assert out.valid and out.params["launch_gust_limit"] == 2.5
+    assert kinds.get("campaign").validate(out.params)["launch_gust_limit"] == 2.5
+    assert cc.parse_inputs({**BASE, "launch_gust_limit": "0"}).params["launch_gust_limit"] == 0
+    default = cc.parse_inputs({**BASE, "launch_gust_limit": ""})
+    assert default.valid and "launch_gust_limit" not in default.params
+    # the chapter's controller has none: the (hidden) field is not read
+    chapter = cc.parse_inputs({**BASE, "controller": "chapter", "launch_gust_limit": "x"})
+    assert chapter.valid and "launch_gust_limit" not in chapter.params
+    # in the link with a gain-scheduled controller only
+    assert cc.query_of(out.texts, None)["launch_gust_limit"] == "2.5"
+    assert "launch_gust_limit" not in cc.query_of({**out.texts, "controller": "chapter"}, None)
+    assert "launch_gust_limit" not in cc.query_of(default.texts, None)
+    texts, _run, notes = cc.parse_query({"controller": "scheduled", "launch_gust_limit": "3"})
+    assert notes == [] and texts["launch_gust_limit"] == "3"
+    # Run with a bad limit: no job
+    cmp = page("campaign")
+    _rid, _ids, said, *_ = cmp.choose_job(svc, 1, {**BASE, "launch_gust_limit": "20"}, [],
+                                          None, False)
+    assert said == "Fix the marked inputs first." and svc.store.count_runs() == 0
+
+
+def test_the_launch_gust_limit_shows_for_the_gain_scheduled_controllers_only(page):
+    cmp = page("campaign")
+    assert launch_styles_of(cmp, cmp.check_view(BASE, None)) == ({}, {"display": "none"})
+    chapter = {**BASE, "controller": "chapter", "launch_gust_limit": "99"}
+    out = cmp.check_view(chapter, None)
+    assert launch_styles_of(cmp, out) == ({"display": "none"}, {})
+    assert feedback_of(cmp, out)["launch_gust_limit"] == "" and out[-3] is False
+    layout = cmp.layout(controller="scheduled")
+    field = component_of(layout, "cmp-launch_gust_limit")
+    assert field.placeholder == "default 1.8" and field.value == ""
+    assert component_of(layout, "cmp-launch").style == {}
+    assert "the ground station's 300-s wind record has a gust sigma above this" in \
+        component_of(layout, "cmp-launch-help").children
+    assert component_of(cmp.layout(), "cmp-launch").style == {"display": "none"}  # chapter
+
+
+def test_reopening_a_campaign_restores_its_launch_gust_limit(svc, page):
+    cmp = page("campaign")
+    inputs = cc.parse_inputs({**BASE, "launch_gust_limit": "2.5"})
+    kind, normal = svc.validate(inputs.kind, inputs.params)
+    run_id = svc.store.create_run(kind.name, normal, seed=1, n_chunks=1, units_total=2,
+                                  unit_name="flights", backend="inline")
+    _, _, message, *values = cmp.choose_job(svc, None, {}, [], run_id, True)
+    restored = dict(zip(cmp.INPUTS, values, strict=True))
+    assert message == "" and restored["launch_gust_limit"] == "2.5"
+    again = cc.parse_inputs({**restored, "kind": "campaign"})
+    assert kinds.get("campaign").validate(again.params) == normal
+    # a campaign flown at the default: the field empty again
+    assert cc.texts_of_params("campaign", {"controller": "scheduled"})["launch_gust_limit"] == ""
+
+
+def test_the_report_states_the_launch_decision_and_the_refusals(svc, page):
+    cmp = page("campaign")
+    flights = pd.DataFrame([
+        {"aircraft": "light", "wind_ms": 0.0, "seed": i, "outcome": outcome,
+         "flight_time_s": time, "touchdown_x_m": 0.5 if outcome == "landed" else math.nan,
+         "touchdown_y_m": 0.0 if outcome == "landed" else math.nan,
+         "landing_speed_ms": 10.0 if outcome == "landed" else math.nan}
+        for i, (outcome, time) in enumerate([("landed", 180.0), ("aborted", 0.0),
+                                             ("aborted", 95.0)])])
+    # the second never left the rails; the third aborted in the air (go-arounds)
+    assert cc.launch_refusals(flights) == 1
+
+    def stored(params):
+        params = kinds.get("campaign").validate(params)
+        run_id = svc.store.create_run("campaign", params, seed=1, n_chunks=1, units_total=3,
+                                      unit_name="flights", backend="inline")
+        svc.store.finish(run_id, "succeeded", {"flights": 3}, False, "done", units_done=3,
+                         tables={"flights": flights})
+        return {"id": run_id, "status": "succeeded", "has_result": True}
+
+    base = {"aircraft": ["light"], "wind": [0.0], "flights": 3,
+            "controller": "scheduled+go-around"}
+    text = str(cmp.results_view(svc, stored({**base, "launch_gust_limit": 1.2}))[0])
+    assert ("Launch gust limit 1.2 m/s; 1 of 3 launches refused (the ground "
+            "station's wind record had a gust sigma above the limit") in text
+    default = str(cmp.results_view(svc, stored(base))[0])
+    assert "Launch gust limit 1.8 m/s (the default); 1 of 3" in default
+    chapter = str(cmp.results_view(svc, stored({**base, "controller": "chapter"}))[0])
+    assert "No launch decision (the chapter's controller always launches)." in chapter
+    assert "refused" not in chapter
 
 
 # ----------------------------------------------------------------------------- the envelope
