@@ -1,7 +1,9 @@
 """The Landing campaign page's turbulence inputs and landing envelope without a browser: the
 inputs parsed (good ones to job params, bad ones to a message beside the field), in the link and
 restored from a stored run; the envelope figure's axes, levels, threshold and edge; the envelope
-of a stored campaign over several intensities redrawn at another threshold."""
+of a stored campaign over several intensities redrawn at another threshold; the launch gust
+limit (to the job, its messages, shown for the gain-scheduled controllers, restored, stated in
+the report)."""
 
 from __future__ import annotations
 
