@@ -168,3 +168,165 @@ def test_replay_gives_the_flights_the_rule_saves():
     assert replay.loc[1, "flights_sequential"] == 20  # one round: curtailed
     assert replay.loc[1, "verdict_sequential"] == replay.loc[1, "verdict_full"] == "fails"
     assert replay.loc[2, "verdict_full"] == "fails"
+
+
+# -- the turbulence axis: several Dryden intensities ------------------------------------------
+
+def test_a_design_meets_the_threshold_only_at_every_intensity():
+    from studies.design_study import combined_verdict
+
+    assert combined_verdict(["meets", "meets"]) == "meets"
+    assert combined_verdict(["meets", "fails"]) == "fails"
+    assert combined_verdict(["undecided", "fails"]) == "fails"  # one failure decides it
+    assert combined_verdict(["meets", "undecided"]) == "undecided"
+    assert combined_verdict([]) == "undecided"
+
+
+def test_the_intensity_columns_are_tagged_by_level_or_value():
+    from simulation.turbulence import LEVELS_W20_MS
+    from studies.design_study import intensity_columns
+
+    cols = intensity_columns({"turbulence": [None, 5.0, 2.5, LEVELS_W20_MS["light"]]})
+    assert [c["label"] for c in cols] == ["auto", "5", "2p5", "light"]
+    assert cols[2]["share"] == "landed_share_w20_2p5" and cols[3]["verdict"] == \
+        "verdict_w20_light"
+    assert intensity_columns({"turbulence": 5.0}) == []  # one intensity: no axis
+    assert intensity_columns({"turbulence": [5.0]}) == []
+
+
+def _synthetic_flights(shares: dict[tuple[int, int], float], flights: int) -> pd.DataFrame:
+    """Flights of designs x intensities (W20 5 and 10 m/s), one wind: the first
+    ``share * flights`` of each landed."""
+    rows = []
+    for (d, k), share in shares.items():
+        for j in range(flights):
+            rows.append({"design_index": d, "wind_index": 0, "wind_ms": 0.0,
+                         "intensity_index": k, "w20_ms": [5.0, 10.0][k], "flight": j,
+                         "outcome": "landed" if j < share * flights else "crash"})
+    return pd.DataFrame(rows)
+
+
+def test_the_study_table_over_intensities_gives_shares_verdicts_and_the_edge():
+    from studies.design_study import study_table
+
+    designs = grid_designs({"wing_loading": np.array([4.0, 8.0, 12.0])},
+                           {"wingspan": 3.0, "rail_length": 12.0})
+    params = {"flights": 4, "round_flights": 4, "wind": [0.0], "threshold": 0.98,
+              "disturbance": "dryden", "turbulence": [5.0, 10.0]}
+    # design 0 lands every flight at both; 1 at W20 5 only (half at 10); 2 at neither
+    flights = _synthetic_flights({(0, 0): 1, (0, 1): 1, (1, 0): 1, (1, 1): 0.5, (2, 0): 0.5,
+                                  (2, 1): 0}, 4)
+    table = study_table(designs, pd.DataFrame(), flights, params).set_index("design_index")
+    assert list(table["landed_share_w20_5"]) == [1.0, 1.0, 0.5]
+    assert list(table["landed_share_w20_10"]) == [1.0, 0.5, 0.0]
+    assert list(table["verdict_w20_5"]) == ["meets", "meets", "fails"]
+    assert list(table["verdict"]) == ["meets", "fails", "fails"]
+    assert list(table["meets_threshold"]) == [True, False, False]
+    assert list(table["flights_flown"]) == [8, 8, 8]  # pooled over the intensities
+    assert table.loc[1, "landed_share"] == 0.75
+    # the edge: linear between 5 (share 1) and 10 (0.5) at 0.98; the lowest already below: 5
+    assert math.isnan(table.loc[0, "envelope_edge_w20_ms"])  # beyond the largest
+    assert table.loc[1, "envelope_edge_w20_ms"] == pytest.approx(5 + 0.02 / 0.5 * 5)
+    assert table.loc[2, "envelope_edge_w20_ms"] == 5.0
+    assert bool(table.loc[0, "recommended"]) and table["recommended"].sum() == 1
+    # one intensity: the table as before, no intensity columns
+    one = study_table(designs, pd.DataFrame(), flights[flights["intensity_index"] == 1]
+                      .drop(columns=["intensity_index", "w20_ms"]),
+                      {**params, "turbulence": 10.0})
+    assert "envelope_edge_w20_ms" not in one and not any("_w20_" in c for c in one)
+    assert list(one["verdict"]) == ["meets", "fails", "fails"]
+
+
+@pytest.fixture
+def study_service(tmp_path):
+    from jobs import JobService, kinds
+    from jobs.backends import InlineBackend
+    from jobs.store import Store
+
+    kinds.register_selftest_kinds()
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    service = JobService(store, InlineBackend(store))
+    yield service
+    service.close()
+
+
+#: the fake study (jobs.study_kind._selftest_flight): lands with probability
+#: 1.5 - wing loading / 10 - W20 / 50
+FAKE = {"wing_loading": "4:10:6", "wingspan": 3, "wind": [0], "flights": 4, "round_flights": 2,
+        "seed": 5, "disturbance": "dryden"}
+
+
+def test_two_intensities_fly_as_two_studies_of_one_with_the_same_seeds(study_service):
+    from jobs import kinds
+    from jobs.study_kind import study_plan
+    from studies.design_study import combined_verdict
+
+    kind = kinds.get("selftest_design_study")
+    params = kind.validate({**FAKE, "turbulence": "5,severe"})
+    assert params["turbulence"] == [5.0, pytest.approx(23.15, abs=0.01)]
+    assert kind.validate(params) == params
+    plan = study_plan(params)
+    assert len(plan) == 2 + 2 * 2 * 2  # take-offs; rounds x designs x intensities
+    assert {c["k"] for c in plan[2:]} == {0, 1}
+    for i, chunk in enumerate(plan):  # the sequential rule per (design, intensity)
+        deps = kind.depends_on(params, i)
+        assert all(plan[j]["k"] == chunk.get("k") and plan[j]["d"] == chunk["d"] for j in deps)
+    two = study_service.result(study_service.submit("selftest_design_study", params))
+    designs, flights = two.tables["designs"].set_index("design_index"), two.tables["flights"]
+    keys = ["design_index", "wind_index", "flight"]
+    verdicts = []
+    for k, w20 in enumerate(["5", "severe"]):
+        one_params = kind.validate({**FAKE, "turbulence": w20})
+        assert all("k" not in c for c in study_plan(one_params))  # one intensity: as before
+        one = study_service.result(study_service.submit("selftest_design_study", one_params))
+        alone = one.tables["designs"].set_index("design_index")
+        at = flights[flights["intensity_index"] == k].sort_values(keys).reset_index(drop=True)
+        ref = one.tables["flights"].sort_values(keys).reset_index(drop=True)
+        assert list(at["seed"]) == list(ref["seed"]) and list(at["outcome"]) == \
+            list(ref["outcome"])
+        label = "5" if k == 0 else "severe"
+        assert list(designs[f"landed_share_w20_{label}"]) == list(alone["landed_share"])
+        assert list(designs[f"flights_w20_{label}"]) == list(alone["flights_flown"])
+        assert list(designs[f"verdict_w20_{label}"]) == list(alone["verdict"])
+        verdicts.append(list(alone["verdict"]))
+    # the same seeds at each intensity (common random numbers)
+    by_k = [flights[flights["intensity_index"] == k].set_index(keys)["seed"] for k in (0, 1)]
+    common = by_k[0].index.intersection(by_k[1].index)
+    assert len(common) and (by_k[0][common] == by_k[1][common]).all()
+    assert list(designs["verdict"]) == [combined_verdict(v) for v in zip(*verdicts,
+                                                                          strict=True)]
+    assert two.summary["flights_full_campaign"] == 2 * 4 * 2
+    assert [a["label"] for a in two.summary["intensities"]] == ["5", "severe"]
+
+
+@pytest.mark.parametrize("turbulence, disturbance, words", [
+    ([], "dryden", "a list of levels"),
+    (["light", "gale"], "dryden", "'gale' is not allowed"),
+    ("5,x", "dryden", "'x' is not allowed"),
+    ([[5]], "dryden", "is not allowed"),
+    ([5, 10], "uniform", "several turbulence intensities need disturbance='dryden'"),
+])
+def test_bad_intensity_lists_name_turbulence(turbulence, disturbance, words):
+    from jobs import JobParamsError, kinds
+
+    with pytest.raises(JobParamsError) as err:
+        kinds.get("design_study").validate({"wingspan": 3, "disturbance": disturbance,
+                                            "turbulence": turbulence})
+    assert err.value.field == "turbulence" and words in str(err.value)
+
+
+def test_the_study_size_counts_the_intensities():
+    from jobs import JobParamsError, kinds
+    from jobs.study_kind import MAX_STUDY_FLIGHTS, study_designs
+
+    params = {"wingspan": "2:8:1", "wing_loading": "4:10:2", "wind": [0, 2, 4, 6],
+              "disturbance": "dryden"}
+    normal = kinds.get("design_study").validate({**params, "flights": 1})
+    designs = int(study_designs(normal)["feasible"].sum())
+    flights = MAX_STUDY_FLIGHTS // (designs * 4 * 2) + 1  # fits with one, not with two
+    assert flights * designs * 4 <= MAX_STUDY_FLIGHTS and flights <= 200
+    kinds.get("design_study").validate({**params, "flights": flights, "turbulence": 5})
+    with pytest.raises(JobParamsError) as err:
+        kinds.get("design_study").validate({**params, "flights": flights,
+                                            "turbulence": [5, 10]})
+    assert err.value.field == "flights" and "x 2 intensities" in str(err.value)
