@@ -326,10 +326,10 @@ def launch_limits() -> tuple[float, float, float]:
 
 
 def _launch_limit_help() -> str:
-    default, top, record = launch_limits()
+    default, _top, record = launch_limits()
     return (f"Empty: the default, {default:g} m/s. 0: always launch; the flight stays on the "
             f"rails when the ground station's {record:g}-s wind record has a gust sigma above "
-            f"this (at most {top:g} m/s).")
+            "this.")
 
 
 def parse_launch_limit(text: object) -> tuple[float | None, str | None]:
