@@ -2,6 +2,8 @@
 
 The maps are drawn over the grid's first two axes that vary (wing loading, wingspan, rail
 length, in that order); a third varying axis is shown one value at a time (``slice_value``).
+A study of several Dryden intensities adds the envelope's edge as a map value and
+:func:`envelope_figure` (each design's share landed against W20).
 """
 
 from __future__ import annotations
@@ -12,7 +14,8 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-__all__ = ["AXIS_COLUMNS", "MAP_VALUES", "varying_axes", "study_map", "pareto_figure"]
+__all__ = ["AXIS_COLUMNS", "MAP_VALUES", "varying_axes", "study_map", "pareto_figure",
+           "envelope_figure"]
 
 #: the grid's axes: sizing column -> axis title
 AXIS_COLUMNS = {"wing_loading_kg_m2": "wing loading w_l [kg/m²]",
@@ -38,6 +41,8 @@ MAP_VALUES = {
     "ground_power_W": ("Analytic peak ground power P_g (Eq. 20.4)", "P_g [W]", "Viridis",
                        ",.0f"),
     "ground_area_m2": ("Analytic ground area A_g (Eq. 20.5)", "A_g [m²]", "Viridis", ",.0f"),
+    "envelope_edge_w20_ms": ("Landing envelope: the W20 where the share landed falls below the "
+                             "threshold", "edge W20 [m/s]", "RdYlGn", ".1f"),
 }
 
 
@@ -77,6 +82,8 @@ def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
         if isinstance(v, int | float) and math.isfinite(v):
             z[i, j] = v
             text[i, j] = format(v, fmt)
+        elif value == "envelope_edge_w20_ms" and value in row and row.get("flights_flown", 0):
+            text[i, j] = "beyond"  # flown, and not below the threshold at any intensity
         else:
             text[i, j] = "infeasible" if not row.get("feasible", True) else str(
                 row.get("verdict", ""))
@@ -164,5 +171,56 @@ def pareto_figure(table: pd.DataFrame, objective: str, threshold: float,
                       xaxis={"title": label, "type": "log"},
                       yaxis={"title": "landed on the rails [%]", "range": [-3, 103]},
                       margin={"l": 70, "r": 20, "t": 50, "b": 60},
+                      legend={"orientation": "h", "y": -0.22})
+    return fig
+
+
+def _design_name(row: pd.Series) -> str:
+    return (f"#{int(row['design_index'])}: d {row['wingspan_m']:g} m, w_l "
+            f"{row['wing_loading_kg_m2']:g} kg/m², L {row['rail_length_m']:g} m")
+
+
+def envelope_figure(table: pd.DataFrame, axis: list[dict], threshold: float,
+                    height: int = 420) -> go.Figure:
+    """Each flown design's share landed against the Dryden intensity W20 (the study's
+    turbulence axis: ``axis`` as :func:`studies.design_study.intensity_columns` gives it; an
+    auto intensity, whose W20 follows the wind, is left out), the threshold, and each design's
+    envelope edge (``envelope_edge_w20_ms``) on it; the recommended design drawn bold."""
+    stated = sorted((a for a in axis if a["w20_ms"] is not None), key=lambda a: a["w20_ms"])
+    fig = go.Figure()
+    flown = table[table.get("flights_flown", pd.Series(0, index=table.index)).fillna(0) > 0] \
+        if len(table) else table
+    if not stated or not len(flown):
+        fig.add_annotation(text="no design was flown at a stated intensity" if stated else
+                           "no stated intensity (auto follows the wind)", showarrow=False,
+                           x=0.5, y=0.5, xref="paper", yref="paper")
+    x = [a["w20_ms"] for a in stated]
+    legend = len(flown) <= 12
+    for _, row in flown.iterrows():
+        best = bool(row.get("recommended", False))
+        y = [100 * float(row[a["share"]]) if a["share"] in row and pd.notna(row[a["share"]])
+             else None for a in stated]
+        fig.add_trace(go.Scatter(
+            x=x, y=y, mode="lines+markers", name=_design_name(row), showlegend=legend or best,
+            line={"width": 3.5 if best else 1.5, **({"color": "gold"} if best else {})},
+            hovertemplate=_design_name(row) + "<br>W20 %{x:.1f} m/s: landed %{y:.1f} %"
+            "<extra></extra>"))
+    edges = flown[np.isfinite(flown["envelope_edge_w20_ms"].astype(float))] \
+        if "envelope_edge_w20_ms" in flown else flown.iloc[0:0]
+    if len(edges):
+        fig.add_trace(go.Scatter(
+            x=edges["envelope_edge_w20_ms"], y=[100 * threshold] * len(edges), mode="markers",
+            name="envelope edge", marker={"symbol": "x", "size": 11, "color": "firebrick"},
+            text=[_design_name(r) for _, r in edges.iterrows()],
+            hovertemplate="%{text}<br>edge W20 %{x:.1f} m/s<extra></extra>"))
+    fig.add_hline(y=100 * threshold, line={"dash": "dash", "color": "firebrick"},
+                  annotation_text=f"threshold {100 * threshold:g} %",
+                  annotation_position="bottom left")
+    left_out = " (auto, which follows the wind, not drawn)" if len(stated) < len(axis) else ""
+    fig.update_layout(title={"text": "Landing envelope: share landed against the Dryden "
+                             f"intensity, per design{left_out}", "font": {"size": 14}},
+                      height=height, margin={"l": 70, "r": 20, "t": 50, "b": 60},
+                      xaxis={"title": "Dryden intensity W20 [m/s]"},
+                      yaxis={"title": "landed on the rails [%]", "range": [-3, 103]},
                       legend={"orientation": "h", "y": -0.22})
     return fig

@@ -2,6 +2,11 @@
 parameters or messages (one per input) out; a finished study's table in, the summary, the
 recommended design and its Simulate link out. The figures are in :mod:`study_figures`.
 
+The Dryden intensity may be a comma list (the study's turbulence axis, as the Landing campaign
+page reads it): every design flies every listed intensity with the same seeds, and lands
+reliably (meets the threshold) only if it does at every one (:data:`INTENSITY_RULE`); the
+table then shows the share landed at each and the envelope's edge W20.
+
 A link with ``kind=selftest_design_study`` runs the job layer's test-only study of fake flights
 (when that kind is registered, ``AWE_JOBS_SELFTEST=1``), for the browser tests.
 """
@@ -26,7 +31,12 @@ __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "
            "DISTURBANCES", "OBJECTIVES", "parse_inputs", "parse_query", "query_of",
            "texts_of_params", "design_extra_of_params", "simulate_link", "recommended_lines",
            "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX", "TURBULENCE_TEXTS",
-           "turbulence_words"]
+           "turbulence_words", "INTENSITY_RULE", "table_columns", "intensity_axis"]
+
+#: the verdict over several intensities, as the page states it
+INTENSITY_RULE = ("With several Dryden intensities every design flies its campaign at each, "
+                  "with the same seeds, and lands reliably only if it meets the threshold at "
+                  "every one; the recommended design is the cheapest of those.")
 
 #: the other sizing inputs (no field on the page) travel in the link as ``design.<name>``
 EXTRA_PREFIX = "design."
@@ -160,9 +170,12 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             x = _number(texts, errors, name, label, unit, 0.0, math.inf, lo_open=True)
             if x is not None:
                 params[name] = x
-    # the stated turbulence, one Dryden intensity (the campaign page flies several), as the
-    # Landing campaign page reads it
-    params.update(parse_turbulence(texts, errors, many=False))
+    # the stated turbulence, one Dryden intensity or several (the study's turbulence axis), as
+    # the Landing campaign page reads it; a list of one is that one
+    turbulence = parse_turbulence(texts, errors, many=True)
+    if isinstance(turbulence.get("turbulence"), list) and len(turbulence["turbulence"]) == 1:
+        turbulence["turbulence"] = turbulence["turbulence"][0]
+    params.update(turbulence)
     for name, allowed in (("controller", CONTROLLERS), ("objective", OBJECTIVES),
                           ("kind", KINDS)):
         if texts[name] not in allowed:
@@ -313,6 +326,13 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
         f"{_pct(best['landed_ci_low'])} to {_pct(best['landed_ci_high'])}); threshold "
         f"{_pct(params['threshold'])}: margin {margin:+.1f} points",
     ]
+    if best.get("landed_share_at"):
+        edge = best.get("envelope_edge_w20_ms")
+        lines.append("at each intensity: " + ", ".join(
+            f"{_w20_words(a['w20_ms'])} {a['landed']} of {a['flights_flown']} "
+            f"({_pct(a['landed_share'])})" for a in best["landed_share_at"])
+            + "; envelope edge " + (f"W20 = {edge:.1f} m/s" if isinstance(edge, int | float)
+                                    else "beyond the largest intensity flown"))
     budget_words = []
     for name, (label, _unit) in BUDGET_INPUTS.items():
         left = margins.get(f"{name}_fraction_left")
@@ -324,7 +344,7 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
 
 
 def summary_lines(summary: dict[str, Any]) -> list[str]:
-    return [
+    lines = [
         summary.get("message", ""),
         f"{summary.get('designs', 0)} designs, {summary.get('feasible', 0)} feasible, "
         f"{summary.get('meets_threshold', 0)} meet the threshold, {summary.get('in_region', 0)}"
@@ -333,6 +353,29 @@ def summary_lines(summary: dict[str, Any]) -> list[str]:
         f"{summary.get('flights_saved', 0):,} of the full campaigns' "
         f"{summary.get('flights_full_campaign', 0):,}.",
     ]
+    axis = summary.get("intensities") or []
+    if axis:
+        lines.append("Meeting the threshold at each intensity: " + ", ".join(
+            f"{a['meets_threshold']} at {_w20_words(a['w20_ms'])}" for a in axis)
+            + "; a design lands reliably only if it does at every one.")
+    return lines
+
+
+def _w20_words(w20: float | None) -> str:
+    from simulation.turbulence import intensity_label
+
+    return intensity_label(w20)
+
+
+def intensity_axis(params: dict[str, Any]) -> list[dict[str, Any]]:
+    """The study's turbulence axis (:func:`studies.design_study.intensity_columns`): per
+    listed intensity its W20 (None: auto), tag and table columns; empty for a study of one."""
+    from studies.design_study import intensity_columns
+
+    try:
+        return intensity_columns(params or {})
+    except (TypeError, ValueError):  # a stored run's odd parameters: no axis to show
+        return []
 
 
 #: the per-design table's columns on the page: column -> (header, format)
@@ -348,6 +391,26 @@ TABLE_COLUMNS = {
     "landed_ci_low": ("CI low", ".1%"), "landed_ci_high": ("CI high", ".1%"),
     "verdict": ("verdict", ""), "limited_by": ("over budget", ""),
 }
+
+
+def table_columns(params: dict[str, Any]) -> dict[str, tuple[str, str]]:
+    """The table's columns for a study: :data:`TABLE_COLUMNS`, and with several intensities
+    the share landed and verdict at each and the envelope's edge, before the verdict."""
+    axis = intensity_axis(params)
+    if not axis:
+        return dict(TABLE_COLUMNS)
+    out: dict[str, tuple[str, str]] = {}
+    for name, value in TABLE_COLUMNS.items():
+        if name == "verdict":
+            for a in axis:
+                tag = a["label"] if a["w20_ms"] is None or a["label"].isalpha() else \
+                    f"{a['w20_ms']:g} m/s"
+                out[a["share"]] = (f"landed at W20 {tag}", ".1%")
+                out[a["verdict"]] = (f"verdict at {tag}", "")
+            out["envelope_edge_w20_ms"] = ("edge W20 [m/s]", ".1f")
+            value = ("verdict (every W20)", "")
+        out[name] = value
+    return out
 
 
 def csv_name(run_id: str) -> str:

@@ -1,6 +1,7 @@
 """Design study page: simulation across a grid of sized designs, in the background; ratio and
 landing-success maps, the region meeting threshold and budgets, the recommended design, a
-Pareto plot and the per-design CSV."""
+Pareto plot and the per-design CSV; over several Dryden intensities, each design's landing
+envelope (share landed against W20, the edge on the map)."""
 
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from ._design_study_core import (
     CONTROLLERS,
     DEFAULTS,
     DISTURBANCES,
+    INTENSITY_RULE,
     KINDS,
     OBJECTIVES,
     TABLE_COLUMNS,
@@ -27,12 +29,14 @@ from ._design_study_core import (
     TURBULENCE_TEXTS,
     csv_name,
     field_of_param,
+    intensity_axis,
     parse_inputs,
     parse_query,
     query_of,
     recommended_lines,
     simulate_link,
     summary_lines,
+    table_columns,
     texts_of_params,
     turbulence_words,
 )
@@ -73,8 +77,10 @@ LABELS = {
                     "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
     "turbulence": ("Dryden intensity W20", "m/s or level", "MIL-F-8785C intensity by W20, the "
                    "wind at 20 ft: light (7.7 m/s), moderate (15.4 m/s), severe (23.2 m/s), a "
-                   "value in m/s (0 to 40), or auto = max(v_w, 3 m/s). One here: several, "
-                   "the landing envelope, fly on the Landing campaign page."),
+                   "value in m/s (0 to 40), or auto = max(v_w, 3 m/s); one, or several "
+                   "separated by commas (e.g. 0,light,moderate): every design flies each with "
+                   "the same seeds and lands reliably only if it meets the threshold at every "
+                   "one."),
 }
 for _name, (_label, _unit) in {**AXIS_INPUTS, **BASE_INPUTS}.items():
     LABELS[_name] = (_label, _unit, "VALUE or START:STOP:STEP (STOP included when it falls on "
@@ -106,6 +112,7 @@ def _turbulence_inputs(texts: dict) -> list:
     return [
         *_dropdown("disturbance", "Turbulence", model, DISTURBANCES),
         *turbulence_fields(P, texts, _text_row, _wide_text_row),
+        html.Div(INTENSITY_RULE, id=f"{P}-intensity-rule", className="small text-muted"),
     ]
 
 
@@ -176,6 +183,9 @@ def layout(**query):
                           figure=figures.empty_figure("no study yet", 420)),
                 dcc.Graph(id=f"{P}-pareto", config=GRAPH_CONFIG,
                           figure=figures.empty_figure("no study yet", 420)),
+                html.Div(dcc.Graph(id=f"{P}-envelope", config=GRAPH_CONFIG,
+                                   figure=figures.empty_figure("no study yet", 420)),
+                         id=f"{P}-envelope-col", style={"display": "none"}),
                 html.H5("Every design"),
                 html.Div(id=f"{P}-table"),
             ], lg=9),
@@ -257,14 +267,15 @@ def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
 choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job, hidden=HIDDEN)
 
 
-def _table(designs: pd.DataFrame):
-    cols = [c for c in TABLE_COLUMNS if c in designs]
+def _table(designs: pd.DataFrame, params: dict | None = None):
+    columns = table_columns(params or {}) if params else TABLE_COLUMNS
+    cols = [c for c in columns if c in designs]
     frame = designs[cols].copy()
-    fmt = {c: TABLE_COLUMNS[c][1] for c in cols}
+    fmt = {c: columns[c][1] for c in cols}
     return dash_table.DataTable(
         id=f"{P}-designs-table", data=frame.to_dict("records"), page_size=25,
         sort_action="native",
-        columns=[{"name": TABLE_COLUMNS[c][0], "id": c, "type": "numeric" if fmt[c] else "text",
+        columns=[{"name": columns[c][0], "id": c, "type": "numeric" if fmt[c] else "text",
                   **({"format": dash_table.FormatTemplate.percentage(1)} if "%" in fmt[c] else
                      {"format": {"specifier": fmt[c]}} if fmt[c] else {})} for c in cols],
         style_table={"overflowX": "auto"}, style_cell={"fontSize": 12, "padding": "2px 6px"},
@@ -308,7 +319,7 @@ def results_view(svc, done: dict | None) -> list:
         ]), class_name="mb-2 border-success", id=f"{P}-recommended-card")
     else:
         card = ""
-    return [head, card, _table(designs), designs.to_json(orient="split"), False]
+    return [head, card, _table(designs, res.params), designs.to_json(orient="split"), False]
 
 
 @callback(
@@ -325,10 +336,12 @@ def results(done):
 
 def maps_view(designs_json: str | None, value: str, slice_value, threshold_text: str,
               objective: str, params: dict | None = None) -> list:
-    """The three figures and the third axis' choices for the stored designs."""
+    """The three figures, the third axis' choices for the stored designs, and with several
+    intensities the landing envelope (hidden otherwise)."""
+    hidden = {"display": "none"}
     if not designs_json:
         empty = figures.empty_figure("no finished study yet", 420)
-        return [empty, empty, empty, [], None, {"display": "none"}]
+        return [empty, empty, empty, [], None, hidden, empty, hidden]
     import io
 
     designs = pd.read_json(io.StringIO(designs_json), orient="split")
@@ -342,10 +355,19 @@ def maps_view(designs_json: str | None, value: str, slice_value, threshold_text:
         style = {}
     threshold = (params or {}).get("threshold", 0.98)
     analytic = "ground_area_m2" if objective == "ground_area" else "ground_power_W"
-    return [study_figures.study_map(designs, value, slice_value),
+    axis = intensity_axis(params or {})
+    if value == "envelope_edge_w20_ms" and value not in designs:
+        success = figures.empty_figure("this study flew one turbulence intensity: no landing "
+                                       "envelope edge (list several Dryden intensities)", 420)
+    else:
+        success = study_figures.study_map(designs, value, slice_value)
+    envelope = (study_figures.envelope_figure(designs, axis, threshold) if axis
+                else figures.empty_figure("one turbulence intensity", 420))
+    return [success,
             study_figures.study_map(designs, analytic, slice_value),
             study_figures.pareto_figure(designs, objective, threshold),
-            options, slice_value if options else None, style]
+            options, slice_value if options else None, style,
+            envelope, {} if axis else hidden]
 
 
 @callback(
@@ -355,6 +377,8 @@ def maps_view(designs_json: str | None, value: str, slice_value, threshold_text:
     Output(f"{P}-slice", "options"),
     Output(f"{P}-slice", "value"),
     Output(f"{P}-slice-col", "style"),
+    Output(f"{P}-envelope", "figure"),
+    Output(f"{P}-envelope-col", "style"),
     Input(f"{P}-designs", "data"),
     Input(f"{P}-map-value", "value"),
     Input(f"{P}-slice", "value"),

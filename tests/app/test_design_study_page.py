@@ -165,7 +165,10 @@ def test_the_stated_turbulence_goes_to_the_study_job():
 
 
 @pytest.mark.parametrize("values, field, words", [
-    ({"disturbance": "dryden", "turbulence": "0,light"}, "turbulence", "flies one intensity"),
+    ({"disturbance": "dryden", "turbulence": "0,,light"}, "turbulence",
+     "an intensity is empty in '0,,light'"),
+    ({"disturbance": "dryden", "turbulence": "0,gale"}, "turbulence",
+     "one or several, separated by commas"),
     ({"disturbance": "dryden", "turbulence": "gale"}, "turbulence", "'gale' is not allowed"),
     ({"gust_amplitude": "-5"}, "gust_amplitude", "from 0 to 100 % of the wind"),
     ({"gust_period": "100"}, "gust_period", "from 0.05 to 60 s"),
@@ -209,3 +212,72 @@ def test_reopening_a_study_restores_its_turbulence(svc, page):
     old = core.texts_of_params("design_study", {"wing_loading": 4.0, "wingspan": 3.0})
     assert (old["disturbance"], old["gust_amplitude"], old["gust_period"]) == (
         "uniform", "30", "2")
+
+
+def test_a_study_over_several_intensities_shows_its_envelope(svc, page):
+    study = page("design_study")
+    values = {**FAKE, "disturbance": "dryden", "turbulence": "5,severe", "winds": "0",
+              "flights": "4"}
+    inputs = core.parse_inputs(values)
+    assert inputs.valid, inputs.errors
+    assert inputs.params["turbulence"] == [5.0, "severe"]
+    out = study.check_view({**core.DEFAULTS, **values}, None)
+    assert out[-3] is False  # Run enabled
+    assert "turbulence=5%2Csevere" in out[-2] or "turbulence=5,severe" in out[-2]
+    job = svc.submit(inputs.kind, inputs.params)
+    done = {"id": job, "status": "succeeded", "has_result": True}
+    head, card, table, designs_json, _ = study.results_view(svc, done)
+    assert "a design lands reliably only if it does at every one" in str(head)
+    headers = [c["name"] for c in table.columns]
+    assert "landed at W20 5 m/s" in headers and "landed at W20 severe" in headers
+    assert "edge W20 [m/s]" in headers and "verdict (every W20)" in headers
+    params = svc.result(job).params
+    figs = study.maps_view(designs_json, "landed_share", None, "98", "ground_power", params)
+    envelope, style = figs[6], figs[7]
+    assert style == {} and envelope.layout.xaxis.title.text == "Dryden intensity W20 [m/s]"
+    assert envelope.layout.yaxis.title.text == "landed on the rails [%]"
+    design_lines = [t for t in envelope.data if t.name and t.name.startswith("#")]
+    assert len(design_lines) == 6 and all(list(t.x) == [5.0, pytest.approx(23.15, abs=0.01)]
+                                          for t in design_lines)
+    edge_map = study.maps_view(designs_json, "envelope_edge_w20_ms", None, "98",
+                               "ground_power", params)[0]
+    assert edge_map.data[0].colorbar.title.text == "edge W20 [m/s]"
+    # one intensity: no envelope, the edge map says why
+    one = core.parse_inputs({**FAKE, "winds": "0", "flights": "2"})
+    job1 = svc.submit(one.kind, one.params)
+    one_json = study.results_view(svc, {"id": job1, "status": "succeeded",
+                                        "has_result": True})[3]
+    figs1 = study.maps_view(one_json, "envelope_edge_w20_ms", None, "98", "ground_power",
+                            svc.result(job1).params)
+    assert figs1[7] == {"display": "none"}
+    assert "one turbulence intensity" in figs1[0].layout.annotations[0].text
+    # reopened: the list comes back
+    status = svc.status(job)
+    texts = core.texts_of_params(status["kind"], status["params"])
+    assert texts["turbulence"] == "5,severe"
+    assert kinds.get(inputs.kind).validate(core.parse_inputs(texts).params) == status["params"]
+
+
+def test_the_page_states_the_rule_over_intensities(page):
+    study = page("design_study")
+    text = str(study.layout())
+    assert core.INTENSITY_RULE in text
+    assert "only if it meets the threshold at every one" in core.INTENSITY_RULE
+
+
+def test_the_recommended_design_lists_its_share_at_each_intensity():
+    best = {"wingspan_m": 3.0, "wing_loading_kg_m2": 4.0, "rail_length_m": 12.0,
+            "mass_kg": 5.0, "added_mass_kg": 0.5, "takeoff_speed_ms": 9.0,
+            "ground_power_W": 160.0, "onboard_power_W": 40.0, "ground_area_m2": 120.0,
+            "landed": 8, "flights_flown": 8, "landed_share": 1.0, "landed_ci_low": 0.7,
+            "landed_ci_high": 1.0, "margins": {"landed_share_minus_threshold": 0.02},
+            "landed_share_at": [{"w20_ms": 5.0, "landed": 4, "flights_flown": 4,
+                                 "landed_share": 1.0},
+                                {"w20_ms": 7.71666, "landed": 4, "flights_flown": 4,
+                                 "landed_share": 1.0}],
+            "envelope_edge_w20_ms": None}
+    lines = core.recommended_lines(best, {"threshold": 0.98})
+    assert lines[-1] == ("at each intensity: W20 5.0 m/s 4 of 4 (100.0 %), light (W20 7.7 m/s) "
+                         "4 of 4 (100.0 %); envelope edge beyond the largest intensity flown")
+    best["envelope_edge_w20_ms"] = 6.25
+    assert core.recommended_lines(best, {"threshold": 0.98})[-1].endswith("W20 = 6.2 m/s")
