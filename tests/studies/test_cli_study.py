@@ -32,6 +32,13 @@ def _run(args: list[str], tmp_path: Path) -> subprocess.CompletedProcess:
     (["--wing-loading", "20:25:5", "--target-height", "5000"], "none of the study's 2 designs"),
     (["--controller", "pid"], "--controller='pid' is not allowed"),
     (["--bogus"], "unrecognized arguments: --bogus"),
+    (["--disturbance", "dryden", "--turbulence", "light,,severe"],
+     "--turbulence='light,,severe' is not allowed: an empty item in the list; each must be "
+     "light, moderate, severe, auto or W20 in m/s"),
+    (["--turbulence", "5,10"], "--turbulence='5,10' is not allowed with --disturbance uniform: "
+     "several intensities need --disturbance dryden"),
+    (["--disturbance", "dryden", "--turbulence", "5,gale"], "--turbulence='gale' is not "
+     "allowed: must be light, moderate, severe, auto, or W20 in m/s"),
 ])
 def test_bad_input_is_one_line_and_exit_2(args, words, tmp_path):
     out = _run(args, tmp_path)
@@ -60,3 +67,32 @@ def test_a_small_study_in_json_and_csv(tmp_path):
     text = _run(args, tmp_path)
     assert text.returncode == 0 and "flights flown" in text.stdout and "verdict" in text.stdout
     assert "study:" not in text.stderr  # no progress bar when stderr is not a terminal
+
+
+def test_a_study_over_two_intensities_reports_each_and_the_edge(tmp_path):
+    args = ["--wingspan", "3", "--wing-loading", "6", "--wind", "4", "--flights", "1",
+            "--round-flights", "1", "--seed", "9", "--backend", "inline", "--disturbance",
+            "dryden", "--turbulence", "2,light"]
+    out = _run([*args, "--format", "json"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    doc = json.loads(out.stdout)
+    assert doc["params"]["turbulence"] == [2.0, pytest.approx(7.7167, abs=1e-3)]
+    assert [a["label"] for a in doc["summary"]["intensities"]] == ["2", "light"]
+    (design,) = doc["designs"]
+    assert design["flights_w20_2"] == design["flights_w20_light"] == 1
+    assert design["flights_flown"] == 2 and doc["summary"]["flights_full_campaign"] == 2
+    both = [design["verdict_w20_2"], design["verdict_w20_light"]]
+    assert design["verdict"] == ("meets" if both == ["meets"] * 2 else "fails"
+                                 if "fails" in both else "undecided")
+    assert "envelope_edge_w20_ms" in design
+    # the text report of the same study (one flown study: its report built in process)
+    from studies.cli import text_report
+
+    text = text_report(doc["summary"], pd.DataFrame(doc["designs"]))
+    header = next(line for line in text.splitlines() if line.lstrip().startswith("#"))
+    assert "W20 2" in header and "W20 light" in header and "edge m/s" in header
+    assert "a design meets the threshold only if it does at every intensity" in text
+    end = header.index("edge m/s") + len("edge m/s")  # right-aligned under its header
+    cell = text.splitlines()[-1][:end].split()[-1]
+    assert cell == ("beyond" if design["envelope_edge_w20_ms"] is None
+                    else f"{design['envelope_edge_w20_ms']:.1f}")
