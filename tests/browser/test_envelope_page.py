@@ -69,11 +69,15 @@ def test_a_campaign_over_two_intensities_draws_its_envelope(app_duo, job_service
     assert severe_logs(duo) == []
 
 
-def test_the_study_page_states_one_turbulence(app_duo):
+def test_the_study_page_states_its_turbulence(app_duo):
     duo = app_duo
-    duo.wait_for_page(url=duo.server_url + "/study?disturbance=dryden&turbulence=light,severe")
-    duo.wait_for_contains_text("#study-turbulence-feedback", "flies one intensity")
+    duo.wait_for_page(url=duo.server_url + "/study?disturbance=dryden&turbulence=light,gale")
+    duo.wait_for_contains_text("#study-turbulence-feedback", "'gale' is not allowed")
     assert duo.find_element("#study-run").get_attribute("disabled") is not None
+    # several intensities: the study's turbulence axis
+    type_into(duo, "#study-turbulence", "light,severe")
+    duo.wait_for_contains_text("#study-turbulence-text", "light (W20 7.7 m/s), severe")
+    assert "at every one" in duo.find_element("#study-intensity-rule").text
     type_into(duo, "#study-turbulence", "moderate")
     duo.wait_for_contains_text("#study-turbulence-text", "moderate (W20 15.4 m/s)")
     assert not visible(duo, "#study-gust_amplitude")

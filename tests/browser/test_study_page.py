@@ -67,3 +67,19 @@ def test_a_tiny_real_study_flies(app_duo):
                "the landing-success map")
     assert "2 designs, 2 feasible" in text_of(duo, "#study-summary")
     screenshot(duo, "design-study-real")
+
+
+def test_a_study_over_two_intensities_shows_its_envelope(app_duo):
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + FAKE.replace("winds=0,6", "winds=0").replace(
+        "flights=10", "flights=4") + "&disturbance=dryden&turbulence=5,severe")
+    wait_until(lambda: duo.find_element("#study-run").is_enabled(), 20, "Run enabled")
+    click(duo, "#study-run")
+    duo.wait_for_element("#study-summary", timeout=90)
+    wait_until(lambda: "Landing envelope" in text_of(duo, "#study-envelope"), 20,
+               "the landing envelope")
+    assert "Dryden intensity W20 [m/s]" in text_of(duo, "#study-envelope")
+    assert "at every one" in duo.find_element("#study-summary").text
+    assert "edge W20 [m/s]" in duo.find_element("#study-table").text
+    screenshot(duo, "design-study-envelope")
+    assert severe_logs(duo) == []
