@@ -301,11 +301,26 @@ class CycleSettings:
     #: and 10 of them; an off-rails touch-down is a failure, an abort is safe
     go_around_filter_s: float = 0.0
     #: go-around: predicted |Y| at touch-down above this aborts [m]; the prediction
-    #: extrapolates the lateral ground speed over the time to go, at most this long [s]
-    go_around_y_m: float = 0.2
+    #: extrapolates the lateral ground speed over the time to go, at most this long [s].
+    #: The decision falls 30-40 m before the catch, 3-8 s before the touch-down, time the
+    #: final's lateral tracker has to correct: with 0.2 m (the rails' half-width) 6 of the
+    #: light aircraft's ten flights in 0.5-s gusts at 6 m/s aborted on lateral gust
+    #: readings, and with the check at 1 m the same flights touched down within 0.07 m of
+    #: the axis (docs/simulation.md, "Turbulence")
+    go_around_y_m: float = 0.5
     go_around_horizon_s: float = 1.0
     #: go-around: airspeed below this multiple of the stall speed aborts [-]
     go_around_stall_margin: float = 1.1
+    #: better controllers: a corner is switched earlier by the tail wind's drift over the turn
+    #: onto the next leg, ``w_tail dpsi / omega``: ``omega`` the turn rate of the LQR's steady
+    #: turn at the heading-error limit and the pattern airspeed, ``w_tail`` the mean wind's
+    #: component along the leg (the wind the ground station measured; in still air and on
+    #: legs across or into the wind the corners are unchanged). Without
+    #: it, in a 6 m/s wind the presets finished the turn onto the base leg 55-100 m beyond its
+    #: corner, 430-530 m from the winch, where the tether's drag across the base leg (1/4 of
+    #: 1/2 rho C_d d l v^2, 7 N on the light aircraft at 430 m) left its 8 N of thrust too
+    #: little and it stalled (0.5-s gusts: 13 of 40 flights at 6 m/s)
+    turn_anticipation: bool = True
     #: design airspeeds of the scheduled LQR, as multiples of the pattern airspeed [-]
     schedule_speed_factors: tuple[float, ...] = (0.8, 0.9, 1.0, 1.15, 1.3, 1.5, 1.75)
     #: Bryson scales of the scheduled LQR's states [u, v, w, phi, theta, psi, p, q, r]
@@ -395,6 +410,9 @@ class CycleDesign:
     precise_heading_error_rad: float = 0.2
     #: better controllers: level trims above the pattern trim's airspeed (the gust margin)
     speed_table: TrimTable | None = None
+    #: better controllers: turn rate of the LQR's steady turn at the heading-error limit and
+    #: the pattern airspeed, g tan(bank) / V (NaN: not designed) [rad/s]
+    turn_rate_rad_s: float = math.nan
 
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
@@ -452,6 +470,14 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
             gain = np.zeros((4, 9))
             schedule.gain_at(setup.trim.airspeed_ms, gain)
             precise_limit = bank / steady_turn_bank(a, b, gain)
+    turn_rate = math.nan
+    if controller != "chapter":
+        p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
+        a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
+        gain = np.zeros((4, 9))
+        schedule.gain_at(v, gain)
+        turn_bank = min(abs(steady_turn_bank(a, b, gain)) * precise_limit, cycle.bank_limit_rad)
+        turn_rate = g * math.tan(turn_bank) / v
     table = None
     if controller != "chapter" and cycle.gust_margin_sigmas > 0.0:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
@@ -461,7 +487,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
                        cycle.approach_tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller,
                        precise_heading_error_rad=precise_limit,
-                       speed_table=table)  # fmt: skip
+                       speed_table=table, turn_rate_rad_s=turn_rate)  # fmt: skip
 
 
 def circuit(plant: PlantParams, cycle: CycleSettings, controller: str,
@@ -523,6 +549,33 @@ def alignment_heading(
     """
     d = min(max(aim_x - px, min_lookahead_m), max_lookahead_m)
     return -math.atan2(py * (1.0 + k_align), d) + integral
+
+
+def anticipated_corners(points: list[Waypoint], start: tuple[float, float], wind_ms: float,
+                        airspeed_ms: float, turn_rate_rad_s: float) -> list[Waypoint]:
+    """``points`` with switching radii widened by the tail wind's drift over each turn onto
+    the next leg, in a mean head wind of ``wind_ms`` along the rails (blowing towards -X),
+    flown from ``start`` (X, Y) [m]; the last corner turns onto the rails' axis (+X). See
+    ``CycleSettings.turn_anticipation``."""
+    if not math.isfinite(turn_rate_rad_s) or turn_rate_rad_s <= 0.0:
+        return list(points)
+    out, prev = [], start
+    for i, wp in enumerate(points):
+        lx, ly = wp.x_m - prev[0], wp.y_m - prev[1]
+        nx, ny = ((points[i + 1].x_m - wp.x_m, points[i + 1].y_m - wp.y_m)
+                  if i + 1 < len(points) else (1.0, 0.0))
+        n_in, n_out = math.hypot(lx, ly), math.hypot(nx, ny)
+        if n_in < 1e-6 or n_out < 1e-6:
+            out.append(wp)
+            prev = (wp.x_m, wp.y_m)
+            continue
+        cos_turn = (lx * nx + ly * ny) / (n_in * n_out)
+        turn = math.acos(min(max(cos_turn, -1.0), 1.0))
+        tail = max(-wind_ms * lx / n_in, 0.0)
+        lead = wp.radius_m + tail * turn / turn_rate_rad_s
+        out.append(replace(wp, radius_m=max(wp.radius_m, min(lead, 0.5 * n_in))))
+        prev = (wp.x_m, wp.y_m)
+    return out
 
 
 def alpha_protected_pitch(theta_ref: float, theta: float, alpha: float, alpha_stall: float,
@@ -693,7 +746,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     c0, c1, c2 = pattern.corners[:3]
     pattern_turn = math.copysign(1.0, (c1.x_m - c0.x_m) * (c2.y_m - c1.y_m)
                                  - (c1.y_m - c0.y_m) * (c2.x_m - c1.x_m))
-    wps = WaypointList(pattern.waypoints())
+    anticipate = precise and cycle.turn_anticipation
+    corners = pattern.waypoints()
+    if anticipate:
+        corners = anticipated_corners(corners, (0.0, 0.0), wind.speed_ms,
+                                      setup.trim.airspeed_ms, design.turn_rate_rad_s)
+    wps = WaypointList(corners)
     leg_start = (0.0, 0.0)
     aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
     events: list[Event] = []
@@ -902,7 +960,12 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     c[H.C_TD_ARMED] = 0.0
                     climb = Waypoint(x[H.X_PX] + cycle.go_around_climb_m, 0.0,
                                      pattern.corners[0].z_m, pattern.turn_radius_m)  # fmt: skip
-                    wps = WaypointList([climb, *pattern.corners[1:]])
+                    corners = [climb, *pattern.corners[1:]]
+                    if anticipate:
+                        corners = anticipated_corners(corners, (x[H.X_PX], x[H.X_PY]),
+                                                      wind.speed_ms, setup.trim.airspeed_ms,
+                                                      design.turn_rate_rad_s)  # fmt: skip
+                    wps = WaypointList(corners)
                     leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
         near_ground = ph is Phase.CLIMB and -pz < cycle.climb_ground_height_m

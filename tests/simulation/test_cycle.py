@@ -291,7 +291,9 @@ def test_go_around_monitor_on_constructed_approaches():
         return _go_around_reason(x, plant, cs, d, airspeed, d.stall_alpha_rad, 0, 0, 0)
 
     assert why() == ""
-    x[H.X_PY] = 0.5  # half a metre off the axis
+    x[H.X_PY] = 0.9 * cs.go_around_y_m  # inside the lateral limit
+    assert why() == ""
+    x[H.X_PY] = 1.1 * cs.go_around_y_m  # beyond it
     assert "Y" in why()
     x[H.X_PY], x[H.X_PZ] = 0.0, x[H.X_PZ] - 0.5  # half a metre above the glide line
     assert "glide line" in why()
@@ -484,9 +486,15 @@ def test_blown_backwards_the_approach_keeps_the_nose_at_the_rails():
     # turn-back rule looked at the ground speed alone and turned it 274 deg away)
     r = run_flight("light", 9.0, 3, "scheduled+go-around", "dryden")
     df = r.timeseries
-    approach = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
-    heading = (approach["psi_rad"] + math.pi) % (2 * math.pi) - math.pi
-    assert len(approach) and heading.abs().max() < 1.0
+    gliding = df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])
+    heading = (df["psi_rad"] + math.pi) % (2 * math.pi) - math.pi
+    # each approach from the end of its turn onto the rails' axis (in a tail wind the base
+    # corner is switched early, and an approach may begin still turning off the down-wind leg)
+    aligned = []
+    for _, h in heading[gliding].groupby((~gliding).cumsum()[gliding]):
+        aligned.append(h[(h.abs() < 0.3).cummax()])
+    aligned = pd.concat(aligned)
+    assert len(aligned) and aligned.abs().max() < 1.0
 
 
 def test_best_controller_lands_on_the_rails_over_fresh_seeds():

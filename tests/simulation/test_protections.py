@@ -106,7 +106,7 @@ def test_go_arounds_past_the_allowed_end_the_flight_aborted_at_the_pattern():
     assert res.outcome is Outcome.ABORTED
     kinds = [e.kind for e in res.events]
     assert kinds.count("go_around") == 2 and kinds[-1] == "aborted"
-    assert res.timeseries["altitude_m"].iloc[-1] > 0.8 * picky.pattern_altitude_m
+    assert res.events_of("aborted")[0].data["altitude_m"] >= 0.8 * picky.pattern_altitude_m
     assert res.metrics["go_arounds"] == 2
     # without the give-up the last approach lands regardless (the earlier behaviour)
     regardless = run_flight("heavy", 2.0, 5, BEST, "uniform",
