@@ -239,6 +239,20 @@ class CycleSettings:
     #: better controllers: below this multiple of the stall speed the pitch reference is held
     #: under the present pitch (envelope protection) [-]
     protect_speed_factor: float = 1.2
+    #: better controllers, in the circuit and the approach above 0.8 of the circuit's
+    #: altitude: when the airspeed,
+    #: low-passed over ``energy_filter_s`` (a gust's dip is not a trend), falls below
+    #: ``energy_speed_fraction`` of the pattern trim, the pitch reference drops below the
+    #: level trim's pitch by ``energy_pitch_gain`` per m/s of the shortfall (at most
+    #: ``energy_max_pitch_rad``): the aircraft trades height for speed when its thrust runs
+    #: out (0: off) [-], [s], [rad/(m/s)], [rad]. In the turn onto the base leg, 380-400 m
+    #: from the winch, the tether's drag across it saturated the light aircraft's 8 N of
+    #: thrust even in still air, and holding the height it slowed from 9.9 to 7.9 m/s
+    #: (stall 6.3 m/s): in 0.5-s gusts at 6 m/s a quarter of its flights stalled there
+    energy_speed_fraction: float = 0.9
+    energy_filter_s: float = 1.0
+    energy_pitch_gain: float = 0.25
+    energy_max_pitch_rad: float = 0.25
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
@@ -788,6 +802,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     pattern_z = pattern.corners[-1].z_m
     stall_speed = design.stall_speed_ms
     protect_speed = cycle.protect_speed_factor * stall_speed
+    energy_speed = cycle.energy_speed_fraction * setup.trim.airspeed_ms
+    airspeed_lp = math.nan  # the airspeed low-passed over energy_filter_s (NaN: not yet)
     lateral_velocity = not precise and cycle.chapter_ground_lateral_velocity
     final_start_x = pattern.aim_x_m - cycle.final_distance_m
 
@@ -979,6 +995,18 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # envelope protection of the better controllers: near the stall speed the pitch
             # reference may not exceed the present pitch (the LQR then trades height for speed)
             xref[4] = min(xref[4], theta - 0.02)
+        if precise and free and energy_speed > 0.0:
+            a_lp = min(dt_hl / cycle.energy_filter_s, 1.0) if cycle.energy_filter_s > 0 else 1.0
+            airspeed_lp = airspeed if math.isnan(airspeed_lp) else \
+                airspeed_lp + a_lp * (airspeed - airspeed_lp)
+            if ((ph is Phase.PATTERN or ph is Phase.APPROACH) and airspeed_lp < energy_speed
+                    and -pz > ABORT_HEIGHT_FRACTION * -pattern.corners[0].z_m):
+                # the thrust has run out (the tether's drag in the far turn): trade height,
+                # a bounded descent below the level trim's pitch (not below the present
+                # pitch, which would ratchet down while the speed stays low)
+                dive = min(cycle.energy_pitch_gain * (energy_speed - airspeed_lp),
+                           cycle.energy_max_pitch_rad)
+                xref[4] = min(xref[4], setup.trim.alpha_rad - dive)
         if precise and free and ph is not Phase.CLIMB:
             xref[4] = alpha_protected_pitch(xref[4], theta, math.atan2(wr, ur), alpha_stall,
                                             cycle.protect_alpha_margin_rad)

@@ -168,3 +168,21 @@ def test_the_launch_limit_can_be_overridden_from_a_campaign_and_is_checked():
     assert with_launch_limit(None, None) == CycleSettings()
     with pytest.raises(SimulationParameterError, match="launch_gust_limit_ms"):
         CycleSettings(launch_gust_limit_ms=-1.0)
+
+
+def test_energy_protection_trades_height_for_speed_in_the_far_turn():
+    # still air: the tether's drag across the base leg saturates the light aircraft's thrust;
+    # holding its height it slowed to 7.8 m/s (stall 6.3 m/s); with the protection it dips
+    # less and descends instead, never below 0.8 of the circuit's altitude while it applies
+    def circuit_of(cycle):
+        res = run_flight("light", 0.0, None, BEST, "none", cycle=cycle)
+        ts = res.timeseries
+        high = ts[ts["phase"].isin(["pattern", "approach"]) & (ts["altitude_m"] > 20.0)]
+        return res, high["airspeed_ms"].min()
+
+    on, v_on = circuit_of(CycleSettings())
+    off, v_off = circuit_of(CycleSettings(energy_speed_fraction=0.0))
+    assert on.outcome is Outcome.LANDED and off.outcome is Outcome.LANDED
+    assert v_on > v_off + 0.4
+    pattern = on.timeseries[on.timeseries["phase"] == "pattern"]
+    assert pattern["altitude_m"].iloc[len(pattern) // 4:].min() > 0.8 * 25.0 - 0.5
