@@ -227,6 +227,15 @@ class CycleSettings:
     min_lookahead_precise_m: float = 20.0
     #: better controllers: the distance to go of the alignment law is capped at this [m]
     max_lookahead_precise_m: float = 40.0
+    #: better controllers, in ``vertical_gust_feedforward_phases``: the pitch reference rises
+    #: by this times the measured vertical gust over the airspeed, w / V (air data against GPS,
+    #: Eq. 20.13; positive down: a down-gust pitches up), which keeps the angle of attack, so
+    #: the lift and the path over the ground (0: off) [-]. A 0.5-s vertical gust of 1 m/s moved
+    #: the heavy aircraft 0.1-0.2 m off its line, 3-5 m along the rails on the 2.1-deg flare:
+    #: in 0.5-s gusts 359 of 400 development flights landed without it, 388 with it
+    #: (docs/simulation.md, "Turbulence"); in the approach and the climb it changed nothing
+    vertical_gust_feedforward: float = 1.0
+    vertical_gust_feedforward_phases: tuple[str, ...] = ("final",)
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
     #: aborted take-off runs retried before the flight counts as failed (a run aborts when a
@@ -239,8 +248,9 @@ class CycleSettings:
     #: better controllers: below this multiple of the stall speed the pitch reference is held
     #: under the present pitch (envelope protection) [-]
     protect_speed_factor: float = 1.2
-    #: better controllers, in the circuit and the approach above 0.8 of the circuit's
-    #: altitude: when the airspeed,
+    #: better controllers, in the circuit and the approach above ``energy_floor_fraction`` of
+    #: the circuit's altitude (at 0.8 the heavy aircraft had descended to it at the far corner
+    #: and stalled there): when the airspeed,
     #: low-passed over ``energy_filter_s`` (a gust's dip is not a trend), falls below
     #: ``energy_speed_fraction`` of the pattern trim, the pitch reference drops below the
     #: level trim's pitch by ``energy_pitch_gain`` per m/s of the shortfall (at most
@@ -253,6 +263,7 @@ class CycleSettings:
     energy_filter_s: float = 1.0
     energy_pitch_gain: float = 0.25
     energy_max_pitch_rad: float = 0.25
+    energy_floor_fraction: float = 0.6
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
@@ -358,6 +369,13 @@ class CycleSettings:
                      "chapter_state_scales"):
             if getattr(self, name) is not None:
                 object.__setattr__(self, name, tuple(float(v) for v in getattr(self, name)))
+        object.__setattr__(self, "vertical_gust_feedforward_phases",
+                           tuple(str(v) for v in self.vertical_gust_feedforward_phases))
+        for name in self.vertical_gust_feedforward_phases:
+            if name.upper() not in Phase.__members__:
+                raise SimulationParameterError(
+                    "vertical_gust_feedforward_phases", name,
+                    f"phases among {[p.value for p in Phase]}")
         if not 0.0 < self.bank_limit_rad < math.radians(60.0):
             raise SimulationParameterError("bank_limit_rad", self.bank_limit_rad, "(0, 60) deg")
         if not 5.0 <= self.pattern_altitude_m <= 200.0:
@@ -804,6 +822,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     protect_speed = cycle.protect_speed_factor * stall_speed
     energy_speed = cycle.energy_speed_fraction * setup.trim.airspeed_ms
     airspeed_lp = math.nan  # the airspeed low-passed over energy_filter_s (NaN: not yet)
+    ff_phases = {Phase[n.upper()] for n in cycle.vertical_gust_feedforward_phases}
     lateral_velocity = not precise and cycle.chapter_ground_lateral_velocity
     final_start_x = pattern.aim_x_m - cycle.final_distance_m
 
@@ -942,6 +961,11 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             cap = cycle.max_lookahead_precise_m if precise else math.inf
             corr = alignment_heading(px, py, aim.x_m, align_integral, k_align, lookahead, cap)
             set_final_refs(px, py, pz, theta, psi, vx, vy, vz, corr)
+            if precise and ph in ff_phases and cycle.vertical_gust_feedforward > 0.0:
+                # the measured vertical gust (air data against GPS, Eq. 20.13) changes the
+                # angle of attack by w / V: pitch with it, so the lift and the path over the
+                # ground stay as they were (the line's law alone acts once the path has bent)
+                xref[4] += cycle.vertical_gust_feedforward * wz / max(airspeed, 1.0)
             if lateral_velocity:
                 # the chapter's LQR tracks the state's velocity, which is over the ground:
                 # its lateral error is the drift over the ground, not the sideslip
@@ -1000,7 +1024,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             airspeed_lp = airspeed if math.isnan(airspeed_lp) else \
                 airspeed_lp + a_lp * (airspeed - airspeed_lp)
             if ((ph is Phase.PATTERN or ph is Phase.APPROACH) and airspeed_lp < energy_speed
-                    and -pz > ABORT_HEIGHT_FRACTION * -pattern.corners[0].z_m):
+                    and -pz > cycle.energy_floor_fraction * -pattern.corners[0].z_m):
                 # the thrust has run out (the tether's drag in the far turn): trade height,
                 # a bounded descent below the level trim's pitch (not below the present
                 # pitch, which would ratchet down while the speed stays low)

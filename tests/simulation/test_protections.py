@@ -186,3 +186,32 @@ def test_energy_protection_trades_height_for_speed_in_the_far_turn():
     assert v_on > v_off + 0.4
     pattern = on.timeseries[on.timeseries["phase"] == "pattern"]
     assert pattern["altitude_m"].iloc[len(pattern) // 4:].min() > 0.8 * 25.0 - 0.5
+
+
+def _final_height_error(cycle, aircraft, seed):
+    """RMS height off the glide line (with its flare) over the final, down to 15 m before the
+    aim point, in 0.5-s gusts at zero wind (+/-1 m/s in each direction) [m]."""
+    res = run_flight(aircraft, 0.0, seed, BEST, "uniform", gust_period_s=0.5, cycle=cycle)
+    d = cycle_design(plant_preset(aircraft), BEST)
+    flare = flare_angle(cycle, d.setup.trim.airspeed_ms)
+    ts = res.timeseries
+    fin = ts[(ts["phase"] == "final") & (ts["pX_m"] < d.pattern.aim_x_m - 15.0)]
+    line = np.array([d.pattern.aim_z_m - glide_rise(cycle, d.pattern.aim_x_m - px, flare)
+                     for px in fin["pX_m"]])
+    return float(np.sqrt(np.mean((fin["pZ_m"].to_numpy() - line) ** 2)))
+
+
+@pytest.mark.parametrize("aircraft", ["light", "heavy"])
+def test_vertical_gust_feedforward_holds_the_glide_line(aircraft):
+    # pitching with the measured vertical gust (w / V) keeps the angle of attack, so the lift
+    # and the path over the ground: the height error in the final shrinks
+    seeds = (11, 12, 13)
+    on = np.mean([_final_height_error(CycleSettings(), aircraft, s) for s in seeds])
+    off = np.mean([_final_height_error(CycleSettings(vertical_gust_feedforward=0.0), aircraft, s)
+                   for s in seeds])
+    assert on < 0.85 * off, (on, off)
+
+
+def test_feedforward_phases_are_checked():
+    with pytest.raises(SimulationParameterError, match="vertical_gust_feedforward_phases"):
+        CycleSettings(vertical_gust_feedforward_phases=("finale",))
