@@ -232,10 +232,12 @@ class CycleSettings:
     #: Eq. 20.13; positive down: a down-gust pitches up), which keeps the angle of attack, so
     #: the lift and the path over the ground (0: off) [-]. A 0.5-s vertical gust of 1 m/s moved
     #: the heavy aircraft 0.1-0.2 m off its line, 3-5 m along the rails on the 2.1-deg flare:
-    #: in 0.5-s gusts 359 of 400 development flights landed without it, 388 with it
-    #: (docs/simulation.md, "Turbulence"); in the approach and the climb it changed nothing
+    #: in 0.5-s gusts 359 of 400 development flights landed without it, 388 with it in the
+    #: final, 397 in every phase of free flight (docs/simulation.md, "Turbulence"); in the
+    #: climb it ended the take-offs a down-gust put back on the ground (9 of 800 before)
     vertical_gust_feedforward: float = 1.0
-    vertical_gust_feedforward_phases: tuple[str, ...] = ("final",)
+    vertical_gust_feedforward_phases: tuple[str, ...] = ("climb", "pattern", "approach", "final",
+                                                         "go_around")
     #: sink rate above this at touch-down is a crash [m/s]
     max_sink_rate_ms: float = 2.0
     #: aborted take-off runs retried before the flight counts as failed (a run aborts when a
@@ -961,11 +963,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             cap = cycle.max_lookahead_precise_m if precise else math.inf
             corr = alignment_heading(px, py, aim.x_m, align_integral, k_align, lookahead, cap)
             set_final_refs(px, py, pz, theta, psi, vx, vy, vz, corr)
-            if precise and ph in ff_phases and cycle.vertical_gust_feedforward > 0.0:
-                # the measured vertical gust (air data against GPS, Eq. 20.13) changes the
-                # angle of attack by w / V: pitch with it, so the lift and the path over the
-                # ground stay as they were (the line's law alone acts once the path has bent)
-                xref[4] += cycle.vertical_gust_feedforward * wz / max(airspeed, 1.0)
             if lateral_velocity:
                 # the chapter's LQR tracks the state's velocity, which is over the ground:
                 # its lateral error is the drift over the ground, not the sideslip
@@ -1008,6 +1005,11 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
                     wps = WaypointList(corners)
                     leg_start = (x[H.X_PX], x[H.X_PY])
                     guidance.reset(x[H.X_THETA], x[H.X_PSI])
+        if precise and free and ph in ff_phases and cycle.vertical_gust_feedforward > 0.0:
+            # the measured vertical gust (air data against GPS, Eq. 20.13) changes the angle
+            # of attack by w / V: pitch with it, so the lift and the path over the ground stay
+            # as they were (the guidance's laws alone act once the path has bent)
+            xref[4] += cycle.vertical_gust_feedforward * wz / max(airspeed, 1.0)
         near_ground = ph is Phase.CLIMB and -pz < cycle.climb_ground_height_m
         if precise and free and near_ground:
             # just off the rails (a gust may have lifted it off early): no height to trade

@@ -215,3 +215,19 @@ def test_vertical_gust_feedforward_holds_the_glide_line(aircraft):
 def test_feedforward_phases_are_checked():
     with pytest.raises(SimulationParameterError, match="vertical_gust_feedforward_phases"):
         CycleSettings(vertical_gust_feedforward_phases=("finale",))
+
+
+def test_vertical_gust_feedforward_keeps_the_take_off_off_the_ground():
+    # just off the rails a down-gust took the light aircraft's angle of attack below zero
+    # while its LQR pitched up slowly, and it sank back: pitching with w / V in the climb
+    from simulation.campaign import derive_seeds
+
+    def crashes(cycle):
+        return sum(run_flight("light", 6.0, s, BEST, "uniform", gust_period_s=0.5,
+                              settings=RunSettings(log_every=100), cycle=cycle).outcome
+                   is Outcome.CRASH for s in derive_seeds(24680, 40))
+
+    short = CycleSettings(max_flight_s=4.0)
+    without = crashes(CycleSettings(max_flight_s=4.0, vertical_gust_feedforward_phases=(
+        "pattern", "approach", "final", "go_around")))
+    assert crashes(short) == 0 and without >= 1
