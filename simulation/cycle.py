@@ -234,7 +234,7 @@ class CycleSettings:
     #: the heavy aircraft 0.1-0.2 m off its line, 3-5 m along the rails on the 2.1-deg flare:
     #: in 0.5-s gusts 359 of 400 development flights landed without it, 388 with it in the
     #: final, 397 in every phase of free flight (docs/simulation.md, "Turbulence"); in the
-    #: climb it ended the take-offs a down-gust put back on the ground (9 of 800 before)
+    #: climb it ended the take-offs a down-gust put back on the ground (14 of 800 before)
     vertical_gust_feedforward: float = 1.0
     vertical_gust_feedforward_phases: tuple[str, ...] = ("climb", "pattern", "approach", "final",
                                                          "go_around")
