@@ -493,24 +493,24 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     weight = plant.aircraft.mass_kg * g
     precise_limit = cycle.precise_heading_error_rad
     bank = cycle.chapter_turn_bank_rad if controller == "chapter" else cycle.turn_bank_rad
-    if bank is not None:
+    turn_rate = math.nan
+    if controller == "chapter" and bank is not None:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
-        if controller == "chapter":
-            k = steady_turn_bank(a, b, setup.lqr.gain)
-            setup = replace(setup, guidance=replace(
-                setup.guidance, max_heading_error_rad=bank / k))
-        else:
-            gain = np.zeros((4, 9))
-            schedule.gain_at(setup.trim.airspeed_ms, gain)
-            precise_limit = bank / steady_turn_bank(a, b, gain)
-    turn_rate = math.nan
-    if controller != "chapter":
+        k = steady_turn_bank(a, b, setup.lqr.gain)
+        setup = replace(setup, guidance=replace(setup.guidance, max_heading_error_rad=bank / k))
+    elif controller != "chapter":
+        # the scheduled LQR's steady turn at the pattern airspeed: bank per radian of heading
+        # error, for the heading-error limit of a sized design and the turn rate of the
+        # corners' anticipation
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         a, b = linearize(p, airframe_coefficients(airframe), setup.trim)
         gain = np.zeros((4, 9))
         schedule.gain_at(v, gain)
-        turn_bank = min(abs(steady_turn_bank(a, b, gain)) * precise_limit, cycle.bank_limit_rad)
+        k = steady_turn_bank(a, b, gain)
+        if bank is not None:
+            precise_limit = bank / k
+        turn_bank = min(abs(k) * precise_limit, cycle.bank_limit_rad)
         turn_rate = g * math.tan(turn_bank) / v
     table = None
     if controller != "chapter" and cycle.gust_margin_sigmas > 0.0:
@@ -824,6 +824,7 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     protect_speed = cycle.protect_speed_factor * stall_speed
     energy_speed = cycle.energy_speed_fraction * setup.trim.airspeed_ms
     airspeed_lp = math.nan  # the airspeed low-passed over energy_filter_s (NaN: not yet)
+    energy_lp_gain = min(dt_hl / cycle.energy_filter_s, 1.0) if cycle.energy_filter_s > 0 else 1.0
     ff_phases = {Phase[n.upper()] for n in cycle.vertical_gust_feedforward_phases}
     lateral_velocity = not precise and cycle.chapter_ground_lateral_velocity
     final_start_x = pattern.aim_x_m - cycle.final_distance_m
@@ -1022,9 +1023,8 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
             # reference may not exceed the present pitch (the LQR then trades height for speed)
             xref[4] = min(xref[4], theta - 0.02)
         if precise and free and energy_speed > 0.0:
-            a_lp = min(dt_hl / cycle.energy_filter_s, 1.0) if cycle.energy_filter_s > 0 else 1.0
             airspeed_lp = airspeed if math.isnan(airspeed_lp) else \
-                airspeed_lp + a_lp * (airspeed - airspeed_lp)
+                airspeed_lp + energy_lp_gain * (airspeed - airspeed_lp)
             if ((ph is Phase.PATTERN or ph is Phase.APPROACH) and airspeed_lp < energy_speed
                     and -pz > cycle.energy_floor_fraction * -pattern.corners[0].z_m):
                 # the thrust has run out (the tether's drag in the far turn): trade height,
