@@ -123,3 +123,8 @@ def text_of(duo, selector: str) -> str:
         return duo.find_element(selector).text
     except (StaleElementReferenceException, NoSuchElementException):
         return ""
+
+
+def visible(duo, selector: str) -> bool:
+    """Whether an element is displayed (shown, not hidden by its style)."""
+    return duo.find_element(selector).is_displayed()

@@ -8,15 +8,11 @@ from __future__ import annotations
 
 import time
 
-from .conftest import click, screenshot, severe_logs, text_of
+from .conftest import click, screenshot, severe_logs, text_of, visible
 from .test_jobs_pages import query, type_into, wait_until
 
 ENVELOPE = ("/campaign?aircraft=light&winds=0&flights=2&controller=scheduled%2Bgo-around"
             "&disturbance=dryden&turbulence=0,moderate")
-
-
-def visible(duo, selector: str) -> bool:
-    return duo.find_element(selector).is_displayed()
 
 
 def test_a_campaign_over_two_intensities_draws_its_envelope(app_duo, job_service):

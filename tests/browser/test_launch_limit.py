@@ -6,7 +6,7 @@ campaign page the same field, its message and its hiding."""
 
 from __future__ import annotations
 
-from .conftest import click, screenshot, severe_logs, text_of
+from .conftest import click, screenshot, severe_logs, text_of, visible
 from .test_jobs_pages import finish, query, type_into, wait_until
 
 #: a full cycle of the light aircraft, gain-scheduled, in moderate Dryden turbulence: the
@@ -15,21 +15,17 @@ SIMULATE = ("/simulate?mode=flight&aircraft=light&controller=scheduled&disturban
             "&turbulence=moderate")
 
 
-def shown(duo, selector: str) -> bool:
-    return duo.find_element(selector).is_displayed()
-
-
 def test_the_simulate_page_takes_a_launch_gust_limit(app_duo, job_service):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + SIMULATE)
     duo.wait_for_text_to_equal("#sim-availability", "")
-    wait_until(lambda: shown(duo, "#sim-launch_gust_limit"), 10, "the launch gust limit")
+    wait_until(lambda: visible(duo, "#sim-launch_gust_limit"), 10, "the launch gust limit")
     field = duo.find_element("#sim-launch_gust_limit")
     assert field.get_attribute("value") == "" and field.get_attribute("placeholder") == \
         "default 1.8"
     assert "0: always launch; the flight stays on the rails when the ground station's 300-s " \
         "wind record has a gust sigma above this" in text_of(duo, "#sim-launch-help")
-    assert not shown(duo, "#sim-launch-note")
+    assert not visible(duo, "#sim-launch-note")
     # out of range: the message beside it, Run disabled
     type_into(duo, "#sim-launch_gust_limit", "12")
     duo.wait_for_contains_text("#sim-launch_gust_limit-feedback",
@@ -53,7 +49,7 @@ def test_the_simulate_page_takes_a_launch_gust_limit(app_duo, job_service):
     assert "launch gust limit 0.5 m/s" in alert
     assert "Launch refused: the ground station's 300-s wind record before the take-off had a " \
         "gust sigma of" in alert and "above the launch gust limit of 0.5 m/s" in alert
-    assert not shown(duo, "#sim-results-area")  # nothing flew: no figures
+    assert not visible(duo, "#sim-results-area")  # nothing flew: no figures
     screenshot(duo, "launch_limit_simulate_refused")
     # reopened by its id: the limit comes back with the other inputs
     duo.wait_for_page(url=duo.server_url + f"/simulate?run={run_id}")
@@ -62,8 +58,8 @@ def test_the_simulate_page_takes_a_launch_gust_limit(app_duo, job_service):
                == "0.5", 10, "the launch gust limit restored")
     # the chapter's controller has no launch decision: the field gives way to a note
     duo.select_dcc_dropdown("#sim-controller", value="the chapter's controller")
-    wait_until(lambda: not shown(duo, "#sim-launch_gust_limit"), 10, "the field hidden")
-    assert shown(duo, "#sim-launch-note")
+    wait_until(lambda: not visible(duo, "#sim-launch_gust_limit"), 10, "the field hidden")
+    assert visible(duo, "#sim-launch-note")
     assert "no launch decision" in text_of(duo, "#sim-launch-note")
     wait_until(lambda: "launch_gust_limit" not in query(duo), 10, "the limit out of the link")
     screenshot(duo, "launch_limit_simulate_chapter")
@@ -74,7 +70,7 @@ def test_the_campaign_page_takes_a_launch_gust_limit(app_duo):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + "/campaign?controller=scheduled%2Bgo-around")
     duo.wait_for_text_to_equal("#cmp-availability", "")
-    wait_until(lambda: shown(duo, "#cmp-launch_gust_limit"), 10, "the launch gust limit")
+    wait_until(lambda: visible(duo, "#cmp-launch_gust_limit"), 10, "the launch gust limit")
     assert duo.find_element("#cmp-launch_gust_limit").get_attribute("placeholder") == \
         "default 1.8"
     type_into(duo, "#cmp-launch_gust_limit", "fast")
@@ -86,8 +82,8 @@ def test_the_campaign_page_takes_a_launch_gust_limit(app_duo):
     wait_until(lambda: query(duo).get("launch_gust_limit") == "2.5", 10, "the limit in the link")
     screenshot(duo, "launch_limit_campaign")
     duo.select_dcc_dropdown("#cmp-controller", value="the chapter's controller")
-    wait_until(lambda: not shown(duo, "#cmp-launch_gust_limit"), 10, "the field hidden")
-    assert shown(duo, "#cmp-launch-note")
+    wait_until(lambda: not visible(duo, "#cmp-launch_gust_limit"), 10, "the field hidden")
+    assert visible(duo, "#cmp-launch-note")
     wait_until(lambda: "launch_gust_limit" not in query(duo), 10, "the limit out of the link")
     assert duo.find_element("#cmp-run").get_attribute("disabled") is None
     assert severe_logs(duo) == []
