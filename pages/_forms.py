@@ -278,6 +278,16 @@ def wide_text_row(prefix: str, name: str, value: str, label: str, unit: str, tip
 SHOWN, HIDDEN_STYLE = {}, {"display": "none"}
 
 
+#: the uniform model's inputs as labelled on the campaign and study pages: (label, unit, tip)
+UNIFORM_GUST_LABELS = {
+    "gust_amplitude": ("gust amplitude", "% of v_w", "Uniform model: each axis' random wind "
+                       "within ± this share of the nominal wind, at least ± 1 m/s (the "
+                       "chapter's 30 %)."),
+    "gust_period": ("gust period", "s", "Uniform model: time between its samples, "
+                    "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
+}
+
+
 def turbulence_styles(model: str) -> tuple[dict, dict]:
     """The styles of the uniform model's and the Dryden model's input blocks: the chosen
     model's shown only."""

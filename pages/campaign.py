@@ -45,6 +45,7 @@ from ._forms import (
     LAUNCH_CONTROLLERS,
     LAUNCH_LIMIT,
     SHOWN,
+    UNIFORM_GUST_LABELS,
     encode_query,
     launch_limit_field,
     launch_limit_styles,
@@ -78,11 +79,7 @@ LABELS = {
                 "most 2,000 flights per campaign."),
     "seed": ("master seed", None, "Every flight's seed is derived from this one, so a "
              "campaign re-run with the same inputs flies the same winds."),
-    "gust_amplitude": ("gust amplitude", "% of v_w", "Uniform model: each axis' random wind "
-                       "within ± this share of the nominal wind, at least ± 1 m/s (the "
-                       "chapter's 30 %)."),
-    "gust_period": ("gust period", "s", "Uniform model: time between its samples, "
-                    "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
+    **UNIFORM_GUST_LABELS,
     "turbulence": ("Dryden intensities W20", "m/s or level", "MIL-F-8785C intensity by W20, "
                    "the wind at 20 ft: light (7.7 m/s), moderate (15.4 m/s), severe "
                    "(23.2 m/s), a value in m/s (0 to 40), or auto = max(v_w, 3 m/s). Several, "

@@ -41,6 +41,7 @@ from ._design_study_core import (
     turbulence_words,
 )
 from ._forms import (
+    UNIFORM_GUST_LABELS,
     encode_query,
     text_row,
     turbulence_fields,
@@ -70,11 +71,7 @@ LABELS = {
              "wind and number: a study re-run flies the same winds."),
     "threshold": ("landing-success threshold", "%", "The share of flights that must land on "
                   "the rails (default 98 %)."),
-    "gust_amplitude": ("gust amplitude", "% of v_w", "Uniform model: each axis' random wind "
-                       "within ± this share of the nominal wind, at least ± 1 m/s (the "
-                       "chapter's 30 %)."),
-    "gust_period": ("gust period", "s", "Uniform model: time between its samples, "
-                    "cosine-interpolated (the chapter's 2 s); 0.05 to 60 s."),
+    **UNIFORM_GUST_LABELS,
     "turbulence": ("Dryden intensity W20", "m/s or level", "MIL-F-8785C intensity by W20, the "
                    "wind at 20 ft: light (7.7 m/s), moderate (15.4 m/s), severe (23.2 m/s), a "
                    "value in m/s (0 to 40), or auto = max(v_w, 3 m/s); one, or several "
