@@ -305,7 +305,7 @@ def _shade_phases(fig: go.Figure, ts: pd.DataFrame, phases=("final", "go_around"
             named.add(phase)
 
 
-def _legend_below(fig: go.Figure, height: int, rows: int = 1, top: int = 60) -> None:
+def legend_below(fig: go.Figure, height: int, rows: int = 1, top: int = 60) -> None:
     """Height and margins of a landing figure with its legend under the x axis' title: the
     legend sits at the figure's bottom edge (``yref="container"``), in a margin that holds
     the title and ``rows`` rows of legend. (Below the plot area in its fractions, it came out
@@ -369,7 +369,7 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
         fig.update_yaxes(title_text=text, row=row, col=1)
     fig.update_xaxes(title_text="time (s)", row=5, col=1)
     fig.update_layout(title=title, hovermode="x unified")
-    _legend_below(fig, 880)
+    legend_below(fig, 880)
     return fig
 
 
@@ -427,7 +427,7 @@ def winch_figure(ts: pd.DataFrame, events=None,
     fig.update_yaxes(title_text="tension (N)", row=3, col=1)
     fig.update_xaxes(title_text="time (s)", row=3, col=1)
     fig.update_layout(title=title)
-    _legend_below(fig, 600, rows=3)
+    legend_below(fig, 600, rows=3)
     return fig
 
 
@@ -482,7 +482,7 @@ def catch_figure(ts: pd.DataFrame, events=None,
     fig.update_yaxes(title_text="torque (N m)", row=3, col=1)
     fig.update_xaxes(title_text="time (s)", row=3, col=1)
     fig.update_layout(title=title)
-    _legend_below(fig, 600, rows=3)
+    legend_below(fig, 600, rows=3)
     return fig
 
 
@@ -548,7 +548,7 @@ def top_view_figure(ts: pd.DataFrame, waypoints=None,
                 max(10.0, rails_m[1]))
     fig.update_yaxes(range=[y_max, -y_max], autorange=False, row=1, col=2)
     fig.update_layout(title=title)
-    _legend_below(fig, 500, top=70)
+    legend_below(fig, 500, top=70)
     return fig
 
 
@@ -601,5 +601,5 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
     fig.update_yaxes(title_text="height (m)", rangemode="tozero")
     fig.update_yaxes(range=[-0.2, top], row=1, col=2)
     fig.update_layout(title=title)
-    _legend_below(fig, 460, top=70)
+    legend_below(fig, 460, top=70)
     return fig

@@ -14,6 +14,8 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
+from flight_figures import legend_below
+
 __all__ = ["AXIS_COLUMNS", "MAP_VALUES", "varying_axes", "study_map", "pareto_figure",
            "envelope_figure"]
 
@@ -219,8 +221,11 @@ def envelope_figure(table: pd.DataFrame, axis: list[dict], threshold: float,
     left_out = " (auto, which follows the wind, not drawn)" if len(stated) < len(axis) else ""
     fig.update_layout(title={"text": "Landing envelope: share landed against the Dryden "
                              f"intensity, per design{left_out}", "font": {"size": 14}},
-                      height=height, margin={"l": 70, "r": 20, "t": 50, "b": 60},
                       xaxis={"title": "Dryden intensity W20 [m/s]"},
-                      yaxis={"title": "landed on the rails [%]", "range": [-3, 103]},
-                      legend={"orientation": "h", "y": -0.22})
+                      yaxis={"title": "landed on the rails [%]", "range": [-3, 103]})
+    # the legend under the axis' title, in a margin grown for its rows (about four entries
+    # a row): placed at y = -0.22 of the plot, several rows of designs covered the title
+    entries = sum(1 for trace in fig.data if trace.showlegend is not False)
+    rows = max(1, math.ceil(entries / 4))
+    legend_below(fig, height + 22 * (rows - 1), rows=rows, top=50)
     return fig
