@@ -618,7 +618,8 @@ LAUNCH_LIMIT_SCHEMA = {"launch_gust_limit": {
     "type": "number", "minimum": 0, "maximum": 10,
     "description": "[m/s] the best controllers' launch decision: the largest gust sigma of the "
     "ground station's wind record at which the aircraft takes off (0: always launch; default "
-    "1.8, simulation.cycle.CycleSettings.launch_gust_limit_ms)"}}
+    "1.8, simulation.cycle.CycleSettings.launch_gust_limit_ms; a sized design's scales with "
+    "its pattern airspeed, simulation.plant.scaling.ScalingRules.launch_gust_fraction)"}}
 
 
 TURBULENCE_SCHEMA = {

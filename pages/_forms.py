@@ -25,6 +25,7 @@ __all__ = [
     "encode_query", "field_query", "as_text", "DEFAULT_TEXTS", "field_row", "field_group_cards",
     "text_row", "parse_winds", "LAUNCH_LIMIT", "LAUNCH_CONTROLLERS", "launch_limits",
     "parse_launch_limit", "launch_limit_styles", "launch_limit_field", "launch_limit_words",
+    "launch_gust_fraction", "design_launch_limit",
 ]
 
 
@@ -335,9 +336,29 @@ def launch_limits() -> tuple[float, float, float]:
     return cycle.launch_gust_limit_ms, MAX_LAUNCH_GUST_LIMIT_MS, cycle.gust_record_s
 
 
+def launch_gust_fraction() -> float:
+    """A sized design's default launch gust limit over its pattern airspeed
+    (``simulation.plant.scaling.ScalingRules.launch_gust_fraction``) [-]."""
+    from simulation.plant.scaling import ScalingRules
+
+    return ScalingRules().launch_gust_fraction
+
+
+def design_launch_limit(summary: dict | None) -> float | None:
+    """The launch gust limit a sized design was sized with (its sized plant's report in a
+    run's summary) [m/s], or None (a preset, or a run stored before the rule)."""
+    pattern = ((summary or {}).get("sized_plant") or {}).get("pattern") or {}
+    value = pattern.get("launch_gust_limit_ms")
+    if isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value):
+        return float(value)
+    return None
+
+
 def _launch_limit_help() -> str:
     default, _top, record = launch_limits()
-    return (f"Empty: the default, {default:g} m/s. 0: always launch; the flight stays on the "
+    return (f"Empty: the default, {default:g} m/s (a sized design: {launch_gust_fraction():.3g}"
+            " of its pattern airspeed, shown with its sized plant). 0: always launch; the "
+            "flight stays on the "
             f"rails when the ground station's {record:g}-s wind record has a gust sigma above "
             "this.")
 
@@ -378,7 +399,8 @@ def launch_limit_field(prefix: str, text: str, controller: object, label_width: 
            f"ground station records {record:g} s of wind; when the record's horizontal gust "
            "intensity sigma is above this limit the aircraft stays on the rails and the "
            f"flight ends 'aborted' (launch refused). Default {default:g} m/s (between the "
-           "sigma of MIL-F-8785C light and moderate turbulence), 0: always launch, at most "
+           "sigma of MIL-F-8785C light and moderate turbulence; a sized design's scales with "
+           "its pattern airspeed), 0: always launch, at most "
            f"{top:g} m/s.")
     return html.Div([
         html.Div([
@@ -392,14 +414,19 @@ def launch_limit_field(prefix: str, text: str, controller: object, label_width: 
     ], className="mt-1")
 
 
-def launch_limit_words(controller: object, limit: object) -> str:
+def launch_limit_words(controller: object, limit: object,
+                       summary: dict | None = None) -> str:
     """The launch decision a run flew with, in words (``limit``: its ``launch_gust_limit``
-    param, None for the default)."""
+    param, None for the default; ``summary``: the run's, whose sized plant, for a sized
+    design, holds the design's own default)."""
     if as_text(controller) not in LAUNCH_CONTROLLERS:
         return "no launch decision (the chapter's controller always launches)"
-    default = launch_limits()[0]
     if not isinstance(limit, int | float) or isinstance(limit, bool):
-        return f"launch gust limit {default:g} m/s (the default)"
+        sized = design_launch_limit(summary)
+        if sized is not None:
+            return (f"launch gust limit {sized:.3g} m/s (the sized design's default: "
+                    f"{launch_gust_fraction():.3g} of its pattern airspeed)")
+        return f"launch gust limit {launch_limits()[0]:g} m/s (the default)"
     if float(limit) == 0.0:
         return "launch gust limit 0 (always launch)"
     return f"launch gust limit {float(limit):g} m/s"

@@ -617,7 +617,9 @@ SIZED_PLANT_ROWS = {
     "pattern": [("pattern_altitude_m", "pattern altitude", "m", 1.0),
                 ("glide_angle_deg", "glide angle", "deg", 1.0),
                 ("final_distance_m", "final", "m", 1.0),
-                ("length_scale", "landing length scale (vs heavy preset)", "–", 1.0)],
+                ("length_scale", "landing length scale (vs heavy preset)", "–", 1.0),
+                ("launch_gust_limit_ms", "launch gust limit (wind record's sigma)", "m/s",
+                 1.0)],
 }
 
 

@@ -342,7 +342,7 @@ def results_view(svc, done: dict | None) -> list:
     launch = ""
     if res.kind == "campaign":  # the launch decision flown, and what it refused
         controller = res.params.get("controller")
-        words = launch_limit_words(controller, res.params.get(LAUNCH_LIMIT))
+        words = launch_limit_words(controller, res.params.get(LAUNCH_LIMIT), res.summary)
         launch = words[0].upper() + words[1:]
         refused = launch_refusals(flights) if controller in LAUNCH_CONTROLLERS else 0
         if refused:

@@ -562,9 +562,9 @@ def _header(res, ts, summary, events=None) -> list:
              f" · {aircraft_text(params)}, wind {params.get('wind', 0):g} m/s, "
              f"seed {params.get('seed')}"]
     if flight:
+        launch = launch_limit_words(params.get("controller"), params.get(LAUNCH_LIMIT), summary)
         words.append(f", {CONTROLLERS.get(params.get('controller'), params.get('controller'))}"
-                     f", turbulence: {turbulence_text(params)}, "
-                     f"{launch_limit_words(params.get('controller'), params.get(LAUNCH_LIMIT))}"
+                     f", turbulence: {turbulence_text(params)}, {launch}"
                      + (f"; {simulated:.1f} s simulated (limit {limit:g} s)"
                         if math.isfinite(simulated) else "; nothing simulated"))
     else:

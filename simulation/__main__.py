@@ -33,6 +33,7 @@ from typing import NoReturn
 
 from simulation.cycle import CONTROLLERS, DISTURBANCES
 from simulation.errors import SimulationParameterError
+from simulation.plant.scaling import ScalingRules
 
 AIRCRAFT = ("heavy", "light")
 JSON_KEYS = (
@@ -132,7 +133,9 @@ def _add_cycle_options(p: argparse.ArgumentParser, intensity_list: bool = False)
     p.add_argument("--launch-gust-limit", type=_launch_limit, default=None, metavar="S",
                    help="best controllers: the launch decision, the largest gust sigma of the "
                    "ground station's wind record at which the aircraft takes off, m/s 0-10 "
-                   "(0: always launch; default 1.8, docs/simulation.md 'Turbulence')")
+                   "(0: always launch; default 1.8, a --design's "
+                   f"{ScalingRules().launch_gust_fraction:.3g} of its pattern airspeed; "
+                   "docs/simulation.md 'Turbulence')")
     p.add_argument("--turbulence", default=[None] if intensity_list else None,
                    type=_intensity_list if intensity_list else _intensity,
                    metavar="LIST" if intensity_list else "LEVEL",

@@ -41,7 +41,8 @@ designs"):
   geometric ones (catch reach, go-around height and lateral limits, cradle height) with the
   span; the final's path-angle gain with the Froude time (the climb's and pattern's guidance
   gains are the presets'). The LQRs are designed for the scaled plant by the same numerical
-  design as the presets'.
+  design as the presets'. The launch decision's gust limit scales with the pattern airspeed
+  (``launch_gust_fraction``).
 """
 
 from __future__ import annotations
@@ -336,6 +337,14 @@ class ScalingRules:
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs
     #: fly 20.6 m/s, and 4.5 deg sank at 1.9 m/s, a gust away from a crash) [-]
     max_glide_sink_fraction: float = 0.6
+    #: the launch decision (``CycleSettings.launch_gust_limit_ms``) as a fraction of the
+    #: pattern airspeed: the presets' 1.8 m/s at the heavy preset's 14.77 m/s. A gust acts
+    #: on the angle of attack as w / V and on the margin over the stall speed as u / V, so a
+    #: faster design tolerates proportionally larger gusts: Table 20.1's designs (20.6 m/s:
+    #: 2.5 m/s) launched in MIL-F-8785C moderate turbulence with no launch decision landed
+    #: 29 of 30 flights and aborted one, no failure (docs/simulation.md, "Turbulence"); the
+    #: presets at 1.8 m/s stalled or crashed in a third of theirs [-]
+    launch_gust_fraction: float = 1.8 / _REF_AIRSPEED_MS
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -466,7 +475,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     Raises :class:`DesignError` naming the cause when the design cannot be flown (its C_L
     beyond the airframe's, a friction the slide cannot beat, ...).
     """
-    from simulation.cycle import CycleSettings  # the cycle's settings live above the plant
+    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings  # above the plant
     from simulation.run import RunSettings
 
     d = design if isinstance(design, DesignInputs) else DesignInputs.from_mapping(design)
@@ -632,6 +641,8 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         **_lengths(base_cycle, _GEOMETRIC_LENGTHS, span_scale),
         **{n: getattr(base_cycle, n) / froude_time for n in _RATES},
         "pattern_altitude_m": altitude, "catch_x_m": catch_x,
+        "launch_gust_limit_ms": min(MAX_LAUNCH_GUST_LIMIT_MS,
+                                    rules.launch_gust_fraction * v_pattern),
         "turn_bank_rad": rules.turn_bank_rad, "chapter_turn_bank_rad": rules.chapter_turn_bank_rad,
         "winch_hold_brake": True,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * m_w / (0.1 * weight)
@@ -736,6 +747,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             "final_distance_m": cycle.final_distance_m,
             "winch_tension_gain": cycle.winch_tension_gain,
             "glide_angle_deg": math.degrees(cycle.glide_angle_rad),
+            "launch_gust_limit_ms": cycle.launch_gust_limit_ms,
         },
     }
     return SizedDesign(d, plant, airframe, run, cycle, report, rules)

@@ -75,6 +75,11 @@ def test_simulate_page_flies_a_design_and_shows_its_sized_plant(svc, page):
     assert "Take-off speed v*, Eq. (20.3)" in text and "Sized plant" in text
     assert "rails length" in text and "breaking tension" in text
     summary = svc.status(run_id)["summary"]
+    # the design's own launch decision, scaled with its pattern airspeed, is shown
+    limit = summary["sized_plant"]["pattern"]["launch_gust_limit_ms"]
+    assert "launch gust limit (wind record" in text and f"{limit:.3g}" in text
+    assert limit == pytest.approx(0.122 * summary["sized_plant"]["aircraft"][
+        "pattern_airspeed_ms"], rel=2e-3)
     assert summary["design_comparison"]["liftoff_speed_over_design"] == pytest.approx(1, abs=0.03)
     frame = sc.design_comparison_frame(summary)
     assert frame["ratio"].iloc[0] == pytest.approx(1.0, abs=0.03)

@@ -232,9 +232,10 @@ def test_the_launch_gust_limit_shows_for_the_gain_scheduled_controllers_only(pag
     assert field.placeholder == "default 1.8" and field.value == ""
     assert _find(layout, "sim-launch").style == {}
     help_text = _find(layout, "sim-launch-help").children
-    assert help_text.startswith("Empty: the default, 1.8 m/s. 0: always launch; the flight "
-                                "stays on the rails when the ground station's 300-s wind "
-                                "record has a gust sigma above this")
+    assert help_text.startswith("Empty: the default, 1.8 m/s (a sized design: 0.122 of its "
+                                "pattern airspeed, shown with its sized plant). 0: always "
+                                "launch; the flight stays on the rails when the ground "
+                                "station's 300-s wind record has a gust sigma above this")
     assert "no launch decision" in _find(layout, "sim-launch-note").children
     assert _find(sim.layout(mode="flight"), "sim-launch").style == {"display": "none"}
     assert _find(sim.layout(mode="flight", controller="scheduled", launch_gust_limit="3"),
@@ -281,6 +282,12 @@ def test_the_outcome_states_the_launch_decision_flown():
     assert launch_limit_words("scheduled+go-around", 2.5) == "launch gust limit 2.5 m/s"
     assert launch_limit_words("scheduled", 0.0) == "launch gust limit 0 (always launch)"
     assert launch_limit_words("chapter", None).startswith("no launch decision")
+    # a sized design's default is its own, from its sized plant
+    design = {"sized_plant": {"pattern": {"launch_gust_limit_ms": 2.5045}}}
+    assert launch_limit_words("scheduled", None, design) == (
+        "launch gust limit 2.5 m/s (the sized design's default: 0.122 of its pattern airspeed)")
+    assert launch_limit_words("scheduled", 3.0, design) == "launch gust limit 3 m/s"
+    assert launch_limit_words("scheduled", None, {"sized_plant": {}}).endswith("(the default)")
     assert sc.launch_refused_text([{"kind": "takeoff"}]) == ""
 
 

@@ -319,3 +319,65 @@ def test_design_numbers_must_be_the_design_s_own():
         plant_for_design({**row, "mass_kg": 10**400})
     with pytest.raises(DesignError, match="one design"):
         plant_for_design([row, row])
+
+
+def test_the_launch_gust_limit_scales_with_the_pattern_airspeed(table_designs):
+    """``ScalingRules.launch_gust_fraction``: the presets' limit at the heavy preset's pattern
+    airspeed, each design's in proportion to its own; shown in the report; overridable."""
+    from simulation.cycle import CycleSettings
+    from simulation.plant.scaling import _REF_AIRSPEED_MS
+
+    presets_limit = CycleSettings().launch_gust_limit_ms
+    assert ScalingRules().launch_gust_fraction * _REF_AIRSPEED_MS == pytest.approx(presets_limit)
+    for sd in table_designs.values():
+        v = sd.report["aircraft"]["pattern_airspeed_ms"]
+        limit = sd.cycle_settings.launch_gust_limit_ms
+        assert limit == pytest.approx(sd.rules.launch_gust_fraction * v)
+        assert sd.report["pattern"]["launch_gust_limit_ms"] == limit
+        assert limit > presets_limit  # Table 20.1's designs fly faster than the heavy preset
+    # half the wing loading: the airspeed, and the limit, fall by sqrt(2)
+    loose = plant_for_design(sized_row(wingspan_m=10.0, wing_loading_kg_m2=7.5,
+                                       viscous_friction_kg_s=0.3))
+    ratio = loose.report["aircraft"]["pattern_airspeed_ms"] / table_designs[10.0].report[
+        "aircraft"]["pattern_airspeed_ms"]
+    assert ratio < 0.8
+    assert loose.cycle_settings.launch_gust_limit_ms == pytest.approx(
+        ratio * table_designs[10.0].cycle_settings.launch_gust_limit_ms)
+    row = table_row(10.0)
+    v10 = table_designs[10.0].report["aircraft"]["pattern_airspeed_ms"]
+    assert plant_for_design(row, ScalingRules(launch_gust_fraction=0.2)).cycle_settings \
+        .launch_gust_limit_ms == pytest.approx(0.2 * v10)
+    assert plant_for_design(row, overrides={"cycle": {"launch_gust_limit_ms": 0.0}}) \
+        .cycle_settings.launch_gust_limit_ms == 0.0
+    with pytest.raises(SimulationParameterError, match="rules.launch_gust_fraction"):
+        ScalingRules(launch_gust_fraction=-0.1)
+
+
+def test_a_sized_design_launches_up_to_its_own_gust_limit(table_designs):
+    """The launch decision of a sized design reads its own limit: a wind record whose sigma
+    lies between the presets' limit and the design's launches the design and keeps the heavy
+    preset on the rails; above the design's, both stay."""
+    from simulation.control.gusts import record_sigma
+    from simulation.cycle import CycleSettings
+    from simulation.plant.wind import WindField
+    from simulation.turbulence import Turbulence
+
+    sd = table_designs[5.0]
+    presets_limit = CycleSettings().launch_gust_limit_ms
+    limit = sd.cycle_settings.launch_gust_limit_ms
+    wind = WindField(0.0, Turbulence("dryden", w20_ms="moderate").disturbance())
+    sigmas = {seed: record_sigma(*wind.table(CycleSettings().gust_record_s,
+                                              np.random.default_rng([seed, 0x6775])))
+              for seed in range(60)}
+    between = next(s for s, sigma in sigmas.items() if presets_limit < sigma < limit)
+    above = next(s for s, sigma in sigmas.items() if sigma > limit)
+    short = dataclasses.replace(sd.cycle_settings, max_flight_s=3.0)
+    for seed, launches in ((between, True), (above, False)):
+        res = run_flight("design", 0.0, seed, "scheduled+go-around", "dryden",
+                         w20_ms="moderate", plant=sd.plant, airframe=sd.airframe,
+                         settings=sd.run_settings, cycle=short)
+        kinds = [e.kind for e in res.events]
+        assert ("launch_refused" not in kinds) is launches, (seed, sigmas[seed], kinds[:3])
+        heavy = run_flight("heavy", 0.0, seed, "scheduled+go-around", "dryden",
+                           w20_ms="moderate", cycle=CycleSettings(max_flight_s=3.0))
+        assert heavy.events[0].kind == "launch_refused"
