@@ -323,8 +323,8 @@ def parse_turbulence(texts: dict[str, Any], errors: dict[str, str | None],
                                 f"in {text!r}; each must be {allowed}{many_words}")
                 continue
             if not many and len(values) > 1:
-                errors[name] = (f"{label} = {text}: a design study flies one intensity (the "
-                                "Landing campaign page flies several)")
+                errors[name] = (f"{label} = {text}: a flight flies one intensity (the "
+                                "Landing campaign and Design study pages fly several)")
                 continue
             if values != [None]:  # auto alone: the job's default
                 out[name] = values if many else values[0]

@@ -130,9 +130,6 @@ TEXT_FIELDS = ("wind", "seed", "duration")
 TURBULENCE_TEXTS = ("turbulence", "gust_amplitude", "gust_period")
 CHOICE_FIELDS = {"mode": MODES, "aircraft": AIRCRAFT, "controller": CONTROLLERS,
                  "ground_station": GROUND_STATIONS, "disturbance": DISTURBANCES}
-#: the range of each number a full cycle's turbulence takes (simulation.turbulence)
-_TURBULENCE_RANGES = {"gust_amplitude": (0.0, 100.0, "%"), "gust_period": (0.05, 60.0, "s"),
-                      "turbulence": (0.0, 40.0, "m/s")}
 
 
 def default_duration(mode: object) -> str:
@@ -271,42 +268,6 @@ def wing_loading_messages(mass_kg: float, span_m: float) -> dict[str, str]:
                 math.sqrt(_ASPECT_RATIO * mass_kg / lo))}
 
 
-def _turbulence_inputs(texts: dict[str, str], errors: dict[str, str | None]) -> dict[str, Any]:
-    """A full cycle's turbulence as the flight job's params (the chosen model's own inputs);
-    messages into ``errors``."""
-    model = texts["disturbance"]
-    if model not in DISTURBANCES:
-        return {}
-    out: dict[str, Any] = {"disturbance": model}
-    wanted = {"uniform": ("gust_amplitude", "gust_period"), "dryden": ("turbulence",),
-              "none": ()}[model]
-    for name in wanted:
-        text = texts[name]
-        if name == "turbulence" and text.lower() in ("", "auto"):
-            continue  # W20 follows the wind: the job's default
-        if name == "turbulence" and text.lower() in ("light", "moderate", "severe"):
-            out[name] = text.lower()
-            continue
-        lo, hi, unit = _TURBULENCE_RANGES[name]
-        try:
-            value = parse_number(text.removesuffix("m/s").strip() if name == "turbulence"
-                                 else text)
-        except ValueError as err:
-            errors[name] = _number_message(name, text, err)
-            continue
-        if not (math.isfinite(value) and lo <= value <= hi):
-            what = ("must be light, moderate, severe, auto or a W20 "
-                    if name == "turbulence" else "must be ")
-            errors[name] = (f"{_word(name)} = {text} is not allowed: {what}"
-                            f"{_range_text(lo, hi, unit)}"
-                            + (" of the wind" if name == "gust_amplitude" else ""))
-            continue
-        # the job takes the amplitude as a fraction of the wind; the page shows per cent, as
-        # the campaign and study pages do
-        out[name] = value / 100.0 if name == "gust_amplitude" else value
-    return out
-
-
 def parse_inputs(values: dict[str, object]) -> JobInputs:
     """Check each input: numbers and their ranges (wind, simulated time for the mode, seed,
     the custom aircraft's values and wing loading, a full cycle's turbulence), known choices;
@@ -366,7 +327,11 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if not (errors["mass_kg"] or errors["wingspan_m"]):
             # m / S is set by both fields: said beside each, with the values that would do
             errors.update(wing_loading_messages(numbers["mass_kg"], numbers["wingspan_m"]))
-    turbulence = _turbulence_inputs(texts, errors) if flight else {}
+    turbulence = {}
+    if flight and errors["disturbance"] is None:  # the Landing campaign page's parser
+        from ._campaign_core import parse_turbulence
+
+        turbulence = parse_turbulence(texts, errors, many=False)
     # the launch decision: a full cycle's gain-scheduled controllers only (hidden otherwise)
     launch_limit = None
     if flight and texts["controller"] in LAUNCH_CONTROLLERS:

@@ -93,17 +93,24 @@ def test_turbulence_inputs_become_the_flight_jobs_params():
 
 
 def test_turbulence_messages_name_the_field_and_what_is_allowed():
+    """The Landing campaign page's parser and words (``_campaign_core.parse_turbulence``)."""
     bad = sc.parse_inputs({**FLIGHT, "gust_amplitude": "200", "gust_period": "0"})
-    assert bad.errors["gust_amplitude"] == ("gust amplitude = 200 is not allowed: must be "
-                                            "within [0, 100] % of the wind")
-    assert bad.errors["gust_period"] == ("gust period = 0 is not allowed: must be within "
-                                         "[0.05, 60] s")
+    assert bad.errors["gust_amplitude"] == ("gust amplitude = 200 % of v_w is not allowed: "
+                                            "must be from 0 to 100 % of the wind (the "
+                                            "chapter's 30 %)")
+    assert bad.errors["gust_period"] == ("gust period = 0 s is not allowed: must be from 0.05 "
+                                         "to 60 s (the chapter's 2 s)")
     w20 = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "heavy"})
-    assert "Dryden intensity W20 is not a number: 'heavy'" in w20.errors["turbulence"]
+    assert "Dryden intensity W20 'heavy' is not allowed: must be light" in w20.errors[
+        "turbulence"]
     assert "light (15 kt = 7.7 m/s)" in w20.errors["turbulence"]
-    assert "must be light, moderate, severe, auto or a W20 within [0, 40] m/s" in \
-        sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "50"}).errors[
-            "turbulence"]
+    assert "'50' is not allowed: must be light (15 kt = 7.7 m/s), moderate (30 kt = 15.4 " \
+        "m/s), severe (45 kt = 23.2 m/s), a W20 from 0 to 40 m/s, or auto" in sc.parse_inputs(
+            {**FLIGHT, "disturbance": "dryden", "turbulence": "50"}).errors["turbulence"]
+    several = sc.parse_inputs({**FLIGHT, "disturbance": "dryden", "turbulence": "0,light"})
+    assert several.errors["turbulence"] == (
+        "Dryden intensity W20 = 0,light: a flight flies one intensity (the Landing campaign "
+        "and Design study pages fly several)")
     assert "disturbance='gusty'" in sc.parse_inputs(
         {**FLIGHT, "disturbance": "gusty"}).errors["disturbance"]
 
@@ -124,7 +131,7 @@ def test_the_turbulence_card_shows_the_chosen_models_inputs(page):
     assert "time limit" in _out(sim, FLIGHT, "sim-duration-hint")
     bad = {**FLIGHT, "gust_period": "99"}
     assert _out(sim, bad, "sim-gust_period", "invalid") is True
-    assert "within [0.05, 60] s" in _out(sim, bad, "sim-gust_period-feedback")
+    assert "from 0.05 to 60 s" in _out(sim, bad, "sim-gust_period-feedback")
     assert _out(sim, bad, "sim-run", "disabled") is True
 
 

@@ -41,7 +41,7 @@ def test_a_full_cycle_with_the_default_inputs_lands_and_shows_its_landing(app_du
     duo.wait_for_contains_text("#sim-turbulence-text", "Dryden, W20 = max(wind, 3 m/s)")
     type_into(duo, "#sim-turbulence", "50")
     duo.wait_for_contains_text("#sim-turbulence-feedback",
-                               "must be light, moderate, severe, auto or a W20 within [0, 40]")
+                               "a W20 from 0 to 40 m/s, or auto")
     assert duo.find_element("#sim-run").get_attribute("disabled") is not None
     screenshot(duo, "simulate_cycle_turbulence_choices")
     duo.select_dcc_dropdown("#sim-disturbance", value="uniform (the chapter's)")
