@@ -266,6 +266,12 @@ class CycleSettings:
     energy_pitch_gain: float = 0.25
     energy_max_pitch_rad: float = 0.25
     energy_floor_fraction: float = 0.6
+    #: ... the descent fades out over this fraction of the circuit's altitude above the
+    #: floor, and below it the pitch reference stays at most the level trim's (no climb
+    #: while short of speed) [-]. Without it, in light turbulence the light aircraft reached
+    #: the floor at the far corner, the approach's glide law pitched it up at 1.4 rad/s to
+    #: 0.52 rad to regain the glide line 11 m above, and it stalled (development seed 4848)
+    energy_fade_fraction: float = 0.1
     #: better controllers: within this of the stall angle of attack the pitch reference is
     #: lowered by the excess (envelope protection against gusts) [rad]
     protect_alpha_margin_rad: float = math.radians(4.0)
@@ -620,6 +626,23 @@ def alpha_protected_pitch(theta_ref: float, theta: float, alpha: float, alpha_st
     without it, 28 with it; at the 2 s period nothing changed)."""
     excess = alpha - (alpha_stall - margin)
     return min(theta_ref, theta - excess) if excess > 0.0 else theta_ref
+
+
+def energy_pitch_cap(cycle: CycleSettings, airspeed_lp: float, energy_speed: float,
+                     height_fraction: float, trim_pitch: float) -> float:
+    """The energy protection's ceiling on the pitch reference in the circuit and the approach
+    [rad] (``energy_*`` of :class:`CycleSettings`): none (inf) while the low-passed airspeed
+    is at least ``energy_speed``; short of it, the level trim's pitch, less a dive of
+    ``energy_pitch_gain`` per m/s of the shortfall (at most ``energy_max_pitch_rad``) that
+    fades in over ``energy_fade_fraction`` of the circuit's altitude above the floor
+    (``height_fraction``: the height over the circuit's altitude)."""
+    if not airspeed_lp < energy_speed:
+        return math.inf
+    height = height_fraction - cycle.energy_floor_fraction
+    fade = (min(max(height / cycle.energy_fade_fraction, 0.0), 1.0)
+            if cycle.energy_fade_fraction > 0.0 else float(height > 0.0))
+    return trim_pitch - fade * min(cycle.energy_pitch_gain * (energy_speed - airspeed_lp),
+                                   cycle.energy_max_pitch_rad)
 
 
 def flare_angle(cycle: CycleSettings, ground_speed_ms: float) -> float:
@@ -1025,14 +1048,14 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
         if precise and free and energy_speed > 0.0:
             airspeed_lp = airspeed if math.isnan(airspeed_lp) else \
                 airspeed_lp + energy_lp_gain * (airspeed - airspeed_lp)
-            if ((ph is Phase.PATTERN or ph is Phase.APPROACH) and airspeed_lp < energy_speed
-                    and -pz > cycle.energy_floor_fraction * -pattern.corners[0].z_m):
-                # the thrust has run out (the tether's drag in the far turn): trade height,
-                # a bounded descent below the level trim's pitch (not below the present
-                # pitch, which would ratchet down while the speed stays low)
-                dive = min(cycle.energy_pitch_gain * (energy_speed - airspeed_lp),
-                           cycle.energy_max_pitch_rad)
-                xref[4] = min(xref[4], setup.trim.alpha_rad - dive)
+            if ph is Phase.PATTERN or ph is Phase.APPROACH:
+                # the thrust has run out (the tether's drag in the far turn): no climb while
+                # short of speed, and above the floor trade height, a bounded descent below
+                # the level trim's pitch (not below the present pitch, which would ratchet
+                # down while the speed stays low)
+                xref[4] = min(xref[4], energy_pitch_cap(
+                    cycle, airspeed_lp, energy_speed, pz / pattern.corners[0].z_m,
+                    setup.trim.alpha_rad))
         if precise and free and ph is not Phase.CLIMB:
             xref[4] = alpha_protected_pitch(xref[4], theta, math.atan2(wr, ur), alpha_stall,
                                             cycle.protect_alpha_margin_rad)

@@ -188,6 +188,32 @@ def test_energy_protection_trades_height_for_speed_in_the_far_turn():
     assert pattern["altitude_m"].iloc[len(pattern) // 4:].min() > 0.8 * 25.0 - 0.5
 
 
+def test_energy_protection_never_climbs_short_of_speed_and_fades_its_dive_at_the_floor():
+    """``energy_pitch_cap``: no ceiling at speed; short of it, the level trim's pitch at and
+    below the floor (no climb: the glide law once pitched the light aircraft up at 1.4 rad/s
+    there to regain its line, and it stalled), the full dive above the fade band, and in
+    between a ceiling continuous in height (no pitch step when the floor is crossed)."""
+    from simulation.cycle import energy_pitch_cap
+
+    cycle = CycleSettings()
+    trim, v_e = 0.05, 9.0
+    floor, band = cycle.energy_floor_fraction, cycle.energy_fade_fraction
+    assert energy_pitch_cap(cycle, 9.5, v_e, 1.0, trim) == math.inf
+    for airspeed in (8.9, 8.0, 6.0):
+        dive = min(cycle.energy_pitch_gain * (v_e - airspeed), cycle.energy_max_pitch_rad)
+        assert energy_pitch_cap(cycle, airspeed, v_e, 1.0, trim) == pytest.approx(trim - dive)
+        for h in (0.0, 0.3, floor):
+            assert energy_pitch_cap(cycle, airspeed, v_e, h, trim) == pytest.approx(trim)
+        heights = np.linspace(floor - 0.05, floor + band + 0.05, 401)
+        caps = np.array([energy_pitch_cap(cycle, airspeed, v_e, h, trim) for h in heights])
+        assert np.all(np.diff(caps) <= 1e-12)  # falls with height, from trim to trim - dive
+        assert np.max(np.abs(np.diff(caps))) <= dive / band * (heights[1] - heights[0]) + 1e-12
+    # a band of 0: the dive stops at the floor itself
+    sharp = CycleSettings(energy_fade_fraction=0.0)
+    assert energy_pitch_cap(sharp, 8.0, v_e, floor + 1e-6, trim) < trim
+    assert energy_pitch_cap(sharp, 8.0, v_e, floor, trim) == trim
+
+
 def _final_height_error(cycle, aircraft, seed):
     """RMS height off the glide line (with its flare) over the final, down to 15 m before the
     aim point, in 0.5-s gusts at zero wind (+/-1 m/s in each direction) [m]."""
