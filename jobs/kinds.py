@@ -607,7 +607,8 @@ def turbulence_kwargs(params: Mapping[str, Any]) -> dict:
 
 def launch_limit_param(params: Mapping[str, Any]) -> dict:
     """``{"launch_gust_limit": m/s}`` when the job sets the best controllers' launch decision
-    (0-10 m/s, 0: always launch), else ``{}`` (the default, ``CycleSettings``')."""
+    (0-10 m/s, 0: always launch), else ``{}`` (the default, ``CycleSettings``', a sized
+    design's own)."""
     if params.get("launch_gust_limit") is None:
         return {}
     return {"launch_gust_limit": _number("launch_gust_limit", params["launch_gust_limit"],

@@ -3,7 +3,7 @@ a finished campaign's flights in, the Table 20.3 comparison, the touch-down figu
 campaign over several turbulence intensities, the landing envelope out.
 
 The turbulence inputs (model; the uniform model's amplitude and period; Dryden's intensities) are
-parsed here for this page and the Design study page (:func:`parse_turbulence`).
+parsed here for this page, the Design study page and the Simulate page (:func:`parse_turbulence`).
 
 The page submits the ``campaign`` job kind (needs ``simulation.cycle.flight_row``; until it exists
 the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the

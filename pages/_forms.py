@@ -357,7 +357,7 @@ def design_launch_limit(summary: dict | None) -> float | None:
 def _launch_limit_help() -> str:
     default, _top, record = launch_limits()
     return (f"Empty: the default, {default:g} m/s (a sized design: {launch_gust_fraction():.3g}"
-            " of its pattern airspeed, shown with its sized plant). 0: always launch; the "
+            " of its pattern airspeed, stated with the run's results). 0: always launch; the "
             "flight stays on the "
             f"rails when the ground station's {record:g}-s wind record has a gust sigma above "
             "this.")
@@ -405,7 +405,7 @@ def launch_limit_field(prefix: str, text: str, controller: object, label_width: 
     return html.Div([
         html.Div([
             text_row(prefix, LAUNCH_LIMIT, text, "launch gust limit [m/s]", "m/s", tip,
-                     label_width=label_width, placeholder=f"default {default:g}"),
+                     label_width=label_width, placeholder="default"),
             html.Div(_launch_limit_help(), id=f"{prefix}-launch-help",
                      className="small text-muted"),
         ], id=f"{prefix}-launch", style=block),

@@ -232,10 +232,6 @@ def _word(name: str) -> str:
     return FIELD_LABELS[name][0].split(" [")[0] if name in FIELD_LABELS else name
 
 
-def _range_text(lo: float, hi: float, unit: str) -> str:
-    return f"within [{lo:g}, {hi:g}]" + (f" {unit}" if unit else "")
-
-
 def _number_message(name: str, text: str, err: ValueError) -> str:
     return (f"{_word(name)} {err}" + (f": {text!r}" if text else "")
             + f"; allowed: {FIELD_LABELS[name][1]}")
@@ -869,7 +865,7 @@ def launch_refused_text(events: list[dict[str, Any]] | None) -> str:
     sigma, limit = _num(refused.get("gust_sigma_ms")), _num(refused.get("limit_ms"))
     record = launch_limits()[2]
     return (f"Launch refused: the ground station's {record:g}-s wind record before the take-off "
-            f"had a gust sigma of {sigma:.2f} m/s, above the launch gust limit of {limit:g} m/s, "
+            f"had a gust sigma of {sigma:.2f} m/s, above the launch gust limit of {limit:.3g} m/s, "
             "so the aircraft stayed on the rails (nothing flew; set a higher limit, or 0 to "
             "always launch).")
 

@@ -60,7 +60,8 @@ class FlightTask:
     #: the Dryden model's W20 [m/s] (None: max(wind, 3 m/s)); NaN in tables when None
     w20_ms: float | None = None
     #: the best controllers' launch decision, another than the default (None: the default,
-    #: ``CycleSettings.launch_gust_limit_ms``) [m/s]; a campaign's, not in its rows
+    #: ``CycleSettings.launch_gust_limit_ms``, a sized design's own) [m/s]; a campaign's, not
+    #: in its rows
     launch_gust_limit_ms: float | None = None
 
 

@@ -282,7 +282,8 @@ class CycleSettings:
     #: about 95 % of their flights in MIL-F-8785C light turbulence (the record's sigma
     #: 1.05-1.61 m/s in 199 of 200 records), while in moderate (2.1-3.2 m/s) a third to a
     #: half of their flights stalled, crashed or broke the tether; 1.8 m/s lies between.
-    #: An absolute figure: a larger sized design tolerates more and may raise it
+    #: A sized design's scales with its pattern airspeed
+    #: (``simulation.plant.scaling.ScalingRules.launch_gust_fraction``)
     launch_gust_limit_ms: float = 1.8
     #: better controllers: in the climb below this height the pitch reference is at least
     #: the lift-off pitch (angle-of-attack protected) and the low-speed protection, which
@@ -409,6 +410,11 @@ class CycleSettings:
             raise SimulationParameterError(
                 "launch_gust_limit_ms", self.launch_gust_limit_ms,
                 f"within [0, {MAX_LAUNCH_GUST_LIMIT_MS:g}] m/s (0: always launch)")
+        for name in ("energy_fade_fraction", "energy_floor_fraction"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and 0.0 <= value <= 1.0):
+                raise SimulationParameterError(name, value,
+                                               "within [0, 1] of the circuit's altitude")
         if self.max_go_arounds < 0:
             raise SimulationParameterError("max_go_arounds", self.max_go_arounds, ">= 0")
         if not self.max_flight_s > 0.0:
@@ -1310,7 +1316,7 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
     """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
     ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
     ``launch_gust_limit_ms``: another launch decision than
-    ``CycleSettings.launch_gust_limit_ms`` (None: that one)."""
+    ``CycleSettings.launch_gust_limit_ms`` (None: that one, a sized design's own)."""
     settings, sized_plant = RunSettings(log_every=50), {}
     if design is not None:
         sized = _sized(design)

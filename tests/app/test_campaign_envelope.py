@@ -226,7 +226,7 @@ def test_the_launch_gust_limit_shows_for_the_gain_scheduled_controllers_only(pag
     assert feedback_of(cmp, out)["launch_gust_limit"] == "" and out[-3] is False
     layout = cmp.layout(controller="scheduled")
     field = component_of(layout, "cmp-launch_gust_limit")
-    assert field.placeholder == "default 1.8" and field.value == ""
+    assert field.placeholder == "default" and field.value == ""
     assert component_of(layout, "cmp-launch").style == {}
     assert "the ground station's 300-s wind record has a gust sigma above this" in \
         component_of(layout, "cmp-launch-help").children

@@ -77,7 +77,10 @@ def test_simulate_page_flies_a_design_and_shows_its_sized_plant(svc, page):
     summary = svc.status(run_id)["summary"]
     # the design's own launch decision, scaled with its pattern airspeed, is shown
     limit = summary["sized_plant"]["pattern"]["launch_gust_limit_ms"]
-    assert "launch gust limit (wind record" in text and f"{limit:.3g}" in text
+    assert "launch gust limit (wind record" in text
+    rows = {label: value for _group, label, _unit, value in sc.sized_plant_rows(
+        summary["sized_plant"])}
+    assert rows["launch gust limit (wind record's sigma)"] == limit
     assert limit == pytest.approx(0.122 * summary["sized_plant"]["aircraft"][
         "pattern_airspeed_ms"], rel=2e-3)
     assert summary["design_comparison"]["liftoff_speed_over_design"] == pytest.approx(1, abs=0.03)

@@ -236,11 +236,11 @@ def test_the_launch_gust_limit_shows_for_the_gain_scheduled_controllers_only(pag
     # the empty field shows the default; its meaning beneath it; the chapter's note
     layout = sim.layout(mode="flight", controller="scheduled")
     field = _find(layout, "sim-launch_gust_limit")
-    assert field.placeholder == "default 1.8" and field.value == ""
+    assert field.placeholder == "default" and field.value == ""
     assert _find(layout, "sim-launch").style == {}
     help_text = _find(layout, "sim-launch-help").children
     assert help_text.startswith("Empty: the default, 1.8 m/s (a sized design: 0.122 of its "
-                                "pattern airspeed, shown with its sized plant). 0: always "
+                                "pattern airspeed, stated with the run's results). 0: always "
                                 "launch; the flight stays on the rails when the ground "
                                 "station's 300-s wind record has a gust sigma above this")
     assert "no launch decision" in _find(layout, "sim-launch-note").children

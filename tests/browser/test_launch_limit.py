@@ -22,7 +22,7 @@ def test_the_simulate_page_takes_a_launch_gust_limit(app_duo, job_service):
     wait_until(lambda: visible(duo, "#sim-launch_gust_limit"), 10, "the launch gust limit")
     field = duo.find_element("#sim-launch_gust_limit")
     assert field.get_attribute("value") == "" and field.get_attribute("placeholder") == \
-        "default 1.8"
+        "default"
     assert "0: always launch; the flight stays on the rails when the ground station's 300-s " \
         "wind record has a gust sigma above this" in text_of(duo, "#sim-launch-help")
     assert not visible(duo, "#sim-launch-note")
@@ -72,7 +72,7 @@ def test_the_campaign_page_takes_a_launch_gust_limit(app_duo):
     duo.wait_for_text_to_equal("#cmp-availability", "")
     wait_until(lambda: visible(duo, "#cmp-launch_gust_limit"), 10, "the launch gust limit")
     assert duo.find_element("#cmp-launch_gust_limit").get_attribute("placeholder") == \
-        "default 1.8"
+        "default"
     type_into(duo, "#cmp-launch_gust_limit", "fast")
     duo.wait_for_contains_text("#cmp-launch_gust_limit-feedback",
                                "launch gust limit is not a number: 'fast'")
