@@ -212,6 +212,9 @@ def test_energy_protection_never_climbs_short_of_speed_and_fades_its_dive_at_the
     sharp = CycleSettings(energy_fade_fraction=0.0)
     assert energy_pitch_cap(sharp, 8.0, v_e, floor + 1e-6, trim) < trim
     assert energy_pitch_cap(sharp, 8.0, v_e, floor, trim) == trim
+    for bad in (-0.1, math.nan, 1.5):
+        with pytest.raises(SimulationParameterError, match="energy_fade_fraction"):
+            CycleSettings(energy_fade_fraction=bad)
 
 
 def _final_height_error(cycle, aircraft, seed):
