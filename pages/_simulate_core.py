@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from ._campaign_core import parse_turbulence
 from ._forms import (
     LAUNCH_CONTROLLERS,
     LAUNCH_LIMIT,
@@ -325,8 +326,6 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             errors.update(wing_loading_messages(numbers["mass_kg"], numbers["wingspan_m"]))
     turbulence = {}
     if flight and errors["disturbance"] is None:  # the Landing campaign page's parser
-        from ._campaign_core import parse_turbulence
-
         turbulence = parse_turbulence(texts, errors, many=False)
     # the launch decision: a full cycle's gain-scheduled controllers only (hidden otherwise)
     launch_limit = None
