@@ -8,7 +8,7 @@ on-disk cache in place (the usual case: ``cache=True`` kernels are compiled once
 ``compile_seconds_cold``: the same in a fresh process with an empty cache directory (a full
 compile of every kernel).
 ``cycle``: per preset (light, heavy), the full cycle as a campaign flies it
-(:func:`simulation.cycle.flight_row`: best controller ``scheduled+go-around``, 4 m/s, uniform
+(:func:`simulation.campaign.flight_row`: best controller ``scheduled+go-around``, 4 m/s, uniform
 gusts, seed ``CYCLE_SEED``, the design cached, one log row per 100 ms):
 ``real_time_factor`` (simulated flight time / wall time, median of ``CYCLE_RUNS`` runs after a
 warm-up), ``kernel_share`` (the fraction of the wall time spent in the compiled kernel
@@ -59,7 +59,7 @@ def _fresh_process(env: dict[str, str]) -> float:
 
 def _cycle_speed(aircraft: str) -> dict:
     """Real-time factor of a preset's full cycle and the compiled kernel's share of it."""
-    from simulation.cycle import flight_row
+    from simulation.campaign import flight_row
     from simulation.plant import hybrid as H
 
     kernel = H.advance

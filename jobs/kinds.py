@@ -38,6 +38,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from vocabulary import AIRCRAFT, CONTROLLERS, DISTURBANCES, GROUND_STATIONS
+
 __all__ = [
     "JobKind", "ChunkOutput", "JobParamsError", "JobFailed", "KINDS", "get", "register",
     "names", "MAX_FLIGHTS", "MAX_FLIGHT_DURATION_S", "MAX_DESIGNS", "derive_seeds",
@@ -387,7 +389,6 @@ SWEEP = JobKind(
 # ---------------------------------------------------------------------------------------------
 # campaigns: shared plan (flights x winds, seeds from the master seed, chunks of flights)
 
-AIRCRAFT = ("heavy", "light")
 
 
 def _winds(params: Mapping[str, Any]) -> list[float]:
@@ -547,14 +548,10 @@ def register_selftest_kinds() -> None:
 # - simulation.campaign: campaign_tasks(aircraft, winds_ms, flights, master_seed, controller,
 #   disturbance),
 #   run_campaign(tasks, workers, progress, should_cancel) -> CampaignResult, summarise(flights)
-#   (Table 20.3); its default flight is simulation.cycle.flight_row (issue 4).
+#   (Table 20.3); its default flight is simulation.campaign.flight_row (issue 4).
 # - simulation.cycle.run_flight(...) -> Result for one full cycle (issue 4).
 # A kind whose simulation function is not there yet refuses submission with a clear message.
 
-#: controller variants of the full cycle (simulation.campaign.FlightTask.controller)
-CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
-#: random wind models of a campaign (simulation.campaign.FlightTask.disturbance)
-DISTURBANCES = ("uniform", "dryden", "none")
 #: the landed share that marks a landing envelope's edge in a campaign's summary (the design
 #: studies' default threshold; the page redraws the edge at any other)
 ENVELOPE_THRESHOLD = 0.98
@@ -722,11 +719,6 @@ def _aircraft_params(params: Mapping[str, Any], kind: str) -> dict | None:
            "propeller_power_W": aircraft_obj.propeller_power_W,
            "peak_thrust_N": aircraft_obj.peak_thrust_N}
     return out
-
-
-#: the presets' ground stations (``simulation.plant.presets.GROUND_STATIONS``, tested equal;
-#: kept here for the schema, built without importing simulation)
-GROUND_STATIONS = ("table-20.2", "chapter-calibrated")
 
 
 def _ground_station(params: Mapping[str, Any]) -> dict:
@@ -972,7 +964,7 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
     _check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
                          *TURBULENCE_KEYS, "launch_gust_limit", "chunk_flights"])
     _needs("simulation.campaign", "campaign_tasks", "campaign")
-    _needs("simulation.cycle", "flight_row", "campaign")
+    _needs("simulation.campaign", "flight_row", "campaign")
     design = _design_params(params)
     aircraft = ["design"] if design is not None else _names_list(
         "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)

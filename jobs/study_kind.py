@@ -129,7 +129,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     if not selftest:  # a build without the full cycle refuses at submission, as the others
         from .kinds import _needs
 
-        _needs("simulation.cycle", "flight_row", "design_study")
+        _needs("simulation.campaign", "flight_row", "design_study")
         _needs("simulation.run", "run_takeoff", "design_study")
 
     _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",

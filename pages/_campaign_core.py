@@ -5,8 +5,8 @@ campaign over several turbulence intensities, the landing envelope out.
 The turbulence inputs (model; the uniform model's amplitude and period; Dryden's intensities) are
 parsed here for this page, the Design study page and the Simulate page (:func:`parse_turbulence`).
 
-The page submits the ``campaign`` job kind (needs ``simulation.cycle.flight_row``; until it exists
-the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the
+The page submits the ``campaign`` job kind (needs ``simulation.campaign.flight_row``; until it
+exists the page says so beside the Run button). A link with ``kind=selftest_campaign`` submits the
 job layer's test-only fake campaign instead, when that kind is registered
 (``AWE_JOBS_SELFTEST=1``): it exercises progress and cancel with flights of ``sleep_ms`` each.
 """

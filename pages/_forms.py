@@ -17,6 +17,7 @@ from dash import html
 
 from sizing import SizingInputError, SizingInputs
 from sizing.reference import TABLE_20_1_INPUTS
+from vocabulary import PRECISE_CONTROLLERS
 
 __all__ = [
     "FieldSpec", "FIELDS", "FIELD_GROUPS", "PRESETS", "PRESET_NOTES", "DEFAULTS",
@@ -319,7 +320,7 @@ def turbulence_fields(prefix: str, texts: dict, row, wide_row) -> list:
 LAUNCH_LIMIT = "launch_gust_limit"
 #: the controllers with a launch decision (``simulation.cycle.run_flight``: every controller
 #: but the chapter's, which always launches)
-LAUNCH_CONTROLLERS = ("scheduled", "scheduled+go-around")
+LAUNCH_CONTROLLERS = PRECISE_CONTROLLERS
 #: what the input says for the chapter's controller, in its place
 NO_LAUNCH_DECISION = ("The chapter's controller has no launch decision: it always launches "
                       "(the gain-scheduled ones have a launch gust limit).")

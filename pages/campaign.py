@@ -275,7 +275,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
         elif bad_field is not None:
             note = dbc.Alert([html.Strong("Landing campaigns are not available yet. "),
                               f"The job layer says: {message}. The full-cycle simulation "
-                              "(simulation.cycle.flight_row) is being built; once it is merged "
+                              "(simulation.campaign.flight_row) is being built; once it is merged "
                               "this button runs the campaign."],
                              color="warning", class_name="py-2 small mb-1",
                              id=f"{P}-unavailable")

@@ -112,9 +112,8 @@ def _commands():
     yield _cli("sizing table", "sizing", "table")
     yield _cli("sizing sweep", "sizing", "sweep", "--wingspan", "2:20:7",
                "--wing-loading", "4:24:5", "--format", "csv")
-    yield _cli("sizing solve", "sizing", "solve", "--for", "wing-loading", "--max", "--wingspan", "2:20:2",
-               "--max-ground-power",
-               "20000", "--format", "csv")
+    yield _cli("sizing solve", "sizing", "solve", "--for", "wing-loading", "--max",
+               "--wingspan", "2:20:2", "--max-ground-power", "20000", "--format", "csv")
     yield _cli("studies study", "studies", "study", "--wingspan", "3", "--wing-loading",
                "6:8:2", "--wind", "4", "--flights", "2", "--round-flights", "1", "--seed", "9",
                "--backend", "inline", "--format", "csv", "-o", "/dev/stdout")

@@ -31,12 +31,11 @@ import math
 import sys
 from typing import NoReturn
 
-from simulation.cycle import CONTROLLERS, DISTURBANCES
 from simulation.design_file import DesignFileError, read_design_json
 from simulation.errors import SimulationParameterError
 from simulation.plant.scaling import ScalingRules
+from vocabulary import AIRCRAFT, CONTROLLERS, DISTURBANCES
 
-AIRCRAFT = ("heavy", "light")
 JSON_KEYS = (
     "liftoff_distance_m", "liftoff_speed_ms", "liftoff_time_s", "slide_travel_m",
     "peak_slide_power_W", "peak_slide_power_accelerating_W", "peak_slide_torque_Nm",

@@ -3,7 +3,7 @@
 A campaign flies N full cycles per (aircraft, nominal wind) with independent seeds derived from
 one master seed, in parallel over processes, and summarises the touch-downs in the layout of
 Table 20.3.  The flight itself is a function ``flight(task) -> dict`` (one row of metrics); the
-default is :func:`simulation.cycle.flight_row`, and tests or other layers may pass their own, so the
+default is :func:`flight_row`, and tests or other layers may pass their own, so the
 bookkeeping here (seeds, order, parallelism, cancellation, summary) is independent of the plant.
 """
 
@@ -13,7 +13,8 @@ import math
 import os
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -26,6 +27,7 @@ __all__ = [
     "CampaignResult",
     "TOUCHED_DOWN",
     "FAILURES",
+    "flight_row",
 ]
 
 #: outcomes of a flight that touched the ground at a known point
@@ -105,8 +107,6 @@ def campaign_tasks(aircraft: Sequence[str], winds_ms: Sequence[float], flights: 
 
 
 def _default_flight(task: FlightTask) -> dict:
-    from simulation.cycle import flight_row
-
     return flight_row(task.aircraft, task.wind_ms, task.seed, task.controller, task.disturbance,
                       task.gust_period_s, design=task.design,
                       gust_amplitude=task.gust_amplitude, w20_ms=task.w20_ms,
@@ -233,3 +233,44 @@ def summarise(flights: pd.DataFrame) -> pd.DataFrame:
             "std_speed_ms": _stat(down["landing_speed_ms"], "std"),
         })
     return pd.DataFrame(rows, columns=columns)
+
+
+@lru_cache(maxsize=8)
+def _sized(design):
+    """A campaign's sized design, once per process."""
+    from simulation.plant.scaling import plant_for_design
+
+    return plant_for_design(design)
+
+
+def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
+               disturbance: str = "uniform", gust_period_s: float = 2.0,
+               design: object | None = None, gust_amplitude: float = 0.3,
+               w20_ms: float | None = None,
+               launch_gust_limit_ms: float | None = None) -> dict:  # fmt: skip
+    """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
+    ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
+    ``launch_gust_limit_ms``: another launch decision than
+    ``CycleSettings.launch_gust_limit_ms`` (None: that one, a sized design's own)."""
+    from simulation.cycle import run_flight, with_launch_limit
+    from simulation.run import RunSettings
+
+    settings, sized_plant = RunSettings(log_every=50), {}
+    if design is not None:
+        sized = _sized(design)
+        settings = replace(sized.run_settings, log_every=50)
+        sized_plant = {"cycle": sized.cycle_settings, "plant": sized.plant,
+                       "airframe": sized.airframe}
+    if launch_gust_limit_ms is not None:
+        sized_plant["cycle"] = with_launch_limit(sized_plant.get("cycle"), launch_gust_limit_ms)
+    res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
+                     gust_period_s=gust_period_s, gust_amplitude=gust_amplitude, w20_ms=w20_ms,
+                     **sized_plant)  # fmt: skip
+    m = res.metrics
+    keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
+            "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",
+            "takeoff_retries")  # fmt: skip
+    row = {"outcome": res.outcome.value, **{k: m[k] for k in keys}}
+    row["energy_balance_rel_error"] = res.invariants.energy_balance_rel_error
+    return row
+

@@ -77,6 +77,7 @@ from simulation.run import (
     step_plan,
 )
 from simulation.turbulence import Turbulence
+from vocabulary import CONTROLLERS, DISTURBANCES, OUTCOMES
 
 __all__ = [
     "CONTROLLERS",
@@ -89,12 +90,8 @@ __all__ = [
     "on_rails",
     "cycle_design",
     "run_flight",
-    "flight_row",
 ]
 
-CONTROLLERS = ("chapter", "scheduled", "scheduled+go-around")
-DISTURBANCES = ("none", "uniform", "dryden")
-OUTCOMES = ("landed", "off_rails", "stall", "crash", "tether_break", "timeout")
 
 
 @dataclass(frozen=True)
@@ -1233,14 +1230,6 @@ def _simulate_cycle(plant, wind, seed, controller, settings, cycle, design,
     )
 
 
-@lru_cache(maxsize=8)
-def _sized(design):
-    """A campaign's sized design, once per process."""
-    from simulation.plant.scaling import plant_for_design
-
-    return plant_for_design(design)
-
-
 def _passed(wps: WaypointList, leg_start: tuple[float, float], px: float, py: float) -> bool:
     """True when the active way point lies behind the aircraft at ``(px, py)`` along its leg
     (a missed corner: switching by proximity alone would make the aircraft circle back to
@@ -1306,33 +1295,3 @@ def with_launch_limit(cycle: CycleSettings | None, limit_ms: float | None) -> Cy
     if limit_ms is None:
         return cycle
     return replace(cycle, launch_gust_limit_ms=float(limit_ms))
-
-
-def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
-               disturbance: str = "uniform", gust_period_s: float = 2.0,
-               design: object | None = None, gust_amplitude: float = 0.3,
-               w20_ms: float | None = None,
-               launch_gust_limit_ms: float | None = None) -> dict:  # fmt: skip
-    """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
-    ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
-    ``launch_gust_limit_ms``: another launch decision than
-    ``CycleSettings.launch_gust_limit_ms`` (None: that one, a sized design's own)."""
-    settings, sized_plant = RunSettings(log_every=50), {}
-    if design is not None:
-        sized = _sized(design)
-        settings = replace(sized.run_settings, log_every=50)
-        sized_plant = {"cycle": sized.cycle_settings, "plant": sized.plant,
-                       "airframe": sized.airframe}
-    if launch_gust_limit_ms is not None:
-        sized_plant["cycle"] = with_launch_limit(sized_plant.get("cycle"), launch_gust_limit_ms)
-    res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
-                     gust_period_s=gust_period_s, gust_amplitude=gust_amplitude, w20_ms=w20_ms,
-                     **sized_plant)  # fmt: skip
-    m = res.metrics
-    keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
-            "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",
-            "takeoff_retries")  # fmt: skip
-    row = {"outcome": res.outcome.value, **{k: m[k] for k in keys}}
-    row["energy_balance_rel_error"] = res.invariants.energy_balance_rel_error
-    return row
-

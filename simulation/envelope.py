@@ -14,10 +14,11 @@ import math
 import numpy as np
 import pandas as pd
 
+from vocabulary import OUTCOMES
+
 __all__ = ["OUTCOMES", "envelope_table", "envelope_edges", "wilson_interval"]
 
 #: outcomes of a full cycle in the order a report lists them
-OUTCOMES = ("landed", "off_rails", "aborted", "stall", "crash", "tether_break", "timeout")
 #: the confidence of the landed share's interval
 CONFIDENCE = 0.95
 

@@ -55,6 +55,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from vocabulary import OUTCOMES
+
 __all__ = [
     "AXES", "BUDGETS", "OBJECTIVES", "MAXIMISED", "OUTCOMES", "wilson_interval",
     "sequential_verdict", "yield_table",
@@ -90,7 +92,6 @@ OBJECTIVES: dict[str, tuple[str, str, str]] = {
 MAXIMISED: frozenset[str] = frozenset(o for o in OBJECTIVES if o.startswith("max_"))
 
 #: a flight's outcomes (simulation.result.Outcome values), success first
-OUTCOMES = ("landed", "off_rails", "aborted", "stall", "crash", "tether_break", "timeout")
 
 
 # -- statistics -------------------------------------------------------------------------------

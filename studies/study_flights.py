@@ -51,9 +51,9 @@ def study_flight(inputs: Mapping[str, float], wind_ms: float, seed: int, control
                  disturbance: str = "uniform", gust_period_s: float = 2.0,
                  gust_amplitude: float = 0.3,
                  w20_ms: float | None = None) -> dict[str, Any] | None:
-    """One full cycle of the design (:func:`simulation.cycle.flight_row`); None when the
+    """One full cycle of the design (:func:`simulation.campaign.flight_row`); None when the
     design cannot be made a plant (its take-off row says why)."""
-    from simulation.cycle import flight_row
+    from simulation.campaign import flight_row
 
     try:
         _row, sized = sized_design_of(inputs)

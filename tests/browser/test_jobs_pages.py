@@ -2,7 +2,7 @@
 
 A take-off of 5 s and fake campaigns (``selftest_campaign``: the job layer's test kind) run
 through the real background machinery; a real campaign runs once the ``campaign`` kind can
-(issue 4's ``simulation.cycle.flight_row``), and skips with that reason until then, except under
+(issue 4's ``simulation.campaign.flight_row``), and skips with that reason until then, except under
 CI=true.
 """
 

@@ -142,7 +142,7 @@ def fake_simulation(monkeypatch):
             "flights").reset_index()
 
     run.run_takeoff = run_takeoff
-    cycle.run_flight, cycle.flight_row = run_flight, flight_row
+    cycle.run_flight, campaign.flight_row = run_flight, flight_row
     campaign.campaign_tasks, campaign.run_campaign = campaign_tasks, run_campaign
     campaign.summarise = summarise
     for name, mod in {"simulation": pkg, "simulation.run": run, "simulation.cycle": cycle,

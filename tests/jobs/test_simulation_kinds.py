@@ -1,6 +1,6 @@
 """The simulation kinds with the real simulation package, on both backends.
 
-Skipped while ``simulation`` (issue 3) or its full cycle (issue 4: ``simulation.cycle.flight_row``,
+Skipped while ``simulation`` or its full cycle (``simulation.campaign.flight_row``,
 ``run_flight``) is not part of the checkout; the interface itself is tested in test_kinds.py.
 """
 
@@ -64,8 +64,8 @@ def test_takeoff_params_use_the_simulation_cli_checks(inline_service):
     assert err.value.field == "duration"
 
 
-@pytest.mark.skipif(not _has("simulation.cycle", "flight_row"),
-                    reason="simulation.cycle.flight_row (issue 4) not here yet")
+@pytest.mark.skipif(not _has("simulation.campaign", "flight_row"),
+                    reason="simulation.campaign.flight_row (issue 4) not here yet")
 def test_small_campaign_job(service):
     from simulation.campaign import campaign_tasks, run_campaign
 
@@ -79,8 +79,8 @@ def test_small_campaign_job(service):
     assert status["summary"]["table_20_3"][0]["flights"] == 2
 
 
-@pytest.mark.skipif(not _has("simulation.cycle", "flight_row"),
-                    reason="simulation.cycle.flight_row (issue 4) not here yet")
+@pytest.mark.skipif(not _has("simulation.campaign", "flight_row"),
+                    reason="simulation.campaign.flight_row (issue 4) not here yet")
 def test_campaign_job_flies_the_chosen_turbulence(inline_service):
     from jobs import JobParamsError
     from simulation.campaign import campaign_tasks, run_campaign

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from simulation.campaign import campaign_tasks, run_campaign
+from simulation.campaign import campaign_tasks, flight_row, run_campaign
 from simulation.control.pattern import pattern_geometry, turn_radius
 from simulation.control.phases import Phase
 from simulation.cycle import (
@@ -22,7 +22,6 @@ from simulation.cycle import (
     alignment_heading,
     classify_touchdown,
     cycle_design,
-    flight_row,
     glide_rise,
     on_rails,
     run_flight,

@@ -154,8 +154,8 @@ def test_launch_is_refused_beyond_the_turbulence_limit_only():
 
 
 def test_the_launch_limit_can_be_overridden_from_a_campaign_and_is_checked():
-    from simulation.campaign import campaign_tasks, run_campaign
-    from simulation.cycle import flight_row, with_launch_limit
+    from simulation.campaign import campaign_tasks, flight_row, run_campaign
+    from simulation.cycle import with_launch_limit
     from simulation.turbulence import LEVELS_W20_MS
 
     tasks = campaign_tasks(["light"], [0.0], 1, 3, BEST, "dryden",
