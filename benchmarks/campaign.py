@@ -29,7 +29,7 @@ MASTER_SEED = int(os.environ.get("CAMPAIGN_SEED", "2024"))
 
 def _single_flight_rtf() -> float:
     from simulation.cycle import run_flight
-    from simulation.run import RunSettings
+    from simulation.settings import RunSettings
 
     settings = RunSettings(log_every=50)
     run_flight("heavy", 4.0, 1, CONTROLLER, settings=settings)  # warm-up (numba cache load)

@@ -34,9 +34,8 @@ CURVE_WINDS_MS = np.arange(1.0, 30.5, 1.0)
 def design_launch_limit_ms(row: Mapping):
     """The sized design's launch gust limit [m/s] (module docstring): of one design (a row: a
     float) or of every row of a table (an array)."""
-    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS
     from simulation.plant.scaling import ScalingRules
-    from simulation.run import RunSettings
+    from simulation.settings import MAX_LAUNCH_GUST_LIMIT_MS, RunSettings
 
     mass = np.asarray(row["total_mass_kg"], dtype=float)
     area = np.asarray(row["wing_area_m2"], dtype=float)

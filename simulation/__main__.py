@@ -94,7 +94,7 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
 
 
 def _launch_limit(text: str) -> float:
-    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS
+    from simulation.settings import MAX_LAUNCH_GUST_LIMIT_MS
 
     return _number_in(text, 0.0, MAX_LAUNCH_GUST_LIMIT_MS, "a gust sigma in m/s", "m/s")
 
@@ -340,15 +340,16 @@ def _turbulence_kwargs(args: argparse.Namespace) -> dict:
 
 def _launch_limit_of(args: argparse.Namespace, sized) -> float:
     """The launch decision flown: the option's, else the (sized design's) cycle's [m/s]."""
-    from simulation.cycle import with_launch_limit
+    from simulation.settings import with_launch_limit
 
     base = sized.cycle_settings if sized is not None else None
     return with_launch_limit(base, args.launch_gust_limit).launch_gust_limit_ms
 
 
 def _run_report(args: argparse.Namespace) -> dict:
-    from simulation.cycle import run_flight, with_launch_limit
+    from simulation.cycle import run_flight
     from simulation.plant.presets import plant_preset
+    from simulation.settings import with_launch_limit
 
     sized = _sized_from(args)
     if sized is not None:

@@ -252,8 +252,8 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
     ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
     ``launch_gust_limit_ms``: another launch decision than
     ``CycleSettings.launch_gust_limit_ms`` (None: that one, a sized design's own)."""
-    from simulation.cycle import run_flight, with_launch_limit
-    from simulation.run import RunSettings
+    from simulation.cycle import run_flight
+    from simulation.settings import RunSettings, with_launch_limit
 
     settings, sized_plant = RunSettings(log_every=50), {}
     if design is not None:

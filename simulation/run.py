@@ -39,6 +39,7 @@ from simulation.plant.params import PlantParams
 from simulation.plant.presets import plant_preset
 from simulation.plant.wind import Disturbance, WindField, wind_at
 from simulation.result import Event, InvariantReport, Outcome, Result
+from simulation.settings import RunSettings
 
 __all__ = [
     "RunSettings",
@@ -49,90 +50,6 @@ __all__ = [
     "run_takeoff",
     "simulate",
 ]
-
-
-@dataclass(frozen=True)
-class RunSettings:
-    """Numerical and high-level settings of a run."""
-
-    #: integration step of the fixed-step RK4 kernel (controllers sampled at the same rate) [s]
-    dt_s: float = 2e-3
-    #: rate of the high-level logic (phases, guidance, set-points) [Hz]
-    high_level_hz: float = 25.0
-    #: log every n-th step
-    log_every: int = 5
-    #: lift coefficient of the climb trim the LQR is designed on (chapter: about 0.6) [-]
-    climb_lift_coefficient: float = 0.6
-    #: flaps kept during the climb-out (None: the take-off setting) [rad]
-    climb_flaps_rad: float | None = None
-    #: first way point, ahead along the rails and up [m] (X, Z with Z down)
-    climb_waypoint_m: tuple[float, float] = (250.0, -30.0)
-    #: angle of attack beyond the stall for longer than this ends the run as a stall [s]
-    stall_time_s: float = 0.5
-    #: relative tolerance of the energy balance reported with the run [-]
-    energy_tolerance: float = 0.01
-    #: the cradle's latch opens at this fraction of the still-air lift-off speed (0: no latch;
-    #: lift-off then happens whenever lift equals weight, even at rest in a gust) [-]
-    release_speed_fraction: float = 0.6
-    #: aborted take-offs (the slide stopped with the aircraft on it) retried this many times
-    #: (the take-off run; the full cycle uses ``CycleSettings.takeoff_retries``)
-    takeoff_retries: int = 3
-    #: pause at the rear end before a retry [s]
-    retry_wait_s: float = 1.0
-    #: ground station: slide travel of the take-off step from the rear end, the brake
-    #: supervisor's margin before the front end, the tether's slack on the slide [m]
-    #: (None: :func:`design_ground_station`'s defaults for Table 20.2's 5 m rails)
-    takeoff_travel_m: float | None = None
-    brake_margin_m: float | None = None
-    initial_slack_m: float | None = None
-    #: the high-level guidance gains (None: :class:`GuidanceGains`' defaults)
-    guidance: GuidanceGains | None = None
-    #: Bryson scales of the take-off run's LQR states (None: ``DEFAULT_STATE_SCALES``)
-    lqr_state_scales: tuple[float, ...] | None = None
-    #: after lift-off the LQR's airspeed reference climbs from the lift-off airspeed to the
-    #: climb trim's at this rate, with the level trims along the way as its references of
-    #: u, w, elevator and thrust (None: the climb trim at once, the presets' way) [m/s^2]
-    liftoff_speed_ramp_ms2: float | None = None
-    #: thrust trim of the LQR along the lift-off speed ramp, a fraction of the peak thrust
-    #: (take-off power; None: the level trims' thrust) [-]
-    liftoff_thrust_fraction: float | None = None
-    #: the slide's position loop is designed with the aircraft on the slide (None/False:
-    #: on drum and slide alone, Table 20.2's 1.8 times lighter than loaded; a sized design's
-    #: cradle carries 5-6 times its own mass, and the loop designed empty overshot the rear
-    #: end on a retried take-off)
-    slide_loop_with_aircraft: bool = False
-
-    def __post_init__(self) -> None:
-        if not 1e-4 <= self.dt_s <= 0.01:
-            raise SimulationParameterError("dt_s", self.dt_s, "within [1e-4, 0.01] s")
-        if not 1.0 <= self.high_level_hz <= 200.0:
-            raise SimulationParameterError("high_level_hz", self.high_level_hz, "within [1, 200]")
-        if self.log_every < 1:
-            raise SimulationParameterError("log_every", self.log_every, "an integer >= 1")
-        if not 0.0 <= self.release_speed_fraction < 1.0:
-            raise SimulationParameterError(
-                "release_speed_fraction", self.release_speed_fraction, "within [0, 1)"
-            )
-        if self.takeoff_retries < 0:
-            raise SimulationParameterError("takeoff_retries", self.takeoff_retries, ">= 0")
-        for name in ("takeoff_travel_m", "initial_slack_m", "liftoff_speed_ramp_ms2"):
-            value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0.0):
-                raise SimulationParameterError(name, value, "a finite number > 0 or None")
-        if self.brake_margin_m is not None and not (math.isfinite(self.brake_margin_m)
-                                                    and self.brake_margin_m >= 0.0):
-            raise SimulationParameterError("brake_margin_m", self.brake_margin_m,
-                                           "a finite number >= 0 or None")
-        if self.liftoff_thrust_fraction is not None and not 0.0 < self.liftoff_thrust_fraction \
-                <= 1.0:
-            raise SimulationParameterError("liftoff_thrust_fraction",
-                                           self.liftoff_thrust_fraction, "within (0, 1] or None")
-        if self.lqr_state_scales is not None:
-            scales = tuple(float(v) for v in self.lqr_state_scales)
-            if len(scales) != 9 or not all(v > 0.0 and math.isfinite(v) for v in scales):
-                raise SimulationParameterError("lqr_state_scales", self.lqr_state_scales,
-                                               "9 positive Bryson scales or None")
-            object.__setattr__(self, "lqr_state_scales", scales)
 
 
 @dataclass(frozen=True)

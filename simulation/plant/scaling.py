@@ -75,6 +75,7 @@ from simulation.plant.params import (
     TetherParams,
 )
 from simulation.plant.presets import scaled_inertias
+from simulation.settings import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings, RunSettings
 
 __all__ = ["DesignInputs", "ScalingRules", "SizedDesign", "DesignError", "plant_for_design",
            "scaled_airframe", "DESIGN_LIMITS"]
@@ -475,9 +476,6 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     Raises :class:`DesignError` naming the cause when the design cannot be flown (its C_L
     beyond the airframe's, a friction the slide cannot beat, ...).
     """
-    from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings  # above the plant
-    from simulation.run import RunSettings
-
     d = design if isinstance(design, DesignInputs) else DesignInputs.from_mapping(design)
     rules = rules or ScalingRules()
     overrides = {k: dict(v) if isinstance(v, dict) else v

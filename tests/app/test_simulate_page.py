@@ -33,7 +33,7 @@ def default_svc(svc):
 
 
 def test_the_duration_follows_the_mode_unless_a_reopened_run_set_it():
-    from simulation.cycle import CycleSettings
+    from simulation.settings import CycleSettings
 
     assert float(sc.DURATION_DEFAULTS["flight"]) == CycleSettings().max_flight_s
     assert sc.default_duration("flight") == "900" and sc.default_duration("takeoff") == "20"
@@ -170,7 +170,7 @@ def _find(component, wanted_id):
 
 
 def test_the_launch_gust_limit_reaches_the_flight_job_only_when_set():
-    from simulation.cycle import CycleSettings
+    from simulation.settings import CycleSettings
 
     assert CycleSettings().launch_gust_limit_ms == 1.8
     set_ = sc.parse_inputs({**SCHEDULED, "launch_gust_limit": " 2.5 "})

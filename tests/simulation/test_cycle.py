@@ -512,7 +512,7 @@ def test_best_controller_lands_on_the_rails_over_fresh_seeds():
 def test_design_is_shared_between_flights_but_never_changed_by_one():
     # run_flight caches the design per process; a flight must not write into it
     from simulation.cycle import _cached_design
-    from simulation.run import RunSettings
+    from simulation.settings import RunSettings
 
     plant = plant_preset("light")
     settings, cs = RunSettings(log_every=10), CycleSettings()

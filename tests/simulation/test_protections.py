@@ -14,7 +14,7 @@ from simulation.errors import SimulationParameterError
 from simulation.plant.presets import plant_preset
 from simulation.plant.wind import UniformHoldDisturbance, WindField
 from simulation.result import Outcome
-from simulation.run import RunSettings
+from simulation.settings import RunSettings
 
 BEST = "scheduled+go-around"
 
@@ -155,7 +155,7 @@ def test_launch_is_refused_beyond_the_turbulence_limit_only():
 
 def test_the_launch_limit_can_be_overridden_from_a_campaign_and_is_checked():
     from simulation.campaign import campaign_tasks, flight_row, run_campaign
-    from simulation.cycle import with_launch_limit
+    from simulation.settings import with_launch_limit
     from simulation.turbulence import LEVELS_W20_MS
 
     tasks = campaign_tasks(["light"], [0.0], 1, 3, BEST, "dryden",

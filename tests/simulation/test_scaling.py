@@ -324,8 +324,8 @@ def test_design_numbers_must_be_the_design_s_own():
 def test_the_launch_gust_limit_scales_with_the_pattern_airspeed(table_designs):
     """``ScalingRules.launch_gust_fraction``: the presets' limit at the heavy preset's pattern
     airspeed, each design's in proportion to its own; shown in the report; overridable."""
-    from simulation.cycle import CycleSettings
     from simulation.plant.scaling import _REF_AIRSPEED_MS
+    from simulation.settings import CycleSettings
 
     presets_limit = CycleSettings().launch_gust_limit_ms
     assert ScalingRules().launch_gust_fraction * _REF_AIRSPEED_MS == pytest.approx(presets_limit)
@@ -358,8 +358,8 @@ def test_a_sized_design_launches_up_to_its_own_gust_limit(table_designs):
     lies between the presets' limit and the design's launches the design and keeps the heavy
     preset on the rails; above the design's, both stay."""
     from simulation.control.gusts import record_sigma
-    from simulation.cycle import CycleSettings
     from simulation.plant.wind import WindField
+    from simulation.settings import CycleSettings
     from simulation.turbulence import Turbulence
 
     sd = table_designs[5.0]
