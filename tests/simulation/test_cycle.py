@@ -18,11 +18,11 @@ from simulation.control.pattern import pattern_geometry, turn_radius
 from simulation.control.phases import Phase
 from simulation.cycle import (
     CycleSettings,
-    _go_around_reason,
     alignment_heading,
     classify_touchdown,
     cycle_design,
     glide_rise,
+    go_around_reason,
     on_rails,
     run_flight,
 )
@@ -287,7 +287,7 @@ def test_go_around_monitor_on_constructed_approaches():
     x[H.X_U] = 14.0  # along X, level attitude
 
     def why(airspeed=14.0):
-        return _go_around_reason(x, plant, cs, d, airspeed, d.stall_alpha_rad, 0, 0, 0)
+        return go_around_reason(x, plant, cs, d, airspeed, d.stall_alpha_rad, 0, 0, 0)
 
     assert why() == ""
     x[H.X_PY] = 0.9 * cs.go_around_y_m  # inside the lateral limit
@@ -511,15 +511,15 @@ def test_best_controller_lands_on_the_rails_over_fresh_seeds():
 
 def test_design_is_shared_between_flights_but_never_changed_by_one():
     # run_flight caches the design per process; a flight must not write into it
-    from simulation.cycle import _cached_design
+    from simulation.cycle.design import cached_design
     from simulation.settings import RunSettings
 
     plant = plant_preset("light")
     settings, cs = RunSettings(log_every=10), CycleSettings()
-    d = _cached_design(plant, "scheduled+go-around", settings, cs)
+    d = cached_design(plant, "scheduled+go-around", settings, cs)
     before = d.setup.lqr.gain.copy()
     first = run_flight("light", 2.0, 3, "scheduled+go-around")
-    assert _cached_design(plant, "scheduled+go-around", settings, cs) is d
+    assert cached_design(plant, "scheduled+go-around", settings, cs) is d
     np.testing.assert_array_equal(d.setup.lqr.gain, before)
     again = run_flight("light", 2.0, 3, "scheduled+go-around")
     pd.testing.assert_frame_equal(first.timeseries, again.timeseries)
