@@ -95,6 +95,25 @@ def _design_flights(seeds):
                            _result_digest(res))
 
 
+def _flat(settings) -> dict:
+    """A settings object by its flat field names (the names the CLIs and stored runs use)."""
+    import dataclasses
+
+    return settings.flat() if hasattr(settings, "flat") else dataclasses.asdict(settings)
+
+
+def _sized_plants():
+    """The plant, settings and report sized for designs across the space."""
+    from studies.study_flights import sized_design_of
+
+    for span, loading in ((1.6, 10.0), (5.0, 15.0), (10.0, 15.0), (20.0, 24.0), (10.0, 4.0)):
+        _row, sized = sized_design_of({"wingspan": span, "wing_loading": loading})
+        parts = [repr(sized.plant), repr(sized.airframe), repr(_flat(sized.run_settings)),
+                 repr(_flat(sized.cycle_settings)),
+                 json.dumps(sized.report, sort_keys=True, default=repr)]
+        yield f"sized {span:g} m {loading:g} kg/m2", _sha("\n".join(parts).encode())
+
+
 def _takeoffs():
     from simulation.run import run_takeoff
 
@@ -123,7 +142,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="one seed per case")
     seeds = (1,) if ap.parse_args().quick else (1, 7)
-    for gen in (_commands(), _takeoffs(), _flights(seeds), _harsh_flights(seeds),
+    for gen in (_commands(), _sized_plants(), _takeoffs(), _flights(seeds), _harsh_flights(seeds),
                 _design_flights(seeds)):
         for name, digest in gen:
             print(f"{name:55s} {digest}", flush=True)

@@ -67,6 +67,13 @@ from simulation.plant.airframe import (
     helmbold_lift_slope,
     lift_coefficient,
 )
+from simulation.plant.design_rules import (  # re-exported: the types of a sized design
+    DESIGN_LIMITS,
+    REF_AIRSPEED_MS,
+    DesignError,
+    DesignInputs,
+    ScalingRules,
+)
 from simulation.plant.params import (
     AircraftParams,
     EnvironmentParams,
@@ -83,7 +90,7 @@ __all__ = ["DesignInputs", "ScalingRules", "SizedDesign", "DesignError", "plant_
 #: the reference airframe's span [m] and the heavy preset's pattern airspeed [m/s] (the LQR
 #: trim at C_L 0.6, Table 20.2's 2.54 kg): the scales of the cycle's lengths
 _REF_SPAN_M = FOAM_168.span_m
-_REF_AIRSPEED_MS = 14.77
+_REF_AIRSPEED_MS = REF_AIRSPEED_MS
 #: the lengths of the landing in CycleSettings that scale with the Froude distance
 _DYNAMIC_LENGTHS = ("final_distance_m", "glide_lookahead_m", "min_lookahead_m",
                     "min_lookahead_precise_m", "max_lookahead_precise_m", "go_around_window_m",
@@ -97,273 +104,6 @@ _GEOMETRIC_LENGTHS = ("catch_reach_m", "go_around_dh_m", "go_around_y_m", "aim_l
                       "aim_lead_precise_m")  # fmt: skip
 #: the guidance rates [1/s] of CycleSettings that scale with the inverse Froude time
 _RATES = ("final_k_gamma", "chapter_final_k_gamma")
-
-#: what a design may be: field -> (lowest, highest, unit); the sizing's ranges with room
-DESIGN_LIMITS: dict[str, tuple[float, float, str]] = {
-    "wingspan_m": (0.5, 40.0, "m"),
-    "aspect_ratio": (4.0, 20.0, "-"),
-    "wing_loading_kg_m2": (1.0, 40.0, "kg/m^2"),
-    "lift_coefficient": (0.3, 1.6, "-"),
-    "rail_length_m": (0.5, 100.0, "m"),
-    "mass_kg": (0.2, 20000.0, "kg"),
-    "added_mass_kg": (0.0, 20000.0, "kg"),
-    "air_density_kg_m3": (0.3, 1.5, "kg/m^3"),
-    "gravity_ms2": (1.0, 30.0, "m/s^2"),
-}
-
-
-class DesignError(SimulationParameterError):
-    """A design that cannot be flown; the message names the cause."""
-
-
-@dataclass(frozen=True)
-class DesignInputs:
-    """One sized design as plain numbers: the sizing's inputs and outputs (SI; the names are
-    the sizing's output columns)."""
-
-    #: wingspan d [m]
-    wingspan_m: float
-    #: aspect ratio AR [-]
-    aspect_ratio: float
-    #: wing loading w_l [kg/m^2]
-    wing_loading_kg_m2: float
-    #: lift coefficient C_L at take-off [-]
-    lift_coefficient: float
-    #: equivalent drag coefficient C_D,eq [-]
-    drag_coefficient: float
-    #: climb rate v_c [m/s]
-    climb_rate_ms: float
-    #: propeller efficiency eta [-]
-    propeller_efficiency: float
-    #: ground travel L to take-off speed [m]
-    rail_length_m: float
-    #: target height h [m]
-    target_height_m: float
-    #: viscous friction c_v of the linear motion system [kg/s]
-    viscous_friction_kg_s: float
-    #: aircraft mass without the take-off equipment m, Eq. (20.2) [kg]
-    mass_kg: float
-    #: added on-board mass dm, Eq. (20.8) [kg]
-    added_mass_kg: float
-    #: take-off speed v*, Eq. (20.3) with m + dm [m/s]
-    takeoff_speed_ms: float
-    #: peak ground power P_g, Eq. (20.4) [W]
-    ground_power_W: float
-    #: peak on-board power P_ob, Eq. (20.7) [W]
-    onboard_power_W: float
-    #: climb thrust F_T, Eq. (20.6) [N]
-    thrust_N: float
-    #: wing area A [m^2]
-    wing_area_m2: float
-    #: air density rho [kg/m^3]
-    air_density_kg_m3: float = 1.2
-    #: gravity g [m/s^2]
-    gravity_ms2: float = 9.81
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            try:
-                number = float(value) if not isinstance(value, bool | str) else math.nan
-            except (TypeError, ValueError, OverflowError):
-                number = math.nan
-            if not math.isfinite(number):
-                raise DesignError(f"design.{f.name}", value,
-                                  "a finite number (an infeasible sizing has none)")
-            object.__setattr__(self, f.name, number)
-        for name, (lo, hi, unit) in DESIGN_LIMITS.items():
-            value = getattr(self, name)
-            if not lo <= value <= hi:
-                raise DesignError(f"design.{name}", value, f"within [{lo:g}, {hi:g}] {unit}")
-        for name in ("drag_coefficient", "climb_rate_ms", "takeoff_speed_ms", "wing_area_m2",
-                     "air_density_kg_m3", "gravity_ms2", "thrust_N", "onboard_power_W",
-                     "ground_power_W"):  # fmt: skip
-            if not getattr(self, name) > 0.0:
-                raise DesignError(f"design.{name}", getattr(self, name), "> 0")
-        if not 0.0 < self.propeller_efficiency <= 1.0:
-            raise DesignError("design.propeller_efficiency", self.propeller_efficiency,
-                              "within (0, 1]")
-        if self.viscous_friction_kg_s < 0.0 or self.target_height_m < 0.0:
-            raise DesignError("design.viscous_friction_kg_s / target_height_m",
-                              (self.viscous_friction_kg_s, self.target_height_m), ">= 0")
-        area = self.wingspan_m**2 / self.aspect_ratio
-        if abs(area - self.wing_area_m2) > 1e-6 * area:
-            raise DesignError("design.wing_area_m2", self.wing_area_m2,
-                              f"wingspan^2 / aspect ratio = {area:.6g} m^2")
-        if abs(self.mass_kg - self.wing_loading_kg_m2 * area) > 1e-6 * self.mass_kg:
-            raise DesignError("design.mass_kg", self.mass_kg,
-                              f"wing loading x area = {self.wing_loading_kg_m2 * area:.6g} kg "
-                              "(Eq. 20.2)")
-        # the outputs the comparison uses must be this design's (Eqs. 20.3, 20.6, 20.7)
-        m_all, rho, g = self.total_mass_kg, self.air_density_kg_m3, self.gravity_ms2
-        v = math.sqrt(2.0 * m_all * g / (rho * area * self.lift_coefficient))
-        thrust = m_all * g * (self.drag_coefficient / self.lift_coefficient
-                              + self.climb_rate_ms / v)
-        disc = 2.0 * math.pi * (self.chord_m / 4.0) ** 2
-        power = float(propeller_power(thrust, v, rho, disc, self.propeller_efficiency))
-        for name, value in (("takeoff_speed_ms", v), ("thrust_N", thrust),
-                            ("onboard_power_W", power)):
-            if abs(getattr(self, name) - value) > 1e-6 * value:
-                raise DesignError(f"design.{name}", getattr(self, name),
-                                  f"this design's own value, {value:.6g} (Eqs. 20.3, 20.6, "
-                                  "20.7 of its inputs)")
-
-    @classmethod
-    def from_mapping(cls, row: dict[str, Any]) -> DesignInputs:
-        """From a mapping with at least the fields (e.g. one sizing row; other keys ignored).
-        A row the sizing marked infeasible is refused with that cause."""
-        if not isinstance(row, dict):
-            raise DesignError("design", type(row).__name__,
-                              "one design: a mapping of the sizing's columns")
-        if row.get("feasible") is False:
-            raise DesignError("design", "infeasible",
-                              "a feasible sizing: the added-mass fixed point has no solution "
-                              "(each kilogram of batteries and motors needs more than a "
-                              "kilogram more)")
-        names = [f.name for f in fields(cls)]
-        missing = [n for n in names if n not in row and
-                   next(f for f in fields(cls) if f.name == n).default is dataclasses.MISSING]
-        if missing:
-            raise DesignError("design", sorted(missing)[0],
-                              "present: a design needs the sizing's fields "
-                              + ", ".join(n for n in names))
-        return cls(**{n: row[n] for n in names if n in row})
-
-    @property
-    def total_mass_kg(self) -> float:
-        """m + dm [kg]."""
-        return self.mass_kg + self.added_mass_kg
-
-    @property
-    def chord_m(self) -> float:
-        """c = d / AR [m]."""
-        return self.wingspan_m / self.aspect_ratio
-
-
-@dataclass(frozen=True)
-class ScalingRules:
-    """The rules that size a plant for a design; each can be overridden. Units in the names."""
-
-    #: the lift-off speed v* is at least this multiple of the stall speed with the take-off
-    #: flaps (the usual margin of a lift-off speed, e.g. CS-23's V_LOF >= 1.1 V_S) [-]
-    stall_margin: float = 1.1
-    #: peak thrust over the steady climb thrust at the climb trim and the climb-out angle:
-    #: half for the climb, half for the acceleration from v* to the climb speed and for gusts
-    #: (a 10 m design with 1.0 of it crashed in gusts; the presets have 2.9) [-]
-    thrust_margin: float = 2.0
-    #: the climb-out angle the guidance flies (the circuit's climb angle) [deg]
-    climb_angle_deg: float = 7.0
-    #: full thrust is available up to this multiple of the climb speed (sets the peak power by
-    #: Eq. 20.7; the heavy preset's 600 W give its 16.6 N to about 1.2 x its climb speed) [-]
-    power_speed_factor: float = 1.2
-    #: slide-drum speed at v* (the heavy preset's: 13 m/s on a 0.1 m drum), which sets the
-    #: drum radius r_2 = v* / omega: the same motor speed class at every size [rad/s]
-    drum_speed_rad_s: float = 130.0
-    #: slide mass of Table 20.2 (2 kg under 2.54 kg), scaled with the aircraft's mass to the
-    #: power ``slide_mass_exponent`` (a cradle sized by the loads it carries: mass ~ load^(2/3)
-    #: for a structure of similar shape at equal stress) [kg], [-]
-    slide_mass_ref_kg: float = 2.0
-    slide_mass_exponent: float = 2.0 / 3.0
-    #: the drum's equivalent mass J_2 / r_2^2 as a fraction of the slide's (Table 20.2:
-    #: 1 kg to 2 kg) [-]
-    drum_mass_fraction: float = 0.5
-    #: share of the design's viscous friction c_v on the rails; the rest is the drum's
-    #: b_2 / r_2^2 (Table 20.2: 0.6 of 1.6 kg/s) [-]
-    rails_friction_share: float = 0.375
-    #: winch line mass J_1 / r_1^2 of Table 20.2 (8 kg under 2.54 kg), scaled like the slide
-    #: (a drum that stores the tether and takes its pull) [kg]
-    winch_line_mass_ref_kg: float = 8.0
-    #: the winch's peak line acceleration over the slide's (Table 20.2: 275 over 40 m/s^2):
-    #: latched to the slide, it must follow it inside the tether's slack [-]
-    winch_accel_ratio: float = 7.0
-    #: the winch's viscous friction as a fraction of its inertia (Table 20.2: 0.04 / 0.08) [1/s]
-    winch_friction_per_inertia_s: float = 0.5
-    #: a take-off that does not lift off may accelerate to this multiple of v* before the
-    #: rails must stop it (the heavy preset's rails allow 1.07) [-]
-    abort_speed_factor: float = 1.1
-    #: rails' width per metre of span (Table 20.2: 0.4 m at 1.68 m) [-]
-    rails_width_per_span: float = 0.4 / 1.68
-    #: tether: breaking strength and modulus of a braided UHMWPE (Dyneema SK75) rope: the
-    #: fibre's 3.5 GPa tenacity and 110 GPa modulus (DSM datasheet) reduced by a braid's
-    #: strength and stiffness efficiency, and chosen so that they break at Table 20.2's 2 %
-    #: [Pa], [Pa]; density of UHMWPE [kg/m^3]
-    tether_strength_Pa: float = 1.1e9
-    tether_modulus_Pa: float = 55e9
-    tether_density_kg_m3: float = 975.0
-    #: the tether breaks at this many aircraft weights (the winch's hold pays out at 2.5;
-    #: Table 20.2's 2 mm line: 13 weights of the heavy aircraft) [-]
-    tether_break_weights: float = 10.0
-    #: line acceleration with which the winch takes up a slack tether in flight, (1 + G)
-    #: T_ref / (J_1 / r_1^2): the heavy preset's (G = 20, T_ref 10 % of 24.9 N, 8 kg of line
-    #: mass); the design's tension gain G follows from it. Accelerations are invariant under
-    #: Froude scaling; the presets' G = 20 on a lighter winch (relative to the aircraft) takes
-    #: the slack in 4 times faster and snapped a 10 m design's tether taut at lift-off [m/s^2]
-    slack_takeup_accel_ms2: float = 21.0 * 0.1 * 2.54 * 9.81 / 8.0
-    #: bank of the LQR's steady turn in the circuit: the heavy preset's (its scheduled LQR
-    #: banks 1.73 rad per rad of its 0.2 rad heading-error limit: 66 % of the 30-deg bank the
-    #: circuit is sized with); a design's heading-error limits are derived from it [rad]
-    turn_bank_rad: float = 0.346
-    #: the same for the chapter controller: its LQR on the heavy preset banks 5.46 rad per rad
-    #: of its 0.1 rad limit (0.55 rad, past the circuit's 30-deg sizing bank), held just
-    #: under that bank [rad]
-    chapter_turn_bank_rad: float = 0.5
-    #: the tether's slack on the slide before the take-off (Table 20.2's 0.1 m: the latched
-    #: winch follows the slide within millimetres; a larger slack is taken up at lift-off
-    #: with a larger relative speed, and 0.6 m snapped a 10 m design's tether to 4 weights)
-    #: [m]
-    takeoff_slack_m: float = 0.1
-    #: after lift-off the LQR's airspeed reference climbs from the lift-off speed to the climb
-    #: trim's at this acceleration, along the level trims (the design lifts off at C_L 1.0
-    #: and climbs at 0.6, 29 % faster; asked for the climb trim at once, the LQR lowered the
-    #: angle of attack to it and a downdraft then put the aircraft back on the ground)
-    #: [g]
-    liftoff_speed_ramp_g: float = 0.1
-    #: the climb's and pattern's guidance rates (k_gamma, pitch-rate limit, k_beta) scale with
-    #: the Froude time to this power, its heading filter's time constant likewise. 0: the
-    #: presets' values: scaled (1), a 10 m design pitched up at 0.12 rad/s after lift-off and
-    #: a downdraft put it back on the ground in 1 of 12 flights at 6 m/s (none of 12 with
-    #: 0); the final's k_gamma does scale (unscaled, the 20 m design flared too hard and
-    #: touched down at 2.7-4 m/s in 4 of 16 flights) [-]
-    guidance_time_exponent: float = 0.0
-    #: along that ramp the propellers run at this fraction of their peak thrust (take-off
-    #: power): at the level trims' thrust a 1.68 m design lifted off in an updraft, could not
-    #: climb when it decayed and touched the ground in 6 of 10 flights at 0 m/s (none of 30
-    #: at 0-6 m/s with full thrust) [-]
-    liftoff_thrust_fraction: float = 1.0
-    #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
-    pattern_altitude_min_m: float = 25.0
-    pattern_altitude_spans: float = 1.5
-    #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
-    #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
-    #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs
-    #: fly 20.6 m/s, and 4.5 deg sank at 1.9 m/s, a gust away from a crash) [-]
-    max_glide_sink_fraction: float = 0.6
-    #: the launch decision (``CycleSettings.launch_gust_limit_ms``) as a fraction of the
-    #: pattern airspeed: the presets' 1.8 m/s at the heavy preset's 14.77 m/s. A gust acts
-    #: on the angle of attack as w / V and on the margin over the stall speed as u / V, so a
-    #: faster design tolerates proportionally larger gusts: Table 20.1's designs (20.6 m/s:
-    #: 2.5 m/s) launched in MIL-F-8785C moderate turbulence with no launch decision landed
-    #: 29 of 30 flights and aborted one, no failure (docs/simulation.md, "Turbulence"); the
-    #: presets at 1.8 m/s stalled or crashed in a third of theirs [-]
-    launch_gust_fraction: float = 1.8 / _REF_AIRSPEED_MS
-
-    def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name == "guidance_time_exponent":
-                continue
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
-                raise SimulationParameterError(f"rules.{f.name}", value, "a finite number > 0")
-        if not 0.0 <= self.guidance_time_exponent <= 1.0:
-            raise SimulationParameterError("rules.guidance_time_exponent",
-                                           self.guidance_time_exponent, "within [0, 1]")
-        for name in ("rails_friction_share",):
-            if not getattr(self, name) <= 1.0:
-                raise SimulationParameterError(f"rules.{name}", getattr(self, name), "<= 1")
-        if not self.stall_margin >= 1.0 or not self.abort_speed_factor >= 1.0:
-            raise SimulationParameterError("rules.stall_margin / abort_speed_factor",
-                                           (self.stall_margin, self.abort_speed_factor), ">= 1")
-
 
 @dataclass(frozen=True)
 class SizedDesign:
@@ -475,9 +215,29 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     overridden rails' end and a slide motor that then cannot reach v* on them is an error.
     Raises :class:`DesignError` naming the cause when the design cannot be flown (its C_L
     beyond the airframe's, a friction the slide cannot beat, ...).
+
+    Sized section by section, each one function: the airframe and its take-off configuration,
+    the propulsion, the ground station, the tether, the cycle and the run's settings.
     """
     d = design if isinstance(design, DesignInputs) else DesignInputs.from_mapping(design)
     rules = rules or ScalingRules()
+    overrides = _checked_overrides(overrides)
+    env = EnvironmentParams(air_density_kg_m3=d.air_density_kg_m3, gravity_m_s2=d.gravity_ms2)
+    s = _Scales(d, rules, env)
+    af = _size_airframe(s, overrides.pop("airframe", {}))
+    aircraft, climb = _size_propulsion(s, af, overrides.pop("aircraft", {}))
+    st = _size_ground_station(s, af, aircraft, overrides.pop("ground_station", {}))
+    tether = _size_tether(s, overrides.pop("tether", {}))
+    plant = PlantParams(aircraft=aircraft, ground_station=st.gs, tether=tether, environment=env)
+    cycle, pattern = _size_cycle(s, af, aircraft, st, climb, overrides.pop("cycle", {}))
+    run = _size_run(s, af, st, pattern, overrides.pop("run", {}))
+    report = _report(s, af, aircraft, climb, st, tether, cycle, pattern)
+    return SizedDesign(d, plant, airframe=af.airframe, run_settings=run, cycle_settings=cycle,
+                       report=report, rules=rules)
+
+
+def _checked_overrides(overrides: dict[str, dict[str, Any]] | None) -> dict[str, dict]:
+    """The caller's overrides, each group a fresh dict (popped as the sections use them)."""
     overrides = {k: dict(v) if isinstance(v, dict) else v
                  for k, v in (overrides or {}).items()}
     if not all(isinstance(v, dict) for v in overrides.values()):
@@ -489,27 +249,64 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         raise SimulationParameterError("overrides", sorted(unknown)[0],
                                        "one of aircraft, airframe, ground_station, tether, run, "
                                        "cycle")
-    env = EnvironmentParams(air_density_kg_m3=d.air_density_kg_m3, gravity_m_s2=d.gravity_ms2)
-    rho, g = env.air_density_kg_m3, env.gravity_m_s2
-    mass = d.total_mass_kg
-    weight = mass * g
-    span_scale = d.wingspan_m / _REF_SPAN_M
-    froude_time = math.sqrt(span_scale)
+    return overrides
 
-    # ---- airframe and take-off configuration
+
+class _Scales:
+    """What every section of the sizing shares: the design, the rules, the environment, the
+    weight and the span's and the Froude time's scales against the 1.68 m foam model."""
+
+    def __init__(self, d: DesignInputs, rules: ScalingRules, env: EnvironmentParams) -> None:
+        self.d, self.rules = d, rules
+        self.rho, self.g = env.air_density_kg_m3, env.gravity_m_s2
+        self.mass = d.total_mass_kg
+        self.weight = self.mass * self.g
+        self.span_scale = d.wingspan_m / _REF_SPAN_M
+        self.froude_time = math.sqrt(self.span_scale)
+
+
+@dataclass(frozen=True)
+class _SizedAirframe:
+    airframe: Airframe
+    coeffs: Any
+    #: the lift and drag coefficients on the slide, the wing area, the lift-off speed v*
+    cl_slide: float
+    cd_slide: float
+    area: float
+    v_star: float
+
+
+def _size_airframe(s: _Scales, changes: dict[str, Any]) -> _SizedAirframe:
+    """The airframe scaled to the design, its take-off flaps and its pitch on the slide."""
+    d, rules = s.d, s.rules
     airframe = scaled_airframe(d.wingspan_m, d.aspect_ratio)
     flaps, pitch = _takeoff_configuration(airframe, d.lift_coefficient, rules.stall_margin)
     airframe = dataclasses.replace(airframe, takeoff_flaps_rad=flaps, slide_pitch_rad=pitch)
-    airframe = _apply(airframe, overrides.pop("airframe", {}), "airframe")
+    airframe = _apply(airframe, changes, "airframe")
     coeffs = airframe_coefficients(airframe)
     cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
                                       coeffs))
     cd_slide = float(drag_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad,
                                       coeffs))
     area = airframe.area_m2
-    v_star = math.sqrt(2.0 * weight / (rho * area * cl_slide))
+    v_star = math.sqrt(2.0 * s.weight / (s.rho * area * cl_slide))
+    return _SizedAirframe(airframe, coeffs, cl_slide, cd_slide, area, v_star)
 
-    # ---- propulsion: two propellers of c / 2, thrust for the climb the guidance flies
+
+@dataclass(frozen=True)
+class _Climb:
+    #: the steady climb's thrust [N], airspeed [m/s] and lift coefficient [-]
+    thrust_N: float
+    speed_ms: float
+    cl: float
+
+
+def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
+                     ) -> tuple[AircraftParams, _Climb]:
+    """Two propellers of c / 2, with the thrust for the climb the guidance flies; the mass
+    and the inertias of the design."""
+    d, rules, rho, weight = s.d, s.rules, s.rho, s.weight
+    flaps, coeffs, area = af.airframe.takeoff_flaps_rad, af.coeffs, af.area
     cl_climb = RunSettings().climb_lift_coefficient
     v_climb = math.sqrt(2.0 * weight / (rho * area * cl_climb))
     alpha_climb = brentq(lambda a: lift_coefficient(a, flaps, 0.0, coeffs) - cl_climb,
@@ -521,27 +318,43 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     disc = 2.0 * math.pi * 0.25 * prop_d**2
     peak_power = float(propeller_power(peak_thrust, rules.power_speed_factor * v_climb, rho,
                                        disc, d.propeller_efficiency))
-    jxx, jyy, jzz = scaled_inertias(mass, span_scale)
+    jxx, jyy, jzz = scaled_inertias(s.mass, s.span_scale)
     aircraft = AircraftParams(
         name=f"design {d.wingspan_m:g} m",
-        mass_kg=mass, inertia_xx_kgm2=jxx, inertia_yy_kgm2=jyy, inertia_zz_kgm2=jzz,
+        mass_kg=s.mass, inertia_xx_kgm2=jxx, inertia_yy_kgm2=jyy, inertia_zz_kgm2=jzz,
         inertia_xz_kgm2=0.0, propeller_power_W=peak_power, peak_thrust_N=peak_thrust,
         propeller_efficiency=d.propeller_efficiency, propeller_diameter_m=prop_d,
         propeller_count=2,
         inertia_source=f"Roskam radii of gyration at span {d.wingspan_m:g} m (airframe mass "
         "scaled with the wing area) + CG box; see presets.py")
-    aircraft = _apply(aircraft, overrides.pop("aircraft", {}), "aircraft")
+    aircraft = _apply(aircraft, changes, "aircraft")
+    return aircraft, _Climb(climb_thrust, v_climb, cl_climb)
 
-    # ---- ground station
-    slide_mass = rules.slide_mass_ref_kg * (mass / 2.54) ** rules.slide_mass_exponent
-    r2 = v_star / rules.drum_speed_rad_s
-    drum_mass = rules.drum_mass_fraction * slide_mass
-    c_rails = rules.rails_friction_share * d.viscous_friction_kg_s
-    c_drum = d.viscous_friction_kg_s - c_rails
-    m_loaded = aircraft.mass_kg + slide_mass + drum_mass
-    drag_k = 0.5 * rho * cd_slide * area
-    friction = c_rails + c_drum
-    L = d.rail_length_m
+
+@dataclass(frozen=True)
+class _SizedStation:
+    gs: GroundStationParams
+    #: the design's rail length L, the travel to the abort speed, the brake's margin and the
+    #: take-off step's travel [m]
+    design_travel_m: float
+    abort_travel_m: float
+    brake_margin_m: float
+    takeoff_travel_m: float
+    #: the mass the slide motor accelerates, the winch line's mass [kg]; the slide's drag
+    #: factor 1/2 rho C_D S [kg/m]
+    m_loaded: float
+    m_w: float
+    drag_k: float
+    #: the sized winch and drum radii [m] and winch inertia [kg m^2] (before any override)
+    r1: float
+    r2: float
+    j1: float
+
+
+def _slide_force(s: _Scales, m_loaded: float, friction: float, drag_k: float, v_star: float
+                 ) -> float:
+    """The slide motor's force that reaches v* at the design's rail length L [N]."""
+    d, L = s.d, s.d.rail_length_m
 
     def travel(force: float, speed: float) -> float:
         return _travel_to_speed(force, speed, m_loaded, friction, drag_k)
@@ -554,13 +367,30 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             break
         f_hi *= 2.0
     try:
-        force = brentq(lambda f: travel(f, v_star) - L, f_lo, f_hi, xtol=1e-10, rtol=1e-12)
+        return brentq(lambda f: travel(f, v_star) - L, f_lo, f_hi, xtol=1e-10, rtol=1e-12)
     except (ValueError, ArithmeticError):
         raise DesignError("design.viscous_friction_kg_s", d.viscous_friction_kg_s,
                           "a friction the slide motor can accelerate against: no force "
                           f"reaches v* = {v_star:.3g} m/s in L = {L:.3g} m") from None
+
+
+def _size_ground_station(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams,
+                         changes: dict[str, Any]) -> _SizedStation:
+    """The slide and its motor (v* within L), the rails (the abort speed's stop and a
+    margin), the winch, the cradle; a slide motor that cannot reach v* on overridden rails is
+    an error."""
+    d, rules, mass, span_scale, v_star = s.d, s.rules, s.mass, s.span_scale, af.v_star
+    slide_mass = rules.slide_mass_ref_kg * (mass / 2.54) ** rules.slide_mass_exponent
+    r2 = v_star / rules.drum_speed_rad_s
+    drum_mass = rules.drum_mass_fraction * slide_mass
+    c_rails = rules.rails_friction_share * d.viscous_friction_kg_s
+    c_drum = d.viscous_friction_kg_s - c_rails
+    m_loaded = aircraft.mass_kg + slide_mass + drum_mass
+    drag_k = 0.5 * s.rho * af.cd_slide * af.area
+    friction = c_rails + c_drum
+    force = _slide_force(s, m_loaded, friction, drag_k, v_star)
     v_abort = rules.abort_speed_factor * v_star
-    x_abort = travel(force, v_abort)
+    x_abort = _travel_to_speed(force, v_abort, m_loaded, friction, drag_k)
     if not math.isfinite(x_abort):
         raise DesignError("design.viscous_friction_kg_s", d.viscous_friction_kg_s,
                           f"a friction that lets the slide motor sized for L accelerate on to "
@@ -588,14 +418,20 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
         rails_width_m=rules.rails_width_per_span * d.wingspan_m,
         winch_x_m=-0.5 * rails_length - 0.5 * span_scale, cg_height_on_slide_m=cradle_h,
     )  # fmt: skip
-    gs_changes = overrides.pop("ground_station", {})
-    if "rails_length_m" in gs_changes and "winch_x_m" not in gs_changes:
-        rails = gs_changes["rails_length_m"]  # the winch stays its distance behind the rails
+    if "rails_length_m" in changes and "winch_x_m" not in changes:
+        rails = changes["rails_length_m"]  # the winch stays its distance behind the rails
         if isinstance(rails, int | float):
-            gs_changes["winch_x_m"] = gs.winch_x_m + 0.5 * (gs.rails_length_m - rails)
-    gs = _apply(gs, gs_changes, "ground_station")
-    # the take-off step runs to the brake limit less a margin; with overridden values the
-    # slide motor must still reach v* on the rails, with the aircraft on the slide
+            changes["winch_x_m"] = gs.winch_x_m + 0.5 * (gs.rails_length_m - rails)
+    gs = _apply(gs, changes, "ground_station")
+    takeoff_travel = _checked_takeoff_travel(gs, aircraft, v_star, drag_k, brake_margin)
+    return _SizedStation(gs, d.rail_length_m, x_abort, brake_margin, takeoff_travel, m_loaded,
+                         m_w, drag_k, r1, r2, j1)
+
+
+def _checked_takeoff_travel(gs: GroundStationParams, aircraft: AircraftParams, v_star: float,
+                            drag_k: float, brake_margin: float) -> float:
+    """The take-off step's travel: to the brake limit less a margin [m]; with overridden
+    values the slide motor must still reach v* on the rails, with the aircraft on the slide."""
     takeoff_travel = gs.rails_length_m - 2.0 * brake_margin
     m_moving = aircraft.mass_kg + gs.slide_mass_kg + gs.drum_inertia_kgm2 / gs.drum_radius_m**2
     c_moving = gs.rails_friction_kg_s + gs.drum_friction_Nms / gs.drum_radius_m**2
@@ -608,31 +444,59 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             f"a slide motor that reaches v* = {v_star:.3g} m/s on the rails: with the aircraft "
             f"on the slide it needs {need}, and the take-off step runs "
             f"{max(takeoff_travel, 0.0):.3g} m (rails {gs.rails_length_m:.3g} m)")
+    return takeoff_travel
 
-    # ---- tether
-    break_N = rules.tether_break_weights * weight
+
+def _size_tether(s: _Scales, changes: dict[str, Any]) -> TetherParams:
+    """The tether: its breaking load a multiple of the weight, at the rules' strength."""
+    rules = s.rules
+    break_N = rules.tether_break_weights * s.weight
     t_area = break_N / rules.tether_strength_Pa
     tether = TetherParams(
         youngs_modulus_Pa=rules.tether_modulus_Pa,
         diameter_m=math.sqrt(4.0 * t_area / math.pi), density_kg_m3=rules.tether_density_kg_m3,
         breaking_elongation=rules.tether_strength_Pa / rules.tether_modulus_Pa,
     )  # fmt: skip
-    tether = _apply(tether, overrides.pop("tether", {}), "tether")
-    plant = PlantParams(aircraft=aircraft, ground_station=gs, tether=tether, environment=env)
+    return _apply(tether, changes, "tether")
 
-    # ---- pattern, landing and guidance
-    v_pattern = math.sqrt(2.0 * aircraft.mass_kg * g / (rho * airframe.area_m2 * cl_climb))
+
+@dataclass(frozen=True)
+class _Pattern:
+    #: the pattern's airspeed [m/s], the landing's length scale and the Froude time [-], the
+    #: circuit's altitude [m]
+    v_pattern: float
+    s_dyn: float
+    altitude_m: float
+
+
+def _bryson(scales: tuple[float, ...], v_ratio: float, froude_time: float) -> tuple[float, ...]:
+    """An LQR's Bryson scales for the design: velocities with the airspeed, rates with the
+    Froude time, angles unchanged."""
+    return (*(v * v_ratio for v in scales[:3]), *scales[3:6],
+            *(r / froude_time for r in scales[6:9]))
+
+
+def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _SizedStation,
+                climb: _Climb, changes: dict[str, Any]) -> tuple[CycleSettings, _Pattern]:
+    """The pattern, the landing and the guidance: lengths with the Froude distance or the
+    span, rates with the Froude time, the glide within the sink-rate cap, the catch point
+    where the loaded slide can stop."""
+    d, rules, gs, g, rho = s.d, s.rules, st.gs, s.g, s.rho
+    span_scale, froude_time = s.span_scale, s.froude_time
+    v_pattern = math.sqrt(2.0 * aircraft.mass_kg * g / (rho * af.airframe.area_m2 * climb.cl))
     s_dyn = (v_pattern / _REF_AIRSPEED_MS) * froude_time
     base_cycle = CycleSettings()
     altitude = max(rules.pattern_altitude_min_m, rules.pattern_altitude_spans * d.wingspan_m)
     v_land = v_pattern  # at zero wind, the touch-down over the ground
+    r1, r2, j1 = st.r1, st.r2, st.j1
     m_catch = aircraft.mass_kg + gs.slide_mass_kg + gs.drum_inertia_kgm2 / r2**2 + j1 / r1**2
     v_after = aircraft.mass_kg * v_land / m_catch  # momentum shared at the capture
-    stop_after = v_after**2 / (2.0 * gs.drum_peak_torque_Nm / r2 / m_loaded)
+    stop_after = v_after**2 / (2.0 * gs.drum_peak_torque_Nm / r2 / st.m_loaded)
     catch_x = min(base_cycle.catch_x_m * span_scale,
-                  gs.front_end_x_m - brake_margin - 1.5 * stop_after)
+                  gs.front_end_x_m - st.brake_margin_m - 1.5 * stop_after)
     sink_cap = rules.max_glide_sink_fraction * base_cycle.max_sink_rate_ms
     glide = min(base_cycle.glide_angle_rad, math.asin(min(1.0, sink_cap / v_pattern)))
+    v_ratio = v_pattern / _REF_AIRSPEED_MS
     cycle_values: dict[str, Any] = {
         "glide_angle_rad": glide,
         **_lengths(base_cycle, _DYNAMIC_LENGTHS, s_dyn),
@@ -643,52 +507,69 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
                                     rules.launch_gust_fraction * v_pattern),
         "turn_bank_rad": rules.turn_bank_rad, "chapter_turn_bank_rad": rules.chapter_turn_bank_rad,
         "winch_hold_brake": True,
-        "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * m_w / (0.1 * weight)
+        "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * st.m_w / (0.1 * s.weight)
                                   - 1.0),
-    }
-    # the LQRs' Bryson scales: velocities with the airspeed, rates with the Froude time,
-    # angles unchanged; positions with the span (and time)
-    v_ratio = v_pattern / _REF_AIRSPEED_MS
-
-    def bryson(scales: tuple[float, ...]) -> tuple[float, ...]:
-        return (*(v * v_ratio for v in scales[:3]), *scales[3:6],
-                *(r / froude_time for r in scales[6:9]))
-
-    cycle_values.update(
-        schedule_state_scales=bryson(base_cycle.schedule_state_scales),
-        chapter_state_scales=bryson(base_cycle.chapter_state_scales),
-        final_position_scales=(base_cycle.final_position_scales[0] * span_scale,
-                               base_cycle.final_position_scales[1] * span_scale * froude_time),
-        final_max_offset_m=base_cycle.final_max_offset_m * span_scale,
-        final_integral_limit_m_s=base_cycle.final_integral_limit_m_s * span_scale
+        # the LQRs' Bryson scales; positions with the span (and time)
+        "schedule_state_scales": _bryson(base_cycle.schedule_state_scales, v_ratio, froude_time),
+        "chapter_state_scales": _bryson(base_cycle.chapter_state_scales, v_ratio, froude_time),
+        "final_position_scales": (base_cycle.final_position_scales[0] * span_scale,
+                                  base_cycle.final_position_scales[1] * span_scale
+                                  * froude_time),
+        "final_max_offset_m": base_cycle.final_max_offset_m * span_scale,
+        "final_integral_limit_m_s": base_cycle.final_integral_limit_m_s * span_scale
         * froude_time,
-    )
+    }
     cycle = dataclasses.replace(base_cycle, **cycle_values)
-    cycle = _apply(cycle, overrides.pop("cycle", {}), "cycle")
+    cycle = _apply(cycle, changes, "cycle")
+    return cycle, _Pattern(v_pattern, s_dyn, altitude)
+
+
+def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Pattern,
+              changes: dict[str, Any]) -> RunSettings:
+    """The run's settings: the guidance's gains in the design's time, the take-off step, the
+    cradle's latch, the lift-off speed ramp, the first climb way point."""
+    rules, g = s.rules, s.g
     base_gains = GuidanceGains()
-    tg = froude_time ** rules.guidance_time_exponent
+    tg = s.froude_time ** rules.guidance_time_exponent
     gains = dataclasses.replace(
         base_gains, k_gamma=base_gains.k_gamma / tg,
         max_pitch_rate_rad_s=base_gains.max_pitch_rate_rad_s / tg,
         heading_filter_s=base_gains.heading_filter_s * tg,
         k_beta=base_gains.k_beta / tg)  # fmt: skip
-    climb_alt = altitude * 30.0 / 25.0
-    # the cradle's latch opens at the stall margin over the stall speed with the take-off
-    # flaps: an updraft cannot lift the aircraft off closer to the stall than its design does
-    v_stall_to = math.sqrt(2.0 * weight / (rho * area * cl_max(airframe,
-                                                              airframe.takeoff_flaps_rad)[0]))
-    latch = rules.stall_margin * v_stall_to / v_star
+    climb_alt = pattern.altitude_m * 30.0 / 25.0
+    v_ratio = pattern.v_pattern / _REF_AIRSPEED_MS
+    latch = rules.stall_margin * _stall_speed_takeoff(s, af) / af.v_star
     run = RunSettings(
-        takeoff_travel_m=takeoff_travel, brake_margin_m=brake_margin,
+        takeoff_travel_m=st.takeoff_travel_m, brake_margin_m=st.brake_margin_m,
         initial_slack_m=rules.takeoff_slack_m, guidance=gains,
-        lqr_state_scales=bryson(DEFAULT_STATE_SCALES),
+        lqr_state_scales=_bryson(DEFAULT_STATE_SCALES, v_ratio, s.froude_time),
         liftoff_speed_ramp_ms2=rules.liftoff_speed_ramp_g * g, slide_loop_with_aircraft=True,
         release_speed_fraction=min(0.95, max(0.6, latch)),
         liftoff_thrust_fraction=rules.liftoff_thrust_fraction,
         climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))  # fmt: skip
-    run = _apply(run, overrides.pop("run", {}), "run")
+    return _apply(run, changes, "run")
 
-    report = {
+
+def _stall_speed_takeoff(s: _Scales, af: _SizedAirframe) -> float:
+    """The stall speed with the take-off flaps [m/s]: the cradle's latch opens at the stall
+    margin over it, so an updraft cannot lift the aircraft off closer to the stall than its
+    design does."""
+    airframe = af.airframe
+    return math.sqrt(2.0 * s.weight / (s.rho * af.area * cl_max(airframe,
+                                                              airframe.takeoff_flaps_rad)[0]))
+
+
+def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Climb,
+            st: _SizedStation, tether: TetherParams, cycle: CycleSettings,
+            pattern: _Pattern) -> dict[str, dict[str, float]]:
+    """The sized quantities and their analytic counterparts, by group (the sized-plant table
+    of the pages and the command line)."""
+    d, weight, airframe, gs = s.d, s.weight, af.airframe, st.gs
+    cl_slide, v_star, v_stall_to = af.cl_slide, af.v_star, _stall_speed_takeoff(s, af)
+    v_pattern, climb_thrust, v_climb = pattern.v_pattern, climb.thrust_N, climb.speed_ms
+    L, x_abort = st.design_travel_m, st.abort_travel_m
+    s_dyn, span_scale, froude_time = pattern.s_dyn, s.span_scale, s.froude_time
+    return {
         "aircraft": {
             "wingspan_m": airframe.span_m, "aspect_ratio": airframe.aspect_ratio,
             "wing_area_m2": airframe.area_m2, "chord_m": airframe.chord_m,
@@ -748,7 +629,6 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
             "launch_gust_limit_ms": cycle.launch_gust_limit_ms,
         },
     }
-    return SizedDesign(d, plant, airframe, run, cycle, report, rules)
 
 
 def _apply(obj: Any, changes: dict[str, Any], group: str) -> Any:
