@@ -59,9 +59,9 @@ def _harsh_flights(seeds):
     """Go-arounds, aborts, stalls and the gust margin: 0.5-s gusts, moderate turbulence."""
     from simulation.cycle import CycleSettings, run_flight
 
-    margin = CycleSettings(gust_margin_sigmas=2.5)
-    picky = CycleSettings(go_around_dh_m=0.05, max_go_arounds=1)  # go-arounds, aborts
-    always = CycleSettings(launch_gust_limit_ms=0.0)  # flies into moderate turbulence
+    margin = CycleSettings.from_flat(gust_margin_sigmas=2.5)
+    picky = CycleSettings.from_flat(go_around_dh_m=0.05, max_go_arounds=1)  # go-arounds, aborts
+    always = CycleSettings.from_flat(launch_gust_limit_ms=0.0)  # flies into moderate turbulence
     for aircraft in ("heavy", "light"):
         for seed in range(6 * len(seeds)):
             for controller in ("scheduled", "scheduled+go-around"):
@@ -108,8 +108,9 @@ def _sized_plants():
 
     for span, loading in ((1.6, 10.0), (5.0, 15.0), (10.0, 15.0), (20.0, 24.0), (10.0, 4.0)):
         _row, sized = sized_design_of({"wingspan": span, "wing_loading": loading})
-        parts = [repr(sized.plant), repr(sized.airframe), repr(_flat(sized.run_settings)),
-                 repr(_flat(sized.cycle_settings)),
+        parts = [repr(sized.plant), repr(sized.airframe),
+                 repr(sorted(_flat(sized.run_settings).items())),
+                 repr(sorted(_flat(sized.cycle_settings).items())),
                  json.dumps(sized.report, sort_keys=True, default=repr)]
         yield f"sized {span:g} m {loading:g} kg/m2", _sha("\n".join(parts).encode())
 

@@ -343,7 +343,7 @@ def _launch_limit_of(args: argparse.Namespace, sized) -> float:
     from simulation.settings import with_launch_limit
 
     base = sized.cycle_settings if sized is not None else None
-    return with_launch_limit(base, args.launch_gust_limit).launch_gust_limit_ms
+    return with_launch_limit(base, args.launch_gust_limit).gusts.launch_gust_limit_ms
 
 
 def _run_report(args: argparse.Namespace) -> dict:

@@ -75,11 +75,11 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         raise SimulationParameterError("controller", controller, f"one of {CONTROLLERS}")
     if controller == "chapter":
         # its one LQR on the cycle's weights, at the same trim as the take-off run's
-        setup = design_controllers(plant, settings, airframe, cycle.chapter_state_scales,
-                                   cycle.chapter_rudder_scale_rad)  # fmt: skip
-        if cycle.chapter_heading_error_rad is not None:
+        setup = design_controllers(plant, settings, airframe, cycle.chapter.state_scales,
+                                   cycle.chapter.rudder_scale_rad)  # fmt: skip
+        if cycle.chapter.heading_error_rad is not None:
             setup = replace(setup, guidance=replace(
-                setup.guidance, max_heading_error_rad=cycle.chapter_heading_error_rad))
+                setup.guidance, max_heading_error_rad=cycle.chapter.heading_error_rad))
     else:
         setup = design_controllers(plant, settings, airframe)
     v = setup.trim.airspeed_ms
@@ -97,18 +97,20 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         schedule = design_schedule(
             p, airframe_coefficients(airframe), flaps,
-            [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
-            cycle.schedule_state_scales,
+            [f * v for f in cycle.schedule.schedule_speed_factors],
+            0.5 * plant.aircraft.peak_thrust_N,
+            cycle.schedule.schedule_state_scales,
         )  # fmt: skip
         final_schedule = design_final_schedule(
             p, airframe_coefficients(airframe), flaps,
-            [f * v for f in cycle.schedule_speed_factors], 0.5 * plant.aircraft.peak_thrust_N,
-            cycle.schedule_state_scales, cycle.final_position_scales,
+            [f * v for f in cycle.schedule.schedule_speed_factors],
+            0.5 * plant.aircraft.peak_thrust_N,
+            cycle.schedule.schedule_state_scales, cycle.final.position_scales,
         )  # fmt: skip
-    hold = cycle.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
+    hold = cycle.station.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
-    precise_limit = cycle.precise_heading_error_rad
-    bank = cycle.chapter_turn_bank_rad if controller == "chapter" else cycle.turn_bank_rad
+    precise_limit = cycle.schedule.precise_heading_error_rad
+    bank = cycle.chapter.turn_bank_rad if controller == "chapter" else cycle.schedule.turn_bank_rad
     turn_rate = math.nan
     if controller == "chapter" and bank is not None:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
@@ -126,15 +128,15 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
         k = steady_turn_bank(a, b, gain)
         if bank is not None:
             precise_limit = bank / k
-        turn_bank = min(abs(k) * precise_limit, cycle.bank_limit_rad)
+        turn_bank = min(abs(k) * precise_limit, cycle.circuit.bank_limit_rad)
         turn_rate = g * math.tan(turn_bank) / v
     table = None
-    if controller != "chapter" and cycle.gust_margin_sigmas > 0.0:
+    if controller != "chapter" and cycle.gusts.gust_margin_sigmas > 0.0:
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
         table = speed_table(p, airframe_coefficients(airframe), setup.trim,
-                            cycle.gust_margin_max_factor * setup.trim.airspeed_ms)
+                            cycle.gusts.gust_margin_max_factor * setup.trim.airspeed_ms)
     return CycleDesign(setup, pattern, schedule, v_stall, alpha_stall, hold,
-                       cycle.approach_tension_fraction * weight, approach_range, approach_far,
+                       cycle.approach.tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller,
                        precise_heading_error_rad=precise_limit,
                        speed_table=table, turn_rate_rad_s=turn_rate)  # fmt: skip
@@ -146,21 +148,22 @@ def circuit(plant: PlantParams, cycle: CycleSettings, controller: str,
     paid-out lengths that tell the ground station the approach: ``(pattern, approach range,
     approach far end)`` [-, m, m]."""
     gs = plant.ground_station
-    radius = turn_radius(airspeed_ms, cycle.bank_limit_rad, plant.environment.gravity_m_s2)
-    aim_z = -gs.cg_height_on_slide_m + cycle.aim_below_cradle_m
-    lead = cycle.aim_lead_m if controller == "chapter" else cycle.aim_lead_precise_m
-    pattern = pattern_geometry(radius, cycle.pattern_altitude_m, cycle.climb_angle_rad,
-                               cycle.glide_angle_rad, cycle.catch_x_m - lead, aim_z)  # fmt: skip
+    radius = turn_radius(airspeed_ms, cycle.circuit.bank_limit_rad, plant.environment.gravity_m_s2)
+    aim_z = -gs.cg_height_on_slide_m + cycle.glide.aim_below_cradle_m
+    lead = cycle.glide.aim_lead_m if controller == "chapter" else cycle.glide.aim_lead_precise_m
+    pattern = pattern_geometry(radius, cycle.circuit.pattern_altitude_m,
+                               cycle.circuit.climb_angle_rad, cycle.glide.glide_angle_rad,
+                               cycle.station.catch_x_m - lead, aim_z)
     dist = [math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0)) for w in pattern.corners]
     if max(dist) > dist[-2]:
         raise SimulationParameterError(
             "pattern", [round(d, 1) for d in dist],
             "a circuit whose down-wind end is its farthest corner from the winch (the ground "
             "station tells the approach by the paid-out length)")
-    approach_range = cycle.approach_range_fraction * dist[-1]
-    approach_far = cycle.approach_far_fraction * dist[-2]
+    approach_range = cycle.approach.range_fraction * dist[-1]
+    approach_far = cycle.approach.far_fraction * dist[-2]
     if not approach_range < approach_far:
-        raise SimulationParameterError("approach_range_fraction", cycle.approach_range_fraction,
+        raise SimulationParameterError("approach_range_fraction", cycle.approach.range_fraction,
                                        f"below {approach_far / dist[-1]:.3f} for this circuit")
     return pattern, approach_range, approach_far
 

@@ -140,7 +140,7 @@ class CycleFlight:
         pattern = design.pattern
         self.pattern_z = pattern.corners[-1].z_m
         self.aim = Waypoint(pattern.aim_x_m, 0.0, pattern.aim_z_m, 0.0)
-        self.final_start_x = pattern.aim_x_m - cycle.final_distance_m
+        self.final_start_x = pattern.aim_x_m - cycle.final.distance_m
         # the circuit's turning sense: +1 when its corners turn the heading positive (right)
         c0, c1, c2 = pattern.corners[:3]
         self.pattern_turn = math.copysign(1.0, (c1.x_m - c0.x_m) * (c2.y_m - c1.y_m)
@@ -160,11 +160,11 @@ class CycleFlight:
         self.utrim0 = self.utrim.copy()
         c = np.concatenate([c, np.zeros(H.NC - len(c))]) if len(c) < H.NC else c
         weight_N = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
-        self.hold_max_N = cycle.hold_max_tension_weights * weight_N
+        self.hold_max_N = cycle.station.hold_max_tension_weights * weight_N
         c[H.C_HOLD_T_MAX] = self.hold_max_N
-        c[H.C_T_GAIN] = cycle.winch_tension_gain
-        c[H.C_CATCH_REACH] = cycle.catch_reach_m
-        c[H.C_HOLD_BRAKE] = 1.0 if cycle.winch_hold_brake else 0.0
+        c[H.C_T_GAIN] = cycle.station.winch_tension_gain
+        c[H.C_CATCH_REACH] = cycle.station.catch_reach_m
+        c[H.C_HOLD_BRAKE] = 1.0 if cycle.station.winch_hold_brake else 0.0
         self.c = c
 
     def fly(self) -> Result:
@@ -213,7 +213,7 @@ class CycleFlight:
         slow = s.airspeed < self.design.stall_speed_ms and s.t > mem.flight_start + 2.0
         mem.slow_time = mem.slow_time + dt if slow else 0.0
         if mem.stall_time > self.settings.stall_time_s or (
-                slow and mem.slow_time > self.cycle.low_speed_time_s):
+                slow and mem.slow_time > self.cycle.protection.low_speed_time_s):
             self.outcome = "stall"
             self.events.append(Event(s.t, "stall", {"alpha_rad": alpha,
                                                     "airspeed_ms": s.airspeed}))
@@ -261,9 +261,9 @@ class CycleFlight:
                 "waypoints": [(w.x_m, w.y_m, w.z_m) for w in pattern.corners],
                 "aim_m": (pattern.aim_x_m, 0.0, pattern.aim_z_m),
                 # the glide path flown (the better controllers' flare: glide_rise)
-                "glide_angle_rad": cycle.glide_angle_rad,
+                "glide_angle_rad": cycle.glide.glide_angle_rad,
                 "flare_m_rad": (self.guidance.flare_distance_m,
-                                cycle.glide_angle_rad if flare_rad is None else flare_rad),
+                                cycle.glide.glide_angle_rad if flare_rad is None else flare_rad),
                 "phases": [(t_, a.value, b.value, why)
                            for t_, a, b, why in self.machine.history],
             },

@@ -54,15 +54,15 @@ class ChapterGuidance:
         self.cycle = cycle
         self.heading_limit = setup.guidance.max_heading_error_rad
         # Eq. (20.17) at the aim point with its own k_gamma (Eq. 20.18)
-        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter_final_k_gamma,
+        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter.final_k_gamma,
                                       max_pitch_rate_rad_s=0.6,
-                                      min_ground_speed_ms=cycle.final_min_ground_speed_ms))
+                                      min_ground_speed_ms=cycle.final.min_ground_speed_ms))
         self.k_integral = 0.1 * setup.guidance.k_beta
-        self.k_align = cycle.k_align
-        self.lookahead_m = cycle.min_lookahead_m
+        self.k_align = cycle.align.k_align
+        self.lookahead_m = cycle.align.min_lookahead_m
         self.max_lookahead_m = math.inf
         #: the LQR's lateral velocity error is the drift over the ground, not the sideslip
-        self.lateral_velocity = cycle.chapter_ground_lateral_velocity
+        self.lateral_velocity = cycle.chapter.ground_lateral_velocity
         self.flare_rad: float | None = None
         self.flare_distance_m = 0.0
 
@@ -88,7 +88,7 @@ class ChapterGuidance:
     def integrates(self, beta_y: float) -> bool:
         """Conditional integration: the turn onto the final leaves metres of offset,
         integrated from there the term overshot the axis by a metre (light)."""
-        return abs(beta_y) < self.cycle.align_integral_window_rad
+        return abs(beta_y) < self.cycle.align.align_integral_window_rad
 
     def align(self, flight, s) -> float:
         """The heading reference of the approach and final, Eqs. (20.19)-(20.21) [rad]."""
@@ -132,39 +132,40 @@ class PreciseGuidance(ChapterGuidance):
         self.precise_limit = design.precise_heading_error_rad
         self.heading_limit = min(self.heading_limit, self.precise_limit)
         # the final: a faster path-angle law (Eq. 20.18 gain and rate limit)
-        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.final_k_gamma,
+        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.final.k_gamma,
                                       max_pitch_rate_rad_s=0.6,
-                                      min_ground_speed_ms=cycle.final_min_ground_speed_ms))
-        self.k_integral = cycle.k_align_integral_precise
-        self.k_align = cycle.k_align_precise
-        self.lookahead_m = cycle.min_lookahead_precise_m
-        self.max_lookahead_m = cycle.max_lookahead_precise_m
+                                      min_ground_speed_ms=cycle.final.min_ground_speed_ms))
+        self.k_integral = cycle.align.k_align_integral_precise
+        self.k_align = cycle.align.k_align_precise
+        self.lookahead_m = cycle.align.min_lookahead_precise_m
+        self.max_lookahead_m = cycle.align.max_lookahead_precise_m
         self.lateral_velocity = False
-        self.anticipate = cycle.turn_anticipation
+        self.anticipate = cycle.circuit.turn_anticipation
         # the flare's angle, from the nominal ground speed (trim airspeed less the mean wind)
         self.flare_rad = flare_angle(cycle, setup.trim.airspeed_ms - flight.wind.speed_ms) \
-            if cycle.flare_distance_m > 0.0 else None
-        self.flare_distance_m = cycle.flare_distance_m
+            if cycle.glide.flare_distance_m > 0.0 else None
+        self.flare_distance_m = cycle.glide.flare_distance_m
         # the gust margin: the airspeed reference rises with the measured turbulence (the
         # ground station's record before the take-off, then the aircraft's)
         self.speeds = design.speed_table
         self.gusts = GustMonitor()
-        self.k_gust = cycle.gust_margin_sigmas
+        self.k_gust = cycle.gusts.gust_margin_sigmas
         self.v_margin_ref = -1.0  # the margin's airspeed reference last written (-1: none yet)
-        self.protect_speed = cycle.protect_speed_factor * design.stall_speed_ms
-        self.energy_speed = cycle.energy_speed_fraction * setup.trim.airspeed_ms
-        self.energy_lp_gain = (min(flight.dt / cycle.energy_filter_s, 1.0)
-                               if cycle.energy_filter_s > 0 else 1.0)
-        self.ff_phases = {Phase[n.upper()] for n in cycle.vertical_gust_feedforward_phases}
+        self.protect_speed = cycle.protection.protect_speed_factor * design.stall_speed_ms
+        self.energy_speed = cycle.energy.speed_fraction * setup.trim.airspeed_ms
+        self.energy_lp_gain = (min(flight.dt / cycle.energy.filter_s, 1.0)
+                               if cycle.energy.filter_s > 0 else 1.0)
+        self.ff_phases = {Phase[n.upper()]
+                          for n in cycle.protection.vertical_gust_feedforward_phases}
 
     def prepare(self, flight) -> None:
         """The ground station's record of the wind and the launch decision (past its
         turbulence limit the aircraft stays on the rails); the gust margin's first trim; the
         cradle's latch."""
         cycle, seed, setup = flight.cycle, flight.seed, flight.setup
-        limit = cycle.launch_gust_limit_ms
+        limit = cycle.gusts.launch_gust_limit_ms
         if self.speeds is not None or limit > 0.0:
-            rec_t, rec_w = flight.wind.table(cycle.gust_record_s, np.random.default_rng(
+            rec_t, rec_w = flight.wind.table(cycle.gusts.gust_record_s, np.random.default_rng(
                 [int(seed), 0x6775]) if seed is not None else None)
             self.gusts.start(float(rec_w[:, 0].mean()), float(rec_w[:, 1].mean()),
                              record_sigma(rec_t, rec_w))
@@ -183,7 +184,7 @@ class PreciseGuidance(ChapterGuidance):
             # keeps it shut: the slide speed alone let a 2.4 m/s tail gust and an up-gust lift
             # the heavy aircraft off at 9.3 m/s airspeed in still air, and it sank back
             flight.c[H.C_V_RELEASE] = max(setup.release_speed_ms + flight.wind.speed_ms,
-                                          cycle.release_airspeed_fraction * v_lo)
+                                          cycle.protection.release_airspeed_fraction * v_lo)
             flight.c[H.C_LATCH_AIR] = 1.0
 
     def before_tick(self, flight, s) -> None:
@@ -219,9 +220,9 @@ class PreciseGuidance(ChapterGuidance):
         a point ``glide_lookahead_m`` ahead, Eq. (20.17) towards it rather than the aim
         itself; ``heading_ref`` is a course over the ground."""
         cycle, aim = self.cycle, flight.aim
-        ahead = s.px + cycle.glide_lookahead_m
+        ahead = s.px + cycle.glide.glide_lookahead_m
         z_line = aim.z_m - glide_rise(cycle, aim.x_m - ahead, self.flare_rad)
-        if cycle.glide_from_below:
+        if cycle.glide.glide_from_below:
             # not above the pattern altitude: the glide line is met from below, as a glide
             # slope is, rather than climbed to (at the base corner it lies 6-7 m above the
             # circuit, and the climb to it slowed the aircraft in its turn)
@@ -249,17 +250,17 @@ class PreciseGuidance(ChapterGuidance):
             return
         cycle, xref, mem, ph = self.cycle, flight.xref, flight.memory, s.ph
         airspeed, theta = s.airspeed, s.theta
-        if ph in self.ff_phases and cycle.vertical_gust_feedforward > 0.0:
+        if ph in self.ff_phases and cycle.protection.vertical_gust_feedforward > 0.0:
             # the measured vertical gust (air data against GPS, Eq. 20.13) changes the angle
             # of attack by w / V: pitch with it, so the lift and the path over the ground
             # stay as they were (the guidance's laws alone act once the path has bent)
-            xref[4] += cycle.vertical_gust_feedforward * s.wz / max(airspeed, 1.0)
-        if ph is Phase.CLIMB and -s.pz < cycle.climb_ground_height_m:
+            xref[4] += cycle.protection.vertical_gust_feedforward * s.wz / max(airspeed, 1.0)
+        if ph is Phase.CLIMB and -s.pz < cycle.protection.climb_ground_height_m:
             # just off the rails (a gust may have lifted it off early): no height to trade
             # for speed; hold at least the lift-off pitch, within the angle-of-attack margin
             xref[4] = alpha_protected_pitch(max(xref[4], mem.theta_liftoff), theta,
                                             math.atan2(s.wr, s.ur), flight.alpha_stall_to,
-                                            cycle.protect_alpha_margin_rad)
+                                            cycle.protection.protect_alpha_margin_rad)
         elif airspeed < self.protect_speed:
             # near the stall speed the pitch reference may not exceed the present pitch (the
             # LQR then trades height for speed)
@@ -268,7 +269,8 @@ class PreciseGuidance(ChapterGuidance):
             self._energy(flight, s)
         if ph is not Phase.CLIMB:
             xref[4] = alpha_protected_pitch(xref[4], theta, math.atan2(s.wr, s.ur),
-                                            flight.alpha_stall, cycle.protect_alpha_margin_rad)
+                                            flight.alpha_stall,
+                                            cycle.protection.protect_alpha_margin_rad)
 
     def _energy(self, flight, s) -> None:
         """The energy protection: when the thrust has run out (the tether's drag in the far

@@ -104,18 +104,18 @@ def energy_pitch_cap(cycle: CycleSettings, airspeed_lp: float, energy_speed: flo
     (``height_fraction``: the height over the circuit's altitude)."""
     if not airspeed_lp < energy_speed:
         return math.inf
-    height = height_fraction - cycle.energy_floor_fraction
-    fade = (min(max(height / cycle.energy_fade_fraction, 0.0), 1.0)
-            if cycle.energy_fade_fraction > 0.0 else float(height > 0.0))
-    return trim_pitch - fade * min(cycle.energy_pitch_gain * (energy_speed - airspeed_lp),
-                                   cycle.energy_max_pitch_rad)
+    height = height_fraction - cycle.energy.floor_fraction
+    fade = (min(max(height / cycle.energy.fade_fraction, 0.0), 1.0)
+            if cycle.energy.fade_fraction > 0.0 else float(height > 0.0))
+    return trim_pitch - fade * min(cycle.energy.pitch_gain * (energy_speed - airspeed_lp),
+                                   cycle.energy.max_pitch_rad)
 
 
 def flare_angle(cycle: CycleSettings, ground_speed_ms: float) -> float:
     """The flare's angle [rad]: the one that sinks ``flare_sink_rate_ms`` at this ground
     speed, never steeper than the glide angle."""
-    return min(cycle.glide_angle_rad,
-               math.atan(cycle.flare_sink_rate_ms / max(ground_speed_ms, 1.0)))
+    return min(cycle.glide.glide_angle_rad,
+               math.atan(cycle.glide.flare_sink_rate_ms / max(ground_speed_ms, 1.0)))
 
 
 def glide_rise(cycle: CycleSettings, to_go_m: float, flare_rad: float | None = None) -> float:
@@ -123,8 +123,8 @@ def glide_rise(cycle: CycleSettings, to_go_m: float, flare_rad: float | None = N
     it [m]: the flare's line at ``flare_rad`` (None: the glide angle, no flare) over its last
     ``flare_distance_m``, the glide angle's line beyond (continuous; the chapter controller
     flies the straight line)."""
-    d_f = cycle.flare_distance_m
-    t_g = math.tan(cycle.glide_angle_rad)
+    d_f = cycle.glide.flare_distance_m
+    t_g = math.tan(cycle.glide.glide_angle_rad)
     t_f = t_g if flare_rad is None else math.tan(flare_rad)
     if to_go_m <= d_f:
         return to_go_m * t_f
@@ -184,22 +184,22 @@ def go_around_reason(x, plant, cycle, design, airspeed, alpha_stall, wx, wy, wz,
     dh = z_line - x[H.X_PZ]  # > 0: above the line
     vx, vy, _ = H.ground_velocity(x)
     if filtered is not None:
-        a = min(dt / cycle.go_around_filter_s, 1.0) if cycle.go_around_filter_s > 0 else 1.0
+        a = min(dt / cycle.go_around.filter_s, 1.0) if cycle.go_around.filter_s > 0 else 1.0
         for k, raw in enumerate((dh, vy)):
             filtered[k] = raw if math.isnan(filtered[k]) else filtered[k] + a * (raw - filtered[k])
         dh, vy = filtered
-    if airspeed < cycle.go_around_stall_margin * design.stall_speed_ms:
+    if airspeed < cycle.go_around.stall_margin * design.stall_speed_ms:
         return "near the stall speed"
     ur, _, wr = H.air_velocity_body(x, wx, wy, wz)
     if math.atan2(wr, ur) > alpha_stall - math.radians(2.0):
         return "angle of attack near the stall"
-    before_catch = cycle.catch_x_m - x[H.X_PX]
-    if not cycle.go_around_last_m <= before_catch <= cycle.go_around_window_m:
+    before_catch = cycle.station.catch_x_m - x[H.X_PX]
+    if not cycle.go_around.last_m <= before_catch <= cycle.go_around.window_m:
         return ""
-    if abs(dh) > cycle.go_around_dh_m:
+    if abs(dh) > cycle.go_around.dh_m:
         return f"{dh:+.2f} m off the glide line"
-    tgo = min(max(to_go, 0.0) / max(vx, 1.0), cycle.go_around_horizon_s)
+    tgo = min(max(to_go, 0.0) / max(vx, 1.0), cycle.go_around.horizon_s)
     yp = x[H.X_PY] + vy * tgo
-    if abs(yp) > cycle.go_around_y_m:
+    if abs(yp) > cycle.go_around.y_m:
         return f"predicted touch-down at Y = {yp:.2f} m"
     return ""

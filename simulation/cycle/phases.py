@@ -127,16 +127,16 @@ def fly_final(flight, s: Sense) -> bool:
     if final_schedule is not None:
         # the final LQR holds the rails' axis itself: heading reference = the crab angle of
         # the measured cross wind, the offset and its integral fed back
-        y_err = min(max(s.py, -cycle.final_max_offset_m), cycle.final_max_offset_m)
-        lim_i = cycle.final_integral_limit_m_s
+        y_err = min(max(s.py, -cycle.final.max_offset_m), cycle.final.max_offset_m)
+        lim_i = cycle.final.integral_limit_m_s
         mem.y_integral = min(max(mem.y_integral + y_err * flight.dt, -lim_i), lim_i)
         final_schedule.trim_with_position(s.airspeed, flight.utrim0, y_err, mem.y_integral,
                                           flight.utrim)
         flight.xref[5] = -math.asin(min(max(s.wy / max(s.airspeed, 1.0), -0.5), 0.5))
     else:
         flight.utrim[:] = flight.utrim0
-    if flight.go_around_on and (mem.go_arounds < cycle.max_go_arounds
-                                or cycle.abort_after_go_arounds):
+    if flight.go_around_on and (mem.go_arounds < cycle.go_around.max_go_arounds
+                                or cycle.go_around.abort_after_go_arounds):
         why = go_around_reason(flight.x, flight.plant, cycle, flight.design, s.airspeed,
                                flight.alpha_stall, s.wx, s.wy, s.wz, mem.ga_filtered, flight.dt,
                                flight.guidance.flare_rad)
@@ -149,7 +149,7 @@ def go_around(flight, s: Sense, why: str) -> None:
     """Abort the final: climb out along the rails to the circuit's first corner; past
     ``max_go_arounds`` the landing is given up (the flight ends in the circuit)."""
     mem, cycle, x, pattern = flight.memory, flight.cycle, flight.x, flight.design.pattern
-    if mem.go_arounds >= cycle.max_go_arounds:
+    if mem.go_arounds >= cycle.go_around.max_go_arounds:
         mem.aborting = True
         why += "; the landing is given up"
     mem.go_arounds += 1
@@ -158,7 +158,7 @@ def go_around(flight, s: Sense, why: str) -> None:
     flight.events.append(Event(s.t, "go_around", {"attempt": float(mem.go_arounds)}))
     flight.machine.go(s.t, Phase.GO_AROUND, why)
     flight.c[H.C_TD_ARMED] = 0.0
-    climb = Waypoint(x[H.X_PX] + cycle.go_around_climb_m, 0.0, pattern.corners[0].z_m,
+    climb = Waypoint(x[H.X_PX] + cycle.go_around.climb_m, 0.0, pattern.corners[0].z_m,
                      pattern.turn_radius_m)
     corners = flight.guidance.corners([climb, *pattern.corners[1:]], (x[H.X_PX], x[H.X_PY]),
                                       flight)

@@ -58,9 +58,10 @@ class GroundStationLogic:
         self.seen_far = False
         self.approach_min_lp = math.inf
         # in the approach, a slack tether is reeled in with the flight's pull (1 + G) T_ref
-        self.approach_gain = cycle.winch_tension_gain
-        if cycle.keep_slack_pull and flight.design.landing_tension_N > 0.0:
-            self.approach_gain = max(cycle.winch_tension_gain, (1.0 + cycle.winch_tension_gain)
+        self.approach_gain = cycle.station.winch_tension_gain
+        if cycle.station.keep_slack_pull and flight.design.landing_tension_N > 0.0:
+            gain = cycle.station.winch_tension_gain
+            self.approach_gain = max(gain, (1.0 + gain)
                                      * gsd.tension_ref_N / flight.design.landing_tension_N
                                      - 1.0)
 
@@ -98,7 +99,7 @@ class GroundStationLogic:
 
     def _return_slide(self, dt: float) -> None:
         c = self.c
-        home = self.rear + self.cycle.slide_wait_m
+        home = self.rear + self.cycle.station.slide_wait_m
         step = RETURN_SPEED_MS * dt
         ref = c[H.C_SLIDE_REF]
         c[H.C_SLIDE_REF] = max(home, ref - step) if ref > home else min(home, ref + step)
@@ -110,16 +111,16 @@ class GroundStationLogic:
         length for the catch."""
         x, c, cycle, design = flight.x, self.c, self.cycle, self.design
         lp = self.l0_init + self.r1 * s.th1  # the paid-out length
-        self.armed_length = self.armed_length or lp > cycle.arm_length_m
+        self.armed_length = self.armed_length or lp > cycle.station.arm_length_m
         # the approach: from near the down-wind end back inside the approach range
         self.seen_far = self.seen_far or lp > design.approach_far_m
         landing = self.seen_far and lp < design.approach_range_m
         if landing:
             self.approach_min_lp = min(self.approach_min_lp, lp)
-            if lp > self.approach_min_lp + cycle.approach_release_m:  # climbing away
+            if lp > self.approach_min_lp + cycle.approach.release_m:  # climbing away
                 self.seen_far, landing, self.approach_min_lp = False, False, math.inf
         c[H.C_T_REF] = design.landing_tension_N if landing else self.tension_ref_N
-        c[H.C_T_GAIN] = self.approach_gain if landing else cycle.winch_tension_gain
+        c[H.C_T_GAIN] = self.approach_gain if landing else cycle.station.winch_tension_gain
         reel_in = max(-x[H.X_DTH1] * self.r1, 0.0)
         stopping = 1.5 * reel_in**2 / (2.0 * self.winch_accel)
         if self.armed_length and lp - stopping <= design.hold_length_m:

@@ -82,7 +82,7 @@ from simulation.plant.params import (
     TetherParams,
 )
 from simulation.plant.presets import scaled_inertias
-from simulation.settings import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings, RunSettings
+from simulation.settings import FLAT_NAMES, MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings, RunSettings
 
 __all__ = ["DesignInputs", "ScalingRules", "SizedDesign", "DesignError", "plant_for_design",
            "scaled_airframe", "DESIGN_LIMITS"]
@@ -198,8 +198,8 @@ def _travel_to_speed(force_N: float, speed_ms: float, mass_kg: float, friction_k
     return mass_kg * v * v / (2.0 * f)
 
 
-def _lengths(settings: Any, names: tuple[str, ...], scale: float) -> dict[str, float]:
-    return {n: getattr(settings, n) * scale for n in names}
+def _lengths(flat: dict[str, Any], names: tuple[str, ...], scale: float) -> dict[str, float]:
+    return {n: flat[n] * scale for n in names}
 
 
 def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules | None = None,
@@ -486,22 +486,23 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
     v_pattern = math.sqrt(2.0 * aircraft.mass_kg * g / (rho * af.airframe.area_m2 * climb.cl))
     s_dyn = (v_pattern / _REF_AIRSPEED_MS) * froude_time
     base_cycle = CycleSettings()
+    base_flat = base_cycle.flat()  # the scaling rules name the settings by their flat names
     altitude = max(rules.pattern_altitude_min_m, rules.pattern_altitude_spans * d.wingspan_m)
     v_land = v_pattern  # at zero wind, the touch-down over the ground
     r1, r2, j1 = st.r1, st.r2, st.j1
     m_catch = aircraft.mass_kg + gs.slide_mass_kg + gs.drum_inertia_kgm2 / r2**2 + j1 / r1**2
     v_after = aircraft.mass_kg * v_land / m_catch  # momentum shared at the capture
     stop_after = v_after**2 / (2.0 * gs.drum_peak_torque_Nm / r2 / st.m_loaded)
-    catch_x = min(base_cycle.catch_x_m * span_scale,
+    catch_x = min(base_cycle.station.catch_x_m * span_scale,
                   gs.front_end_x_m - st.brake_margin_m - 1.5 * stop_after)
     sink_cap = rules.max_glide_sink_fraction * base_cycle.max_sink_rate_ms
-    glide = min(base_cycle.glide_angle_rad, math.asin(min(1.0, sink_cap / v_pattern)))
+    glide = min(base_cycle.glide.glide_angle_rad, math.asin(min(1.0, sink_cap / v_pattern)))
     v_ratio = v_pattern / _REF_AIRSPEED_MS
     cycle_values: dict[str, Any] = {
         "glide_angle_rad": glide,
-        **_lengths(base_cycle, _DYNAMIC_LENGTHS, s_dyn),
-        **_lengths(base_cycle, _GEOMETRIC_LENGTHS, span_scale),
-        **{n: getattr(base_cycle, n) / froude_time for n in _RATES},
+        **_lengths(base_flat, _DYNAMIC_LENGTHS, s_dyn),
+        **_lengths(base_flat, _GEOMETRIC_LENGTHS, span_scale),
+        **{n: base_flat[n] / froude_time for n in _RATES},
         "pattern_altitude_m": altitude, "catch_x_m": catch_x,
         "launch_gust_limit_ms": min(MAX_LAUNCH_GUST_LIMIT_MS,
                                     rules.launch_gust_fraction * v_pattern),
@@ -510,17 +511,18 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * st.m_w / (0.1 * s.weight)
                                   - 1.0),
         # the LQRs' Bryson scales; positions with the span (and time)
-        "schedule_state_scales": _bryson(base_cycle.schedule_state_scales, v_ratio, froude_time),
-        "chapter_state_scales": _bryson(base_cycle.chapter_state_scales, v_ratio, froude_time),
-        "final_position_scales": (base_cycle.final_position_scales[0] * span_scale,
-                                  base_cycle.final_position_scales[1] * span_scale
+        "schedule_state_scales": _bryson(base_cycle.schedule.schedule_state_scales, v_ratio,
+                                         froude_time),
+        "chapter_state_scales": _bryson(base_cycle.chapter.state_scales, v_ratio, froude_time),
+        "final_position_scales": (base_cycle.final.position_scales[0] * span_scale,
+                                  base_cycle.final.position_scales[1] * span_scale
                                   * froude_time),
-        "final_max_offset_m": base_cycle.final_max_offset_m * span_scale,
-        "final_integral_limit_m_s": base_cycle.final_integral_limit_m_s * span_scale
+        "final_max_offset_m": base_cycle.final.max_offset_m * span_scale,
+        "final_integral_limit_m_s": base_cycle.final.integral_limit_m_s * span_scale
         * froude_time,
     }
-    cycle = dataclasses.replace(base_cycle, **cycle_values)
-    cycle = _apply(cycle, changes, "cycle")
+    cycle = base_cycle.replace_flat(**cycle_values)
+    cycle = _apply_flat(cycle, changes)
     return cycle, _Pattern(v_pattern, s_dyn, altitude)
 
 
@@ -611,22 +613,22 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "winch_peak_line_force_N": gs.winch_peak_torque_Nm / gs.winch_radius_m,
             "rails_friction_kg_s": gs.rails_friction_kg_s,
             "drum_friction_Nms": gs.drum_friction_Nms,
-            "catch_x_m": cycle.catch_x_m,
+            "catch_x_m": cycle.station.catch_x_m,
         },
         "tether": {
             "diameter_m": tether.diameter_m, "youngs_modulus_Pa": tether.youngs_modulus_Pa,
             "breaking_tension_N": tether.breaking_tension_N,
             "breaking_elongation": tether.breaking_elongation,
             "mass_per_length_kg_m": tether.mass_per_length_kg_m,
-            "hold_release_tension_N": cycle.hold_max_tension_weights * weight,
+            "hold_release_tension_N": cycle.station.hold_max_tension_weights * weight,
         },
         "pattern": {
-            "pattern_altitude_m": cycle.pattern_altitude_m, "length_scale": s_dyn,
+            "pattern_altitude_m": cycle.circuit.pattern_altitude_m, "length_scale": s_dyn,
             "span_scale": span_scale, "froude_time_scale": froude_time,
-            "final_distance_m": cycle.final_distance_m,
-            "winch_tension_gain": cycle.winch_tension_gain,
-            "glide_angle_deg": math.degrees(cycle.glide_angle_rad),
-            "launch_gust_limit_ms": cycle.launch_gust_limit_ms,
+            "final_distance_m": cycle.final.distance_m,
+            "winch_tension_gain": cycle.station.winch_tension_gain,
+            "glide_angle_deg": math.degrees(cycle.glide.glide_angle_rad),
+            "launch_gust_limit_ms": cycle.gusts.launch_gust_limit_ms,
         },
     }
 
@@ -644,3 +646,17 @@ def _apply(obj: Any, changes: dict[str, Any], group: str) -> Any:
         return dataclasses.replace(obj, **changes)
     except TypeError as exc:
         raise SimulationParameterError(f"overrides.{group}", changes, str(exc)) from None
+
+
+def _apply_flat(cycle: CycleSettings, changes: dict[str, Any]) -> CycleSettings:
+    """``cycle`` with the caller's overrides, by the settings' flat names (as stored runs and
+    job parameters name them; unknown fields named in the error)."""
+    if not changes:
+        return cycle
+    for key in changes:
+        if key not in FLAT_NAMES:
+            raise SimulationParameterError("overrides.cycle", key, "a field of CycleSettings")
+    try:
+        return cycle.replace_flat(**changes)
+    except TypeError as exc:
+        raise SimulationParameterError("overrides.cycle", changes, str(exc)) from None

@@ -215,9 +215,9 @@ def test_glide_height_follows_the_flare_the_cycle_flies():
     cycle = CycleSettings()
     aim = (1.0, 0.0, -0.2)
     x = np.linspace(-300.0, 1.0, 301)
-    flare = (cycle.flare_distance_m, flare_angle(cycle, 15.0))
+    flare = (cycle.glide.flare_distance_m, flare_angle(cycle, 15.0))
     expected = [0.2 + glide_rise(cycle, 1.0 - xi, flare[1]) for xi in x]
-    np.testing.assert_allclose(glide_height(x, aim, cycle.glide_angle_rad, None, flare),
+    np.testing.assert_allclose(glide_height(x, aim, cycle.glide.glide_angle_rad, None, flare),
                                expected, rtol=1e-12)
-    straight = glide_height(x, aim, cycle.glide_angle_rad)
-    np.testing.assert_allclose(straight, 0.2 + (1.0 - x) * math.tan(cycle.glide_angle_rad))
+    straight = glide_height(x, aim, cycle.glide.glide_angle_rad)
+    np.testing.assert_allclose(straight, 0.2 + (1.0 - x) * math.tan(cycle.glide.glide_angle_rad))

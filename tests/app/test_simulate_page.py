@@ -172,7 +172,7 @@ def _find(component, wanted_id):
 def test_the_launch_gust_limit_reaches_the_flight_job_only_when_set():
     from simulation.settings import CycleSettings
 
-    assert CycleSettings().launch_gust_limit_ms == 1.8
+    assert CycleSettings().gusts.launch_gust_limit_ms == 1.8
     set_ = sc.parse_inputs({**SCHEDULED, "launch_gust_limit": " 2.5 "})
     assert set_.valid and set_.params["launch_gust_limit"] == 2.5
     assert sc.parse_inputs({**SCHEDULED, "launch_gust_limit": "0"}).params[

@@ -109,7 +109,8 @@ def test_classification_of_constructed_touchdowns():
 
 
 def test_timeout_is_an_outcome():
-    res = run_flight("light", 0.0, None, "chapter", "none", cycle=CycleSettings(max_flight_s=20.0))
+    res = run_flight("light", 0.0, None, "chapter", "none",
+                     cycle=CycleSettings.from_flat(max_flight_s=20.0))
     assert res.outcome.value == "timeout"
     assert math.isnan(res.metrics["touchdown_x_m"])
 
@@ -215,8 +216,8 @@ def test_chapter_lqr_is_its_cycle_weights_design_and_stable(aircraft):
     p = H.pack_plant(plant, takeoff.ground_station.initial_slack_m, FOAM_168.slide_pitch_rad)
     a, b = linearize(p, airframe_coefficients(FOAM_168), takeoff.trim)
     inputs = list(lqr_input_scales(plant))
-    inputs[2] = cs.chapter_rudder_scale_rad
-    expected = lqr(a, b, *bryson_weights(cs.chapter_state_scales, inputs))
+    inputs[2] = cs.chapter.rudder_scale_rad
+    expected = lqr(a, b, *bryson_weights(cs.chapter.state_scales, inputs))
     np.testing.assert_allclose(d.setup.lqr.gain, expected.gain, rtol=1e-10, atol=1e-12)
     assert np.all(d.setup.lqr.poles.real < 0.0)
     # the dearer rudder keeps the fastest oscillatory pole below 30 rad/s (with the take-off's
@@ -224,15 +225,15 @@ def test_chapter_lqr_is_its_cycle_weights_design_and_stable(aircraft):
     # saturated limit cycle in fast gusts)
     oscillatory = d.setup.lqr.poles[np.abs(d.setup.lqr.poles.imag) > 1e-6]
     assert np.abs(oscillatory).max() < 30.0
-    assert d.setup.guidance.max_heading_error_rad == cs.chapter_heading_error_rad
-    loose = cycle_design(plant, "chapter", cycle=CycleSettings(chapter_state_scales=None,
+    assert d.setup.guidance.max_heading_error_rad == cs.chapter.heading_error_rad
+    loose = cycle_design(plant, "chapter", cycle=CycleSettings.from_flat(chapter_state_scales=None,
                                                                chapter_rudder_scale_rad=None))
     np.testing.assert_allclose(loose.setup.lqr.gain, takeoff.lqr.gain)
 
 
 def test_better_controllers_do_not_depend_on_the_chapter_settings():
     plant = plant_preset("heavy")
-    other = CycleSettings(chapter_state_scales=None, chapter_heading_error_rad=None,
+    other = CycleSettings.from_flat(chapter_state_scales=None, chapter_heading_error_rad=None,
                           chapter_rudder_scale_rad=None, k_align=4.0, aim_lead_m=1.5)
     for controller in ("scheduled", "scheduled+go-around"):
         a, b = cycle_design(plant, controller), cycle_design(plant, controller, cycle=other)
@@ -247,7 +248,7 @@ def test_a_design_flies_only_the_controller_it_was_made_for():
     with pytest.raises(SimulationParameterError, match="design"):
         run_flight("light", 0.0, None, "scheduled", "none", design=d)
     with pytest.raises(SimulationParameterError, match="chapter_state_scales"):
-        CycleSettings(chapter_state_scales=(1.0, 0.2, 1.0))
+        CycleSettings.from_flat(chapter_state_scales=(1.0, 0.2, 1.0))
 
 
 def test_chapter_controller_lands_on_the_rails_over_fresh_seeds():
@@ -282,7 +283,7 @@ def test_go_around_monitor_on_constructed_approaches():
     d = cycle_design(plant, "scheduled+go-around")
     aim_x, aim_z = d.pattern.aim_x_m, d.pattern.aim_z_m
     x = np.zeros(H.NX)
-    x[H.X_PX] = cs.catch_x_m - 0.5 * (cs.go_around_window_m + cs.go_around_last_m)
+    x[H.X_PX] = cs.station.catch_x_m - 0.5 * (cs.go_around.window_m + cs.go_around.last_m)
     x[H.X_PZ] = aim_z - glide_rise(cs, aim_x - x[H.X_PX])  # on the line (no flare given)
     x[H.X_U] = 14.0  # along X, level attitude
 
@@ -290,13 +291,13 @@ def test_go_around_monitor_on_constructed_approaches():
         return go_around_reason(x, plant, cs, d, airspeed, d.stall_alpha_rad, 0, 0, 0)
 
     assert why() == ""
-    x[H.X_PY] = 0.9 * cs.go_around_y_m  # inside the lateral limit
+    x[H.X_PY] = 0.9 * cs.go_around.y_m  # inside the lateral limit
     assert why() == ""
-    x[H.X_PY] = 1.1 * cs.go_around_y_m  # beyond it
+    x[H.X_PY] = 1.1 * cs.go_around.y_m  # beyond it
     assert "Y" in why()
     x[H.X_PY], x[H.X_PZ] = 0.0, x[H.X_PZ] - 0.5  # half a metre above the glide line
     assert "glide line" in why()
-    x[H.X_PX] = cs.catch_x_m - 0.5 * cs.go_around_last_m  # past the decision point
+    x[H.X_PX] = cs.station.catch_x_m - 0.5 * cs.go_around.last_m  # past the decision point
     assert why() == ""
     assert "stall" in why(0.9 * d.stall_speed_ms)
 
@@ -304,7 +305,7 @@ def test_go_around_monitor_on_constructed_approaches():
 def test_go_around_triggers_and_is_bounded():
     # a monitor that rejects every approach: the aircraft goes around the stated number of times
     # and then, told not to give up (the default aborts: test_protections.py), lands regardless
-    cs = CycleSettings(go_around_y_m=-1.0, max_go_arounds=1, abort_after_go_arounds=False)
+    cs = CycleSettings.from_flat(go_around_y_m=-1.0, max_go_arounds=1, abort_after_go_arounds=False)
     res = run_flight("light", 0.0, None, "scheduled+go-around", "none", cycle=cs)
     assert res.metrics["go_arounds"] == 1
     assert len(res.events_of("go_around")) == 1
@@ -408,7 +409,7 @@ def test_chapter_lqr_on_the_ground_lateral_velocity_resists_a_cross_wind():
     # corrects; on the sideslip alone the heading law drifted more than a metre off the axis
     on = run_flight("light", 0.0, 0, "chapter", CrossWind())
     off = run_flight("light", 0.0, 0, "chapter", CrossWind(),
-                     cycle=CycleSettings(chapter_ground_lateral_velocity=False))  # fmt: skip
+                     cycle=CycleSettings.from_flat(chapter_ground_lateral_velocity=False))
     assert on.outcome.value == "landed"
     assert abs(on.metrics["touchdown_y_m"]) < 0.5 * abs(off.metrics["touchdown_y_m"])
 
@@ -430,7 +431,7 @@ def test_steady_cross_wind_final_crabs_and_holds_the_axis():
 def test_final_lqr_brings_a_large_offset_back_in_the_full_model():
     # a long final that starts metres off the axis (the aileron saturates at ~0.2 m of offset)
     res = run_flight("light", 0.0, None, "scheduled", "none",
-                     cycle=CycleSettings(final_distance_m=330.0))  # fmt: skip
+                     cycle=CycleSettings.from_flat(final_distance_m=330.0))  # fmt: skip
     df = res.timeseries
     final = df[df["phase"] == Phase.FINAL.value]
     assert abs(final["pY_m"].iloc[0]) > 1.0
@@ -439,8 +440,9 @@ def test_final_lqr_brings_a_large_offset_back_in_the_full_model():
 
 
 def test_approach_tension_released_by_a_go_around_and_pattern_checked():
-    cs = CycleSettings(go_around_stall_margin=3.0, max_go_arounds=1,  # aborts the first final
-                       abort_after_go_arounds=False)
+    # aborts the first final
+    cs = CycleSettings.from_flat(go_around_stall_margin=3.0, max_go_arounds=1,
+                                 abort_after_go_arounds=False)
     res = run_flight("heavy", 0.0, None, "scheduled+go-around", "none", cycle=cs)
     assert res.metrics["go_arounds"] == 1 and res.outcome.value == "landed"
     df = res.timeseries
@@ -450,7 +452,7 @@ def test_approach_tension_released_by_a_go_around_and_pattern_checked():
     # the circuit flown again at the flight's tension (10 % of the weight), not the approach's
     assert second["tension_N"].median() == pytest.approx(0.1 * weight, rel=0.3)
     with pytest.raises(Exception, match="approach_range_fraction"):
-        cycle_design(plant_preset("heavy"), "chapter", cycle=CycleSettings(
+        cycle_design(plant_preset("heavy"), "chapter", cycle=CycleSettings.from_flat(
             approach_range_fraction=0.99))  # fmt: skip
 
 
@@ -466,7 +468,7 @@ def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
         glide = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
         glide = glide[glide["tether_paid_out_m"] < d.approach_range_m]
         weight = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
-        assert glide["tension_N"].median() == pytest.approx(cs.approach_tension_fraction * weight,
+        assert glide["tension_N"].median() == pytest.approx(cs.approach.tension_fraction * weight,
                                                             rel=0.3)  # fmt: skip
         assert (glide["tension_N"] > 0).mean() > 0.9  # still taut
         v_trim = d.setup.trim.airspeed_ms
@@ -475,7 +477,7 @@ def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
         # the glide line is met from below: the approach never climbs above the circuit
         # (climbing to the line, the heavy aircraft rose 7 m and slowed to 12.5 m/s in its turn)
         approach = df[df["phase"].isin([Phase.APPROACH.value, Phase.FINAL.value])]
-        assert approach["altitude_m"].max() < cs.pattern_altitude_m + 0.5
+        assert approach["altitude_m"].max() < cs.circuit.pattern_altitude_m + 0.5
         assert approach["airspeed_ms"].min() > 0.9 * v_trim  # before: 0.85 (heavy)
 
 

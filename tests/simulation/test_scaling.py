@@ -101,7 +101,7 @@ def test_ground_station_rules(table_designs):
         # the tether breaks above every tension limit of the cycle
         weight = sd.plant.aircraft.mass_kg * 9.81
         assert sd.plant.tether.breaking_tension_N == pytest.approx(10.0 * weight)
-        assert sd.cycle_settings.hold_max_tension_weights * weight \
+        assert sd.cycle_settings.station.hold_max_tension_weights * weight \
             < sd.plant.tether.breaking_tension_N
         assert sd.plant.tether.breaking_elongation == pytest.approx(0.02)
 
@@ -188,11 +188,11 @@ def test_the_turns_bank_as_the_heading_limit_was_derived_for(table_designs):
     a, b = linearize(p, airframe_coefficients(sd.airframe), design.setup.trim)
     gain = design.schedule.gain_at(design.setup.trim.airspeed_ms)
     assert steady_turn_bank(a, b, gain) * design.precise_heading_error_rad == pytest.approx(
-        sd.cycle_settings.turn_bank_rad, rel=1e-9)
+        sd.cycle_settings.schedule.turn_bank_rad, rel=1e-9)
     res = run_flight("design", 0.0, None, "scheduled+go-around", "none", plant=sd.plant,
                      airframe=sd.airframe, settings=sd.run_settings, cycle=sd.cycle_settings)
     pattern = res.timeseries[res.timeseries["phase"] == "pattern"]
-    assert pattern["phi_rad"].abs().max() == pytest.approx(sd.cycle_settings.turn_bank_rad,
+    assert pattern["phi_rad"].abs().max() == pytest.approx(sd.cycle_settings.schedule.turn_bank_rad,
                                                           rel=0.25)
 
 
@@ -232,7 +232,7 @@ def test_overrides_replace_a_sized_value_and_name_unknown_fields():
     sd = plant_for_design(row, overrides={"ground_station": {"slide_mass_kg": 20.0},
                                           "cycle": {"pattern_altitude_m": 40.0}})
     assert sd.plant.ground_station.slide_mass_kg == 20.0
-    assert sd.cycle_settings.pattern_altitude_m == 40.0
+    assert sd.cycle_settings.circuit.pattern_altitude_m == 40.0
     with pytest.raises(SimulationParameterError, match="overrides.tether"):
         plant_for_design(row, overrides={"tether": {"colour": 1}})
     with pytest.raises(SimulationParameterError, match="overrides"):
@@ -327,11 +327,11 @@ def test_the_launch_gust_limit_scales_with_the_pattern_airspeed(table_designs):
     from simulation.plant.scaling import _REF_AIRSPEED_MS
     from simulation.settings import CycleSettings
 
-    presets_limit = CycleSettings().launch_gust_limit_ms
+    presets_limit = CycleSettings().gusts.launch_gust_limit_ms
     assert ScalingRules().launch_gust_fraction * _REF_AIRSPEED_MS == pytest.approx(presets_limit)
     for sd in table_designs.values():
         v = sd.report["aircraft"]["pattern_airspeed_ms"]
-        limit = sd.cycle_settings.launch_gust_limit_ms
+        limit = sd.cycle_settings.gusts.launch_gust_limit_ms
         assert limit == pytest.approx(sd.rules.launch_gust_fraction * v)
         assert sd.report["pattern"]["launch_gust_limit_ms"] == limit
         assert limit > presets_limit  # Table 20.1's designs fly faster than the heavy preset
@@ -341,14 +341,14 @@ def test_the_launch_gust_limit_scales_with_the_pattern_airspeed(table_designs):
     ratio = loose.report["aircraft"]["pattern_airspeed_ms"] / table_designs[10.0].report[
         "aircraft"]["pattern_airspeed_ms"]
     assert ratio < 0.8
-    assert loose.cycle_settings.launch_gust_limit_ms == pytest.approx(
-        ratio * table_designs[10.0].cycle_settings.launch_gust_limit_ms)
+    assert loose.cycle_settings.gusts.launch_gust_limit_ms == pytest.approx(
+        ratio * table_designs[10.0].cycle_settings.gusts.launch_gust_limit_ms)
     row = table_row(10.0)
     v10 = table_designs[10.0].report["aircraft"]["pattern_airspeed_ms"]
     assert plant_for_design(row, ScalingRules(launch_gust_fraction=0.2)).cycle_settings \
-        .launch_gust_limit_ms == pytest.approx(0.2 * v10)
+        .gusts.launch_gust_limit_ms == pytest.approx(0.2 * v10)
     assert plant_for_design(row, overrides={"cycle": {"launch_gust_limit_ms": 0.0}}) \
-        .cycle_settings.launch_gust_limit_ms == 0.0
+        .cycle_settings.gusts.launch_gust_limit_ms == 0.0
     with pytest.raises(SimulationParameterError, match="rules.launch_gust_fraction"):
         ScalingRules(launch_gust_fraction=-0.1)
 
@@ -363,10 +363,10 @@ def test_a_sized_design_launches_up_to_its_own_gust_limit(table_designs):
     from simulation.turbulence import Turbulence
 
     sd = table_designs[5.0]
-    presets_limit = CycleSettings().launch_gust_limit_ms
-    limit = sd.cycle_settings.launch_gust_limit_ms
+    presets_limit = CycleSettings().gusts.launch_gust_limit_ms
+    limit = sd.cycle_settings.gusts.launch_gust_limit_ms
     wind = WindField(0.0, Turbulence("dryden", w20_ms="moderate").disturbance())
-    sigmas = {seed: record_sigma(*wind.table(CycleSettings().gust_record_s,
+    sigmas = {seed: record_sigma(*wind.table(CycleSettings().gusts.gust_record_s,
                                               np.random.default_rng([seed, 0x6775])))
               for seed in range(60)}
     between = next(s for s, sigma in sigmas.items() if presets_limit < sigma < limit)
@@ -379,5 +379,5 @@ def test_a_sized_design_launches_up_to_its_own_gust_limit(table_designs):
         kinds = [e.kind for e in res.events]
         assert ("launch_refused" not in kinds) is launches, (seed, sigmas[seed], kinds[:3])
         heavy = run_flight("heavy", 0.0, seed, "scheduled+go-around", "dryden",
-                           w20_ms="moderate", cycle=CycleSettings(max_flight_s=3.0))
+                           w20_ms="moderate", cycle=CycleSettings.from_flat(max_flight_s=3.0))
         assert heavy.events[0].kind == "launch_refused"
