@@ -170,15 +170,17 @@ class CycleFlight:
     def fly(self) -> Result:
         """The loop: each tick, the measurements, the phase's handler, the protections, the
         stall check, the ground station, then one high-level period of the kernel."""
-        airspeed = math.nan
-        while self.outcome is None and not self.kernel.done:
-            s = Sense(self, airspeed)
-            self._before_phase(s)
-            airspeed = s.airspeed
+        sense, kernel = Sense(), self.kernel
+        # bound once: the loop runs 25 times per simulated second
+        before, protect, stalled = self._before_phase, self.guidance.protect, self._stalled
+        station, integrate = self.station.step, self._integrate
+        while self.outcome is None and not kernel.done:
+            s = sense.read(self)
+            before(s)
             if HANDLERS[s.ph](self, s):
                 break
-            self.guidance.protect(self, s)
-            if self._stalled(s) or self.station.step(self, s) or self._integrate():
+            protect(self, s)
+            if stalled(s) or station(self, s) or integrate():
                 break
         return self._result()
 

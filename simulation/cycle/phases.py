@@ -41,7 +41,12 @@ class Sense:
     __slots__ = ("t", "ph", "free", "th1", "dth2", "px", "py", "pz", "v_body", "theta", "psi",
                  "wx", "wy", "wz", "ur", "vr", "wr", "vx", "vy", "vz", "airspeed")
 
-    def __init__(self, flight, airspeed: float) -> None:
+    def __init__(self) -> None:
+        self.airspeed = math.nan
+
+    def read(self, flight) -> Sense:
+        """This tick's measurements (the airspeed stays the last free tick's until
+        measured); one object per flight, read anew each tick."""
         x, kernel = flight.x, flight.kernel
         self.t = t = kernel.t
         self.ph = flight.machine.phase
@@ -50,7 +55,7 @@ class Sense:
         (self.wx, self.wy, self.wz, self.ur, self.vr, self.wr,
          self.vx, self.vy, self.vz) = H.measure(x, t, flight.wind_t, flight.wind_w)
         self.free = kernel.mode == H.MODE_FREE
-        self.airspeed = airspeed  # the last free tick's until measured (below)
+        return self
 
 
 def wait(flight, s: Sense) -> bool:
