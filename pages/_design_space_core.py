@@ -3,8 +3,8 @@
 The controls' values (as the page or a link gives them, strings or numbers) are validated one by
 one; each bad one gets a message for beside its input. ``design_space_view`` sizes the grid,
 builds the map and the Fig. 20.4 lines; ``design_space_frame`` is the sweep behind the CSV.
-A power quantity (``figures.POWER_QUANTITIES``: rated power, annual energy, capacity factor,
-P_g / P_rated, cut-in) adds ``power.maps.annual_energy_map``'s columns for the site chosen
+A power quantity (``figures.sizing.POWER_QUANTITIES``: rated power, annual energy, capacity
+factor, P_g / P_rated, cut-in) adds ``power.maps.annual_energy_map``'s columns for the site chosen
 (``power_columns``), on grids of up to POWER_INLINE_MAX_DESIGNS designs.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-import figures
+from figures import sizing as sizing_figures
 from sizing import SizingInputs, sweep
 
 from ._forms import (
@@ -91,7 +91,7 @@ CONTROL_DEFAULTS: dict[str, str] = {
     "site": POWER_DEFAULTS["weibull"],
 }
 CHOICES = {
-    "axes": tuple(AXES), "quantity": tuple(figures.MAP_QUANTITIES),
+    "axes": tuple(AXES), "quantity": tuple(sizing_figures.MAP_QUANTITIES),
     "kind": ("heatmap", "contour"), "scale": ("log", "linear"), "form": ("expanded", "factored"),
     "lines": ("absolute", "fraction"), "solve": ("x-max", "x-min", "y-max", "y-min"),
 }
@@ -133,7 +133,7 @@ class Controls:
     @property
     def power(self) -> bool:
         """The map shows a power quantity: the power columns are computed (for the site)."""
-        return self.quantity in figures.POWER_QUANTITIES
+        return self.quantity in sizing_figures.POWER_QUANTITIES
 
     @property
     def power_too_large(self) -> bool:
@@ -409,9 +409,9 @@ def solved_curve(c: Controls) -> tuple[pd.DataFrame, str, str]:
     direction = c.solve.split("-")[1]
     frame = solve(c.base, SOLVE_FOR[free], direction, c.budgets, c.ranges[free], c.form,
                   **{other: np.linspace(*c.ranges[other], n)})
-    (label, unit) = figures.AXIS_VARIABLES[free]
+    (label, unit) = sizing_figures.AXIS_VARIABLES[free]
     words = (f"{'largest' if direction == 'max' else 'smallest'} {label} within the budgets "
-             f"for each {figures.AXIS_VARIABLES[other][0]}")
+             f"for each {sizing_figures.AXIS_VARIABLES[other][0]}")
     return frame, free, words
 
 
@@ -421,7 +421,7 @@ def _map_texts(c: Controls) -> tuple[str, str, str]:
     fixed = [n for n in ("wing_loading_kg_m2", "wingspan_m", "rail_length_m") if n not in (x, y)]
     fixed_text = ", ".join(f"{FIELDS[n].symbol} = {float(getattr(c.base, n)):g} {FIELDS[n].unit}"
                            for n in fixed)
-    label = figures.MAP_QUANTITIES[c.quantity][0]
+    label = sizing_figures.MAP_QUANTITIES[c.quantity][0]
     form_text = f" · Eq. (20.4) in its {c.form} form" if c.quantity.startswith("ground_power") \
         else ""
     if c.power:
@@ -465,16 +465,16 @@ def design_space_view(values: dict[str, object],
     sized = int((job_summary or {}).get("designs", c.designs)) if c.background else None
     partial = bool(c.background and job_partial)
     total = c.designs if partial else sized
-    view.map_figure = figures.design_space_figure(
+    view.map_figure = sizing_figures.design_space_figure(
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title,
         of_designs=total, sized_designs=sized if partial else None)
     if c.budgets:
         limits = {column: (c.budgets[name], symbol, unit)
                   for name, column, symbol, unit in BUDGET_CONTROLS.values()
                   if name in c.budgets}
-        figures.add_budgets(view.map_figure, frame, x, y, limits)
+        sizing_figures.add_budgets(view.map_figure, frame, x, y, limits)
         view.solved, free, words = solved_curve(c)
-        figures.add_solved_curve(view.map_figure, view.solved, x, y, free, words)
+        sizing_figures.add_solved_curve(view.map_figure, view.solved, x, y, free, words)
     if c.background:
         n_bad = int((job_summary or {}).get("infeasible_designs", 0))
         nx_shown, ny_shown = frame[x].nunique(), frame[y].nunique()
@@ -505,7 +505,7 @@ def lines_figure(values: dict[str, object]) -> tuple[Controls, go.Figure | None]
     c = parse_controls(values)
     if not c.lines_valid:
         return c, None
-    return c, figures.fig204_lines(fig204_frame_for(c), c.lines == "fraction")
+    return c, sizing_figures.fig204_lines(fig204_frame_for(c), c.lines == "fraction")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """What the Design study page shows, as plain Python: its inputs in, ``design_study`` job
 parameters or messages (one per input) out; a finished study's table in, the summary, the
-recommended design and its Simulate link out. The figures are in :mod:`study_figures`.
+recommended design and its Simulate link out. The figures are in :mod:`figures.study`.
 
 The Dryden intensity may be a comma list (the study's turbulence axis, as the Landing campaign
 page reads it): every design flies every listed intensity with the same seeds, and lands

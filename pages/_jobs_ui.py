@@ -505,7 +505,7 @@ def register_url_sync(prefix: str) -> None:
 def rails_of_run(params: Mapping[str, Any], summary: Mapping[str, Any]) -> tuple[float, float]:
     """The rails' length and width [m] a run flew on: a sized design's (its stored sized
     plant), the presets' calibrated ground station's, else Table 20.2's 5 m x 0.4 m."""
-    from flight_figures import RAILS_LENGTH_M, RAILS_WIDTH_M
+    from figures.flight import RAILS_LENGTH_M, RAILS_WIDTH_M
 
     station = ((summary or {}).get("sized_plant") or {}).get("ground_station") or {}
     if "rails_length_m" in station and "rails_width_m" in station:

@@ -387,7 +387,7 @@ def _table(curve: pd.DataFrame) -> list[dict]:
 
 def power_view(texts: dict[str, object], design_texts: dict[str, object]) -> PowerView:
     """Validate the inputs and the design, compute the design's curve and year, explain them."""
-    import power_figures
+    from figures import power as power_figures
 
     row, site, dp, errors, design_errors = _evaluated(texts, design_texts)
     design = _design_texts(design_texts)

@@ -168,7 +168,7 @@ DIFFERENCED = {
 def wind_colours(*winds) -> dict[float, str]:
     """One colour per nominal wind [m/s] of all the campaigns given (iterables of winds), in
     increasing wind: both sides of a comparison draw a wind in the same colour."""
-    from flight_figures import _WIND_COLOURS
+    from figures.flight import _WIND_COLOURS
 
     every = sorted({float(w) for side in winds for w in side})
     return {w: _WIND_COLOURS[k % len(_WIND_COLOURS)] for k, w in enumerate(every)}

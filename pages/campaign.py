@@ -7,9 +7,9 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, callback, dcc, html, no_update
 
-import envelope_figures
-import figures
-import flight_figures
+from figures import envelope as envelope_figures
+from figures import flight as flight_figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._campaign_core import (
@@ -139,7 +139,7 @@ def _envelope_section(texts) -> html.Div:
                    "threshold.", className="small mb-1"),
             dbc.Row(dbc.Col(_text_row("threshold", texts["threshold"]), md=6, lg=5)),
             dcc.Graph(id=f"{P}-envelope", config=GRAPH_CONFIG,
-                      figure=figures.empty_figure("no envelope yet", 400)),
+                      figure=empty_figure("no envelope yet", 400)),
             html.Ul(id=f"{P}-envelope-edges", className="small mb-1 ps-3"),
             html.Div(id=f"{P}-envelope-table"),
         ], id=f"{P}-envelope-area", style=HIDDEN_STYLE, className="mb-2"),
@@ -228,7 +228,7 @@ def layout(**query):
                 html.Div(id=f"{P}-table"),
                 differences_note(P),
                 html.Div(dcc.Graph(id=f"{P}-touchdown", config=GRAPH_CONFIG,
-                                   figure=figures.empty_figure("no campaign yet", 360)),
+                                   figure=empty_figure("no campaign yet", 360)),
                          id=f"{P}-touchdown-area", style={"display": "none"}),
             ], lg=9),
         ]),
@@ -367,7 +367,7 @@ def results_view(svc, done: dict | None) -> list:
     fig = (flight_figures.touchdown_figure(flights, title="Fig. 20.11: touch-down points on "
                                            "the rails (○ on the rails, × off)",
                                            rails_m=jui.rails_of_run(res.params, res.summary))
-           if len(flights) else figures.empty_figure("no flights finished", 360))
+           if len(flights) else empty_figure("no flights finished", 360))
     return [header, table_203(summary, f"{P}-table-203"), fig, False, {}]
 
 

@@ -6,7 +6,8 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, State, callback, dcc, html, no_update
 
-import figures
+from figures import sizing as sizing_figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._design_space_core import (
@@ -85,7 +86,7 @@ def _controls_card(v, run_id):
                 "mechanical power P_m, Eq. (20.1)."),
         dcc.Dropdown(id=f"{P}-quantity", value=v["quantity"], clearable=False,
                      options=[{"label": t[0], "value": k}
-                              for k, t in figures.MAP_QUANTITIES.items()]),
+                              for k, t in sizing_figures.MAP_QUANTITIES.items()]),
         _choice_feedback("quantity"),
         dbc.RadioItems(id=f"{P}-kind", value=v["kind"], inline=True, class_name="small mt-1",
                        options=[{"label": "heatmap", "value": "heatmap"},
@@ -203,7 +204,7 @@ def layout(**query):
             dbc.Col([
                 html.Div(id=f"{P}-notice"),
                 html.Div(id=f"{P}-summary", className="small text-muted"),
-                dcc.Loading(dcc.Graph(id=f"{P}-map", figure=figures.empty_figure("…"),
+                dcc.Loading(dcc.Graph(id=f"{P}-map", figure=empty_figure("…"),
                                       config={"displaylogo": False}), delay_show=300),
                 html.Div(html.Span("Click a design on the map to simulate it.",
                                    className="small text-muted"),
@@ -235,7 +236,7 @@ def layout(**query):
                         _choice_feedback("lines"),
                     ], md=6),
                 ], class_name="mb-1"),
-                dcc.Graph(id=f"{P}-lines-figure", figure=figures.empty_figure("…"),
+                dcc.Graph(id=f"{P}-lines-figure", figure=empty_figure("…"),
                           config={"displaylogo": False}),
             ], lg=9),
         ]),
@@ -385,10 +386,10 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
     run_disabled = not (c.map_valid and c.background) or c.power
     power = [view.grid_message, c.power]
     if view.grid_message:  # a power quantity on too many designs: no map, no job
-        rest = [figures.empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: no power map "
-                                     f"(at most {POWER_INLINE_MAX_DESIGNS:,} designs)"), None, ""]
+        rest = [empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: no power map "
+                             f"(at most {POWER_INLINE_MAX_DESIGNS:,} designs)"), None, ""]
     elif c.map_valid and view.map_figure is None:  # a large grid not sized yet
-        rest = [figures.empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: " + (
+        rest = [empty_figure(f"{c.nx} × {c.ny} = {c.designs:,} designs: " + (
             "sizing in the background…" if running else "press 'Run in background'")),
             bg_notice, ""]
     elif c.map_valid:
@@ -399,7 +400,7 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
         if initial:
             notice = dbc.Alert(f"No map yet: fix the marked input(s) ({names}).",
                                color="warning", class_name="py-2", id=f"{P}-notice-alert")
-            rest = [figures.empty_figure("fix the marked inputs"), notice, ""]
+            rest = [empty_figure("fix the marked inputs"), notice, ""]
         else:
             notice = dbc.Alert(f"The marked input(s) ({names}) are not valid; the figures "
                                "show the last valid inputs.", color="warning",
@@ -478,7 +479,7 @@ def update_lines_view(values: dict[str, object], initial: bool) -> list:
     c, fig = lines_figure(values)
     out = [c.errors["spans"] is not None, c.errors["spans"] or "", c.errors["lines"] or ""]
     if fig is None:
-        fig = figures.empty_figure("fix the marked inputs") if initial else no_update
+        fig = empty_figure("fix the marked inputs") if initial else no_update
     return [fig, *out]
 
 

@@ -11,8 +11,8 @@ import dash_bootstrap_components as dbc
 import pandas as pd
 from dash import Input, Output, State, callback, dash_table, dcc, html
 
-import figures
-import study_figures
+from figures import study as study_figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._design_study_core import (
@@ -206,16 +206,16 @@ def layout(**query):
                             md=4, id=f"{P}-slice-col"),
                 ], class_name="mb-1"),
                 dcc.Graph(id=f"{P}-map", config=GRAPH_CONFIG,
-                          figure=figures.empty_figure("no study yet", 420)),
+                          figure=empty_figure("no study yet", 420)),
                 dcc.Graph(id=f"{P}-analytic-map", config=GRAPH_CONFIG,
-                          figure=figures.empty_figure("no study yet", 420)),
+                          figure=empty_figure("no study yet", 420)),
                 html.Div(dcc.Graph(id=f"{P}-energy-map", config=GRAPH_CONFIG,
-                                   figure=figures.empty_figure("no study yet", 420)),
+                                   figure=empty_figure("no study yet", 420)),
                          id=f"{P}-energy-col", style={"display": "none"}),
                 dcc.Graph(id=f"{P}-pareto", config=GRAPH_CONFIG,
-                          figure=figures.empty_figure("no study yet", 420)),
+                          figure=empty_figure("no study yet", 420)),
                 html.Div(dcc.Graph(id=f"{P}-envelope", config=GRAPH_CONFIG,
-                                   figure=figures.empty_figure("no study yet", 420)),
+                                   figure=empty_figure("no study yet", 420)),
                          id=f"{P}-envelope-col", style={"display": "none"}),
                 html.H5("Every design"),
                 html.Div(id=f"{P}-table"),
@@ -391,11 +391,11 @@ _ANALYTIC = {"ground_area": "ground_area_m2", "max_annual_energy_per_ground_area
 def _value_map(designs: pd.DataFrame, value: str, slice_value):
     """The chosen map, or why this study has none (no site, one intensity)."""
     if value == "envelope_edge_w20_ms" and value not in designs:
-        return figures.empty_figure("this study flew one turbulence intensity: no landing "
-                                    "envelope edge (list several Dryden intensities)", 420)
+        return empty_figure("this study flew one turbulence intensity: no landing "
+                            "envelope edge (list several Dryden intensities)", 420)
     if value in study_figures.YIELD_VALUES and value not in designs:
-        return figures.empty_figure("this study has no site: no annual energy (give one "
-                                    "under Site and run it again)", 420)
+        return empty_figure("this study has no site: no annual energy (give one "
+                            "under Site and run it again)", 420)
     return study_figures.study_map(designs, value, slice_value)
 
 
@@ -405,7 +405,7 @@ def maps_view(designs_json: str | None, value: str, slice_value, threshold_text:
     the landing envelope and with a site the annual energy map (each hidden otherwise)."""
     hidden = {"display": "none"}
     if not designs_json:
-        empty = figures.empty_figure("no finished study yet", 420)
+        empty = empty_figure("no finished study yet", 420)
         return [empty, empty, empty, [], None, hidden, empty, hidden, empty, hidden]
     import io
 
@@ -423,7 +423,7 @@ def maps_view(designs_json: str | None, value: str, slice_value, threshold_text:
     analytic = _ANALYTIC.get(objective, "ground_power_W")
     axis = intensity_axis(params or {})
     envelope = (study_figures.envelope_figure(designs, axis, threshold) if axis
-                else figures.empty_figure("one turbulence intensity", 420))
+                else empty_figure("one turbulence intensity", 420))
     energy = "annual_energy_MWh" in designs
     return [_value_map(designs, value, slice_value),
             study_figures.study_map(designs, analytic, slice_value),
@@ -431,7 +431,7 @@ def maps_view(designs_json: str | None, value: str, slice_value, threshold_text:
             options, slice_value if options else None, style,
             envelope, {} if axis else hidden,
             study_figures.study_map(designs, "annual_energy_MWh", slice_value) if energy
-            else figures.empty_figure("no site: no annual energy", 420),
+            else empty_figure("no site: no annual energy", 420),
             {} if energy else hidden]
 
 

@@ -6,7 +6,7 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, State, callback, dash_table, dcc, html, no_update
 
-import figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._forms import text_row
@@ -106,7 +106,7 @@ def layout(**query):
                 html.Div(id=f"{P}-cards"),
                 html.Div(id=f"{P}-landing-note"),
                 *[dcc.Graph(id=f"{P}-{g}", config={"displayModeBar": False},
-                            figure=figures.empty_figure("")) for g in GRAPHS],
+                            figure=empty_figure("")) for g in GRAPHS],
             ], lg=8),
         ]),
         html.Hr(),
@@ -188,7 +188,7 @@ def update_view(texts: dict[str, object], design_texts: object, initial: bool) -
         notice = dbc.Alert(words, color="warning", id=f"{P}-notice-alert", class_name="py-2")
         if keep:
             return [*invalid, *feedback, notice, *[no_update] * 8, view.query, no_update]
-        empty = figures.empty_figure("fix the marked inputs", height=120)
+        empty = empty_figure("fix the marked inputs", height=120)
         return [*invalid, *feedback, notice, "", design_summary(view), "", None,
                 empty, empty, empty, "", view.query, True]
     cards = dbc.Row([_card(k, *v) for k, v in view.cards.items()], class_name="g-2")

@@ -9,8 +9,8 @@ import dash_bootstrap_components as dbc
 import pandas as pd
 from dash import ALL, Input, Output, State, callback, ctx, dcc, html, no_update
 
-import figures
-import flight_figures
+from figures import flight as flight_figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._campaign_core import COMPARED, comparison_frame, csv_name, flights_frame, summary_frame
@@ -281,7 +281,7 @@ def side_view(c: _Campaign, side: str, ranges=None, colours=None):
             fig.update_xaxes(range=ranges[0])
             fig.update_yaxes(range=ranges[1])
     else:
-        fig = figures.empty_figure("no flights", 300)
+        fig = empty_figure("no flights", 300)
     return html.Div([
         html.P([html.Strong(f"{c.kind} {c.id[:8]}"), f": {len(c.flights)} flights"
                 + (" (partial)" if c.partial else "")], className="small mb-1"),

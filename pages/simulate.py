@@ -9,8 +9,8 @@ import dash_bootstrap_components as dbc
 import numpy as np
 from dash import Input, Output, State, callback, dcc, html, no_update
 
-import figures
-import flight_figures
+from figures import flight as flight_figures
+from figures.common import empty_figure
 
 from . import _jobs_ui as jui
 from ._forms import (
@@ -239,7 +239,7 @@ def _landing_section():
     """A full cycle's landing figures (hidden for a take-off)."""
     def graph(name, height):
         return dcc.Graph(id=f"{P}-{name}", config=GRAPH_CONFIG,
-                         figure=figures.empty_figure("no landing yet", height))
+                         figure=empty_figure("no landing yet", height))
 
     return html.Div([
         html.H4("Landing", className="mt-2"),
@@ -319,10 +319,10 @@ def layout(**query):
                 html.Div(id=f"{P}-results-area", style=HIDDEN, children=[
                     dbc.Row([
                         dbc.Col(dcc.Graph(id=f"{P}-path", config=GRAPH_CONFIG,
-                                          figure=figures.empty_figure("no run yet", 420)), md=6,
+                                          figure=empty_figure("no run yet", 420)), md=6,
                                 id=f"{P}-path-col"),
                         dbc.Col(dcc.Graph(id=f"{P}-tension", config=GRAPH_CONFIG,
-                                          figure=figures.empty_figure("no run yet", 420)), md=6,
+                                          figure=empty_figure("no run yet", 420)), md=6,
                                 id=f"{P}-tension-col"),
                     ], class_name="g-2"),
                     _landing_section(),
@@ -340,7 +340,7 @@ def layout(**query):
                         className="small"),
                     html.Div(id=f"{P}-comparison"),
                     dcc.Graph(id=f"{P}-takeoff", config=GRAPH_CONFIG,
-                              figure=figures.empty_figure("no run yet", 300)),
+                              figure=empty_figure("no run yet", 300)),
                 ]),
             ], lg=9),
         ]),

@@ -8,7 +8,8 @@ import dash
 import dash_bootstrap_components as dbc
 from dash import Input, Output, callback, clientside_callback, dcc, html, no_update
 
-import figures
+from figures import sizing as sizing_figures
+from figures.common import empty_figure
 from sizing.compare import QUANTITY_UNITS, table201_comparison
 from sizing.model import DM_DEPENDENT
 
@@ -97,7 +98,7 @@ def layout(**query):
                     dbc.CardBody(html.Div(id=f"{P}-results"), class_name="py-2"),
                 ], class_name="mb-2"),
                 dcc.Graph(id=f"{P}-terms", config={"displayModeBar": False},
-                          figure=figures.empty_figure("")),
+                          figure=empty_figure("")),
                 html.Div([
                     dbc.Button("Simulate this design: take-off", id=f"{P}-simulate-takeoff",
                                href="/simulate?aircraft=design", color="primary", size="sm",
@@ -132,7 +133,7 @@ def layout(**query):
             "chosen above.", className="small"),
         html.Div(id=f"{P}-table201"),
         dcc.Graph(id=f"{P}-table201-figure", config={"displayModeBar": False},
-                  figure=figures.empty_figure("")),
+                  figure=empty_figure("")),
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
@@ -237,15 +238,15 @@ def update_view(texts: dict[str, object], form: str, initial: bool):
                                "below are for the last valid inputs.", color="warning",
                                id=f"{P}-notice-alert", class_name="py-2")
         results = html.Em("No results for invalid inputs.") if initial else no_update
-        terms = figures.empty_figure("fix the marked inputs", height=120) if initial \
+        terms = empty_figure("fix the marked inputs", height=120) if initial \
             else no_update
         return invalid, feedback, results, terms, notice, view.query, link, no_update
     results = results_table(view)
     if view.feasible:
-        terms = figures.ground_power_breakdown_figure(view.ground_power_terms_W, form)
+        terms = sizing_figures.ground_power_breakdown_figure(view.ground_power_terms_W, form)
     else:
-        terms = figures.empty_figure("infeasible design: no take-off power to break down",
-                                     height=120)
+        terms = empty_figure("infeasible design: no take-off power to break down",
+                             height=120)
     if view.preset:
         status = f"Inputs equal the preset '{PRESETS[view.preset][0]}'."
         if view.preset in PRESET_NOTES:
@@ -280,11 +281,12 @@ def update_results(*args):
 )
 def update_table201(form):
     comparison = table201_comparison(form if form in GROUND_POWER_FORMS else "expanded")
-    return table201_component(comparison), figures.table201_figure(comparison, QUANTITY_UNITS)
+    return (table201_component(comparison),
+            sizing_figures.table201_figure(comparison, QUANTITY_UNITS))
 
 
 def table201_component(comparison):
-    rows = figures.table201_rows(comparison, QUANTITY_UNITS)
+    rows = sizing_figures.table201_rows(comparison, QUANTITY_UNITS)
     aircraft = list(dict.fromkeys(comparison["aircraft"]))
     head = html.Thead([
         html.Tr([html.Th("quantity", rowSpan=2)]

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import envelope_figures
+from figures import envelope as envelope_figures
 from jobs import kinds
 from pages import _campaign_core as cc
 from simulation.envelope import envelope_edges, envelope_table

@@ -162,7 +162,7 @@ def test_the_runs_page_names_a_design_by_what_differs_from_the_defaults():
 def test_figures_draw_the_rails_the_run_flew_on():
     import pandas as pd
 
-    import flight_figures
+    from figures import flight as flight_figures
 
     sized = {"sized_plant": {"ground_station": {"rails_length_m": 29.6, "rails_width_m": 2.38}}}
     assert jui.rails_of_run({"aircraft": "design"}, sized) == (29.6, 2.38)

@@ -14,7 +14,7 @@ from dash import no_update
 from hypothesis import given
 from hypothesis import strategies as st
 
-import figures
+from figures import sizing as sizing_figures
 from pages._design_space_core import (
     CONTROL_DEFAULTS,
     control_query,
@@ -149,7 +149,7 @@ def test_download_is_the_sweep_as_shown():
 
 
 def test_every_quantity_maps():
-    for quantity in figures.MAP_QUANTITIES:
+    for quantity in sizing_figures.MAP_QUANTITIES:
         for scale in ("log", "linear"):
             view = design_space_view({"quantity": quantity, "scale": scale, "nx": "4",
                                       "ny": "3", "kind": "contour"})
@@ -161,7 +161,7 @@ _number = st.floats(min_value=0.01, max_value=1e4, allow_nan=False).map(lambda v
 
 @given(st.fixed_dictionaries({}, optional={
     "axes": st.sampled_from(["wl-d", "wl-L", "L-d"]),
-    "quantity": st.sampled_from(list(figures.MAP_QUANTITIES)),
+    "quantity": st.sampled_from(list(sizing_figures.MAP_QUANTITIES)),
     "kind": st.sampled_from(["heatmap", "contour"]),
     "nx": st.integers(-5, 300).map(str), "ny": st.text(max_size=4),
     "wl_min": _number, "d_max": _number, "spans": st.text(max_size=12),
@@ -275,8 +275,8 @@ def test_partial_map_figure_leaves_designs_not_sized_blank_not_grey():
                                          "wingspan_m": np.linspace(1, 20, 4)})
     assert len(part) == 24 and part["sized"].sum() == 10
     assert not part.loc[~part["sized"], "feasible"].any()
-    fig = figures.design_space_figure(part, "wing_loading_kg_m2", "wingspan_m",
-                                      "ground_power_W", of_designs=24, sized_designs=10)
+    fig = sizing_figures.design_space_figure(part, "wing_loading_kg_m2", "wingspan_m",
+                                             "ground_power_W", of_designs=24, sized_designs=10)
     z = np.asarray(fig.data[0].z, dtype=float)
     grey = [t for t in fig.data if t.name == "infeasible"]
     mask = np.isfinite(np.asarray(grey[0].z, dtype=float)) if grey else np.zeros_like(z, bool)

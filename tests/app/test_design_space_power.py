@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 from dash import no_update
 
-import figures
+from figures import sizing as sizing_figures
 from pages._design_space_core import (
     CONTROL_DEFAULTS,
     POWER_INLINE_MAX_DESIGNS,
@@ -37,16 +37,16 @@ def _expected_grid(values: dict, column: str, site=(8.5, 2.0)) -> np.ndarray:
     frame = design_space_frame(parse_controls(values))
     extra = annual_energy_map(frame, weibull_site(*site))
     order = np.lexsort((frame[X].to_numpy(), frame[Y].to_numpy()))
-    scale = figures.MAP_QUANTITIES[column][2]
+    scale = sizing_figures.MAP_QUANTITIES[column][2]
     n_y, n_x = int(values["ny"]), int(values["nx"])
     return (extra[column].to_numpy(float)[order] * scale).reshape(n_y, n_x), \
         extra["rated_power_W"].to_numpy(float)[order].reshape(n_y, n_x)
 
 
 def test_the_power_quantities_are_the_maps_columns():
-    assert set(figures.POWER_QUANTITIES) == set(MAP_COLUMNS)
-    assert set(figures.POWER_HOVER_OUTPUTS) == set(MAP_COLUMNS)
-    assert set(MAP_COLUMNS) <= set(figures.MAP_QUANTITIES)
+    assert set(sizing_figures.POWER_QUANTITIES) == set(MAP_COLUMNS)
+    assert set(sizing_figures.POWER_HOVER_OUTPUTS) == set(MAP_COLUMNS)
+    assert set(MAP_COLUMNS) <= set(sizing_figures.MAP_QUANTITIES)
     assert POWER_INLINE_MAX_DESIGNS == 10_000 and CONTROL_DEFAULTS["site"] == "8.5,2"
 
 
@@ -65,7 +65,7 @@ def test_each_power_quantity_is_annual_energy_map_on_the_grid(quantity):
     dark = next(t for t in view.map_figure.data if t.name == "no power")
     assert np.array_equal(np.isfinite(np.asarray(dark.z, dtype=float)), ~has_power)
     assert any((t.name or "").startswith("no power at this site (") for t in view.map_figure.data)
-    unit = figures.MAP_QUANTITIES[quantity][1]
+    unit = sizing_figures.MAP_QUANTITIES[quantity][1]
     assert f"({unit})" in heat.colorbar.title.text
     assert "Weibull A = 8.5 m/s, k = 2 (a good onshore site at 100 m)" in \
         view.map_figure.layout.title.text
@@ -80,9 +80,9 @@ def test_no_power_reads_as_zero_energy_and_the_hover_has_the_yield():
     names = [t.name for t in fig.data]
     assert "no power at this site (0 MWh/yr)" in names
     assert "MWh/yr, log scale" in heat.colorbar.title.text
-    n_sizing, n_power = len(figures.HOVER_OUTPUTS), len(figures.POWER_HOVER_OUTPUTS)
+    n_sizing, n_power = len(sizing_figures.HOVER_OUTPUTS), len(sizing_figures.POWER_HOVER_OUTPUTS)
     assert np.shape(heat.customdata)[-1] == n_sizing + n_power
-    for label, unit, _, _ in figures.POWER_HOVER_OUTPUTS.values():
+    for label, unit, _, _ in sizing_figures.POWER_HOVER_OUTPUTS.values():
         assert f"{label} = " in heat.hovertemplate and unit in heat.hovertemplate
     dark = fig.data[names.index("no power")]
     assert "annual energy = " in dark.hovertemplate and "cut-in" not in dark.hovertemplate

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import study_figures
+from figures import study as study_figures
 from jobs import kinds
 from pages import _design_study_core as core
 from studies import design_study as ds

@@ -4,7 +4,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import flight_figures as ff
+from figures import flight as ff
 from simulation.run import run_takeoff
 
 
@@ -209,7 +209,7 @@ def test_landing_figures_of_a_flight_that_never_reached_the_approach(takeoff):
 def test_glide_height_follows_the_flare_the_cycle_flies():
     import math
 
-    from flight_figures import glide_height
+    from figures.flight import glide_height
     from simulation.cycle import CycleSettings, flare_angle, glide_rise
 
     cycle = CycleSettings()

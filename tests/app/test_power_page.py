@@ -10,7 +10,7 @@ from urllib.parse import parse_qs, urlparse
 import pytest
 from dash import no_update
 
-import power_figures
+from figures import power as power_figures
 from pages import _power_core as core
 from pages._forms import DEFAULT_TEXTS, FIELDS, preset_texts
 from pages._simulate_core import design_link

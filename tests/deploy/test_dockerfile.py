@@ -137,7 +137,7 @@ def _ignored(path: str, patterns: list[str]) -> bool:
 
 
 @pytest.mark.parametrize("path", [
-    "app.py", "gunicorn.conf.py", "figures.py", "flight_figures.py", "pyproject.toml",
+    "app.py", "gunicorn.conf.py", "figures/sizing.py", "figures/flight.py", "pyproject.toml",
     "assets/style.css", "pages/__init__.py", "jobs/celery_app.py", "jobs/warm.py",
     "simulation/run.py", "sizing/model.py"])
 def test_dockerignore_keeps_what_the_image_needs(path):

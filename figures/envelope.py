@@ -16,8 +16,6 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-import figures  # noqa: F401  (the app's plotly_white default template, set there once)
-
 __all__ = ["envelope_figure", "OUTCOME_STYLE", "X_TITLE", "Y_TITLE"]
 
 X_TITLE = "turbulence intensity W20, the wind at 20 ft [m/s]"

@@ -1,4 +1,4 @@
-"""Figures and table data of the web app: pure functions, results in, plotly figures out.
+"""Figures and table data of the sizing results: pure functions, results in, plotly figures out.
 
 No Dash and no I/O here. Inputs are the sizing package's result types: ``sizing.sweep`` frames
 (one row a design, SI units in the column names), ``sizing.compare.table201_comparison()`` and
@@ -12,21 +12,14 @@ import math
 import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
-import plotly.io as pio
 
 from sizing.plots import fig204_figure
-
-# The app's figures use plotly_white. Made the process-wide default once, here: a new figure
-# then starts from the already validated template, whereas ``template="plotly_white"`` in
-# ``update_layout`` re-validates it on every figure (about 12 ms each, a tenth of the budget
-# of a design-space callback).
-pio.templates.default = "plotly_white"
 
 __all__ = [
     "MAP_QUANTITIES", "POWER_QUANTITIES", "AXIS_VARIABLES", "HOVER_OUTPUTS",
     "POWER_HOVER_OUTPUTS", "design_space_figure",
     "fig204_lines", "table201_rows", "table201_figure", "ground_power_breakdown_figure",
-    "empty_figure", "INFEASIBLE_TEXT",
+    "INFEASIBLE_TEXT",
 ]
 
 #: quantities a design-space map can show: column -> (label, unit shown, scale from SI)
@@ -52,7 +45,7 @@ MAP_QUANTITIES: dict[str, tuple[str, str, float]] = {
                        1.0),
 }
 #: the map quantities of a design's yield at a site: not in a sizing frame, the page adds them
-#: (power.maps.MAP_COLUMNS; figures does not import power)
+#: (power.maps.MAP_COLUMNS; the figures do not import power)
 POWER_QUANTITIES = ("rated_power_W", "cut_in_wind_ms", "annual_energy_MWh", "capacity_factor",
                     "ground_power_over_rated_power")
 
@@ -101,15 +94,6 @@ def _column(frame: pd.DataFrame, name: str) -> np.ndarray:
     if name == "added_mass_frac":
         return frame["added_mass_kg"].to_numpy() / frame["mass_kg"].to_numpy()
     return frame[name].to_numpy(dtype=float)
-
-
-def empty_figure(message: str, height: int = 300) -> go.Figure:
-    """A blank figure carrying one message (used before the first valid input)."""
-    fig = go.Figure()
-    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
-                       yref="paper", font=dict(size=14))
-    fig.update_layout(xaxis_visible=False, yaxis_visible=False, height=height)
-    return fig
 
 
 def _grid(frame: pd.DataFrame, x: str, y: str):
@@ -212,39 +196,67 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                                                  labelfont=dict(size=11, color="white"))))
     n_bad = int(infeasible.sum())
     if n_bad:
-        mask = np.where(infeasible, 1.0, np.nan)
-        fig.add_trace(go.Heatmap(
-            x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
-            showscale=False, hoverongaps=False, name="infeasible",
-            hovertemplate=f"{xl} = %{{x:.4g}} {xu}<br>{yl} = %{{y:.4g}} {yu}<br>"
-            f"<b>{INFEASIBLE_TEXT}</b><br>(each added kilogram needs more than a kilogram of "
-            "batteries and motors)<extra></extra>",
-        ))
-        # legend entry for the mask, and a label at the middle of the infeasible cells
-        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="infeasible region",
-                                 marker=dict(symbol="square", size=14,
-                                             color=_INFEASIBLE_COLOUR)))
-        iy, ix = np.nonzero(infeasible)
-        cx, cy = xs[int(np.median(ix))], ys[int(np.median(iy))]
-        fig.add_annotation(x=cx, y=cy, text="infeasible<br>(no fixed point of Eq. 20.8)",
-                           showarrow=False, bgcolor="rgba(255,255,255,0.85)",
-                           bordercolor=_INFEASIBLE_COLOUR, font=dict(size=12))
+        _add_infeasible(fig, xs, ys, infeasible, (xl, xu), (yl, yu))
     if no_power.any():
         # undefined without power: the cut-in, the capacity factor, P_g / P_rated
         shown = [line for c, line in outputs.items()
                  if c not in ("cut_in_wind_ms", "capacity_factor", "ground_power_over_rated_power")]
-        fig.add_trace(go.Heatmap(
-            x=xs, y=ys, z=np.where(no_power, 1.0, np.nan), customdata=custom,
-            colorscale=[[0, _NO_POWER_COLOUR], [1, _NO_POWER_COLOUR]], showscale=False,
-            hoverongaps=False, name="no power",
-            hovertemplate="<br>".join([*axes_lines, f"<b>{NO_POWER_TEXT}</b>", *shown])
-            + "<extra></extra>"))
         zero = (f"0 {unit}" if quantity in ("rated_power_W", "annual_energy_MWh",
                                             "capacity_factor") else "none")
-        fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers",
-                                 name=f"no power at this site ({zero})", showlegend=True,
-                                 marker=dict(symbol="square", size=14, color=_NO_POWER_COLOUR)))
-    n_drawn = int(sized.sum())
+        _add_no_power(fig, xs, ys, no_power, custom,
+                      [*axes_lines, f"<b>{NO_POWER_TEXT}</b>", *shown], zero)
+    subtitle = _map_subtitle(int(sized.sum()), n_bad, of_designs, sized_designs)
+    fig.update_layout(
+        title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
+        margin=dict(l=70, r=20, t=80, b=60),
+        legend=dict(orientation="h", x=0, y=-0.18), height=560,
+    )
+    fig.update_xaxes(title_text=f"{xl} ({xu})")
+    fig.update_yaxes(title_text=f"{yl} ({yu})")
+    return fig
+
+
+def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray, x_axis: tuple[str, str],
+                    y_axis: tuple[str, str]) -> None:
+    """The grey mask of the infeasible designs, its legend entry and a label at the middle of
+    the infeasible cells."""
+    (xl, xu), (yl, yu) = x_axis, y_axis
+    mask = np.where(infeasible, 1.0, np.nan)
+    fig.add_trace(go.Heatmap(
+        x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
+        showscale=False, hoverongaps=False, name="infeasible",
+        hovertemplate=f"{xl} = %{{x:.4g}} {xu}<br>{yl} = %{{y:.4g}} {yu}<br>"
+        f"<b>{INFEASIBLE_TEXT}</b><br>(each added kilogram needs more than a kilogram of "
+        "batteries and motors)<extra></extra>",
+    ))
+    # legend entry for the mask, and a label at the middle of the infeasible cells
+    fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="infeasible region",
+                             marker=dict(symbol="square", size=14,
+                                         color=_INFEASIBLE_COLOUR)))
+    iy, ix = np.nonzero(infeasible)
+    cx, cy = xs[int(np.median(ix))], ys[int(np.median(iy))]
+    fig.add_annotation(x=cx, y=cy, text="infeasible<br>(no fixed point of Eq. 20.8)",
+                       showarrow=False, bgcolor="rgba(255,255,255,0.85)",
+                       bordercolor=_INFEASIBLE_COLOUR, font=dict(size=12))
+
+
+def _add_no_power(fig: go.Figure, xs, ys, no_power: np.ndarray, custom: np.ndarray,
+                  hover_lines: list[str], zero: str) -> None:
+    """The dark cells of the feasible designs without power at the site (``hover_lines`` their
+    hover) and their legend entry, naming the map's value there (``zero``)."""
+    fig.add_trace(go.Heatmap(
+        x=xs, y=ys, z=np.where(no_power, 1.0, np.nan), customdata=custom,
+        colorscale=[[0, _NO_POWER_COLOUR], [1, _NO_POWER_COLOUR]], showscale=False,
+        hoverongaps=False, name="no power",
+        hovertemplate="<br>".join(hover_lines) + "<extra></extra>"))
+    fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers",
+                             name=f"no power at this site ({zero})", showlegend=True,
+                             marker=dict(symbol="square", size=14, color=_NO_POWER_COLOUR)))
+
+
+def _map_subtitle(n_drawn: int, n_bad: int, of_designs: int | None,
+                  sized_designs: int | None) -> str:
+    """How many designs a map draws, of how many, and the share of them infeasible."""
     share = 100.0 * n_bad / max(n_drawn, 1)
     subtitle = (f"{n_drawn:,} designs, {share:.1f} % infeasible" if n_bad
                 else f"{n_drawn:,} designs, all feasible")
@@ -255,14 +267,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         subtitle = (f"cancelled run: {sized_designs:,} of {of_designs:,} designs sized, "
                     f"{n_drawn:,} of them drawn (blank: not sized), "
                     + (f"{share:.1f} % infeasible" if n_bad else "all feasible"))
-    fig.update_layout(
-        title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
-        margin=dict(l=70, r=20, t=80, b=60),
-        legend=dict(orientation="h", x=0, y=-0.18), height=560,
-    )
-    fig.update_xaxes(title_text=f"{xl} ({xu})")
-    fig.update_yaxes(title_text=f"{yl} ({yu})")
-    return fig
+    return subtitle
 
 
 _BUDGET_COLOURS = ("#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b")

@@ -20,9 +20,7 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-import figures  # noqa: F401  (the app's plotly_white default template, set there once)
-from figures import empty_figure
-from flight_figures import legend_below
+from figures.common import empty_figure, legend_below
 
 __all__ = ["power_curve_figure", "site_distribution_figure", "yield_budget_figure",
            "PHASE_STYLE", "LOSS_LABELS", "BUDGET_COLOURS", "wind_axis_title"]

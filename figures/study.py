@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 
-from flight_figures import legend_below
+from figures.common import legend_below
 
 __all__ = ["AXIS_COLUMNS", "MAP_VALUES", "YIELD_VALUES", "PARETO_AXES", "varying_axes",
            "study_map", "pareto_figure", "envelope_figure"]

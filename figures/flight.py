@@ -1,6 +1,6 @@
 """Figures of simulated flights and landing campaigns: pure functions, results in, figures out.
 
-The sizing figures live in ``figures.py``; these take the simulation package's result types:
+The sizing figures live in :mod:`figures.sizing`; these take the simulation package's result types:
 ``Result.timeseries`` (a DataFrame indexed by ``t_s`` with SI units in its column names, Z down)
 and campaign flight tables (one row a flight).  They reproduce the chapter's Figs. 20.8 and 20.9
 (take-off time series), 20.10 (flight path; tension and tether length) and 20.11 (touch-down
@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
+
+from figures.common import legend_below
 
 __all__ = [
     "flight_path_figure",
@@ -303,17 +305,6 @@ def _shade_phases(fig: go.Figure, ts: pd.DataFrame, phases=("final", "go_around"
                                xanchor="left", showarrow=False, text=phase.replace("_", " "),
                                font=dict(size=11, color=_PHASE_COLOURS.get(phase, "#999")))
             named.add(phase)
-
-
-def legend_below(fig: go.Figure, height: int, rows: int = 1, top: int = 60) -> None:
-    """Height and margins of a landing figure with its legend under the x axis' title: the
-    legend sits at the figure's bottom edge (``yref="container"``), in a margin that holds
-    the title and ``rows`` rows of legend. (Below the plot area in its fractions, it came out
-    over the axis' title when Dash replaced a placeholder figure by it: plotly.js placed it
-    before the margins had grown.)"""
-    fig.update_layout(height=height, margin=dict(l=70, r=20, t=top, b=60 + 22 * rows),
-                      legend=dict(orientation="h", yref="container", yanchor="bottom", y=0.0,
-                                  x=0))
 
 
 def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
