@@ -1,199 +1,25 @@
-"""The web app: a multi-page Dash dashboard for the linear take-off and landing of AWE aircraft.
+"""The web app's entry point in a checkout; the app itself is :mod:`web.app`.
 
-    python app.py                      # serves at $HOST:$PORT (default 127.0.0.1:8050)
+    python app.py                             # serves at $HOST:$PORT (default 127.0.0.1:8050)
     gunicorn -c gunicorn.conf.py app:server   # production: the Flask server, built on first access
 
-``GET /healthz`` answers 200 when the run store (and the broker, with the Celery backend)
-answers, else 503, with ``{"ok", "store", "broker", "backend"}`` as JSON.
-
-The Bootstrap theme (Bootswatch Flatly 5.3.8, MIT) is served from ``assets/`` rather than a
-CDN, so the app works offline. Building the app does no physics: the pages' layouts are cheap
-and every figure is computed in a callback. ``create_app(job_backend=...)`` is where the job
-backend and its HTTP API get mounted.
+Where the project is installed (``pip install .``), the same are ``python -m web`` and
+``gunicorn -c gunicorn.conf.py web.app:server``.
 """
 
 from __future__ import annotations
 
-import os
-
-import dash
-import dash_bootstrap_components as dbc
-from dash import Dash, dcc, html
-
-__all__ = ["create_app", "mount_job_backend", "main", "JOB_STORE_ID", "MAX_REQUEST_BYTES"]
-
-#: app-level store of the ids of the background jobs this browser tab started (the job state
-#: itself lives in the job store; the page keeps only ids, so reloads find their jobs again)
-JOB_STORE_ID = "job-ids"
-BRAND = "AWE linear take-off & landing"
-#: the largest request body the server reads (Dash callbacks included; the job API's own
-#: limit, jobs.http.MAX_BODY_BYTES, is lower)
-MAX_REQUEST_BYTES = 8 * 1024 * 1024
-
-
-def _navbar():
-    pages = sorted(dash.page_registry.values(), key=lambda p: p.get("order", 99))
-    return dbc.Navbar(dbc.Container([
-        dbc.NavbarBrand(BRAND, href="/"),
-        dbc.Nav([dbc.NavItem(dbc.NavLink(p["name"], href=p["relative_path"], active="exact",
-                                         id=f"nav-{p['module'].split('.')[-1]}"))
-                 for p in pages], navbar=True),
-    ], fluid=True), color="primary", dark=True, class_name="mb-0")
-
-
-def mount_job_backend(app: Dash, job_service) -> None:
-    """Attach the job layer to ``app``: the service for the pages and its HTTP API under /api.
-
-    The pages find the service at ``app.server.extensions["job_backend"]``; scripts reach the
-    same jobs over ``/api/jobs`` (``jobs.http``, OpenAPI document at ``/api/openapi.json``).
-    """
-    from jobs.http import create_blueprint
-
-    app.server.extensions["job_backend"] = job_service
-    app.server.register_blueprint(create_blueprint(job_service))
-    app.server.add_url_rule("/healthz", "healthz", lambda: _healthz(job_service))
-
-
-def _healthz(job_service):
-    """200 and ``{"ok": true, "store": "ok", "broker": "ok" | "not configured", ...}`` when
-    the run store (and the broker, if the backend has one) answers; 503 naming the error."""
-    from flask import jsonify
-
-    health = dict(job_service.health())
-    if health.get("broker") is None:
-        health["broker"] = "not configured"
-    return jsonify(health), 200 if health.get("ok") else 503
-
-
-def create_app(job_backend=None, auth="env") -> Dash:
-    """Build the Dash app (pages from ``pages/``); mount ``job_backend`` when one is given.
-
-    Each call builds a fresh app. Dash collects ``dash.callback`` registrations in a global list
-    that the first app served takes over; the page modules are executed again for each new app,
-    so the list is emptied first and every app gets exactly one copy of each page callback.
-    """
-    from dash import _callback  # the global registry of dash.callback, see the docstring
-
-    _callback.GLOBAL_CALLBACK_LIST.clear()
-    _callback.GLOBAL_CALLBACK_MAP.clear()
-    app = Dash(
-        __name__, use_pages=True, pages_folder="pages",
-        title="AWE linear take-off & landing",
-        update_title=None,
-    )
-    app.server.config["MAX_CONTENT_LENGTH"] = MAX_REQUEST_BYTES
-    app.layout = html.Div([
-        _navbar(),
-        dcc.Store(id=JOB_STORE_ID, storage_type="session", data=[]),
-        html.Main(dash.page_container, id="page"),
-        html.Footer(
-            "Equations and reference values: Fagiano, Nguyen Van, Schnez, 'Linear Take-Off and "
-            "Landing of a Rigid Aircraft for Airborne Wind Energy Extraction', Airborne Wind "
-            "Energy (Springer, 2018), ch. 20.", className="footer small text-muted"),
-    ])
-    # access control first: it must run before every other request hook and route
-    import webauth
-
-    if auth == "env":
-        webauth.install_from_env(app.server)
-    else:
-        webauth.install(app.server, auth)
-    _reject_junk_callbacks(app)
-    if job_backend is not None:
-        mount_job_backend(app, job_backend)
-    return app
-
-
-def _reject_junk_callbacks(app: Dash) -> None:
-    """A request to Dash's callback route that is not a callback of this app (malformed JSON,
-    an unknown output, inputs that are not a list of id/property objects) answers 400 with a
-    JSON error instead of the 500 and the traceback Dash would give."""
-    from flask import jsonify, request
-
-    def bad(message: str):
-        app.logger.warning("callback request refused: %s", message)
-        return jsonify({"error": message, "field": "body"}), 400
-
-    @app.server.before_request
-    def _check_callback_request():
-        if request.path != "/_dash-update-component":
-            return None
-        if request.method != "POST":
-            return bad("the callback route takes POST")
-        body = request.get_json(silent=True)
-        if not isinstance(body, dict):
-            return bad("the body is not a JSON object")
-        output = body.get("output")
-        if not isinstance(output, str) or output not in app.callback_map:
-            return bad("output is not a callback of this app")
-        spec = app.callback_map[output]
-        for key in ("inputs", "state"):
-            items = body.get(key, [])
-            declared = spec.get(key) or []
-            if not isinstance(items, list) or len(items) != len(declared):
-                return bad(f"{key} must be a list of the callback's {len(declared)} {key}")
-            for item, want in zip(items, declared, strict=True):
-                group = item if isinstance(item, list) else [item]
-                if not all(isinstance(i, dict) and "id" in i and isinstance(
-                        i.get("property"), str) for i in group):
-                    return bad(f"{key} must hold objects with id and property")
-                # a pattern-matching id is kept as its JSON text in the map: compare plain
-                # ids only
-                plain = isinstance(want, dict) and isinstance(want.get("id"), str) and \
-                    not want["id"].startswith("{")
-                if plain and (isinstance(item, list) or item["id"] != want["id"]
-                              or item["property"] != want["property"]):
-                    return bad(f"{key} do not match the callback's {key}")
-        changed = body.get("changedPropIds", [])
-        if not isinstance(changed, list) or not all(isinstance(c, str) for c in changed):
-            return bad("changedPropIds must be a list of strings")
-        return None
-
-    @app.server.errorhandler(Exception)
-    def _callback_failed(err):
-        """A callback that raised on values it was sent: 400 and one log line naming the
-        callback, not a 500 and a traceback (DASH_DEBUG=1 keeps Flask's own handling)."""
-        from werkzeug.exceptions import HTTPException
-
-        if isinstance(err, HTTPException):
-            return err
-        if request.path != "/_dash-update-component" or os.environ.get("DASH_DEBUG") == "1":
-            raise err
-        body = request.get_json(silent=True) or {}
-        output = str(body.get("output", "?"))[:120] if isinstance(body, dict) else "?"
-        app.logger.warning("callback %s could not handle its request: %s: %s", output,
-                           type(err).__name__, str(err)[:200])
-        return jsonify({"error": "the callback could not handle these values",
-                        "field": "body"}), 400
-
-
-_APP: Dash | None = None
+import web.app
 
 
 def __getattr__(name: str):
-    """``app.app`` and ``app.server`` (for gunicorn ``app:server``), built on first access."""
-    global _APP
+    """``app.app`` and ``app.server`` (gunicorn's ``app:server``): :mod:`web.app`'s, built on
+    first access."""
     if name in ("app", "server"):
-        if _APP is None:
-            _APP = create_app(_default_job_service())
-        return _APP if name == "app" else _APP.server
+        return getattr(web.app, name)
     raise AttributeError(f"module 'app' has no attribute {name!r}")
 
 
-def _default_job_service():
-    """The job service configured by the environment (embedded backend unless JOBS_BACKEND)."""
-    import jobs
-
-    return jobs.default_service()
-
-
-def main() -> None:
-    """Serve at HOST:PORT from the environment (127.0.0.1:8050); debug only if DASH_DEBUG=1."""
-    host = os.environ.get("HOST", "127.0.0.1")
-    port = int(os.environ.get("PORT", "8050"))
-    app = create_app(_default_job_service())
-    app.run(host=host, port=port, debug=os.environ.get("DASH_DEBUG") == "1")
-
-
+# the embedded backend's workers re-import this module (spawn): serve only when run
 if __name__ == "__main__":
-    main()
+    web.app.main()

@@ -12,7 +12,7 @@ native test of the topology):
 
 Request limits: request line 4094 bytes, 100 header fields of at most 8190 bytes (gunicorn's
 own checks, answered 400 before the app sees the request); bodies are limited by the app
-(``app.MAX_REQUEST_BYTES``, and 1 MB on the job API).
+(``web.app.MAX_REQUEST_BYTES``, and 1 MB on the job API).
 """
 
 import os
@@ -26,7 +26,7 @@ LOOPBACK = ("127.0.0.1", "localhost", "::1", "[::1]")
 def on_starting(server):
     """Refuse to serve a deployment published beyond loopback without a login, or with a
     users or tokens file that cannot be used: one line on stderr, exit status 2."""
-    import webauth
+    from web import auth as webauth
 
     bind_to = (os.environ.get("WEB_BIND") or "127.0.0.1").strip()
     users = os.environ.get("AUTH_USERS_FILE") or None

@@ -39,7 +39,7 @@ def main():
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
     # the callbacks' bodies, without Dash's registration (page modules register themselves)
-    from app import create_app
+    from web.app import create_app
 
     create_app()
     design_space = sys.modules["pages.design_space"]

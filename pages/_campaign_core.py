@@ -516,7 +516,7 @@ def _fixed(value: object, column: str) -> str:
 
 def table_203(summary, table_id: str):
     """Our Table 20.3 beside the chapter's, as an HTML table narrow enough for the page's
-    results column (assets/jobs.css wraps its headers)."""
+    results column (web/assets/jobs.css wraps its headers)."""
     frame = comparison_frame(summary)
     w20 = "w20_ms" in frame
     head = html.Thead([

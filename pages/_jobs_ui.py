@@ -263,7 +263,7 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
             if twin is not None:  # Run pressed again while the same job is under way
                 return [no_update, no_update, f"This {noun} {UNDER_WAY} (run "
                         f"{twin}): its progress is below.", *keep]
-            from webauth import current_user
+            from web.auth import current_user
 
             run_id = svc.submit(checked.kind, checked.params, submitter=current_user())
         except JobParamsError as err:
@@ -333,7 +333,7 @@ def panel_state(svc, run_id: object, done: object) -> list:
             view = job_view(svc.status(rid))
         except JobNotFound:
             view = job_view(None, unknown_id=rid)
-    # the label runs on past the bar's end over the empty track (assets/jobs.css), so a
+    # the label runs on past the bar's end over the empty track (web/assets/jobs.css), so a
     # narrow bar keeps its whole label
     value, label = view.progress_pct, view.label
     if view.status == "running" and value == 0.0 and not view.counts_units:

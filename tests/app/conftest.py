@@ -6,10 +6,10 @@ import sys
 
 import pytest
 
-import app as app_module
 from jobs import JobService
 from jobs.backends import InlineBackend
 from jobs.store import Store
+from web import app as app_module
 
 
 @pytest.fixture

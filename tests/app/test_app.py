@@ -1,14 +1,17 @@
-"""app.py: the pages, the navbar, the job hook, serving settings; no physics at build time."""
+"""web/app.py (and app.py, its entry point in a checkout): the pages, the navbar, the job hook,
+serving settings; no physics at build time."""
 
 from __future__ import annotations
 
 import importlib
+import runpy
 import sys
+from pathlib import Path
 
 import dash
 import pytest
 
-import app as app_module
+from web import app as app_module
 
 
 def test_pages_registered_in_order_with_the_navbar():
@@ -61,6 +64,32 @@ def test_module_server_is_built_lazily(monkeypatch):
     assert server is module.app.server
     with pytest.raises(AttributeError):
         module.nothing  # noqa: B018
+    import app as entry  # the checkout's app.py: gunicorn's app:server
+
+    assert entry.server is server and entry.app is module.app
+    with pytest.raises(AttributeError):
+        entry.nothing  # noqa: B018
+
+
+def test_the_server_keeps_its_name_and_serves_the_assets():
+    """The Flask server is still named ``app`` (the logger of its log lines); the vendored
+    theme is served from web/assets/ under /assets/."""
+    app = app_module.create_app(auth=None)
+    assert app.server.name == "app" and app.server.logger.name == "app"
+    assert Path(app.config.assets_folder) == Path(app_module.__file__).parent / "assets"
+    client = app.server.test_client()
+    assert client.get("/assets/00_bootswatch_flatly_5.3.8.min.css").status_code == 200
+    assert "00_bootswatch_flatly_5.3.8.min.css" in client.get("/").get_data(as_text=True)
+
+
+def test_python_app_py_serves_the_app(monkeypatch):
+    """``python app.py`` (``make run``) runs web.app.main."""
+    seen = {}
+    monkeypatch.delenv("PORT", raising=False)
+    monkeypatch.setattr(dash.Dash, "run", lambda self, host, port, debug: seen.update(port=port))
+    monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
+    runpy.run_path(str(Path(__file__).resolve().parents[2] / "app.py"), run_name="__main__")
+    assert seen == {"port": 8050}
 
 
 @pytest.mark.parametrize(("env", "expected"), [

@@ -1,4 +1,4 @@
-"""Access control (webauth): 401 without credentials on pages, callbacks and /api; tokens on
+"""Access control (web.auth): 401 without credentials on pages, callbacks and /api; tokens on
 /api; the health check open; the submitter recorded; bad files and the helper CLI."""
 
 from __future__ import annotations
@@ -11,11 +11,11 @@ from pathlib import Path
 import bcrypt
 import pytest
 
-import app as app_module
-import webauth
 from jobs import JobService
 from jobs.backends import InlineBackend
 from jobs.store import Store
+from web import app as app_module
+from web import auth as webauth
 
 ROOT = Path(__file__).resolve().parents[2]
 TOKEN = "ci-token-0123456789abcdefghijklmnopqrstuvwxyz"
@@ -94,19 +94,19 @@ def test_bad_files_are_refused_with_the_file_and_line(tmp_path):
 
 
 def test_the_helper_writes_lines_the_app_accepts(tmp_path):
-    out = subprocess.run([sys.executable, "-m", "webauth", "user", "ana", "--password-stdin"],
+    out = subprocess.run([sys.executable, "-m", "web.auth", "user", "ana", "--password-stdin"],
                          input="s3cret-pass\n", capture_output=True, text=True, cwd=ROOT,
                          timeout=60)
     assert out.returncode == 0, out.stderr
     (tmp_path / "users").write_text(out.stdout)
-    token = subprocess.run([sys.executable, "-m", "webauth", "token", "ci"],
+    token = subprocess.run([sys.executable, "-m", "web.auth", "token", "ci"],
                            capture_output=True, text=True, cwd=ROOT, timeout=60)
     (tmp_path / "tokens").write_text(token.stdout)
     value = token.stderr.strip().rsplit(" ", 1)[1]
     creds = webauth.load(str(tmp_path / "users"), str(tmp_path / "tokens"))
     assert creds.check_password("ana", "s3cret-pass") and not creds.check_password("ana", "x")
     assert creds.check_token(value) == "ci" and creds.check_token(value + "x") is None
-    short = subprocess.run([sys.executable, "-m", "webauth", "user", "ana", "--password-stdin"],
+    short = subprocess.run([sys.executable, "-m", "web.auth", "user", "ana", "--password-stdin"],
                            input="short\n", capture_output=True, text=True, cwd=ROOT,
                            timeout=60)
     assert short.returncode == 2 and len(short.stderr.strip().splitlines()) == 1

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-import app as app_module
+from web import app as app_module
 
 _APP = app_module.create_app(None, auth=None)
 _CLIENT = _APP.server.test_client()

@@ -50,7 +50,7 @@ def test_no_budget_no_overlay():
 
 
 def test_the_solved_curve_downloads_as_csv():
-    import app as app_module
+    from web import app as app_module
 
     app_module.create_app()
     import sys

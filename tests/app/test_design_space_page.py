@@ -29,7 +29,7 @@ from sizing.sweep import INPUT_NAMES
 
 
 def page():
-    from app import create_app
+    from web.app import create_app
 
     create_app()
     return sys.modules["pages.design_space"]

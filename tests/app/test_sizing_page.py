@@ -19,7 +19,7 @@ def sizing_page():
     """The page module as Dash loads it (it registers itself, so an app must exist)."""
     import sys
 
-    from app import create_app
+    from web.app import create_app
 
     create_app()
     return sys.modules["pages.sizing"]

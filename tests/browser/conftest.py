@@ -78,7 +78,7 @@ def job_service(tmp_path_factory):
 def app_duo(dash_duo, job_service):
     """``dash_duo`` serving a fresh app with the session's job service; downloads go to
     ``dash_duo.download_path``."""
-    from app import create_app
+    from web.app import create_app
 
     dash_duo.start_server(create_app(job_backend=job_service))
     dash_duo.driver.execute_cdp_cmd(

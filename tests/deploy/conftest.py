@@ -59,8 +59,8 @@ def variables_read_by_code() -> set[str]:
     """Every environment variable the project's Python code reads by a literal name."""
     pattern = re.compile(r"""(?:os\.environ\.get|os\.getenv|os\.environ\.setdefault)\(\s*["']"""
                          r"""([A-Z][A-Z0-9_]*)["']|os\.environ\[\s*["']([A-Z][A-Z0-9_]*)["']\s*\]""")
-    files = [ROOT / "app.py", ROOT / "gunicorn.conf.py", ROOT / "webauth.py"]
-    for package in ("jobs", "simulation", "sizing", "pages", "figures"):
+    files = [ROOT / "app.py", ROOT / "gunicorn.conf.py"]
+    for package in ("jobs", "simulation", "sizing", "pages", "figures", "web"):
         files += sorted((ROOT / package).rglob("*.py"))
     names: set[str] = set()
     for path in files:

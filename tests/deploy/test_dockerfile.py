@@ -94,6 +94,17 @@ def test_numba_cache_is_warmed_at_build_and_read_at_run_time():
     importlib.import_module("jobs.warm")
 
 
+def test_bytecode_is_compiled_for_every_package_and_module_the_image_runs():
+    """The app user cannot write bytecode at run time: compileall covers every package of the
+    project (each folder with an ``__init__.py`` but the tests) and the top-level modules."""
+    (line,) = [r for r in _all("RUN") if "compileall" in r]
+    words = shlex.split(line)
+    targets = set(words[words.index("-q") + 1:])
+    packages = {p.parent.name for p in ROOT.glob("*/__init__.py")} - {"tests"}
+    modules = {p.name for p in ROOT.glob("*.py")}
+    assert packages | modules == targets, (packages | modules) ^ targets
+
+
 def test_gunicorn_serves_the_dash_server_as_in_compose():
     (cmd,) = _all("CMD")
     command = yaml.safe_load(cmd)
@@ -138,7 +149,7 @@ def _ignored(path: str, patterns: list[str]) -> bool:
 
 @pytest.mark.parametrize("path", [
     "app.py", "gunicorn.conf.py", "figures/sizing.py", "figures/flight.py", "pyproject.toml",
-    "assets/style.css", "pages/__init__.py", "jobs/celery_app.py", "jobs/warm.py",
+    "web/assets/style.css", "pages/__init__.py", "jobs/celery_app.py", "jobs/warm.py",
     "simulation/run.py", "sizing/model.py"])
 def test_dockerignore_keeps_what_the_image_needs(path):
     patterns = [p for p in (ROOT / ".dockerignore").read_text().split() if not p.startswith("#")]

@@ -13,13 +13,13 @@ import logging
 import pytest
 from sqlalchemy.exc import OperationalError
 
-import app as app_module
 from jobs import JobService
 from jobs.backends import CeleryBackend, InlineBackend
 from jobs.http import MAX_BODY_BYTES
 from jobs.kinds import MAX_DESIGNS, MAX_FLIGHT_DURATION_S, MAX_FLIGHTS
 from jobs.logsetup import JsonFormatter, KeyValueFormatter, configure, dict_config, event
 from jobs.store import Store
+from web import app as app_module
 
 
 @pytest.fixture

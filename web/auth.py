@@ -1,9 +1,9 @@
 """Access control of the web app and its API (off unless ``AUTH_USERS_FILE`` is set).
 
 - ``AUTH_USERS_FILE``: ``user:hash`` lines, the hash bcrypt's (``htpasswd -B`` writes them, or
-  ``python -m webauth user NAME``). With it set, every page, every Dash callback and every
+  ``python -m web.auth user NAME``). With it set, every page, every Dash callback and every
   ``/api`` route needs HTTP Basic credentials of a listed user.
-- ``API_TOKENS_FILE``: ``name:sha256:<hex>`` lines (``python -m webauth token NAME`` makes a
+- ``API_TOKENS_FILE``: ``name:sha256:<hex>`` lines (``python -m web.auth token NAME`` makes a
   token and its line); ``/api`` also accepts ``Authorization: Bearer <token>`` for them. A token
   is 32 random bytes, so a fast hash suffices (what is stored cannot be replayed).
 - ``/healthz`` stays open: it reveals nothing but "ok".
@@ -174,9 +174,9 @@ def install_from_env(server) -> Credentials | None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m webauth user NAME`` (asks for a password, prints the bcrypt line) or
-    ``python -m webauth token NAME`` (prints a new token and its line for API_TOKENS_FILE)."""
-    parser = argparse.ArgumentParser(prog="python -m webauth", description=__doc__.split("\n")[0])
+    """``python -m web.auth user NAME`` (asks for a password, prints the bcrypt line) or
+    ``python -m web.auth token NAME`` (prints a new token and its line for API_TOKENS_FILE)."""
+    parser = argparse.ArgumentParser(prog="python -m web.auth", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="what", required=True)
     user = sub.add_parser("user", help="a line for AUTH_USERS_FILE (bcrypt, as htpasswd -B)")
     user.add_argument("name")
@@ -186,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     token.add_argument("name")
     args = parser.parse_args(argv)
     if ":" in args.name or not args.name.strip():
-        print(f"python -m webauth: name={args.name!r} is not allowed: no ':' and not empty",
+        print(f"python -m web.auth: name={args.name!r} is not allowed: no ':' and not empty",
               file=sys.stderr)
         return 2
     if args.what == "user":
@@ -197,7 +197,7 @@ def main(argv: list[str] | None = None) -> int:
         password = sys.stdin.readline().rstrip("\n") if args.password_stdin else \
             getpass.getpass(f"password for {args.name}: ")
         if len(password) < 8:
-            print("python -m webauth: the password is not allowed: at least 8 characters",
+            print("python -m web.auth: the password is not allowed: at least 8 characters",
                   file=sys.stderr)
             return 2
         print(f"{args.name}:{bcrypt.hashpw(password.encode(), bcrypt.gensalt(12)).decode()}")
