@@ -263,7 +263,7 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
             if twin is not None:  # Run pressed again while the same job is under way
                 return [no_update, no_update, f"This {noun} {UNDER_WAY} (run "
                         f"{twin}): its progress is below.", *keep]
-            from webauth import current_user
+            from web.auth import current_user
 
             run_id = svc.submit(checked.kind, checked.params, submitter=current_user())
         except JobParamsError as err:
@@ -333,7 +333,7 @@ def panel_state(svc, run_id: object, done: object) -> list:
             view = job_view(svc.status(rid))
         except JobNotFound:
             view = job_view(None, unknown_id=rid)
-    # the label runs on past the bar's end over the empty track (assets/jobs.css), so a
+    # the label runs on past the bar's end over the empty track (web/assets/jobs.css), so a
     # narrow bar keeps its whole label
     value, label = view.progress_pct, view.label
     if view.status == "running" and value == 0.0 and not view.counts_units:
@@ -505,7 +505,7 @@ def register_url_sync(prefix: str) -> None:
 def rails_of_run(params: Mapping[str, Any], summary: Mapping[str, Any]) -> tuple[float, float]:
     """The rails' length and width [m] a run flew on: a sized design's (its stored sized
     plant), the presets' calibrated ground station's, else Table 20.2's 5 m x 0.4 m."""
-    from flight_figures import RAILS_LENGTH_M, RAILS_WIDTH_M
+    from figures.flight import RAILS_LENGTH_M, RAILS_WIDTH_M
 
     station = ((summary or {}).get("sized_plant") or {}).get("ground_station") or {}
     if "rails_length_m" in station and "rails_width_m" in station:
