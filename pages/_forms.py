@@ -334,7 +334,7 @@ def launch_limits() -> tuple[float, float, float]:
     from simulation.cycle import MAX_LAUNCH_GUST_LIMIT_MS, CycleSettings
 
     cycle = CycleSettings()
-    return cycle.launch_gust_limit_ms, MAX_LAUNCH_GUST_LIMIT_MS, cycle.gust_record_s
+    return cycle.gusts.launch_gust_limit_ms, MAX_LAUNCH_GUST_LIMIT_MS, cycle.gusts.gust_record_s
 
 
 def launch_gust_fraction() -> float:

@@ -22,7 +22,8 @@ LAYERS: dict[str, set[str]] = {
     "studies": {"vocabulary", "sizing", "simulation", "power", "jobs"},
     "jobs": {"vocabulary", "sizing", "simulation", "power", "studies"},
     "figures": {"vocabulary", "sizing", "simulation", "power", "studies"},
-    "web": {"vocabulary"},
+    # web.app, the app factory, mounts the pages and the job backend; web.auth stands alone
+    "web": {"vocabulary", "sizing", "simulation", "power", "studies", "jobs", "figures", "pages"},
     "pages": {"vocabulary", "sizing", "simulation", "power", "studies", "jobs", "figures", "web"},
     "app": {"vocabulary", "jobs", "pages", "figures", "web"},
 }
@@ -36,6 +37,7 @@ INNER: dict[str, tuple[str, ...]] = {
     "studies.design_study": ("jobs",),
     "studies.design_flight": ("jobs",),
     "studies.study_flights": ("jobs",),
+    "web.auth": ("pages", "jobs", "figures", "web.app"),
 }
 
 
