@@ -257,8 +257,8 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
 
     @bp.post("/power-curve")
     def power_curve():
-        """One design's pumping-cycle power curve (``jobs.power_kinds``), answered at once."""
-        from .power_kinds import power_curve_request
+        """One design's pumping-cycle power curve (``jobs.kinds.power``), answered at once."""
+        from .kinds.power import power_curve_request
 
         body, refused = _json_body()
         if refused is not None:
@@ -294,12 +294,12 @@ def solve_request(body: object):
     from sizing.inputs import SizingInputError
     from sizing.solve import BUDGETS, FREE_INPUTS, SolveError, solve
 
-    from .kinds import _sizing_options, _sweep_axis
+    from .kinds.sweep import sizing_options, sweep_axis
 
     if not isinstance(body, dict):
         raise JobParamsError("body", 'the body must be a JSON object {"for": ..., "direction": '
                              "..., budgets and grid inputs}")
-    options = _sizing_options()
+    options = sizing_options()
     for key in body:
         if key not in (*_SOLVE_KEYS, *BUDGETS, *options):
             raise JobParamsError(str(key), f"unknown key {key!r}: allowed are "
@@ -333,7 +333,7 @@ def solve_request(body: object):
     axes, n = {}, 1
     for param, field_name in options.items():
         if body.get(param) is not None:
-            _normal, values = _sweep_axis(param, field_name, body[param])
+            _normal, values = sweep_axis(param, field_name, body[param])
             n *= values.size
             if n > MAX_SOLVE_POINTS:
                 raise JobParamsError(param, f"the grid is too large with {param}: at most "
@@ -360,7 +360,7 @@ def _reject_constant(name: str):
 def _solve_schema() -> dict:
     from sizing.solve import BUDGETS, FREE_INPUTS
 
-    from .kinds import _sizing_options
+    from .kinds.sweep import sizing_options
 
     axis = {"oneOf": [{"type": "number"}, {"type": "string"},
                       {"type": "array", "items": {"type": "number"}, "minItems": 1}]}
@@ -372,14 +372,14 @@ def _solve_schema() -> dict:
              **{name: {"type": "number", "exclusiveMinimum": 0,
                        "description": f"[{unit}] {symbol} at most this"}
                 for name, (_c, symbol, unit) in BUDGETS.items()},
-             **{param: axis for param in _sizing_options()}}
+             **{param: axis for param in sizing_options()}}
     return {"type": "object", "required": ["for"], "additionalProperties": False,
             "properties": props}
 
 
 def openapi_document(prefix: str = "/api") -> dict:
     """The OpenAPI 3.1 document of the job API, with the params schema of every kind."""
-    from .power_kinds import power_curve_schema
+    from .kinds.power import power_curve_schema
 
     nullable_str = {"type": ["string", "null"]}
     error = {"type": "object", "required": ["error", "field"], "properties": {

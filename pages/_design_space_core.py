@@ -67,7 +67,7 @@ GRID_LIMITS = (2, 2000)  # points per axis
 INLINE_MAX_DESIGNS = 40_000
 #: grids of at most this many designs get the power quantities in the callback (100 x 100):
 #: ``power.maps.annual_energy_map`` takes about 0.55 ms a design on this machine's two cores,
-#: so about 5 s; a larger grid's yield is the ``yield_map`` job's (jobs.power_kinds)
+#: so about 5 s; a larger grid's yield is the ``yield_map`` job's (jobs.kinds.power)
 POWER_INLINE_MAX_DESIGNS = 10_000
 #: the square grid of that many designs, in words
 POWER_INLINE_GRID = "{0} × {0}".format(math.isqrt(POWER_INLINE_MAX_DESIGNS))

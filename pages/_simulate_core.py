@@ -711,7 +711,7 @@ def takeoff_summary(ts: pd.DataFrame, summary: dict[str, Any], aircraft: str,
         if aircraft == "custom":
             if not aircraft_params:
                 return out
-            from jobs.kinds import custom_setup  # the custom aircraft the job flew
+            from jobs.kinds.simulation_params import custom_setup  # the job's aircraft
 
             out["eq20_4"] = takeoff_comparison(metrics, *custom_setup(aircraft_params))
         else:

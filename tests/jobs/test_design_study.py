@@ -20,7 +20,7 @@ import pytest
 from jobs import JobParamsError, JobService, kinds
 from jobs.backends import EmbeddedBackend, InlineBackend
 from jobs.store import Store
-from jobs.study_kind import study_plan
+from jobs.kinds.study import study_plan
 
 from .conftest import ROOT, wait_finished, wait_for
 

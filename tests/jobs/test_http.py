@@ -214,10 +214,10 @@ def test_a_design_take_off_stores_the_sized_plant(client, inline_service):
 
 
 def test_the_presets_ground_station_is_a_checked_choice(client):
-    from jobs import kinds
+    from jobs.kinds import simulation_params
     from simulation.plant.presets import GROUND_STATIONS
 
-    assert kinds.GROUND_STATIONS == tuple(GROUND_STATIONS)
+    assert simulation_params.GROUND_STATIONS == tuple(GROUND_STATIONS)
     for params in ({"ground_station": "x"},
                    {"ground_station": "chapter-calibrated", "design": {"wingspan": 5}}):
         response = client.post("/api/jobs", json={"kind": "takeoff", "params": params})

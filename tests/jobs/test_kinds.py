@@ -42,8 +42,8 @@ def test_sweep_accepts_what_the_cli_accepts(text):
 
 
 def test_sweep_chunks_reassemble_the_full_grid(monkeypatch):
-    monkeypatch.setattr(kinds, "SWEEP_CHUNK_DESIGNS", 70)
-    monkeypatch.setattr(kinds, "SWEEP_BLOCK_DESIGNS", 30)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_CHUNK_DESIGNS", 70)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_BLOCK_DESIGNS", 30)
     params = _validate("sweep", {"wingspan": "1:10:1", "wing_loading": [3, 8, 15],
                                  "rail_length": "6:18:6"})
     plan = kinds.SWEEP.plan(params)
@@ -59,7 +59,7 @@ def test_sweep_chunks_reassemble_the_full_grid(monkeypatch):
 
 
 def test_sweep_chunk_stops_when_cancelled(monkeypatch):
-    monkeypatch.setattr(kinds, "SWEEP_BLOCK_DESIGNS", 10)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_BLOCK_DESIGNS", 10)
     params = _validate("sweep", {"wingspan": "1:50:1"})
     calls = iter([False, False, True])
     out = kinds.SWEEP.run_chunk(params, [0, 50], lambda d: None, lambda: next(calls))
@@ -152,7 +152,7 @@ def fake_simulation(monkeypatch):
     # None in sys.modules makes the import fail: the fake has no Eq. (20.4) comparison
     monkeypatch.setitem(sys.modules, "simulation.analytic", None)
     saved = dict(kinds.KINDS)
-    yield kinds.register_simulation_kinds(force=True)
+    yield kinds.register_simulation_kinds()
     kinds.KINDS.clear()
     kinds.KINDS.update(saved)
 

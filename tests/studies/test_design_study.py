@@ -250,7 +250,7 @@ def study_service(tmp_path):
     service.close()
 
 
-#: the fake study (jobs.study_kind._selftest_flight): lands with probability
+#: the fake study (jobs.kinds.selftest._selftest_flight): lands with probability
 #: 1.5 - wing loading / 10 - W20 / 50
 FAKE = {"wing_loading": "4:10:6", "wingspan": 3, "wind": [0], "flights": 4, "round_flights": 2,
         "seed": 5, "disturbance": "dryden"}
@@ -258,7 +258,7 @@ FAKE = {"wing_loading": "4:10:6", "wingspan": 3, "wind": [0], "flights": 4, "rou
 
 def test_two_intensities_fly_as_two_studies_of_one_with_the_same_seeds(study_service):
     from jobs import kinds
-    from jobs.study_kind import study_plan
+    from jobs.kinds.study import study_plan
     from studies.design_study import combined_verdict
 
     kind = kinds.get("selftest_design_study")
@@ -317,7 +317,7 @@ def test_bad_intensity_lists_name_turbulence(turbulence, disturbance, words):
 
 def test_the_study_size_counts_the_intensities():
     from jobs import JobParamsError, kinds
-    from jobs.study_kind import MAX_STUDY_FLIGHTS, study_designs
+    from jobs.kinds.study import MAX_STUDY_FLIGHTS, study_designs
 
     params = {"wingspan": "2:8:1", "wing_loading": "4:10:2", "wind": [0, 2, 4, 6],
               "disturbance": "dryden"}

@@ -6,7 +6,7 @@
   every design of a grid at one site (:func:`power.maps.annual_energy_map`), in chunks of
   :data:`YIELD_CHUNK_DESIGNS`.
 
-Bad input raises :class:`jobs.kinds.JobParamsError` naming the field.
+Bad input raises :class:`jobs.kinds.base.JobParamsError` naming the field.
 """
 
 from __future__ import annotations
@@ -19,18 +19,11 @@ import pandas as pd
 
 from power.jsonsafe import json_safe
 
-from .kinds import (
-    ChunkOutput,
-    JobKind,
-    JobParamsError,
-    _check_keys,
-    _sizing_options,
-    _sweep_axis,
-    sweep_designs,
-)
+from .base import ChunkOutput, JobKind, JobParamsError, check_keys
+from .sweep import sizing_options, sweep_axis, sweep_designs, sweep_schema, sweep_size
 
 __all__ = ["power_curve_request", "POWER_CURVE_KEYS", "YIELD_MAP", "YIELD_CHUNK_DESIGNS",
-           "MAX_YIELD_DESIGNS", "power_curve_schema", "register_power_kinds"]
+           "MAX_YIELD_DESIGNS", "power_curve_schema"]
 
 #: the keys of a power-curve request
 POWER_CURVE_KEYS = ("design", "wind", "retraction_mode", "fixed", "site", "turbulence")
@@ -48,7 +41,7 @@ def _design_row(design: object) -> dict:
         inputs = design_inputs_from_params({} if design is None else design)
     except DesignParamError as err:
         raise JobParamsError(err.field, str(err)) from None
-    fields = _sizing_options()
+    fields = sizing_options()
     row = sizing.sweep(**{fields[k]: float(v) for k, v in inputs.items()}).iloc[0].to_dict()
     if not row["feasible"]:
         raise JobParamsError("design", "design is not allowed: infeasible (Eq. 20.8 has no "
@@ -116,7 +109,7 @@ def power_curve_request(body: object) -> dict:
 
     if not isinstance(body, dict):
         raise JobParamsError("body", 'the body must be a JSON object {"design": {...}, ...}')
-    _check_keys(body, list(POWER_CURVE_KEYS))
+    check_keys(body, list(POWER_CURVE_KEYS))
     row = _design_row(body.get("design"))
     winds = _winds(body.get("wind"))
     mode = body.get("retraction_mode", "glide")
@@ -168,13 +161,13 @@ def _yield_validate(params: Mapping[str, Any]) -> dict:
     from power.errors import PowerInputError
     from power.site import site_from_params
 
-    options = _sizing_options()
-    _check_keys(params, [*options, "site", "turbulence"])
+    options = sizing_options()
+    check_keys(params, [*options, "site", "turbulence"])
     out: dict[str, Any] = {}
     n = 1
     for param, field_name in options.items():
         if params.get(param) is not None:
-            out[param], values = _sweep_axis(param, field_name, params[param])
+            out[param], values = sweep_axis(param, field_name, params[param])
             n *= values.size
             if n > MAX_YIELD_DESIGNS:
                 raise JobParamsError(param, f"the grid is too large with {param}: more than "
@@ -193,14 +186,8 @@ def _yield_validate(params: Mapping[str, Any]) -> dict:
     return out
 
 
-def _yield_size(params: dict) -> int:
-    from .kinds import _sweep_size
-
-    return _sweep_size(params)
-
-
 def _yield_plan(params: dict) -> list:
-    n = _yield_size(params)
+    n = sweep_size(params)
     return [[s, min(s + YIELD_CHUNK_DESIGNS, n)] for s in range(0, n, YIELD_CHUNK_DESIGNS)]
 
 
@@ -240,9 +227,7 @@ def _yield_summarize(params, summaries, load_table) -> dict:
 
 
 def _yield_schema() -> dict:
-    from .kinds import _sweep_schema
-
-    schema = _sweep_schema()
+    schema = sweep_schema()
     schema["properties"].pop("ground_power_form", None)
     schema["properties"]["site"] = {"type": "object", "description": 'the site: {"weibull": '
                                     '[A, k]} or {"table": {"wind_speeds_ms": [...], '
@@ -259,11 +244,3 @@ YIELD_MAP = JobKind(
     validate=_yield_validate, plan=_yield_plan, run_chunk=_yield_run_chunk,
     summarize=_yield_summarize, units=lambda params, chunk: chunk[1] - chunk[0],
     unit_name="designs", primary_table="designs", params_schema=_yield_schema())
-
-
-def register_power_kinds() -> list[str]:
-    """Register ``yield_map`` (explicitly, from :mod:`jobs.kinds`)."""
-    from .kinds import register
-
-    register(YIELD_MAP)
-    return [YIELD_MAP.name]

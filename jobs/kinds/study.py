@@ -11,7 +11,7 @@ Chunks, in this order (the queue's order is the order they run in):
    "k": k, "w": w, "f": [start, stop]}``), the same seeds at every intensity.
 
 With ``sequential`` (the default), a chunk of round ``r >= 1`` depends on the design's chunks
-of the earlier rounds at its intensity (:attr:`jobs.kinds.JobKind.depends_on`): it reads their
+of the earlier rounds at its intensity (:attr:`jobs.kinds.base.JobKind.depends_on`): it reads their
 landed counts and, when the sequential rule has decided the design at that intensity, stores no
 flight ("saved"). The decision is a function of seeded flights only, so a study's results do
 not depend on the backend, the number of workers or the order the chunks ran in. A design
@@ -30,30 +30,33 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from .kinds import (
-    CONTROLLERS,
+from vocabulary import CONTROLLERS
+
+from .base import (
     MAX_SEED,
-    TURBULENCE_KEYS,
-    TURBULENCE_SCHEMA,
     ChunkOutput,
     JobFailed,
     JobKind,
     JobParamsError,
-    _check_keys,
-    _choice,
-    _cli_check,
-    _integer,
-    _number,
-    _seed,
-    _sweep_axis,
-    _winds,
-    register,
+    check_keys,
+    choice,
+    integer,
+    number,
+    seed,
+)
+from .simulation_params import (
+    TURBULENCE_KEYS,
+    TURBULENCE_SCHEMA,
+    cli_check,
+    needs,
     turbulence_kwargs,
     turbulence_params,
+    wind_speeds,
 )
+from .sweep import sweep_axis
 
-__all__ = ["MAX_STUDY_DESIGNS", "MAX_STUDY_FLIGHTS", "STUDY_DEFAULTS", "study_designs",
-           "study_plan", "register_study_kind"]
+__all__ = ["DESIGN_STUDY", "MAX_STUDY_DESIGNS", "MAX_STUDY_FLIGHTS", "STUDY_DEFAULTS",
+           "study_designs", "study_plan", "study_kind", "flight_kwargs"]
 
 #: at most this many designs in one study's grid
 MAX_STUDY_DESIGNS = 400
@@ -74,7 +77,7 @@ STUDY_DEFAULTS: dict[str, Any] = {
 def _axis_param(name: str, value: object) -> object:
     from studies.design_flight import DESIGN_OPTIONS
 
-    normal, _values = _sweep_axis(name, DESIGN_OPTIONS[name], value)
+    normal, _values = sweep_axis(name, DESIGN_OPTIONS[name], value)
     return normal
 
 
@@ -82,7 +85,7 @@ def _axis_values(params: Mapping[str, Any]) -> dict[str, np.ndarray]:
     from studies.design_flight import DESIGN_OPTIONS
     from studies.design_study import AXES
 
-    return {name: _sweep_axis(name, DESIGN_OPTIONS[name], params[name])[1]
+    return {name: sweep_axis(name, DESIGN_OPTIONS[name], params[name])[1]
             for name in AXES if name in params}
 
 
@@ -107,7 +110,7 @@ def _base_design(params: Mapping[str, Any]) -> dict[str, float]:
 
 def _optional_positive(params: Mapping[str, Any], name: str) -> float | None:
     value = params.get(name)
-    return None if value is None else _number(name, value, lo=0.0, lo_open=True)
+    return None if value is None else number(name, value, lo=0.0, lo_open=True)
 
 
 def _site(value: Any) -> dict:
@@ -127,18 +130,16 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     from studies.design_study import AXES, BUDGETS, MAXIMISED, OBJECTIVES
 
     if not selftest:  # a build without the full cycle refuses at submission, as the others
-        from .kinds import _needs
+        needs("simulation.campaign", "flight_row", "design_study")
+        needs("simulation.run", "run_takeoff", "design_study")
 
-        _needs("simulation.campaign", "flight_row", "design_study")
-        _needs("simulation.run", "run_takeoff", "design_study")
-
-    _check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
+    check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
                          *TURBULENCE_KEYS, "seed", "threshold", "confidence", *BUDGETS,
                          "objective", "site", "sequential", "chunk_flights",
                          *(["sleep_ms"] if selftest else [])])
     out: dict[str, Any] = {}
     if selftest:
-        out["sleep_ms"] = _integer("sleep_ms", params.get("sleep_ms", 0), 0, 10_000)
+        out["sleep_ms"] = integer("sleep_ms", params.get("sleep_ms", 0), 0, 10_000)
     n_designs = 1
     for name in AXES:
         if params.get(name) is not None:
@@ -151,28 +152,28 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     for name in AXES:  # every axis at the top, one value where it is not swept: one normal form
         out.setdefault(name, base[name])
     out["design"] = {k: v for k, v in base.items() if k not in AXES}
-    winds = [_cli_check("wind", w, "_speed", 20.0)
-             for w in _winds({"wind": params.get("wind", STUDY_DEFAULTS["wind"])})]
+    winds = [cli_check("wind", w, "_speed", 20.0)
+             for w in wind_speeds({"wind": params.get("wind", STUDY_DEFAULTS["wind"])})]
     out["wind"] = winds
-    out["flights"] = _integer("flights", params.get("flights", STUDY_DEFAULTS["flights"]), 1,
-                              MAX_FLIGHTS_PER_WIND)
-    out["round_flights"] = _integer("round_flights", params.get(
+    out["flights"] = integer("flights", params.get("flights", STUDY_DEFAULTS["flights"]), 1,
+                             MAX_FLIGHTS_PER_WIND)
+    out["round_flights"] = integer("round_flights", params.get(
         "round_flights", STUDY_DEFAULTS["round_flights"]), 1, MAX_FLIGHTS_PER_WIND)
-    out["controller"] = _choice("controller", params.get(
+    out["controller"] = choice("controller", params.get(
         "controller", STUDY_DEFAULTS["controller"]), CONTROLLERS)
     out.update(_turbulence(params))
-    out["seed"] = _seed(params)
-    out["threshold"] = _number("threshold", params.get("threshold",
+    out["seed"] = seed(params)
+    out["threshold"] = number("threshold", params.get("threshold",
                                                        STUDY_DEFAULTS["threshold"]),
                                lo=0.0, hi=1.0, lo_open=True)
-    out["confidence"] = _number("confidence", params.get("confidence",
+    out["confidence"] = number("confidence", params.get("confidence",
                                                          STUDY_DEFAULTS["confidence"]),
                                 lo=0.5, hi=0.999)
     for name in BUDGETS:
         value = _optional_positive(params, name)
         if value is not None:
             out[name] = value
-    out["objective"] = _choice("objective", params.get("objective",
+    out["objective"] = choice("objective", params.get("objective",
                                                        STUDY_DEFAULTS["objective"]),
                                list(OBJECTIVES))
     if params.get("site") is not None:
@@ -186,7 +187,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
         raise JobParamsError("sequential", f"sequential={sequential!r} is not allowed: must be "
                              "true or false")
     out["sequential"] = sequential
-    out["chunk_flights"] = _integer("chunk_flights", params.get(
+    out["chunk_flights"] = integer("chunk_flights", params.get(
         "chunk_flights", STUDY_DEFAULTS["chunk_flights"]), 1, MAX_FLIGHTS_PER_WIND)
     try:
         designs = study_designs(out)
@@ -212,9 +213,9 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
 
 
 def _turbulence(params: Mapping[str, Any]) -> dict:
-    """The stated turbulence (:func:`jobs.kinds.turbulence_params`, errors naming the field):
-    ``turbulence`` one intensity as before, or with the Dryden model a list of several (the
-    study's turbulence axis); a list of one is that one."""
+    """The stated turbulence (:func:`jobs.kinds.simulation_params.turbulence_params`, errors
+    naming the field): ``turbulence`` one intensity as before, or with the Dryden model a list
+    of several (the study's turbulence axis); a list of one is that one."""
     out = turbulence_params({"disturbance": STUDY_DEFAULTS["disturbance"], **params}, many=True)
     if len(out["turbulence"]) == 1:
         out["turbulence"] = out["turbulence"][0]
@@ -295,7 +296,7 @@ def _study_takeoff(params: dict, inputs: dict) -> dict:
     return study_takeoff(inputs)
 
 
-def _flight_kwargs(params: dict, k: int | None) -> dict:
+def flight_kwargs(params: dict, k: int | None) -> dict:
     """run_flight's turbulence keywords of the study's ``k``-th intensity (None: its one)."""
     kwargs = turbulence_kwargs(params)
     if k is not None:
@@ -307,32 +308,7 @@ def _study_flight(params: dict, inputs: dict, wind: float, seed: int,
                   k: int | None = None) -> dict | None:
     from studies.study_flights import study_flight
 
-    return study_flight(inputs, wind, seed, params["controller"], **_flight_kwargs(params, k))
-
-
-def _selftest_takeoff(params: dict, inputs: dict) -> dict:
-    """A fake take-off: every ratio 1 (tests of the fan-out, early stopping and faults)."""
-    import time
-
-    time.sleep(params["sleep_ms"] / 1000.0)
-    return {"takeoff_outcome": "ok", "liftoff_speed_over_v_star": 1.0,
-            "slide_power_over_eq20_4": 1.0, "simulation_error": ""}
-
-
-def _selftest_flight(params: dict, inputs: dict, wind: float, seed: int,
-                     k: int | None = None) -> dict:
-    """A fake flight: landed with probability 1.5 - wing loading / 10 - W20 / 50 (W20 [m/s]
-    of a stated Dryden intensity, else 0; clipped to [0, 1]), drawn from the flight's seed, so
-    a study's verdicts are known without simulating."""
-    import time
-
-    time.sleep(params["sleep_ms"] / 1000.0)
-    kwargs = _flight_kwargs(params, k)
-    w20 = kwargs["w20_ms"] if kwargs["disturbance"] == "dryden" else None
-    p = min(1.0, max(0.0, 1.5 - inputs["wing_loading"] / 10.0 - (w20 or 0.0) / 50.0))
-    u = np.random.default_rng(seed).random()
-    return {"outcome": "landed" if u < p else "crash", "touchdown_x_m": u - 0.5,
-            "touchdown_y_m": 0.0, "landing_speed_ms": 10.0 + u, "sink_rate_ms": 1.0}
+    return study_flight(inputs, wind, seed, params["controller"], **flight_kwargs(params, k))
 
 
 def _run_takeoff_chunk(params: dict, chunk: dict, takeoff) -> ChunkOutput:
@@ -601,25 +577,24 @@ def _schema() -> dict:
     return {"type": "object", "additionalProperties": False, "properties": props}
 
 
-def register_study_kind(selftest: bool = False) -> JobKind:
-    """Register ``design_study`` (it needs both sizing and simulation), or with ``selftest``
-    the test-only ``selftest_design_study``: the same plan, rule and summary over fake
-    take-offs and flights (:func:`_selftest_flight`) that take ``sleep_ms`` each."""
+def study_kind(name: str, description: str, takeoff, fly, selftest: bool = False) -> JobKind:
+    """A design-study kind over ``takeoff(params, inputs) -> row`` and ``fly(params, inputs,
+    wind, seed[, k]) -> row`` (None: the design cannot be made a plant); with ``selftest`` it
+    takes ``sleep_ms`` (the test-only ``selftest_design_study`` of :mod:`jobs.kinds.selftest`:
+    the same plan, rule and summary over fake take-offs and flights)."""
+    schema = _schema()
     if selftest:
-        name, run_chunk = "selftest_design_study", _chunk_runner(_selftest_takeoff,
-                                                                 _selftest_flight)
-        description = "a design study of fake flights (tests only)"
-        schema = _schema()
         schema["properties"]["sleep_ms"] = {"type": "integer", "minimum": 0, "maximum": 10_000}
-    else:
-        name, run_chunk = "design_study", _chunk_runner(_study_takeoff, _study_flight)
-        description = ("simulation across a grid of sized designs: take-off ratios to Eqs. "
-                       "20.3-20.7, landing campaigns with a sequential test, the recommended "
-                       "design")
-        schema = _schema()
-    return register(JobKind(
+    return JobKind(
         name=name, description=description,
         validate=lambda p: _validate(p, selftest=selftest), plan=study_plan,
-        run_chunk=run_chunk, summarize=_summarize, units=_units, unit_name="runs",
-        primary_table="designs", params_schema=schema, seed_of=lambda p: p["seed"],
-        depends_on=_depends_on))
+        run_chunk=_chunk_runner(takeoff, fly), summarize=_summarize, units=_units,
+        unit_name="runs", primary_table="designs", params_schema=schema,
+        seed_of=lambda p: p["seed"], depends_on=_depends_on)
+
+
+#: the study of sized designs (it needs both sizing and simulation)
+DESIGN_STUDY = study_kind(
+    "design_study", "simulation across a grid of sized designs: take-off ratios to Eqs. "
+    "20.3-20.7, landing campaigns with a sequential test, the recommended design",
+    _study_takeoff, _study_flight)
