@@ -30,11 +30,10 @@ from .simulation_params import (
     SIM_PROPS,
     TURBULENCE_KEYS,
     TURBULENCE_SCHEMA,
-    cli_check,
     design_params,
     design_setup,
     launch_limit_param,
-    needs,
+    speed_param,
     turbulence_params,
     wind_speeds,
 )
@@ -76,12 +75,10 @@ def _names_list(name: str, value: object, allowed: Sequence[str]) -> list[str]:
 def _campaign_validate(params: Mapping[str, Any]) -> dict:
     check_keys(params, ["aircraft", "design", "wind", "flights", "seed", "controller",
                          *TURBULENCE_KEYS, "launch_gust_limit", "chunk_flights"])
-    needs("simulation.campaign", "campaign_tasks", "campaign")
-    needs("simulation.campaign", "flight_row", "campaign")
     design = design_params(params)
     aircraft = ["design"] if design is not None else _names_list(
         "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
-    winds = [cli_check("wind", w, "_speed", 20.0) for w in wind_speeds(params)]
+    winds = [speed_param("wind", w) for w in wind_speeds(params)]
     flights = integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
     turbulence = turbulence_params(params, many=True)
     levels = len(turbulence["turbulence"])

@@ -15,14 +15,13 @@ from .simulation_params import (
     SIM_PROPS,
     TURBULENCE_KEYS,
     TURBULENCE_SCHEMA,
-    cli_check,
     custom_aircraft_params,
     custom_setup,
     design_params,
     design_setup,
     ground_station_param,
     launch_limit_param,
-    needs,
+    speed_param,
     turbulence_kwargs,
     turbulence_params,
 )
@@ -35,7 +34,6 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
     check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "controller", "ground_station", *TURBULENCE_KEYS,
                          "launch_gust_limit"])
-    needs("simulation.cycle", "run_flight", "flight")
     design = design_params(params)
     station = ground_station_param(params)
     custom = None if design is not None else custom_aircraft_params(params, "flight")
@@ -44,7 +42,7 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
             "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
         **({"aircraft_params": custom} if custom is not None else {}),
         **({"design": design} if design is not None else {}),
-        "wind": cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
+        "wind": speed_param("wind", params.get("wind", 0.0)),
         "duration": number("duration", params.get("duration", 900.0), lo=0.0,
                            hi=MAX_FLIGHT_DURATION_S, lo_open=True),
         "seed": seed(params),
@@ -56,19 +54,17 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
 
 
 def _flight_run(params, progress, should_cancel) -> ChunkOutput:
-    run_flight = needs("simulation.cycle", "run_flight", "flight")
+    from simulation.cycle import run_flight
+
     accepted = inspect.signature(run_flight).parameters
     extra = {k: v for k, v in (("controller", params["controller"]), ("progress", progress),
                                ("should_cancel", should_cancel),
                                ("duration_s", params["duration"])) if k in accepted}
     if "duration_s" not in accepted:
         # the full cycle ends by itself; the job's duration is its time-out (max_flight_s)
-        try:
-            from simulation.cycle import CycleSettings
-        except ImportError:
-            pass
-        else:
-            extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
+        from simulation.cycle import CycleSettings
+
+        extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
     aircraft = params["aircraft"]
     row = sized = None
     if aircraft == "custom":

@@ -16,9 +16,9 @@ The simulation is imported lazily, inside the functions. The kinds are written a
 
 from __future__ import annotations
 
-import importlib
+import argparse
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 from vocabulary import AIRCRAFT, CONTROLLERS, DISTURBANCES, GROUND_STATIONS
@@ -28,9 +28,9 @@ from .base import MAX_FLIGHT_DURATION_S, MAX_FLIGHTS, MAX_SEED, JobParamsError, 
 __all__ = [
     "TURBULENCE_KEYS", "TURBULENCE_SCHEMA", "LAUNCH_LIMIT_SCHEMA", "CUSTOM_AIRCRAFT_LIMITS",
     "PRESET_WINGSPAN_M", "CUSTOM_SCHEMA", "DESIGN_SCHEMA", "SIM_PROPS", "wind_speeds",
-    "turbulence_params", "turbulence_kwargs", "launch_limit_param", "cli_check", "needs",
-    "custom_aircraft_params", "ground_station_param", "design_params", "design_setup",
-    "custom_setup",
+    "turbulence_params", "turbulence_kwargs", "launch_limit_param", "speed_param",
+    "duration_param", "custom_aircraft_params", "ground_station_param", "design_params",
+    "design_setup", "custom_setup",
 ]
 
 #: the job parameters that state the turbulence (simulation.turbulence.Turbulence)
@@ -128,29 +128,27 @@ TURBULENCE_SCHEMA = {
 }
 
 
-def cli_check(name: str, value: object, check_name: str, fallback_hi: float,
-              positive: bool = False) -> float:
-    """A number checked by the simulation CLI's own argparse type (``_speed``, ``_duration``);
-    without it (an older simulation), a finite number in [0, fallback_hi] (or (0, ...])."""
+def _cli_checked(name: str, value: object, check: Callable[[str], float]) -> float:
+    """A number checked by one of the simulation CLI's own argparse types."""
     x = number(name, value)
-    try:
-        import argparse
-
-        check = getattr(importlib.import_module("simulation.__main__"), check_name)
-    except (ImportError, AttributeError):
-        return number(name, x, lo=0.0, hi=fallback_hi, lo_open=positive)
     try:
         return float(check(repr(x)))
     except argparse.ArgumentTypeError as err:
         raise JobParamsError(name, f"{name}={value!r} is not allowed: {err}") from None
 
 
-def needs(module: str, attr: str, kind: str) -> Any:
-    try:
-        return getattr(importlib.import_module(module), attr)
-    except (ImportError, AttributeError):
-        raise JobParamsError("kind", f"kind={kind!r} is not available in this build: it needs "
-                             f"{module}.{attr}") from None
+def speed_param(name: str, value: object) -> float:
+    """A wind speed [m/s] as ``python -m simulation --wind`` takes it (0 to 20 m/s)."""
+    from simulation.__main__ import _speed
+
+    return _cli_checked(name, value, _speed)
+
+
+def duration_param(name: str, value: object) -> float:
+    """A take-off's duration [s] as ``python -m simulation takeoff --duration`` takes it."""
+    from simulation.__main__ import _duration
+
+    return _cli_checked(name, value, _duration)
 
 
 #: a custom aircraft's parameters (``aircraft_params`` of ``takeoff`` and ``flight`` with

@@ -47,8 +47,7 @@ from .base import (
 from .simulation_params import (
     TURBULENCE_KEYS,
     TURBULENCE_SCHEMA,
-    cli_check,
-    needs,
+    speed_param,
     turbulence_kwargs,
     turbulence_params,
     wind_speeds,
@@ -129,10 +128,6 @@ def _site(value: Any) -> dict:
 def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     from studies.design_study import AXES, BUDGETS, MAXIMISED, OBJECTIVES
 
-    if not selftest:  # a build without the full cycle refuses at submission, as the others
-        needs("simulation.campaign", "flight_row", "design_study")
-        needs("simulation.run", "run_takeoff", "design_study")
-
     check_keys(params, [*AXES, "design", "wind", "flights", "round_flights", "controller",
                          *TURBULENCE_KEYS, "seed", "threshold", "confidence", *BUDGETS,
                          "objective", "site", "sequential", "chunk_flights",
@@ -152,7 +147,7 @@ def _validate(params: Mapping[str, Any], selftest: bool = False) -> dict:
     for name in AXES:  # every axis at the top, one value where it is not swept: one normal form
         out.setdefault(name, base[name])
     out["design"] = {k: v for k, v in base.items() if k not in AXES}
-    winds = [cli_check("wind", w, "_speed", 20.0)
+    winds = [speed_param("wind", w)
              for w in wind_speeds({"wind": params.get("wind", STUDY_DEFAULTS["wind"])})]
     out["wind"] = winds
     out["flights"] = integer("flights", params.get("flights", STUDY_DEFAULTS["flights"]), 1,

@@ -22,13 +22,13 @@ from .base import (
 )
 from .simulation_params import (
     SIM_PROPS,
-    cli_check,
     custom_aircraft_params,
     custom_setup,
     design_params,
     design_setup,
+    duration_param,
     ground_station_param,
-    needs,
+    speed_param,
 )
 
 __all__ = ["TAKEOFF", "result_output", "wrap_simulation_error"]
@@ -37,15 +37,14 @@ __all__ = ["TAKEOFF", "result_output", "wrap_simulation_error"]
 def _takeoff_validate(params: Mapping[str, Any]) -> dict:
     check_keys(params, ["aircraft", "aircraft_params", "design", "wind", "duration", "seed",
                          "ground_station"])
-    needs("simulation.run", "run_takeoff", "takeoff")
     design = design_params(params)
     station = ground_station_param(params)
     out = {
         "aircraft": "design" if design is not None else choice(
             "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
-        "wind": cli_check("wind", params.get("wind", 0.0), "_speed", 20.0),
-        "duration": min(cli_check("duration", params.get("duration", 30.0), "_duration",
-                                  MAX_FLIGHT_DURATION_S, positive=True), MAX_FLIGHT_DURATION_S),
+        "wind": speed_param("wind", params.get("wind", 0.0)),
+        "duration": min(duration_param("duration", params.get("duration", 30.0)),
+                        MAX_FLIGHT_DURATION_S),
         "seed": seed(params),
         **station,
     }
@@ -101,7 +100,8 @@ def _design_takeoff_run(params) -> ChunkOutput:
 
 
 def _takeoff_run(params, progress, should_cancel) -> ChunkOutput:
-    run_takeoff = needs("simulation.run", "run_takeoff", "takeoff")
+    from simulation.run import run_takeoff
+
     if params["aircraft"] == "design":
         return _design_takeoff_run(params)
     if params["aircraft"] == "custom":

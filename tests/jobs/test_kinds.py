@@ -88,11 +88,15 @@ def test_seeds_are_derived_from_the_master_seed():
 @pytest.fixture
 def fake_simulation(monkeypatch):
     """A stand-in ``simulation`` package with the interface of simulation/ on main."""
+    from simulation.__main__ import _duration, _speed  # the CLI's own checks, kept
+
     pkg = types.ModuleType("simulation")
     pkg.__path__ = []
     run = types.ModuleType("simulation.run")
     cycle = types.ModuleType("simulation.cycle")
     campaign = types.ModuleType("simulation.campaign")
+    cli = types.ModuleType("simulation.__main__")
+    cli._speed, cli._duration = _speed, _duration
 
     class Event:
         def __init__(self, t_s, kind):
@@ -146,9 +150,8 @@ def fake_simulation(monkeypatch):
     campaign.campaign_tasks, campaign.run_campaign = campaign_tasks, run_campaign
     campaign.summarise = summarise
     for name, mod in {"simulation": pkg, "simulation.run": run, "simulation.cycle": cycle,
-                      "simulation.campaign": campaign}.items():
+                      "simulation.campaign": campaign, "simulation.__main__": cli}.items():
         monkeypatch.setitem(sys.modules, name, mod)
-    monkeypatch.delitem(sys.modules, "simulation.__main__", raising=False)
     # None in sys.modules makes the import fail: the fake has no Eq. (20.4) comparison
     monkeypatch.setitem(sys.modules, "simulation.analytic", None)
     saved = dict(kinds.KINDS)
