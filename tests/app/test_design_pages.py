@@ -10,6 +10,7 @@ import pytest
 from pages import _campaign_core as cc
 from pages import _jobs_ui as jui
 from pages import _simulate_core as sc
+from pages import _simulate_results as sr
 from pages._forms import DEFAULT_TEXTS, preset_texts
 
 
@@ -78,13 +79,13 @@ def test_simulate_page_flies_a_design_and_shows_its_sized_plant(svc, page):
     # the design's own launch decision, scaled with its pattern airspeed, is shown
     limit = summary["sized_plant"]["pattern"]["launch_gust_limit_ms"]
     assert "launch gust limit (wind record" in text
-    rows = {label: value for _group, label, _unit, value in sc.sized_plant_rows(
+    rows = {label: value for _group, label, _unit, value in sr.sized_plant_rows(
         summary["sized_plant"])}
     assert rows["launch gust limit (wind record's sigma)"] == limit
     assert limit == pytest.approx(0.122 * summary["sized_plant"]["aircraft"][
         "pattern_airspeed_ms"], rel=2e-3)
     assert summary["design_comparison"]["liftoff_speed_over_design"] == pytest.approx(1, abs=0.03)
-    frame = sc.design_comparison_frame(summary)
+    frame = sr.design_comparison_frame(summary)
     assert frame["ratio"].iloc[0] == pytest.approx(1.0, abs=0.03)
     # reopened from its id, the design's inputs come back
     restored = sim.choose_job(svc, None, {}, [], run_id, True)

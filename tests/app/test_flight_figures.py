@@ -75,9 +75,9 @@ def cycle():
 
 @pytest.fixture(scope="module")
 def geometry(cycle):
-    from pages import _simulate_core as sc
+    from pages import _simulate_results as sr
 
-    return sc.cycle_geometry({"aircraft": "heavy"}, cycle.summary())
+    return sr.cycle_geometry({"aircraft": "heavy"}, cycle.summary())
 
 
 def _events(res):
@@ -172,10 +172,10 @@ def test_catch_figure_shows_slide_and_aircraft_and_the_relative_speed(cycle):
 
 
 def test_top_and_side_views_show_the_circuit_the_rails_and_the_glide(cycle, geometry):
-    from pages import _simulate_core as sc
+    from pages import _simulate_results as sr
 
     summary = cycle.summary()
-    waypoints = sc.waypoints_of(summary)
+    waypoints = sr.waypoints_of(summary)
     down = (cycle.metrics["touchdown_x_m"], cycle.metrics["touchdown_y_m"])
     top = ff.top_view_figure(cycle.timeseries, waypoints, touchdown_xy=down)
     names = [t.name for t in top.data]

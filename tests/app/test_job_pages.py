@@ -14,6 +14,7 @@ from pages import _campaign_core as cc
 from pages import _jobs_ui as jui
 from pages import _runs_core as rc
 from pages import _simulate_core as sc
+from pages import _simulate_results as sr
 
 kinds.register_selftest_kinds()
 
@@ -101,16 +102,16 @@ def test_comparison_frame_and_waypoints():
     summary = {"liftoff_speed_ms": 13.0, "peak_slide_power_accelerating_W": 2800.0,
                "eq20_4": {"eq20_4_ground_power_W": 3000.0, "eq20_4_travel_m": 2.3,
                           "eq20_4_moving_mass_kg": 5.5}}
-    frame = sc.comparison_frame(summary, "heavy")
+    frame = sr.comparison_frame(summary, "heavy")
     row = frame.iloc[0]
     assert row.analytic == 3.0 and row.simulated == 2.8 and row.chapter_analytic == 3.1
-    assert sc.comparison_frame(summary, "light").chapter_simulated.isna().all()
-    assert "M = 5.5 kg" in sc.eq20_4_inputs_text(summary)
-    assert sc.waypoints_of({"settings": {"waypoints_m": [[1, 2, 3], [4, 5, 6]]}}).shape == (2, 3)
+    assert sr.comparison_frame(summary, "light").chapter_simulated.isna().all()
+    assert "M = 5.5 kg" in sr.eq20_4_inputs_text(summary)
+    assert sr.waypoints_of({"settings": {"waypoints_m": [[1, 2, 3], [4, 5, 6]]}}).shape == (2, 3)
     ts = pd.DataFrame({"pX_m": [0.0, 10.0], "pY_m": [0.0, 0.0], "pZ_m": [0.0, -1.0]})
-    wps = sc.waypoints_of({})
-    assert len(sc.waypoints_in_view(ts, wps)) == 1 and len(wps) == 2
-    assert len(sc.thin(pd.DataFrame({"a": range(10_001)}), 1000)) <= 1001
+    wps = sr.waypoints_of({})
+    assert len(sr.waypoints_in_view(ts, wps)) == 1 and len(wps) == 2
+    assert len(sr.thin(pd.DataFrame({"a": range(10_001)}), 1000)) <= 1001
 
 
 def test_campaign_inputs():
@@ -260,11 +261,11 @@ def test_a_full_cycle_gets_the_takeoff_comparison_from_its_time_series():
                        "power_M2_W": [0.0, 900.0, 1500.0, -800.0, 0.0, 0.0],
                        "power_onboard_W": [0.0, 0.0, 0.0, 90.0, 80.0, 300.0]}).set_index("t_s")
     summary = {"liftoff_speed_ms": 10.8, "liftoff_distance_m": 1.6, "outcome": "landed"}
-    out = sc.takeoff_summary(ts, summary, "heavy")
+    out = sr.takeoff_summary(ts, summary, "heavy")
     assert out["liftoff_time_s"] == 0.3 and out["peak_slide_power_accelerating_W"] == 1500.0
     assert out["peak_onboard_power_W"] == 90.0  # the climb, not the pattern 30 s later
     assert out["eq20_4"]["eq20_4_speed_ms"] == 10.8 and out["eq20_4"]["eq20_4_ground_power_W"] > 0
-    assert sc.takeoff_summary(ts, {**summary, "eq20_4": {"x": 1}}, "heavy")["eq20_4"] == {"x": 1}
+    assert sr.takeoff_summary(ts, {**summary, "eq20_4": {"x": 1}}, "heavy")["eq20_4"] == {"x": 1}
 
 
 # ------------------------------------------------------------------ Design space: large grids

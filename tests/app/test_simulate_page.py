@@ -10,6 +10,7 @@ from dash import no_update
 import jobs
 from pages import _jobs_ui as jui
 from pages import _simulate_core as sc
+from pages import _simulate_results as sr
 
 FLIGHT = {"mode": "flight", "aircraft": "heavy", "wind": "0", "seed": "1", "duration": "900",
           "controller": "chapter"}
@@ -145,10 +146,10 @@ def test_a_stored_runs_turbulence_comes_back_as_its_texts():
     assert (uniform["gust_period"], uniform["gust_amplitude"], uniform["duration"]) == \
         ("0.5", "10", "900")
     # a run stored before the choice flew the chapter's uniform wind
-    assert sc.turbulence_text({}) == "uniform ±30 % (at least 1 m/s), new sample every 2 s"
-    assert sc.turbulence_text({"disturbance": "dryden", "wind": 6.0}) == \
+    assert sr.turbulence_text({}) == "uniform ±30 % (at least 1 m/s), new sample every 2 s"
+    assert sr.turbulence_text({"disturbance": "dryden", "wind": 6.0}) == \
         "Dryden, W20 = max(wind, 3 m/s) = 6 m/s"
-    assert sc.turbulence_text({"disturbance": "none"}) == "no turbulence"
+    assert sr.turbulence_text({"disturbance": "none"}) == "no turbulence"
 
 
 # ------------------------------------------------------------------ the launch decision
@@ -261,7 +262,7 @@ def test_a_refused_launch_says_why_and_the_run_reopens_with_its_limit(default_sv
     assert default_svc.status(run_id)["params"]["launch_gust_limit"] == 0.5
     done = jui.panel_state(default_svc, run_id, None)[-1]
     assert done["has_result"]
-    events = sc.events_of(default_svc.result(run_id, tables=["events"]).tables["events"])
+    events = sr.events_of(default_svc.result(run_id, tables=["events"]).tables["events"])
     refused = [e for e in events if e["kind"] == "launch_refused"]
     assert len(refused) == 1 and refused[0]["limit_ms"] == 0.5
     sigma = refused[0]["gust_sigma_ms"]
@@ -295,7 +296,7 @@ def test_the_outcome_states_the_launch_decision_flown():
         "launch gust limit 2.5 m/s (the sized design's default: 0.122 of its pattern airspeed)")
     assert launch_limit_words("scheduled", 3.0, design) == "launch gust limit 3 m/s"
     assert launch_limit_words("scheduled", None, {"sized_plant": {}}).endswith("(the default)")
-    assert sc.launch_refused_text([{"kind": "takeoff"}]) == ""
+    assert sr.launch_refused_text([{"kind": "takeoff"}]) == ""
 
 
 # ------------------------------------------------------------------ messages

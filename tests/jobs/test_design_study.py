@@ -19,8 +19,8 @@ import pytest
 
 from jobs import JobParamsError, JobService, kinds
 from jobs.backends import EmbeddedBackend, InlineBackend
-from jobs.store import Store
 from jobs.kinds.study import study_plan
+from jobs.store import Store
 
 from .conftest import ROOT, wait_finished, wait_for
 
