@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 from flask import Blueprint, Response, g, jsonify, request, stream_with_context
 from sqlalchemy.exc import OperationalError
@@ -86,10 +86,23 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     def svc() -> JobService:
         return service or default_service()
 
-    def known_id(job_id: str) -> str:
-        if not _ID.fullmatch(job_id):
-            raise JobNotFound(job_id)
-        return job_id
+    _add_error_handlers(bp)
+    _add_job_routes(bp, svc)
+    _add_result_routes(bp, svc)
+    _add_run_routes(bp, svc)
+    _add_answer_routes(bp)
+    _add_description_routes(bp)
+    return bp
+
+
+def _known_id(job_id: str) -> str:
+    if not _ID.fullmatch(job_id):
+        raise JobNotFound(job_id)
+    return job_id
+
+
+def _add_error_handlers(bp: Blueprint) -> None:
+    """Every error as JSON ``{"error", "field"}`` with its status (module docstring)."""
 
     @bp.errorhandler(JobParamsError)
     def _bad_params(err: JobParamsError):
@@ -117,31 +130,44 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     def _no_store(err: OperationalError):
         return _error(503, "the run store is unavailable: " + str(err.orig or err)[:300], None)
 
+
+def _job_request() -> tuple[dict | None, tuple[Response, int] | None]:
+    """The body of ``POST /jobs``, ``{"kind": ..., "params": {...}}``, or the error refusing it."""
+    if request.content_length is not None and request.content_length > MAX_BODY_BYTES:
+        return None, _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
+    data = request.stream.read(MAX_BODY_BYTES + 1)
+    if len(data) > MAX_BODY_BYTES:
+        return None, _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
+    try:
+        body = json.loads(data, parse_constant=_reject_constant)
+    except (ValueError, UnicodeDecodeError, RecursionError) as err:
+        return None, _error(400, f"the body is not valid JSON: {err}", "body")
+    if not isinstance(body, dict):
+        return None, _error(400, "the body must be a JSON object {\"kind\": ..., \"params\": "
+                            "{...}}", "body")
+    for key in body:
+        if key not in ("kind", "params"):
+            return None, _error(400, f"unknown key {key!r}: allowed are kind, params", key)
+    if "kind" not in body:
+        return None, _error(400, "kind is required: one of " + ", ".join(kinds_module.names()),
+                            "kind")
+    params = body.get("params", {})
+    if params is not None and not isinstance(params, dict):
+        return None, _error(400, "params must be a JSON object", "params")
+    return body, None
+
+
+def _add_job_routes(bp: Blueprint, svc: Callable[[], JobService]) -> None:
+    """``POST /jobs``, ``GET /jobs/<id>``, ``POST /jobs/<id>/cancel``."""
+
     @bp.post("/jobs")
     def submit_job():
-        if request.content_length is not None and request.content_length > MAX_BODY_BYTES:
-            return _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
-        data = request.stream.read(MAX_BODY_BYTES + 1)
-        if len(data) > MAX_BODY_BYTES:
-            return _error(413, f"the request body is over {MAX_BODY_BYTES:,} bytes", "body")
-        try:
-            body = json.loads(data, parse_constant=_reject_constant)
-        except (ValueError, UnicodeDecodeError, RecursionError) as err:
-            return _error(400, f"the body is not valid JSON: {err}", "body")
-        if not isinstance(body, dict):
-            return _error(400, "the body must be a JSON object {\"kind\": ..., \"params\": "
-                          "{...}}", "body")
-        for key in body:
-            if key not in ("kind", "params"):
-                return _error(400, f"unknown key {key!r}: allowed are kind, params", key)
-        if "kind" not in body:
-            return _error(400, "kind is required: one of " + ", ".join(kinds_module.names()),
-                          "kind")
-        params = body.get("params", {})
-        if params is not None and not isinstance(params, dict):
-            return _error(400, "params must be a JSON object", "params")
+        body, refused = _job_request()
+        if refused is not None:
+            return refused
         # the user the app's access control (webauth) let in, "" when it is off
-        job_id = svc().submit(body["kind"], params, submitter=str(g.get("awe_user", "") or ""))
+        job_id = svc().submit(body["kind"], body.get("params", {}),
+                              submitter=str(g.get("awe_user", "") or ""))
         response = jsonify({"id": job_id, "status": "queued",
                             "status_url": f"{bp.url_prefix}/jobs/{job_id}"})
         response.headers["Location"] = f"{bp.url_prefix}/jobs/{job_id}"
@@ -149,78 +175,93 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
 
     @bp.get("/jobs/<job_id>")
     def job_status(job_id: str):
-        return jsonify(svc().status(known_id(job_id)))
+        return jsonify(svc().status(_known_id(job_id)))
 
     @bp.post("/jobs/<job_id>/cancel")
     def job_cancel(job_id: str):
-        return jsonify(svc().cancel(known_id(job_id))), 202
+        return jsonify(svc().cancel(_known_id(job_id))), 202
 
-    def _table(job_id: str, default_primary: bool) -> tuple[dict, list[str]]:
-        service_ = svc()
-        status = service_.status(known_id(job_id))
-        if status["status"] not in ("succeeded", "cancelled"):
-            raise ResultNotReady(service_.store.get_run(job_id))
-        names = service_.store.table_names(job_id)
-        wanted = request.args.get("table")
-        if wanted is None:
-            if not default_primary:
-                return status, names
-            primary = kinds_module.KINDS.get(status["kind"])
-            wanted = primary.primary_table if primary and primary.primary_table in names \
-                else (names[0] if names else "")
-            if not wanted:
-                return status, []
-        if wanted not in names:
-            raise JobParamsError("table", f"table={wanted!r} is not allowed: this run has "
-                                 + (", ".join(names) or "no tables"))
-        return status, [wanted]
+
+def _result_tables(service: JobService, job_id: str,
+                   default_primary: bool) -> tuple[dict, list[str]]:
+    """A finished run's status and the tables asked for (``?table=``; without it all, or with
+    ``default_primary`` the kind's main one); 409 before the run has a result."""
+    status = service.status(_known_id(job_id))
+    if status["status"] not in ("succeeded", "cancelled"):
+        raise ResultNotReady(service.store.get_run(job_id))
+    names = service.store.table_names(job_id)
+    wanted = request.args.get("table")
+    if wanted is None:
+        if not default_primary:
+            return status, names
+        primary = kinds_module.KINDS.get(status["kind"])
+        wanted = primary.primary_table if primary and primary.primary_table in names \
+            else (names[0] if names else "")
+        if not wanted:
+            return status, []
+    if wanted not in names:
+        raise JobParamsError("table", f"table={wanted!r} is not allowed: this run has "
+                             + (", ".join(names) or "no tables"))
+    return status, [wanted]
+
+
+def _json_result(store, job_id: str, head: dict, names: list[str],
+                 limit: int) -> Iterator[str]:
+    """``result.json``, streamed: the head, then each table's rows (at most ``limit``)."""
+    yield json.dumps(head)[:-1] + ', "tables": {'
+    for n, name in enumerate(names):
+        yield ("" if n == 0 else ", ") + json.dumps(name) + ": ["
+        left, first = limit or None, True
+        for frame in store.iter_table(job_id, name):
+            if left is not None:
+                frame = frame.iloc[:left]
+                left -= len(frame)
+            if len(frame):
+                text = frame.to_json(orient="records", double_precision=15)
+                yield ("" if first else ", ") + text[1:-1]
+                first = False
+            if left is not None and left <= 0:
+                break
+        yield "]"
+    yield "}}"
+
+
+def _csv_result(store, job_id: str, name: str | None) -> Iterator[str]:
+    """``result.csv``, streamed: one table, its header once."""
+    if name is None:
+        return
+    header = True
+    for frame in store.iter_table(job_id, name):
+        if len(frame.columns):
+            yield frame.to_csv(index=False, header=header)
+            header = False
+
+
+def _add_result_routes(bp: Blueprint, svc: Callable[[], JobService]) -> None:
+    """``GET /jobs/<id>/result.json`` and ``GET /jobs/<id>/result.csv``."""
 
     @bp.get("/jobs/<job_id>/result.json")
     def job_result_json(job_id: str):
         limit = _int_arg("limit", 0, 0, 10**9)
-        status, names = _table(job_id, default_primary=False)
-        store = svc().store
+        status, names = _result_tables(svc(), job_id, default_primary=False)
         head = {k: status[k] for k in ("id", "kind", "status", "partial", "summary", "params",
                                        "seed", "code_version", "message", "finished_at")}
-
-        def generate() -> Iterator[str]:
-            yield json.dumps(head)[:-1] + ', "tables": {'
-            for n, name in enumerate(names):
-                yield ("" if n == 0 else ", ") + json.dumps(name) + ": ["
-                left, first = limit or None, True
-                for frame in store.iter_table(job_id, name):
-                    if left is not None:
-                        frame = frame.iloc[:left]
-                        left -= len(frame)
-                    if len(frame):
-                        text = frame.to_json(orient="records", double_precision=15)
-                        yield ("" if first else ", ") + text[1:-1]
-                        first = False
-                    if left is not None and left <= 0:
-                        break
-                yield "]"
-            yield "}}"
-
-        return Response(stream_with_context(generate()), mimetype="application/json")
+        return Response(stream_with_context(_json_result(svc().store, job_id, head, names,
+                                                         limit)),
+                        mimetype="application/json")
 
     @bp.get("/jobs/<job_id>/result.csv")
     def job_result_csv(job_id: str):
-        status, names = _table(job_id, default_primary=True)
-        store = svc().store
+        status, names = _result_tables(svc(), job_id, default_primary=True)
         name = names[0] if names else None
-
-        def generate() -> Iterator[str]:
-            if name is None:
-                return
-            header = True
-            for frame in store.iter_table(job_id, name):
-                if len(frame.columns):
-                    yield frame.to_csv(index=False, header=header)
-                    header = False
-
         filename = f"{status['kind']}-{job_id}-{name or 'empty'}.csv"
-        return Response(stream_with_context(generate()), mimetype="text/csv",
+        return Response(stream_with_context(_csv_result(svc().store, job_id, name)),
+                        mimetype="text/csv",
                         headers={"Content-Disposition": f'attachment; filename="{filename}"'})
+
+
+def _add_run_routes(bp: Blueprint, svc: Callable[[], JobService]) -> None:
+    """``GET /runs``: the runs, newest first, compact."""
 
     @bp.get("/runs")
     def runs():
@@ -240,6 +281,10 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
                                                                          offset)],
                         "total": service_.store.count_runs(kind, status),
                         "limit": limit, "offset": offset})
+
+
+def _add_answer_routes(bp: Blueprint) -> None:
+    """The requests answered at once, no job: ``POST /solve`` and ``POST /power-curve``."""
 
     @bp.post("/solve")
     def solve_inverse():
@@ -265,6 +310,10 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
             return refused
         return jsonify(power_curve_request(body))
 
+
+def _add_description_routes(bp: Blueprint) -> None:
+    """``GET /kinds`` and ``GET /openapi.json``: what the API takes."""
+
     @bp.get("/kinds")
     def list_kinds():
         return jsonify({"kinds": [{"name": k.name, "description": k.description,
@@ -275,8 +324,6 @@ def create_blueprint(service: JobService | None = None, url_prefix: str = "/api"
     @bp.get("/openapi.json")
     def openapi():
         return jsonify(openapi_document(bp.url_prefix))
-
-    return bp
 
 
 #: the most grid points ``POST /solve`` answers at once (larger grids: ``python -m sizing solve``)
@@ -379,8 +426,35 @@ def _solve_schema() -> dict:
 
 def openapi_document(prefix: str = "/api") -> dict:
     """The OpenAPI 3.1 document of the job API, with the params schema of every kind."""
-    from .kinds.power import power_curve_schema
+    return {
+        "openapi": "3.1.0",
+        "info": {"title": "awe-ltol jobs", "version": "1",
+                 "description": "Background sizing sweeps, simulations and campaigns."},
+        "paths": {**_job_paths(prefix), **_result_paths(prefix), **_runs_paths(prefix),
+                  **_answer_paths(prefix), **_description_paths(prefix)},
+        "components": {"schemas": _component_schemas()},
+    }
 
+
+def _err(description: str) -> dict:
+    """An error response of the OpenAPI document (the Error schema)."""
+    return {"description": description, "content": {"application/json": {
+        "schema": {"$ref": "#/components/schemas/Error"}}}}
+
+
+#: the path parameter of one job
+_JOB_ID = {"name": "job_id", "in": "path", "required": True,
+           "schema": {"type": "string"}, "description": "the id POST /jobs returned"}
+#: the query parameter naming a run's table
+_TABLE = {"name": "table", "in": "query", "required": False, "schema": {"type": "string"},
+          "description": "one table of the run (default: all for JSON, the kind's main "
+                         "table for CSV)"}
+_OK_STATUS = {"description": "the job's status", "content": {"application/json": {
+    "schema": {"$ref": "#/components/schemas/JobStatus"}}}}
+
+
+def _component_schemas() -> dict:
+    """``Error``, ``JobStatus`` and ``JobRequest`` (one per kind, with its params schema)."""
     nullable_str = {"type": ["string", "null"]}
     error = {"type": "object", "required": ["error", "field"], "properties": {
         "error": {"type": "string"}, "field": nullable_str}}
@@ -405,119 +479,131 @@ def openapi_document(prefix: str = "/api") -> dict:
                           "title": name, "description": kind.description, "properties": {
                               "kind": {"type": "string", "const": name},
                               "params": kind.params_schema or {"type": "object"}}})
+    return {"Error": error, "JobStatus": status_schema, "JobRequest": {"oneOf": requests_}}
 
-    def err(description: str) -> dict:
-        return {"description": description, "content": {"application/json": {
-            "schema": {"$ref": "#/components/schemas/Error"}}}}
 
-    job_id = {"name": "job_id", "in": "path", "required": True,
-              "schema": {"type": "string"}, "description": "the id POST /jobs returned"}
-    table = {"name": "table", "in": "query", "required": False, "schema": {"type": "string"},
-             "description": "one table of the run (default: all for JSON, the kind's main "
-                            "table for CSV)"}
-    ok_status = {"description": "the job's status", "content": {"application/json": {
-        "schema": {"$ref": "#/components/schemas/JobStatus"}}}}
+def _job_paths(prefix: str) -> dict:
+    """``POST /jobs``, ``GET /jobs/{job_id}``, ``POST /jobs/{job_id}/cancel``."""
     return {
-        "openapi": "3.1.0",
-        "info": {"title": "awe-ltol jobs", "version": "1",
-                 "description": "Background sizing sweeps, simulations and campaigns."},
-        "paths": {
-            f"{prefix}/jobs": {"post": {
-                "operationId": "submitJob", "summary": "submit a job",
-                "requestBody": {"required": True, "content": {"application/json": {
-                    "schema": {"$ref": "#/components/schemas/JobRequest"}}}},
-                "responses": {
-                    "202": {"description": "queued", "headers": {"Location": {
-                        "schema": {"type": "string"}}}, "content": {"application/json": {
-                            "schema": {"type": "object", "required": ["id", "status"],
-                                       "properties": {
-                                           "id": {"type": "string"},
-                                           "status": {"type": "string", "enum": ["queued"]},
-                                           "status_url": {"type": "string"}}}}}},
-                    "400": err("bad request: the field is named"),
-                    "413": err("request body too large")}}},
-            f"{prefix}/jobs/{{job_id}}": {"get": {
-                "operationId": "getJob", "summary": "a job's status", "parameters": [job_id],
-                "responses": {"200": ok_status, "404": err("unknown id")}}},
-            f"{prefix}/jobs/{{job_id}}/cancel": {"post": {
-                "operationId": "cancelJob", "summary": "cancel a job (idempotent)",
-                "parameters": [job_id],
-                "responses": {"202": ok_status, "404": err("unknown id")}}},
-            f"{prefix}/jobs/{{job_id}}/result.json": {"get": {
-                "operationId": "getResultJson", "summary": "summary and tables as JSON",
-                "parameters": [job_id, table, {
-                    "name": "limit", "in": "query", "required": False,
-                    "schema": {"type": "integer", "minimum": 0, "maximum": 10**9},
-                    "description": "at most this many rows per table (0: all)"}],
-                "responses": {
-                    "200": {"description": "the result", "content": {"application/json": {
-                        "schema": {"type": "object", "required": ["id", "summary", "tables"],
-                                   "properties": {"tables": {"type": "object"},
-                                                  "summary": {"type": ["object", "null"]}}}}}},
-                    "400": err("unknown table or bad limit"), "404": err("unknown id"),
-                    "409": err("no result: queued, running or failed")}}},
-            f"{prefix}/jobs/{{job_id}}/result.csv": {"get": {
-                "operationId": "getResultCsv", "summary": "one table as CSV",
-                "parameters": [job_id, table],
-                "responses": {
-                    "200": {"description": "CSV", "content": {"text/csv": {
-                        "schema": {"type": "string"}}}},
-                    "400": err("unknown table"), "404": err("unknown id"),
-                    "409": err("no result: queued, running or failed")}}},
-            f"{prefix}/runs": {"get": {
-                "operationId": "listRuns", "summary": "runs, newest first; in params and "
-                "summary a list of over 8 items is {start, stop, step, n} (evenly spaced "
-                "numbers) or {n, first, last}: the full values are on GET /jobs/{job_id}",
-                "parameters": [
-                    {"name": "kind", "in": "query", "required": False,
-                     "schema": {"type": "string", "enum": kinds_module.names()}},
-                    {"name": "status", "in": "query", "required": False,
-                     "schema": {"type": "string", "enum": list(STATES)}},
-                    {"name": "limit", "in": "query", "required": False,
-                     "schema": {"type": "integer", "minimum": 1, "maximum": MAX_LIST_LIMIT}},
-                    {"name": "offset", "in": "query", "required": False,
-                     "schema": {"type": "integer", "minimum": 0, "maximum": 10**9}}],
-                "responses": {
-                    "200": {"description": "runs", "content": {"application/json": {"schema": {
-                        "type": "object", "required": ["runs", "total"], "properties": {
-                            "runs": {"type": "array", "items": {
-                                "$ref": "#/components/schemas/JobStatus"}},
-                            "total": {"type": "integer"}, "limit": {"type": "integer"},
-                            "offset": {"type": "integer"}}}}}},
-                    "400": err("bad filter")}}},
-            f"{prefix}/solve": {"post": {
-                "operationId": "solveInverse", "summary": "inverse sizing of a small grid: the "
-                "largest or smallest wing loading, wingspan or rail length within budgets",
-                "parameters": [{"name": "format", "in": "query", "required": False,
-                                "schema": {"type": "string", "enum": ["json", "csv"]}}],
-                "requestBody": {"required": True, "content": {"application/json": {
-                    "schema": _solve_schema()}}},
-                "responses": {"200": {"description": "one row a grid point", "content": {
-                    "application/json": {"schema": {"type": "object",
-                                                    "required": ["count", "rows"]}},
-                    "text/csv": {"schema": {"type": "string"}}}},
-                    "400": err("bad input"), "413": err("body too large")}}},
-            f"{prefix}/power-curve": {"post": {
-                "operationId": "powerCurve", "summary": "one design's pumping-cycle power "
-                "curve (quasi-steady model), its cut-in, rated and cut-out, and its year at a "
-                "site",
-                "requestBody": {"required": True, "content": {"application/json": {
-                    "schema": power_curve_schema()}}},
-                "responses": {"200": {"description": "the curve", "content": {
-                    "application/json": {"schema": {"type": "object",
-                                                    "required": ["curve", "rated_power_W"]}}}},
-                    "400": err("bad input"), "413": err("body too large")}}},
-            f"{prefix}/kinds": {"get": {
-                "operationId": "listKinds", "summary": "job kinds and their parameters",
-                "responses": {"200": {"description": "kinds", "content": {"application/json": {
-                    "schema": {"type": "object", "required": ["kinds"]}}}}}}},
-            f"{prefix}/openapi.json": {"get": {
-                "operationId": "openapi", "summary": "this document",
-                "responses": {"200": {"description": "OpenAPI 3.1", "content": {
-                    "application/json": {"schema": {"type": "object"}}}}}}},
-        },
-        "components": {"schemas": {"Error": error, "JobStatus": status_schema,
-                                   "JobRequest": {"oneOf": requests_}}},
+        f"{prefix}/jobs": {"post": {
+            "operationId": "submitJob", "summary": "submit a job",
+            "requestBody": {"required": True, "content": {"application/json": {
+                "schema": {"$ref": "#/components/schemas/JobRequest"}}}},
+            "responses": {
+                "202": {"description": "queued", "headers": {"Location": {
+                    "schema": {"type": "string"}}}, "content": {"application/json": {
+                        "schema": {"type": "object", "required": ["id", "status"],
+                                   "properties": {
+                                       "id": {"type": "string"},
+                                       "status": {"type": "string", "enum": ["queued"]},
+                                       "status_url": {"type": "string"}}}}}},
+                "400": _err("bad request: the field is named"),
+                "413": _err("request body too large")}}},
+        f"{prefix}/jobs/{{job_id}}": {"get": {
+            "operationId": "getJob", "summary": "a job's status", "parameters": [_JOB_ID],
+            "responses": {"200": _OK_STATUS, "404": _err("unknown id")}}},
+        f"{prefix}/jobs/{{job_id}}/cancel": {"post": {
+            "operationId": "cancelJob", "summary": "cancel a job (idempotent)",
+            "parameters": [_JOB_ID],
+            "responses": {"202": _OK_STATUS, "404": _err("unknown id")}}},
+    }
+
+
+def _result_paths(prefix: str) -> dict:
+    """``GET /jobs/{job_id}/result.json`` and ``GET /jobs/{job_id}/result.csv``."""
+    return {
+        f"{prefix}/jobs/{{job_id}}/result.json": {"get": {
+            "operationId": "getResultJson", "summary": "summary and tables as JSON",
+            "parameters": [_JOB_ID, _TABLE, {
+                "name": "limit", "in": "query", "required": False,
+                "schema": {"type": "integer", "minimum": 0, "maximum": 10**9},
+                "description": "at most this many rows per table (0: all)"}],
+            "responses": {
+                "200": {"description": "the result", "content": {"application/json": {
+                    "schema": {"type": "object", "required": ["id", "summary", "tables"],
+                               "properties": {"tables": {"type": "object"},
+                                              "summary": {"type": ["object", "null"]}}}}}},
+                "400": _err("unknown table or bad limit"), "404": _err("unknown id"),
+                "409": _err("no result: queued, running or failed")}}},
+        f"{prefix}/jobs/{{job_id}}/result.csv": {"get": {
+            "operationId": "getResultCsv", "summary": "one table as CSV",
+            "parameters": [_JOB_ID, _TABLE],
+            "responses": {
+                "200": {"description": "CSV", "content": {"text/csv": {
+                    "schema": {"type": "string"}}}},
+                "400": _err("unknown table"), "404": _err("unknown id"),
+                "409": _err("no result: queued, running or failed")}}},
+    }
+
+
+def _runs_paths(prefix: str) -> dict:
+    """``GET /runs``."""
+    return {
+        f"{prefix}/runs": {"get": {
+            "operationId": "listRuns", "summary": "runs, newest first; in params and "
+            "summary a list of over 8 items is {start, stop, step, n} (evenly spaced "
+            "numbers) or {n, first, last}: the full values are on GET /jobs/{job_id}",
+            "parameters": [
+                {"name": "kind", "in": "query", "required": False,
+                 "schema": {"type": "string", "enum": kinds_module.names()}},
+                {"name": "status", "in": "query", "required": False,
+                 "schema": {"type": "string", "enum": list(STATES)}},
+                {"name": "limit", "in": "query", "required": False,
+                 "schema": {"type": "integer", "minimum": 1, "maximum": MAX_LIST_LIMIT}},
+                {"name": "offset", "in": "query", "required": False,
+                 "schema": {"type": "integer", "minimum": 0, "maximum": 10**9}}],
+            "responses": {
+                "200": {"description": "runs", "content": {"application/json": {"schema": {
+                    "type": "object", "required": ["runs", "total"], "properties": {
+                        "runs": {"type": "array", "items": {
+                            "$ref": "#/components/schemas/JobStatus"}},
+                        "total": {"type": "integer"}, "limit": {"type": "integer"},
+                        "offset": {"type": "integer"}}}}}},
+                "400": _err("bad filter")}}},
+    }
+
+
+def _answer_paths(prefix: str) -> dict:
+    """``POST /solve`` and ``POST /power-curve``, answered at once."""
+    from .kinds.power import power_curve_schema
+
+    return {
+        f"{prefix}/solve": {"post": {
+            "operationId": "solveInverse", "summary": "inverse sizing of a small grid: the "
+            "largest or smallest wing loading, wingspan or rail length within budgets",
+            "parameters": [{"name": "format", "in": "query", "required": False,
+                            "schema": {"type": "string", "enum": ["json", "csv"]}}],
+            "requestBody": {"required": True, "content": {"application/json": {
+                "schema": _solve_schema()}}},
+            "responses": {"200": {"description": "one row a grid point", "content": {
+                "application/json": {"schema": {"type": "object",
+                                                "required": ["count", "rows"]}},
+                "text/csv": {"schema": {"type": "string"}}}},
+                "400": _err("bad input"), "413": _err("body too large")}}},
+        f"{prefix}/power-curve": {"post": {
+            "operationId": "powerCurve", "summary": "one design's pumping-cycle power "
+            "curve (quasi-steady model), its cut-in, rated and cut-out, and its year at a "
+            "site",
+            "requestBody": {"required": True, "content": {"application/json": {
+                "schema": power_curve_schema()}}},
+            "responses": {"200": {"description": "the curve", "content": {
+                "application/json": {"schema": {"type": "object",
+                                                "required": ["curve", "rated_power_W"]}}}},
+                "400": _err("bad input"), "413": _err("body too large")}}},
+    }
+
+
+def _description_paths(prefix: str) -> dict:
+    """``GET /kinds`` and ``GET /openapi.json``."""
+    return {
+        f"{prefix}/kinds": {"get": {
+            "operationId": "listKinds", "summary": "job kinds and their parameters",
+            "responses": {"200": {"description": "kinds", "content": {"application/json": {
+                "schema": {"type": "object", "required": ["kinds"]}}}}}}},
+        f"{prefix}/openapi.json": {"get": {
+            "operationId": "openapi", "summary": "this document",
+            "responses": {"200": {"description": "OpenAPI 3.1", "content": {
+                "application/json": {"schema": {"type": "object"}}}}}}},
     }
 
 
