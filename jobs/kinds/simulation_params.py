@@ -38,6 +38,7 @@ TURBULENCE_KEYS = ("disturbance", "turbulence", "gust_amplitude", "gust_period")
 
 
 def wind_speeds(params: Mapping[str, Any]) -> list[float]:
+    """A job's ``wind`` [m/s]: one speed, a list or the CLI's comma list, each 0 to 30 m/s."""
     value = params.get("wind", 0.0)
     if isinstance(value, str):  # the CLI's comma list
         try:
