@@ -42,8 +42,8 @@ def test_sweep_accepts_what_the_cli_accepts(text):
 
 
 def test_sweep_chunks_reassemble_the_full_grid(monkeypatch):
-    monkeypatch.setattr(kinds, "SWEEP_CHUNK_DESIGNS", 70)
-    monkeypatch.setattr(kinds, "SWEEP_BLOCK_DESIGNS", 30)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_CHUNK_DESIGNS", 70)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_BLOCK_DESIGNS", 30)
     params = _validate("sweep", {"wingspan": "1:10:1", "wing_loading": [3, 8, 15],
                                  "rail_length": "6:18:6"})
     plan = kinds.SWEEP.plan(params)
@@ -59,7 +59,7 @@ def test_sweep_chunks_reassemble_the_full_grid(monkeypatch):
 
 
 def test_sweep_chunk_stops_when_cancelled(monkeypatch):
-    monkeypatch.setattr(kinds, "SWEEP_BLOCK_DESIGNS", 10)
+    monkeypatch.setattr(kinds.sweep, "SWEEP_BLOCK_DESIGNS", 10)
     params = _validate("sweep", {"wingspan": "1:50:1"})
     calls = iter([False, False, True])
     out = kinds.SWEEP.run_chunk(params, [0, 50], lambda d: None, lambda: next(calls))
@@ -88,11 +88,15 @@ def test_seeds_are_derived_from_the_master_seed():
 @pytest.fixture
 def fake_simulation(monkeypatch):
     """A stand-in ``simulation`` package with the interface of simulation/ on main."""
+    from simulation.__main__ import _duration, _speed  # the CLI's own checks, kept
+
     pkg = types.ModuleType("simulation")
     pkg.__path__ = []
     run = types.ModuleType("simulation.run")
     cycle = types.ModuleType("simulation.cycle")
     campaign = types.ModuleType("simulation.campaign")
+    cli = types.ModuleType("simulation.__main__")
+    cli._speed, cli._duration = _speed, _duration
 
     class Event:
         def __init__(self, t_s, kind):
@@ -146,13 +150,12 @@ def fake_simulation(monkeypatch):
     campaign.campaign_tasks, campaign.run_campaign = campaign_tasks, run_campaign
     campaign.summarise = summarise
     for name, mod in {"simulation": pkg, "simulation.run": run, "simulation.cycle": cycle,
-                      "simulation.campaign": campaign}.items():
+                      "simulation.campaign": campaign, "simulation.__main__": cli}.items():
         monkeypatch.setitem(sys.modules, name, mod)
-    monkeypatch.delitem(sys.modules, "simulation.__main__", raising=False)
     # None in sys.modules makes the import fail: the fake has no Eq. (20.4) comparison
     monkeypatch.setitem(sys.modules, "simulation.analytic", None)
     saved = dict(kinds.KINDS)
-    yield kinds.register_simulation_kinds(force=True)
+    yield kinds.register_simulation_kinds()
     kinds.KINDS.clear()
     kinds.KINDS.update(saved)
 
