@@ -20,8 +20,11 @@ install: $(STAMP)
 run: install
 	$(BIN)/python app.py
 
+# ruff check only: no formatter runs, the code keeps its hand-aligned continuation lines, so
+# no "fmt: skip" marker is needed (and the lint refuses one)
 lint: install
 	$(BIN)/ruff check .
+	@! grep -rn --include='*.py' --exclude-dir=.venv 'fmt: skip' . || (echo 'no fmt: skip markers: no formatter runs' && false)
 
 test: lint
 	$(BIN)/python -m pytest

@@ -116,7 +116,7 @@ def main() -> None:
         "cycle_outcomes": outcomes,
         "cli_seconds": round(statistics.median(cli_walls), 2),
         "random_designs": flown, "takeoff_ok": ok, "failures": failures,
-    }))  # fmt: skip
+    }))
 
 
 if __name__ == "__main__":

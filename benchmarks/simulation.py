@@ -130,7 +130,7 @@ def main() -> None:
         "outcome": result.outcome.value,
         "cycle": {"controller": "scheduled+go-around", "wind_ms": CYCLE_WIND_MS,
                   "seed": CYCLE_SEED, "runs": CYCLE_RUNS, **cycle},
-    }))  # fmt: skip
+    }))
 
 
 if __name__ == "__main__":

@@ -480,15 +480,15 @@ def cycle_geometry(params: dict[str, Any], summary: dict[str, Any]) -> dict[str,
     except (TypeError, ValueError):
         aim = None
     if not aim or len(aim) != 3:
-        aim = [cycle.catch_x_m - cycle.aim_lead_m, 0.0, 0.0]
+        aim = [cycle.station.catch_x_m - cycle.glide.aim_lead_m, 0.0, 0.0]
     glide = math.radians(_num(pattern["glide_angle_deg"])) if "glide_angle_deg" in pattern \
-        else _num(settings.get("glide_angle_rad", cycle.glide_angle_rad))
+        else _num(settings.get("glide_angle_rad", cycle.glide.glide_angle_rad))
     flare = settings.get("flare_m_rad")  # runs stored before the flare: a straight line
     try:
         flare = (float(flare[0]), float(flare[1])) if flare is not None else None
     except (TypeError, ValueError, IndexError):
         flare = None
-    altitude = _num(pattern.get("pattern_altitude_m", cycle.pattern_altitude_m))
+    altitude = _num(pattern.get("pattern_altitude_m", cycle.circuit.pattern_altitude_m))
     waypoints = settings.get("waypoints")
     if waypoints:
         try:
@@ -499,11 +499,11 @@ def cycle_geometry(params: dict[str, Any], summary: dict[str, Any]) -> dict[str,
     setpoints = {}
     if math.isfinite(weight):
         setpoints = {"flight set-point (10 % of the weight)": 0.1 * weight,
-                     f"approach set-point ({100 * cycle.approach_tension_fraction:g} % of the "
-                     "weight)": cycle.approach_tension_fraction * weight}
+                     f"approach set-point ({100 * cycle.approach.tension_fraction:g} % of the "
+                     "weight)": cycle.approach.tension_fraction * weight}
     return {"aim_m": aim, "glide_angle_rad": glide, "flare": flare,
             "pattern_altitude_m": altitude,
-            "final_distance_m": _num(pattern.get("final_distance_m", cycle.final_distance_m)),
+            "final_distance_m": _num(pattern.get("final_distance_m", cycle.final.distance_m)),
             "max_sink_rate_ms": cycle.max_sink_rate_ms, "tension_setpoints_N": setpoints}
 
 

@@ -42,7 +42,7 @@ JSON_KEYS = (
     "peak_onboard_power_W", "peak_thrust_N", "final_onboard_power_W",
     "peak_winch_power_W", "max_tension_N", "mean_tension_after_liftoff_N", "climb_rate_ms",
     "final_altitude_m", "final_airspeed_ms",
-)  # fmt: skip
+)
 
 
 class UsageError(Exception):
@@ -87,7 +87,7 @@ def _add_design_options(p: argparse.ArgumentParser) -> None:
 
     p.add_argument("--design", metavar="FILE",
                    help="fly a sized design instead of a preset: the JSON of one design from "
-                   "'python -m sizing sweep --format json' ('-': stdin)")  # fmt: skip
+                   "'python -m sizing sweep --format json' ('-': stdin)")
     p.add_argument("--ground-station", choices=tuple(GROUND_STATIONS), default="table-20.2",
                    help="the presets' ground station: Table 20.2 as printed (default) or "
                    "calibrated to the chapter's take-off figures (3.5 kg slide, 6 m rails)")
@@ -124,9 +124,9 @@ def _add_cycle_options(p: argparse.ArgumentParser, intensity_list: bool = False)
     """The options ``run`` and ``campaign`` share: controller and random wind."""
     p.add_argument("--controller", choices=CONTROLLERS, default="chapter")
     p.add_argument("--disturbance", choices=DISTURBANCES, default="uniform",
-                   help="random wind: the chapter's uniform samples, Dryden, or none")  # fmt: skip
+                   help="random wind: the chapter's uniform samples, Dryden, or none")
     p.add_argument("--gust-period", type=_gust_period, default=2.0, metavar="S",
-                   help="uniform wind: seconds between samples, 0.05-60 (default 2)")  # fmt: skip
+                   help="uniform wind: seconds between samples, 0.05-60 (default 2)")
     p.add_argument("--gust-amplitude", type=_gust_amplitude, default=0.3, metavar="F",
                    help="uniform wind: half-width of the samples, a fraction of the wind "
                    "(at least 1 m/s), 0-1 (default 0.3)")
@@ -150,22 +150,22 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     tk = sub.add_parser("takeoff", help="simulate the linear take-off and the climb-out")
     tk.add_argument("--aircraft", choices=AIRCRAFT, default=None,
-                    help="preset of Table 20.2 (default heavy)")  # fmt: skip
+                    help="preset of Table 20.2 (default heavy)")
     tk.add_argument("--wind", type=_speed, default=0.0, metavar="SPEED",
-                    help="wind along the rails against the take-off, m/s in [0, 20]")  # fmt: skip
+                    help="wind along the rails against the take-off, m/s in [0, 20]")
     tk.add_argument("--duration", type=_duration, default=30.0, metavar="S",
-                    help="simulated time, s in [0.05, 600] (default 30)")  # fmt: skip
+                    help="simulated time, s in [0.05, 600] (default 30)")
     tk.add_argument("--format", choices=("text", "json"), default="text")
     tk.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
     _add_design_options(tk)
 
     rn = sub.add_parser("run", help="simulate one full cycle: take-off, pattern, landing")
     rn.add_argument("--aircraft", choices=AIRCRAFT, default=None,
-                    help="preset of Table 20.2 (default heavy)")  # fmt: skip
+                    help="preset of Table 20.2 (default heavy)")
     rn.add_argument("--wind", type=_speed, default=0.0, metavar="SPEED",
-                    help="nominal wind along the rails, m/s in [0, 20]")  # fmt: skip
+                    help="nominal wind along the rails, m/s in [0, 20]")
     rn.add_argument("--seed", type=_seed, default=0, metavar="N",
-                    help="seed of the random wind (default 0)")  # fmt: skip
+                    help="seed of the random wind (default 0)")
     _add_cycle_options(rn)
     rn.add_argument("--format", choices=("text", "json"), default="text")
     rn.add_argument("--csv", metavar="FILE", help="write the time series to FILE")
@@ -174,14 +174,14 @@ def build_parser() -> argparse.ArgumentParser:
     cp = sub.add_parser("campaign", help="Monte Carlo landing campaign (Table 20.3)")
     cp.add_argument("--aircraft", type=_aircraft_list, default=None,
                     metavar="LIST", help="comma-separated presets (default light,heavy)",
-                    )  # fmt: skip
+                    )
     cp.add_argument("--wind", type=_speed_list, default=[0.0, 2.0, 4.0, 6.0], metavar="LIST",
-                    help="comma-separated nominal winds, m/s (default 0,2,4,6)")  # fmt: skip
+                    help="comma-separated nominal winds, m/s (default 0,2,4,6)")
     cp.add_argument("--flights", type=_flights, default=50, metavar="N",
-                    help="flights per aircraft and wind, 1-10000 (default 50)")  # fmt: skip
+                    help="flights per aircraft and wind, 1-10000 (default 50)")
     cp.add_argument("--seed", type=_seed, default=0, metavar="S", help="master seed")
     cp.add_argument("--workers", type=_workers, default=None, metavar="N",
-                    help="processes (default: one per core)")  # fmt: skip
+                    help="processes (default: one per core)")
     cp.add_argument("--progress", choices=("auto", "always", "never"), default="auto",
                     help="the progress bar on stderr (default auto: when it is a terminal)")
     _add_cycle_options(cp, intensity_list=True)
@@ -322,7 +322,7 @@ RUN_KEYS = (
     "slide_stop_x_m", "catch_gap_m", "peak_tension_N", "mean_tension_flight_N", "go_arounds",
     "takeoff_retries", "flight_time_s", "liftoff_distance_m", "liftoff_speed_ms",
     "turn_radius_m", "max_tether_paid_out_m",
-)  # fmt: skip
+)
 
 
 def _turbulence(args: argparse.Namespace, w20_ms: float | None = None):
@@ -358,19 +358,19 @@ def _run_report(args: argparse.Namespace) -> dict:
                          settings=dataclasses.replace(sized.run_settings, log_every=10),
                          cycle=with_launch_limit(sized.cycle_settings, args.launch_gust_limit),
                          plant=sized.plant, airframe=sized.airframe,
-                         **_turbulence_kwargs(args))  # fmt: skip
+                         **_turbulence_kwargs(args))
     else:
         res = run_flight(args.aircraft, args.wind, args.seed, args.controller,
                          args.disturbance, **_turbulence_kwargs(args),
                          cycle=with_launch_limit(None, args.launch_gust_limit),
-                         plant=plant_preset(args.aircraft, args.ground_station))  # fmt: skip
+                         plant=plant_preset(args.aircraft, args.ground_station))
     if args.csv:
         res.timeseries.to_csv(args.csv)
     out = {"aircraft": "design" if sized else args.aircraft, "wind_ms": args.wind,
            "seed": args.seed,
            "controller": args.controller, **_turbulence(args).as_params(),
            "turbulence": _turbulence(args).label(),
-           "launch_gust_limit_ms": _launch_limit_of(args, sized)}  # fmt: skip
+           "launch_gust_limit_ms": _launch_limit_of(args, sized)}
     out["outcome"] = res.outcome.value
     out.update({k: res.metrics[k] for k in RUN_KEYS if k != "outcome"})
     out["invariants"] = res.invariants.as_dict()
@@ -417,7 +417,7 @@ def _campaign(args: argparse.Namespace) -> str:
                            sized.design if sized is not None else None,
                            gust_amplitude=args.gust_amplitude,
                            w20s_ms=args.turbulence,
-                           launch_gust_limit_ms=args.launch_gust_limit)  # fmt: skip
+                           launch_gust_limit_ms=args.launch_gust_limit)
     res = run_campaign(tasks, workers=args.workers, progress=_Progress(args.progress))
     envelope = None
     if intensity_axis(res.flights):
@@ -433,7 +433,7 @@ def _campaign(args: argparse.Namespace) -> str:
             "launch_gust_limit_ms": _launch_limit_of(args, sized),
             "summary": res.summary.to_dict(orient="records"),
             "flights": res.flights.to_dict(orient="records"),
-        }  # fmt: skip
+        }
         if envelope is not None:
             doc["envelope"] = envelope[0].to_dict(orient="records")
             doc["envelope_threshold"] = args.threshold

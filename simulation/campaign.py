@@ -247,7 +247,7 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
                disturbance: str = "uniform", gust_period_s: float = 2.0,
                design: object | None = None, gust_amplitude: float = 0.3,
                w20_ms: float | None = None,
-               launch_gust_limit_ms: float | None = None) -> dict:  # fmt: skip
+               launch_gust_limit_ms: float | None = None) -> dict:
     """One campaign row: outcome and touch-down metrics of one full cycle (of the preset
     ``aircraft``, or of the sized ``design``, :class:`simulation.plant.scaling.DesignInputs`).
     ``launch_gust_limit_ms``: another launch decision than
@@ -265,11 +265,11 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
         sized_plant["cycle"] = with_launch_limit(sized_plant.get("cycle"), launch_gust_limit_ms)
     res = run_flight(aircraft, wind_ms, seed, controller, disturbance, settings=settings,
                      gust_period_s=gust_period_s, gust_amplitude=gust_amplitude, w20_ms=w20_ms,
-                     **sized_plant)  # fmt: skip
+                     **sized_plant)
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",
-            "takeoff_retries")  # fmt: skip
+            "takeoff_retries")
     row = {"outcome": res.outcome.value, **{k: m[k] for k in keys}}
     row["energy_balance_rel_error"] = res.invariants.energy_balance_rel_error
     return row

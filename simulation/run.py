@@ -239,7 +239,7 @@ def design_controllers(
     v_climb = math.sqrt(
         2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
         / (env.air_density_kg_m3 * airframe.area_m2 * settings.climb_lift_coefficient)
-    )  # fmt: skip
+    )
     trim = find_trim(p, coeffs, v_climb, flaps)
     a, b = linearize(p, coeffs, trim)
     inputs = list(lqr_input_scales(plant))
@@ -248,11 +248,11 @@ def design_controllers(
     q, r = bryson_weights(state_scales or settings.lqr_state_scales or DEFAULT_STATE_SCALES,
                           inputs)
     cl_slide = float(lift_coefficient(airframe.slide_pitch_rad, airframe.takeoff_flaps_rad, 0.0,
-                                      coeffs))  # fmt: skip
+                                      coeffs))
     v_liftoff = math.sqrt(
         2.0 * plant.aircraft.mass_kg * env.gravity_m_s2
         / (env.air_density_kg_m3 * airframe.area_m2 * cl_slide)
-    )  # fmt: skip
+    )
     ramp = None
     if settings.liftoff_speed_ramp_ms2 is not None:
         # from the lowest airspeed the aircraft can leave the slide at (the cradle's latch)
@@ -274,7 +274,7 @@ def _timeseries(log: np.ndarray, phases: np.ndarray) -> pd.DataFrame:
     cols = ["t_s", *H.STATE_NAMES, *H.INPUT_NAMES, "tension_N", "tether_paid_out_m",
             "tether_length_m", "slide_x_m", "slide_speed_ms", "power_M1_W", "power_M2_W",
             "power_onboard_W", "mode", "airspeed_ms", "alpha_rad", "beta_rad",
-            "lift_minus_weight_N"]  # fmt: skip
+            "lift_minus_weight_N"]
     df = pd.DataFrame(log, columns=cols)
     df["mode"] = df["mode"].astype(int)
     df["phase"] = pd.Categorical.from_codes(phases, categories=[ph.value for ph in Phase])
@@ -368,7 +368,7 @@ class KernelRun:
 
     def __init__(self, plan: StepPlan, x: np.ndarray, p: np.ndarray, coeffs: np.ndarray,
                  arrays: tuple, wind_t: np.ndarray, wind_w: np.ndarray,
-                 machine: PhaseMachine, log_every: int) -> None:  # fmt: skip
+                 machine: PhaseMachine, log_every: int) -> None:
         self.plan, self.x, self.p, self.coeffs = plan, x, p, coeffs
         self.c, self.cs, self.gain, self.xref, self.utrim = arrays
         self.wind_t, self.wind_w = wind_t, wind_w
@@ -399,7 +399,7 @@ class KernelRun:
                 self.x, self.t, self.mode, self._left, self.plan.dt, self.p, self.coeffs,
                 self.c, self.gain, self.xref, self.utrim, self.cs, self.wind_t, self.wind_w,
                 self.plan.log, self.row, self.log_every, self.steps,
-            )  # fmt: skip
+            )
             self._left -= self.steps - s0
         if self.machine.phase is not self._phase:
             self._label(self._row0)
@@ -486,7 +486,7 @@ def simulate(
     wps = WaypointList([
         Waypoint(settings.climb_waypoint_m[0], 0.0, settings.climb_waypoint_m[1], 15.0),
         Waypoint(settings.climb_waypoint_m[0] + 1000.0, 0.0, settings.climb_waypoint_m[1], 15.0),
-    ])  # fmt: skip
+    ])
     events: list[Event] = []
     outcome = Outcome.OK
     stall_time = 0.0
@@ -510,7 +510,7 @@ def simulate(
             if wps.finished:  # past the last way point: straight ahead at its altitude
                 psi = x[H.X_PSI]
                 target = Waypoint(x[H.X_PX] + 1000.0 * math.cos(psi),
-                                  x[H.X_PY] + 1000.0 * math.sin(psi), target.z_m)  # fmt: skip
+                                  x[H.X_PY] + 1000.0 * math.sin(psi), target.z_m)
             out = guidance.update(x, target, dt_hl)
             xref[4], xref[5], xref[7] = out.theta_ref, out.psi_ref, out.q_ref
             if wps.update(x[H.X_PX], x[H.X_PY], x[H.X_PZ]):

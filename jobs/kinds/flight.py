@@ -64,7 +64,7 @@ def _flight_run(params, progress, should_cancel) -> ChunkOutput:
         # the full cycle ends by itself; the job's duration is its time-out (max_flight_s)
         from simulation.cycle import CycleSettings
 
-        extra["cycle"] = CycleSettings(max_flight_s=params["duration"])
+        extra["cycle"] = CycleSettings.from_flat(max_flight_s=params["duration"])
     aircraft = params["aircraft"]
     row = sized = None
     if aircraft == "custom":

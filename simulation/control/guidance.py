@@ -189,7 +189,7 @@ class Guidance:
         vx, vy, vz = H.ground_velocity(x)
         return GuidanceOutput(*self.step(
             x[H.X_PX], x[H.X_PY], x[H.X_PZ], x[H.X_THETA], x[H.X_PSI], vx, vy, vz,
-            wp.x_m, wp.y_m, wp.z_m, dt))  # fmt: skip
+            wp.x_m, wp.y_m, wp.z_m, dt))
 
     def step(self, px: float, py: float, pz: float, theta: float, psi: float, vx: float,
              vy: float, vz: float, wp_x: float, wp_y: float, wp_z: float,

@@ -176,7 +176,7 @@ def design_final_schedule(
     steady offset (cross wind, propeller torque, tether).
     """
     return design_schedule(p, coeffs, flaps_rad, airspeeds_ms, thrust_scale_N, state_scales,
-                           position_scales)  # fmt: skip
+                           position_scales)
 
 
 def steady_turn_bank(a: np.ndarray, b: np.ndarray, gain: np.ndarray) -> float:

@@ -53,7 +53,7 @@ class Trim:
         """The LQR state at trim: ``[u, v, w, phi, theta, psi, p, q, r]``."""
         x = self.state
         return np.array([x[H.X_U], x[H.X_V], x[H.X_W], x[H.X_PHI], x[H.X_THETA], x[H.X_PSI],
-                         x[H.X_P], x[H.X_Q], x[H.X_R]])  # fmt: skip
+                         x[H.X_P], x[H.X_Q], x[H.X_R]])
 
     @property
     def aircraft_input(self) -> np.ndarray:
@@ -105,7 +105,7 @@ def find_trim(
         return np.array([dx[H.X_U], dx[H.X_W], dx[H.X_Q]])
 
     sol = root(fun, np.array([alpha0, 0.0, 0.1 * m * g]), method="hybr",
-               options={"xtol": 1e-14})  # fmt: skip
+               options={"xtol": 1e-14})
     x, u = _state_input(sol.x, airspeed_ms, flaps_rad)
     dx = H.rhs(0.0, x, u, wind, pn, coeffs, mode=H.MODE_FREE)
     residual = float(np.max(np.abs(_aircraft_residual(dx))))
@@ -115,5 +115,5 @@ def find_trim(
             "airspeed_ms", airspeed_ms,
             f"a speed with a level trim (residual {residual:.1e}, alpha {alpha:.3f} rad, "
             f"thrust {thrust:.2f} N)",
-        )  # fmt: skip
+        )
     return Trim(airspeed_ms, flaps_rad, alpha, elevator, thrust, residual, x, u)

@@ -67,7 +67,7 @@ class CycleDesign:
 
 def cycle_design(plant: PlantParams, controller: str = "chapter",
                  settings: RunSettings | None = None, cycle: CycleSettings | None = None,
-                 airframe: Airframe = FOAM_168) -> CycleDesign:  # fmt: skip
+                 airframe: Airframe = FOAM_168) -> CycleDesign:
     """Controllers, the circuit and the catch geometry for ``plant``."""
     settings = settings or RunSettings(log_every=10)
     cycle = cycle or CycleSettings()
@@ -76,7 +76,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     if controller == "chapter":
         # its one LQR on the cycle's weights, at the same trim as the take-off run's
         setup = design_controllers(plant, settings, airframe, cycle.chapter.state_scales,
-                                   cycle.chapter.rudder_scale_rad)  # fmt: skip
+                                   cycle.chapter.rudder_scale_rad)
         if cycle.chapter.heading_error_rad is not None:
             setup = replace(setup, guidance=replace(
                 setup.guidance, max_heading_error_rad=cycle.chapter.heading_error_rad))
@@ -91,7 +91,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
     clmax, alpha_stall = cl_max(airframe, flaps)
     env = plant.environment
     v_stall = math.sqrt(2.0 * plant.aircraft.mass_kg * g
-                        / (env.air_density_kg_m3 * airframe.area_m2 * clmax))  # fmt: skip
+                        / (env.air_density_kg_m3 * airframe.area_m2 * clmax))
     schedule = final_schedule = None
     if controller != "chapter":
         p = H.pack_plant(plant, setup.ground_station.initial_slack_m, airframe.slide_pitch_rad)
@@ -100,13 +100,13 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
             [f * v for f in cycle.schedule.schedule_speed_factors],
             0.5 * plant.aircraft.peak_thrust_N,
             cycle.schedule.schedule_state_scales,
-        )  # fmt: skip
+        )
         final_schedule = design_final_schedule(
             p, airframe_coefficients(airframe), flaps,
             [f * v for f in cycle.schedule.schedule_speed_factors],
             0.5 * plant.aircraft.peak_thrust_N,
             cycle.schedule.schedule_state_scales, cycle.final.position_scales,
-        )  # fmt: skip
+        )
     hold = cycle.station.catch_x_m - gs.cg_offset_on_slide_m - gs.winch_x_m + cradle
     weight = plant.aircraft.mass_kg * g
     precise_limit = cycle.schedule.precise_heading_error_rad
@@ -139,7 +139,7 @@ def cycle_design(plant: PlantParams, controller: str = "chapter",
                        cycle.approach.tension_fraction * weight, approach_range, approach_far,
                        final_schedule, controller=controller,
                        precise_heading_error_rad=precise_limit,
-                       speed_table=table, turn_rate_rad_s=turn_rate)  # fmt: skip
+                       speed_table=table, turn_rate_rad_s=turn_rate)
 
 
 def circuit(plant: PlantParams, cycle: CycleSettings, controller: str,
@@ -170,7 +170,7 @@ def circuit(plant: PlantParams, cycle: CycleSettings, controller: str,
 
 @lru_cache(maxsize=32)
 def cached_design(plant: PlantParams, controller: str, settings: RunSettings,
-                   cycle: CycleSettings, airframe: Airframe = FOAM_168) -> CycleDesign:  # fmt: skip
+                   cycle: CycleSettings, airframe: Airframe = FOAM_168) -> CycleDesign:
     """:func:`cycle_design`, once per process for equal (frozen, hashable) arguments: the
     better controllers' 14 trims and LQR designs took 0.5 s, half of a campaign flight."""
     return cycle_design(plant, controller, settings, cycle, airframe)

@@ -78,7 +78,7 @@ def run_flight(
             "design", design.controller, f"a design made for the {controller!r} controller")
     # the design does not depend on the logging or the time-out: one design for all of them
     design = design or cached_design(plant, controller, replace(settings, log_every=1),
-                                      replace(cycle, max_flight_s=1.0), airframe)  # fmt: skip
+                                      replace(cycle, max_flight_s=1.0), airframe)
     return CycleFlight(plant, wind, seed, controller, settings, cycle, design, airframe).fly()
 
 

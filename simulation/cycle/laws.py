@@ -138,7 +138,7 @@ def on_rails(plant: PlantParams, x_m: float, y_m: float) -> bool:
 
 
 def classify_touchdown(plant: PlantParams, x_m: float, y_m: float, sink_rate_ms: float,
-                       cycle: CycleSettings) -> str:  # fmt: skip
+                       cycle: CycleSettings) -> str:
     """Outcome of a touch-down at the cradle height: ``crash`` (sink rate above the limit),
     ``landed`` (inside the rails' footprint, the cradle engages) or ``off_rails``."""
     if sink_rate_ms > cycle.max_sink_rate_ms:

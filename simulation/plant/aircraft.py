@@ -78,7 +78,7 @@ def rotation(phi, theta, psi):
         cth * cps, sph * sth * cps - cph * sps, cph * sth * cps + sph * sps,
         cth * sps, sph * sth * sps + cph * cps, cph * sth * sps - sph * cps,
         -sth, sph * cth, cph * cth,
-    )  # fmt: skip
+    )
 
 
 @njit(cache=True)

@@ -275,7 +275,7 @@ _PACKED_FIELDS = (
     "aileron_rate_max_rad_s", "elevator_rate_max_rad_s", "rudder_rate_max_rad_s",
     "flaps_rate_max_rad_s",
     "span_m", "aspect_ratio",
-)  # fmt: skip
+)
 
 I_CL0 = 0
 I_CL_ALPHA = 1
@@ -498,7 +498,7 @@ def aero_force_moment(v_air_body, omega_body, surfaces, rho, coeffs):
         omega_body[0], omega_body[1], omega_body[2],
         surfaces[0], surfaces[1], surfaces[2], surfaces[3],
         rho, coeffs,
-    )  # fmt: skip
+    )
     force = np.empty(3)
     moment = np.empty(3)
     force[0] = fx

@@ -102,7 +102,7 @@ class DesignInputs:
                 raise DesignError(f"design.{name}", value, f"within [{lo:g}, {hi:g}] {unit}")
         for name in ("drag_coefficient", "climb_rate_ms", "takeoff_speed_ms", "wing_area_m2",
                      "air_density_kg_m3", "gravity_ms2", "thrust_N", "onboard_power_W",
-                     "ground_power_W"):  # fmt: skip
+                     "ground_power_W"):
             if not getattr(self, name) > 0.0:
                 raise DesignError(f"design.{name}", getattr(self, name), "> 0")
         if not 0.0 < self.propeller_efficiency <= 1.0:

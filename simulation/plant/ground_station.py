@@ -37,7 +37,7 @@ def winch_acceleration(torque_Nm, tension_N, speed_rad_s, radius_m, inertia_kgm2
 def slide_acceleration(
     torque_Nm, force_on_slide_N, speed_ms, radius_m, drum_inertia_kgm2, drum_friction_Nms,
     moving_mass_kg, rails_friction_kg_s,
-):  # fmt: skip
+):
     """x_s'' [m/s^2] of the slide tied to the drum.
 
     ``(u_M2 / r_2 - (b_2 / r_2^2 + c_r) x_s' + F) / (J_2 / r_2^2 + m)``, ``F`` the other

@@ -89,7 +89,7 @@ STATE_NAMES = (
     "phi_rad", "theta_rad", "psi_rad", "p_rad_s", "q_rad_s", "r_rad_s",
     "work_M1_J", "work_M2_J", "work_friction_J", "work_aero_J", "work_thrust_J",
     "work_tether_loads_J", "energy_onboard_J", "work_capture_J",
-)  # fmt: skip
+)
 
 # ---- input layout ------------------------------------------------------------------------------
 U_M1, U_M2, U_AIL, U_ELE, U_RUD, U_FLP, U_THR = 0, 1, 2, 3, 4, 5, 6
@@ -97,7 +97,7 @@ NU = 7
 INPUT_NAMES = (
     "torque_M1_Nm", "torque_M2_Nm", "aileron_rad", "elevator_rad", "rudder_rad", "flaps_rad",
     "thrust_N",
-)  # fmt: skip
+)
 
 MODE_ON_SLIDE = 1
 MODE_FREE = 2
@@ -280,7 +280,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
     lx, ly, lz = tether_lumped_loads(
         ex, ey, ez, free, vxi - wx, vyi - wy, vzi - wz, rho, p[P_TCD], p[P_TD],
         p[P_TDSHARE], p[P_MU], p[P_TWSHARE], g, -x[X_PZ], tension,
-    )  # fmt: skip
+    )
     p_ob = propeller_power(thrust, ur, rho, p[P_AP], p[P_ETA])
 
     for i in range(NX):
@@ -321,7 +321,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
             ub, vb, wb, pr, qr, rr,
             fax + thrust + gbx, fay + gby, faz + gbz, max_, may, maz,
             m, p[P_JX], p[P_JY], p[P_JZ], p[P_JXZ],
-        )  # fmt: skip
+        )
         out[X_U], out[X_V], out[X_W] = du, dv, dw
         dphi, dth, dpsi = euler_rates(phi, theta, pr, qr, rr)
         out[X_PHI], out[X_THETA], out[X_PSI] = dphi, dth, dpsi
@@ -340,7 +340,7 @@ def rhs_into(t, x, u, mode, wx, wy, wz, p, coeffs, out):
 
 
 def rhs(t: float, x: np.ndarray, u: np.ndarray, wind: np.ndarray, p: np.ndarray,
-        coeffs: np.ndarray, mode: int = MODE_FREE) -> np.ndarray:  # fmt: skip
+        coeffs: np.ndarray, mode: int = MODE_FREE) -> np.ndarray:
     """dx/dt at ``(t, x, u)`` in the constant wind vector ``wind`` (inertial, m/s); pure.
 
     ``p`` from :func:`pack_plant`, ``coeffs`` from ``airframe_coefficients``; ``mode`` is
@@ -350,7 +350,7 @@ def rhs(t: float, x: np.ndarray, u: np.ndarray, wind: np.ndarray, p: np.ndarray,
     rhs_into(
         float(t), np.asarray(x, float), np.asarray(u, float), int(mode),
         float(wind[0]), float(wind[1]), float(wind[2]), p, coeffs, out,
-    )  # fmt: skip
+    )
     return out
 
 
@@ -430,7 +430,7 @@ def _lqr_row(gain, utrim, j, d0, d1, d2, d3, d4, d5, d6, d7, d8):
         gain[j, 0] * d0 + gain[j, 1] * d1 + gain[j, 2] * d2 + gain[j, 3] * d3
         + gain[j, 4] * d4 + gain[j, 5] * d5 + gain[j, 6] * d6 + gain[j, 7] * d7
         + gain[j, 8] * d8
-    )  # fmt: skip
+    )
 
 
 @njit(cache=True)
@@ -547,7 +547,7 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         tau1 = (
             c[C_WINCH_KP] * err1 - c[C_WINCH_KD] * x[X_DTH1]
             - r1 * tension + p[P_B1] * x[X_DTH1]
-        )  # fmt: skip
+        )
         if c[C_HOLD_BRAKE] > 0.0 and err1 * x[X_DTH1] > 0.0:
             # braking curve: once the stopping angle at full torque (plus a step) reaches the
             # angle to go, full torque against the motion; the PD alone switches on a line,
@@ -601,7 +601,7 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
     cs[CS_FLP] = _rate_limit(
         cs[CS_FLP], c[C_FLAPS_CMD], coeffs[I_FLAPS_RATE_MAX], coeffs[I_FLAPS_MIN],
         coeffs[I_FLAPS_MAX], dt,
-    )  # fmt: skip
+    )
     if c[C_PROP_ON] > 0.0 and mode == MODE_FREE:
         tmax = thrust_limit(axial, p[P_RHO], p[P_AP], p[P_ETA], p[P_PROP_T], p[P_PROP_P])
         cs[CS_THR] = min(max(t_cmd, 0.0), tmax)
@@ -653,7 +653,7 @@ def _log_row(row, t, x, u, mode, p, coeffs, wx, wy, wz):
 def advance(
     x, t, mode, n_steps, dt, p, coeffs, c, gain, xref, utrim, cs, wind_t, wind_w,
     log, log_row, log_every, step_count,
-):  # fmt: skip
+):
     """Advance the closed loop by up to ``n_steps`` fixed RK4 steps of ``dt``, in place.
 
     Controllers are sampled at the start of each step (:func:`controllers`). The lift-off (mode 1

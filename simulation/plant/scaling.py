@@ -95,13 +95,13 @@ _REF_AIRSPEED_MS = REF_AIRSPEED_MS
 _DYNAMIC_LENGTHS = ("final_distance_m", "glide_lookahead_m", "min_lookahead_m",
                     "min_lookahead_precise_m", "max_lookahead_precise_m", "go_around_window_m",
                     "go_around_last_m", "go_around_climb_m", "arm_length_m",
-                    "approach_release_m")  # fmt: skip
+                    "approach_release_m")
 #: ... and those that scale with the span (geometry of the aircraft and the rails). The glide's
 #: aim below the cradle height stays the presets' 2 cm: it only makes the glide line cross the
 #: cradle height, and scaled with the span (24 cm at 20 m) it moved the 20 m design's mean
 #: touch-down 4 m short of the aim point on a 3.35-deg glide
 _GEOMETRIC_LENGTHS = ("catch_reach_m", "go_around_dh_m", "go_around_y_m", "aim_lead_m",
-                      "aim_lead_precise_m")  # fmt: skip
+                      "aim_lead_precise_m")
 #: the guidance rates [1/s] of CycleSettings that scale with the inverse Froude time
 _RATES = ("final_k_gamma", "chapter_final_k_gamma")
 
@@ -141,7 +141,7 @@ def scaled_airframe(span_m: float, aspect_ratio: float, base: Airframe = FOAM_16
         elevator_rate_max_rad_s=base.elevator_rate_max_rad_s * froude,
         rudder_rate_max_rad_s=base.rudder_rate_max_rad_s * froude,
         flaps_rate_max_rad_s=base.flaps_rate_max_rad_s * froude,
-    )  # fmt: skip
+    )
 
 
 def _takeoff_configuration(airframe: Airframe, cl_design: float,
@@ -417,7 +417,7 @@ def _size_ground_station(s: _Scales, af: _SizedAirframe, aircraft: AircraftParam
         drum_peak_torque_Nm=force * r2, rails_length_m=rails_length,
         rails_width_m=rules.rails_width_per_span * d.wingspan_m,
         winch_x_m=-0.5 * rails_length - 0.5 * span_scale, cg_height_on_slide_m=cradle_h,
-    )  # fmt: skip
+    )
     if "rails_length_m" in changes and "winch_x_m" not in changes:
         rails = changes["rails_length_m"]  # the winch stays its distance behind the rails
         if isinstance(rails, int | float):
@@ -456,7 +456,7 @@ def _size_tether(s: _Scales, changes: dict[str, Any]) -> TetherParams:
         youngs_modulus_Pa=rules.tether_modulus_Pa,
         diameter_m=math.sqrt(4.0 * t_area / math.pi), density_kg_m3=rules.tether_density_kg_m3,
         breaking_elongation=rules.tether_strength_Pa / rules.tether_modulus_Pa,
-    )  # fmt: skip
+    )
     return _apply(tether, changes, "tether")
 
 
@@ -537,7 +537,7 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
         base_gains, k_gamma=base_gains.k_gamma / tg,
         max_pitch_rate_rad_s=base_gains.max_pitch_rate_rad_s / tg,
         heading_filter_s=base_gains.heading_filter_s * tg,
-        k_beta=base_gains.k_beta / tg)  # fmt: skip
+        k_beta=base_gains.k_beta / tg)
     climb_alt = pattern.altitude_m * 30.0 / 25.0
     v_ratio = pattern.v_pattern / _REF_AIRSPEED_MS
     latch = rules.stall_margin * _stall_speed_takeoff(s, af) / af.v_star
@@ -548,7 +548,7 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
         liftoff_speed_ramp_ms2=rules.liftoff_speed_ramp_g * g, slide_loop_with_aircraft=True,
         release_speed_fraction=min(0.95, max(0.6, latch)),
         liftoff_thrust_fraction=rules.liftoff_thrust_fraction,
-        climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))  # fmt: skip
+        climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))
     return _apply(run, changes, "run")
 
 

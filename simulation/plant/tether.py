@@ -60,7 +60,7 @@ def tether_elastic_energy(length_m, unstretched_m, axial_stiffness_N):
 def tether_lumped_loads(
     ex, ey, ez, free_length_m, vrx, vry, vrz, rho, drag_coefficient, diameter_m,
     drag_share, mass_per_length, weight_share, g, height_m, tension_N,
-):  # fmt: skip
+):
     """Share of the tether's drag and weight lumped at the aircraft, inertial frame [N].
 
     ``(ex, ey, ez)``: unit vector from the pulley to the aircraft; ``(vrx, vry, vrz)``: the

@@ -93,7 +93,7 @@ def test_campaign_job_flies_the_chosen_turbulence(inline_service):
     flights = inline_service.result(job).tables["flights"]
     assert list(flights["disturbance"]) == ["dryden"]
     direct = run_campaign(campaign_tasks(["light"], [2.0], 1, 5, "scheduled+go-around",
-                                         "dryden"), workers=1).flights  # fmt: skip
+                                         "dryden"), workers=1).flights
     pd.testing.assert_frame_equal(flights, direct, check_dtype=False)
     with pytest.raises(JobParamsError) as err:
         inline_service.submit("campaign", {**params, "disturbance": "storm"})

@@ -77,7 +77,7 @@ CHANNELS = {
     "phi": "rad", "theta": "rad", "psi": "rad",
     "p": "rad/s", "q": "rad/s", "r": "rad/s",
     "airspeed": "m/s", "alpha": "rad", "beta": "rad", "altitude": "m",
-}  # fmt: skip
+}
 
 
 @dataclass(frozen=True)
@@ -103,13 +103,13 @@ class FlightCase:
 
     @classmethod
     def from_aircraft(cls, name: str, aircraft: AircraftParams, airframe: Airframe,
-                      speed_ms: float, **kw: float) -> FlightCase:  # fmt: skip
+                      speed_ms: float, **kw: float) -> FlightCase:
         return cls(
             name=name, airframe=airframe, mass_kg=aircraft.mass_kg,
             jxx=aircraft.inertia_xx_kgm2, jyy=aircraft.inertia_yy_kgm2,
             jzz=aircraft.inertia_zz_kgm2, jxz=aircraft.inertia_xz_kgm2,
             speed_ms=speed_ms, **kw,
-        )  # fmt: skip
+        )
 
     def trim(self):
         return longitudinal_trim(
@@ -147,7 +147,7 @@ def project_plant(case: FlightCase, base: AircraftParams) -> tuple[np.ndarray, n
     aircraft = dataclasses.replace(
         base, mass_kg=case.mass_kg, inertia_xx_kgm2=case.jxx, inertia_yy_kgm2=case.jyy,
         inertia_zz_kgm2=case.jzz, inertia_xz_kgm2=case.jxz,
-    )  # fmt: skip
+    )
     params = PlantParams(
         aircraft=aircraft,
         tether=TetherParams(density_kg_m3=0.0, drag_coefficient=0.0),
@@ -158,7 +158,7 @@ def project_plant(case: FlightCase, base: AircraftParams) -> tuple[np.ndarray, n
 
 
 def fly_project(case: FlightCase, base: AircraftParams, duration_s: float, dt: float,
-                every: int = 1) -> dict[str, np.ndarray]:  # fmt: skip
+                every: int = 1) -> dict[str, np.ndarray]:
     """The free flight in the project's model: fixed-step RK4 on ``hybrid.rhs_into``."""
     p, coeffs = project_plant(case, base)
     trim = case.trim()
@@ -206,7 +206,7 @@ def fly_project(case: FlightCase, base: AircraftParams, duration_s: float, dt: f
         "beta": np.arctan2(vb, np.sqrt(ub**2 + wb**2)),
         "altitude": -xs[:, hy.X_PZ],
         "max_tension_N": np.array(max_tension),
-    }  # fmt: skip
+    }
 
 
 # ---- the JSBSim model -------------------------------------------------------------------------
@@ -265,7 +265,7 @@ def aircraft_xml(case: FlightCase, *, thrust_N: float, elevator_trim_rad: float,
                  jyy: float | None = None, jzz: float | None = None,
                  jxz: float | None = None, negated_crossproduct: bool = False,
                  rate_span_m: float | None = None,
-                 rate_chord_m: float | None = None) -> str:  # fmt: skip
+                 rate_chord_m: float | None = None) -> str:
     """The JSBSim aircraft file of ``case`` at the trim ``thrust_N``, ``elevator_trim_rad``.
 
     The other keywords break the model on purpose (what the comparison must detect): another
@@ -326,7 +326,7 @@ def aircraft_xml(case: FlightCase, *, thrust_N: float, elevator_trim_rad: float,
               _op("cos", _p(alpha))),
         _prod(_v(a.CL_de), _p(A + "elevator")),
         _prod(_v(a.CL_q), _p(A + "qn")),
-    ))  # fmt: skip
+    ))
     pre += _fn(A + "CD", _sum(
         _prod(_p(A + "one-minus-sigma"), _sum(
             _v(a.CD0), _prod(_v(k_induced), _p(A + "cl-lin"), _p(A + "cl-lin")))),
@@ -334,19 +334,19 @@ def aircraft_xml(case: FlightCase, *, thrust_N: float, elevator_trim_rad: float,
         _linear([(a.CD_flap, A + "abs-flaps"), (a.CD_q, A + "qn"),
                  (a.CD_da, A + "abs-aileron"), (a.CD_de, A + "abs-elevator"),
                  (a.CD_dr, A + "abs-rudder")]),
-    ))  # fmt: skip
+    ))
     pre += _fn(A + "CY", _linear([
         (a.CY_beta, beta), (a.CY_p, A + "pn"), (a.CY_r, A + "rn"),
-        (a.CY_da, A + "aileron"), (a.CY_dr, A + "rudder")]))  # fmt: skip
+        (a.CY_da, A + "aileron"), (a.CY_dr, A + "rudder")]))
     pre += _fn(A + "Cl", _linear([
         (a.Cl_beta, beta), (a.Cl_p, A + "pn"), (a.Cl_r, A + "rn"),
-        (a.Cl_da, A + "aileron"), (a.Cl_dr, A + "rudder")]))  # fmt: skip
+        (a.Cl_da, A + "aileron"), (a.Cl_dr, A + "rudder")]))
     pre += _fn(A + "Cm", _linear([
         (a.Cm_alpha, alpha), (a.Cm_q, A + "qn"), (a.Cm_de, A + "elevator"),
-        (a.Cm_flap, A + "flaps")], a.Cm0))  # fmt: skip
+        (a.Cm_flap, A + "flaps")], a.Cm0))
     pre += _fn(A + "Cn", _linear([
         (a.Cn_beta, beta), (a.Cn_p, A + "pn"), (a.Cn_r, A + "rn"),
-        (a.Cn_da, A + "aileron"), (a.Cn_dr, A + "rudder")]))  # fmt: skip
+        (a.Cn_da, A + "aileron"), (a.Cn_dr, A + "rudder")]))
 
     def axis(name: str, frame: str, coef: str, length_ft: float | None) -> str:
         k = s_ft2 if length_ft is None else s_ft2 * length_ft
@@ -412,13 +412,13 @@ _JSB_CHANNELS = {
     "r": ("velocities/r-rad_sec", 1.0),
     "airspeed": ("velocities/vt-fps", FT_M), "alpha": ("aero/alpha-rad", 1.0),
     "beta": ("aero/beta-rad", 1.0), "altitude": ("position/h-sl-ft", FT_M),
-}  # fmt: skip
+}
 #: Adams-Bashforth 4 (FGPropagate's eAdamsBashforth4)
 AB4 = 5
 
 
 def fly_jsbsim(case: FlightCase, root: Path, duration_s: float, dt: float, every: int = 1,
-               **variant) -> dict[str, np.ndarray]:  # fmt: skip
+               **variant) -> dict[str, np.ndarray]:
     """The free flight in JSBSim; ``variant``: keywords of :func:`aircraft_xml`."""
     import jsbsim
 
@@ -444,7 +444,7 @@ def fly_jsbsim(case: FlightCase, root: Path, duration_s: float, dt: float, every
         "ic/u-fps": v * math.cos(trim.alpha_rad), "ic/v-fps": 0.0,
         "ic/w-fps": v * math.sin(trim.alpha_rad),
         "ic/p-rad_sec": 0.0, "ic/q-rad_sec": 0.0, "ic/r-rad_sec": 0.0,
-    }  # fmt: skip
+    }
     for key, value in ic.items():
         fdm[key] = value
     fdm.run_ic()
@@ -470,7 +470,7 @@ def fly_jsbsim(case: FlightCase, root: Path, duration_s: float, dt: float, every
         "g": fdm["accelerations/gravity-ft_sec2"] * FT_M,
         "u": fdm["velocities/u-fps"] * FT_M, "w": fdm["velocities/w-fps"] * FT_M,
         "theta": fdm["attitude/theta-rad"],
-    }  # fmt: skip
+    }
     i = 0
     for k in range(n):
         fdm.run()

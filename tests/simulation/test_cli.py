@@ -14,13 +14,13 @@ from hypothesis import strategies as st
 from simulation.__main__ import main
 
 REQUIRED = ("liftoff_distance_m", "liftoff_speed_ms", "slide_travel_m", "peak_slide_power_W",
-            "peak_onboard_power_W", "peak_winch_power_W", "max_tension_N", "outcome")  # fmt: skip
+            "peak_onboard_power_W", "peak_winch_power_W", "max_tension_N", "outcome")
 
 
 def test_json_output_has_the_required_keys(capsys, tmp_path):
     csv = tmp_path / "ts.csv"
     code = main(["takeoff", "--aircraft", "light", "--duration", "3", "--format", "json",
-                 "--csv", str(csv)])  # fmt: skip
+                 "--csv", str(csv)])
     assert code == 0
     out = json.loads(capsys.readouterr().out)
     for key in REQUIRED:
@@ -59,7 +59,7 @@ def test_bad_arguments_one_line_exit_2(capsys, argv, names):
 
 @settings(max_examples=40, deadline=None)
 @given(st.one_of(st.floats(max_value=-1e-9), st.floats(min_value=20.0001),
-                 st.just(float("nan")), st.just(float("inf"))))  # fmt: skip
+                 st.just(float("nan")), st.just(float("inf"))))
 def test_any_out_of_range_wind_is_rejected(value):
     import contextlib
     import io
@@ -72,7 +72,7 @@ def test_any_out_of_range_wind_is_rejected(value):
 
 def test_subprocess_bad_argument_has_no_traceback():
     proc = subprocess.run([sys.executable, "-m", "simulation", "takeoff", "--aircraft", "x"],
-                          capture_output=True, text=True, timeout=120)  # fmt: skip
+                          capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "--aircraft" in proc.stderr
     assert "heavy" in proc.stderr and "light" in proc.stderr

@@ -12,18 +12,18 @@ from simulation.__main__ import main
 SUMMARY_KEYS = {
     "aircraft", "wind_ms", "flights", "landed_pct", "off_rails_pct", "failure_pct",
     "mean_x_m", "std_x_m", "mean_y_m", "std_y_m", "mean_speed_ms", "std_speed_ms",
-}  # fmt: skip
+}
 
 
 def test_run_json_and_csv(capsys, tmp_path):
     csv = tmp_path / "cycle.csv"
     code = main(["run", "--aircraft", "light", "--disturbance", "none", "--format", "json",
-                 "--csv", str(csv)])  # fmt: skip
+                 "--csv", str(csv)])
     assert code == 0
     out = json.loads(capsys.readouterr().out)
     assert out["outcome"] == "landed"
     for key in ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
-                "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s"):  # fmt: skip
+                "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s"):
         assert key in out
     assert out["invariants"]["passed"] is True
     df = pd.read_csv(csv)
@@ -35,7 +35,7 @@ def test_campaign_json_with_progress(capsys, tmp_path):
     out_file = tmp_path / "c.json"
     code = main(["campaign", "--aircraft", "light", "--wind", "0,2", "--flights", "2",
                  "--seed", "5", "--workers", "2", "--format", "json", "--progress", "always",
-                 "-o", str(out_file)])  # fmt: skip
+                 "-o", str(out_file)])
     assert code == 0
     err = capsys.readouterr().err
     assert "4/4" in err and "flight/s" in err  # tqdm's count and rate
@@ -46,14 +46,14 @@ def test_campaign_json_with_progress(capsys, tmp_path):
 
 def test_campaign_with_dryden_turbulence(capsys):
     assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
-                 "--workers", "1", "--disturbance", "dryden", "--format", "json"]) == 0  # fmt: skip
+                 "--workers", "1", "--disturbance", "dryden", "--format", "json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["disturbance"] == "dryden"
     assert doc["flights"][0]["disturbance"] == "dryden"
     assert doc["summary"][0]["flights"] == 1
     # the same flight in still air: the turbulence was flown, not only named
     assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
-                 "--workers", "1", "--disturbance", "none", "--format", "json"]) == 0  # fmt: skip
+                 "--workers", "1", "--disturbance", "none", "--format", "json"]) == 0
     calm = json.loads(capsys.readouterr().out)
     assert calm["flights"][0]["seed"] == doc["flights"][0]["seed"]
     assert calm["flights"][0]["touchdown_y_m"] != doc["flights"][0]["touchdown_y_m"]
@@ -73,13 +73,13 @@ def test_gust_period_changes_the_wind_flown(capsys):
 
 def test_campaign_csv_and_text(capsys):
     assert main(["campaign", "--aircraft", "heavy", "--wind", "0", "--flights", "1",
-                 "--workers", "1", "--format", "csv"]) == 0  # fmt: skip
+                 "--workers", "1", "--format", "csv"]) == 0
     out = capsys.readouterr().out
     assert out.splitlines()[0].startswith(
         "index,aircraft,wind_ms,seed,controller,disturbance,gust_period_s,gust_amplitude,w20_ms,"
         "outcome")
     assert main(["campaign", "--aircraft", "light", "--wind", "0", "--flights", "1",
-                 "--workers", "1"]) == 0  # fmt: skip
+                 "--workers", "1"]) == 0
     assert "landed_pct" in capsys.readouterr().out
 
 
@@ -108,7 +108,7 @@ def test_bad_arguments_one_line_exit_2(capsys, argv, arg):
 
 def test_campaign_is_quiet_off_a_terminal_and_refuses_empty_list_items(capsys):
     assert main(["campaign", "--aircraft", "light", "--wind", "2", "--flights", "1",
-                 "--workers", "1", "--format", "json"]) == 0  # fmt: skip
+                 "--workers", "1", "--format", "json"]) == 0
     assert capsys.readouterr().err == ""  # stderr is not a terminal here: no bar
     for args in (["--wind", "0,,6"], ["--aircraft", "light,"]):
         assert main(["campaign", *args, "--flights", "1"]) == 2

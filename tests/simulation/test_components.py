@@ -143,17 +143,17 @@ def test_lumped_tether_weight_half_when_short_capped_by_the_sag_when_long():
     mu, g = 970 * math.pi * 1e-6, 9.81
     # short, taut: half the weight of the free length
     _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
-                                   0.25, mu, 0.5, g, 10.0, 50.0)  # fmt: skip
+                                   0.25, mu, 0.5, g, 10.0, 50.0)
     assert fz == pytest.approx(0.5 * mu * g * 20.0)
     # 2 km at 3 N and 30 m up: only the hanging part down to the catenary's lowest point
     _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 2000.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
-                                   0.25, mu, 0.5, g, 30.0, 3.0)  # fmt: skip
+                                   0.25, mu, 0.5, g, 30.0, 3.0)
     a = 3.0 / (mu * g)
     assert fz == pytest.approx(mu * g * math.sqrt(30.0**2 + 2 * a * 30.0))
     assert fz < 0.1 * 0.5 * mu * g * 2000.0
     # slack: a tether hanging straight down
     _, _, fz = tether_lumped_loads(1.0, 0.0, 0.0, 2000.0, 0.0, 0.0, 0.0, 1.2, 1.0, 0.002,
-                                   0.25, mu, 0.5, g, 30.0, 0.0)  # fmt: skip
+                                   0.25, mu, 0.5, g, 30.0, 0.0)
     assert fz == pytest.approx(mu * g * 30.0)
 
 
@@ -162,9 +162,9 @@ def test_lumped_tether_drag_opposes_the_cross_flow_only():
 
     # motion along the tether: no drag; across it: 1/4 of 1/2 rho Cd d l v^2
     assert tether_lumped_loads(1.0, 0.0, 0.0, 100.0, 10.0, 0.0, 0.0, 1.2, 1.0, 0.002, 0.25,
-                               0.0, 0.5, 9.81, 10.0, 0.0) == (0.0, 0.0, 0.0)  # fmt: skip
+                               0.0, 0.5, 9.81, 10.0, 0.0) == (0.0, 0.0, 0.0)
     fx, fy, fz = tether_lumped_loads(1.0, 0.0, 0.0, 100.0, 0.0, 10.0, 0.0, 1.2, 1.0, 0.002,
-                                     0.25, 0.0, 0.5, 9.81, 10.0, 0.0)  # fmt: skip
+                                     0.25, 0.0, 0.5, 9.81, 10.0, 0.0)
     assert (fx, fz) == (0.0, 0.0)
     assert fy == pytest.approx(-0.25 * 0.5 * 1.2 * 0.002 * 100.0 * 100.0)
 
@@ -212,7 +212,7 @@ def test_torque_free_rotation_conserves_energy_and_momentum_with_jxz():
 
     def f(w):
         _, _, _, dp, dq, dr = rigid_body_accelerations(0, 0, 0, *w, 0, 0, 0, 0, 0, 0, m, jx, jy,
-                                                       jz, jxz)  # fmt: skip
+                                                       jz, jxz)
         return np.array([dp, dq, dr])
 
     j = np.array([[jx, 0, -jxz], [0, jy, 0], [-jxz, 0, jz]])

@@ -89,7 +89,7 @@ def _fly(p, x, c, cs, setup, seconds, dt=2e-3):
         x, 0.0, H.MODE_FREE, int(round(seconds / dt)), dt, p, COEFFS, c,
         np.ascontiguousarray(setup.lqr.gain), setup.trim.aircraft_state.copy(),
         setup.trim.aircraft_input.copy(), cs, wt, ww, log, 0, 50, 0,
-    )  # fmt: skip
+    )
     assert ev == H.EV_NONE
     return log[:row]
 

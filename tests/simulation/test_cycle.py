@@ -148,7 +148,7 @@ def test_touchdown_located_exactly_and_capture_conserves_momentum():
     wt, ww = np.array([0.0, 10.0]), np.zeros((2, 3))
     log = np.zeros((10, H.NLOG))
     t, mode, ev, _, steps = H.advance(x, 0.0, H.MODE_FREE, 1000, 2e-3, p, coeffs, c, gain, xref,
-                                      utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                                      utrim, cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_TOUCHDOWN and mode == H.MODE_FREE
     assert abs(H.touchdown_residual(x, p)) < 1e-9  # bisected to the cradle height
     assert 0.0 < t < 0.2
@@ -177,7 +177,7 @@ def test_touchdown_not_reported_unless_armed():
     wt, ww = np.array([0.0, 10.0]), np.zeros((2, 3))
     log = np.zeros((10, H.NLOG))
     *_, ev, _, _ = H.advance(x, 0.0, H.MODE_FREE, 1000, 2e-3, p, coeffs, c, gain, xref, utrim,
-                             cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                             cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_GROUND  # it flew on to the ground
 
 
@@ -327,7 +327,7 @@ def test_disturbed_flights_over_several_seeds():
     rows = [flight_row("light", 2.0, s, "scheduled") for s in range(4)]
     df = pd.DataFrame(rows)
     assert set(df["outcome"]) <= {"landed", "off_rails", "stall", "crash", "tether_break",
-                                  "timeout"}  # fmt: skip
+                                  "timeout"}
     assert (df["outcome"].isin(["landed", "off_rails"])).sum() >= 2
     down = df.dropna(subset=["touchdown_x_m"])
     assert np.all(np.abs(down["touchdown_y_m"]) < 3.0)
@@ -355,7 +355,7 @@ def test_lateral_position_model_matches_the_ground_track_kinematics():
     d = cycle_design(plant_preset("light"), "scheduled")
     trim = d.setup.trim
     p = H.pack_plant(plant_preset("light"), d.setup.ground_station.initial_slack_m,
-                     FOAM_168.slide_pitch_rad)  # fmt: skip
+                     FOAM_168.slide_pitch_rad)
     a, b = linearize(p, airframe_coefficients(FOAM_168), trim)
     aa, bb = lateral_position_model(a, b, trim.state)
     # dY/dt of the full kinematics, by central differences in every one of the 9 states
@@ -431,7 +431,7 @@ def test_steady_cross_wind_final_crabs_and_holds_the_axis():
 def test_final_lqr_brings_a_large_offset_back_in_the_full_model():
     # a long final that starts metres off the axis (the aileron saturates at ~0.2 m of offset)
     res = run_flight("light", 0.0, None, "scheduled", "none",
-                     cycle=CycleSettings.from_flat(final_distance_m=330.0))  # fmt: skip
+                     cycle=CycleSettings.from_flat(final_distance_m=330.0))
     df = res.timeseries
     final = df[df["phase"] == Phase.FINAL.value]
     assert abs(final["pY_m"].iloc[0]) > 1.0
@@ -448,12 +448,12 @@ def test_approach_tension_released_by_a_go_around_and_pattern_checked():
     df = res.timeseries
     weight = plant_preset("heavy").aircraft.mass_kg * 9.81
     second = df[(df["phase"] == Phase.PATTERN.value)
-                & (df.index > res.events_of("go_around")[0].t_s)]  # fmt: skip
+                & (df.index > res.events_of("go_around")[0].t_s)]
     # the circuit flown again at the flight's tension (10 % of the weight), not the approach's
     assert second["tension_N"].median() == pytest.approx(0.1 * weight, rel=0.3)
     with pytest.raises(Exception, match="approach_range_fraction"):
         cycle_design(plant_preset("heavy"), "chapter", cycle=CycleSettings.from_flat(
-            approach_range_fraction=0.99))  # fmt: skip
+            approach_range_fraction=0.99))
 
 
 def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
@@ -469,7 +469,7 @@ def test_approach_tension_is_low_and_the_glide_keeps_the_trim_speed():
         glide = glide[glide["tether_paid_out_m"] < d.approach_range_m]
         weight = plant.aircraft.mass_kg * plant.environment.gravity_m_s2
         assert glide["tension_N"].median() == pytest.approx(cs.approach.tension_fraction * weight,
-                                                            rel=0.3)  # fmt: skip
+                                                            rel=0.3)
         assert (glide["tension_N"] > 0).mean() > 0.9  # still taut
         v_trim = d.setup.trim.airspeed_ms
         assert glide["airspeed_ms"].max() < 1.15 * v_trim
@@ -532,7 +532,7 @@ def test_custom_aircraft_with_a_larger_wing_flies_its_own_airframe():
 
     plant, airframe = custom_plant("light", mass_kg=2.0, wingspan_m=2.1)
     res = run_flight("light", 0.0, None, "scheduled+go-around", "none", plant=plant,
-                     airframe=airframe)  # fmt: skip
+                     airframe=airframe)
     assert res.outcome.value == "landed"
     d = cycle_design(plant, "scheduled+go-around", airframe=airframe)
     # its trim airspeed follows its own wing loading: sqrt(2 m g / (rho S C_L))

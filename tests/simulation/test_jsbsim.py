@@ -45,7 +45,7 @@ from . import jsbsim_model as jm
 jsbsim = pytest.importorskip(
     "jsbsim", minversion="1.2",
     reason="the JSBSim comparison needs the jsbsim package >= 1.2 (pip install jsbsim)",
-)  # fmt: skip
+)
 
 #: largest difference of a channel / its largest excursion from trim, in every channel
 TOLERANCE = 1e-4
@@ -71,13 +71,13 @@ CASES = {
         _HEAVY, name="heavy-jxz-slow", speed_ms=12.0,
         jxz=0.1 * math.sqrt(HEAVY.inertia_xx_kgm2 * HEAVY.inertia_zz_kgm2),
     ),
-}  # fmt: skip
+}
 
 #: smallest excursion from trim a channel must show for its relative measure to mean much
 MIN_EXCURSION = {
     "phi": 0.02, "theta": 0.02, "psi": 0.02, "p": 0.05, "q": 0.05, "r": 0.05,
     "airspeed": 0.1, "alpha": 0.01, "beta": 0.01, "altitude": 0.1,
-}  # fmt: skip
+}
 
 
 def _broken(case: str, what: str) -> dict:
@@ -94,7 +94,7 @@ def _broken(case: str, what: str) -> dict:
         "J_xz of the wrong sign": {"negated_crossproduct": True},
         "rates non-dimensional with the 1.68 m span and chord": {
             "rate_span_m": FOAM_168.span_m, "rate_chord_m": FOAM_168.chord_m},
-    }[what]  # fmt: skip
+    }[what]
 
 
 BROKEN = [
@@ -145,7 +145,7 @@ def test_jsbsim_model_has_the_case_s_mass_inertia_gravity_and_initial_state(case
         "mass_kg": c.mass_kg, "jxx": c.jxx, "jyy": c.jyy, "jzz": c.jzz, "g": c.g,
         "u": c.speed_ms * math.cos(trim.alpha_rad), "w": c.speed_ms * math.sin(trim.alpha_rad),
         "theta": trim.alpha_rad,
-    }  # fmt: skip
+    }
     for key, value in expected.items():
         assert check[key] == pytest.approx(value, rel=1e-9), key
     assert check["jxz"] == pytest.approx(c.jxz, rel=1e-9, abs=1e-15)

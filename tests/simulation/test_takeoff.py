@@ -130,7 +130,7 @@ def test_energy_balance_damping_free():
     """No friction anywhere, no aerodynamics (rho = 0 holds it on the slide): motor work only."""
     base = plant_preset("heavy")
     gs = GroundStationParams(winch_friction_Nms=0.0, drum_friction_Nms=0.0,
-                             rails_friction_kg_s=0.0)  # fmt: skip
+                             rails_friction_kg_s=0.0)
     te = TetherParams(drag_coefficient=0.0)
     plant = dataclasses.replace(base, ground_station=gs, tether=te)
     setup = design_controllers(plant, RunSettings())
@@ -151,7 +151,7 @@ def test_symmetric_inputs_in_symmetric_wind_no_lateral_motion():
     run = simulate(plant_preset("heavy"), WindField(speed_ms=3.0), 20.0)
     df = run.timeseries
     for col in ("pY_m", "v_ms", "phi_rad", "psi_rad", "p_rad_s", "r_rad_s", "aileron_rad",
-                "rudder_rad"):  # fmt: skip
+                "rudder_rad"):
         assert np.abs(df[col]).max() < 1e-9, col
     assert run.outcome is Outcome.OK
 
@@ -165,7 +165,7 @@ def test_head_wind_shortens_the_liftoff(heavy_run):
 def test_step_halving_changes_figures_below_1_percent(heavy_fine_runs):
     coarse, fine = heavy_fine_runs
     for key in ("liftoff_distance_m", "liftoff_speed_ms", "peak_slide_power_W",
-                "peak_onboard_power_W", "peak_winch_power_W"):  # fmt: skip
+                "peak_onboard_power_W", "peak_winch_power_W"):
         assert coarse.metrics[key] == pytest.approx(fine.metrics[key], rel=0.01), key
 
 
@@ -184,7 +184,7 @@ def test_liftoff_located_inside_the_step():
     x = H.initial_state(p)
     log = np.zeros((10, H.NLOG))
     t, mode, ev, _, _ = H.advance(x, 0.0, H.MODE_ON_SLIDE, 10_000, 2e-3, p, COEFFS, c, gain,
-                                  xref, utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                                  xref, utrim, cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_LIFTOFF and mode == H.MODE_FREE
     u = np.zeros(H.NU)
     u[H.U_FLP] = FOAM_168.takeoff_flaps_rad
@@ -201,7 +201,7 @@ def test_slide_overrun_detected_without_the_brake_supervisor():
     x = H.initial_state(p)
     log = np.zeros((10, H.NLOG))
     _, _, ev, _, _ = H.advance(x, 0.0, H.MODE_ON_SLIDE, 5000, 2e-3, p, COEFFS, c, gain, xref,
-                               utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                               utrim, cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_SLIDE_OVERRUN
 
 
@@ -212,7 +212,7 @@ def test_brake_supervisor_keeps_the_slide_on_the_rails():
     x = H.initial_state(p)
     log = np.zeros((10, H.NLOG))
     _, _, ev, _, _ = H.advance(x, 0.0, H.MODE_ON_SLIDE, 2000, 2e-3, p, COEFFS, c, gain, xref,
-                               utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                               utrim, cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_NONE
     assert H.slide_position(x, p) < p[H.P_X_FRONT]
 
@@ -224,7 +224,7 @@ def test_tether_break_detected():
     x = H.initial_state(p)
     log = np.zeros((10, H.NLOG))
     _, _, ev, _, _ = H.advance(x, 0.0, H.MODE_ON_SLIDE, 5000, 2e-3, p, COEFFS, c, gain, xref,
-                               utrim, cs, wt, ww, log, 0, 1000, 0)  # fmt: skip
+                               utrim, cs, wt, ww, log, 0, 1000, 0)
     assert ev == H.EV_TETHER_BREAK
 
 
@@ -244,7 +244,7 @@ def test_rhs_is_pure():
 def test_result_timeseries_columns(heavy_run):
     df = heavy_run.timeseries
     for col in ("tension_N", "tether_paid_out_m", "power_M1_W", "power_M2_W", "power_onboard_W",
-                "phase", "pX_m", "thrust_N", "elevator_rad"):  # fmt: skip
+                "phase", "pX_m", "thrust_N", "elevator_rad"):
         assert col in df.columns
     assert set(df["phase"].unique()) >= {"on_slide", "climb"}
     assert (df.loc[df["phase"] == "on_slide", "mode"] == H.MODE_ON_SLIDE).all()
@@ -291,7 +291,7 @@ def test_cradle_latch_holds_the_aircraft_until_the_release_speed():
 
     latched = run_takeoff("light", wind_ms=6.0, duration_s=2.0)
     free = run_takeoff("light", wind_ms=6.0, duration_s=2.0,
-                       settings=RunSettings(release_speed_fraction=0.0))  # fmt: skip
+                       settings=RunSettings(release_speed_fraction=0.0))
     setup = design_controllers(plant_preset("light"), RunSettings())
     assert latched.metrics["liftoff_speed_ms"] == pytest.approx(setup.release_speed_ms, abs=1e-6)
     assert setup.release_speed_ms == pytest.approx(0.6 * 8.93, abs=0.02)
@@ -314,7 +314,7 @@ def test_aborted_takeoff_is_retried_on_the_rails():
     assert x.min() >= -2.5 - 1e-9 and x.max() < 2.5
     assert run.invariants.energy_balance_rel_error < 1e-4
     never = run_takeoff("heavy", duration_s=5.0, seed=3, disturbance=dist,
-                        settings=RunSettings(takeoff_retries=0))  # fmt: skip
+                        settings=RunSettings(takeoff_retries=0))
     assert never.outcome is Outcome.NO_LIFTOFF
 
 
@@ -327,7 +327,7 @@ def test_takeoff_survives_the_campaign_gusts(name, wind):
 
     for seed in range(5):
         run = run_takeoff(name, wind_ms=wind, duration_s=30.0, seed=seed,
-                          disturbance=UniformHoldDisturbance())  # fmt: skip
+                          disturbance=UniformHoldDisturbance())
         assert run.outcome is Outcome.OK, seed
         assert run.metrics["max_tension_N"] < 0.5 * run.metrics["breaking_tension_N"]
         assert run.invariants.passed
