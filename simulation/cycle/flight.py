@@ -125,6 +125,9 @@ class CycleFlight:
         self.wind_t, self.wind_w = wind.table(cycle.max_flight_s + 1.0, rng)
         _, self.alpha_stall_to = cl_max(airframe, airframe.takeoff_flaps_rad)
         self.alpha_stall = design.stall_alpha_rad
+        self.stall_speed = design.stall_speed_ms
+        self.stall_time_s = settings.stall_time_s
+        self.low_speed_time_s = cycle.protection.low_speed_time_s
         self.go_around_on = controller == "scheduled+go-around"
         self.plan = step_plan(settings, cycle.max_flight_s)
         self.dt = self.plan.dt_hl
@@ -174,10 +177,13 @@ class CycleFlight:
         # bound once: the loop runs 25 times per simulated second
         before, protect, stalled = self._before_phase, self.guidance.protect, self._stalled
         station, integrate = self.station.step, self._integrate
+        phase, handler = None, None
         while self.outcome is None and not kernel.done:
             s = sense.read(self)
             before(s)
-            if HANDLERS[s.ph](self, s):
+            if s.ph is not phase:
+                phase, handler = s.ph, HANDLERS[s.ph]
+            if handler(self, s):
                 break
             protect(self, s)
             if stalled(s) or station(self, s) or integrate():
@@ -187,21 +193,22 @@ class CycleFlight:
     def _before_phase(self, s: Sense) -> None:
         """What every phase shares at the start of a tick: the lift-off speed ramp, the gust
         margin, the airspeed and the LQR's gains scheduled on it, the final's trims reset."""
-        mem, setup = self.memory, self.setup
-        if setup.ramp is not None and mem.v_ramp < math.inf:
-            mem.v_ramp = setup.ramp.apply(mem.v_ramp, self.dt, self.xref, self.utrim0)
+        mem, ramp, ph = self.memory, self.setup.ramp, s.ph
+        if ramp is not None and mem.v_ramp < math.inf:
+            mem.v_ramp = ramp.apply(mem.v_ramp, self.dt, self.xref, self.utrim0)
         self.guidance.before_tick(self, s)
         if s.free:
-            s.airspeed = math.sqrt(s.ur * s.ur + s.vr * s.vr + s.wr * s.wr)
-            if self.design.final_schedule is not None and s.ph is Phase.FINAL:
-                self.design.final_schedule.gain_at(s.airspeed, self.gain)
-            elif self.design.schedule is not None:
-                self.design.schedule.gain_at(s.airspeed, self.gain)
-        if s.ph is not Phase.FINAL:
+            s.airspeed = airspeed = math.sqrt(s.ur * s.ur + s.vr * s.vr + s.wr * s.wr)
+            design = self.design
+            if design.final_schedule is not None and ph is Phase.FINAL:
+                design.final_schedule.gain_at(airspeed, self.gain)
+            elif design.schedule is not None:
+                design.schedule.gain_at(airspeed, self.gain)
+        if ph is not Phase.FINAL:
             self.utrim[:] = self.utrim0
             mem.y_integral = 0.0
-        if s.ph is not Phase.APPROACH and s.ph is not Phase.FINAL:
-            self.xref[1] = 0.0  # the trim's sideslip (the chapter's approach overrides it)
+            if ph is not Phase.APPROACH:
+                self.xref[1] = 0.0  # the trim's sideslip (the chapter's approach overrides it)
 
     def _stalled(self, s: Sense) -> bool:
         """The stall check of every controller: the angle of attack past the stall for
@@ -212,10 +219,9 @@ class CycleFlight:
         alpha = math.atan2(s.wr, s.ur)
         a_lim = self.alpha_stall_to if s.ph is Phase.CLIMB else self.alpha_stall
         mem.stall_time = mem.stall_time + dt if alpha > a_lim else 0.0
-        slow = s.airspeed < self.design.stall_speed_ms and s.t > mem.flight_start + 2.0
+        slow = s.airspeed < self.stall_speed and s.t > mem.flight_start + 2.0
         mem.slow_time = mem.slow_time + dt if slow else 0.0
-        if mem.stall_time > self.settings.stall_time_s or (
-                slow and mem.slow_time > self.cycle.protection.low_speed_time_s):
+        if mem.stall_time > self.stall_time_s or (slow and mem.slow_time > self.low_speed_time_s):
             self.outcome = "stall"
             self.events.append(Event(s.t, "stall", {"alpha_rad": alpha,
                                                     "airspeed_ms": s.airspeed}))

@@ -157,6 +157,14 @@ class PreciseGuidance(ChapterGuidance):
                                if cycle.energy.filter_s > 0 else 1.0)
         self.ff_phases = {Phase[n.upper()]
                           for n in cycle.protection.vertical_gust_feedforward_phases}
+        # per-tick constants, looked up once
+        self.ff_gain = cycle.protection.vertical_gust_feedforward
+        self.ground_height_m = cycle.protection.climb_ground_height_m
+        self.alpha_margin = cycle.protection.protect_alpha_margin_rad
+        self.glide_lookahead_m = cycle.glide.glide_lookahead_m
+        self.glide_from_below = cycle.glide.glide_from_below
+        self.circuit_z = design.pattern.corners[0].z_m
+        self.trim_alpha = setup.trim.alpha_rad
 
     def prepare(self, flight) -> None:
         """The ground station's record of the wind and the launch decision (past its
@@ -219,10 +227,10 @@ class PreciseGuidance(ChapterGuidance):
         """Track the glide line (through the aim point at the glide angle, with the flare) at
         a point ``glide_lookahead_m`` ahead, Eq. (20.17) towards it rather than the aim
         itself; ``heading_ref`` is a course over the ground."""
-        cycle, aim = self.cycle, flight.aim
-        ahead = s.px + cycle.glide.glide_lookahead_m
-        z_line = aim.z_m - glide_rise(cycle, aim.x_m - ahead, self.flare_rad)
-        if cycle.glide.glide_from_below:
+        aim = flight.aim
+        ahead = s.px + self.glide_lookahead_m
+        z_line = aim.z_m - glide_rise(self.cycle, aim.x_m - ahead, self.flare_rad)
+        if self.glide_from_below:
             # not above the pattern altitude: the glide line is met from below, as a glide
             # slope is, rather than climbed to (at the base corner it lies 6-7 m above the
             # circuit, and the climb to it slowed the aircraft in its turn)
@@ -248,19 +256,19 @@ class PreciseGuidance(ChapterGuidance):
         the angle-of-attack margin (not in the climb)."""
         if not s.free:
             return
-        cycle, xref, mem, ph = self.cycle, flight.xref, flight.memory, s.ph
+        xref, mem, ph = flight.xref, flight.memory, s.ph
         airspeed, theta = s.airspeed, s.theta
-        if ph in self.ff_phases and cycle.protection.vertical_gust_feedforward > 0.0:
+        if ph in self.ff_phases and self.ff_gain > 0.0:
             # the measured vertical gust (air data against GPS, Eq. 20.13) changes the angle
             # of attack by w / V: pitch with it, so the lift and the path over the ground
             # stay as they were (the guidance's laws alone act once the path has bent)
-            xref[4] += cycle.protection.vertical_gust_feedforward * s.wz / max(airspeed, 1.0)
-        if ph is Phase.CLIMB and -s.pz < cycle.protection.climb_ground_height_m:
+            xref[4] += self.ff_gain * s.wz / max(airspeed, 1.0)
+        if ph is Phase.CLIMB and -s.pz < self.ground_height_m:
             # just off the rails (a gust may have lifted it off early): no height to trade
             # for speed; hold at least the lift-off pitch, within the angle-of-attack margin
             xref[4] = alpha_protected_pitch(max(xref[4], mem.theta_liftoff), theta,
                                             math.atan2(s.wr, s.ur), flight.alpha_stall_to,
-                                            cycle.protection.protect_alpha_margin_rad)
+                                            self.alpha_margin)
         elif airspeed < self.protect_speed:
             # near the stall speed the pitch reference may not exceed the present pitch (the
             # LQR then trades height for speed)
@@ -269,8 +277,7 @@ class PreciseGuidance(ChapterGuidance):
             self._energy(flight, s)
         if ph is not Phase.CLIMB:
             xref[4] = alpha_protected_pitch(xref[4], theta, math.atan2(s.wr, s.ur),
-                                            flight.alpha_stall,
-                                            cycle.protection.protect_alpha_margin_rad)
+                                            flight.alpha_stall, self.alpha_margin)
 
     def _energy(self, flight, s) -> None:
         """The energy protection: when the thrust has run out (the tether's drag in the far
@@ -283,7 +290,7 @@ class PreciseGuidance(ChapterGuidance):
         if s.ph is Phase.PATTERN or s.ph is Phase.APPROACH:
             flight.xref[4] = min(flight.xref[4], energy_pitch_cap(
                 self.cycle, mem.airspeed_lp, self.energy_speed,
-                s.pz / flight.design.pattern.corners[0].z_m, flight.setup.trim.alpha_rad))
+                s.pz / self.circuit_z, self.trim_alpha))
 
 
 def guidance_for(controller: str, flight) -> ChapterGuidance:

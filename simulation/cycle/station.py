@@ -50,6 +50,11 @@ class GroundStationLogic:
         self.l0_init = flight.p[H.P_L0_INIT]
         self.winch_accel = gs.winch_peak_torque_Nm * self.r1 / gs.winch_inertia_kgm2  # m/s^2
         self.tension_ref_N = gsd.tension_ref_N
+        # per-tick constants, looked up once
+        self.home_m = self.rear + cycle.station.slide_wait_m
+        self.arm_length_m = cycle.station.arm_length_m
+        self.release_m = cycle.approach.release_m
+        self.flight_gain = cycle.station.winch_tension_gain
         self.hold_max_N = flight.hold_max_N
         self.retrier = TakeoffRetries(self.rear, gsd.takeoff_travel_m, cycle.takeoff_retries,
                                       flight.settings.retry_wait_s)
@@ -67,9 +72,13 @@ class GroundStationLogic:
 
     def step(self, flight, s) -> bool:
         """One tick; True when the flight ends here (``flight.outcome`` says how)."""
+        state = self.state
+        if state is StationState.WAITING:  # the most of a flight: straight to the winch
+            self._tension_or_hold(flight, s)
+            return False
         x, c, t = flight.x, self.c, s.t
         slide_at_rest = abs(s.dth2) * self.r2 < 0.01
-        if s.ph is Phase.ON_SLIDE and self.state is StationState.TAKEOFF:
+        if s.ph is Phase.ON_SLIDE and state is StationState.TAKEOFF:
             travel = self.r2 * x[H.X_TH2]
             if self.retrier.step(t, travel, slide_at_rest, c, flight.dt, flight.events):
                 # every attempt stopped on the rails: the aircraft never left the slide, the
@@ -77,12 +86,12 @@ class GroundStationLogic:
                 flight.outcome = "aborted"
                 flight.events.append(Event(t, "no_liftoff"))
                 return True
-        elif self.state is StationState.BRAKING and slide_at_rest:
+        elif state is StationState.BRAKING and slide_at_rest:
             self.state = StationState.RETURNING
             c[H.C_SLIDE_MODE] = H.SLIDE_POSITION
             c[H.C_SLIDE_REF] = self.rear + self.r2 * x[H.X_TH2]
             flight.events.append(Event(t, "slide_stop", {"slide_travel_m": self.r2 * x[H.X_TH2]}))
-        elif self.state is StationState.RETURNING:
+        elif state is StationState.RETURNING:
             self._return_slide(flight.dt)
         if self.state is StationState.RETURNING or self.state is StationState.WAITING:
             self._tension_or_hold(flight, s)
@@ -99,7 +108,7 @@ class GroundStationLogic:
 
     def _return_slide(self, dt: float) -> None:
         c = self.c
-        home = self.rear + self.cycle.station.slide_wait_m
+        home = self.home_m
         step = RETURN_SPEED_MS * dt
         ref = c[H.C_SLIDE_REF]
         c[H.C_SLIDE_REF] = max(home, ref - step) if ref > home else min(home, ref + step)
@@ -109,18 +118,18 @@ class GroundStationLogic:
     def _tension_or_hold(self, flight, s) -> None:
         """The winch's tension in flight and in the approach, until it stops at the hold
         length for the catch."""
-        x, c, cycle, design = flight.x, self.c, self.cycle, self.design
+        x, c, design = flight.x, self.c, self.design
         lp = self.l0_init + self.r1 * s.th1  # the paid-out length
-        self.armed_length = self.armed_length or lp > cycle.station.arm_length_m
+        self.armed_length = self.armed_length or lp > self.arm_length_m
         # the approach: from near the down-wind end back inside the approach range
         self.seen_far = self.seen_far or lp > design.approach_far_m
         landing = self.seen_far and lp < design.approach_range_m
         if landing:
             self.approach_min_lp = min(self.approach_min_lp, lp)
-            if lp > self.approach_min_lp + cycle.approach.release_m:  # climbing away
+            if lp > self.approach_min_lp + self.release_m:  # climbing away
                 self.seen_far, landing, self.approach_min_lp = False, False, math.inf
         c[H.C_T_REF] = design.landing_tension_N if landing else self.tension_ref_N
-        c[H.C_T_GAIN] = self.approach_gain if landing else cycle.station.winch_tension_gain
+        c[H.C_T_GAIN] = self.approach_gain if landing else self.flight_gain
         reel_in = max(-x[H.X_DTH1] * self.r1, 0.0)
         stopping = 1.5 * reel_in**2 / (2.0 * self.winch_accel)
         if self.armed_length and lp - stopping <= design.hold_length_m:
