@@ -50,6 +50,10 @@ __all__ = [
     "design_ground_station",
 ]
 
+#: the winch's tension set-point in flight, in weights of the aircraft: low, so that the
+#: tether neither pulls the aircraft nor sags onto the ground [-]
+TENSION_REF_WEIGHTS = 0.1
+
 
 @dataclass(frozen=True)
 class PDGains:
@@ -170,7 +174,8 @@ def design_ground_station(
         gs.winch_inertia_kgm2, gs.winch_friction_Nms, winch_crossover_rad_s, phase_margin_deg
     )
     if tension_ref_N is None:
-        tension_ref_N = 0.1 * params.aircraft.mass_kg * params.environment.gravity_m_s2
+        tension_ref_N = TENSION_REF_WEIGHTS * params.aircraft.mass_kg \
+            * params.environment.gravity_m_s2
     return GroundStationDesign(
         slide=slide,
         winch=winch,

@@ -258,6 +258,18 @@ class ScalingRules:
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
+    #: the circuit's thrust budget: at the circuit's far corner (its farthest point from the
+    #: winch) the thrust left after the aircraft's own drag and the winch's pull, at the
+    #: pattern airspeed, must cover at least this fraction of the tether's drag there (a
+    #: quarter of 1/2 rho C_d d l V^2, the tether across the flight; the aircraft makes up
+    #: the rest by slowing and by the height it may trade); a design below it cannot fly the
+    #: circuit and is refused before a flight. Measured on 1-3 m wings (best controller, the
+    #: chapter's disturbance, 0 and 6 m/s, 20 flights each, seed 2024; docs/simulation.md
+    #: "Circuits and the tether's drag"): the designs at 0.26 or below (1 m at 14 kg/m^2 and
+    #: up, 1.6 m at 18 and up, 2 m at 22 and up) landed at most 7 of 20, those from 0.27 to
+    #: 0.34 13-20 of 20, from 0.35 up all 20. 0.26 refuses only designs that would not have
+    #: landed; the band above it is not yet predicted by this rule (0: no budget) [-]
+    circuit_thrust_fraction: float = 0.26
     #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
     #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs
@@ -275,10 +287,14 @@ class ScalingRules:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == "guidance_time_exponent":
+            if f.name in ("guidance_time_exponent", "circuit_thrust_fraction"):
                 continue
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
                 raise SimulationParameterError(f"rules.{f.name}", value, "a finite number > 0")
+        if not (math.isfinite(self.circuit_thrust_fraction)
+                and 0.0 <= self.circuit_thrust_fraction <= 10.0):
+            raise SimulationParameterError("rules.circuit_thrust_fraction",
+                                           self.circuit_thrust_fraction, "within [0, 10]")
         if not 0.0 <= self.guidance_time_exponent <= 1.0:
             raise SimulationParameterError("rules.guidance_time_exponent",
                                            self.guidance_time_exponent, "within [0, 1]")

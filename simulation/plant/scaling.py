@@ -54,8 +54,10 @@ from typing import Any
 
 from scipy.optimize import brentq
 
+from simulation.control.ground_station import TENSION_REF_WEIGHTS
 from simulation.control.guidance import GuidanceGains
 from simulation.control.lqr import DEFAULT_STATE_SCALES
+from simulation.control.pattern import pattern_geometry, turn_radius
 from simulation.errors import SimulationParameterError
 from simulation.plant.aircraft import propeller_power
 from simulation.plant.airframe import (
@@ -229,7 +231,7 @@ def plant_for_design(design: DesignInputs | dict[str, Any], rules: ScalingRules 
     st = _size_ground_station(s, af, aircraft, overrides.pop("ground_station", {}))
     tether = _size_tether(s, overrides.pop("tether", {}))
     plant = PlantParams(aircraft=aircraft, ground_station=st.gs, tether=tether, environment=env)
-    cycle, pattern = _size_cycle(s, af, aircraft, st, climb, overrides.pop("cycle", {}))
+    cycle, pattern = _size_cycle(s, af, aircraft, st, climb, tether, overrides.pop("cycle", {}))
     run = _size_run(s, af, st, pattern, overrides.pop("run", {}))
     report = _report(s, af, aircraft, climb, st, tether, cycle, pattern)
     return SizedDesign(d, plant, airframe=af.airframe, run_settings=run, cycle_settings=cycle,
@@ -295,10 +297,11 @@ def _size_airframe(s: _Scales, changes: dict[str, Any]) -> _SizedAirframe:
 
 @dataclass(frozen=True)
 class _Climb:
-    #: the steady climb's thrust [N], airspeed [m/s] and lift coefficient [-]
+    #: the steady climb's thrust [N], airspeed [m/s], lift and drag coefficients [-]
     thrust_N: float
     speed_ms: float
     cl: float
+    cd: float
 
 
 def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
@@ -328,7 +331,7 @@ def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
         inertia_source=f"Roskam radii of gyration at span {d.wingspan_m:g} m (airframe mass "
         "scaled with the wing area) + CG box; see presets.py")
     aircraft = _apply(aircraft, changes, "aircraft")
-    return aircraft, _Climb(climb_thrust, v_climb, cl_climb)
+    return aircraft, _Climb(climb_thrust, v_climb, cl_climb, cd_climb)
 
 
 @dataclass(frozen=True)
@@ -461,12 +464,92 @@ def _size_tether(s: _Scales, changes: dict[str, Any]) -> TetherParams:
 
 
 @dataclass(frozen=True)
+class CircuitBudget:
+    """The circuit's thrust budget at its far corner (``ScalingRules.circuit_thrust_fraction``)."""
+
+    #: the circuit's altitude [m]
+    altitude_m: float
+    #: the far corner's distance from the winch (the tether paid out there) [m]
+    far_corner_m: float
+    #: the tether's drag there at the pattern airspeed, the tether across the flight [N]
+    tether_drag_N: float
+    #: the peak thrust less the aircraft's drag and the winch's pull at the pattern airspeed [N]
+    thrust_left_N: float
+
+    @property
+    def ratio(self) -> float:
+        """The thrust left over the tether's drag at the far corner [-]."""
+        return self.thrust_left_N / self.tether_drag_N if self.tether_drag_N > 0 else math.inf
+
+
+def _far_corner_m(s: _Scales, gs: GroundStationParams, cycle: CycleSettings, v: float,
+                  altitude_m: float) -> float:
+    """The farthest corner of the circuit flown at ``altitude_m`` from the winch [m] (the
+    circuit of :func:`simulation.cycle.design.circuit`, with either controller's aim)."""
+    radius = turn_radius(v, cycle.circuit.bank_limit_rad, s.g)
+    aim_z = -gs.cg_height_on_slide_m + cycle.glide.aim_below_cradle_m
+    far = 0.0
+    for lead in (cycle.glide.aim_lead_m, cycle.glide.aim_lead_precise_m):
+        pattern = pattern_geometry(radius, altitude_m, cycle.circuit.climb_angle_rad,
+                                   cycle.glide.glide_angle_rad, cycle.station.catch_x_m - lead,
+                                   aim_z)
+        far = max(far, *(math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0))
+                         for w in pattern.corners))
+    return far
+
+
+def _fit_circuit(s: _Scales, aircraft: AircraftParams, gs: GroundStationParams,
+                 tether: TetherParams, climb: _Climb, cycle: CycleSettings, v: float
+                 ) -> CircuitBudget:
+    """The circuit's thrust budget (``ScalingRules.circuit_thrust_fraction``); a
+    :class:`DesignError` naming the numbers that would fix it when the circuit misses it.
+
+    Lowering the circuit, which shortens its glide and so its down-wind leg, was tried and
+    does not help: the 1.6 m wing at 17-19 kg/m^2 lowered to 15 m to meet the budget still
+    crashed in 7-20 of 20 flights, with less height to trade."""
+    rules = s.rules
+    weight = aircraft.mass_kg * s.g
+    drag_per_m = 0.25 * 0.5 * s.rho * tether.drag_coefficient * tether.diameter_m * v * v
+    left = (aircraft.peak_thrust_N - weight * climb.cd / climb.cl
+            - TENSION_REF_WEIGHTS * weight)
+    altitude = cycle.circuit.pattern_altitude_m
+    far = _far_corner_m(s, gs, cycle, v, altitude)
+    budget = CircuitBudget(altitude, far, drag_per_m * far, left)
+    if rules.circuit_thrust_fraction == 0.0 or left >= (rules.circuit_thrust_fraction
+                                                         * budget.tether_drag_N):
+        return budget
+    raise DesignError("design.peak_thrust_N", round(aircraft.peak_thrust_N, 3),
+                      _cannot_fly_text(s, aircraft, climb, budget))
+
+
+def _cannot_fly_text(s: _Scales, aircraft: AircraftParams, climb: _Climb,
+                     budget: CircuitBudget) -> str:
+    """Why no circuit can be flown, and the peak thrust (power) or circuit that would do."""
+    f, d = s.rules.circuit_thrust_fraction, s.d
+    need = aircraft.peak_thrust_N - budget.thrust_left_N + f * budget.tether_drag_N
+    disc = 2.0 * math.pi * 0.25 * aircraft.propeller_diameter_m ** 2
+    power = float(propeller_power(need, s.rules.power_speed_factor * climb.speed_ms, s.rho, disc,
+                                  aircraft.propeller_efficiency))
+    far_max = max(budget.thrust_left_N, 0.0) / (f * budget.tether_drag_N / budget.far_corner_m)
+    return (f"at least {need:.3g} N to fly a circuit: at its far corner, "
+            f"{budget.far_corner_m:.0f} m from the winch ({budget.altitude_m:g} m up), the "
+            f"tether's drag at the pattern airspeed is "
+            f"{budget.tether_drag_N:.3g} N and the thrust left after the aircraft's drag and the "
+            f"winch's pull is {budget.thrust_left_N:.3g} N, below {f:g} of it "
+            f"(ScalingRules.circuit_thrust_fraction); a peak on-board power of {power:.3g} W "
+            f"against the sized {aircraft.propeller_power_W:.3g} W (Eq. 20.7: "
+            f"{d.onboard_power_W:.3g} W), or a circuit whose far corner is at most "
+            f"{far_max:.0f} m")
+
+
+@dataclass(frozen=True)
 class _Pattern:
     #: the pattern's airspeed [m/s], the landing's length scale and the Froude time [-], the
     #: circuit's altitude [m]
     v_pattern: float
     s_dyn: float
     altitude_m: float
+    budget: CircuitBudget
 
 
 def _bryson(scales: tuple[float, ...], v_ratio: float, froude_time: float) -> tuple[float, ...]:
@@ -477,7 +560,8 @@ def _bryson(scales: tuple[float, ...], v_ratio: float, froude_time: float) -> tu
 
 
 def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _SizedStation,
-                climb: _Climb, changes: dict[str, Any]) -> tuple[CycleSettings, _Pattern]:
+                climb: _Climb, tether: TetherParams, changes: dict[str, Any]
+                ) -> tuple[CycleSettings, _Pattern]:
     """The pattern, the landing and the guidance: lengths with the Froude distance or the
     span, rates with the Froude time, the glide within the sink-rate cap, the catch point
     where the loaded slide can stop."""
@@ -522,8 +606,9 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
         * froude_time,
     }
     cycle = base_cycle.replace_flat(**cycle_values)
+    budget = _fit_circuit(s, aircraft, st.gs, tether, climb, cycle, v_pattern)
     cycle = _apply_flat(cycle, changes)
-    return cycle, _Pattern(v_pattern, s_dyn, altitude)
+    return cycle, _Pattern(v_pattern, s_dyn, budget.altitude_m, budget)
 
 
 def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Pattern,
@@ -629,6 +714,11 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "winch_tension_gain": cycle.station.winch_tension_gain,
             "glide_angle_deg": math.degrees(cycle.glide.glide_angle_rad),
             "launch_gust_limit_ms": cycle.gusts.launch_gust_limit_ms,
+            "far_corner_m": pattern.budget.far_corner_m,
+            "far_corner_tether_drag_N": pattern.budget.tether_drag_N,
+            "thrust_left_N": pattern.budget.thrust_left_N,
+            "thrust_left_over_tether_drag": pattern.budget.ratio,
+            "circuit_thrust_fraction": s.rules.circuit_thrust_fraction,
         },
     }
 

@@ -381,3 +381,55 @@ def test_a_sized_design_launches_up_to_its_own_gust_limit(table_designs):
         heavy = run_flight("heavy", 0.0, seed, "scheduled+go-around", "dryden",
                            w20_ms="moderate", cycle=CycleSettings.from_flat(max_flight_s=3.0))
         assert heavy.events[0].kind == "launch_refused"
+
+
+def _small_wing(loading: float) -> dict:
+    """Fig. 20.4(a)'s 1.6 m wing at a wing loading, sized (L 12 m)."""
+    from studies.design_flight import size_design
+
+    return size_design({"wingspan": 1.6, "wing_loading": loading, "rail_length": 12.0,
+                        "viscous_friction": 0.1})
+
+
+def test_the_circuit_budget_is_reported_and_holds_for_a_flyable_design():
+    sd = plant_for_design(_small_wing(8.0))
+    pattern = sd.report["pattern"]
+    rule = ScalingRules().circuit_thrust_fraction
+    assert pattern["circuit_thrust_fraction"] == rule
+    assert pattern["thrust_left_over_tether_drag"] >= rule
+    # the budget's parts, from the plant itself: the tether across the flight at the far corner
+    te, env = sd.plant.tether, sd.plant.environment
+    v = sd.report["aircraft"]["pattern_airspeed_ms"]
+    drag = 0.25 * 0.5 * env.air_density_kg_m3 * te.drag_coefficient * te.diameter_m \
+        * pattern["far_corner_m"] * v * v
+    assert pattern["far_corner_tether_drag_N"] == pytest.approx(drag, rel=1e-12)
+    assert pattern["thrust_left_N"] < sd.plant.aircraft.peak_thrust_N
+    assert pattern["far_corner_m"] > 300.0  # the down-wind end of a 25 m circuit
+
+
+def test_a_small_heavy_wing_is_refused_with_the_thrust_that_would_fly_it():
+    row = _small_wing(22.0)
+    with pytest.raises(DesignError) as err:
+        plant_for_design(row)
+    text = str(err.value)
+    assert err.value.name == "design.peak_thrust_N" and "to fly a circuit" in text
+    assert "far corner" in text and "circuit_thrust_fraction" in text
+    need = float(text.split("must be at least ")[1].split(" N")[0])
+    # the stated fix is honest: that much peak thrust (an override) flies the circuit's budget
+    sd = plant_for_design(row, overrides={"aircraft": {"peak_thrust_N": 1.01 * need}})
+    assert sd.report["pattern"]["thrust_left_over_tether_drag"] >= 0.26
+    with pytest.raises(DesignError):
+        plant_for_design(row, overrides={"aircraft": {"peak_thrust_N": 0.98 * need}})
+    # the rule is a stated number: 0 turns the budget off (the design is flown as sized)
+    assert plant_for_design(row, ScalingRules(circuit_thrust_fraction=0.0)).plant is not None
+    with pytest.raises(SimulationParameterError, match="circuit_thrust_fraction"):
+        ScalingRules(circuit_thrust_fraction=-1.0)
+
+
+def test_a_refused_design_is_a_one_line_reason_where_designs_are_submitted():
+    from studies.design_flight import DesignParamError, sized_plant
+
+    with pytest.raises(DesignParamError) as err:
+        sized_plant({"wingspan": 1.6, "wing_loading": 22.0, "rail_length": 12.0,
+                     "viscous_friction": 0.1})
+    assert str(err.value).startswith("design cannot be flown: ") and "\n" not in str(err.value)
