@@ -259,17 +259,19 @@ class ScalingRules:
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
     #: the circuit's thrust budget: at the circuit's far corner (its farthest point from the
-    #: winch) the thrust left after the aircraft's own drag and the winch's pull, at the
-    #: pattern airspeed, must cover at least this fraction of the tether's drag there (a
-    #: quarter of 1/2 rho C_d d l V^2, the tether across the flight; the aircraft makes up
-    #: the rest by slowing and by the height it may trade); a design below it cannot fly the
-    #: circuit and is refused before a flight. Measured on 1-3 m wings (best controller, the
-    #: chapter's disturbance, 0 and 6 m/s, 20 flights each, seed 2024; docs/simulation.md
-    #: "Circuits and the tether's drag"): the designs at 0.26 or below (1 m at 14 kg/m^2 and
-    #: up, 1.6 m at 18 and up, 2 m at 22 and up) landed at most 7 of 20, those from 0.27 to
-    #: 0.34 13-20 of 20, from 0.35 up all 20. 0.26 refuses only designs that would not have
-    #: landed; the band above it is not yet predicted by this rule (0: no budget) [-]
-    circuit_thrust_fraction: float = 0.26
+    #: winch) the tether, across the flight, drags a quarter of 1/2 rho C_d d l V^2 at the
+    #: pattern airspeed; what the thrust left after the aircraft's own drag and the winch's
+    #: pull does not cover, flown across the base leg (the circuit's width), would cost
+    #: ``(drag - thrust left) / weight x width`` of height. That height may be at most this
+    #: many circuit altitudes; a design above it cannot fly the circuit and is refused before
+    #: a flight. The aircraft slows and the drag falls with the square of its speed, so the
+    #: height it really loses is a fraction of this measure; the limit is measured on 1-3 m
+    #: wings (best controller, the chapter's disturbance, 0 and 6 m/s, 20 flights each, seed
+    #: 2024; docs/simulation.md "Circuits and the tether's drag"): every design at 7.5
+    #: altitudes or less (up to 188 m on a 25 m circuit) landed at least 17 of 20 (the 17 by
+    #: tether breaks, not by the circuit), every one from 9.5 (237 m) up at most 17, most none
+    #: (0: no budget) [-]
+    circuit_height_loss_altitudes: float = 8.0
     #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
     #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs
@@ -287,14 +289,15 @@ class ScalingRules:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name in ("guidance_time_exponent", "circuit_thrust_fraction"):
+            if f.name in ("guidance_time_exponent", "circuit_height_loss_altitudes"):
                 continue
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
                 raise SimulationParameterError(f"rules.{f.name}", value, "a finite number > 0")
-        if not (math.isfinite(self.circuit_thrust_fraction)
-                and 0.0 <= self.circuit_thrust_fraction <= 10.0):
-            raise SimulationParameterError("rules.circuit_thrust_fraction",
-                                           self.circuit_thrust_fraction, "within [0, 10]")
+        if not (math.isfinite(self.circuit_height_loss_altitudes)
+                and 0.0 <= self.circuit_height_loss_altitudes <= 100.0):
+            raise SimulationParameterError("rules.circuit_height_loss_altitudes",
+                                           self.circuit_height_loss_altitudes,
+                                           "within [0, 100] circuit altitudes (0: no budget)")
         if not 0.0 <= self.guidance_time_exponent <= 1.0:
             raise SimulationParameterError("rules.guidance_time_exponent",
                                            self.guidance_time_exponent, "within [0, 1]")

@@ -465,81 +465,90 @@ def _size_tether(s: _Scales, changes: dict[str, Any]) -> TetherParams:
 
 @dataclass(frozen=True)
 class CircuitBudget:
-    """The circuit's thrust budget at its far corner (``ScalingRules.circuit_thrust_fraction``)."""
+    """The circuit's thrust budget at its far corner
+    (``ScalingRules.circuit_height_loss_altitudes``)."""
 
-    #: the circuit's altitude [m]
+    #: the circuit's altitude [m] and its width, the base leg's length [m]
     altitude_m: float
+    base_leg_m: float
     #: the far corner's distance from the winch (the tether paid out there) [m]
     far_corner_m: float
     #: the tether's drag there at the pattern airspeed, the tether across the flight [N]
     tether_drag_N: float
     #: the peak thrust less the aircraft's drag and the winch's pull at the pattern airspeed [N]
     thrust_left_N: float
+    #: the aircraft's weight [N]
+    weight_N: float
 
     @property
-    def ratio(self) -> float:
-        """The thrust left over the tether's drag at the far corner [-]."""
-        return self.thrust_left_N / self.tether_drag_N if self.tether_drag_N > 0 else math.inf
+    def height_loss_m(self) -> float:
+        """The height the drag the thrust does not cover would cost across the base leg [m]."""
+        return max(self.tether_drag_N - self.thrust_left_N, 0.0) / self.weight_N \
+            * self.base_leg_m
 
 
-def _far_corner_m(s: _Scales, gs: GroundStationParams, cycle: CycleSettings, v: float,
-                  altitude_m: float) -> float:
-    """The farthest corner of the circuit flown at ``altitude_m`` from the winch [m] (the
-    circuit of :func:`simulation.cycle.design.circuit`, with either controller's aim)."""
+def _circuit_shape(s: _Scales, gs: GroundStationParams, cycle: CycleSettings, v: float
+                   ) -> tuple[float, float]:
+    """The farthest corner of the circuit from the winch and its width (the base leg) [m]
+    (the circuit of :func:`simulation.cycle.design.circuit`, with either controller's aim)."""
     radius = turn_radius(v, cycle.circuit.bank_limit_rad, s.g)
     aim_z = -gs.cg_height_on_slide_m + cycle.glide.aim_below_cradle_m
-    far = 0.0
+    far = width = 0.0
     for lead in (cycle.glide.aim_lead_m, cycle.glide.aim_lead_precise_m):
-        pattern = pattern_geometry(radius, altitude_m, cycle.circuit.climb_angle_rad,
-                                   cycle.glide.glide_angle_rad, cycle.station.catch_x_m - lead,
-                                   aim_z)
+        pattern = pattern_geometry(radius, cycle.circuit.pattern_altitude_m,
+                                   cycle.circuit.climb_angle_rad, cycle.glide.glide_angle_rad,
+                                   cycle.station.catch_x_m - lead, aim_z)
         far = max(far, *(math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0))
                          for w in pattern.corners))
-    return far
+        width = max(width, *(abs(w.y_m) for w in pattern.corners))
+    return far, width
 
 
-def _fit_circuit(s: _Scales, aircraft: AircraftParams, gs: GroundStationParams,
-                 tether: TetherParams, climb: _Climb, cycle: CycleSettings, v: float
-                 ) -> CircuitBudget:
-    """The circuit's thrust budget (``ScalingRules.circuit_thrust_fraction``); a
-    :class:`DesignError` naming the numbers that would fix it when the circuit misses it.
+def _circuit_budget(s: _Scales, aircraft: AircraftParams, gs: GroundStationParams,
+                    tether: TetherParams, climb: _Climb, cycle: CycleSettings, v: float
+                    ) -> CircuitBudget:
+    """The circuit's thrust budget; a :class:`DesignError` naming the numbers that would fix
+    it when the circuit misses ``ScalingRules.circuit_height_loss_altitudes``.
 
     Lowering the circuit, which shortens its glide and so its down-wind leg, was tried and
-    does not help: the 1.6 m wing at 17-19 kg/m^2 lowered to 15 m to meet the budget still
-    crashed in 7-20 of 20 flights, with less height to trade."""
-    rules = s.rules
+    does not help: the 1.6 m wing at 17-19 kg/m^2 lowered to 15 m still crashed in 7-20 of
+    20 flights, with less height to trade."""
     weight = aircraft.mass_kg * s.g
     drag_per_m = 0.25 * 0.5 * s.rho * tether.drag_coefficient * tether.diameter_m * v * v
     left = (aircraft.peak_thrust_N - weight * climb.cd / climb.cl
             - TENSION_REF_WEIGHTS * weight)
-    altitude = cycle.circuit.pattern_altitude_m
-    far = _far_corner_m(s, gs, cycle, v, altitude)
-    budget = CircuitBudget(altitude, far, drag_per_m * far, left)
-    if rules.circuit_thrust_fraction == 0.0 or left >= (rules.circuit_thrust_fraction
-                                                         * budget.tether_drag_N):
+    far, width = _circuit_shape(s, gs, cycle, v)
+    budget = CircuitBudget(cycle.circuit.pattern_altitude_m, width, far, drag_per_m * far,
+                           left, weight)
+    limit = s.rules.circuit_height_loss_altitudes * budget.altitude_m
+    if limit == 0.0 or budget.height_loss_m <= limit:
         return budget
     raise DesignError("design.peak_thrust_N", round(aircraft.peak_thrust_N, 3),
-                      _cannot_fly_text(s, aircraft, climb, budget))
+                      _cannot_fly_text(s, aircraft, climb, budget, limit))
 
 
 def _cannot_fly_text(s: _Scales, aircraft: AircraftParams, climb: _Climb,
-                     budget: CircuitBudget) -> str:
-    """Why no circuit can be flown, and the peak thrust (power) or circuit that would do."""
-    f, d = s.rules.circuit_thrust_fraction, s.d
-    need = aircraft.peak_thrust_N - budget.thrust_left_N + f * budget.tether_drag_N
+                     budget: CircuitBudget, limit_m: float) -> str:
+    """Why the circuit cannot be flown, and the peak thrust (power) or circuit that would."""
+    d = s.d
+    # the thrust left at which the height lost across the base leg is the limit
+    covered = budget.tether_drag_N - limit_m * budget.weight_N / budget.base_leg_m
+    need = aircraft.peak_thrust_N + covered - budget.thrust_left_N
     disc = 2.0 * math.pi * 0.25 * aircraft.propeller_diameter_m ** 2
     power = float(propeller_power(need, s.rules.power_speed_factor * climb.speed_ms, s.rho, disc,
                                   aircraft.propeller_efficiency))
-    far_max = max(budget.thrust_left_N, 0.0) / (f * budget.tether_drag_N / budget.far_corner_m)
-    return (f"at least {need:.3g} N to fly a circuit: at its far corner, "
-            f"{budget.far_corner_m:.0f} m from the winch ({budget.altitude_m:g} m up), the "
-            f"tether's drag at the pattern airspeed is "
-            f"{budget.tether_drag_N:.3g} N and the thrust left after the aircraft's drag and the "
-            f"winch's pull is {budget.thrust_left_N:.3g} N, below {f:g} of it "
-            f"(ScalingRules.circuit_thrust_fraction); a peak on-board power of {power:.3g} W "
-            f"against the sized {aircraft.propeller_power_W:.3g} W (Eq. 20.7: "
-            f"{d.onboard_power_W:.3g} W), or a circuit whose far corner is at most "
-            f"{far_max:.0f} m")
+    far_max = (budget.thrust_left_N + limit_m * budget.weight_N / budget.base_leg_m) \
+        / (budget.tether_drag_N / budget.far_corner_m)
+    return (f"at least {need:.3g} N to fly the circuit: at its far corner, "
+            f"{budget.far_corner_m:.0f} m from the winch, the tether's drag at the pattern "
+            f"airspeed is {budget.tether_drag_N:.3g} N and the thrust left after the aircraft's "
+            f"drag and the winch's pull {budget.thrust_left_N:.3g} N; across the "
+            f"{budget.base_leg_m:.0f} m base leg the difference would cost "
+            f"{budget.height_loss_m:.0f} m of height, more than the {limit_m:.0f} m "
+            f"(ScalingRules.circuit_height_loss_altitudes x the {budget.altitude_m:g} m "
+            f"circuit); a peak on-board power of {power:.3g} W against the sized "
+            f"{aircraft.propeller_power_W:.3g} W (Eq. 20.7: {d.onboard_power_W:.3g} W), or a "
+            f"circuit whose far corner is at most {far_max:.0f} m")
 
 
 @dataclass(frozen=True)
@@ -606,7 +615,7 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
         * froude_time,
     }
     cycle = base_cycle.replace_flat(**cycle_values)
-    budget = _fit_circuit(s, aircraft, st.gs, tether, climb, cycle, v_pattern)
+    budget = _circuit_budget(s, aircraft, st.gs, tether, climb, cycle, v_pattern)
     cycle = _apply_flat(cycle, changes)
     return cycle, _Pattern(v_pattern, s_dyn, budget.altitude_m, budget)
 
@@ -717,8 +726,10 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "far_corner_m": pattern.budget.far_corner_m,
             "far_corner_tether_drag_N": pattern.budget.tether_drag_N,
             "thrust_left_N": pattern.budget.thrust_left_N,
-            "thrust_left_over_tether_drag": pattern.budget.ratio,
-            "circuit_thrust_fraction": s.rules.circuit_thrust_fraction,
+            "base_leg_m": pattern.budget.base_leg_m,
+            "circuit_height_loss_m": pattern.budget.height_loss_m,
+            "circuit_height_loss_limit_m": s.rules.circuit_height_loss_altitudes
+            * pattern.budget.altitude_m,
         },
     }
 

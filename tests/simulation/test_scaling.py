@@ -394,17 +394,22 @@ def _small_wing(loading: float) -> dict:
 def test_the_circuit_budget_is_reported_and_holds_for_a_flyable_design():
     sd = plant_for_design(_small_wing(8.0))
     pattern = sd.report["pattern"]
-    rule = ScalingRules().circuit_thrust_fraction
-    assert pattern["circuit_thrust_fraction"] == rule
-    assert pattern["thrust_left_over_tether_drag"] >= rule
+    altitudes = ScalingRules().circuit_height_loss_altitudes
+    assert pattern["circuit_height_loss_limit_m"] == altitudes * pattern["pattern_altitude_m"]
+    assert 0.0 < pattern["circuit_height_loss_m"] <= pattern["circuit_height_loss_limit_m"]
     # the budget's parts, from the plant itself: the tether across the flight at the far corner
     te, env = sd.plant.tether, sd.plant.environment
     v = sd.report["aircraft"]["pattern_airspeed_ms"]
     drag = 0.25 * 0.5 * env.air_density_kg_m3 * te.drag_coefficient * te.diameter_m \
         * pattern["far_corner_m"] * v * v
     assert pattern["far_corner_tether_drag_N"] == pytest.approx(drag, rel=1e-12)
+    weight = sd.plant.aircraft.mass_kg * env.gravity_m_s2
+    assert pattern["circuit_height_loss_m"] == pytest.approx(
+        (drag - pattern["thrust_left_N"]) / weight * pattern["base_leg_m"], rel=1e-12)
+    # the base leg is the circuit's width, four turn radii (simulation.control.pattern)
+    assert pattern["base_leg_m"] == pytest.approx(
+        4.0 * v * v / (env.gravity_m_s2 * math.tan(math.radians(30.0))), rel=1e-9)
     assert pattern["thrust_left_N"] < sd.plant.aircraft.peak_thrust_N
-    assert pattern["far_corner_m"] > 300.0  # the down-wind end of a 25 m circuit
 
 
 def test_a_small_heavy_wing_is_refused_with_the_thrust_that_would_fly_it():
@@ -412,18 +417,19 @@ def test_a_small_heavy_wing_is_refused_with_the_thrust_that_would_fly_it():
     with pytest.raises(DesignError) as err:
         plant_for_design(row)
     text = str(err.value)
-    assert err.value.name == "design.peak_thrust_N" and "to fly a circuit" in text
-    assert "far corner" in text and "circuit_thrust_fraction" in text
+    assert err.value.name == "design.peak_thrust_N" and "to fly the circuit" in text
+    assert "far corner" in text and "circuit_height_loss_altitudes" in text
     need = float(text.split("must be at least ")[1].split(" N")[0])
-    # the stated fix is honest: that much peak thrust (an override) flies the circuit's budget
+    # the stated fix is honest: that much peak thrust (an override) meets the budget
     sd = plant_for_design(row, overrides={"aircraft": {"peak_thrust_N": 1.01 * need}})
-    assert sd.report["pattern"]["thrust_left_over_tether_drag"] >= 0.26
+    pattern = sd.report["pattern"]
+    assert pattern["circuit_height_loss_m"] <= pattern["circuit_height_loss_limit_m"]
     with pytest.raises(DesignError):
         plant_for_design(row, overrides={"aircraft": {"peak_thrust_N": 0.98 * need}})
     # the rule is a stated number: 0 turns the budget off (the design is flown as sized)
-    assert plant_for_design(row, ScalingRules(circuit_thrust_fraction=0.0)).plant is not None
-    with pytest.raises(SimulationParameterError, match="circuit_thrust_fraction"):
-        ScalingRules(circuit_thrust_fraction=-1.0)
+    assert plant_for_design(row, ScalingRules(circuit_height_loss_altitudes=0.0)).plant
+    with pytest.raises(SimulationParameterError, match="circuit_height_loss_altitudes"):
+        ScalingRules(circuit_height_loss_altitudes=-1.0)
 
 
 def test_a_refused_design_is_a_one_line_reason_where_designs_are_submitted():
