@@ -43,6 +43,12 @@ MAP_VALUES = {
                                 ".3f"),
     "onboard_power_over_eq20_7": ("Peak on-board power / Eq. 20.7 (P_ob)", "simulated / P_ob",
                                   "Viridis", ".2f"),
+    "circuit_peak_onboard_over_eq20_7": (
+        "Peak on-board power of the full cycles / Eq. 20.7 (P_ob)", "simulated / P_ob",
+        "Viridis", ".2f"),
+    "circuit_mean_onboard_over_eq20_7": (
+        "Mean on-board power of the full cycles / Eq. 20.7 (P_ob)", "simulated / P_ob",
+        "Viridis", ".2f"),
     "ground_power_W": ("Analytic peak ground power P_g (Eq. 20.4)", "P_g [W]", "Viridis",
                        ",.0f"),
     "ground_area_m2": ("Analytic ground area A_g (Eq. 20.5)", "A_g [m²]", "Viridis", ",.0f"),

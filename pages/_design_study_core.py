@@ -590,6 +590,10 @@ TABLE_COLUMNS = {
     "slide_power_over_eq20_4": ("P_slide / P_g", ".2f"),
     "slide_power_over_eq20_4_factored_plant": ("P_slide / Eq.20.4 fact.", ".2f"),
     "onboard_power_over_eq20_7": ("P_ob,sim / P_ob", ".2f"),
+    # the circuits' own on-board power (the take-off's is the column before)
+    "circuit_peak_onboard_power_W": ("circuit peak P_ob [W]", ",.0f"),
+    "circuit_mean_onboard_power_W": ("circuit mean P_ob [W]", ",.0f"),
+    "circuit_peak_onboard_over_eq20_7": ("circuit peak / P_ob", ".2f"),
     "flights_flown": ("flown", "d"), "landed_share": ("landed", ".1%"),
     "landed_ci_low": ("CI low", ".1%"), "landed_ci_high": ("CI high", ".1%"),
     "verdict": ("verdict", ""), "limited_by": ("over budget", ""),

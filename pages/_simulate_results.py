@@ -19,6 +19,7 @@ __all__ = [
     "waypoints_of", "waypoints_in_view", "comparison_frame", "SIZED_PLANT_ROWS",
     "sized_plant_rows", "design_comparison_frame", "TAKEOFF_WINDOW_S", "liftoff_time",
     "takeoff_summary", "eq20_4_inputs_text", "OUTCOME_METRICS", "landing_metrics",
+    "onboard_power_note",
     "outcome_groups", "outcome_rows", "turbulence_text", "launch_refused_text", "events_of",
     "where_flight_ended", "cycle_geometry", "timeseries_csv_name", "MAX_PLOT_POINTS", "thin",
 ]
@@ -178,7 +179,28 @@ def design_comparison_frame(summary: dict[str, Any]) -> pd.DataFrame:
         ("Climb thrust F_T, Eq. (20.6)", "N", _num(row.get("thrust_N")),
          _num(summary.get("peak_thrust_N")), _num(cmp.get("peak_thrust_over_design"))),
     ]
+    p_ob = _num(row.get("onboard_power_W"))
+    for key, label in (("circuit_peak_onboard_power_W", "Peak on-board power of the full cycle"),
+                       ("circuit_mean_onboard_power_W", "Mean on-board power of the full cycle")):
+        value = _num(summary.get(key))
+        if math.isfinite(value):
+            rows.append((f"{label} against P_ob, Eq. (20.7)", "kW", p_ob / 1e3, value / 1e3,
+                         value / p_ob if p_ob > 0 else nan))
     return pd.DataFrame(rows, columns=["quantity", "unit", "design", "simulated", "ratio"])
+
+
+def onboard_power_note(summary: dict[str, Any]) -> str:
+    """What a design's full cycle says of its sizing's P_ob: '' unless the circuit needed more
+    than Eq. (20.7) gives."""
+    p_ob = _num((summary.get("design") or {}).get("onboard_power_W"))
+    peak = _num(summary.get("circuit_peak_onboard_power_W"))
+    if not (p_ob > 0 and math.isfinite(peak) and peak > p_ob):
+        return ""
+    mean = _num(summary.get("circuit_mean_onboard_power_W"))
+    return (f"The circuit needed a peak on-board power of {peak / 1e3:.3g} kW (mean "
+            f"{mean / 1e3:.3g} kW), {peak / p_ob:.2g} times the sizing's P_ob of "
+            f"{p_ob / 1e3:.3g} kW (Eq. 20.7, the steady climb at v_c): motors and batteries "
+            "sized by Eq. 20.7 alone are too small for this flight.")
 
 
 #: the take-off shown of a full cycle: this long after lift-off [s]
@@ -305,6 +327,8 @@ OUTCOME_METRICS = {
         "mean_tension_after_liftoff_N": ("mean tether tension after lift-off", "N", 1.0),
         "breaking_tension_N": ("tether breaking tension", "N", 1.0),
         "go_arounds": ("go-arounds", "", 1.0),
+        "circuit_peak_onboard_power_W": ("peak on-board power in flight", "kW", 1e-3),
+        "circuit_mean_onboard_power_W": ("mean on-board power in flight", "kW", 1e-3),
     },
     "landing": {
         "touchdown_x_m": ("touch-down X", "m", 1.0),

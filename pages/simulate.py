@@ -59,6 +59,7 @@ from ._simulate_results import (
     events_of,
     launch_refused_text,
     liftoff_time,
+    onboard_power_note,
     outcome_groups,
     sized_plant_rows,
     takeoff_summary,
@@ -514,6 +515,7 @@ def comparison_table(summary: dict, aircraft: str):
 def design_comparison_table(summary: dict):
     """The design's own equations beside the simulated take-off."""
     frame = design_comparison_frame(summary)
+    note = onboard_power_note(summary)
     head = html.Thead(html.Tr([html.Th("quantity"), html.Th("unit"),
                                html.Th("design (sizing equations)"), html.Th("simulated"),
                                html.Th("simulated / design")]))
@@ -530,6 +532,8 @@ def design_comparison_table(summary: dict):
                "accelerates from v*: its thrust and power are several times Eqs. (20.6)-(20.7)'s "
                "steady climb at v_c (the chapter saw five times).",
                className="small text-muted"),
+        *([html.P(note, className="small text-warning", id=f"{P}-onboard-power-note")]
+          if note else []),
     ])
 
 

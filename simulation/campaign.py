@@ -269,7 +269,7 @@ def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chap
     m = res.metrics
     keys = ("touchdown_x_m", "touchdown_y_m", "landing_speed_ms", "sink_rate_ms",
             "slide_stop_x_m", "peak_tension_N", "go_arounds", "flight_time_s", "catch_gap_m",
-            "takeoff_retries")
+            "takeoff_retries", "circuit_peak_onboard_power_W", "circuit_mean_onboard_power_W")
     row = {"outcome": res.outcome.value, **{k: m[k] for k in keys}}
     row["energy_balance_rel_error"] = res.invariants.energy_balance_rel_error
     return row

@@ -255,6 +255,7 @@ _TEXT_COLUMNS = [
     ("slide_power_over_eq20_4", "P/P_g", "{:.2f}"),
     ("slide_power_over_eq20_4_factored_plant", "P/fact", "{:.2f}"),
     ("onboard_power_over_eq20_7", "P/P_ob", "{:.2f}"),
+    ("circuit_peak_onboard_over_eq20_7", "Pc/P_ob", "{:.2f}"),
     ("flights_flown", "flown", "{:d}"), ("landed_share", "landed", "{:.1%}"),
     ("landed_ci_low", "CI low", "{:.1%}"), ("verdict", "verdict", "{}"),
 ]

@@ -391,6 +391,7 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
                else _campaign_outcomes(group, params, stops))
         rows.append({"design_index": int(i), **out})
     table = table.merge(pd.DataFrame(rows), on="design_index", how="left")
+    table = table.merge(circuit_onboard_power(table, flights), on="design_index", how="left")
     if columns:
         edges = _envelope_edges(flights, float(params["threshold"]))
         table["envelope_edge_w20_ms"] = [edges.get(int(i), math.nan)
@@ -408,6 +409,34 @@ def study_table(designs: pd.DataFrame, takeoffs: pd.DataFrame, flights: pd.DataF
     best = recommend(table, params.get("objective", "ground_power"))
     table["recommended"] = table["design_index"] == (best if best is not None else -1)
     return table
+
+
+#: the on-board power the simulated circuits needed, per design, beside Eq. (20.7)
+ONBOARD_COLUMNS = ("circuit_peak_onboard_power_W", "circuit_mean_onboard_power_W",
+                   "circuit_peak_onboard_over_eq20_7", "circuit_mean_onboard_over_eq20_7",
+                   "onboard_power_below_circuit")
+
+
+def circuit_onboard_power(table: pd.DataFrame, flights: pd.DataFrame) -> pd.DataFrame:
+    """Per design, the on-board power its full cycles needed: the highest peak and the mean of
+    the flights' means (free flight, :func:`simulation.campaign.flight_row`) [W], each over
+    the design's Eq. (20.7) ``onboard_power_W``, and whether the sizing's P_ob is below the
+    flights' peak (flights of an older store without the columns: NaN, False)."""
+    out = pd.DataFrame({"design_index": table["design_index"].astype(int)})
+    if len(flights) and "circuit_peak_onboard_power_W" in flights:
+        by = flights.groupby("design_index")
+        peak = by["circuit_peak_onboard_power_W"].max()
+        mean = by["circuit_mean_onboard_power_W"].mean()
+    else:
+        peak = mean = pd.Series(dtype=float)
+    p_ob = table.set_index("design_index")["onboard_power_W"].astype(float)
+    out["circuit_peak_onboard_power_W"] = out["design_index"].map(peak).astype(float)
+    out["circuit_mean_onboard_power_W"] = out["design_index"].map(mean).astype(float)
+    eq = out["design_index"].map(p_ob).astype(float)
+    out["circuit_peak_onboard_over_eq20_7"] = out["circuit_peak_onboard_power_W"] / eq
+    out["circuit_mean_onboard_over_eq20_7"] = out["circuit_mean_onboard_power_W"] / eq
+    out["onboard_power_below_circuit"] = (eq < out["circuit_peak_onboard_power_W"]).to_numpy()
+    return out
 
 
 def _whole_rounds(group: pd.DataFrame, n_winds: int, stops: set[int]) -> bool:

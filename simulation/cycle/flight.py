@@ -297,6 +297,7 @@ class CycleFlight:
             "liftoff_speed_ms": lo[0].data["speed_ms"] if lo else nan,
             "turn_radius_m": self.design.pattern.turn_radius_m,
             "max_tether_paid_out_m": float(df["tether_paid_out_m"].max()) if len(df) else nan,
+            **_onboard_power(df),
         }
 
 
@@ -311,3 +312,15 @@ def _disturbance(name, gust_period_s: float = 2.0, gust_amplitude: float = 0.3,
     if name not in DISTURBANCES:
         raise SimulationParameterError("disturbance", name, f"one of {DISTURBANCES}")
     return Turbulence(name, gust_period_s, gust_amplitude, w20_ms).disturbance()
+
+
+def _onboard_power(df) -> dict[str, float]:
+    """The on-board power the flight needed, in free flight: its peak (at the log's rate) and
+    its mean (the on-board energy over the time flown) [W] (NaN: no free flight)."""
+    free = df[df["mode"] == H.MODE_FREE] if len(df) else df
+    if len(free) < 2:
+        return {"circuit_peak_onboard_power_W": math.nan, "circuit_mean_onboard_power_W": math.nan}
+    spent = float(free["energy_onboard_J"].iloc[-1] - free["energy_onboard_J"].iloc[0])
+    flown = float(free.index[-1] - free.index[0])
+    return {"circuit_peak_onboard_power_W": float(free["power_onboard_W"].max()),
+            "circuit_mean_onboard_power_W": spent / flown if flown > 0 else math.nan}

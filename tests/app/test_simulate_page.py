@@ -428,3 +428,17 @@ def test_a_takeoff_keeps_the_landing_section_hidden(default_svc, page):
     assert sim.landing_view(default_svc, None)[0] == {"display": "none"}
     outcome, *_ = sim.results_view(default_svc, done)
     assert "1 s simulated" in str(outcome) and "turbulence" not in str(outcome)
+
+
+def test_a_design_flight_says_when_its_circuit_needs_more_than_eq20_7():
+    from pages._simulate_results import design_comparison_frame, onboard_power_note
+
+    summary = {"design": {"onboard_power_W": 200.0}, "circuit_peak_onboard_power_W": 900.0,
+               "circuit_mean_onboard_power_W": 300.0}
+    note = onboard_power_note(summary)
+    assert "0.9 kW" in note and "4.5 times" in note and "Eq. 20.7" in note
+    frame = design_comparison_frame(summary).set_index("quantity")
+    row = frame.loc["Peak on-board power of the full cycle against P_ob, Eq. (20.7)"]
+    assert row["ratio"] == pytest.approx(4.5)
+    assert onboard_power_note({**summary, "circuit_peak_onboard_power_W": 150.0}) == ""
+    assert onboard_power_note({"design": {"onboard_power_W": 200.0}}) == ""

@@ -121,3 +121,18 @@ def test_every_flat_name_reads_and_writes_its_nested_field():
     # a bad value is named by its flat name, whichever group holds it
     with pytest.raises(SimulationParameterError, match="energy_fade_fraction"):
         CycleSettings.from_flat(energy_fade_fraction=2.0)
+
+
+def test_a_cycle_reports_the_on_board_power_its_circuit_needed():
+    from simulation.campaign import flight_row
+    from simulation.cycle import run_flight
+
+    res = run_flight("heavy", 4.0, 0, "scheduled+go-around", "uniform")
+    m, ts = res.metrics, res.timeseries
+    peak, mean = m["circuit_peak_onboard_power_W"], m["circuit_mean_onboard_power_W"]
+    limit = plant_preset("heavy").aircraft.propeller_power_W
+    assert 0.0 < mean < peak <= limit * (1.0 + 1e-9)  # the propellers' power limit (Eq. 20.7)
+    free = ts[ts["mode"] == H.MODE_FREE]
+    assert mean == pytest.approx(free["power_onboard_W"].mean(), rel=0.05)  # energy / time
+    row = flight_row("heavy", 4.0, 0, "scheduled+go-around")
+    assert row["circuit_peak_onboard_power_W"] > 0.0 and row["circuit_mean_onboard_power_W"] > 0.0

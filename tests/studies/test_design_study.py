@@ -330,3 +330,26 @@ def test_the_study_size_counts_the_intensities():
         kinds.get("design_study").validate({**params, "flights": flights,
                                             "turbulence": [5, 10]})
     assert err.value.field == "flights" and "x 2 intensities" in str(err.value)
+
+
+def test_the_study_table_sets_the_circuits_on_board_power_beside_eq20_7():
+    import pandas as pd
+
+    from studies.design_study import circuit_onboard_power
+
+    table = pd.DataFrame({"design_index": [0, 1, 2], "onboard_power_W": [100.0, 100.0, 50.0]})
+    flights = pd.DataFrame({"design_index": [0, 0, 1, 1],
+                            "circuit_peak_onboard_power_W": [80.0, 120.0, 90.0, 95.0],
+                            "circuit_mean_onboard_power_W": [40.0, 60.0, 30.0, 50.0]})
+    out = circuit_onboard_power(table, flights).set_index("design_index")
+    assert out.loc[0, "circuit_peak_onboard_power_W"] == 120.0  # the highest peak
+    assert out.loc[0, "circuit_mean_onboard_power_W"] == 50.0  # the mean of the means
+    assert out.loc[0, "circuit_peak_onboard_over_eq20_7"] == pytest.approx(1.2)
+    assert bool(out.loc[0, "onboard_power_below_circuit"])
+    assert not bool(out.loc[1, "onboard_power_below_circuit"])
+    # a design not flown (or an older store without the columns): NaN, never a number
+    assert math.isnan(out.loc[2, "circuit_peak_onboard_power_W"])
+    assert not bool(out.loc[2, "onboard_power_below_circuit"])
+    old = circuit_onboard_power(table, flights.drop(columns=["circuit_peak_onboard_power_W",
+                                                             "circuit_mean_onboard_power_W"]))
+    assert old["circuit_peak_onboard_power_W"].isna().all()
