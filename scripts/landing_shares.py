@@ -26,6 +26,31 @@ def _range(text: str) -> list[float]:
     return [float(v) for v in text.split(",")]
 
 
+def _designs(args):
+    """The designs flown: the grid of spans and wing loadings, or random ones."""
+    if not args.random:
+        for span in args.spans:
+            for wl in args.wing_loadings:
+                yield {"wingspan": span, "wing_loading": wl, "rail_length": args.rail_length,
+                       "aspect_ratio": args.aspect_ratio,
+                       "viscous_friction": args.viscous_friction}
+        return
+    rng = np.random.default_rng(args.design_seed)
+    for _ in range(args.random):
+        yield {"wingspan": round(float(rng.uniform(1.0, 20.0)), 2),
+               "wing_loading": round(float(rng.uniform(2.0, 25.0)), 2),
+               "rail_length": round(float(rng.uniform(6.0, 18.0)), 2),
+               "aspect_ratio": round(float(rng.uniform(6.0, 14.0)), 2),
+               "viscous_friction": round(float(rng.uniform(0.1, 1.0)), 3)}
+
+
+def _extra(inputs: dict, args) -> str:
+    if not args.random:
+        return ""
+    return (f" L {inputs['rail_length']:5.2f} m AR {inputs['aspect_ratio']:5.2f} "
+            f"c_v {inputs['viscous_friction']:.3f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spans", type=_range, default=[1.6])
@@ -37,39 +62,44 @@ def main() -> None:
     ap.add_argument("--flights", type=int, default=10)
     ap.add_argument("--seed", type=int, default=2024)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--random", type=int, default=0, metavar="N",
+                    help="N random designs instead of the grid: span 1-20 m, wing loading "
+                         "2-25 kg/m2, L 6-18 m, aspect ratio 6-14, c_v 0.1-1 kg/s (uniform)")
+    ap.add_argument("--design-seed", type=int, default=1, help="the random designs' seed")
+    ap.add_argument("--no-budget", action="store_true",
+                    help="fly the designs the circuit's budget refuses too "
+                         "(ScalingRules.circuit_height_loss_altitudes = 0)")
     args = ap.parse_args()
 
     from simulation.campaign import campaign_tasks, run_campaign
     from simulation.errors import SimulationParameterError
-    from simulation.plant.scaling import DesignInputs, plant_for_design
+    from simulation.plant.scaling import DesignInputs, ScalingRules, plant_for_design
     from studies.design_flight import DesignParamError, size_design
 
-    for span in args.spans:
-        for wl in args.wing_loadings:
-            inputs = {"wingspan": span, "wing_loading": wl, "rail_length": args.rail_length,
-                      "aspect_ratio": args.aspect_ratio,
-                      "viscous_friction": args.viscous_friction}
-            try:
-                row = size_design(inputs)
-            except DesignParamError as err:
-                print(f"{span:5.2f} m {wl:5.1f} kg/m2  infeasible: {err}", flush=True)
+    for inputs in _designs(args):
+        name = f"{inputs['wingspan']:5.2f} m {inputs['wing_loading']:5.1f} kg/m2" \
+            + _extra(inputs, args)
+        try:
+            row = size_design(inputs)
+        except DesignParamError as err:
+            print(f"{name}  infeasible: {err}", flush=True)
+            continue
+        design = DesignInputs.from_mapping(row)
+        try:
+            plant_for_design(design)
+        except (SimulationParameterError, ArithmeticError) as err:
+            print(f"{name}  refused: {err}", flush=True)
+            if not args.no_budget:
                 continue
-            design = DesignInputs.from_mapping(row)
-            try:
-                plant_for_design(design)
-            except (SimulationParameterError, ArithmeticError) as err:
-                print(f"{span:5.2f} m {wl:5.1f} kg/m2  refused: {err}", flush=True)
-                continue
-            t0 = time.perf_counter()
-            tasks = campaign_tasks(["design"], args.winds, args.flights, args.seed,
-                                   "scheduled+go-around", "uniform", design=design)
-            flights = run_campaign(tasks, workers=args.workers).flights
-            counts = collections.Counter(flights["outcome"])
-            share = counts["landed"] / len(flights)
-            print(f"{span:5.2f} m {wl:5.1f} kg/m2  landed {counts['landed']:3d}/{len(flights)} "
-                  f"({100 * share:5.1f} %)  {dict(counts)}  [{time.perf_counter() - t0:.0f} s]",
-                  flush=True)
-
+            design = (design, ScalingRules(circuit_height_loss_altitudes=0.0))
+        t0 = time.perf_counter()
+        tasks = campaign_tasks(["design"], args.winds, args.flights, args.seed,
+                               "scheduled+go-around", "uniform", design=design)
+        flights = run_campaign(tasks, workers=args.workers).flights
+        counts = collections.Counter(flights["outcome"])
+        share = counts["landed"] / len(flights)
+        print(f"{name}  landed {counts['landed']:3d}/{len(flights)} ({100 * share:5.1f} %)  "
+              f"{dict(counts)}  [{time.perf_counter() - t0:.0f} s]", flush=True)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -237,10 +237,11 @@ def summarise(flights: pd.DataFrame) -> pd.DataFrame:
 
 @lru_cache(maxsize=8)
 def _sized(design):
-    """A campaign's sized design, once per process."""
+    """A campaign's sized design, once per process (``design``: a ``DesignInputs``, or a
+    ``(DesignInputs, ScalingRules)`` pair to size it by other rules)."""
     from simulation.plant.scaling import plant_for_design
 
-    return plant_for_design(design)
+    return plant_for_design(*design) if isinstance(design, tuple) else plant_for_design(design)
 
 
 def flight_row(aircraft: str, wind_ms: float, seed: int, controller: str = "chapter",
