@@ -67,8 +67,9 @@ def main() -> None:
                          "2-25 kg/m2, L 6-18 m, aspect ratio 6-14, c_v 0.1-1 kg/s (uniform)")
     ap.add_argument("--design-seed", type=int, default=1, help="the random designs' seed")
     ap.add_argument("--no-budget", action="store_true",
-                    help="fly the designs the circuit's budget refuses too "
-                         "(ScalingRules.circuit_height_loss_altitudes = 0)")
+                    help="fly the designs the circuit's budget or the wind limit refuses too "
+                         "(ScalingRules.circuit_height_loss_altitudes = 0, max_wind_fraction "
+                         "= 10)")
     args = ap.parse_args()
 
     from simulation.campaign import campaign_tasks, run_campaign
@@ -86,12 +87,13 @@ def main() -> None:
             continue
         design = DesignInputs.from_mapping(row)
         try:
-            plant_for_design(design)
+            plant_for_design(design).check_winds(args.winds)
         except (SimulationParameterError, ArithmeticError) as err:
             print(f"{name}  refused: {err}", flush=True)
             if not args.no_budget:
                 continue
-            design = (design, ScalingRules(circuit_height_loss_altitudes=0.0))
+            design = (design, ScalingRules(circuit_height_loss_altitudes=0.0,
+                                           max_wind_fraction=10.0))
         t0 = time.perf_counter()
         tasks = campaign_tasks(["design"], args.winds, args.flights, args.seed,
                                "scheduled+go-around", "uniform", design=design)

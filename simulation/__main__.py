@@ -353,6 +353,7 @@ def _run_report(args: argparse.Namespace) -> dict:
 
     sized = _sized_from(args)
     if sized is not None:
+        sized.check_winds([args.wind], "--wind")
         # one log row per 20 ms, as the presets' cycles
         res = run_flight("design", args.wind, args.seed, args.controller, args.disturbance,
                          settings=dataclasses.replace(sized.run_settings, log_every=10),
@@ -406,6 +407,8 @@ def _campaign(args: argparse.Namespace) -> str:
     from simulation.turbulence import intensity_label
 
     sized = _sized_from(args)
+    if sized is not None:
+        sized.check_winds(args.wind, "--wind")
     if args.ground_station != "table-20.2":
         raise UsageError("argument --ground-station: campaigns fly Table 20.2's ground station "
                          "(use run or takeoff for the calibrated one)")

@@ -8,7 +8,7 @@ odd design of a grid does not stop the study.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from typing import Any
 
@@ -29,14 +29,27 @@ def sized_design_of(inputs: Mapping[str, float]):
     return _sized(tuple(sorted((k, float(v)) for k, v in inputs.items())))
 
 
-def study_takeoff(inputs: Mapping[str, float], duration_s: float = 30.0) -> dict[str, Any]:
+def _check_winds(sized, winds_ms: Sequence[float]) -> None:
+    """A :class:`DesignParamError` when a wind is above the design's limit."""
+    from simulation.errors import SimulationParameterError
+
+    try:
+        sized.check_winds(winds_ms)
+    except SimulationParameterError as err:
+        raise DesignParamError("wind", f"design cannot be flown in this wind: {err}") from None
+
+
+def study_takeoff(inputs: Mapping[str, float], duration_s: float = 30.0,
+                  winds_ms: Sequence[float] = ()) -> dict[str, Any]:
     """The design's still-air take-off (Table 20.2's 30 s run) and its ratios to Eqs. 20.3,
-    20.4 (both forms) and 20.7 (:func:`studies.design_study.takeoff_ratios`)."""
+    20.4 (both forms) and 20.7 (:func:`studies.design_study.takeoff_ratios`); a design the
+    study's ``winds_ms`` are too strong for (``ScalingRules.max_wind_fraction``) cannot fly."""
     from simulation.analytic import design_comparison, takeoff_comparison
     from simulation.run import run_takeoff
 
     try:
         _row, sized = sized_design_of(inputs)
+        _check_winds(sized, winds_ms)
     except DesignParamError as err:
         return {"simulation_error": str(err)}
     result = run_takeoff(wind_ms=0.0, duration_s=duration_s, plant=sized.plant,
@@ -57,6 +70,7 @@ def study_flight(inputs: Mapping[str, float], wind_ms: float, seed: int, control
 
     try:
         _row, sized = sized_design_of(inputs)
+        _check_winds(sized, [wind_ms])
     except DesignParamError:
         return None
     return flight_row("design", wind_ms, int(seed), controller, disturbance, gust_period_s,

@@ -30,6 +30,7 @@ from .simulation_params import (
     SIM_PROPS,
     TURBULENCE_KEYS,
     TURBULENCE_SCHEMA,
+    check_design_winds,
     design_params,
     design_setup,
     launch_limit_param,
@@ -79,6 +80,8 @@ def _campaign_validate(params: Mapping[str, Any]) -> dict:
     aircraft = ["design"] if design is not None else _names_list(
         "aircraft", params.get("aircraft", "heavy"), AIRCRAFT)
     winds = [speed_param("wind", w) for w in wind_speeds(params)]
+    if design is not None:
+        check_design_winds(design, winds)
     flights = integer("flights", params.get("flights", 10), 1, MAX_FLIGHTS)
     turbulence = turbulence_params(params, many=True)
     levels = len(turbulence["turbulence"])

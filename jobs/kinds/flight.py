@@ -15,6 +15,7 @@ from .simulation_params import (
     SIM_PROPS,
     TURBULENCE_KEYS,
     TURBULENCE_SCHEMA,
+    check_design_winds,
     custom_aircraft_params,
     custom_setup,
     design_params,
@@ -37,12 +38,15 @@ def _flight_validate(params: Mapping[str, Any]) -> dict:
     design = design_params(params)
     station = ground_station_param(params)
     custom = None if design is not None else custom_aircraft_params(params, "flight")
+    wind = speed_param("wind", params.get("wind", 0.0))
+    if design is not None:
+        check_design_winds(design, [wind])
     return {
         "aircraft": "design" if design is not None else choice(
             "aircraft", params.get("aircraft", "heavy"), (*AIRCRAFT, "custom")),
         **({"aircraft_params": custom} if custom is not None else {}),
         **({"design": design} if design is not None else {}),
-        "wind": speed_param("wind", params.get("wind", 0.0)),
+        "wind": wind,
         "duration": number("duration", params.get("duration", 900.0), lo=0.0,
                            hi=MAX_FLIGHT_DURATION_S, lo_open=True),
         "seed": seed(params),

@@ -28,6 +28,7 @@ from .base import MAX_FLIGHT_DURATION_S, MAX_FLIGHTS, MAX_SEED, JobParamsError, 
 __all__ = [
     "TURBULENCE_KEYS", "TURBULENCE_SCHEMA", "LAUNCH_LIMIT_SCHEMA", "CUSTOM_AIRCRAFT_LIMITS",
     "PRESET_WINGSPAN_M", "CUSTOM_SCHEMA", "DESIGN_SCHEMA", "SIM_PROPS", "wind_speeds",
+    "check_design_winds",
     "turbulence_params", "turbulence_kwargs", "launch_limit_param", "speed_param",
     "duration_param", "custom_aircraft_params", "ground_station_param", "design_params",
     "design_setup", "custom_setup",
@@ -250,6 +251,17 @@ def design_params(params: Mapping[str, Any]) -> dict | None:
     except DesignParamError as err:
         raise JobParamsError(err.field, str(err)) from None
     return inputs
+
+
+def check_design_winds(inputs: Mapping[str, float], winds: list[float]) -> None:
+    """Refuse mean winds above a sized design's limit (``ScalingRules.max_wind_fraction`` of
+    its pattern airspeed) as a :class:`JobParamsError` on ``wind``."""
+    from simulation.errors import SimulationParameterError
+
+    try:
+        design_setup(inputs)[1].check_winds(winds)
+    except SimulationParameterError as err:
+        raise JobParamsError("wind", str(err)) from None
 
 
 def design_setup(inputs: Mapping[str, float]):

@@ -288,7 +288,7 @@ def _inputs_of(params: dict, d: int) -> dict[str, float]:
 def _study_takeoff(params: dict, inputs: dict) -> dict:
     from studies.study_flights import study_takeoff
 
-    return study_takeoff(inputs)
+    return study_takeoff(inputs, winds_ms=params["wind"])
 
 
 def flight_kwargs(params: dict, k: int | None) -> dict:

@@ -272,6 +272,13 @@ class ScalingRules:
     #: tether breaks, not by the circuit), every one from 9.5 (237 m) up at most 17, most none
     #: (0: no budget) [-]
     circuit_height_loss_altitudes: float = 8.0
+    #: the strongest mean wind a sized design is flown in, as a fraction of its pattern
+    #: airspeed; a flight, campaign or study in a stronger one is refused before a flight.
+    #: Measured at 6 m/s on 1.6, 5 and 10 m wings (best controller, the chapter's
+    #: disturbance, 10 flights each, seed 2024; docs/simulation.md "Circuits and the
+    #: tether's drag"): 0.69 of the airspeed landed 30 of 30, 0.73 19 of 30, 0.78 9 of 30,
+    #: 0.82 (2 kg/m^2) 1-2 of 10 per span (the presets fly 6 m/s at 0.41 and 0.59) [-]
+    max_wind_fraction: float = 0.68
     #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
     #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs

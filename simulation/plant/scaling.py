@@ -123,6 +123,24 @@ class SizedDesign:
     report: dict[str, dict[str, float]] = field(default_factory=dict)
     rules: ScalingRules = field(default_factory=ScalingRules)
 
+    @property
+    def max_wind_ms(self) -> float:
+        """The strongest mean wind the design is flown in (``ScalingRules.max_wind_fraction``
+        of its pattern airspeed) [m/s]."""
+        return self.report["pattern"]["max_wind_ms"]
+
+    def check_winds(self, winds_ms, name: str = "wind") -> None:
+        """Refuse a mean wind above :attr:`max_wind_ms`, naming it and the limit."""
+        limit = self.max_wind_ms
+        for wind in winds_ms:
+            if not float(wind) <= limit:
+                raise DesignError(
+                    name, float(wind),
+                    f"at most {limit:.3g} m/s for this design: "
+                    f"{self.rules.max_wind_fraction:g} of its "
+                    f"{self.report['aircraft']['pattern_airspeed_ms']:.3g} m/s pattern airspeed "
+                    "(ScalingRules.max_wind_fraction); in a stronger wind its circuit stalls")
+
 
 def scaled_airframe(span_m: float, aspect_ratio: float, base: Airframe = FOAM_168) -> Airframe:
     """``base`` scaled geometrically to ``span_m`` and ``aspect_ratio``.
@@ -730,6 +748,7 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "circuit_height_loss_m": pattern.budget.height_loss_m,
             "circuit_height_loss_limit_m": s.rules.circuit_height_loss_altitudes
             * pattern.budget.altitude_m,
+            "max_wind_ms": s.rules.max_wind_fraction * v_pattern,
         },
     }
 

@@ -439,3 +439,19 @@ def test_a_refused_design_is_a_one_line_reason_where_designs_are_submitted():
         sized_plant({"wingspan": 1.6, "wing_loading": 22.0, "rail_length": 12.0,
                      "viscous_friction": 0.1})
     assert str(err.value).startswith("design cannot be flown: ") and "\n" not in str(err.value)
+
+
+def test_a_design_is_flown_only_in_winds_its_airspeed_can_hold():
+    from studies.design_flight import size_design
+
+    row = size_design({"wingspan": 10.0, "wing_loading": 2.0})
+    sd = plant_for_design(row)
+    v = sd.report["aircraft"]["pattern_airspeed_ms"]
+    assert sd.max_wind_ms == pytest.approx(ScalingRules().max_wind_fraction * v)
+    assert sd.report["pattern"]["max_wind_ms"] == sd.max_wind_ms
+    sd.check_winds([0.0, 0.99 * sd.max_wind_ms])
+    with pytest.raises(DesignError, match=r"wind=6.0 is not allowed: must be at most") as err:
+        sd.check_winds([0.0, 6.0])
+    assert "pattern airspeed" in str(err.value) and "max_wind_fraction" in str(err.value)
+    # Table 20.1's designs fly the chapter's 0-6 m/s
+    plant_for_design(table_row(10.0)).check_winds([0.0, 2.0, 4.0, 6.0])

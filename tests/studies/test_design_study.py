@@ -353,3 +353,14 @@ def test_the_study_table_sets_the_circuits_on_board_power_beside_eq20_7():
     old = circuit_onboard_power(table, flights.drop(columns=["circuit_peak_onboard_power_W",
                                                              "circuit_mean_onboard_power_W"]))
     assert old["circuit_peak_onboard_power_W"].isna().all()
+
+
+def test_a_design_too_slow_for_the_studys_wind_cannot_fly_there():
+    from studies.study_flights import study_flight, study_takeoff
+
+    light = {"wingspan": 10.0, "wing_loading": 2.0}
+    row = study_takeoff(light, duration_s=0.5, winds_ms=[0.0, 6.0])
+    assert row["simulation_error"].startswith("design cannot be flown in this wind")
+    assert "at most" in row["simulation_error"]
+    assert study_flight(light, 6.0, 1, "scheduled+go-around") is None
+    assert study_takeoff(light, duration_s=0.5, winds_ms=[0.0, 4.0])["simulation_error"] == ""
