@@ -275,10 +275,18 @@ class ScalingRules:
     #: the strongest mean wind a sized design is flown in, as a fraction of its pattern
     #: airspeed; a flight, campaign or study in a stronger one is refused before a flight.
     #: Measured at 6 m/s on 1.6, 5 and 10 m wings (best controller, the chapter's
-    #: disturbance, 10 flights each, seed 2024; docs/simulation.md "Circuits and the
-    #: tether's drag"): 0.69 of the airspeed landed 30 of 30, 0.73 19 of 30, 0.78 9 of 30,
-    #: 0.82 (2 kg/m^2) 1-2 of 10 per span (the presets fly 6 m/s at 0.41 and 0.59) [-]
-    max_wind_fraction: float = 0.68
+    #: disturbance, 10 flights each; docs/simulation.md "Circuits and the tether's drag"):
+    #: 0.62 and 0.65 of the airspeed landed 60 of 60 on two seeds, 0.69 30 of 30 on one
+    #: and 17 of 20 (0 and 6 m/s) on another, 0.73 19 of 30, 0.78 9 of 30, 0.82 1-2 of 10
+    #: per span; the presets fly 6 m/s at 0.41 and 0.59 of theirs [-]
+    max_wind_fraction: float = 0.65
+    #: the better controllers' latch opens at this fraction of the still-air lift-off speed
+    #: as airspeed (``CycleSettings.protection.release_airspeed_fraction``; the presets'
+    #: 0.9), below the abort speed (``abort_speed_factor``): at 0.9 the 1.6 m wing at 2
+    #: kg/m^2 (v* 5.8 m/s) lifted off in the chapter's +1 m/s gusts below v* and fell back
+    #: onto the ground in 13 of 20 flights at 0 m/s, at 1.05 it landed 20 of 20 (the 10 m
+    #: wing at 15 kg/m^2: 20 of 20 at 0.9, 0.95 and 1.1) [-]
+    release_airspeed_fraction: float = 1.05
     #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
     #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs

@@ -619,6 +619,7 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
                                     rules.launch_gust_fraction * v_pattern),
         "turn_bank_rad": rules.turn_bank_rad, "chapter_turn_bank_rad": rules.chapter_turn_bank_rad,
         "winch_hold_brake": True,
+        "release_airspeed_fraction": rules.release_airspeed_fraction,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * st.m_w / (0.1 * s.weight)
                                   - 1.0),
         # the LQRs' Bryson scales; positions with the span (and time)

@@ -331,7 +331,8 @@ def test_a_sized_design_is_refused_a_wind_above_its_limit(inline_service):
     light = {"wingspan": 10, "wing_loading": 2}
     for kind, params in (("flight", {"design": light, "wind": 6}),
                          ("campaign", {"design": light, "wind": [0, 6], "flights": 1})):
-        with pytest.raises(JobParamsError, match="at most 5.08 m/s for this design") as err:
+        with pytest.raises(JobParamsError,
+                           match=r"must be at most [0-9.]+ m/s for this design") as err:
             inline_service.submit(kind, params)
         assert err.value.field == "wind", kind
     job = inline_service.submit("campaign", {"design": light, "wind": [4], "flights": 1})
