@@ -20,7 +20,8 @@ from typing import Any
 
 import pandas as pd
 
-from . import kinds as kinds_module
+import jobs.kinds as kinds_module
+
 from .kinds import JobParamsError
 from .logsetup import event
 from .store import STATES, RunRecord, Store, now

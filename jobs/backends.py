@@ -35,7 +35,7 @@ log = logging.getLogger("jobs.backends")
 def _init_embedded_worker(kind_names: list[str]) -> None:
     import signal
 
-    from . import kinds
+    import jobs.kinds as kinds
 
     # Ctrl-C in the terminal reaches the whole process group: the app (or the CLI) cancels
     # its jobs; a worker that died of it mid-chunk would leave the chunk claimed for ever
@@ -82,7 +82,7 @@ class EmbeddedBackend:
     def _get_pool(self) -> ProcessPoolExecutor:
         with self._lock:
             if self._pool is None:
-                from . import kinds
+                import jobs.kinds as kinds
 
                 self._pool = ProcessPoolExecutor(
                     max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),

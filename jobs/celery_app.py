@@ -30,7 +30,8 @@ from celery import Celery, Task
 from celery.signals import setup_logging
 from sqlalchemy.exc import OperationalError
 
-from . import kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
+import jobs.kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
+
 from .logsetup import configure as configure_logging
 from .worker import execute_chunk, fail_run, store_for
 

@@ -33,7 +33,8 @@ from collections.abc import Callable, Iterator
 from flask import Blueprint, Response, g, jsonify, request, stream_with_context
 from sqlalchemy.exc import OperationalError
 
-from . import kinds as kinds_module
+import jobs.kinds as kinds_module
+
 from .api import (
     BackendUnavailable,
     JobNotFound,

@@ -16,7 +16,8 @@ import threading
 import time
 import traceback
 
-from . import kinds as kinds_module
+import jobs.kinds as kinds_module
+
 from .kinds import ChunkOutput, JobFailed
 from .logsetup import event
 from .store import CHUNK_FINAL, FINAL_STATES, Store, now

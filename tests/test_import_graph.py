@@ -74,7 +74,8 @@ def _imports(module: str, path: Path, modules: dict[str, Path]) -> set[str]:
                 anchor = anchor if is_pkg else anchor[:-1]
                 anchor = anchor[:len(anchor) - (node.level - 1)]
                 base = ".".join([*anchor, base] if base else anchor)
-            targets = [f"{base}.{a.name}" for a in node.names]
+            # ``from pkg import name`` runs pkg's __init__ first: an edge to pkg as well
+            targets = [base, *(f"{base}.{a.name}" for a in node.names)]
         else:
             continue
         for target in targets:
