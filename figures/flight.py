@@ -14,7 +14,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from figures.common import legend_below
+from figures.common import empty_figure, legend_below
 
 __all__ = [
     "flight_path_figure",
@@ -204,14 +204,6 @@ def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points",
 LANDING_PHASES = ("approach", "final", "go_around", "touchdown")
 
 
-def _no_data(message: str, height: int = 300) -> go.Figure:
-    fig = go.Figure()
-    fig.add_annotation(text=message, showarrow=False, x=0.5, y=0.5, xref="paper",
-                       yref="paper", font=dict(size=14))
-    fig.update_layout(xaxis_visible=False, yaxis_visible=False, height=height)
-    return fig
-
-
 def _thin(ts: pd.DataFrame, max_points: int) -> pd.DataFrame:
     """Every k-th row and the last: a long window plots quickly."""
     if len(ts) <= max_points:
@@ -318,7 +310,7 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
     rails' half-width marked) and heading; the final and any go-around shaded."""
     part = _thin(landing_window(ts), max_points)
     if not len(part):
-        return _no_data("the flight did not reach the approach", 400)
+        return empty_figure("the flight did not reach the approach", 400)
     t = _time(part)
     x = part["pX_m"].to_numpy(dtype=float)
     to_go = float(aim_m[0]) - x
@@ -372,7 +364,7 @@ def winch_figure(ts: pd.DataFrame, events=None,
     tension [N], drawn as levels: the time series does not log which one is in force); the
     winch's stop for the catch marked."""
     if not len(ts) or "tether_paid_out_m" not in ts:
-        return _no_data("no winch data in this run", 400)
+        return empty_figure("no winch data in this run", 400)
     full_tension = ts["tension_N"].to_numpy(dtype=float)  # its peak, which thinning may skip
     t_peak = float(_time(ts)[int(np.argmax(full_tension))])
     ts = _thin(ts, max_points)
@@ -432,7 +424,7 @@ def catch_figure(ts: pd.DataFrame, events=None,
     down = _event(events, "touchdown")
     start = _event(events, "winch_stop") or down
     if start is None or not len(t_all):
-        return _no_data("no catch: the flight did not touch down", 400)
+        return empty_figure("no catch: the flight did not touch down", 400)
     part = ts[t_all >= float(start["t_s"]) - before_s]
     t = _time(part)
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06)
@@ -553,7 +545,7 @@ def side_view_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
     and the last ``final_m`` before the rails (the aim point and the rails marked)."""
     part = _thin(landing_window(ts), max_points)
     if not len(part):
-        return _no_data("the flight did not reach the approach", 400)
+        return empty_figure("the flight did not reach the approach", 400)
     fig = make_subplots(rows=1, cols=2, column_widths=[0.55, 0.45], horizontal_spacing=0.08,
                         subplot_titles=("approach", f"the last {final_m:g} m"))
     x_lo = min(float(part["pX_m"].min()), -final_m)
