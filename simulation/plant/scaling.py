@@ -294,6 +294,10 @@ class _SizedAirframe:
     cd_slide: float
     area: float
     v_star: float
+    #: the stall speed with the take-off flaps [m/s]: the cradle's latch opens at the stall
+    #: margin over it, so an updraft cannot lift the aircraft off closer to the stall than
+    #: its design does
+    v_stall_takeoff: float
 
 
 def _size_airframe(s: _Scales, changes: dict[str, Any]) -> _SizedAirframe:
@@ -310,7 +314,9 @@ def _size_airframe(s: _Scales, changes: dict[str, Any]) -> _SizedAirframe:
                                       coeffs))
     area = airframe.area_m2
     v_star = math.sqrt(2.0 * s.weight / (s.rho * area * cl_slide))
-    return _SizedAirframe(airframe, coeffs, cl_slide, cd_slide, area, v_star)
+    v_stall = math.sqrt(2.0 * s.weight / (s.rho * area * cl_max(airframe,
+                                                                airframe.takeoff_flaps_rad)[0]))
+    return _SizedAirframe(airframe, coeffs, cl_slide, cd_slide, area, v_star, v_stall)
 
 
 @dataclass(frozen=True)
@@ -320,6 +326,11 @@ class _Climb:
     speed_ms: float
     cl: float
     cd: float
+
+
+def _disc_area(propeller_diameter_m: float) -> float:
+    """The two propellers' disc area [m^2]."""
+    return 2.0 * math.pi * 0.25 * propeller_diameter_m**2
 
 
 def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
@@ -336,7 +347,7 @@ def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
     climb_thrust = weight * (math.sin(math.radians(rules.climb_angle_deg)) + cd_climb / cl_climb)
     peak_thrust = rules.thrust_margin * climb_thrust
     prop_d = 0.5 * d.chord_m
-    disc = 2.0 * math.pi * 0.25 * prop_d**2
+    disc = _disc_area(prop_d)
     peak_power = float(propeller_power(peak_thrust, rules.power_speed_factor * v_climb, rho,
                                        disc, d.propeller_efficiency))
     jxx, jyy, jzz = scaled_inertias(s.mass, s.span_scale)
@@ -552,7 +563,7 @@ def _cannot_fly_text(s: _Scales, aircraft: AircraftParams, climb: _Climb,
     # the thrust left at which the height lost across the base leg is the limit
     covered = budget.tether_drag_N - limit_m * budget.weight_N / budget.base_leg_m
     need = aircraft.peak_thrust_N + covered - budget.thrust_left_N
-    disc = 2.0 * math.pi * 0.25 * aircraft.propeller_diameter_m ** 2
+    disc = _disc_area(aircraft.propeller_diameter_m)
     power = float(propeller_power(need, s.rules.power_speed_factor * climb.speed_ms, s.rho, disc,
                                   aircraft.propeller_efficiency))
     far_max = (budget.thrust_left_N + limit_m * budget.weight_N / budget.base_leg_m) \
@@ -653,7 +664,7 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
         k_beta=base_gains.k_beta / tg)
     climb_alt = pattern.altitude_m * 30.0 / 25.0
     v_ratio = pattern.v_pattern / _REF_AIRSPEED_MS
-    latch = rules.stall_margin * _stall_speed_takeoff(s, af) / af.v_star
+    latch = rules.stall_margin * af.v_stall_takeoff / af.v_star
     run = RunSettings(
         takeoff_travel_m=st.takeoff_travel_m, brake_margin_m=st.brake_margin_m,
         initial_slack_m=rules.takeoff_slack_m, guidance=gains,
@@ -665,22 +676,13 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
     return _apply(run, changes, "run")
 
 
-def _stall_speed_takeoff(s: _Scales, af: _SizedAirframe) -> float:
-    """The stall speed with the take-off flaps [m/s]: the cradle's latch opens at the stall
-    margin over it, so an updraft cannot lift the aircraft off closer to the stall than its
-    design does."""
-    airframe = af.airframe
-    return math.sqrt(2.0 * s.weight / (s.rho * af.area * cl_max(airframe,
-                                                              airframe.takeoff_flaps_rad)[0]))
-
-
 def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Climb,
             st: _SizedStation, tether: TetherParams, cycle: CycleSettings,
             pattern: _Pattern) -> dict[str, dict[str, float]]:
     """The sized quantities and their analytic counterparts, by group (the sized-plant table
     of the pages and the command line)."""
     d, weight, airframe, gs = s.d, s.weight, af.airframe, st.gs
-    cl_slide, v_star, v_stall_to = af.cl_slide, af.v_star, _stall_speed_takeoff(s, af)
+    cl_slide, v_star, v_stall_to = af.cl_slide, af.v_star, af.v_stall_takeoff
     v_pattern, climb_thrust, v_climb = pattern.v_pattern, climb.thrust_N, climb.speed_ms
     L, x_abort = st.design_travel_m, st.abort_travel_m
     s_dyn, span_scale, froude_time = pattern.s_dyn, s.span_scale, s.froude_time
