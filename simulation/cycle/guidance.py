@@ -31,6 +31,7 @@ from simulation.control.gusts import GustMonitor, record_sigma
 from simulation.control.phases import Phase
 from simulation.plant import hybrid as H
 from simulation.result import Event
+from vocabulary import PRECISE_CONTROLLERS
 
 from .laws import (
     alignment_heading,
@@ -53,8 +54,8 @@ class ChapterGuidance:
         cycle, setup = flight.cycle, flight.setup
         self.cycle = cycle
         self.heading_limit = setup.guidance.max_heading_error_rad
-        # Eq. (20.17) at the aim point with its own k_gamma (Eq. 20.18)
-        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.chapter.final_k_gamma,
+        # the approach and final: Eq. (20.17) with their own k_gamma (Eq. 20.18)
+        self.final = Guidance(replace(setup.guidance, k_gamma=self.final_k_gamma(cycle),
                                       max_pitch_rate_rad_s=0.6,
                                       min_ground_speed_ms=cycle.final.min_ground_speed_ms))
         self.k_integral = 0.1 * setup.guidance.k_beta
@@ -65,6 +66,11 @@ class ChapterGuidance:
         self.lateral_velocity = cycle.chapter.ground_lateral_velocity
         self.flare_rad: float | None = None
         self.flare_distance_m = 0.0
+
+    @staticmethod
+    def final_k_gamma(cycle) -> float:
+        """k_gamma of Eq. (20.18) in the approach and final [1/s]."""
+        return cycle.chapter.final_k_gamma
 
     def prepare(self, flight) -> None:
         """Nothing before the flight: the chapter's controller always launches."""
@@ -131,10 +137,6 @@ class PreciseGuidance(ChapterGuidance):
         cycle, design, setup = flight.cycle, flight.design, flight.setup
         self.precise_limit = design.precise_heading_error_rad
         self.heading_limit = min(self.heading_limit, self.precise_limit)
-        # the final: a faster path-angle law (Eq. 20.18 gain and rate limit)
-        self.final = Guidance(replace(setup.guidance, k_gamma=cycle.final.k_gamma,
-                                      max_pitch_rate_rad_s=0.6,
-                                      min_ground_speed_ms=cycle.final.min_ground_speed_ms))
         self.k_integral = cycle.align.k_align_integral_precise
         self.k_align = cycle.align.k_align_precise
         self.lookahead_m = cycle.align.min_lookahead_precise_m
@@ -165,6 +167,11 @@ class PreciseGuidance(ChapterGuidance):
         self.glide_from_below = cycle.glide.glide_from_below
         self.circuit_z = design.pattern.corners[0].z_m
         self.trim_alpha = setup.trim.alpha_rad
+
+    @staticmethod
+    def final_k_gamma(cycle) -> float:
+        """The final's faster path-angle law (Eq. 20.18) [1/s]."""
+        return cycle.final.k_gamma
 
     def prepare(self, flight) -> None:
         """The ground station's record of the wind and the launch decision (past its
@@ -296,6 +303,4 @@ class PreciseGuidance(ChapterGuidance):
 def guidance_for(controller: str, flight) -> ChapterGuidance:
     """The guidance a controller flies: the chapter's, or the precise one of the better
     controllers (:data:`vocabulary.PRECISE_CONTROLLERS`)."""
-    from vocabulary import PRECISE_CONTROLLERS
-
     return PreciseGuidance(flight) if controller in PRECISE_CONTROLLERS else ChapterGuidance(flight)
