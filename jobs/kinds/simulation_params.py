@@ -243,11 +243,11 @@ def design_params(params: Mapping[str, Any]) -> dict | None:
         raise JobParamsError("aircraft", f"aircraft={params.get('aircraft')!r} is not allowed "
                              "with design: a sized design is flown instead of a preset (leave "
                              "aircraft out or give 'design')")
-    from studies import DesignParamError, design_inputs_from_params, sized_plant
+    from studies import DesignParamError, design_inputs_from_params
 
     try:
         inputs = design_inputs_from_params(given)
-        sized_plant(inputs)
+        design_setup(inputs)
     except DesignParamError as err:
         raise JobParamsError(err.field, str(err)) from None
     return inputs
@@ -265,10 +265,11 @@ def check_design_winds(inputs: Mapping[str, float], winds: list[float]) -> None:
 
 
 def design_setup(inputs: Mapping[str, float]):
-    """``(sizing row, SizedDesign)`` of a validated ``design``."""
-    from studies import sized_plant
+    """``(sizing row, SizedDesign)`` of a validated ``design``, once per process (the
+    validation, the wind check and the run share it)."""
+    from studies.study_flights import sized_design_of
 
-    return sized_plant(inputs)
+    return sized_design_of(inputs)
 
 
 def custom_setup(aircraft_params: Mapping[str, Any]):
