@@ -16,15 +16,21 @@ def grid():
                         wingspan_m=np.array([2.0, 10.0]))
 
 
-@pytest.mark.parametrize("scale", [7.0, 10.0])
-def test_the_map_agrees_with_each_designs_own_year(grid, scale):
-    site = weibull_site(scale, 2.0)
+def _map_and_designs(grid, site):
+    """The site's map of the grid, each design's own evaluation, and the map's annual energy
+    checked against it (within 3 %, or a thousandth of the rated year)."""
     m = annual_energy_map(grid, site)
     for index, row in grid.iterrows():
         dp = evaluate_design(row.to_dict(), site)
         rated_energy = dp.features.rated_power_W * 8766 / 1e6
         assert m.loc[index, "annual_energy_MWh"] == pytest.approx(
             dp.annual.annual_energy_MWh, rel=0.03, abs=1e-3 * rated_energy)
+        yield m, index, dp
+
+
+@pytest.mark.parametrize("scale", [7.0, 10.0])
+def test_the_map_agrees_with_each_designs_own_year(grid, scale):
+    for m, index, dp in _map_and_designs(grid, weibull_site(scale, 2.0)):
         assert m.loc[index, "rated_power_W"] == pytest.approx(dp.features.rated_power_W,
                                                               rel=0.01)
         # the map reads the cut-in off its 1 m/s curve: the first wind at or above it
@@ -53,13 +59,8 @@ def test_an_empty_grid_gives_an_empty_map():
 
 
 def test_a_site_at_another_height_moves_the_maps_curve_as_the_designs(grid):
-    site = weibull_site(7.0, 2.0, reference_height_m=10.0)
-    m = annual_energy_map(grid, site)
-    for index, row in grid.iterrows():
-        dp = evaluate_design(row.to_dict(), site)
-        rated_energy = dp.features.rated_power_W * 8766 / 1e6
-        assert m.loc[index, "annual_energy_MWh"] == pytest.approx(
-            dp.annual.annual_energy_MWh, rel=0.03, abs=1e-3 * rated_energy)
+    checked = list(_map_and_designs(grid, weibull_site(7.0, 2.0, reference_height_m=10.0)))
+    assert len(checked) == len(grid)
 
 
 def test_a_low_aspect_ratio_design_keeps_a_retraction_drag():
