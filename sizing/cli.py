@@ -1,11 +1,11 @@
-"""Command line of the sizing model: ``python -m sizing table | fig204 | sweep | solve``.
+"""Command line of the sizing model: ``python -m sizing table | fig204 | sweep | solve |
+sensitivity``.
 
 Bad input never shows a traceback: one line on stderr naming the input, then exit status 2.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import sys
@@ -15,41 +15,18 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .cli_common import OPTION_OF_INPUT, CliError
+from .cli_common import Parser as _Parser
+from .cli_common import cell as _cell
+from .cli_common import text_table as _text_table
+from .cli_sensitivity import add_parser as add_sensitivity
+from .cli_sensitivity import run as run_sensitivity
 from .compare import QUANTITY_UNITS, fig204_frame, table201, table201_comparison
 from .inputs import SizingInputError, SizingInputs
 from .solve import BUDGETS, FREE_INPUTS, SEARCH_RANGES, SolveError, solve
 from .sweep import sweep
 
 __all__ = ["main", "parse_range", "OPTION_OF_INPUT"]
-
-#: command-line option of each sizing input, with the unit shown in --help
-OPTION_OF_INPUT = {
-    "wingspan_m": ("--wingspan", "m"),
-    "aspect_ratio": ("--aspect-ratio", "-"),
-    "wing_loading_kg_m2": ("--wing-loading", "kg/m2"),
-    "lift_coefficient": ("--lift-coefficient", "-"),
-    "drag_coefficient": ("--drag-coefficient", "-, tether drag included"),
-    "climb_rate_ms": ("--climb-rate", "m/s"),
-    "propeller_efficiency": ("--propeller-efficiency", "-, in (0, 1]"),
-    "rail_length_m": ("--rail-length", "m"),
-    "target_height_m": ("--target-height", "m"),
-    "viscous_friction_kg_s": ("--viscous-friction", "kg/s"),
-    "battery_energy_density_Wh_kg": ("--battery-energy-density", "Wh/kg, an assumption"),
-    "motor_power_density_W_kg": ("--motor-power-density", "W/kg, an assumption"),
-    "wind_speed_ms": ("--wind-speed", "m/s, for the rated power P_m"),
-    "air_density_kg_m3": ("--air-density", "kg/m3"),
-    "gravity_ms2": ("--gravity", "m/s2"),
-}
-
-
-class CliError(Exception):
-    """A bad command line; its message is the one line shown to the user."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str):  # one line and exit 2 instead of usage + message
-        raise CliError(f"{self.prog}: {message}")
-
 
 def parse_range(text: str, name: str) -> np.ndarray:
     """``VALUE`` or ``START:STOP:STEP`` (STOP included when it falls on the grid) -> values."""
@@ -122,6 +99,7 @@ def _build_parser() -> _Parser:
                         f"{k} {SEARCH_RANGES[v][0]:g}:{SEARCH_RANGES[v][1]:g}"
                         for k, v in FREE_INPUTS.items()) + ")")
     _grid_options(so, form_help)
+    add_sensitivity(sub)
     return parser
 
 
@@ -149,20 +127,6 @@ def _markdown(frame: pd.DataFrame) -> str:
     for row in frame.itertuples(index=False):
         lines.append("| " + " | ".join(_cell(v) for v in row) + " |")
     return "\n".join(lines)
-
-
-def _cell(value) -> str:
-    if isinstance(value, float):
-        return "" if math.isnan(value) else f"{value:.4g}"
-    return str(value)
-
-
-def _text_table(frame: pd.DataFrame) -> str:
-    cells = [[str(c) for c in frame.columns]] + [[_cell(v) for v in row]
-                                                 for row in frame.itertuples(index=False)]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(cells[0]))]
-    return "\n".join("  ".join(c.rjust(w) if j else c.ljust(w) for j, (c, w) in
-                               enumerate(zip(r, widths, strict=True))) for r in cells)
 
 
 def _table_display(form: str) -> pd.DataFrame:
@@ -295,7 +259,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = _build_parser().parse_args(argv)
         text = {"table": _cmd_table, "fig204": _cmd_fig204, "sweep": _cmd_sweep,
-                "solve": _cmd_solve}[args.command](args)
+                "solve": _cmd_solve, "sensitivity": run_sensitivity}[args.command](args)
     except CliError as err:
         message = str(err)
         prefix = "python -m sizing"
