@@ -40,6 +40,7 @@ OUTCOMES = ("landed", "off_rails", "aborted", "stall", "crash", "tether_break", 
 GROUND_STATIONS = ("table-20.2", "chapter-calibrated")
 
 #: the job kinds a user submits (``jobs.kinds`` registers one of each)
-JOB_KINDS = ("sweep", "takeoff", "flight", "campaign", "design_study", "yield_map")
+JOB_KINDS = ("sweep", "takeoff", "flight", "campaign", "design_study", "yield_map",
+             "sensitivity")
 #: the job kinds of the tests: fake flights, no simulation
 SELFTEST_KINDS = ("selftest_campaign", "selftest_design_study")

@@ -9,6 +9,7 @@ kind builds on it:
   simulation kinds (their shared parameters in :mod:`~jobs.kinds.simulation_params`);
 - :mod:`~jobs.kinds.study`: ``design_study``, simulation across a grid of sized designs;
 - :mod:`~jobs.kinds.power`: ``yield_map`` (and ``POST /api/power-curve``'s request);
+- :mod:`~jobs.kinds.sensitivity`: ``sensitivity``, Morris screening of landings;
 - :mod:`~jobs.kinds.selftest`: the test-only ``selftest_campaign`` and
   ``selftest_design_study`` (fake flights), registered by :func:`register_selftest_kinds`, or at
   import when ``AWE_JOBS_SELFTEST=1``.
@@ -23,7 +24,7 @@ from __future__ import annotations
 
 import os
 
-from . import campaign, flight, power, selftest, study, sweep, takeoff
+from . import campaign, flight, power, selftest, sensitivity, study, sweep, takeoff
 from .base import (
     KINDS,
     MAX_FLIGHT_DURATION_S,
@@ -75,7 +76,8 @@ __all__ = [
 SIMULATION_KINDS: tuple[JobKind, ...] = (takeoff.TAKEOFF, flight.FLIGHT, campaign.CAMPAIGN)
 #: every kind a user submits, in the registry's order (vocabulary.JOB_KINDS)
 SUBMITTED_KINDS: tuple[JobKind, ...] = (
-    sweep.SWEEP, *SIMULATION_KINDS, study.DESIGN_STUDY, power.YIELD_MAP)
+    sweep.SWEEP, *SIMULATION_KINDS, study.DESIGN_STUDY, power.YIELD_MAP,
+    sensitivity.SENSITIVITY)
 #: the kinds of the tests: fake flights, no simulation (vocabulary.SELFTEST_KINDS)
 SELFTEST_KINDS: tuple[JobKind, ...] = (selftest.SELFTEST_CAMPAIGN,
                                        selftest.SELFTEST_DESIGN_STUDY)
