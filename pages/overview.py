@@ -84,6 +84,12 @@ def layout(**_query):
         ], class_name="g-2 mb-3"),
         dbc.Row([
             dbc.Col(_page_card(
+                "Sensitivity", "/sensitivity",
+                "How sure a result is: Sobol' indices of P_g, P_ob, dm and v* over the "
+                "uncertain inputs (battery and motor densities, C_D,eq, c_v, propeller "
+                "efficiency), Table 20.1 and Fig. 20.4 with their bands, and a Morris "
+                "screening of which plant parameter makes landings fail; CSV."), md=4),
+            dbc.Col(_page_card(
                 "Runs", "/runs",
                 "Every past simulation, campaign, sweep and study: reopen it in its page, "
                 "download it, or compare two campaigns side by side."), md=4),

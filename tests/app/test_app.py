@@ -20,7 +20,7 @@ def test_pages_registered_in_order_with_the_navbar():
     assert [(p["name"], p["path"]) for p in pages] == [
         ("Overview", "/"), ("Sizing", "/sizing"), ("Design space", "/design-space"),
         ("Simulate", "/simulate"), ("Landing campaign", "/campaign"), ("Design study", "/study"),
-        ("Power & yield", "/power"), ("Runs", "/runs")]
+        ("Power & yield", "/power"), ("Sensitivity", "/sensitivity"), ("Runs", "/runs")]
     text = str(app.layout)
     for p in pages:
         assert f"'{p['relative_path']}'" in text

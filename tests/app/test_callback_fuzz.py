@@ -50,7 +50,7 @@ def test_a_known_callback_with_junk_values_is_not_a_500(output, data):
 
 
 @pytest.mark.parametrize("path", ["/", "/sizing", "/design-space", "/simulate", "/campaign",
-                                  "/study", "/power", "/runs"])
+                                  "/study", "/power", "/sensitivity", "/runs"])
 @given(st.dictionaries(st.text(min_size=1, max_size=12), st.text(max_size=30), max_size=5))
 @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck))
 def test_page_routes_with_junk_queries_are_not_a_500(path, query):
