@@ -135,13 +135,17 @@ def morris_figure(table: pd.DataFrame, output: str, unit: str) -> go.Figure:
                            + f"<br>{row.effects_used} of {row.effects_total} effects"
                            "<extra></extra>")))
     top = float(np.nanmax(np.r_[part["mu_star"] + part["mu_star_conf"].fillna(0),
-                                part["sigma"], 1e-12])) * 1.15
+                                part["sigma"], 0.0])) * 1.15
+    if not top > 0:  # no factor moved the output: a unit square, and say so
+        top = 1.0
+        fig.add_annotation(text="every elementary effect is 0: no factor moved this output",
+                           x=0.5, y=0.5, xref="paper", yref="paper", showarrow=False)
     fig.add_trace(go.Scatter(x=[0, top], y=[0, top], mode="lines", name="sigma = mu*",
                              line=dict(color="#999", dash="dot"), hoverinfo="skip"))
     fig.update_layout(title=f"Morris screening of {output.replace('_', ' ')}: influence against "
                       "interaction", height=460, margin=dict(l=70, r=20, t=60, b=60),
                       xaxis=dict(title=f"mu*: mean |elementary effect| [{unit} per step]",
-                                 rangemode="tozero"),
+                                 range=[0, top]),
                       yaxis=dict(title=f"sigma: spread of the effects [{unit} per step]",
-                                 rangemode="tozero"), showlegend=False)
+                                 range=[0, top]), showlegend=False)
     return fig

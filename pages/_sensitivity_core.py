@@ -33,7 +33,6 @@ from ._forms import (
     FIELDS,
     as_text,
     field_query,
-    format_value,
     parse_field,
     parse_number,
 )
@@ -44,6 +43,7 @@ __all__ = [
     "SizingView", "parse_sizing", "compute_sizing", "input_labels", "uncertain_rows",
     "parse_screening", "screening_texts_of_params", "parse_query", "query_of",
     "flight_statement", "morris_frame", "MORRIS_OUTPUT_UNITS", "AIRCRAFT", "vary_text",
+    "fmt", "table201_view",
 ]
 
 #: the Saltelli rows N a user picks from (N (2 D + 2) designs are sized)
@@ -301,8 +301,33 @@ def query_of(design_texts: dict[str, object], texts: dict[str, Any], run_id: str
     return out
 
 
-def fmt(value: float, digits: int = 3) -> str:
-    """A figure to ``digits`` significant digits, never an exponent for everyday sizes."""
+def fmt(value: float | None, digits: int = 3) -> str:
+    """A figure to ``digits`` significant digits, written out (29,080, 15.7, 0.0123), never
+    with an exponent."""
     if value is None or not math.isfinite(value):
         return "–"
-    return f"{value:.{digits}g}" if abs(value) < 1e5 else format_value(round(value))
+    if value == 0:
+        return "0"
+    decimals = max(0, digits - 1 - int(math.floor(math.log10(abs(value)))))
+    return f"{round(value, decimals):,.{decimals}f}"
+
+
+def table201_view(frame: pd.DataFrame) -> pd.DataFrame:
+    """Table 20.1 with bands as the page shows it: the chapter's quantities and units (kW)."""
+    from sizing.compare import QUANTITY_UNITS
+
+    rows = []
+    for r in frame.itertuples(index=False):
+        label, unit, scale = QUANTITY_UNITS[r.quantity]
+        inside = r.chapter_inside_band
+
+        def shown(v, scale=scale):
+            return "–" if v is None or (isinstance(v, float) and math.isnan(v)) \
+                else fmt(v * scale, 4)
+
+        rows.append({"aircraft": r.aircraft, "quantity": f"{label} [{unit}]",
+                     "chapter": shown(r.chapter), "ours": shown(r.ours), "5 %": shown(r.p5),
+                     "50 %": shown(r.p50), "95 %": shown(r.p95),
+                     "chapter inside the band": "–" if inside is None else
+                     ("yes" if inside else "no")})
+    return pd.DataFrame(rows)

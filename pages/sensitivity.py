@@ -13,7 +13,7 @@ from figures.common import empty_figure
 from sizing.sensitivity import DISTRIBUTIONS, SENSITIVITY_OUTPUTS
 
 from . import _jobs_ui as jui
-from ._forms import FIELDS, HIDDEN_STYLE, SHOWN, encode_query, field_group_cards, wide_text_row
+from ._forms import FIELDS, HIDDEN_STYLE, SHOWN, encode_query, field_group_cards
 from ._sensitivity_core import (
     AIRCRAFT,
     MAP_GRID,
@@ -33,6 +33,7 @@ from ._sensitivity_core import (
     parse_sizing,
     query_of,
     screening_texts_of_params,
+    table201_view,
     uncertain_rows,
 )
 
@@ -83,10 +84,15 @@ def _sizing_card(texts):
                "command line's: NAME=LO:HI[:DISTRIBUTION] or NAME=P% (± P % of the design's "
                "value), NAME the input as python -m sizing sweep spells it.",
                className="small mb-1"),
-        wide_text_row(P, "vary", texts["vary"], "uncertain inputs", "NAME=LO:HI",
-                      "For example battery-energy-density=100:250,drag-coefficient=30%. "
-                      "The defaults are the chapter's unprinted or estimated inputs: "
-                      "battery and motor densities, C_D,eq, c_v and the propeller efficiency."),
+        dbc.Label("uncertain inputs", id=f"{P}-label-vary", html_for=f"{P}-vary",
+                  class_name="field-label mb-0"),
+        dbc.Tooltip("For example battery-energy-density=100:250,drag-coefficient=30%. The "
+                    "defaults are the chapter's unprinted or estimated inputs: battery and "
+                    "motor densities, C_D,eq, c_v and the propeller efficiency.",
+                    target=f"{P}-label-vary"),
+        dbc.Textarea(id=f"{P}-vary", value=texts["vary"], rows=2, debounce=True, size="sm",
+                     class_name="font-monospace small"),
+        dbc.FormFeedback(id=f"{P}-vary-feedback", type="invalid"),
         html.Div(id=f"{P}-uncertain-table"),
         dbc.Row([
             dbc.Col(_choice(P, "distribution", "distribution (where NAME gives none)",
@@ -275,15 +281,8 @@ def sizing_results(design_values: dict, values: dict) -> list:
     bands = res.bands.assign(output=[OUTPUT_TITLES[o] for o in res.bands["output"]])
     bands = bands.assign(**{c: [fmt(v, 4) for v in bands[c]] for c in ("p5", "p50", "p95")},
                          infeasible_share=[f"{v:.1%}" for v in bands["infeasible_share"]])
-    t201 = out["table201"].copy()
-    t201_view = t201.assign(
-        quantity=t201["quantity"],
-        chapter=[fmt(v, 4) if v is not None else "–" for v in t201["chapter"]],
-        ours=[fmt(v, 4) for v in t201["ours"]], p5=[fmt(v, 4) for v in t201["p5"]],
-        p50=[fmt(v, 4) for v in t201["p50"]], p95=[fmt(v, 4) for v in t201["p95"]],
-        inside=["–" if v is None else ("yes" if v else "no")
-                for v in t201["chapter_inside_band"]]).drop(
-        columns=["chapter_inside_band", "printed_resolution", "infeasible_share"])
+    t201 = out["table201"]
+    t201_view = table201_view(t201)
     fig204 = sensitivity_figures.fig204_bands_figure(out["fig204"])
     the_map = (sensitivity_figures.dominant_map_figure(
         out["map"], "wing_loading_kg_m2", "wingspan_m", labels,
@@ -420,8 +419,13 @@ def screening_view(svc, done: dict | None, output: str) -> list:
     view = part.assign(**{c: [fmt(v) for v in part[c]] for c in ("mu", "mu_star", "sigma",
                                                                  "mu_star_conf")},
                        range=[f"{lo:g} to {hi:g} {u}" for lo, hi, u in
-                              zip(part["low"], part["high"], part["unit"], strict=True)])[
-        ["label", "range", "mu_star", "mu_star_conf", "mu", "sigma", "effects_used"]]
+                              zip(part["low"], part["high"], part["unit"], strict=True)],
+                       used=[f"{u} of {t}" for u, t in zip(part["effects_used"],
+                                                          part["effects_total"], strict=True)])
+    per = f"[{unit} per step]"
+    view = view[["label", "range", "mu_star", "mu_star_conf", "mu", "sigma", "used"]].rename(
+        columns={"label": "factor", "mu_star": f"mu* {per}", "mu_star_conf": "mu* 95 % ±",
+                 "mu": f"mu {per}", "sigma": f"sigma {per}", "used": "effects used"})
     top = part.iloc[0]
     lead = (f"For {output.replace('_', ' ')}, {top['label']} matters most (mu* "
             f"{fmt(top['mu_star'])} ± {fmt(top['mu_star_conf'])} {unit} per step of "
