@@ -43,7 +43,7 @@ __all__ = [
     "SizingView", "parse_sizing", "compute_sizing", "input_labels", "uncertain_rows",
     "parse_screening", "screening_texts_of_params", "parse_query", "query_of",
     "flight_statement", "morris_frame", "MORRIS_OUTPUT_UNITS", "AIRCRAFT", "vary_text",
-    "fmt", "table201_view",
+    "fmt", "table201_view", "ENERGY_ROWS",
 ]
 
 #: the Saltelli rows N a user picks from (N (2 D + 2) designs are sized)
@@ -68,7 +68,11 @@ def vary_text(uncertain) -> str:
 
 
 SIZING_DEFAULTS = {"vary": vary_text(DEFAULT_UNCERTAIN), "distribution": "uniform",
-                   "samples": "4096", "sseed": "0", "map_output": "ground_power_W"}
+                   "samples": "4096", "sseed": "0", "map_output": "ground_power_W",
+                   "site": ""}
+#: Saltelli rows of the annual energy's indices (each design flies the pumping cycle's model:
+#: about 1.5 ms a design, so N (D + 2) designs take a few seconds)
+ENERGY_ROWS = 256
 AIRCRAFT = {"heavy": "heavy preset (Table 20.2, 8 kg/m²)",
             "light": "light preset (Table 20.2, 3.8 kg/m²)",
             "design": "the design of the fields on the left (sized for the simulation)"}
@@ -94,6 +98,8 @@ class SizingView:
     uncertain: list[Uncertain] = field(default_factory=list)
     samples: int = 4096
     seed: int = 0
+    #: the site of the annual energy's indices (None: not asked)
+    site: Any = None
 
     @property
     def valid(self) -> bool:
@@ -131,6 +137,15 @@ def parse_sizing(design_texts: dict[str, object], texts: dict[str, object]) -> S
     if t["samples"] not in SAMPLES:
         errors["samples"] = f"N = {t['samples']} is not allowed: one of " + ", ".join(SAMPLES)
     view.seed, errors["sseed"] = _int_text(t["sseed"], 0, 2 ** 32 - 1, "seed")
+    view.site = None
+    if t["site"]:
+        from power.errors import PowerInputError
+        from power.site import parse_weibull, weibull_site
+
+        try:
+            view.site = weibull_site(*parse_weibull(t["site"]))
+        except PowerInputError as err:
+            errors["site"] = f"site = {t['site']} is not allowed: must be {err.allowed}"
     if t["map_output"] not in MAP_OUTPUTS:
         errors["map_output"] = "map output: one of " + ", ".join(MAP_OUTPUTS)
     if not any(errors[n] for n in FIELDS):
@@ -183,8 +198,16 @@ def compute_sizing(view: SizingView) -> dict[str, Any]:
         the_map = sensitivity_map(view.design, axes, view.texts["map_output"], view.uncertain,
                                   MAP_ROWS, view.seed)
     times["map"] = time.perf_counter() - start
+    energy = None
+    if view.site is not None:
+        from power.sensitivity import energy_sensitivity
+
+        start = time.perf_counter()
+        energy = energy_sensitivity(view.site, view.design, view.uncertain, ENERGY_ROWS,
+                                    view.seed)
+        times["energy"] = time.perf_counter() - start
     return {"result": res, "indices": res.frame(), "table201": table, "fig204": figure,
-            "map": the_map, "times": times}
+            "map": the_map, "energy": energy, "times": times}
 
 
 # ---------------------------------------------------------------------------- the screening

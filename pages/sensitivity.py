@@ -16,6 +16,7 @@ from . import _jobs_ui as jui
 from ._forms import FIELDS, HIDDEN_STYLE, SHOWN, encode_query, field_group_cards
 from ._sensitivity_core import (
     AIRCRAFT,
+    ENERGY_ROWS,
     MAP_GRID,
     MAP_OUTPUTS,
     MAP_ROWS,
@@ -106,6 +107,11 @@ def _sizing_card(texts):
                           "Seed of the scrambled Sobol' sequence and of the bootstrap: the "
                           "same seed gives the same indices."), md=4),
         ], class_name="g-2"),
+        _text(P, "site", texts["site"], "also the annual energy at a Weibull site A,k "
+              "(m/s at 100 m, -; empty: not computed)",
+              f"E_year and P_rated of each sample by the pumping cycle's model (as the Design "
+              f"space map computes them), Saltelli N = {ENERGY_ROWS} without second order: "
+              "a few seconds, wide intervals. For example 8.5,2."),
         dbc.Button("Compute", id=f"{P}-compute", color="primary", size="sm",
                    class_name="mt-2 me-2"),
         html.Span(id=f"{P}-compute-feedback", className="small text-danger"),
@@ -227,7 +233,8 @@ def check_sizing(design_values: dict, values: dict) -> list:
     return [*[view.errors[n] is not None for n in DESIGN], *[view.errors[n] or "" for n in DESIGN],
             view.errors["vary"] is not None, view.errors["vary"] or "",
             view.errors["distribution"] or "", view.errors["samples"] or "",
-            view.errors["sseed"] is not None, view.errors["sseed"] or "", table]
+            view.errors["sseed"] is not None, view.errors["sseed"] or "",
+            view.errors["site"] is not None, view.errors["site"] or "", table]
 
 
 @callback(
@@ -237,6 +244,7 @@ def check_sizing(design_values: dict, values: dict) -> list:
     Output(f"{P}-distribution-feedback", "children"),
     Output(f"{P}-samples-feedback", "children"),
     Output(f"{P}-sseed", "invalid"), Output(f"{P}-sseed-feedback", "children"),
+    Output(f"{P}-site", "invalid"), Output(f"{P}-site-feedback", "children"),
     Output(f"{P}-uncertain-table", "children"),
     [Input(f"{P}-{n}", "value") for n in DESIGN],
     [Input(f"{P}-{n}", "value") for n in SIZING],
@@ -255,9 +263,21 @@ def sizing_results(design_values: dict, values: dict) -> list:
         return [*blank, "Fix the marked inputs first."]
     out = compute_sizing(view)
     res, labels = out["result"], input_labels()
-    constant = {k for k, r in res.results.items() if r.constant}
-    shown = {k: v for k, v in OUTPUT_TITLES.items() if k in res.results}
-    fig = sensitivity_figures.indices_figure(res.frame(), labels, shown, constant)
+    results = dict(res.results)
+    frame = res.frame()
+    titles = dict(OUTPUT_TITLES)
+    if out["energy"] is not None:
+        import pandas as pd
+
+        from power.sensitivity import ENERGY_OUTPUTS
+
+        results.update(out["energy"])
+        titles.update({k: f"{s} [{u}]" for k, (s, u) in ENERGY_OUTPUTS.items()})
+        frame = pd.concat([frame, *[r.frame() for r in out["energy"].values()]],
+                          ignore_index=True)
+    constant = {k for k, r in results.items() if r.constant}
+    shown = {k: v for k, v in titles.items() if k in results}
+    fig = sensitivity_figures.indices_figure(frame, labels, shown, constant)
     times = out["times"]
     headline = dbc.Alert([
         html.Strong(f"{res.designs_sized:,} designs sized (Saltelli N = {res.rows:,}, "
@@ -267,11 +287,15 @@ def sizing_results(design_values: dict, values: dict) -> list:
         + (" (the indices use the rows whose designs are all feasible; the feasibility "
            "share has indices of its own below)" if res.infeasible_share else "") + ".",
         html.Div(f"Bands and Table 20.1 in {times['bands']:.2f} s, the map in "
-                 f"{times['map']:.2f} s.", className="small"),
+                 f"{times['map']:.2f} s" + (
+                     f"; the annual energy at {view.site.describe()} from N = {ENERGY_ROWS} "
+                     f"({ENERGY_ROWS * (len(res.uncertain) + 2):,} designs through the "
+                     f"pumping cycle) in {times['energy']:.1f} s" if "energy" in times else "")
+                 + ".", className="small"),
     ], color="info", class_name="py-2 mb-1", id=f"{P}-headline-alert")
     ranking = []
-    for name, r in res.results.items():
-        title = OUTPUT_TITLES.get(name, "feasibility (share of designs with a dm)")
+    for name, r in results.items():
+        title = titles.get(name, "feasibility (share of designs with a dm)")
         if r.constant:
             ranking.append(html.Li(f"{title}: constant, no uncertain input moves it."))
             continue
@@ -289,7 +313,7 @@ def sizing_results(design_values: dict, values: dict) -> list:
         MAP_OUTPUTS[view.texts["map_output"]], ("wing loading w_l [kg/m²]", "wingspan d [m]"))
         if out["map"] is not None else empty_figure(
             "no map: wing loading or wingspan is an uncertain input here", 440))
-    store = {"indices": res.frame().to_json(orient="split"),
+    store = {"indices": frame.to_json(orient="split"),
              "table201": t201.to_json(orient="split"),
              "fig204": out["fig204"].to_json(orient="split"),
              "map": out["map"].to_json(orient="split") if out["map"] is not None else None}

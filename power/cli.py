@@ -1,4 +1,5 @@
-"""``python -m power curve | yield``: a design's pumping-cycle power curve and its year at a site.
+"""``python -m power curve | yield | sensitivity``: a design's pumping-cycle power curve, its
+year at a site, and the Sobol' indices of that year over uncertain sizing inputs.
 
 Bad input prints one line naming it and exits 2.
 """
@@ -139,6 +140,13 @@ def _build_parser() -> _Parser:
                    help="downtime after a failed landing [days] (7)")
     y.add_argument("--format", choices=("text", "json", "csv"), default="text")
     y.add_argument("-o", "--output", metavar="FILE")
+    from power.sensitivity import DEFAULT_ENERGY_ROWS
+    from sizing.cli_sensitivity import add_parser as add_sensitivity
+
+    sens = add_sensitivity(sub, reports=False, samples=DEFAULT_ENERGY_ROWS,
+                           what="the annual energy and the rated power")
+    sens.add_argument("--weibull", metavar="A,K", default="8.5,2",
+                      help="the site: Weibull scale [m/s] and shape [-] at 100 m (8.5,2)")
     return parser
 
 
@@ -523,11 +531,66 @@ def _run_yield(args) -> None:
         _emit("\n".join(lines) + "\n", args.output)
 
 
+def _run_sensitivity(args) -> None:
+    """Sobol' indices of the annual energy and rated power (``power.sensitivity``)."""
+    import pandas as pd
+
+    from power.sensitivity import ENERGY_OUTPUTS, energy_bands, energy_sensitivity
+    from power.site import parse_weibull, weibull_site
+    from sizing import SizingInputError
+    from sizing.cli_common import CliError as SizingCliError
+    from sizing.cli_sensitivity import (
+        design_of,
+        indices_text_lines,
+        inputs_json,
+        int_option,
+        parse_vary,
+        result_json,
+        spelling,
+    )
+
+    try:
+        design = design_of(args)
+        uncertain = parse_vary(args.vary, design, args.distribution)
+        rows = int_option(args.samples, "--samples", 8)
+        seed = int_option(args.seed, "--seed", 0)
+        site = weibull_site(*parse_weibull(args.weibull))
+        results = energy_sensitivity(site, design, uncertain, rows, seed)
+        bands = energy_bands(site, design, uncertain, draws=max(rows, 256), seed=seed)
+    except SizingCliError as exc:
+        raise CliError(str(exc)) from None
+    except SizingInputError as exc:
+        raise CliError(f"{spelling(exc)} is not allowed: must be {exc.allowed}") from None
+    d = len(uncertain)
+    if args.format == "json":
+        text = json.dumps(json_safe({
+            "site": site.describe(), "samples": rows, "designs_sized": rows * (d + 2),
+            "seed": seed, "inputs": inputs_json(uncertain),
+            "outputs": {n: result_json(r, *ENERGY_OUTPUTS[n]) for n, r in results.items()},
+            "bands": {n: dict(zip(("p5", "p50", "p95"), b, strict=True))
+                      for n, b in bands.items()}}), indent=2)
+    elif args.format == "csv":
+        text = pd.concat([r.frame() for r in results.values()]).to_csv(index=False)
+    else:
+        lines = [f"Sobol' indices of the year at {site.describe()}: Saltelli N = {rows} "
+                 f"({rows * (d + 2):,} designs sized and flown through the pumping cycle's "
+                 f"model), seed {seed}; first and total order, 95 % bootstrap intervals "
+                 "(wide at small N: raise --samples).",
+                 *indices_text_lines(results, ENERGY_OUTPUTS), "",
+                 "Bands (feasible designs): " + "; ".join(
+                     f"{ENERGY_OUTPUTS[n][0]} 5 %: {b[0]:.4g}, 50 %: {b[1]:.4g}, 95 %: "
+                     f"{b[2]:.4g} {ENERGY_OUTPUTS[n][1]}" for n, b in bands.items())]
+        text = "\n".join(lines)
+    _emit(text if text.endswith("\n") else text + "\n", args.output)
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = _build_parser().parse_args(argv)
         if args.command == "curve":
             _run_curve(args)
+        elif args.command == "sensitivity":
+            _run_sensitivity(args)
         else:
             _run_yield(args)
     except (CliError, PowerInputError) as exc:

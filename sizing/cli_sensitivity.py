@@ -30,7 +30,8 @@ from .sensitivity import (
     table201_bands,
 )
 
-__all__ = ["add_parser", "run", "parse_vary"]
+__all__ = ["add_parser", "run", "parse_vary", "design_of", "int_option", "spelling",
+           "indices_text_lines", "result_json", "inputs_json"]
 
 
 def _options() -> dict[str, tuple[str, str]]:
@@ -41,12 +42,15 @@ def _names() -> dict[str, str]:
     return {option[2:]: name for name, (option, _unit) in _options().items()}
 
 
-def add_parser(sub) -> None:
-    """The ``sensitivity`` subcommand's options (every sizing input as a single VALUE)."""
+def add_parser(sub, *, reports: bool = True, samples: int = DEFAULT_SAMPLES,
+               what: str = "P_g, P_ob, dm, A_g and v*"):
+    """The ``sensitivity`` subcommand's options (every sizing input as a single VALUE), and the
+    parser; ``reports``: with ``--report`` (the sizing's own command), ``samples`` the default
+    N, ``what`` the outputs its help names."""
     p = sub.add_parser(
-        "sensitivity", help="Sobol' indices of P_g, P_ob, dm, A_g and v* over uncertain inputs, "
-        "and their 5-50-95 %% bands",
-        description="Global sensitivity of the sizing (Eqs. 20.1-20.8): Saltelli sampling and "
+        "sensitivity", help=f"Sobol' indices of {what} over uncertain inputs, and their "
+        "5-50-95 %% bands",
+        description="Global sensitivity (Eqs. 20.1-20.8 at every sample): Saltelli sampling and "
         "Sobol' first-order (S1) and total (ST) indices with 95 %% bootstrap intervals. "
         "Uncertain inputs: --vary NAME=LO:HI[:DISTRIBUTION] or NAME=P%% (+/- P %% of the "
         "design's value), NAME the sweep option without '--'; by default "
@@ -63,17 +67,20 @@ def add_parser(sub) -> None:
     p.add_argument("--vary", metavar="NAME=LO:HI,...", help="the uncertain inputs")
     p.add_argument("--distribution", default="uniform", help="the distribution of every "
                    "--vary input that names none: " + ", ".join(DISTRIBUTIONS))
-    p.add_argument("--samples", default=str(DEFAULT_SAMPLES), metavar="N",
-                   help=f"Saltelli rows N, a power of 2 (N (2 D + 2) designs); default "
-                   f"{DEFAULT_SAMPLES}")
+    p.add_argument("--samples", default=str(samples), metavar="N",
+                   help=f"Saltelli rows N, a power of 2; default {samples}")
     p.add_argument("--seed", default="0", metavar="S", help="seed of the scrambled Sobol' "
                    "sequence and the bootstrap")
-    p.add_argument("--report", choices=["indices", "table201", "fig204"], default="indices",
-                   help="indices: one design's indices and bands; table201 / fig204: the "
-                   "chapter's Table 20.1 / Fig. 20.4 with the bands of the uncertain inputs")
-    p.add_argument("--ground-power-form", choices=["expanded", "factored"], default="expanded")
+    if reports:
+        p.add_argument("--report", choices=["indices", "table201", "fig204"],
+                       default="indices", help="indices: one design's indices and bands; "
+                       "table201 / fig204: the chapter's Table 20.1 / Fig. 20.4 with the "
+                       "bands of the uncertain inputs")
+        p.add_argument("--ground-power-form", choices=["expanded", "factored"],
+                       default="expanded")
     p.add_argument("--format", choices=["text", "json", "csv"], default="text")
     p.add_argument("-o", "--output", metavar="FILE", help="write to FILE instead of stdout")
+    return p
 
 
 def _option_of(name: str) -> str:
@@ -141,7 +148,7 @@ def _number(text: str, where: str) -> float:
     return value
 
 
-def _int(text: str, option: str, lo: int) -> int:
+def int_option(text: str, option: str, lo: int) -> int:
     try:
         value = int(text)
     except ValueError:
@@ -151,7 +158,7 @@ def _int(text: str, option: str, lo: int) -> int:
     return value
 
 
-def _design(args) -> SizingInputs:
+def design_of(args) -> SizingInputs:
     values = {}
     if args.design:
         try:
@@ -182,38 +189,23 @@ def _clean(value):
 
 
 def _indices_json(res: SizingSensitivity) -> dict:
-    outputs = {}
-    for name, r in res.results.items():
-        symbol, unit = SENSITIVITY_OUTPUTS.get(name, ("feasible", "share"))
-        entry = {"symbol": symbol, "unit": unit, "rows_used": r.rows_used,
-                 "rows_total": r.rows_total, "constant": r.constant,
-                 "indices": {i: {"S1": _clean(r.S1[k]), "S1_conf": _clean(r.S1_conf[k]),
-                                 "ST": _clean(r.ST[k]), "ST_conf": _clean(r.ST_conf[k])}
-                             for k, i in enumerate(r.inputs)}}
-        if r.S2 is not None:
-            entry["S2"] = {f"{r.inputs[j]}*{r.inputs[k]}": {
-                "S2": _clean(r.S2[j, k]), "S2_conf": _clean(r.S2_conf[j, k])}
-                for j in range(len(r.inputs)) for k in range(j + 1, len(r.inputs))}
-        outputs[name] = entry
+    outputs = {name: result_json(r, *SENSITIVITY_OUTPUTS.get(name, ("feasible", "share")))
+               for name, r in res.results.items()}
     return {"design": {k: float(np.asarray(v)) for k, v in res.design.arrays().items()},
             "samples": res.rows, "designs_sized": res.designs_sized, "seed": res.seed,
             "infeasible_share": res.infeasible_share,
-            "inputs": [{"name": u.name, "option": _option_of(u.name), "low": u.low,
-                        "high": u.high, "distribution": u.distribution, "reason": u.reason}
-                       for u in res.uncertain],
+            "inputs": inputs_json(res.uncertain),
             "outputs": outputs,
             "bands": [{k: _clean(v) for k, v in row.items()}
                       for row in res.bands.to_dict(orient="records")]}
 
 
-def _indices_text(res: SizingSensitivity) -> str:
-    lines = [f"Sobol' indices of the sizing (Eqs. 20.1-20.8), Saltelli N = {res.rows} "
-             f"({res.designs_sized:,} designs), seed {res.seed}; 95 % bootstrap intervals.",
-             f"Infeasible samples (no dm fixed point): {res.infeasible_share:.1%}."]
-    lines.append("Uncertain inputs: " + "; ".join(
-        f"{_option_of(u.name)} {u.distribution} {u.low:g}:{u.high:g}" for u in res.uncertain))
-    for name, r in res.results.items():
-        symbol, unit = SENSITIVITY_OUTPUTS.get(name, ("feasible", "share"))
+def indices_text_lines(results: dict, symbols: dict[str, tuple[str, str]]) -> list[str]:
+    """Per output, its inputs ranked by total index with the intervals (``symbols``: output ->
+    (symbol, unit))."""
+    lines = []
+    for name, r in results.items():
+        symbol, unit = symbols.get(name, ("feasible", "share"))
         lines.append("")
         head = f"{symbol} [{unit}] ({name})"
         if r.constant:
@@ -225,6 +217,36 @@ def _indices_text(res: SizingSensitivity) -> str:
         for k in np.argsort(-np.nan_to_num(r.ST, nan=-1.0)):
             lines.append(f"  {_option_of(r.inputs[k]):<28} ST {r.ST[k]:6.3f} +/- "
                          f"{r.ST_conf[k]:.3f}   S1 {r.S1[k]:6.3f} +/- {r.S1_conf[k]:.3f}")
+    return lines
+
+
+def result_json(r, symbol: str, unit: str) -> dict:
+    """One output's indices as the JSON lists them."""
+    entry = {"symbol": symbol, "unit": unit, "rows_used": r.rows_used,
+             "rows_total": r.rows_total, "constant": r.constant,
+             "indices": {i: {"S1": _clean(r.S1[k]), "S1_conf": _clean(r.S1_conf[k]),
+                             "ST": _clean(r.ST[k]), "ST_conf": _clean(r.ST_conf[k])}
+                         for k, i in enumerate(r.inputs)}}
+    if r.S2 is not None:
+        entry["S2"] = {f"{r.inputs[j]}*{r.inputs[k]}": {
+            "S2": _clean(r.S2[j, k]), "S2_conf": _clean(r.S2_conf[j, k])}
+            for j in range(len(r.inputs)) for k in range(j + 1, len(r.inputs))}
+    return entry
+
+
+def inputs_json(uncertain) -> list[dict]:
+    """The uncertain inputs as the JSON lists them."""
+    return [{"name": u.name, "option": _option_of(u.name), "low": u.low, "high": u.high,
+             "distribution": u.distribution, "reason": u.reason} for u in uncertain]
+
+
+def _indices_text(res: SizingSensitivity) -> str:
+    lines = [f"Sobol' indices of the sizing (Eqs. 20.1-20.8), Saltelli N = {res.rows} "
+             f"({res.designs_sized:,} designs), seed {res.seed}; 95 % bootstrap intervals.",
+             f"Infeasible samples (no dm fixed point): {res.infeasible_share:.1%}."]
+    lines.append("Uncertain inputs: " + "; ".join(
+        f"{_option_of(u.name)} {u.distribution} {u.low:g}:{u.high:g}" for u in res.uncertain))
+    lines += indices_text_lines(res.results, SENSITIVITY_OUTPUTS)
     lines.append("")
     lines.append("Bands over the sample's A and B draws (feasible designs):")
     for b in res.bands.itertuples(index=False):
@@ -243,10 +265,10 @@ def run(args) -> str:
     try:
         return _run(args)
     except SizingInputError as err:
-        raise CliError(f"{_spelling(err)} is not allowed: must be {err.allowed}") from None
+        raise CliError(f"{spelling(err)} is not allowed: must be {err.allowed}") from None
 
 
-def _spelling(err: SizingInputError) -> str:
+def spelling(err: SizingInputError) -> str:
     """How the command line spells the input a :class:`SizingInputError` names, with its value."""
     value = f"{err.value:g}" if isinstance(err.value, float) else str(err.value)
     if err.name in _options():
@@ -259,10 +281,10 @@ def _spelling(err: SizingInputError) -> str:
 
 
 def _run(args) -> str:
-    design = _design(args)
+    design = design_of(args)
     uncertain = parse_vary(args.vary, design, args.distribution)
-    rows = _int(args.samples, "--samples", 8)
-    seed = _int(args.seed, "--seed", 0)
+    rows = int_option(args.samples, "--samples", 8)
+    seed = int_option(args.seed, "--seed", 0)
     form = args.ground_power_form
     if args.report == "indices":
         res = sizing_sensitivity(design, uncertain, rows, seed, ground_power_form=form)

@@ -11,7 +11,8 @@ import pandas as pd
 from .inputs import GroundPowerForm, SizingInputError, SizingInputs
 from .model import OUTPUT_NAMES, WH_TO_J, size
 
-__all__ = ["MAX_DESIGNS", "grid", "sweep", "write_csv", "INPUT_NAMES", "BATTERY_COLUMNS"]
+__all__ = ["MAX_DESIGNS", "grid", "sweep", "design_frame", "write_csv", "INPUT_NAMES",
+           "BATTERY_COLUMNS"]
 
 #: the largest sweep one call sizes (about 1 GB of result columns)
 MAX_DESIGNS = 4_000_000
@@ -48,7 +49,13 @@ def sweep(base: SizingInputs | None = None, ground_power_form: GroundPowerForm =
     Columns: every input (units in the names; the battery density in Wh/kg as given and in
     J/kg) then every output of ``size``.
     """
-    designs = grid(base, **axes)
+    return design_frame(grid(base, **axes), ground_power_form)
+
+
+def design_frame(designs: SizingInputs, ground_power_form: GroundPowerForm = "expanded"
+                 ) -> pd.DataFrame:
+    """Size ``designs`` (inputs of any broadcast shape) and return one row per design, in
+    ``sweep``'s columns."""
     n = int(np.prod(designs.shape)) if designs.shape else 1
     result = size(designs, ground_power_form).as_dict()
     columns = {}

@@ -110,3 +110,14 @@ def test_the_page_renders_with_a_bad_link():
     page = _page()
     text = str(page.layout(vary="nonsense", samples="7", bogus="1"))
     assert "nonsense" in text and "bogus" in text
+
+
+def test_the_annual_energy_joins_the_indices_when_a_site_is_given():
+    page = _page()
+    out = page.sizing_results(dict(DEFAULT_TEXTS), {**core.SIZING_DEFAULTS, "samples": "1024",
+                                                    "site": "8.5,2"})
+    headline, fig, ranking = out[:3]
+    assert len(fig.data) == 2 * 7 and "E_year [MWh/yr]" in str(ranking)
+    assert "Weibull A=8.5 m/s" in str(headline)
+    bad = core.parse_sizing(DEFAULT_TEXTS, {**core.SIZING_DEFAULTS, "site": "8.5"})
+    assert bad.errors["site"].startswith("site = 8.5 is not allowed")
