@@ -42,6 +42,7 @@ __all__ = [
     "TURBULENCE_FIELDS", "parse_turbulence", "turbulence_query", "turbulence_texts_of_params",
     "turbulence_words", "parse_threshold", "envelope_of_run", "envelope_edge_lines",
     "envelope_table_view", "ENVELOPE_HINT", "VIEW_DEFAULTS", "launch_refusals",
+    "outcome_headline", "run_figures_line",
 ]
 
 AIRCRAFT = {"heavy": "heavy (8 kg/m²)", "light": "light (3.8 kg/m²)",
@@ -453,6 +454,34 @@ COMPARED = {
 }
 
 
+def _share_text(share: float) -> str:
+    """A share in per cent, to a tenth where it is not whole (97.5 %, 100 %)."""
+    return f"{100 * share:.1f}".removesuffix(".0") + " %"
+
+
+def outcome_headline(flights: pd.DataFrame, planned: int, partial: bool) -> tuple[str, str]:
+    """The campaign's outcome in two parts: the headline (landed of flown, the share and its
+    Wilson 95 % interval; a cancelled run's flights of those planned) and how the other
+    flights ended."""
+    from simulation.envelope import wilson_interval
+
+    flown = int(len(flights))
+    counts = flights["outcome"].value_counts().to_dict() if flown else {}
+    landed = int(counts.pop("landed", 0))
+    if not flown:
+        head = "No flight finished"
+    else:
+        low, high = wilson_interval(landed, flown)
+        head = (f"{landed} of {flown} flights landed on the rails: {_share_text(landed / flown)}"
+                f" (95 % interval {_share_text(low)} to {_share_text(high)})")
+    if partial:
+        head += f"; cancelled after {flown} of the {planned} planned flights"
+    rest = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in counts.items())
+    others = (f"The other {flown - landed}: {rest}." if rest else
+              "Every flight landed." if flown else "")
+    return head, others
+
+
 def comparison_frame(ours: pd.DataFrame) -> pd.DataFrame:
     """Our Table 20.3 rows with the chapter's beside them (``<col>`` and ``<col>_chapter``),
     rows of the chapter we did not fly left out; ``landed_pct`` and ``off_rails_pct`` ours."""
@@ -552,6 +581,13 @@ NOTE_PASSAGES = (
     ("* The chapter controller lands wider along the rails than Table 20.3", "\n* "),
 )
 
+#: the runs the reasons' figures are about (docs/simulation.md): not the campaign on screen
+REFERENCE_RUNS = ("The figures in these lines are those of the reference campaigns in "
+                  "docs/simulation.md (the chapter's controller, seven campaigns of 50 flights "
+                  "per aircraft and wind, master seeds 777, 1357, 8642, 4242 and 2024, two of "
+                  "them also in Dryden turbulence), not of the run above; its own are in the "
+                  "table and in the line beneath.")
+
 #: the reasons, in a few lines (the figures are the note's, docs/simulation.md)
 DIFFERENCES = (
     ("Landing speed: ", "ours lands near the trim airspeed (10-11 m/s light, 15-15.6 m/s heavy "
@@ -560,12 +596,38 @@ DIFFERENCES = (
     ("Spread along the rails (std X): ", "Eq. (20.17) aims at a point, so height errors in "
      "the last metres move the touch-down: ours 0.3-0.95 m; the chapter's 0.03 m (light, "
      "0 m/s) is a 2-mm height error at the end of a 4.5° glide, out of reach in our gusts."),
-    ("Across the rails and failures: ", "std Y 0.006-0.069 m against 0.013-0.034 m; the "
+    ("Across the rails and failures: ", "std Y 0.006-0.069 m against the chapter's "
+     "0.013-0.034 m; the "
      "chapter's heavy aircraft stalls in 4 % at 4-6 m/s, ours not. Its failures are stalls, "
      "ours every stall, crash, tether break and timeout."),
     ("Controller: ", "the chapter's laws with LQR weights and gains of our own (it prints "
      "none), a heading-error limit and our approach guidance constants."),
 )
+
+
+def _span(values: pd.Series, column: str, unit: str) -> str | None:
+    """A column's range over Table 20.3's rows, to the chapter's decimals ('0.005-0.048 m');
+    None when no row has a value."""
+    finite = pd.to_numeric(values, errors="coerce").dropna()
+    if not len(finite):
+        return None
+    low, high = _fixed(finite.min(), column), _fixed(finite.max(), column)
+    return f"{low} {unit}" if low == high else f"{low}-{high} {unit}"
+
+
+def run_figures_line(summary: pd.DataFrame) -> str:
+    """The run's own figures of the reasons above, over its rows of Table 20.3 (ours): std X,
+    std Y, the landing speed and the failures ('' with no flight that touched down)."""
+    if not len(summary):
+        return ""
+    parts = [f"{label} {span}" for column, label, unit in (
+        ("std_x_m", "std X", "m"), ("std_y_m", "std Y", "m"),
+        ("mean_speed_ms", "landing speed V", "m/s"), ("failure_pct", "failures", "%"))
+        if column in summary and (span := _span(summary[column], column, unit))]
+    if not parts:
+        return ""
+    return (f"This run's own figures, over its {len(summary)} rows of the table: "
+            + ", ".join(parts) + ".")
 
 
 @functools.lru_cache(maxsize=1)
@@ -596,8 +658,10 @@ def differences_note(prefix: str):
                                 "why') in the repository.", className="small mb-0"))
     return html.Div([
         html.H6("Why ours differs from the chapter's", className="mb-1 mt-2"),
+        html.P(REFERENCE_RUNS, className="small text-muted mb-1", id=f"{prefix}-reference-runs"),
         html.Ul([html.Li([html.Strong(head), text]) for head, text in DIFFERENCES],
                 className="small mb-1 ps-3"),
+        html.P(id=f"{prefix}-differences-run", className="small mb-1"),
         html.Details([html.Summary("The full note (docs/simulation.md)", className="small"),
                       full],
                      id=f"{prefix}-note", className="mb-2"),

@@ -30,11 +30,13 @@ from ._campaign_core import (
     envelope_table_view,
     flights_frame,
     launch_refusals,
+    outcome_headline,
     parse_inputs,
     parse_query,
     parse_threshold,
     parse_turbulence,
     query_of,
+    run_figures_line,
     summary_frame,
     table_203,
     texts_of_params,
@@ -322,11 +324,12 @@ choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job, hidden=
 
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: outcome, Table 20.3 comparison, touch-down figure,
-    download button disabled."""
+    download button disabled, the figure's area style, the run's own figures beneath the
+    reasons why ours differs."""
     empty = [html.Div([html.P("No finished campaign yet: the chapter's values alone.",
                               className="small text-muted mb-1"),
                        table_203(chapter_only(), f"{P}-table-chapter")]),
-             no_update, True, {"display": "none"}]
+             no_update, True, {"display": "none"}, ""]
     if not done:
         return ["", *empty]
     if not done.get("has_result"):
@@ -336,8 +339,8 @@ def results_view(svc, done: dict | None) -> list:
     flights = flights_frame(res.tables["flights"])
     summary = summary_frame(flights)
     counts = flights["outcome"].value_counts().to_dict() if len(flights) else {}
-    words = ", ".join(f"{n} {k.replace('_', ' ')}" for k, n in counts.items())
     planned = res.summary.get("flights_planned", len(flights))
+    headline, others = outcome_headline(flights, planned, res.partial)
     turbulence = turbulence_words(res.params)
     launch = ""
     if res.kind == "campaign":  # the launch decision flown, and what it refused
@@ -353,10 +356,7 @@ def results_view(svc, done: dict | None) -> list:
             launch += "; no launch refused"
         launch += "."
     header = dbc.Alert([
-        html.Strong(f"{len(flights)} of {planned} flights"
-                    + (" (cancelled: the flights finished before the cancel)" if res.partial
-                       else "")),
-        f": {words}." if words else ".",
+        html.Strong(headline + "."), *([" ", others] if others else []),
         *([html.Div(f"Turbulence: {turbulence}.", className="small",
                     id=f"{P}-turbulence-stated")] if turbulence and res.kind == "campaign"
           else []),
@@ -368,7 +368,8 @@ def results_view(svc, done: dict | None) -> list:
                                            "the rails (○ on the rails, × off)",
                                            rails_m=jui.rails_of_run(res.params, res.summary))
            if len(flights) else empty_figure("no flights finished", 360))
-    return [header, table_203(summary, f"{P}-table-203"), fig, False, {}]
+    return [header, table_203(summary, f"{P}-table-203"), fig, False, {},
+            run_figures_line(summary)]
 
 
 @callback(
@@ -377,6 +378,7 @@ def results_view(svc, done: dict | None) -> list:
     Output(f"{P}-touchdown", "figure"),
     Output(f"{P}-download-button", "disabled"),
     Output(f"{P}-touchdown-area", "style"),
+    Output(f"{P}-differences-run", "children"),
     Input(f"{P}-done", "data"),
 )
 def results(done):

@@ -280,6 +280,57 @@ def test_the_report_states_the_launch_decision_and_the_refusals(svc, page):
     assert "refused" not in chapter
 
 
+def _wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """The Wilson score interval in closed form (the oracle of the headline's interval)."""
+    p, zz = k / n, z * z
+    centre, half = (p + zz / (2 * n)), z * math.sqrt(p * (1 - p) / n + zz / (4 * n * n))
+    return (centre - half) / (1 + zz / n), (centre + half) / (1 + zz / n)
+
+
+def test_the_campaign_headline_leads_with_landed_of_flown_and_its_interval(svc, page):
+    # the issue's campaign: 80 flights of the chapter's controller; the headline read "80 of
+    # 80 flights: no launch decision ..." and never said how many landed
+    cmp = page("campaign")
+    outcomes = ["landed"] * 77 + ["off_rails", "off_rails", "stall"]
+    rng = np.random.default_rng(3)
+    flights = pd.DataFrame([
+        {"aircraft": "light" if i % 2 else "heavy", "wind_ms": 2.0 * (i // 2 % 4), "seed": i,
+         "outcome": o, "flight_time_s": 180.0,
+         "touchdown_x_m": rng.normal(0.0, 0.5) if o != "stall" else math.nan,
+         "touchdown_y_m": rng.normal(0.0, 0.02) if o != "stall" else math.nan,
+         "landing_speed_ms": rng.normal(12.0, 0.3) if o != "stall" else math.nan}
+        for i, o in enumerate(outcomes)])
+    params = kinds.get("campaign").validate({"aircraft": ["heavy", "light"],
+                                              "wind": [0.0, 2.0, 4.0, 6.0], "flights": 10,
+                                              "controller": "chapter"})
+    run_id = svc.store.create_run("campaign", params, seed=1, n_chunks=1, units_total=80,
+                                  unit_name="flights", backend="inline")
+    svc.store.finish(run_id, "succeeded", {"flights": 80, "flights_planned": 80}, False, "done",
+                     units_done=80, tables={"flights": flights})
+    out = cmp.results_view(svc, {"id": run_id, "status": "succeeded", "has_result": True})
+    alert = out[0]
+    headline = alert.children[0].children
+    low, high = _wilson(77, 80)
+    assert headline == (f"77 of 80 flights landed on the rails: 96.2 % (95 % interval "
+                        f"{100 * low:.1f} % to {100 * high:.1f} %).")
+    text = str(alert)
+    assert "The other 3: 2 off rails, 1 stall." in text
+    assert text.lower().count("no launch decision") == 1  # once, in its own line
+    # the run's own figures beneath "why ours differs", over its rows of Table 20.3
+    down = flights[flights["outcome"] != "stall"]
+    std_y = down.groupby(["aircraft", "wind_ms"])["touchdown_y_m"].std()
+    line = out[5]
+    assert f"std Y {std_y.min():.3f}-{std_y.max():.3f} m" in line and "8 rows" in line
+    # the reasons' fixed figures say which runs they are about
+    note = str(cmp.differences_note("cmp"))
+    assert "std Y 0.006-0.069 m" in note and "reference campaigns" in note
+    assert "not of the run above" in note
+    # a cancelled run: how many of those planned flew
+    head, _others = cc.outcome_headline(flights.iloc[-30:], 80, True)
+    assert head.startswith("27 of 30 flights landed") and "cancelled after 30 of the 80" in head
+    assert cc.outcome_headline(flights.iloc[:0], 80, False) == ("No flight finished", "")
+
+
 # ----------------------------------------------------------------------------- the envelope
 
 

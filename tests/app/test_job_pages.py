@@ -135,9 +135,9 @@ def test_campaign_flow_with_the_fake_campaign(svc, page):
     assert cmp.check_view(CMP, None)[-4] == ""
     run_id, ids, message, *_ = cmp.choose_job(svc, 1, CMP, [], None, False)
     done = jui.panel_state(svc, run_id, None)[-1]
-    outcome, table, fig, disabled, _ = cmp.results_view(svc, done)
+    outcome, table, fig, disabled, _style, _figures = cmp.results_view(svc, done)
     assert "-0.46" in str(cmp.results_view(svc, None)[1])  # the chapter's table alone
-    assert "6 of 6 flights" in str(outcome) and disabled is False
+    assert "of 6 flights landed on the rails" in str(outcome) and disabled is False
     assert "selftest" in str(table) and fig.layout.title.text.startswith("Fig. 20.11")
     payload, _ = cmp.download_payload(svc, done)
     assert payload["content"].splitlines()[0].startswith("flight_index,wind_ms,seed,outcome")

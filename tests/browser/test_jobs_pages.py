@@ -189,7 +189,7 @@ def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     duo.wait_for_page(url=duo.server_url + SELFTEST + "&flights=6&sleep_ms=5")
     click(duo, "#cmp-run")
     duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=30)
-    duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=10)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "of 12 flights landed", timeout=10)
     table = duo.find_element("#cmp-table-203").text
     assert "selftest" in table and "ours" in table and "ch." in table
     duo.wait_for_contains_text("#cmp-touchdown .gtitle", "Fig. 20.11")
@@ -206,7 +206,7 @@ def test_campaign_finishes_with_table_figure_and_csv(app_duo):
     click(duo, "#nav-runs")
     duo.wait_for_element(f"#runs-list tr[id*='{run_id}']", timeout=15)
     click(duo, "#nav-campaign")  # back by the navbar: the campaign comes back
-    duo.wait_for_contains_text("#cmp-outcome-alert", "12 of 12 flights", timeout=15)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "of 12 flights landed", timeout=15)
     assert query(duo)["run"] == run_id
     assert severe_logs(duo) == []
 
@@ -232,7 +232,7 @@ def test_real_campaign_runs_when_its_kind_is_available(app_duo):
     click(duo, "#cmp-run")
     duo.wait_for_contains_text("#cmp-job-status", "(campaign)", timeout=10)
     duo.wait_for_contains_text("#cmp-job-status", "Finished", timeout=110)
-    duo.wait_for_contains_text("#cmp-outcome-alert", "2 of 2 flights", timeout=10)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "of 2 flights landed", timeout=10)
     assert "heavy" in duo.find_element("#cmp-table-203").text
     duo.wait_for_contains_text("#cmp-touchdown .gtitle", "Fig. 20.11")
     screenshot(duo, "campaign_real_finished")
@@ -270,7 +270,7 @@ def test_runs_lists_reopens_and_compares(app_duo, job_service):
     assert len(rows) == 8 and "touchdown_x_m" in rows[0]
     # reopen it in its page
     duo.find_element(f"#runs-list tr[id*='{ids[0]}'] a").click()
-    duo.wait_for_contains_text("#cmp-outcome-alert", "8 of 8 flights", timeout=15)
+    duo.wait_for_contains_text("#cmp-outcome-alert", "of 8 flights landed", timeout=15)
     assert query(duo)["run"] == ids[0]
     assert duo.find_element("#cmp-flights").get_attribute("value") == "4"
     duo.wait_for_page(url=duo.server_url + "/runs?a=nothing&kind=zz")
