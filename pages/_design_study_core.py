@@ -42,7 +42,8 @@ __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "
            "recommended_lines", "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX",
            "TURBULENCE_TEXTS", "turbulence_words", "INTENSITY_RULE", "table_columns",
            "intensity_axis", "ENERGY_OBJECTIVES", "SITE_TABLE_WORDS", "SITE_NOTE", "parse_site",
-           "site_texts_of_params", "site_words", "objective_words"]
+           "site_texts_of_params", "site_words", "objective_words", "rule_words",
+           "margin_words", "flights_to_clear", "verdict_message", "campaign_flights"]
 
 #: the verdict over several intensities, as the page states it
 INTENSITY_RULE = ("With several Dryden intensities every design flies its campaign at each, "
@@ -502,11 +503,100 @@ def _yield_lines(best: dict[str, Any]) -> list[str]:
     return lines
 
 
-def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]:
-    """The recommended design in a few lines: what it is, what it costs, how it lands, its
-    margins to the threshold and to each budget."""
+def _share(x: object) -> str:
+    """A share in per cent, to a tenth where it is not whole (72.2 %, 100 %)."""
+    if not _finite(x):
+        return "–"
+    text = f"{100 * float(x):.1f}".removesuffix(".0")
+    return f"{text} %"
+
+
+def flights_to_clear(threshold: float, confidence: float = 0.95) -> int | None:
+    """The fewest flights, every one landed, whose Wilson interval lies wholly at or above
+    ``threshold`` (None: none can, a threshold of 100 %)."""
+    from simulation.envelope import wilson_interval
+
+    if not threshold < 1.0:
+        return None
+    lo, hi = 1, 1
+    while wilson_interval(hi, hi, confidence)[0] < threshold:
+        lo, hi = hi, 2 * hi
+        if hi > 10**7:
+            return None
+    while lo < hi:  # the lower end grows with n: the first n at or above the threshold
+        mid = (lo + hi) // 2
+        lo, hi = (mid + 1, hi) if wilson_interval(mid, mid, confidence)[0] < threshold \
+            else (lo, mid)
+    return lo
+
+
+def campaign_flights(params: dict[str, Any]) -> int | None:
+    """The full campaign's flights of one design at one intensity (flights x winds)."""
+    flights, winds = params.get("flights"), params.get("wind")
+    if not isinstance(flights, int) or not isinstance(winds, list) or not winds:
+        return None
+    return flights * len(winds)
+
+
+def rule_words(decided_by: object, best: dict[str, Any], params: dict[str, Any]) -> str:
+    """What decided the design's verdict (``decided_by`` of the study table: the sequential
+    rule of :mod:`studies.design_study`), in words with its numbers."""
+    full = campaign_flights(params)
+    threshold = float(params.get("threshold", 0.98))
+    confidence = float(params.get("confidence", 0.95))
+    rule = as_text(decided_by)
+    if full is None or not rule:
+        return ""
+    allowed = math.floor((1.0 - threshold) * full + 1e-9)
+    allow = f"at most {allowed} of {full} may fail ({_share(1.0 - threshold)})"
+    if intensity_axis(params):
+        return (f"decided at each Dryden intensity on its own ({rule}): of each full "
+                f"campaign's flights {allow}")
+    flown, landed = best.get("flights_flown"), best.get("landed")
+    failed = (flown - landed) if isinstance(flown, int) and isinstance(landed, int) else "?"
+    if rule == "full campaign":
+        return f"decided by the full campaign: {failed} of {flown} flights failed, {allow}"
+    if rule == "curtailed":
+        return (f"decided before the campaign's end: {failed} of {flown} failed, {allow}, "
+                "even if every flight still to fly failed")
+    if rule == "predicted":
+        return (f"predicted by the sequential rule after {flown} of the full campaign's "
+                f"{full} flights: with {failed} failed so far, at most {allowed} failures "
+                f"({_share(1.0 - threshold)}) in all has a predictive probability of at least "
+                f"{100 * confidence:g} % (such a prediction is wrong for about "
+                f"{100 * (1 - confidence):g} % of the designs near the threshold)")
+    return f"decided by the sequential rule ({rule}): {allow}"
+
+
+def margin_words(best: dict[str, Any], params: dict[str, Any]) -> str:
+    """The margin to the threshold that the interval supports: its lower end's when that is
+    above the threshold, none when the interval straddles it (with the flights it takes)."""
+    threshold = float(params.get("threshold", 0.98))
+    confidence = float(params.get("confidence", 0.95))
+    low, high = best.get("landed_ci_low"), best.get("landed_ci_high")
+    if not (_finite(low) and _finite(high)):
+        return ""
+    if low >= threshold:
+        return (f"margin to the threshold: at least {100 * (low - threshold):+.1f} points "
+                f"(the interval's lower end, {_share(low)})")
+    if high < threshold:
+        return (f"the interval lies below the {_share(threshold)} threshold: "
+                f"{100 * (high - threshold):+.1f} points at its upper end")
+    needed = flights_to_clear(threshold, confidence)
+    more = f" (that takes at least {needed:,} flights, all landed)" if needed else ""
+    return (f"margin to the threshold: not supported: the interval reaches below "
+            f"{_share(threshold)}, so {best.get('flights_flown')} flights cannot show a share "
+            f"above the threshold{more}")
+
+
+def recommended_lines(best: dict[str, Any], params: dict[str, Any],
+                      decided_by: object = "") -> list[str]:
+    """The recommended design in a few lines: what it is, what it costs, how it lands (the
+    share with its interval, the verdict and what decided it, the margin the interval
+    supports), its margins to each budget."""
     margins = best.get("margins") or {}
-    margin = 100 * margins.get("landed_share_minus_threshold", math.nan)
+    confidence = 100 * float(params.get("confidence", 0.95))
+    rule = rule_words(decided_by, best, params)
     lines = [
         f"wingspan d = {best['wingspan_m']:g} m, wing loading w_l = "
         f"{best['wing_loading_kg_m2']:g} kg/m², rail length L = {best['rail_length_m']:g} m "
@@ -514,11 +604,15 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
         f"{best['takeoff_speed_ms']:.1f} m/s)",
         f"P_g = {best['ground_power_W']:,.0f} W, P_ob = {best['onboard_power_W']:,.0f} W, "
         f"A_g = {best['ground_area_m2']:,.0f} m²",
-        f"landed on the rails {best['landed']} of {best['flights_flown']} "
-        f"({_pct(best['landed_share'])}, {100 * params.get('confidence', 0.95):g} % interval "
-        f"{_pct(best['landed_ci_low'])} to {_pct(best['landed_ci_high'])}); threshold "
-        f"{_pct(params['threshold'])}: margin {margin:+.1f} points",
+        f"verdict: meets the {_share(params['threshold'])} landing threshold"
+        + (f", {rule}" if rule else ""),
+        f"landed on the rails in {best['landed']} of {best['flights_flown']} flights: "
+        f"{_share(best['landed_share'])} ({confidence:g} % interval "
+        f"{_share(best['landed_ci_low'])} to {_share(best['landed_ci_high'])})",
     ]
+    margin = margin_words(best, params)
+    if margin:
+        lines.append(margin)
     if best.get("landed_share_at"):
         edge = best.get("envelope_edge_w20_ms")
         lines.append("at each intensity: " + ", ".join(
@@ -539,9 +633,21 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
     return lines + _yield_lines(best)
 
 
+#: the job's summary says a design "lands 98 % on the rails" where its verdict meets the
+#: threshold: a claim its interval need not support (a verdict of 10 flights)
+_LANDS = re.compile(r"\b(land|lands) (\S+ %) on the rails")
+
+
+def verdict_message(message: str) -> str:
+    """The job's summary message as the page states it: a design meets the threshold (the
+    sequential rule's verdict), rather than lands that share."""
+    return _LANDS.sub(lambda m: ("meet" if m[1] == "land" else "meets")
+                      + f" the {m[2]} landing threshold", message)
+
+
 def summary_lines(summary: dict[str, Any]) -> list[str]:
     lines = [
-        summary.get("message", ""),
+        verdict_message(summary.get("message", "")),
         f"{summary.get('designs', 0)} designs, {summary.get('feasible', 0)} feasible, "
         f"{summary.get('meets_threshold', 0)} meet the threshold, {summary.get('in_region', 0)}"
         " meet threshold and budgets.",

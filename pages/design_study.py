@@ -329,6 +329,15 @@ def _table(designs: pd.DataFrame, params: dict | None = None):
             {"if": {"filter_query": "{verdict} = fails"}, "backgroundColor": "#fdecea"}])
 
 
+def _decided_by(designs: pd.DataFrame, best: dict) -> str:
+    """What decided the recommended design's verdict (the table's ``decided_by``)."""
+    if "decided_by" not in designs or "design_index" not in designs:
+        return ""
+    row = designs[designs["design_index"] == best.get("design_index")]
+    return str(row["decided_by"].iat[0]) if len(row) and pd.notna(row["decided_by"].iat[0]) \
+        else ""
+
+
 def results_view(svc, done: dict | None) -> list:
     """The results callback's body: the summary, the recommended design, the table and the
     designs (for the maps), the download button's state."""
@@ -354,8 +363,8 @@ def results_view(svc, done: dict | None) -> list:
     if best:
         card = dbc.Card(dbc.CardBody([
             html.H5("Recommended design", className="card-title mb-1"),
-            *[html.Div(line, className="small") for line in recommended_lines(best,
-                                                                               res.params)],
+            *[html.Div(line, className="small") for line in recommended_lines(
+                best, res.params, _decided_by(designs, best))],
             html.Div([dbc.Button("Fly it on the Simulate page (full cycle)", size="sm",
                                  color="primary", href=simulate_link(best, "flight"),
                                  id=f"{P}-simulate-link", class_name="me-2 mt-2"),

@@ -281,3 +281,59 @@ def test_the_recommended_design_lists_its_share_at_each_intensity():
                          "4 of 4 (100.0 %); envelope edge beyond the largest intensity flown")
     best["envelope_edge_w20_ms"] = 6.25
     assert core.recommended_lines(best, {"threshold": 0.98})[-1].endswith("W20 = 6.2 m/s")
+
+
+# ------------------------------------------------------- what the card claims of a small sample
+
+
+def _wilson_low_all_landed(n: int, z: float = 1.959964) -> float:
+    """The Wilson interval's lower end for n of n landed, in closed form: n / (n + z²)."""
+    return n / (n + z * z)
+
+
+def test_the_study_card_states_its_verdict_with_interval_and_rule_and_no_unsupported_margin(
+        svc, page):
+    # the issue's card: 10 flights, 95 % interval 72-100 %, and "margin +2.0 points"
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    head, card, *_ = study.results_view(svc, {"id": job, "status": "succeeded",
+                                              "has_result": True})
+    best = svc.result(job).summary["recommended"]
+    assert (best["landed"], best["flights_flown"]) == (10, 10)
+    text = str(card)
+    assert "margin +" not in text and "points" not in text  # no margin the interval lacks
+    low = _wilson_low_all_landed(10)
+    assert (f"landed on the rails in 10 of 10 flights: 100 % (95 % interval "
+            f"{100 * low:.1f} % to 100 %)") in text
+    # the verdict, and what decided it: the full campaign of 5 flights x 2 winds, of which
+    # floor(2 % of 10) = 0 may fail
+    assert ("verdict: meets the 98 % landing threshold, decided by the full campaign: 0 of 10 "
+            "flights failed, at most 0 of 10 may fail (2 %)") in text
+    # 98 % = n / (n + z²) at n = 0.98 z² / 0.02 = 188.2: 189 flights
+    assert ("margin to the threshold: not supported: the interval reaches below 98 %, so 10 "
+            "flights cannot show a share above the threshold (that takes at least 189 "
+            "flights, all landed)") in text
+    # the summary says the designs meet the threshold, not that they land 98 %
+    assert "land 98 %" not in str(head) and "meet the 98 % landing threshold" in str(head)
+
+
+def test_the_card_states_a_margin_only_where_the_interval_clears_the_threshold():
+    params = {"threshold": 0.9, "flights": 100, "wind": [0.0, 4.0]}
+    low = _wilson_low_all_landed(200)
+    best = {"flights_flown": 200, "landed": 200, "landed_share": 1.0, "landed_ci_low": low,
+            "landed_ci_high": 1.0}
+    assert core.margin_words(best, params) == (
+        f"margin to the threshold: at least {100 * (low - 0.9):+.1f} points (the interval's "
+        f"lower end, {100 * low:.1f} %)")
+    # a prediction after 40 of the 200: what it rests on, and how often it errs
+    rule = core.rule_words("predicted", {**best, "flights_flown": 40, "landed": 40}, params)
+    assert rule.startswith("predicted by the sequential rule after 40 of the full campaign's "
+                           "200 flights: with 0 failed so far, at most 20 failures (10 %)")
+    assert "at least 95 %" in rule and "about 5 %" in rule
+    below = {**best, "landed_ci_low": 0.70, "landed_ci_high": 0.85}
+    assert "lies below the 90 % threshold" in core.margin_words(below, params)
+    assert core.flights_to_clear(1.0) is None  # no interval ever lies wholly at 100 %
+    for threshold in (0.5, 0.9, 0.98):
+        n = core.flights_to_clear(threshold)
+        assert _wilson_low_all_landed(n) >= threshold > _wilson_low_all_landed(n - 1)
