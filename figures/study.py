@@ -20,7 +20,7 @@ import plotly.graph_objects as go
 from figures.common import legend_below
 
 __all__ = ["AXIS_COLUMNS", "MAP_VALUES", "YIELD_VALUES", "PARETO_AXES", "varying_axes",
-           "study_map", "pareto_figure", "envelope_figure"]
+           "study_map", "pareto_figure", "envelope_figure", "log_ticks"]
 
 #: the grid's axes: sizing column -> axis title
 AXIS_COLUMNS = {"wing_loading_kg_m2": "wing loading w_l [kg/m²]",
@@ -69,6 +69,10 @@ YIELD_VALUES = ("annual_energy_MWh", "capacity_factor", "rated_power_W",
                 "annual_energy_per_ground_power_MWh_kW", "annual_energy_per_ground_area_MWh_m2")
 #: shares, drawn in per cent
 _SHARES = ("landed_share", "capacity_factor")
+#: simulated / analytic ratios drawn in diverging colours: centred at 1, where the two agree
+_RATIOS = tuple(k for k, v in MAP_VALUES.items() if v[2] == "RdBu_r")
+#: the recommended design's cell: outlined (a black edge under a gold one), its value readable
+_RECOMMENDED_EDGE = (("black", 5), ("gold", 3))
 
 #: the Pareto plot's x axis per objective: (column, axis title, title, hover format, maximised)
 PARETO_AXES = {
@@ -102,10 +106,23 @@ def _slice(table: pd.DataFrame, slice_value: float | None) -> tuple[pd.DataFrame
     return table[np.isclose(table[third], value)], f" ({AXIS_COLUMNS[third]} = {value:g})"
 
 
+def _cell_edges(centres: np.ndarray, k: int) -> tuple[float, float]:
+    """The edges of heat-map cell ``k`` along an axis of cell centres, as plotly draws them
+    (half-way to each neighbour; the end cells as wide as their neighbour's gap)."""
+    if len(centres) < 2:
+        return k - 0.5, k + 0.5
+    gaps = np.diff(centres)
+    left = gaps[k - 1] if k > 0 else gaps[0]
+    right = gaps[k] if k < len(gaps) else gaps[-1]
+    return float(centres[k] - left / 2), float(centres[k] + right / 2)
+
+
 def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
               height: int = 420) -> go.Figure:
     """A heat map of ``value`` over the grid; the designs that meet the threshold and the
-    budgets (the region) ringed, the recommended one starred, infeasible cells left blank."""
+    budgets (the region) ringed, the recommended one's cell outlined (its value readable, and
+    named in its hover), infeasible cells left blank; a simulated / analytic ratio in
+    diverging colours centred at 1."""
     title, bar, scale, fmt = MAP_VALUES[value]
     frame, where = _slice(table, slice_value)
     axes = varying_axes(table)
@@ -127,14 +144,21 @@ def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
         else:
             text[i, j] = "infeasible" if not row.get("feasible", True) else str(
                 row.get("verdict", ""))
+    best = frame[frame.get("recommended", pd.Series(False, index=frame.index)).astype(bool)]
+    note = np.full(z.shape, "", dtype=object)
+    cells = [(int(np.argmin(np.abs(ys - row[y]))) if y else 0,
+              int(np.argmin(np.abs(xs - row[x])))) for _, row in best.iterrows()]
+    for i, j in cells:
+        note[i, j] = "<br>the recommended design"
     pct, landed = value in _SHARES, value == "landed_share"
     fig = go.Figure(go.Heatmap(
         x=xs, y=ys if y else ["all"], z=z * (100 if pct else 1), text=text,
         texttemplate="%{text}", colorscale=scale, zmin=0 if landed else None,
-        zmax=100 if landed else None, colorbar={"title": {"text": bar}},
+        zmax=100 if landed else None, zmid=1.0 if value in _RATIOS else None,
+        colorbar={"title": {"text": bar}}, customdata=note,
         hovertemplate=f"{AXIS_COLUMNS[x]} %{{x}}<br>" + (f"{AXIS_COLUMNS[y]} %{{y}}<br>" if y
                                                            else "") + f"{bar} %{{text}}"
-        "<extra></extra>"))
+        "%{customdata}<extra></extra>"))
     region = frame[frame.get("in_region", pd.Series(False, index=frame.index)).astype(bool)]
     if len(region):
         fig.add_trace(go.Scatter(
@@ -142,12 +166,18 @@ def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
             name="meets threshold and budgets", marker={"symbol": "square-open", "size": 34,
                                                         "color": "black", "line": {"width": 2}},
             hoverinfo="skip"))
-    best = frame[frame.get("recommended", pd.Series(False, index=frame.index)).astype(bool)]
-    if len(best):
+    if cells:  # the cell outlined, its value left readable; the legend's entry alone
         fig.add_trace(go.Scatter(
-            x=best[x], y=best[y] if y else ["all"], mode="markers", name="recommended design",
-            marker={"symbol": "star", "size": 18, "color": "gold",
-                    "line": {"width": 1.5, "color": "black"}}, hoverinfo="skip"))
+            x=[None], y=[None], mode="markers", name="recommended design",
+            marker={"symbol": "square-open", "size": 14, "color": "gold",
+                    "line": {"width": 3}}))
+    for i, j in cells:
+        x0, x1 = _cell_edges(xs, j)
+        y0, y1 = _cell_edges(ys, i) if y else (-0.5, 0.5)
+        for colour, width in _RECOMMENDED_EDGE:
+            fig.add_shape(type="rect", x0=x0, x1=x1, y0=y0, y1=y1, xref="x", yref="y",
+                          line={"color": colour, "width": width}, layer="above",
+                          name="recommended design")
     fig.update_layout(title={"text": title + where, "font": {"size": 14}}, height=height,
                       margin={"l": 70, "r": 20, "t": 50, "b": 60},
                       legend={"orientation": "h", "y": -0.22},
@@ -155,6 +185,37 @@ def study_map(table: pd.DataFrame, value: str, slice_value: float | None = None,
                       yaxis={"title": AXIS_COLUMNS[y] if y else "",
                              **({"tickvals": list(ys)} if y else {})})
     return fig
+
+
+#: a log axis' ticks per decade, fewest first: the first that gives three ticks is used
+_LOG_MANTISSAS = ((1.0,), (1.0, 2.0, 5.0), (1.0, 1.5, 2.0, 3.0, 5.0, 7.0),
+                  (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0))
+
+
+def log_ticks(values: pd.Series | np.ndarray) -> list[float]:
+    """Tick values of a log axis over ``values``: whole decades, or 1-2-5 (or finer) steps
+    when the data span less, three ticks at least where the data allow; [] without a
+    positive value. Plotly's own log ticks label the minor steps with their first digit
+    alone ('3 4 ... 1000 2 3')."""
+    v = np.asarray(pd.to_numeric(pd.Series(values), errors="coerce"), dtype=float)
+    v = v[np.isfinite(v) & (v > 0)]
+    if not v.size:
+        return []
+    lo, hi = v.min() / 1.15, v.max() * 1.15  # the axis' own padding, about
+    decades = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+    for mantissas in _LOG_MANTISSAS:
+        ticks = [m * 10.0**d for d in decades for m in mantissas if lo <= m * 10.0**d <= hi]
+        if len(ticks) >= 3:
+            return ticks
+    # less than a factor of two: evenly spaced round steps (1, 2 or 5 times a power of ten)
+    unit = 10.0 ** math.floor(math.log10((hi - lo) / 3))
+    step = next(m * unit for m in (1.0, 2.0, 5.0, 10.0) if (hi - lo) / (m * unit) <= 5)
+    return [float(k * step) for k in range(math.ceil(lo / step), math.floor(hi / step) + 1)]
+
+
+def _tick_text(x: float) -> str:
+    """A tick's label: whole numbers with thousands separators, else three figures."""
+    return f"{x:,.0f}" if x >= 1 and float(x).is_integer() else f"{x:.3g}"
 
 
 def pareto_figure(table: pd.DataFrame, objective: str, threshold: float,
@@ -211,9 +272,12 @@ def pareto_figure(table: pd.DataFrame, objective: str, threshold: float,
     fig.add_hline(y=100 * threshold, line={"dash": "dash", "color": "firebrick"},
                   annotation_text=f"threshold {100 * threshold:g} %",
                   annotation_position="bottom right")
+    ticks = [] if most or not has else log_ticks(frame[column])
     fig.update_layout(title={"text": f"{title} against landing success (Pareto plot)",
                              "font": {"size": 14}}, height=height,
-                      xaxis={"title": label, "type": "linear" if most else "log"},
+                      xaxis={"title": label, "type": "linear" if most else "log",
+                             **({"tickvals": ticks, "ticktext": [_tick_text(t) for t in ticks]}
+                                if ticks else {})},
                       yaxis={"title": "landed on the rails [%]", "range": [-3, 103]},
                       margin={"l": 70, "r": 20, "t": 50, "b": 60},
                       legend={"orientation": "h", "y": -0.22})

@@ -337,3 +337,69 @@ def test_the_card_states_a_margin_only_where_the_interval_clears_the_threshold()
     for threshold in (0.5, 0.9, 0.98):
         n = core.flights_to_clear(threshold)
         assert _wilson_low_all_landed(n) >= threshold > _wilson_low_all_landed(n - 1)
+
+
+# ------------------------------------------------------------- the maps and the Pareto axis
+
+
+def _fake_designs(svc, page):
+    import io
+
+    import pandas as pd
+
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    designs_json = study.results_view(svc, {"id": job, "status": "succeeded",
+                                            "has_result": True})[3]
+    return pd.read_json(io.StringIO(designs_json), orient="split")
+
+
+def test_ratio_maps_are_centred_at_one_and_the_recommended_value_stays_readable(svc, page):
+    import numpy as np
+
+    from figures import study as study_figures
+
+    designs = _fake_designs(svc, page)
+    # ratios from 1.10 to 1.34, centred near 1.22 as the issue's study: 1 is where the
+    # simulated power meets Eq. 20.4, so the diverging colours' centre is 1, not the middle
+    designs["slide_power_over_eq20_4"] = np.linspace(1.10, 1.34, len(designs))
+    ratio = study_figures.study_map(designs, "slide_power_over_eq20_4")
+    heat = ratio.data[0]
+    assert heat.zmid == 1.0 and heat.colorscale  # diverging, centred at 1
+    assert study_figures.study_map(designs, "ground_power_W").data[0].zmid is None
+    # the recommended design: its cell outlined, its value still printed in the cell
+    best = designs[designs["recommended"]].iloc[0]
+    xs, ys = list(heat.x), list(heat.y)
+    j, i = xs.index(best["wing_loading_kg_m2"]), ys.index(best["wingspan_m"])
+    assert heat.text[i][j] == f"{best['slide_power_over_eq20_4']:.2f}"
+    assert "recommended" in heat.customdata[i][j]  # named in its hover, and in no other's
+    assert sum(bool(c) for row in heat.customdata for c in row) == 1
+    marks = [t for t in ratio.data if t.name == "recommended design"]
+    assert len(marks) == 1 and "open" in marks[0].marker.symbol  # the legend's open square
+    assert all(v is None for v in marks[0].x)  # no marker drawn over the value
+    rects = [s for s in ratio.layout.shapes if s.type == "rect"]
+    assert rects and all(s.x0 < best["wing_loading_kg_m2"] < s.x1
+                         and s.y0 < best["wingspan_m"] < s.y1 for s in rects)
+    # the outline is the cell's own: half-way to the neighbouring cells
+    assert rects[0].x1 == pytest.approx((xs[j] + xs[j + 1]) / 2)
+
+
+def test_the_pareto_log_axis_reads_whole_values_with_its_unit(svc, page):
+    import math
+
+    from figures import study as study_figures
+
+    designs = _fake_designs(svc, page)
+    pareto = study_figures.pareto_figure(designs, "ground_power", 0.98)
+    axis = pareto.layout.xaxis
+    assert axis.type == "log" and axis.title.text == "peak ground power P_g [W]"
+    values, labels = list(axis.tickvals), list(axis.ticktext)
+    assert len(values) >= 3 and len(labels) == len(values)
+    low, high = designs["ground_power_W"].min(), designs["ground_power_W"].max()
+    for value, label in zip(values, labels, strict=True):
+        assert float(label.replace(",", "")) == pytest.approx(value)  # the whole value
+        mantissa = value / 10 ** math.floor(math.log10(value))
+        assert round(mantissa, 6) in (1.0, 2.0, 5.0)  # 1-2-5 steps: 3 decades of data
+        assert low / 1.2 <= value <= high * 1.2
+    assert "1,000" in labels  # thousands with their separator, not "1000 2 3"
