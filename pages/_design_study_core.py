@@ -43,7 +43,9 @@ __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "
            "TURBULENCE_TEXTS", "turbulence_words", "INTENSITY_RULE", "table_columns",
            "intensity_axis", "ENERGY_OBJECTIVES", "SITE_TABLE_WORDS", "SITE_NOTE", "parse_site",
            "site_texts_of_params", "site_words", "objective_words", "rule_words",
-           "margin_words", "flights_to_clear", "verdict_message", "campaign_flights"]
+           "margin_words", "flights_to_clear", "verdict_message", "campaign_flights",
+           "FIELD_LABELS", "page_message", "grid_counts", "grid_message", "kind_errors",
+           "KEY_COLUMNS", "shown_columns"]
 
 #: the verdict over several intensities, as the page states it
 INTENSITY_RULE = ("With several Dryden intensities every design flies its campaign at each, "
@@ -100,6 +102,17 @@ TEXT_INPUTS = [*AXIS_INPUTS, *BASE_INPUTS, "winds", "flights", "round_flights", 
                "threshold", *TURBULENCE_TEXTS, *BUDGET_INPUTS, "site"]
 #: a job parameter's error shown at the page's input of that name
 _FIELD_OF_PARAM = {"wind": "winds", **{f"design.{k}": k for k in BASE_INPUTS}}
+#: every text input's label and unit as the form shows them (the job kind's messages name
+#: the parameters by their code names: :func:`page_message` puts these in their place)
+FIELD_LABELS: dict[str, tuple[str, str | None]] = {
+    **AXIS_INPUTS, **BASE_INPUTS, **BUDGET_INPUTS,
+    "winds": ("winds v_w", "m/s"), "flights": ("flights per wind (at most)", None),
+    "round_flights": ("flights per wind per round", None), "seed": ("master seed", None),
+    "threshold": ("landing-success threshold", "%"),
+    "gust_amplitude": ("gust amplitude", "% of v_w"), "gust_period": ("gust period", "s"),
+    "turbulence": ("Dryden intensity W20", None),
+    "site": ("site", None),
+}
 
 
 def _integer(texts, errors, name: str, label: str, lo: int, hi: int) -> int | None:
@@ -276,7 +289,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     else:
         errors["seed"] = (f"seed = {texts['seed']} is not allowed: an integer from 0 to "
                           f"{2**63 - 1:,}")
-    threshold = _number(texts, errors, "threshold", "threshold", "%", 0.0, 100.0, lo_open=True)
+    threshold = _number(texts, errors, "threshold", "landing-success threshold", "%", 0.0,
+                        100.0, lo_open=True)
     if threshold is not None:
         params["threshold"] = threshold / 100.0
     for name, (label, unit) in BUDGET_INPUTS.items():
@@ -306,6 +320,101 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     if kind == "design_study":
         params.pop("sleep_ms", None)
     return JobInputs(texts=texts, errors=errors, kind=kind, params=params)
+
+
+#: ``name=value`` at the head of a job kind's message (jobs.kinds.base's helpers' form)
+_CODE_VALUE = re.compile(r"^(?P<code>[A-Za-z_][\w.]*)=(?P<value>'[^']*'|\"[^\"]*\"|\S+) ")
+#: a parameter's code name with an underscore or a dot, anywhere in a message
+_CODE_NAME = re.compile(r"\b[a-z]+(?:[_.][a-z]+)+\b")
+
+
+def _label_of(code: str) -> str | None:
+    field = field_of_param(code)  # the label without its note: "flights per wind"
+    return FIELD_LABELS[field][0].split(" (")[0] if field in FIELD_LABELS else None
+
+
+def page_message(field: str, message: str, params: dict[str, Any] | None = None) -> str:
+    """A job kind's message as the page shows it beside ``field``: the parameters' code names
+    (``wing_loading=0``, ``design.aspect_ratio``) put as the form labels them (``wing loading
+    w_l = 0 kg/m²``), a grid too large with its count of designs (:func:`grid_message`). The
+    command line's messages (``python -m studies``) keep their option names."""
+    if "grid is too large" in message and params is not None:
+        counted = grid_message(params)
+        if counted:
+            return counted
+    head = _CODE_VALUE.match(message)
+    if head and _label_of(head["code"]):
+        value = head["value"].strip("'\"")
+        unit = FIELD_LABELS[field_of_param(head["code"])][1]
+        unit = f" {unit}" if unit and unit != "–" else ""
+        message = f"{_label_of(head['code'])} = {value}{unit} " + message[head.end():]
+    elif message.split(" ", 1)[0] in FIELD_LABELS or _label_of(message.split(" ", 1)[0]):
+        code, _, rest = message.partition(" ")
+        message = f"{_label_of(code)} {rest}"
+    message = _CODE_NAME.sub(lambda m: _label_of(m[0]) or m[0], message)
+    return message.replace(" x ", " × ")
+
+
+def grid_counts(params: dict[str, Any]) -> dict[str, int]:
+    """The values of each design axis the study's parameters give (an axis that does not
+    parse is left out)."""
+    from jobs.kinds import JobParamsError
+    from jobs.kinds.sweep import sweep_axis
+    from studies import DESIGN_OPTIONS
+
+    counts = {}
+    for name in AXIS_INPUTS:
+        if params.get(name) is None:
+            continue
+        try:
+            counts[name] = int(sweep_axis(name, DESIGN_OPTIONS[name], params[name])[1].size)
+        except JobParamsError:
+            continue
+    return counts
+
+
+def grid_message(params: dict[str, Any]) -> str | None:
+    """The message of a grid larger than a study takes, with its count of designs and each
+    axis' values; None when it is not too large (or an axis does not parse)."""
+    from jobs.kinds.study import MAX_STUDY_DESIGNS
+
+    counts = grid_counts(params)
+    total = math.prod(counts.values()) if counts else 0
+    if total <= MAX_STUDY_DESIGNS:
+        return None
+    parts = " × ".join(f"{n:,} values of {AXIS_INPUTS[k][0]}" for k, n in counts.items()
+                       if n > 1)
+    return (f"the grid has {total:,} designs ({parts}): at most {MAX_STUDY_DESIGNS:,}; widen a "
+            "STEP or narrow a range")
+
+
+def kind_errors(kind: str, params: dict[str, Any],
+                errors: dict[str, str | None]) -> dict[str, str]:
+    """Every problem the job kind's own checks find, at the input each names, in the form's
+    words (:func:`page_message`): the kind reports one at a time, so each parameter it
+    names is set back to its default (left out) and the checks run again. Inputs that have
+    a message of their own (``errors``) keep it; a parameter with no input of its own goes
+    to ``kind``."""
+    from ._jobs_ui import kind_problem
+
+    found: dict[str, str] = {}
+    trial = {k: (dict(v) if isinstance(v, dict) else v) for k, v in params.items()}
+    for _ in range(len(TEXT_INPUTS) + 1):
+        bad, message = kind_problem(kind, trial)
+        if bad is None:
+            break
+        field = field_of_param(bad)
+        field = field if field in errors and field != "kind" else "kind"
+        if not errors.get(field) and field not in found:
+            found[field] = page_message(field, str(message), trial)
+        top, _, inner = bad.partition(".")
+        if inner and isinstance(trial.get(top), dict) and inner in trial[top]:
+            del trial[top][inner]
+        elif top in trial and field != "kind":
+            del trial[top]
+        else:  # nothing left to set back: the rest cannot be checked
+            break
+    return found
 
 
 def field_of_param(field: str) -> str:
@@ -704,6 +813,24 @@ TABLE_COLUMNS = {
     "landed_ci_low": ("CI low", ".1%"), "landed_ci_high": ("CI high", ".1%"),
     "verdict": ("verdict", ""), "limited_by": ("over budget", ""),
 }
+
+
+#: the table's columns shown at first (the rest behind its column chooser, all in the CSV):
+#: the design, its costs, its annual energy, how it landed and its verdict
+KEY_COLUMNS = ("design_index", "wingspan_m", "wing_loading_kg_m2", "rail_length_m",
+               "ground_power_W", "ground_area_m2", "annual_energy_MWh", "flights_flown",
+               "landed_share", "landed_ci_low", "landed_ci_high", "envelope_edge_w20_ms",
+               "verdict", "limited_by")
+
+
+def shown_columns(columns: list[str], params: dict[str, Any]) -> list[str]:
+    """Of the table's ``columns``, those shown at first: :data:`KEY_COLUMNS` and the column
+    the study's objective ranks by (the energy per kW of P_g, say)."""
+    from studies.design_study import OBJECTIVES as RANKED
+
+    objective = (params or {}).get("objective", "ground_power")
+    ranked = RANKED[objective][0] if objective in RANKED else None
+    return [c for c in columns if c in KEY_COLUMNS or c == ranked]
 
 
 def table_columns(params: dict[str, Any]) -> dict[str, tuple[str, str]]:

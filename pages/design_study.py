@@ -31,13 +31,14 @@ from ._design_study_core import (
     TEXT_INPUTS,
     TURBULENCE_TEXTS,
     csv_name,
-    field_of_param,
     intensity_axis,
+    kind_errors,
     parse_inputs,
     parse_query,
     power_page_link,
     query_of,
     recommended_lines,
+    shown_columns,
     simulate_link,
     site_words,
     summary_lines,
@@ -138,8 +139,8 @@ def _site_inputs(texts: dict, run_id: str | None) -> list:
     ]
 
 
-def _section(title: str, names: list[str], texts: dict) -> list:
-    return [html.H6(title, className="mt-2 mb-1"), *[_text_row(n, texts[n]) for n in names]]
+def _section(title: str, names: list[str], texts: dict, row=_text_row) -> list:
+    return [html.H6(title, className="mt-2 mb-1"), *[row(n, texts[n]) for n in names]]
 
 
 def layout(**query):
@@ -165,7 +166,8 @@ def layout(**query):
                  + test_note),
         dbc.Row([
             dbc.Col([dbc.Card(dbc.CardBody([
-                *_section("Design axes", list(AXIS_INPUTS), texts),
+                # a range (1.5:10:2.125) does not fit beside its label: under it, full width
+                *_section("Design axes", list(AXIS_INPUTS), texts, _wide_text_row),
                 *_section("Other sizing inputs (Table 20.1 otherwise)", list(BASE_INPUTS),
                           texts),
                 *extra_note,
@@ -218,6 +220,7 @@ def layout(**query):
                                    figure=empty_figure("no study yet", 420)),
                          id=f"{P}-envelope-col", style={"display": "none"}),
                 html.H5("Every design"),
+                html.Div(TABLE_NOTE, className="small text-muted mb-1", id=f"{P}-table-note"),
                 html.Div(id=f"{P}-table"),
             ], lg=9),
         ]),
@@ -258,12 +261,11 @@ def check_view(values: dict[str, object], run_id: object) -> list:
     enabled, the link."""
     inputs = parse_inputs(values)
     errors = dict(inputs.errors)
-    ready = inputs.valid
-    if ready:
-        bad, message = jui.kind_problem(inputs.kind, inputs.params)
-        if bad is not None:
-            errors[field_of_param(bad) if field_of_param(bad) in errors else "kind"] = message
-            ready = False
+    # the job kind's own checks too, on every input that has no message of its own: an empty
+    # field no longer hides the others' problems
+    found = kind_errors(inputs.kind, inputs.params, errors)
+    errors.update(found)
+    ready = inputs.valid and not found
     query = encode_query(query_of(inputs.texts, jui.check_run_id(run_id)))
     model = inputs.texts["disturbance"]
     turbulence = not any(errors.get(k) for k in ("disturbance", *TURBULENCE_TEXTS))
@@ -312,18 +314,30 @@ def choose_job(svc, n_clicks, values, ids, current, fill) -> list:
 choose, poll, cancel = jui.register_job_callbacks(P, INPUTS, choose_job, hidden=HIDDEN)
 
 
+#: what the table shows at first, and where the rest is
+TABLE_NOTE = ("The key columns: the design, its costs, how it landed and its verdict. "
+              "'Toggle Columns' above the table shows the others (the take-off and power "
+              "ratios among them); the CSV has every column.")
+
+
 def _table(designs: pd.DataFrame, params: dict | None = None):
+    """The per-design table: its key columns shown (:func:`shown_columns`), the others one
+    click away in its column chooser, headers wrapped so it fits its column."""
     columns = table_columns(params or {}) if params else TABLE_COLUMNS
     cols = [c for c in columns if c in designs]
     frame = designs[cols].copy()
     fmt = {c: columns[c][1] for c in cols}
+    shown = shown_columns(cols, params or {})
     return dash_table.DataTable(
         id=f"{P}-designs-table", data=frame.to_dict("records"), page_size=25,
-        sort_action="native",
+        sort_action="native", hidden_columns=[c for c in cols if c not in shown],
         columns=[{"name": columns[c][0], "id": c, "type": "numeric" if fmt[c] else "text",
+                  "hideable": True,
                   **({"format": dash_table.FormatTemplate.percentage(1)} if "%" in fmt[c] else
                      {"format": {"specifier": fmt[c]}} if fmt[c] else {})} for c in cols],
         style_table={"overflowX": "auto"}, style_cell={"fontSize": 12, "padding": "2px 6px"},
+        style_header={"whiteSpace": "normal", "height": "auto", "fontWeight": "bold"},
+        css=[{"selector": ".show-hide", "rule": "font-size: 12px; margin-bottom: 4px"}],
         style_data_conditional=[
             {"if": {"filter_query": "{verdict} = meets"}, "backgroundColor": "#e8f5e9"},
             {"if": {"filter_query": "{verdict} = fails"}, "backgroundColor": "#fdecea"}])

@@ -53,7 +53,52 @@ def test_the_job_kinds_own_checks_land_beside_the_field(page):
     assert "none of the study" in feedback["wing_loading"]
     big = study.check_view({**core.DEFAULTS, "wingspan": "1:20:0.5", "wing_loading": "2:20:1"},
                            None)
-    assert any("more than 400" in str(x) for x in big)
+    feedback = dict(zip(study.FEEDBACK, big[len(core.TEXT_INPUTS):
+                                           len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                        strict=True))
+    # how many designs the grid has: 19 wing loadings (2 to 20 by 1) x 39 wingspans (1 to 20
+    # by 0.5), where "more than 400 designs" did not say
+    assert feedback["wingspan"] == ("the grid has 741 designs (19 values of wing loading w_l "
+                                    "× 39 values of wingspan d): at most 400; widen a STEP "
+                                    "or narrow a range")
+
+
+def _feedback(study, out) -> dict[str, str]:
+    return dict(zip(study.FEEDBACK, out[len(core.TEXT_INPUTS):
+                                        len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                    strict=True))
+
+
+def test_every_fields_error_shows_at_once_in_the_forms_words(page):
+    # an empty "flights" field hid the job kind's messages of the other fields, and those
+    # named the inputs by their code names ("wing_loading=0 is not allowed")
+    study = page("design_study")
+    out = study.check_view({**core.DEFAULTS, "flights": "", "wing_loading": "0:16:3",
+                            "rail_length": "-1", "aspect_ratio": "0"}, None)
+    feedback = _feedback(study, out)
+    assert "flights per wind is empty" in feedback["flights"]
+    assert feedback["wing_loading"] == ("wing loading w_l = 0 kg/m² is not allowed: must be a "
+                                        "finite number > 0")
+    assert feedback["rail_length"] == "rail length L = -1 m is not allowed: must be a finite " \
+        "number > 0"
+    assert "aspect ratio AR = 0 is not allowed" in feedback["aspect_ratio"]
+    shown = " ".join(feedback.values())
+    assert not any(code in shown for code in ("wing_loading", "rail_length", "aspect_ratio",
+                                              "design."))
+    invalid = dict(zip(core.TEXT_INPUTS, out[:len(core.TEXT_INPUTS)], strict=True))
+    assert invalid["flights"] and invalid["wing_loading"] and invalid["rail_length"]
+    assert out[-3] is True  # Run disabled
+    # a problem of the whole study (its flights) in the form's words too
+    many = _feedback(study, study.check_view({**core.DEFAULTS, "disturbance": "dryden",
+                                              "turbulence": "5,severe", "flights": "200"},
+                                             None))
+    assert many["flights"].startswith("flights per wind = 200 for 25 feasible designs × 4 winds "
+                                      "× 2 intensities is 40,000 flights")
+    # the command line keeps its option names (its own tests: tests/studies/test_cli_study.py)
+    from pages._jobs_ui import kind_problem
+
+    params = core.parse_inputs({**core.DEFAULTS, "wing_loading": "0:16:3"}).params
+    assert kind_problem("design_study", params)[1].startswith("wing_loading=0 is not allowed")
 
 
 def test_a_finished_study_shows_its_recommendation_maps_and_table(svc, page):
@@ -403,3 +448,26 @@ def test_the_pareto_log_axis_reads_whole_values_with_its_unit(svc, page):
         assert round(mantissa, 6) in (1.0, 2.0, 5.0)  # 1-2-5 steps: 3 decades of data
         assert low / 1.2 <= value <= high * 1.2
     assert "1,000" in labels  # thousands with their separator, not "1000 2 3"
+
+
+def test_the_table_shows_its_key_columns_and_offers_the_others(svc, page):
+    # the table needed sideways scrolling for its 22 columns: the key ones are shown, the
+    # take-off and power ratios one click away, and the headers wrap
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    table = study.results_view(svc, {"id": job, "status": "succeeded", "has_result": True})[2]
+    ids = [c["id"] for c in table.columns]
+    shown = [c for c in ids if c not in table.hidden_columns]
+    assert {"wingspan_m", "wing_loading_kg_m2", "ground_power_W", "landed_share",
+            "landed_ci_low", "landed_ci_high", "verdict"} <= set(shown)
+    assert len(shown) <= 14 and len(ids) > len(shown)
+    assert {"slide_power_over_eq20_4", "liftoff_speed_over_v_star", "capacity_factor",
+            "rated_power_W"} <= set(table.hidden_columns)
+    assert all(c["hideable"] for c in table.columns)  # the column chooser offers every one
+    assert table.style_header["whiteSpace"] == "normal"
+    assert "'Toggle Columns' above the table shows the others" in str(study.layout())
+    # an energy objective's own column is shown beside the key ones
+    energy = core.shown_columns(ids + ["annual_energy_per_ground_power_MWh_kW"],
+                                {"objective": "max_annual_energy_per_ground_power"})
+    assert "annual_energy_per_ground_power_MWh_kW" in energy
