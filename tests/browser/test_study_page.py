@@ -83,3 +83,64 @@ def test_a_study_over_two_intensities_shows_its_envelope(app_duo):
     assert "edge W20 [m/s]" in duo.find_element("#study-table").text
     screenshot(duo, "design-study-envelope")
     assert severe_logs(duo) == []
+
+
+SMALL = FAKE.replace("flights=10&round_flights=2", "flights=5&round_flights=5")
+
+FIELD_FITS = """
+const input = document.getElementById(arguments[0]);
+return {value: input.value, scroll: input.scrollWidth, client: input.clientWidth};
+"""
+TABLE_FITS = """
+const box = document.querySelector('#study-table .dash-spreadsheet-container');
+const heads = [...document.querySelectorAll('#study-table th.dash-header')]
+  .filter(h => h.offsetParent !== null).map(h => h.innerText.trim());
+return {scroll: box.scrollWidth, client: box.clientWidth, heads: heads};
+"""
+TICKS = ("return [...document.querySelectorAll('#study-pareto .xtick text')]"
+         ".map(t => t.textContent);")
+
+
+def test_the_study_card_states_a_small_samples_verdict_without_an_unsupported_margin(app_duo):
+    # 5 flights x 2 winds: 10 of 10 landed, a 95 % interval of 72-100 %, below the 98 %
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + SMALL)
+    wait_until(lambda: duo.find_element("#study-run").is_enabled(), 20, "Run enabled")
+    click(duo, "#study-run")
+    duo.wait_for_element("#study-recommended-card", timeout=90)
+    card = duo.find_element("#study-recommended-card").text
+    assert "landed on the rails in 10 of 10 flights: 100 % (95 % interval 72.2 % to 100 %)" \
+        in card
+    assert "verdict: meets the 98 % landing threshold, decided by the full campaign" in card
+    assert "margin to the threshold: not supported" in card and "margin +" not in card
+    assert "land 98 %" not in duo.find_element("#study-summary").text
+    # the table's key columns fit the results column: no sideways scrolling
+    duo.wait_for_element("#study-designs-table", timeout=20)
+    table = duo.driver.execute_script(TABLE_FITS)
+    assert table["scroll"] <= table["client"], table
+    assert {"#", "P_g [W]", "landed", "CI low", "CI high", "verdict"} <= set(table["heads"])
+    assert "v/v*" not in table["heads"]  # behind the column chooser
+    # the Pareto plot's log axis: whole values, not the first digit of each minor step
+    ticks = wait_until(lambda: duo.driver.execute_script(TICKS), 20, "the Pareto ticks")
+    assert "1,000" in ticks and not any(len(t) == 1 for t in ticks), ticks
+    screenshot(duo, "design-study-small-sample")
+    assert severe_logs(duo) == []
+
+
+def test_range_fields_are_readable_and_every_fields_error_shows_at_once(app_duo):
+    duo = app_duo
+    duo.wait_for_page(duo.server_url + "/study")
+    duo.wait_for_element("#study-wingspan")
+    field = duo.driver.execute_script(FIELD_FITS, "study-wingspan")
+    assert field["value"] == "1.5:10:2.125" and field["scroll"] <= field["client"], field
+    duo.wait_for_page(duo.server_url + "/study?flights=&wing_loading=0:16:3&rail_length=-1")
+    wait_until(lambda: "is empty" in text_of(duo, "#study-flights-feedback"), 20,
+               "the flights' message")
+    wait_until(lambda: "wing loading w_l = 0 kg/m² is not allowed" in text_of(
+        duo, "#study-wing_loading-feedback"), 20, "the wing loading's message beside it")
+    assert "rail length L = -1 m is not allowed" in text_of(duo, "#study-rail_length-feedback")
+    assert not duo.find_element("#study-run").is_enabled()
+    duo.wait_for_page(duo.server_url + "/study?wingspan=1:20:0.5&wing_loading=2:20:1")
+    wait_until(lambda: "the grid has 741 designs" in text_of(duo, "#study-wingspan-feedback"),
+               20, "the grid's count")
+    screenshot(duo, "design-study-errors")
