@@ -647,6 +647,25 @@ def campaign_flights(params: dict[str, Any]) -> int | None:
     return flights * len(winds)
 
 
+#: the sequential rule's ways to a verdict (``decided_by``), in a few words
+_RULE_WORDS = {"full campaign": "the full campaign flown",
+               "curtailed": "certain before the campaign's end",
+               "predicted": "the sequential rule's prediction"}
+
+
+def _intervals_at(best: dict[str, Any], confidence: float) -> list[tuple[str, float, float]]:
+    """Each intensity's share landed as its Wilson interval: ``(W20 in words, low, high)``."""
+    from simulation.envelope import wilson_interval
+
+    out = []
+    for a in best.get("landed_share_at") or []:
+        if isinstance(a.get("landed"), int) and isinstance(a.get("flights_flown"), int) \
+                and a["flights_flown"] > 0:
+            low, high = wilson_interval(a["landed"], a["flights_flown"], confidence)
+            out.append((_w20_words(a.get("w20_ms")), low, high))
+    return out
+
+
 def rule_words(decided_by: object, best: dict[str, Any], params: dict[str, Any]) -> str:
     """What decided the design's verdict (``decided_by`` of the study table: the sequential
     rule of :mod:`studies.design_study`), in words with its numbers."""
@@ -659,8 +678,10 @@ def rule_words(decided_by: object, best: dict[str, Any], params: dict[str, Any])
     allowed = math.floor((1.0 - threshold) * full + 1e-9)
     allow = f"at most {allowed} of {full} may fail ({_share(1.0 - threshold)})"
     if intensity_axis(params):
-        return (f"decided at each Dryden intensity on its own ({rule}): of each full "
-                f"campaign's flights {allow}")
+        how = ", ".join(dict.fromkeys(_RULE_WORDS.get(r.strip().split(" at ")[0], r.strip())
+                                      for r in rule.split(",")))
+        return (f"decided at each Dryden intensity on its own ({how}): of each intensity's "
+                f"full campaign {allow}")
     flown, landed = best.get("flights_flown"), best.get("landed")
     failed = (flown - landed) if isinstance(flown, int) and isinstance(landed, int) else "?"
     if rule == "full campaign":
@@ -683,19 +704,26 @@ def margin_words(best: dict[str, Any], params: dict[str, Any]) -> str:
     threshold = float(params.get("threshold", 0.98))
     confidence = float(params.get("confidence", 0.95))
     low, high = best.get("landed_ci_low"), best.get("landed_ci_high")
+    at, flown = "", best.get("flights_flown")
+    intervals = _intervals_at(best, confidence)
+    if intervals:  # the verdict is each intensity's: the least lower end is the margin's
+        where, low, high = min(intervals, key=lambda i: i[1])
+        at = f" at {where}"
+        flown = next(a["flights_flown"] for a in best["landed_share_at"]
+                     if _w20_words(a.get("w20_ms")) == where)
     if not (_finite(low) and _finite(high)):
         return ""
     if low >= threshold:
         return (f"margin to the threshold: at least {100 * (low - threshold):+.1f} points "
-                f"(the interval's lower end, {_share(low)})")
+                f"(the interval's lower end{at}, {_share(low)})")
     if high < threshold:
-        return (f"the interval lies below the {_share(threshold)} threshold: "
+        return (f"the interval{at} lies below the {_share(threshold)} threshold: "
                 f"{100 * (high - threshold):+.1f} points at its upper end")
     needed = flights_to_clear(threshold, confidence)
     more = f" (that takes at least {needed:,} flights, all landed)" if needed else ""
-    return (f"margin to the threshold: not supported: the interval reaches below "
-            f"{_share(threshold)}, so {best.get('flights_flown')} flights cannot show a share "
-            f"above the threshold{more}")
+    return (f"margin to the threshold: not supported: the interval{at} reaches below "
+            f"{_share(threshold)}, so {flown} flights cannot show a share above the "
+            f"threshold{more}")
 
 
 def recommended_lines(best: dict[str, Any], params: dict[str, Any],
@@ -715,7 +743,8 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any],
         f"A_g = {best['ground_area_m2']:,.0f} m²",
         f"verdict: meets the {_share(params['threshold'])} landing threshold"
         + (f", {rule}" if rule else ""),
-        f"landed on the rails in {best['landed']} of {best['flights_flown']} flights: "
+        f"landed on the rails in {best['landed']} of {best['flights_flown']} flights"
+        + (" over every intensity" if best.get("landed_share_at") else "") + ": "
         f"{_share(best['landed_share'])} ({confidence:g} % interval "
         f"{_share(best['landed_ci_low'])} to {_share(best['landed_ci_high'])})",
     ]
@@ -724,9 +753,14 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any],
         lines.append(margin)
     if best.get("landed_share_at"):
         edge = best.get("envelope_edge_w20_ms")
+        intervals = {w: (lo, hi) for w, lo, hi in _intervals_at(
+            best, float(params.get("confidence", 0.95)))}
         lines.append("at each intensity: " + ", ".join(
             f"{_w20_words(a['w20_ms'])} {a['landed']} of {a['flights_flown']} "
-            f"({_pct(a['landed_share'])})" for a in best["landed_share_at"])
+            f"({_share(a['landed_share'])}"
+            + (f"; {_share(intervals[w][0])} to {_share(intervals[w][1])}"
+               if (w := _w20_words(a["w20_ms"])) in intervals else "") + ")"
+            for a in best["landed_share_at"])
             + "; envelope edge " + (f"W20 = {edge:.1f} m/s" if isinstance(edge, int | float)
                                     else "beyond the largest intensity flown"))
     budget_words = []

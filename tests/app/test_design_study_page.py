@@ -322,8 +322,15 @@ def test_the_recommended_design_lists_its_share_at_each_intensity():
                                  "landed_share": 1.0}],
             "envelope_edge_w20_ms": None}
     lines = core.recommended_lines(best, {"threshold": 0.98})
-    assert lines[-1] == ("at each intensity: W20 5.0 m/s 4 of 4 (100.0 %), light (W20 7.7 m/s) "
-                         "4 of 4 (100.0 %); envelope edge beyond the largest intensity flown")
+    # each intensity's own Wilson interval: 4 of 4 gives 4 / (4 + 1.96²) = 51.0 %
+    low = f"{100 * _wilson_low_all_landed(4):.0f} %"
+    assert lines[-1] == (f"at each intensity: W20 5.0 m/s 4 of 4 (100 %; {low} to 100 %), "
+                         f"light (W20 7.7 m/s) 4 of 4 (100 %; {low} to 100 %); envelope edge "
+                         "beyond the largest intensity flown")
+    # the verdict is each intensity's: so is the margin, at the least lower end
+    assert ("margin to the threshold: not supported: the interval at W20 5.0 m/s reaches "
+            "below 98 %, so 4 flights") in " ".join(lines)
+    assert "landed on the rails in 8 of 8 flights over every intensity" in " ".join(lines)
     best["envelope_edge_w20_ms"] = 6.25
     assert core.recommended_lines(best, {"threshold": 0.98})[-1].endswith("W20 = 6.2 m/s")
 
