@@ -42,7 +42,10 @@ __all__ = ["DEFAULTS", "AXIS_INPUTS", "BASE_INPUTS", "BUDGET_INPUTS", "KINDS", "
            "recommended_lines", "summary_lines", "csv_name", "TABLE_COLUMNS", "EXTRA_PREFIX",
            "TURBULENCE_TEXTS", "turbulence_words", "INTENSITY_RULE", "table_columns",
            "intensity_axis", "ENERGY_OBJECTIVES", "SITE_TABLE_WORDS", "SITE_NOTE", "parse_site",
-           "site_texts_of_params", "site_words", "objective_words"]
+           "site_texts_of_params", "site_words", "objective_words", "rule_words",
+           "margin_words", "flights_to_clear", "verdict_message", "campaign_flights",
+           "FIELD_LABELS", "page_message", "grid_counts", "grid_message", "kind_errors",
+           "KEY_COLUMNS", "shown_columns"]
 
 #: the verdict over several intensities, as the page states it
 INTENSITY_RULE = ("With several Dryden intensities every design flies its campaign at each, "
@@ -99,6 +102,17 @@ TEXT_INPUTS = [*AXIS_INPUTS, *BASE_INPUTS, "winds", "flights", "round_flights", 
                "threshold", *TURBULENCE_TEXTS, *BUDGET_INPUTS, "site"]
 #: a job parameter's error shown at the page's input of that name
 _FIELD_OF_PARAM = {"wind": "winds", **{f"design.{k}": k for k in BASE_INPUTS}}
+#: every text input's label and unit as the form shows them (the job kind's messages name
+#: the parameters by their code names: :func:`page_message` puts these in their place)
+FIELD_LABELS: dict[str, tuple[str, str | None]] = {
+    **AXIS_INPUTS, **BASE_INPUTS, **BUDGET_INPUTS,
+    "winds": ("winds v_w", "m/s"), "flights": ("flights per wind (at most)", None),
+    "round_flights": ("flights per wind per round", None), "seed": ("master seed", None),
+    "threshold": ("landing-success threshold", "%"),
+    "gust_amplitude": ("gust amplitude", "% of v_w"), "gust_period": ("gust period", "s"),
+    "turbulence": ("Dryden intensity W20", None),
+    "site": ("site", None),
+}
 
 
 def _integer(texts, errors, name: str, label: str, lo: int, hi: int) -> int | None:
@@ -275,7 +289,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     else:
         errors["seed"] = (f"seed = {texts['seed']} is not allowed: an integer from 0 to "
                           f"{2**63 - 1:,}")
-    threshold = _number(texts, errors, "threshold", "threshold", "%", 0.0, 100.0, lo_open=True)
+    threshold = _number(texts, errors, "threshold", "landing-success threshold", "%", 0.0,
+                        100.0, lo_open=True)
     if threshold is not None:
         params["threshold"] = threshold / 100.0
     for name, (label, unit) in BUDGET_INPUTS.items():
@@ -305,6 +320,101 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
     if kind == "design_study":
         params.pop("sleep_ms", None)
     return JobInputs(texts=texts, errors=errors, kind=kind, params=params)
+
+
+#: ``name=value`` at the head of a job kind's message (jobs.kinds.base's helpers' form)
+_CODE_VALUE = re.compile(r"^(?P<code>[A-Za-z_][\w.]*)=(?P<value>'[^']*'|\"[^\"]*\"|\S+) ")
+#: a parameter's code name with an underscore or a dot, anywhere in a message
+_CODE_NAME = re.compile(r"\b[a-z]+(?:[_.][a-z]+)+\b")
+
+
+def _label_of(code: str) -> str | None:
+    field = field_of_param(code)  # the label without its note: "flights per wind"
+    return FIELD_LABELS[field][0].split(" (")[0] if field in FIELD_LABELS else None
+
+
+def page_message(field: str, message: str, params: dict[str, Any] | None = None) -> str:
+    """A job kind's message as the page shows it beside ``field``: the parameters' code names
+    (``wing_loading=0``, ``design.aspect_ratio``) put as the form labels them (``wing loading
+    w_l = 0 kg/m²``), a grid too large with its count of designs (:func:`grid_message`). The
+    command line's messages (``python -m studies``) keep their option names."""
+    if "grid is too large" in message and params is not None:
+        counted = grid_message(params)
+        if counted:
+            return counted
+    head = _CODE_VALUE.match(message)
+    if head and _label_of(head["code"]):
+        value = head["value"].strip("'\"")
+        unit = FIELD_LABELS[field_of_param(head["code"])][1]
+        unit = f" {unit}" if unit and unit != "–" else ""
+        message = f"{_label_of(head['code'])} = {value}{unit} " + message[head.end():]
+    elif message.split(" ", 1)[0] in FIELD_LABELS or _label_of(message.split(" ", 1)[0]):
+        code, _, rest = message.partition(" ")
+        message = f"{_label_of(code)} {rest}"
+    message = _CODE_NAME.sub(lambda m: _label_of(m[0]) or m[0], message)
+    return message.replace(" x ", " × ")
+
+
+def grid_counts(params: dict[str, Any]) -> dict[str, int]:
+    """The values of each design axis the study's parameters give (an axis that does not
+    parse is left out)."""
+    from jobs.kinds import JobParamsError
+    from jobs.kinds.sweep import sweep_axis
+    from studies import DESIGN_OPTIONS
+
+    counts = {}
+    for name in AXIS_INPUTS:
+        if params.get(name) is None:
+            continue
+        try:
+            counts[name] = int(sweep_axis(name, DESIGN_OPTIONS[name], params[name])[1].size)
+        except JobParamsError:
+            continue
+    return counts
+
+
+def grid_message(params: dict[str, Any]) -> str | None:
+    """The message of a grid larger than a study takes, with its count of designs and each
+    axis' values; None when it is not too large (or an axis does not parse)."""
+    from jobs.kinds.study import MAX_STUDY_DESIGNS
+
+    counts = grid_counts(params)
+    total = math.prod(counts.values()) if counts else 0
+    if total <= MAX_STUDY_DESIGNS:
+        return None
+    parts = " × ".join(f"{n:,} values of {AXIS_INPUTS[k][0]}" for k, n in counts.items()
+                       if n > 1)
+    return (f"the grid has {total:,} designs ({parts}): at most {MAX_STUDY_DESIGNS:,}; widen a "
+            "STEP or narrow a range")
+
+
+def kind_errors(kind: str, params: dict[str, Any],
+                errors: dict[str, str | None]) -> dict[str, str]:
+    """Every problem the job kind's own checks find, at the input each names, in the form's
+    words (:func:`page_message`): the kind reports one at a time, so each parameter it
+    names is set back to its default (left out) and the checks run again. Inputs that have
+    a message of their own (``errors``) keep it; a parameter with no input of its own goes
+    to ``kind``."""
+    from ._jobs_ui import kind_problem
+
+    found: dict[str, str] = {}
+    trial = {k: (dict(v) if isinstance(v, dict) else v) for k, v in params.items()}
+    for _ in range(len(TEXT_INPUTS) + 1):
+        bad, message = kind_problem(kind, trial)
+        if bad is None:
+            break
+        field = field_of_param(bad)
+        field = field if field in errors and field != "kind" else "kind"
+        if not errors.get(field) and field not in found:
+            found[field] = page_message(field, str(message), trial)
+        top, _, inner = bad.partition(".")
+        if inner and isinstance(trial.get(top), dict) and inner in trial[top]:
+            del trial[top][inner]
+        elif top in trial and field != "kind":
+            del trial[top]
+        else:  # nothing left to set back: the rest cannot be checked
+            break
+    return found
 
 
 def field_of_param(field: str) -> str:
@@ -502,11 +612,128 @@ def _yield_lines(best: dict[str, Any]) -> list[str]:
     return lines
 
 
-def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]:
-    """The recommended design in a few lines: what it is, what it costs, how it lands, its
-    margins to the threshold and to each budget."""
+def _share(x: object) -> str:
+    """A share in per cent, to a tenth where it is not whole (72.2 %, 100 %)."""
+    if not _finite(x):
+        return "–"
+    text = f"{100 * float(x):.1f}".removesuffix(".0")
+    return f"{text} %"
+
+
+def flights_to_clear(threshold: float, confidence: float = 0.95) -> int | None:
+    """The fewest flights, every one landed, whose Wilson interval lies wholly at or above
+    ``threshold`` (None: none can, a threshold of 100 %)."""
+    from simulation.envelope import wilson_interval
+
+    if not threshold < 1.0:
+        return None
+    lo, hi = 1, 1
+    while wilson_interval(hi, hi, confidence)[0] < threshold:
+        lo, hi = hi, 2 * hi
+        if hi > 10**7:
+            return None
+    while lo < hi:  # the lower end grows with n: the first n at or above the threshold
+        mid = (lo + hi) // 2
+        lo, hi = (mid + 1, hi) if wilson_interval(mid, mid, confidence)[0] < threshold \
+            else (lo, mid)
+    return lo
+
+
+def campaign_flights(params: dict[str, Any]) -> int | None:
+    """The full campaign's flights of one design at one intensity (flights x winds)."""
+    flights, winds = params.get("flights"), params.get("wind")
+    if not isinstance(flights, int) or not isinstance(winds, list) or not winds:
+        return None
+    return flights * len(winds)
+
+
+#: the sequential rule's ways to a verdict (``decided_by``), in a few words
+_RULE_WORDS = {"full campaign": "the full campaign flown",
+               "curtailed": "certain before the campaign's end",
+               "predicted": "the sequential rule's prediction"}
+
+
+def _intervals_at(best: dict[str, Any], confidence: float) -> list[tuple[str, float, float]]:
+    """Each intensity's share landed as its Wilson interval: ``(W20 in words, low, high)``."""
+    from simulation.envelope import wilson_interval
+
+    out = []
+    for a in best.get("landed_share_at") or []:
+        if isinstance(a.get("landed"), int) and isinstance(a.get("flights_flown"), int) \
+                and a["flights_flown"] > 0:
+            low, high = wilson_interval(a["landed"], a["flights_flown"], confidence)
+            out.append((_w20_words(a.get("w20_ms")), low, high))
+    return out
+
+
+def rule_words(decided_by: object, best: dict[str, Any], params: dict[str, Any]) -> str:
+    """What decided the design's verdict (``decided_by`` of the study table: the sequential
+    rule of :mod:`studies.design_study`), in words with its numbers."""
+    full = campaign_flights(params)
+    threshold = float(params.get("threshold", 0.98))
+    confidence = float(params.get("confidence", 0.95))
+    rule = as_text(decided_by)
+    if full is None or not rule:
+        return ""
+    allowed = math.floor((1.0 - threshold) * full + 1e-9)
+    allow = f"at most {allowed} of {full} may fail ({_share(1.0 - threshold)})"
+    if intensity_axis(params):
+        how = ", ".join(dict.fromkeys(_RULE_WORDS.get(r.strip().split(" at ")[0], r.strip())
+                                      for r in rule.split(",")))
+        return (f"decided at each Dryden intensity on its own ({how}): of each intensity's "
+                f"full campaign {allow}")
+    flown, landed = best.get("flights_flown"), best.get("landed")
+    failed = (flown - landed) if isinstance(flown, int) and isinstance(landed, int) else "?"
+    if rule == "full campaign":
+        return f"decided by the full campaign: {failed} of {flown} flights failed, {allow}"
+    if rule == "curtailed":
+        return (f"decided before the campaign's end: {failed} of {flown} failed, {allow}, "
+                "even if every flight still to fly failed")
+    if rule == "predicted":
+        return (f"predicted by the sequential rule after {flown} of the full campaign's "
+                f"{full} flights: with {failed} failed so far, at most {allowed} failures "
+                f"({_share(1.0 - threshold)}) in all has a predictive probability of at least "
+                f"{100 * confidence:g} % (such a prediction is wrong for about "
+                f"{100 * (1 - confidence):g} % of the designs near the threshold)")
+    return f"decided by the sequential rule ({rule}): {allow}"
+
+
+def margin_words(best: dict[str, Any], params: dict[str, Any]) -> str:
+    """The margin to the threshold that the interval supports: its lower end's when that is
+    above the threshold, none when the interval straddles it (with the flights it takes)."""
+    threshold = float(params.get("threshold", 0.98))
+    confidence = float(params.get("confidence", 0.95))
+    low, high = best.get("landed_ci_low"), best.get("landed_ci_high")
+    at, flown = "", best.get("flights_flown")
+    intervals = _intervals_at(best, confidence)
+    if intervals:  # the verdict is each intensity's: the least lower end is the margin's
+        where, low, high = min(intervals, key=lambda i: i[1])
+        at = f" at {where}"
+        flown = next(a["flights_flown"] for a in best["landed_share_at"]
+                     if _w20_words(a.get("w20_ms")) == where)
+    if not (_finite(low) and _finite(high)):
+        return ""
+    if low >= threshold:
+        return (f"margin to the threshold: at least {100 * (low - threshold):+.1f} points "
+                f"(the interval's lower end{at}, {_share(low)})")
+    if high < threshold:
+        return (f"the interval{at} lies below the {_share(threshold)} threshold: "
+                f"{100 * (high - threshold):+.1f} points at its upper end")
+    needed = flights_to_clear(threshold, confidence)
+    more = f" (that takes at least {needed:,} flights, all landed)" if needed else ""
+    return (f"margin to the threshold: not supported: the interval{at} reaches below "
+            f"{_share(threshold)}, so {flown} flights cannot show a share above the "
+            f"threshold{more}")
+
+
+def recommended_lines(best: dict[str, Any], params: dict[str, Any],
+                      decided_by: object = "") -> list[str]:
+    """The recommended design in a few lines: what it is, what it costs, how it lands (the
+    share with its interval, the verdict and what decided it, the margin the interval
+    supports), its margins to each budget."""
     margins = best.get("margins") or {}
-    margin = 100 * margins.get("landed_share_minus_threshold", math.nan)
+    confidence = 100 * float(params.get("confidence", 0.95))
+    rule = rule_words(decided_by, best, params)
     lines = [
         f"wingspan d = {best['wingspan_m']:g} m, wing loading w_l = "
         f"{best['wing_loading_kg_m2']:g} kg/m², rail length L = {best['rail_length_m']:g} m "
@@ -514,16 +741,26 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
         f"{best['takeoff_speed_ms']:.1f} m/s)",
         f"P_g = {best['ground_power_W']:,.0f} W, P_ob = {best['onboard_power_W']:,.0f} W, "
         f"A_g = {best['ground_area_m2']:,.0f} m²",
-        f"landed on the rails {best['landed']} of {best['flights_flown']} "
-        f"({_pct(best['landed_share'])}, {100 * params.get('confidence', 0.95):g} % interval "
-        f"{_pct(best['landed_ci_low'])} to {_pct(best['landed_ci_high'])}); threshold "
-        f"{_pct(params['threshold'])}: margin {margin:+.1f} points",
+        f"verdict: meets the {_share(params['threshold'])} landing threshold"
+        + (f", {rule}" if rule else ""),
+        f"landed on the rails in {best['landed']} of {best['flights_flown']} flights"
+        + (" over every intensity" if best.get("landed_share_at") else "") + ": "
+        f"{_share(best['landed_share'])} ({confidence:g} % interval "
+        f"{_share(best['landed_ci_low'])} to {_share(best['landed_ci_high'])})",
     ]
+    margin = margin_words(best, params)
+    if margin:
+        lines.append(margin)
     if best.get("landed_share_at"):
         edge = best.get("envelope_edge_w20_ms")
+        intervals = {w: (lo, hi) for w, lo, hi in _intervals_at(
+            best, float(params.get("confidence", 0.95)))}
         lines.append("at each intensity: " + ", ".join(
             f"{_w20_words(a['w20_ms'])} {a['landed']} of {a['flights_flown']} "
-            f"({_pct(a['landed_share'])})" for a in best["landed_share_at"])
+            f"({_share(a['landed_share'])}"
+            + (f"; {_share(intervals[w][0])} to {_share(intervals[w][1])}"
+               if (w := _w20_words(a["w20_ms"])) in intervals else "") + ")"
+            for a in best["landed_share_at"])
             + "; envelope edge " + (f"W20 = {edge:.1f} m/s" if isinstance(edge, int | float)
                                     else "beyond the largest intensity flown"))
     budget_words = []
@@ -539,9 +776,21 @@ def recommended_lines(best: dict[str, Any], params: dict[str, Any]) -> list[str]
     return lines + _yield_lines(best)
 
 
+#: the job's summary says a design "lands 98 % on the rails" where its verdict meets the
+#: threshold: a claim its interval need not support (a verdict of 10 flights)
+_LANDS = re.compile(r"\b(land|lands) (\S+ %) on the rails")
+
+
+def verdict_message(message: str) -> str:
+    """The job's summary message as the page states it: a design meets the threshold (the
+    sequential rule's verdict), rather than lands that share."""
+    return _LANDS.sub(lambda m: ("meet" if m[1] == "land" else "meets")
+                      + f" the {m[2]} landing threshold", message)
+
+
 def summary_lines(summary: dict[str, Any]) -> list[str]:
     lines = [
-        summary.get("message", ""),
+        verdict_message(summary.get("message", "")),
         f"{summary.get('designs', 0)} designs, {summary.get('feasible', 0)} feasible, "
         f"{summary.get('meets_threshold', 0)} meet the threshold, {summary.get('in_region', 0)}"
         " meet threshold and budgets.",
@@ -598,6 +847,24 @@ TABLE_COLUMNS = {
     "landed_ci_low": ("CI low", ".1%"), "landed_ci_high": ("CI high", ".1%"),
     "verdict": ("verdict", ""), "limited_by": ("over budget", ""),
 }
+
+
+#: the table's columns shown at first (the rest behind its column chooser, all in the CSV):
+#: the design, its costs, its annual energy, how it landed and its verdict
+KEY_COLUMNS = ("design_index", "wingspan_m", "wing_loading_kg_m2", "rail_length_m",
+               "ground_power_W", "ground_area_m2", "annual_energy_MWh", "flights_flown",
+               "landed_share", "landed_ci_low", "landed_ci_high", "envelope_edge_w20_ms",
+               "verdict", "limited_by")
+
+
+def shown_columns(columns: list[str], params: dict[str, Any]) -> list[str]:
+    """Of the table's ``columns``, those shown at first: :data:`KEY_COLUMNS` and the column
+    the study's objective ranks by (the energy per kW of P_g, say)."""
+    from studies.design_study import OBJECTIVES as RANKED
+
+    objective = (params or {}).get("objective", "ground_power")
+    ranked = RANKED[objective][0] if objective in RANKED else None
+    return [c for c in columns if c in KEY_COLUMNS or c == ranked]
 
 
 def table_columns(params: dict[str, Any]) -> dict[str, tuple[str, str]]:

@@ -53,7 +53,52 @@ def test_the_job_kinds_own_checks_land_beside_the_field(page):
     assert "none of the study" in feedback["wing_loading"]
     big = study.check_view({**core.DEFAULTS, "wingspan": "1:20:0.5", "wing_loading": "2:20:1"},
                            None)
-    assert any("more than 400" in str(x) for x in big)
+    feedback = dict(zip(study.FEEDBACK, big[len(core.TEXT_INPUTS):
+                                           len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                        strict=True))
+    # how many designs the grid has: 19 wing loadings (2 to 20 by 1) x 39 wingspans (1 to 20
+    # by 0.5), where "more than 400 designs" did not say
+    assert feedback["wingspan"] == ("the grid has 741 designs (19 values of wing loading w_l "
+                                    "× 39 values of wingspan d): at most 400; widen a STEP "
+                                    "or narrow a range")
+
+
+def _feedback(study, out) -> dict[str, str]:
+    return dict(zip(study.FEEDBACK, out[len(core.TEXT_INPUTS):
+                                        len(core.TEXT_INPUTS) + len(study.FEEDBACK)],
+                    strict=True))
+
+
+def test_every_fields_error_shows_at_once_in_the_forms_words(page):
+    # an empty "flights" field hid the job kind's messages of the other fields, and those
+    # named the inputs by their code names ("wing_loading=0 is not allowed")
+    study = page("design_study")
+    out = study.check_view({**core.DEFAULTS, "flights": "", "wing_loading": "0:16:3",
+                            "rail_length": "-1", "aspect_ratio": "0"}, None)
+    feedback = _feedback(study, out)
+    assert "flights per wind is empty" in feedback["flights"]
+    assert feedback["wing_loading"] == ("wing loading w_l = 0 kg/m² is not allowed: must be a "
+                                        "finite number > 0")
+    assert feedback["rail_length"] == "rail length L = -1 m is not allowed: must be a finite " \
+        "number > 0"
+    assert "aspect ratio AR = 0 is not allowed" in feedback["aspect_ratio"]
+    shown = " ".join(feedback.values())
+    assert not any(code in shown for code in ("wing_loading", "rail_length", "aspect_ratio",
+                                              "design."))
+    invalid = dict(zip(core.TEXT_INPUTS, out[:len(core.TEXT_INPUTS)], strict=True))
+    assert invalid["flights"] and invalid["wing_loading"] and invalid["rail_length"]
+    assert out[-3] is True  # Run disabled
+    # a problem of the whole study (its flights) in the form's words too
+    many = _feedback(study, study.check_view({**core.DEFAULTS, "disturbance": "dryden",
+                                              "turbulence": "5,severe", "flights": "200"},
+                                             None))
+    assert many["flights"].startswith("flights per wind = 200 for 25 feasible designs × 4 winds "
+                                      "× 2 intensities is 40,000 flights")
+    # the command line keeps its option names (its own tests: tests/studies/test_cli_study.py)
+    from pages._jobs_ui import kind_problem
+
+    params = core.parse_inputs({**core.DEFAULTS, "wing_loading": "0:16:3"}).params
+    assert kind_problem("design_study", params)[1].startswith("wing_loading=0 is not allowed")
 
 
 def test_a_finished_study_shows_its_recommendation_maps_and_table(svc, page):
@@ -277,7 +322,159 @@ def test_the_recommended_design_lists_its_share_at_each_intensity():
                                  "landed_share": 1.0}],
             "envelope_edge_w20_ms": None}
     lines = core.recommended_lines(best, {"threshold": 0.98})
-    assert lines[-1] == ("at each intensity: W20 5.0 m/s 4 of 4 (100.0 %), light (W20 7.7 m/s) "
-                         "4 of 4 (100.0 %); envelope edge beyond the largest intensity flown")
+    # each intensity's own Wilson interval: 4 of 4 gives 4 / (4 + 1.96²) = 51.0 %
+    low = f"{100 * _wilson_low_all_landed(4):.0f} %"
+    assert lines[-1] == (f"at each intensity: W20 5.0 m/s 4 of 4 (100 %; {low} to 100 %), "
+                         f"light (W20 7.7 m/s) 4 of 4 (100 %; {low} to 100 %); envelope edge "
+                         "beyond the largest intensity flown")
+    # the verdict is each intensity's: so is the margin, at the least lower end
+    assert ("margin to the threshold: not supported: the interval at W20 5.0 m/s reaches "
+            "below 98 %, so 4 flights") in " ".join(lines)
+    assert "landed on the rails in 8 of 8 flights over every intensity" in " ".join(lines)
     best["envelope_edge_w20_ms"] = 6.25
     assert core.recommended_lines(best, {"threshold": 0.98})[-1].endswith("W20 = 6.2 m/s")
+
+
+# ------------------------------------------------------- what the card claims of a small sample
+
+
+def _wilson_low_all_landed(n: int, z: float = 1.959964) -> float:
+    """The Wilson interval's lower end for n of n landed, in closed form: n / (n + z²)."""
+    return n / (n + z * z)
+
+
+def test_the_study_card_states_its_verdict_with_interval_and_rule_and_no_unsupported_margin(
+        svc, page):
+    # the issue's card: 10 flights, 95 % interval 72-100 %, and "margin +2.0 points"
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    head, card, *_ = study.results_view(svc, {"id": job, "status": "succeeded",
+                                              "has_result": True})
+    best = svc.result(job).summary["recommended"]
+    assert (best["landed"], best["flights_flown"]) == (10, 10)
+    text = str(card)
+    assert "margin +" not in text and "points" not in text  # no margin the interval lacks
+    low = _wilson_low_all_landed(10)
+    assert (f"landed on the rails in 10 of 10 flights: 100 % (95 % interval "
+            f"{100 * low:.1f} % to 100 %)") in text
+    # the verdict, and what decided it: the full campaign of 5 flights x 2 winds, of which
+    # floor(2 % of 10) = 0 may fail
+    assert ("verdict: meets the 98 % landing threshold, decided by the full campaign: 0 of 10 "
+            "flights failed, at most 0 of 10 may fail (2 %)") in text
+    # 98 % = n / (n + z²) at n = 0.98 z² / 0.02 = 188.2: 189 flights
+    assert ("margin to the threshold: not supported: the interval reaches below 98 %, so 10 "
+            "flights cannot show a share above the threshold (that takes at least 189 "
+            "flights, all landed)") in text
+    # the summary says the designs meet the threshold, not that they land 98 %
+    assert "land 98 %" not in str(head) and "meet the 98 % landing threshold" in str(head)
+
+
+def test_the_card_states_a_margin_only_where_the_interval_clears_the_threshold():
+    params = {"threshold": 0.9, "flights": 100, "wind": [0.0, 4.0]}
+    low = _wilson_low_all_landed(200)
+    best = {"flights_flown": 200, "landed": 200, "landed_share": 1.0, "landed_ci_low": low,
+            "landed_ci_high": 1.0}
+    assert core.margin_words(best, params) == (
+        f"margin to the threshold: at least {100 * (low - 0.9):+.1f} points (the interval's "
+        f"lower end, {100 * low:.1f} %)")
+    # a prediction after 40 of the 200: what it rests on, and how often it errs
+    rule = core.rule_words("predicted", {**best, "flights_flown": 40, "landed": 40}, params)
+    assert rule.startswith("predicted by the sequential rule after 40 of the full campaign's "
+                           "200 flights: with 0 failed so far, at most 20 failures (10 %)")
+    assert "at least 95 %" in rule and "about 5 %" in rule
+    below = {**best, "landed_ci_low": 0.70, "landed_ci_high": 0.85}
+    assert "lies below the 90 % threshold" in core.margin_words(below, params)
+    assert core.flights_to_clear(1.0) is None  # no interval ever lies wholly at 100 %
+    for threshold in (0.5, 0.9, 0.98):
+        n = core.flights_to_clear(threshold)
+        assert _wilson_low_all_landed(n) >= threshold > _wilson_low_all_landed(n - 1)
+
+
+# ------------------------------------------------------------- the maps and the Pareto axis
+
+
+def _fake_designs(svc, page):
+    import io
+
+    import pandas as pd
+
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    designs_json = study.results_view(svc, {"id": job, "status": "succeeded",
+                                            "has_result": True})[3]
+    return pd.read_json(io.StringIO(designs_json), orient="split")
+
+
+def test_ratio_maps_are_centred_at_one_and_the_recommended_value_stays_readable(svc, page):
+    import numpy as np
+
+    from figures import study as study_figures
+
+    designs = _fake_designs(svc, page)
+    # ratios from 1.10 to 1.34, centred near 1.22 as the issue's study: 1 is where the
+    # simulated power meets Eq. 20.4, so the diverging colours' centre is 1, not the middle
+    designs["slide_power_over_eq20_4"] = np.linspace(1.10, 1.34, len(designs))
+    ratio = study_figures.study_map(designs, "slide_power_over_eq20_4")
+    heat = ratio.data[0]
+    assert heat.zmid == 1.0 and heat.colorscale  # diverging, centred at 1
+    assert study_figures.study_map(designs, "ground_power_W").data[0].zmid is None
+    # the recommended design: its cell outlined, its value still printed in the cell
+    best = designs[designs["recommended"]].iloc[0]
+    xs, ys = list(heat.x), list(heat.y)
+    j, i = xs.index(best["wing_loading_kg_m2"]), ys.index(best["wingspan_m"])
+    assert heat.text[i][j] == f"{best['slide_power_over_eq20_4']:.2f}"
+    assert "recommended" in heat.customdata[i][j]  # named in its hover, and in no other's
+    assert sum(bool(c) for row in heat.customdata for c in row) == 1
+    marks = [t for t in ratio.data if t.name == "recommended design"]
+    assert len(marks) == 1 and "open" in marks[0].marker.symbol  # the legend's open square
+    assert all(v is None for v in marks[0].x)  # no marker drawn over the value
+    rects = [s for s in ratio.layout.shapes if s.type == "rect"]
+    assert rects and all(s.x0 < best["wing_loading_kg_m2"] < s.x1
+                         and s.y0 < best["wingspan_m"] < s.y1 for s in rects)
+    # the outline is the cell's own: half-way to the neighbouring cells
+    assert rects[0].x1 == pytest.approx((xs[j] + xs[j + 1]) / 2)
+
+
+def test_the_pareto_log_axis_reads_whole_values_with_its_unit(svc, page):
+    import math
+
+    from figures import study as study_figures
+
+    designs = _fake_designs(svc, page)
+    pareto = study_figures.pareto_figure(designs, "ground_power", 0.98)
+    axis = pareto.layout.xaxis
+    assert axis.type == "log" and axis.title.text == "peak ground power P_g [W]"
+    values, labels = list(axis.tickvals), list(axis.ticktext)
+    assert len(values) >= 3 and len(labels) == len(values)
+    low, high = designs["ground_power_W"].min(), designs["ground_power_W"].max()
+    for value, label in zip(values, labels, strict=True):
+        assert float(label.replace(",", "")) == pytest.approx(value)  # the whole value
+        mantissa = value / 10 ** math.floor(math.log10(value))
+        assert round(mantissa, 6) in (1.0, 2.0, 5.0)  # 1-2-5 steps: 3 decades of data
+        assert low / 1.2 <= value <= high * 1.2
+    assert "1,000" in labels  # thousands with their separator, not "1000 2 3"
+
+
+def test_the_table_shows_its_key_columns_and_offers_the_others(svc, page):
+    # the table needed sideways scrolling for its 22 columns: the key ones are shown, the
+    # take-off and power ratios one click away, and the headers wrap
+    study = page("design_study")
+    inputs = core.parse_inputs({**FAKE, "flights": "5", "round_flights": "5"})
+    job = svc.submit(inputs.kind, inputs.params)
+    table = study.results_view(svc, {"id": job, "status": "succeeded", "has_result": True})[2]
+    ids = [c["id"] for c in table.columns]
+    shown = [c for c in ids if c not in table.hidden_columns]
+    assert {"wingspan_m", "wing_loading_kg_m2", "ground_power_W", "landed_share",
+            "landed_ci_low", "landed_ci_high", "verdict"} <= set(shown)
+    assert len(shown) <= 14 and len(ids) > len(shown)
+    assert {"slide_power_over_eq20_4", "liftoff_speed_over_v_star", "capacity_factor",
+            "rated_power_W"} <= set(table.hidden_columns)
+    assert all(c["hideable"] for c in table.columns)  # the column chooser offers every one
+    assert table.style_header["whiteSpace"] == "normal"
+    assert "'Toggle Columns' above the table shows the others" in str(study.layout())
+    # an energy objective's own column is shown beside the key ones
+    energy = core.shown_columns(ids + ["annual_energy_per_ground_power_MWh_kW"],
+                                {"objective": "max_annual_energy_per_ground_power"})
+    assert "annual_energy_per_ground_power_MWh_kW" in energy
