@@ -305,6 +305,22 @@ class JobService:
             shutdown()
         self.store.dispose()
 
+    def stop(self) -> list[str]:
+        """Stop at once, the process is ending (the app's Ctrl-C or SIGTERM): the embedded
+        backend ends its worker processes and leaves its unfinished runs to the next app on
+        this machine, which resumes them (:meth:`EmbeddedBackend.stop`); other backends only
+        stop queueing. Returns the ids of the runs left unfinished here."""
+        stop = getattr(self.backend, "stop", None)
+        if stop is None:
+            left = []
+            shutdown = getattr(self.backend, "shutdown", None)
+            if shutdown:
+                shutdown(wait=False)
+        else:
+            left = stop()
+        self.store.dispose()
+        return left
+
 
 def _limits(backend) -> tuple[int, int]:
     """``(MAX_ACTIVE_JOBS, MAX_ACTIVE_JOBS_PER_USER)`` from the environment; 0 is no limit.

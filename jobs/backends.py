@@ -21,6 +21,7 @@ import multiprocessing
 import os
 import socket
 import threading
+import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
@@ -81,6 +82,8 @@ class EmbeddedBackend:
 
     def _get_pool(self) -> ProcessPoolExecutor:
         with self._lock:
+            if self._closed:
+                raise RuntimeError("the embedded job backend has stopped (the app is ending)")
             if self._pool is None:
                 import jobs.kinds as kinds
 
@@ -143,6 +146,30 @@ class EmbeddedBackend:
             pool, self._pool = self._pool, None
         if pool is not None:
             pool.shutdown(wait=wait, cancel_futures=True)
+
+    def stop(self, grace_s: float = 2.0) -> list[str]:
+        """End the worker processes now (the app is stopping: Ctrl-C, SIGTERM) rather than
+        wait for their chunks, which can take minutes. Nothing is cancelled: queued chunks are
+        dropped from the pool, a running chunk is left claimed, and the run keeps this
+        process as its owner, so the next app on this machine resumes every unfinished chunk
+        (:meth:`recover`). A worker still alive ``grace_s`` after SIGTERM is killed. Returns
+        the unfinished runs this process owned."""
+        with self._lock:
+            self._closed = True
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            processes = list((getattr(pool, "_processes", None) or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for process in processes:
+                process.terminate()
+            deadline = time.monotonic() + grace_s
+            for process in processes:
+                process.join(max(0.0, deadline - time.monotonic()))
+            for process in processes:
+                if process.is_alive():
+                    process.kill()
+                    process.join(grace_s)
+        return [r.id for r in self.store.unfinished_runs("embedded") if r.owner == self.owner]
 
 
 class CeleryBackend:

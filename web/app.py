@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import signal
 import sys
 from pathlib import Path
 
@@ -220,12 +221,77 @@ def _default_job_service():
     return jobs.default_service()
 
 
+#: the signals that stop ``python app.py``: the terminal's Ctrl-C and ``kill`` (make passes
+#: SIGTERM on to the app; Ctrl-C reaches every process of the terminal's process group)
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 def main() -> None:
     """Serve at HOST:PORT from the environment (127.0.0.1:8050); debug only if DASH_DEBUG=1.
 
     ``python app.py`` and ``python -m web`` call it; the module that runs it must keep the call
-    under ``if __name__ == "__main__":`` (the embedded backend's workers re-import it)."""
+    under ``if __name__ == "__main__":`` (the embedded backend's workers re-import it).
+    Ctrl-C (SIGINT) and SIGTERM stop the server and end the job backend's worker processes
+    within seconds; the jobs they were running stay unfinished in the run store and the next
+    app on this machine resumes them (:meth:`jobs.JobService.stop`)."""
     host = os.environ.get("HOST", "127.0.0.1")
     port = int(os.environ.get("PORT", "8050"))
-    app = create_app(_default_job_service())
-    app.run(host=host, port=port, debug=os.environ.get("DASH_DEBUG") == "1")
+    debug = os.environ.get("DASH_DEBUG") == "1"
+    previous = {sig: signal.signal(sig, _interrupt) for sig in STOP_SIGNALS}
+    service = None
+    try:
+        service = _default_job_service()
+        app = create_app(service)
+        if debug:
+            app.run(host=host, port=port, debug=True)
+        else:
+            _serve(app, host, port)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        for sig in STOP_SIGNALS:  # a second Ctrl-C must not cut the clean-up (a few s) short
+            signal.signal(sig, signal.SIG_IGN)
+        try:
+            _stop_jobs(service)
+        finally:
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+
+
+def _interrupt(signum, frame):
+    """SIGINT and SIGTERM end the server the way Ctrl-C does, also where SIGINT was ignored
+    when the app started (``make run &`` from a script: the shell ignores it for background
+    commands, and Python keeps an ignored SIGINT ignored)."""
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def browser_url(host: str, port: int) -> str:
+    """The address to open for a server listening on ``host``: a wildcard address is served
+    on this machine's loopback too."""
+    if host in ("", "0.0.0.0"):
+        host = "127.0.0.1"
+    elif host == "::":
+        host = "::1"
+    return f"http://[{host}]:{port}/" if ":" in host else f"http://{host}:{port}/"
+
+
+def _serve(app: Dash, host: str, port: int) -> None:
+    """Bind, say where to point the browser, serve until Ctrl-C or SIGTERM (what ``app.run``
+    does without debug, with the address printed once the socket is listening)."""
+    from werkzeug.serving import make_server
+
+    server = make_server(host, port, app.server, threaded=True)
+    print(f"The app is serving: open {browser_url(host, port)} in a browser (start on the "
+          "Overview page, then Sizing). Ctrl-C stops it.", flush=True)
+    server.serve_forever()  # returns on KeyboardInterrupt, with the socket closed
+
+
+def _stop_jobs(service) -> None:
+    """End the job backend's worker processes; say which jobs the next start resumes."""
+    if service is None:
+        return
+    left = service.stop()
+    print("The app has stopped." + (
+        f" {len(left)} unfinished job{'s' if len(left) != 1 else ''} "
+        f"({', '.join(left)}) will be resumed when the app next starts on this machine."
+        if left else ""), flush=True)

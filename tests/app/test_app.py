@@ -86,7 +86,8 @@ def test_python_app_py_serves_the_app(monkeypatch):
     """``python app.py`` (``make run``) runs web.app.main."""
     seen = {}
     monkeypatch.delenv("PORT", raising=False)
-    monkeypatch.setattr(dash.Dash, "run", lambda self, host, port, debug: seen.update(port=port))
+    monkeypatch.delenv("DASH_DEBUG", raising=False)
+    monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(port=port))
     monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
     runpy.run_path(str(Path(__file__).resolve().parents[2] / "app.py"), run_name="__main__")
     assert seen == {"port": 8050}
@@ -102,8 +103,13 @@ def test_main_reads_host_port_and_debug(monkeypatch, env, expected):
     for key, value in env.items():
         monkeypatch.setenv(key, value)
     seen = {}
+    # without DASH_DEBUG main serves the app itself (to print the address once it listens);
+    # with it, Dash's run (its dev tools and reloader)
     monkeypatch.setattr(dash.Dash, "run", lambda self, host, port, debug: seen.update(
         host=host, port=port, debug=debug))
+    monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(
+        host=host, port=port, debug=False))
+    monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
     app_module.main()
     assert (seen["host"], seen["port"], seen["debug"]) == expected
 
@@ -122,3 +128,14 @@ def test_layouts_do_no_sizing(monkeypatch):
     for name, query in (("sizing", {"wingspan_m": "3"}), ("design_space", {"nx": "200"}),
                         ("overview", {})):
         assert sys.modules[f"pages.{name}"].layout(**query) is not None
+
+
+@pytest.mark.parametrize(("host", "url"), [
+    ("127.0.0.1", "http://127.0.0.1:8060/"), ("0.0.0.0", "http://127.0.0.1:8060/"),
+    ("::", "http://[::1]:8060/"), ("::1", "http://[::1]:8060/"),
+    ("awe.example.org", "http://awe.example.org:8060/"),
+])
+def test_the_address_to_open_is_one_a_browser_reaches(host, url):
+    """The line ``make run`` prints once it serves names an address to open: a wildcard
+    host (the image's HOST=0.0.0.0) is reached on loopback; IPv6 needs brackets."""
+    assert app_module.browser_url(host, 8060) == url

@@ -9,6 +9,8 @@ import sys
 import textwrap
 import time
 
+import pytest
+
 from jobs import JobService
 from jobs.backends import EmbeddedBackend
 from jobs.store import Store, now
@@ -107,6 +109,52 @@ def test_embedded_worker_process_killed_mid_campaign(tmp_path):
         status = wait_finished(service, job, 60)
         assert status["status"] == "succeeded", status
         _check_every_flight_once(service, job, 60)
+    finally:
+        service.close()
+
+
+def _spawned_children() -> set[int]:
+    """This process's live worker processes (multiprocessing's spawned children; the resource
+    tracker, which lives as long as this process, is left out)."""
+    me, found = os.getpid(), set()
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = open(f"/proc/{entry.name}/stat").read()
+            cmdline = open(f"/proc/{entry.name}/cmdline", "rb").read()
+        except OSError:
+            continue
+        state, ppid = stat[stat.rindex(")") + 2:].split()[:2]
+        if int(ppid) == me and state != "Z" and b"spawn_main" in cmdline:
+            found.add(int(entry.name))
+    return found
+
+
+def test_embedded_stop_ends_the_workers_at_once_and_leaves_the_run_resumable(tmp_path):
+    """``JobService.stop`` (the app's Ctrl-C or SIGTERM): the worker processes end within
+    seconds, mid-chunk; nothing is cancelled, the run stays unfinished and this process's, for
+    the next app to resume (tests/deploy/test_stop.py resumes it); nothing more is queued."""
+    store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
+    backend = EmbeddedBackend(store, workers=2)
+    service = JobService(store, backend)
+    before = _spawned_children()
+    try:
+        job = service.submit("selftest_campaign", {**CAMPAIGN, "sleep_ms": 200})  # 12 s
+        wait_for(lambda: service.status(job)["units_done"] >= 4, 60, what="campaign under way")
+        workers = wait_for(lambda: len(_spawned_children() - before) >= 2 and
+                           _spawned_children() - before, 30, what="the worker processes")
+        started = time.monotonic()
+        assert service.stop() == [job]
+        assert time.monotonic() - started < 3.0
+        assert not workers & _spawned_children()
+        run = store.get_run(job)
+        assert run.status == "running" and not run.cancel_requested
+        assert run.owner == backend.owner and 4 <= run.units_done < 60
+        states = [r["state"] for r in store.chunk_rows(job)]
+        assert "skipped" not in states and len(states) < run.n_chunks
+        with pytest.raises(RuntimeError, match="stopped"):
+            backend.enqueue(job, [0])
     finally:
         service.close()
 
