@@ -10,10 +10,12 @@ export HOST PORT
 .PHONY: install run test lint bench clean
 
 $(STAMP): pyproject.toml $(wildcard */__init__.py)
+	@echo "installing dependencies into $(VENV): about 2 minutes the first time, quiet meanwhile"
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -q --upgrade pip
 	$(BIN)/python -m pip install -q -e '.[test]'
 	@touch $(STAMP)
+	@echo "$(VENV) is ready"
 
 install: $(STAMP)
 

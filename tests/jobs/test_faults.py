@@ -134,7 +134,7 @@ def _spawned_children() -> set[int]:
 def test_embedded_stop_ends_the_workers_at_once_and_leaves_the_run_resumable(tmp_path):
     """``JobService.stop`` (the app's Ctrl-C or SIGTERM): the worker processes end within
     seconds, mid-chunk; nothing is cancelled, the run stays unfinished and this process's, for
-    the next app to resume (tests/deploy/test_stop.py resumes it); nothing more is queued."""
+    the next app to resume (tests/deploy/test_make_run.py resumes it); nothing more is queued."""
     store = Store(f"sqlite:///{tmp_path}/runs.sqlite")
     backend = EmbeddedBackend(store, workers=2)
     service = JobService(store, backend)

@@ -6,7 +6,7 @@ resume (docs/jobs.md: "a run whose app process is gone is resumed by the next ap
 ``make run`` is started as the README says, in a process group of its own (a terminal's
 foreground job) and on a free port; ``-o`` and ``VENV`` point it at the environment running the
 tests, so it installs nothing. The processes are found by walking /proc before the signal; a
-zombie (an orphan whose new parent has not reaped it yet) counts as ended. Takes about 30 s.
+zombie (an orphan whose new parent has not reaped it yet) counts as ended. Takes about 90 s.
 """
 
 from __future__ import annotations
@@ -42,6 +42,11 @@ def _free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
+
+
+def _clean_env() -> dict[str, str]:
+    """The environment without the make variables of a ``make test`` around the tests."""
+    return {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
 
 
 def _stat(pid: int) -> tuple[str, int, int] | None:
@@ -115,8 +120,7 @@ class MakeRun:
     def __init__(self, tmp_path: Path, name: str, ignore_sigint: bool = False):
         self.port = _free_port()
         self.log = tmp_path / f"{name}.log"
-        env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS",
-                                                                  "MAKELEVEL")}
+        env = _clean_env()
         env.update(PORT=str(self.port), HOST="127.0.0.1", AWE_DATA_DIR=str(tmp_path / "data"),
                    AWE_JOBS_SELFTEST="1", JOBS_WORKERS="2", PYTHONUNBUFFERED="1")
         env.pop("DATABASE_URL", None)
@@ -170,6 +174,19 @@ class MakeRun:
         if _in_group(self.pgid):
             os.killpg(self.pgid, signal.SIGKILL)
         self.make.wait(10)
+
+
+def test_a_fresh_clone_is_told_what_the_quiet_install_is_doing(tmp_path):
+    """The install runs with ``pip -q`` for about two minutes on a fresh clone: before it,
+    ``make run`` says what it is doing; the app's own line (the address) follows it."""
+    venv = tmp_path / "venv"  # no environment yet: what a fresh clone has
+    plan = subprocess.run([MAKE, "-n", f"VENV={venv}", "run"], cwd=ROOT, env=_clean_env(),
+                          capture_output=True, text=True, check=True).stdout.splitlines()
+    installs = [i for i, line in enumerate(plan) if "pip install" in line]
+    said = [i for i, line in enumerate(plan) if line.startswith("echo ") and
+            f"installing dependencies into {venv}" in line and "2 minutes" in line]
+    assert installs and said and said[0] < installs[0], plan
+    assert plan[-1] == f"{venv}/bin/python app.py", plan
 
 
 def _under_way(run: MakeRun) -> str:
