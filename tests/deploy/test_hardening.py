@@ -147,13 +147,18 @@ def test_debug_is_off_unless_make_run_asks(monkeypatch):
     from create_app never has it, whatever the environment says."""
     seen = {}
     monkeypatch.setattr("dash.Dash.run", lambda self, **kw: seen.update(kw))
+    # without DASH_DEBUG main serves app.server with werkzeug's make_server itself: no
+    # debugger, no reloader, Flask's debug off
+    monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(
+        debug=app.server.debug, served_by="make_server"))
     monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
     monkeypatch.delenv("DASH_DEBUG", raising=False)
     app_module.main()
-    assert seen["debug"] is False
+    assert seen == {"debug": False, "served_by": "make_server"}
+    seen.clear()
     monkeypatch.setenv("DASH_DEBUG", "1")
     app_module.main()
-    assert seen["debug"] is True
+    assert seen["debug"] is True and "served_by" not in seen
     dash_app = app_module.create_app(None)
     assert dash_app.server.debug is False
     page = dash_app.server.test_client().get("/").get_data(as_text=True)
