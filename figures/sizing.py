@@ -17,7 +17,7 @@ from sizing.plots import fig204_figure
 
 __all__ = [
     "MAP_QUANTITIES", "POWER_QUANTITIES", "AXIS_VARIABLES", "HOVER_OUTPUTS",
-    "POWER_HOVER_OUTPUTS", "design_space_figure",
+    "POWER_HOVER_OUTPUTS", "design_space_figure", "mark_cell",
     "fig204_lines", "table201_rows", "table201_figure", "ground_power_breakdown_figure",
     "INFEASIBLE_TEXT",
 ]
@@ -211,9 +211,34 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         margin=dict(l=70, r=20, t=80, b=60),
         legend=dict(orientation="h", x=0, y=-0.18), height=560,
     )
-    fig.update_xaxes(title_text=f"{xl} ({xu})")
-    fig.update_yaxes(title_text=f"{yl} ({yu})")
+    # the axes hold the grid (a heatmap's cells to their edges) whatever is drawn on it later:
+    # a budget's contour or a legend entry would otherwise stretch them (down to 0)
+    fig.update_xaxes(title_text=f"{xl} ({xu})", range=_grid_range(xs, kind == "heatmap"))
+    fig.update_yaxes(title_text=f"{yl} ({yu})", range=_grid_range(ys, kind == "heatmap"))
     return fig
+
+
+def _grid_range(values: np.ndarray, cells: bool) -> list[float]:
+    """An axis range over a map's grid values: to the outer cells' edges (``cells``, half a
+    step beyond the ends) or from the first value to the last."""
+    lo, hi = float(values[0]), float(values[-1])
+    if not cells or values.size < 2:
+        return [lo, hi] if hi > lo else [lo - 0.5, hi + 0.5]
+    return [lo - (float(values[1]) - lo) / 2, hi + (hi - float(values[-2])) / 2]
+
+
+def mark_cell(x: float, y: float, dx: float, dy: float, text: str) -> list[dict]:
+    """Layout shapes that mark the grid cell centred on (``x``, ``y``) of size ``dx`` x
+    ``dy`` (a clicked design): the cell outlined, and a ring of fixed size round it (a cell
+    of a fine grid is a few pixels), black round white so that they read on every colour;
+    ``text`` is the shapes' name (what the design is)."""
+    cell = dict(type="rect", xref="x", yref="y", x0=x - dx / 2, x1=x + dx / 2,
+                y0=y - dy / 2, y1=y + dy / 2, layer="above", name=text,
+                line={"color": "black", "width": 1.5})
+    ring = dict(type="circle", xref="x", yref="y", xsizemode="pixel", ysizemode="pixel",
+                xanchor=x, yanchor=y, x0=-11, x1=11, y0=-11, y1=11, layer="above", name=text)
+    return [cell, {**ring, "line": {"color": "black", "width": 4}},
+            {**ring, "line": {"color": "white", "width": 1.5}}]
 
 
 def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray, x_axis: tuple[str, str],
@@ -274,22 +299,23 @@ _BUDGET_COLOURS = ("#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b")
 
 
 def add_budgets(fig: go.Figure, frame: pd.DataFrame, x: str, y: str,
-                limits: dict[str, tuple[float, str, str]]) -> go.Figure:
+                limits: dict[str, tuple]) -> go.Figure:
     """Each budget's boundary (the contour where the quantity equals its limit) on a design
     map, and the designs that break any budget shaded. ``limits``: sizing column ->
-    (limit in the column's SI unit, symbol, unit)."""
+    (limit in the column's SI unit, symbol, unit shown[, shown per SI unit: 1e-3 for kW])."""
     xs, ys, order = _grid(frame, x, y)
     shape = (ys.size, xs.size)
     feasible = frame["feasible"].to_numpy()[order].reshape(shape).astype(bool)
     broken = np.zeros(shape, dtype=bool)
-    for i, (column, (limit, symbol, unit)) in enumerate(limits.items()):
+    for i, (column, (limit, symbol, unit, *scale)) in enumerate(limits.items()):
         z = frame[column].to_numpy(dtype=float)[order].reshape(shape)
         broken |= feasible & (z > limit)
         colour = _BUDGET_COLOURS[i % len(_BUDGET_COLOURS)]
         fig.add_trace(go.Contour(
             x=xs, y=ys, z=np.where(feasible, z, np.nan), showscale=False, hoverinfo="skip",
             contours=dict(start=limit, end=limit, size=1.0, coloring="none", showlabels=False),
-            line=dict(color=colour, width=3), name=f"{symbol} = {limit:g} {unit}",
+            line=dict(color=colour, width=3),
+            name=f"{symbol} = {limit * (scale[0] if scale else 1.0):g} {unit}",
             showlegend=True))
     if broken.any():
         fig.add_trace(go.Heatmap(

@@ -42,7 +42,8 @@ __all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "CONTROL_LABELS", "GRID_LIM
            "sweep_job_params", "texts_of_sweep_params", "job_matches", "job_plot_frame",
            "plot_indices", "BUDGET_CONTROLS", "solved_curve", "POWER_INLINE_MAX_DESIGNS",
            "POWER_INLINE_GRID", "SITE_HEIGHT_M", "site_words", "power_columns",
-           "power_grid_message"]
+           "power_grid_message", "grid_decimals", "grid_text", "ClickedCell", "clicked_cell",
+           "range_rows_view"]
 
 #: choices of the map's axes: key -> (x column, y column)
 AXES = {
@@ -95,13 +96,14 @@ CHOICES = {
     "kind": ("heatmap", "contour"), "scale": ("log", "linear"), "form": ("expanded", "factored"),
     "lines": ("absolute", "fraction"), "solve": ("x-max", "x-min", "y-max", "y-min"),
 }
-#: the budget controls: control -> (sizing.solve budget, sizing column, symbol, unit)
+#: the budget controls: control -> (sizing.solve budget, sizing column, symbol, unit typed,
+#: SI per unit typed); the powers in kW, as the map shows them
 BUDGET_CONTROLS = {
-    "b_pg": ("max_ground_power", "ground_power_W", "P_g", "W"),
-    "b_pob": ("max_onboard_power", "onboard_power_W", "P_ob", "W"),
-    "b_ag": ("max_ground_area", "ground_area_m2", "A_g", "m²"),
-    "b_dm": ("max_added_mass", "added_mass_kg", "Δm", "kg"),
-    "b_v": ("max_takeoff_speed", "takeoff_speed_ms", "v*", "m/s"),
+    "b_pg": ("max_ground_power", "ground_power_W", "P_g", "kW", 1e3),
+    "b_pob": ("max_onboard_power", "onboard_power_W", "P_ob", "kW", 1e3),
+    "b_ag": ("max_ground_area", "ground_area_m2", "A_g", "m²", 1.0),
+    "b_dm": ("max_added_mass", "added_mass_kg", "Δm", "kg", 1.0),
+    "b_v": ("max_takeoff_speed", "takeoff_speed_ms", "v*", "m/s", 1.0),
 }
 #: sizing.solve's name of each axis variable
 SOLVE_FOR = {"wing_loading_kg_m2": "wing-loading", "wingspan_m": "wingspan",
@@ -181,7 +183,8 @@ CONTROL_LABELS = {
 
 
 def _parse_budget(key: str, text) -> tuple[float | None, str | None]:
-    """An empty budget is none; else a finite number > 0 in the budget's unit."""
+    """An empty budget is none; else a finite number > 0 in the budget's unit (as typed: the
+    caller converts it to SI)."""
     text = as_text(text)
     if not text:
         return None, None
@@ -272,10 +275,10 @@ def parse_controls(values: dict[str, object]) -> Controls:
         value, c.errors[key] = _parse_grid(key, get[key])
         if value is not None:
             setattr(c, key, value)
-    for key, (name, *_rest) in BUDGET_CONTROLS.items():
+    for key, (name, _column, _symbol, _unit, to_si) in BUDGET_CONTROLS.items():
         value, c.errors[key] = _parse_budget(key, get[key])
         if value is not None:
-            c.budgets[name] = value
+            c.budgets[name] = value * to_si
     c.site, c.errors["site"] = _parse_site(get["site"])
     spans, c.errors["spans"] = _parse_spans(get["spans"])
     c.spans = spans or []
@@ -292,6 +295,89 @@ def parse_controls(values: dict[str, object]) -> Controls:
 def _axis_values(c: Controls) -> dict[str, np.ndarray]:
     x, y = AXES[c.axes]
     return {y: np.linspace(*c.ranges[y], c.ny), x: np.linspace(*c.ranges[x], c.nx)}
+
+
+def grid_decimals(step: float) -> int:
+    """The decimals that tell neighbouring grid values ``step`` apart, no more: the fewest
+    ``d`` with 10^-d <= step (0.23 -> 1, 0.019 -> 2, 5 -> 0, 50 -> -1: tens)."""
+    return math.ceil(-math.log10(step) - 1e-9)
+
+
+def grid_text(value: float, step: float | None) -> str:
+    """A grid value as shown and carried: rounded to the grid's resolution
+    (:func:`grid_decimals`; 15.0101 on a 0.23 step is 15, 4.0707 on a 0.19 step 4.1), or to
+    4 significant digits without a grid step."""
+    if not step or not math.isfinite(step) or step <= 0:
+        return f"{value:.4g}"
+    return format_value(round(value, grid_decimals(step)) + 0.0)  # + 0.0: no "-0"
+
+
+@dataclass
+class ClickedCell:
+    """A clicked map cell: its axis variables (sizing columns), the cell's centre and size
+    (the map's units) and its values as shown and carried, to the grid's resolution."""
+
+    x_name: str
+    y_name: str
+    x: float
+    y: float
+    dx: float
+    dy: float
+    x_text: str
+    y_text: str
+
+
+def clicked_cell(click: dict | None, values: dict[str, object]) -> ClickedCell | None:
+    """The cell of a map click (``clickData``) on the grid of these controls, or None (no
+    point, or not a number). The grid step of each axis gives its values' decimals; while
+    the grid's controls are invalid (the map is the last valid one), 4 significant digits."""
+    points = (click or {}).get("points") or []
+    c = parse_controls(values)
+    if not points or c.errors.get("axes"):
+        return None
+    try:
+        x, y = float(points[0]["x"]), float(points[0]["y"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        return None
+    x_name, y_name = AXES[c.axes]
+    steps = []
+    for name, n_key in ((x_name, "nx"), (y_name, "ny")):
+        lo_hi = c.ranges.get(name)
+        n = getattr(c, n_key) if not c.errors.get(n_key) else None
+        steps.append((lo_hi[1] - lo_hi[0]) / (n - 1) if lo_hi and n else None)
+    sx, sy = steps
+    return ClickedCell(x_name, y_name, x, y, sx or 0.0, sy or 0.0, grid_text(x, sx),
+                       grid_text(y, sy))
+
+
+#: the 'Other inputs' card that holds each axis variable when it is not on the map's axes
+_HELD_IN = {"wing_loading_kg_m2": "Wing", "wingspan_m": "Wing",
+            "rail_length_m": "Linear motion system"}
+
+
+def range_rows_view(axes: object, values: dict[str, object]) -> dict[str, tuple[bool, str]]:
+    """Per axis variable (sizing column): whether its range row is offered, and the words
+    under it. A variable off the map's axes is held at its 'Other inputs' value: its range
+    would change nothing, so the row is hidden and the words say where its value comes from;
+    the wing-loading range stays (the Fig. 20.4 lines span it) and says so."""
+    on_axes = AXES.get(as_text(axes), ())
+    out = {}
+    for column in RANGE_KEYS:
+        if column in on_axes:
+            out[column] = (True, "")
+            continue
+        spec = FIELDS[column]
+        text = as_text(values.get(column)) or DEFAULT_TEXTS[column]
+        where = f"set under 'Other inputs' › {_HELD_IN[column]}"
+        if column == "wing_loading_kg_m2":
+            out[column] = (True, f"On these axes w_l = {text} {spec.unit} ({where}); this "
+                           "range spans the Fig. 20.4 lines below.")
+        else:
+            out[column] = (False, f"{spec.label} {spec.symbol} = {text} {spec.unit}: held "
+                           f"fixed on these axes ({where}).")
+    return out
 
 
 def design_space_frame(c: Controls) -> pd.DataFrame:
@@ -469,8 +555,8 @@ def design_space_view(values: dict[str, object],
         frame, x, y, c.quantity, c.kind, log_colour=c.scale == "log", title=title,
         of_designs=total, sized_designs=sized if partial else None)
     if c.budgets:
-        limits = {column: (c.budgets[name], symbol, unit)
-                  for name, column, symbol, unit in BUDGET_CONTROLS.values()
+        limits = {column: (c.budgets[name], symbol, unit, 1.0 / to_si)
+                  for name, column, symbol, unit, to_si in BUDGET_CONTROLS.values()
                   if name in c.budgets}
         sizing_figures.add_budgets(view.map_figure, frame, x, y, limits)
         view.solved, free, words = solved_curve(c)

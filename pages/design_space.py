@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import uuid
+
 import dash
 import dash_bootstrap_components as dbc
-from dash import Input, Output, State, callback, dcc, html, no_update
+from dash import Input, Output, Patch, State, callback, dcc, html, no_update
 
 from figures import sizing as sizing_figures
 from figures.common import empty_figure
@@ -33,6 +35,7 @@ from ._design_space_core import (
     parse_controls,
     parse_job_inputs,
     parse_query,
+    range_rows_view,
     texts_of_sweep_params,
 )
 from ._forms import FIELDS, PRESETS, field_group_cards, field_query, preset_texts
@@ -52,8 +55,10 @@ LINE_CONTROLS = ["spans", "lines"]  # the lines callback's own; the map does not
 MAP_CONTROLS = [k for k in CONTROLS if k not in LINE_CONTROLS]
 MAP_TEXT = [k for k in TEXT_CONTROLS if k not in LINE_CONTROLS]
 MAP_FEEDBACK = MAP_CONTROLS
-RANGE_ROWS = [("wing loading w_l", "kg/m²", "wl"), ("wingspan d", "m", "d"),
-              ("ground travel L", "m", "L")]
+RANGE_ROWS = [("wing loading w_l", "kg/m²", "wl", "wing_loading_kg_m2"),
+              ("wingspan d", "m", "d", "wingspan_m"),
+              ("ground travel L", "m", "L", "rail_length_m")]
+HIDDEN, SHOWN = {"display": "none"}, {}
 
 
 def _text_input(key, value, unit):
@@ -76,6 +81,7 @@ def _label(text, target, tip):
 
 def _controls_card(v, run_id):
     lo, hi = GRID_LIMITS
+    rows = range_rows_view(v["axes"], v)
     return dbc.Card(dbc.CardBody([
         *_label("Axes", "axes", "Which two inputs span the map; the third (w_l, d or L) is held "
                 "at its value under 'Other inputs'."),
@@ -108,12 +114,18 @@ def _controls_card(v, run_id):
                  className="small text-muted mb-1", id=f"{P}-site-note"),
         html.Hr(className="my-2"),
         *_label("Ranges (min, max)", "ranges", "Range of each input on an axis; the grid "
-                "spaces its points evenly, ends included."),
-        *[dbc.Row([
-            dbc.Col(html.Span([name], className="small"), width=4),
-            dbc.Col(_text_input(f"{key}_min", v[f"{key}_min"], None), width=3),
-            dbc.Col(_text_input(f"{key}_max", v[f"{key}_max"], unit), width=5),
-        ], class_name="g-1 mb-1 align-items-center") for name, unit, key in RANGE_ROWS],
+                "spaces its points evenly, ends included. The input off the axes is held at "
+                "its value under 'Other inputs'."),
+        *[html.Div([
+            dbc.Row([
+                dbc.Col(html.Span([name], className="small"), width=4),
+                dbc.Col(_text_input(f"{key}_min", v[f"{key}_min"], None), width=3),
+                dbc.Col(_text_input(f"{key}_max", v[f"{key}_max"], unit), width=5),
+            ], class_name="g-1 mb-1 align-items-center", id=f"{P}-range-{key}",
+                style=SHOWN if rows[column][0] else HIDDEN),
+            html.Div(rows[column][1], id=f"{P}-range-{key}-note",
+                     className="small text-muted mb-1"),
+        ]) for name, unit, key, column in RANGE_ROWS],
         *_label(f"Grid points (x, y; {lo} to {hi} each)", "grid",
                 f"Designs per axis, {lo} to {hi}. Up to {INLINE_MAX_DESIGNS:,} designs "
                 "(e.g. 200 × 200) are sized at once, as you type; a larger grid (up to "
@@ -132,7 +144,8 @@ def _controls_card(v, run_id):
                  className="small text-muted mb-1", id=f"{P}-grid-note"),
         jui.job_panel(P, run_id, what="Run in background"),
         html.Hr(className="my-2"),
-        *_label("Budgets (optional)", "budgets", "Upper limits on the analytic outputs: each "
+        *_label("Budgets (optional, upper limits)", "budgets", "Upper limits on the analytic "
+                "outputs, in the units beside them (powers in kW, as the map shows them): each "
                 "one's boundary is drawn on the map, the designs that break any are paler, and "
                 "the solved curve is the largest (or smallest) value of one axis within all of "
                 "them for each value of the other (sizing.solve; also `python -m sizing "
@@ -141,7 +154,7 @@ def _controls_card(v, run_id):
             dbc.Col(html.Span(symbol, className="small"), width=4),
             dbc.Col(_text_input(key, v[key], unit), width=8),
         ], class_name="g-1 mb-1 align-items-center")
-            for key, (_name, _column, symbol, unit) in BUDGET_CONTROLS.items()],
+            for key, (_name, _column, symbol, unit, _to_si) in BUDGET_CONTROLS.items()],
         dcc.Dropdown(id=f"{P}-solve", value=v["solve"], clearable=False, options=[
             {"label": "solved curve: largest x for each y", "value": "x-max"},
             {"label": "solved curve: smallest x for each y", "value": "x-min"},
@@ -206,8 +219,7 @@ def layout(**query):
                 html.Div(id=f"{P}-summary", className="small text-muted"),
                 dcc.Loading(dcc.Graph(id=f"{P}-map", figure=empty_figure("…"),
                                       config={"displaylogo": False}), delay_show=300),
-                html.Div(html.Span("Click a design on the map to simulate it.",
-                                   className="small text-muted"),
+                html.Div(html.Span(CLICK_HINT, className="small text-muted"),
                          id=f"{P}-clicked", className="mb-2"),
                 html.Div([
                     html.Span("Link to this view: ", className="small"),
@@ -242,38 +254,38 @@ def layout(**query):
         ]),
         dcc.Store(id=f"{P}-fill", data=fill),
         dcc.Store(id=f"{P}-power-only", data=False),  # a power quantity: no background sweep
+        dcc.Store(id=f"{P}-map-drawn"),  # a token per map drawn (a redraw clears the click)
         dcc.Store(id=f"{P}-query"),
         dcc.Store(id=f"{P}-query-sink"),
     ], fluid=True, class_name="py-3")
 
 
+CLICK_HINT = "Click a design on the map to simulate it."
+#: the controls a clicked cell's values are rounded by (the grid's ranges and points)
+GRID_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny"]
+
+
 def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
-    """The design of a clicked map cell: its two axis values with the other inputs as set,
-    and the links that fly it (Simulate: take-off, full cycle; Landing campaign) and give its
-    year (Power & yield)."""
+    """The design of a clicked map cell: its two axis values (rounded to the grid's
+    resolution, as the links carry them) with the other inputs as set, and the links that
+    fly it (Simulate: take-off, full cycle; Landing campaign) and give its year (Power &
+    yield). ``values``: the sizing fields, and the grid's controls (GRID_CONTROLS; their
+    defaults where absent)."""
     from ._campaign_core import design_campaign_link
-    from ._design_space_core import AXES
+    from ._design_space_core import clicked_cell
     from ._power_core import power_link
     from ._simulate_core import design_link
     from ._sizing_core import sizing_view
 
-    points = (click or {}).get("points") or []
-    if not points or axes not in AXES:
-        return html.Span("Click a design on the map to simulate it.",
-                         className="small text-muted")
-    x_name, y_name = AXES[axes]
-    try:
-        x, y = float(points[0]["x"]), float(points[0]["y"])
-    except (KeyError, TypeError, ValueError):
-        return html.Span("Click a design on the map to simulate it.",
-                         className="small text-muted")
-    from ._forms import format_value
-
+    cell = clicked_cell(click, {**values, "axes": axes})
+    if cell is None:
+        return html.Span(CLICK_HINT, className="small text-muted")
+    x_name, y_name = cell.x_name, cell.y_name
     texts = {**{n: values.get(n) for n in FIELD_NAMES},
-             x_name: format_value(x), y_name: format_value(y)}
+             x_name: cell.x_text, y_name: cell.y_text}
     view = sizing_view(texts)
-    what = (f"{FIELDS[x_name].symbol} = {format_value(x)} {FIELDS[x_name].unit}, "
-            f"{FIELDS[y_name].symbol} = {format_value(y)} {FIELDS[y_name].unit}")
+    what = (f"{FIELDS[x_name].symbol} = {cell.x_text} {FIELDS[x_name].unit}, "
+            f"{FIELDS[y_name].symbol} = {cell.y_text} {FIELDS[y_name].unit}")
     from ._simulate_core import design_problem
 
     problem = design_problem(texts) if view.valid and view.feasible else None
@@ -281,10 +293,12 @@ def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
         why = ("not valid with the other inputs." if not view.valid
                else "infeasible: it cannot be simulated." if not view.feasible
                else f"not flyable: {problem}")
-        return dbc.Alert(f"The clicked design ({what}) is {why}", color="secondary",
-                         class_name="py-1 small mb-2", id=f"{P}-clicked-alert")
+        return dbc.Alert(f"The clicked design ({what}, outlined on the map) is {why}",
+                         color="secondary", class_name="py-1 small mb-2",
+                         id=f"{P}-clicked-alert")
     return html.Div([
-        html.Span(f"Clicked: {what} (P_g = {view.outputs['ground_power_W'] / 1e3:.3g} kW, "
+        html.Span(f"Clicked (outlined on the map): {what} (P_g = "
+                  f"{view.outputs['ground_power_W'] / 1e3:.3g} kW, "
                   f"v* = {view.outputs['takeoff_speed_ms']:.3g} m/s). ", className="small"),
         dbc.Button("Simulate this design: take-off", href=design_link(texts), size="sm",
                    color="primary", class_name="me-1", id=f"{P}-simulate-takeoff"),
@@ -297,15 +311,50 @@ def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
     ])
 
 
+def clicked_view(click: dict | None, axes: object, values: dict[str, object],
+                 redrawn: bool = False) -> list:
+    """The click callback's body: the clicked design's panel, and the map's outline of its
+    cell (a Patch of the figure's shapes). A redrawn map (``redrawn``: new inputs) has no
+    outline, and the panel goes back to the hint."""
+    from ._design_space_core import clicked_cell
+
+    if redrawn:
+        return [html.Span(CLICK_HINT, className="small text-muted"), no_update]
+    cell = clicked_cell(click, {**values, "axes": axes})
+    patch = Patch()
+    patch["layout"]["shapes"] = [] if cell is None else sizing_figures.mark_cell(
+        cell.x, cell.y, cell.dx, cell.dy, f"clicked: {cell.x_text}, {cell.y_text}")
+    return [clicked_design(click, axes, values), patch]
+
+
 @callback(
     Output(f"{P}-clicked", "children"),
+    Output(f"{P}-map", "figure", allow_duplicate=True),
     Input(f"{P}-map", "clickData"),
+    Input(f"{P}-map-drawn", "data"),
     State(f"{P}-axes", "value"),
+    [State(f"{P}-{k}", "value") for k in GRID_CONTROLS],
     [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
     prevent_initial_call=True,
 )
-def clicked(click, axes, *values):
-    return clicked_design(click, axes, dict(zip(FIELD_NAMES, values, strict=True)))
+def clicked(click, _drawn, axes, *values):
+    names = GRID_CONTROLS + FIELD_NAMES
+    return clicked_view(click, axes, dict(zip(names, values, strict=True)),
+                        dash.ctx.triggered_id == f"{P}-map-drawn")
+
+
+@callback(
+    [Output(f"{P}-range-{key}", "style") for *_n, key, _c in RANGE_ROWS],
+    [Output(f"{P}-range-{key}-note", "children") for *_n, key, _c in RANGE_ROWS],
+    Input(f"{P}-axes", "value"),
+    [Input(f"{P}-{column}", "value") for *_n, column in RANGE_ROWS],
+)
+def range_rows(axes, *held):
+    """Offer the range of each axis variable on the map's axes; say where a held one's value
+    comes from."""
+    rows = range_rows_view(axes, dict(zip([c for *_n, c in RANGE_ROWS], held, strict=True)))
+    ordered = [rows[column] for *_n, column in RANGE_ROWS]
+    return [SHOWN if shown else HIDDEN for shown, _ in ordered] + [note for _, note in ordered]
 
 
 @callback(
@@ -421,6 +470,7 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
     Output(f"{P}-notice", "children"),
     Output(f"{P}-summary", "children"),
     Output(f"{P}-run", "disabled"),
+    Output(f"{P}-map-drawn", "data"),
     [Input(f"{P}-{k}", "value") for k in MAP_CONTROLS],
     [Input(f"{P}-{n}", "value") for n in FIELD_NAMES],
     Input(f"{P}-done", "data"),
@@ -431,8 +481,11 @@ def update(*args):
     # 'initial' unless an input changed: on page load Dash may call this after the job-id
     # callback (its output is an input here), with that as the trigger
     inputs = {f"{P}-{k}" for k in MAP_CONTROLS + FIELD_NAMES}
-    return update_view(values, dash.ctx.triggered_id not in inputs, args[-2], jui.service(),
-                       args[-1])
+    out = update_view(values, dash.ctx.triggered_id not in inputs, args[-2], jui.service(),
+                      args[-1])
+    # a new map has no clicked cell: a fresh token tells the click callback so
+    figure = out[-4]
+    return [*out, no_update if figure is no_update else uuid.uuid4().hex]
 
 
 def choose_job(svc, n_clicks, values, ids, current, fill) -> list:

@@ -283,3 +283,78 @@ def test_partial_map_figure_leaves_designs_not_sized_blank_not_grey():
     sized = part.sort_values(["wingspan_m", "wing_loading_kg_m2"])["sized"].to_numpy()
     assert not mask.ravel()[~sized].any() and np.isnan(z.ravel()[~sized]).all()
     assert "10 of 24 designs sized" in fig.layout.title.text
+
+
+# --------------------------------------------------------------------------- clicked cell
+
+#: a default-grid cell as Plotly reports a click on it: w_l 2-25 and d 1-20 on 100 points
+CELL = {"points": [{"x": 2 + 23 * 57 / 99, "y": 1 + 19 * 48 / 99}]}  # 15.2424..., 10.2121...
+
+
+def test_a_clicked_cell_is_rounded_to_the_grid_step_shown_and_carried():
+    from pages._forms import DEFAULT_TEXTS
+
+    ds = page()
+    out = ds.clicked_design(CELL, "wl-d", dict(DEFAULT_TEXTS))
+    text = str(out)
+    # steps 0.23 kg/m² and 0.19 m: one decimal tells neighbouring cells apart
+    assert "w_l = 15.2 kg/m²" in text and "d = 10.2 m" in text
+    assert "15.24" not in text and "10.21" not in text
+    href = next(c.href for c in out.children if getattr(c, "id", None) == "ds-simulate-takeoff")
+    query = dict(parse_qsl(href.split("?", 1)[1]))
+    assert query["design.wing_loading_kg_m2"] == "15.2" and query["design.wingspan_m"] == "10.2"
+
+
+@pytest.mark.parametrize(("lo", "hi", "n", "value", "text"), [
+    ("2", "25", "100", 15.01010101, "15"),      # step 0.232: 1 decimal (15.0)
+    ("1", "20", "100", 4.070707, "4.1"),        # step 0.192
+    ("1", "20", "1000", 4.0707, "4.07"),        # step 0.019: 2 decimals
+    ("2", "30", "29", 17.0, "17"),              # step 1: whole numbers
+    ("100", "5000", "50", 1200.0, "1200"),      # step 100: to hundreds
+])
+def test_the_grid_step_sets_the_clicked_digits(lo, hi, n, value, text):
+    from pages._design_space_core import clicked_cell
+
+    neighbours = (float(hi) - float(lo)) / (int(n) - 1)
+    values = {"axes": "wl-d", "d_min": lo, "d_max": hi, "ny": n}
+    cell = clicked_cell({"points": [{"x": 10.0, "y": value}]}, values)
+    assert cell.y_text == text and cell.dy == pytest.approx(neighbours)
+    # the neighbouring cells read differently
+    above = clicked_cell({"points": [{"x": 10.0, "y": value + neighbours}]}, values)
+    assert above.y_text != cell.y_text
+
+
+def test_a_click_outlines_its_cell_and_a_redraw_clears_it():
+    from pages._forms import DEFAULT_TEXTS
+
+    ds = page()
+    panel, patch = ds.clicked_view(CELL, "wl-d", dict(DEFAULT_TEXTS))
+    shapes = next(op for op in patch.to_plotly_json()["operations"]
+                  if op["location"] == ["layout", "shapes"])["params"]["value"]
+    x, y = CELL["points"][0]["x"], CELL["points"][0]["y"]
+    assert shapes[0]["type"] == "rect"  # the cell, and a ring round it of fixed size
+    assert {(s["xanchor"], s["yanchor"]) for s in shapes[1:]} == {(x, y)}
+    assert shapes[0]["x0"] == pytest.approx(x - 23 / 99 / 2)
+    assert shapes[0]["x1"] == pytest.approx(x + 23 / 99 / 2)
+    assert shapes[0]["y0"] == pytest.approx(y - 19 / 99 / 2)
+    assert "outlined on the map" in str(panel)
+    hint, figure = ds.clicked_view(CELL, "wl-d", dict(DEFAULT_TEXTS), redrawn=True)
+    assert "Click a design" in str(hint) and figure is no_update
+
+
+def test_the_range_of_an_input_off_the_axes_is_not_offered():
+    """On w_l x d, L is held at its 'Other inputs' value: its range row is hidden and the
+    words say where L comes from; w_l's range stays for Fig. 20.4, saying so."""
+    from pages._design_space_core import range_rows_view
+
+    rows = range_rows_view("wl-d", {"rail_length_m": "8"})
+    assert rows["wing_loading_kg_m2"] == (True, "") and rows["wingspan_m"] == (True, "")
+    shown, words = rows["rail_length_m"]
+    assert not shown and "L = 8 m" in words and "Other inputs" in words
+    rows = range_rows_view("L-d", {})
+    assert rows["rail_length_m"] == (True, "")
+    shown, words = rows["wing_loading_kg_m2"]
+    assert shown and "w_l = 15 kg/m²" in words and "Fig. 20.4" in words
+    assert not range_rows_view("wl-L", {})["wingspan_m"][0]
+    ds = page()
+    assert ds.range_rows("wl-d", "15", "10", "12")[2] == {"display": "none"}
