@@ -45,20 +45,21 @@ GROUND_STATIONS = {"table-20.2": "Table 20.2 as printed",
                    "6 m rails)"}
 #: the job kinds this page shows (a Runs link to either opens here)
 PAGE_KINDS = ("takeoff", "flight")
-#: a custom aircraft's inputs: name (the job's aircraft_params key) -> (label with symbol
-#: and unit, unit, lowest, highest, what it is). Ranges: simulation.plant.presets.CUSTOM_LIMITS
-#: (the job layer checks them again, with the wing loading, and names the field)
+#: a custom aircraft's inputs: name (the job's aircraft_params key) -> (label with symbol, its
+#: unit (shown beside the field), lowest, highest, what it is). Ranges:
+#: simulation.plant.presets.CUSTOM_LIMITS (the job layer checks them again, with the wing
+#: loading, and names the field)
 CUSTOM_FIELDS = {
-    "mass_kg": ("mass m [kg]", "kg", 0.5, 6.0,
+    "mass_kg": ("mass m", "kg", 0.5, 6.0,
                 "total mass m, 0.5 to 6 kg; with the wing area S the wing loading m / S must "
                 "be 2 to 15 kg/m² (the presets: 3.8 and 8)"),
-    "wingspan_m": ("wingspan b [m]", "m", 1.0, 3.0,
+    "wingspan_m": ("wingspan b", "m", 1.0, 3.0,
                    "wingspan b, 1 to 3 m: the 1.68 m foam airframe scaled to it (aspect ratio "
                    "8.9 and its aerodynamic derivatives kept, wing area S = b²/8.9, inertias "
                    "by the presets' radii of gyration)"),
-    "propeller_power_W": ("propeller power P_prop [W]", "W", 50.0, 3000.0,
+    "propeller_power_W": ("propeller power P_prop", "W", 50.0, 3000.0,
                           "peak electrical power of the on-board propeller drive, 50 to 3000 W"),
-    "peak_thrust_N": ("peak thrust F_T,max [N]", "N", 1.0, 60.0,
+    "peak_thrust_N": ("peak thrust F_T,max", "N", 1.0, 60.0,
                       "peak static thrust of the propeller, 1 to 60 N (Eq. 20.7 limits it "
                       "further by the power)"),
 }
@@ -98,23 +99,27 @@ DEFAULTS = {"mode": "takeoff", "aircraft": "heavy", "wind": "0", "seed": "1",
             "gust_period": "2",
             # empty: the launch decision's default (a full cycle's better controllers only)
             LAUNCH_LIMIT: ""}
-#: input -> (label with symbol and unit, allowed range in words)
+#: input -> (label, allowed range in words); the unit is shown beside the field, not in the
+#: label. The wind here is the flight's own mean wind, not the Sizing page's v_w (the wind of
+#: the rated power), so it has no symbol
 FIELD_LABELS = {
-    "wind": ("wind speed v_w [m/s]", "0 to 20 m/s, along the rails, against the take-off"),
+    "wind": ("mean wind at the simulated site", "0 to 20 m/s, the mean (nominal) wind the "
+             "flight meets, along the rails, against the take-off (not the Sizing page's v_w, "
+             "the wind of the rated power)"),
     "seed": ("seed", "an integer from 0 to 2⁶³ − 1 (the random wind draws from it)"),
-    "duration": ("simulated time [s]", "0.05 to 600 s for a take-off (default 20 s), up to "
+    "duration": ("simulated time", "0.05 to 600 s for a take-off (default 20 s), up to "
                  "3600 s for a full cycle, which ends by itself when it lands: there it is the "
                  "time limit (default 900 s, the cycle's own)"),
-    "turbulence": ("Dryden intensity W20", "auto (W20 = max(v_w, 3 m/s)), light (15 kt = "
+    "turbulence": ("Dryden intensity W20", "auto (W20 = max(mean wind, 3 m/s)), light (15 kt = "
                    "7.7 m/s), moderate (30 kt = 15.4 m/s), severe (45 kt = 23.2 m/s), or W20, "
                    "the wind at 20 ft, in m/s from 0 to 40"),
-    "gust_amplitude": ("gust amplitude [% of v_w]", "0 to 100 % of the nominal wind: the "
+    "gust_amplitude": ("gust amplitude", "0 to 100 % of the mean wind: the "
                        "half-width of the uniform random wind (at least 1 m/s); the chapter's "
                        "30 % is the default"),
-    "gust_period": ("gust period [s]", "0.05 to 60 s between the uniform model's samples "
+    "gust_period": ("gust period", "0.05 to 60 s between the uniform model's samples "
                     "(cosine-interpolated); the chapter's 2 s is the default"),
     # its own words, range and default: pages._forms.launch_limit_field
-    LAUNCH_LIMIT: ("launch gust limit [m/s]", "the gain-scheduled controllers' launch "
+    LAUNCH_LIMIT: ("launch gust limit", "the gain-scheduled controllers' launch "
                    "decision (0: always launch; empty: the default)"),
 }
 TEXT_FIELDS = ("wind", "seed", "duration")
@@ -218,7 +223,8 @@ def aircraft_text(params: dict[str, Any]) -> str:
 
 
 def _word(name: str) -> str:
-    """A field's name in messages: its label without the unit (``wind speed v_w``)."""
+    """A field's name in messages: its label without any unit (``mean wind at the
+    simulated site``)."""
     if name in CUSTOM_FIELDS:
         return CUSTOM_FIELDS[name][0].split(" [")[0]
     return FIELD_LABELS[name][0].split(" [")[0] if name in FIELD_LABELS else name

@@ -19,8 +19,8 @@ __all__ = [
     "waypoints_of", "waypoints_in_view", "comparison_frame", "SIZED_PLANT_ROWS",
     "sized_plant_rows", "design_comparison_frame", "TAKEOFF_WINDOW_S", "liftoff_time",
     "takeoff_summary", "eq20_4_inputs_text", "OUTCOME_METRICS", "landing_metrics",
-    "onboard_power_note",
-    "outcome_groups", "outcome_rows", "turbulence_text", "launch_refused_text", "events_of",
+    "onboard_power_note", "outcome_groups", "outcome_rows", "figure_text", "RESOLUTION",
+    "turbulence_text", "launch_refused_text", "events_of",
     "where_flight_ended", "cycle_geometry", "timeseries_csv_name", "MAX_PLOT_POINTS", "thin",
 ]
 
@@ -374,10 +374,29 @@ def landing_metrics(summary: dict[str, Any], events: list[dict[str, Any]] | None
     return out
 
 
+#: the finest difference a metric's figure means, per unit shown: a millimetre, a millimetre
+#: per second, a millisecond, a watt, ... (the simulation's own rounding is far finer: a
+#: lateral deviation of 1e-11 m is no deviation)
+RESOLUTION = {"m": 1e-3, "m/s": 1e-3, "s": 1e-3, "kW": 1e-3, "W": 1.0, "N": 1e-2,
+              "N m": 1e-3, "J": 1.0, "kg": 1e-3}
+
+
+def figure_text(value: float, unit: str = "", resolution: float | None = None) -> str:
+    """A figure as it means: at most 4 significant digits, none finer than ``resolution``
+    (RESOLUTION of the unit by default), whole numbers from 10,000 up (with separators);
+    anything below half the resolution is ``0`` (``8.004e-12 m`` is ``0 m``)."""
+    res = RESOLUTION.get(unit) if resolution is None else resolution
+    if res:
+        value = round(value, math.ceil(-math.log10(res) - 1e-9))
+    value += 0.0  # no "-0"
+    text = f"{value:,.0f}" if abs(value) >= 1e4 else f"{value:.4g}"
+    return text + (f" {unit}" if unit else "")
+
+
 def _value_text(value: float, unit: str, scale: float) -> str:
     if not unit and float(value).is_integer():
         return f"{int(value)}"
-    return f"{value * scale:.4g}" + (f" {unit}" if unit else "")
+    return figure_text(value * scale, unit)
 
 
 def outcome_groups(summary: dict[str, Any], events: list[dict[str, Any]] | None = None,
@@ -387,11 +406,15 @@ def outcome_groups(summary: dict[str, Any], events: list[dict[str, Any]] | None 
     values = {**summary, **landing_metrics(summary, events, ts)}
     out: dict[str, list[tuple[str, str]]] = {}
     seen: set[str] = set()
+    # without a touch-down (a take-off, a flight that did not land) there is no landing: what
+    # the landing group would show (the slide's rest after the launch) is the take-off's
+    landed = math.isfinite(_num(values.get("touchdown_x_m")))
     for group, metrics in OUTCOME_METRICS.items():
         for key, (label, unit, scale) in metrics.items():
             value = _num(values.get(key))
             if math.isfinite(value) and label not in seen:
-                out.setdefault(group, []).append((label, _value_text(value, unit, scale)))
+                shown = group if landed or group != "landing" else "take-off"
+                out.setdefault(shown, []).append((label, _value_text(value, unit, scale)))
                 seen.add(label)
     known = {k for metrics in OUTCOME_METRICS.values() for k in metrics} | _NOT_METRICS
     for key in sorted(set(summary) - known):

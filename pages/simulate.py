@@ -85,7 +85,7 @@ INPUTS = CHOICES + TEXTS + ["disturbance"]
 GRAPH_CONFIG = {"displaylogo": False}
 HIDDEN, SHOWN = {"display": "none"}, {}
 #: the units shown beside the turbulence inputs
-TURBULENCE_UNITS = {"gust_amplitude": "% of v_w", "gust_period": "s",
+TURBULENCE_UNITS = {"gust_amplitude": "% of mean wind", "gust_period": "s",
                     "turbulence": "m/s or level"}
 PLACEHOLDER = dbc.Card(dbc.CardBody([
     html.H5("No results yet", className="text-muted"),
@@ -306,12 +306,15 @@ def layout(**query):
                     _text_row("seed", texts["seed"], None),
                     _text_row("duration", texts["duration"], "s"),
                     html.Div(id=f"{P}-duration-hint", className="small text-muted"),
-                    *_dropdown("controller", "Controller (full cycle only)",
-                               texts["controller"], CONTROLLERS,
-                               "The landing controller of a full cycle: the chapter's, or "
-                               "gain-scheduled (with a go-around when the approach is off). The "
-                               "take-off uses the same controller in each."),
-                    _choice_feedback("controller"),
+                    html.Div([
+                        *_dropdown("controller", "Controller", texts["controller"],
+                                   CONTROLLERS, "The landing controller of a full cycle: the "
+                                   "chapter's, or gain-scheduled (with a go-around when the "
+                                   "approach is off). The take-off uses the same controller in "
+                                   "each."),
+                        _choice_feedback("controller"),
+                    ], id=f"{P}-controller-row",  # a take-off has no choice of controller
+                        style=SHOWN if texts["mode"] == "flight" else HIDDEN),
                     _turbulence_card(texts),
                     *jui.run_and_download(P, run_id, "Download time series (CSV)"),
                 ], class_name="py-2"), class_name="mb-2"),
@@ -404,7 +407,7 @@ def check_view(values: dict[str, object], run_id: object) -> list:
             *[errors[k] or "" for k in CHOICES], errors.get("design") or "",
             SHOWN if design else HIDDEN, sizing_link, SHOWN if preset else HIDDEN,
             errors.get("disturbance") or "", SHOWN if flight else HIDDEN,
-            *turbulence_styles(model),
+            SHOWN if flight else HIDDEN, *turbulence_styles(model),
             turbulence, *launch_limit_styles(inputs.texts["controller"]), hint, note,
             not ready, query, f"/simulate{query}",
             SHOWN if custom else HIDDEN, geometry]
@@ -421,6 +424,7 @@ CHECK_OUTPUTS = [
     (f"{P}-ground-station-row", "style"),
     (f"{P}-disturbance-feedback", "children"),
     (f"{P}-turbulence-card", "style"),
+    (f"{P}-controller-row", "style"),
     (f"{P}-uniform", "style"),
     (f"{P}-dryden", "style"),
     (f"{P}-turbulence-text", "children"),
@@ -575,7 +579,7 @@ def _header(res, ts, summary, events=None) -> list:
     limit = float(params.get("duration", 0) or 0)
     flight = res.kind == "flight"
     words = [html.Strong(f"Outcome: {outcome}"),
-             f" · {aircraft_text(params)}, wind {params.get('wind', 0):g} m/s, "
+             f" · {aircraft_text(params)}, mean wind {params.get('wind', 0):g} m/s, "
              f"seed {params.get('seed')}"]
     if flight:
         launch = launch_limit_words(params.get("controller"), params.get(LAUNCH_LIMIT), summary)
@@ -716,6 +720,7 @@ def landing_view(svc, done: dict | None) -> list:
     down = tuple(float(v) for v in down) if all(isinstance(v, int | float) for v in down) \
         else None
     final = geo["final_distance_m"] if math.isfinite(geo["final_distance_m"]) else 60.0
+    final = float(f"{final:.3g}")  # the window the figures name: "the last 204 m", not 203.681
     return [
         SHOWN, 12, HIDDEN,
         flight_figures.top_view_figure(ts, waypoints_of(summary), rails, touchdown_xy=down,

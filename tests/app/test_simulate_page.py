@@ -305,7 +305,7 @@ def test_the_outcome_states_the_launch_decision_flown():
 def test_job_layer_messages_are_written_as_the_fields_write_theirs(page):
     assert sc.job_message("wind", "25", "wind=25.0 is not allowed: must be within [0, 20] "
                           "m/s, got '25.0'") == \
-        "wind speed v_w = 25 is not allowed: must be within [0, 20] m/s"
+        "mean wind at the simulated site = 25 is not allowed: must be within [0, 20] m/s"
     assert sc.job_message("duration", "4000", "duration=4000.0 is not allowed: must be a "
                           "finite number > 0 and <= 3600") == \
         "simulated time = 4000 is not allowed: must be a finite number > 0 and <= 3600"
@@ -314,8 +314,8 @@ def test_job_layer_messages_are_written_as_the_fields_write_theirs(page):
     n = len(sim.TEXTS)
     for values, name, expected in (
             ({**FLIGHT, "mode": "takeoff", "wind": "25"}, "wind",
-             "wind speed v_w = 25 is not allowed: must be within [0, 20] m/s (along the rails, "
-             "against the take-off)"),
+             "mean wind at the simulated site = 25 is not allowed: must be within [0, 20] m/s "
+             "(along the rails, against the take-off)"),
             ({**FLIGHT, "mode": "takeoff", "duration": "700"}, "duration",
              "simulated time = 700 s is not allowed: must be within [0.05, 600] s for a "
              "take-off"),
@@ -442,3 +442,64 @@ def test_a_design_flight_says_when_its_circuit_needs_more_than_eq20_7():
     assert row["ratio"] == pytest.approx(4.5)
     assert onboard_power_note({**summary, "circuit_peak_onboard_power_W": 150.0}) == ""
     assert onboard_power_note({"design": {"onboard_power_W": 200.0}}) == ""
+
+
+# ------------------------------------------------------------------ issue 29: what a user sees
+
+
+def test_the_controller_is_offered_for_a_full_cycle_only(page):
+    sim = page("simulate")
+    assert _out(sim, {**FLIGHT, "mode": "takeoff"}, "sim-controller-row", "style") == \
+        {"display": "none"}
+    assert _out(sim, FLIGHT, "sim-controller-row", "style") == {}
+    layout = str(sim.layout())
+    assert "full cycle only" not in layout
+
+
+def test_labels_name_the_simulated_wind_and_leave_the_unit_to_the_field(page):
+    """The unit is beside each field: the labels do not repeat it; the wind is the flight's
+    mean wind, not the Sizing page's v_w (the wind of the rated power)."""
+    sim = page("simulate")
+    labels = [label for label, _allowed in sc.FIELD_LABELS.values()] + [
+        spec[0] for spec in sc.CUSTOM_FIELDS.values()]
+    assert not [label for label in labels if "[" in label]
+    assert sc.FIELD_LABELS["wind"][0] == "mean wind at the simulated site"
+    assert "v_w" not in sc.FIELD_LABELS["wind"][0] + sim.TURBULENCE_UNITS["gust_amplitude"]
+    text = str(sim.layout())
+    assert "mean wind at the simulated site" in text and "wind speed v_w" not in text
+
+
+def test_outcome_figures_read_to_their_meaning_and_a_takeoff_has_no_landing_heading():
+    from pages._simulate_results import figure_text, outcome_groups
+
+    summary = {"outcome": "ok", "liftoff_distance_m": 2.913493, "slide_stop_x_m": 3.2061,
+               "max_lateral_deviation_m": 8.004e-12, "final_altitude_m": 203.681234,
+               "peak_winch_power_W": 141412.3}
+    groups = outcome_groups(summary)
+    assert "landing" not in groups  # nothing landed: the slide's rest is the take-off's
+    rows = dict(groups["take-off"])
+    assert rows["largest lateral deviation"] == "0 m"
+    assert rows["ground travel to lift-off"] == "2.913 m"
+    assert rows["slide at rest at X"] == "3.206 m"
+    assert rows["height at the end"] == "203.7 m"
+    assert rows["peak winch power"] == "141.4 kW"
+    landed = outcome_groups({**summary, "touchdown_x_m": 0.41, "touchdown_y_m": -3e-13})
+    assert dict(landed["landing"])["touch-down Y"] == "0 m"
+    assert "slide at rest at X" in dict(landed["landing"])
+    assert figure_text(-1e-12, "m") == "0 m" and figure_text(12345.6, "N") == "12,346 N"
+
+
+def test_the_final_window_is_named_in_round_metres(default_svc, page, monkeypatch):
+    """A sized design's final of 203.681 m is named "the last 204 m" in the figures."""
+    sim = page("simulate")
+    run_id, *_ = sim.choose_job(default_svc, 1, {**FLIGHT, "duration": "3"}, [], None, False)
+    done = jui.panel_state(default_svc, run_id, None)[-1]
+    real = sim.cycle_geometry
+
+    def geometry(params, summary):
+        return {**real(params, summary), "final_distance_m": 203.681234}
+
+    monkeypatch.setattr(sim, "cycle_geometry", geometry)
+    figures = sim.landing_view(default_svc, done)[3:]
+    text = " ".join(str(f.to_plotly_json()) for f in figures)
+    assert "the last 204 m" in text and "203.68" not in text

@@ -120,8 +120,9 @@ def test_a_full_cycle_that_times_out_says_where_it_was(app_duo, job_service):
 def test_messages_are_in_the_pages_words_and_beside_the_field_to_fix(app_duo):
     duo = app_duo
     duo.wait_for_page(url=duo.server_url + "/simulate?wind=25")
-    duo.wait_for_text_to_equal("#sim-wind-feedback", "wind speed v_w = 25 is not allowed: must "
-                               "be within [0, 20] m/s (along the rails, against the take-off)")
+    duo.wait_for_text_to_equal("#sim-wind-feedback", "mean wind at the simulated site = 25 is "
+                               "not allowed: must be within [0, 20] m/s (along the rails, "
+                               "against the take-off)")
     # a wing loading the wingspan makes too high: said beside both fields, with what would do
     duo.wait_for_page(url=duo.server_url + "/simulate?aircraft=custom&mass_kg=5.5&wingspan_m=2")
     duo.wait_for_element("#sim-wingspan_m")
