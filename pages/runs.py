@@ -26,6 +26,7 @@ from ._runs_core import (
     parse_query,
     query_of,
     run_rows,
+    same_run_message,
     wind_colours,
 )
 
@@ -98,8 +99,8 @@ def runs_table(rows: list[dict]):
                       className="small text-muted", id=f"{P}-empty")
     by = any(r["submitter"] for r in rows)  # only with access control on: who ran it
     head = html.Thead(html.Tr([html.Th(t) for t in (
-        "started", *(["by"] if by else []), "kind", "parameters", "status", "open",
-        "download")]))
+        "started", *(["by"] if by else []), "kind", "parameters", "status", "took", "outcome",
+        "open", "download")]))
     body = []
     for r in rows:
         status = [dbc.Badge(r["status"], color=_BADGE[r["status"]], class_name="me-1"),
@@ -114,6 +115,8 @@ def runs_table(rows: list[dict]):
             html.Td(r["kind"], className="small"),
             html.Td(r["params"], className="small text-break"),
             html.Td(status),
+            html.Td(r["duration"], className="small num text-nowrap"),
+            html.Td(r["outcome"], className="small"),
             html.Td(dcc.Link("open", href=r["href"], className="small",
                              id={"type": "runs-open", "id": r["id"]}) if r["href"] else ""),
             html.Td(dbc.Button("CSV", id={"type": "runs-dl", "id": r["id"]}, size="sm",
@@ -302,6 +305,12 @@ def campaign_view(svc, run_id: str | None, side: str, ranges=None) -> tuple[obje
 def compare_view(svc, a: str | None, b: str | None) -> list:
     """Both sides (view, message each) and their difference: one wind colour map and one
     scale for both figures."""
+    same = same_run_message(a, b)
+    if same:  # one run on both sides: refused beside B, A shown alone
+        view, message = campaign_view(svc, a, "a")
+        return [view, message, "", same,
+                html.P("Choose two different campaigns to see B − A.",
+                       className="small text-muted")]
     sides = [load_campaign(svc, run_id, side) for run_id, side in ((a, "a"), (b, "b"))]
     loaded = [c for c, _ in sides if c is not None]
     colours = wind_colours(*(c.flights["wind_ms"] for c in loaded))

@@ -156,8 +156,8 @@ def test_the_runs_page_names_a_design_by_what_differs_from_the_defaults():
     text = params_text({"aircraft": "design", "wind": 0.0,
                         "design": design_inputs_from_params({"wingspan": 20,
                                                              "viscous_friction": 1})})
-    assert "design=(wingspan=20, wing_loading=15, rail_length=12, viscous_friction=1)" in text
-    assert "gravity" not in text
+    assert "sized design: d = 20 m, w_l = 15 kg/m², L = 12 m, c_v = 1 kg/s" in text
+    assert "gravity" not in text and "aircraft = design" not in text
 
 
 def test_figures_draw_the_rails_the_run_flew_on():

@@ -198,7 +198,7 @@ def test_runs_rows_links_and_compare(svc, page):
     b = svc.submit("takeoff", {"aircraft": "light", "duration": 0.2, "seed": 3})
     rows = rc.run_rows(svc.list_runs())
     assert [r["id"] for r in rows] == [b, a]
-    assert rows[0]["href"] == f"/simulate?run={b}" and "aircraft=light" in rows[0]["params"]
+    assert rows[0]["href"] == f"/simulate?run={b}" and "aircraft = light" in rows[0]["params"]
     assert rows[1]["href"] == f"/campaign?kind=selftest_campaign&run={a}"
     assert rc.reopen_href("sweep", "x") == "/design-space?run=x"
     assert [o["value"] for o in rc.campaign_choices(svc.list_runs())] == [a]
@@ -405,26 +405,29 @@ def test_simulate_runs_a_custom_takeoff_and_reopens_it(svc, page):
         "aircraft": "custom", "base": "heavy", "mass_kg": "2", "wingspan_m": "2",
         "propeller_power_W": "700", "peak_thrust_N": "18"}
     row = rc.run_rows(svc.list_runs(kind="takeoff"))[0]
-    assert "aircraft_params=(base=heavy, mass_kg=2, wingspan_m=2" in row["params"]
+    assert ("custom aircraft from the heavy preset (mass m = 2 kg, wingspan b = 2 m, "
+            "propeller power P_prop = 700 W") in row["params"]
 
 
 def test_runs_params_text_shortens_long_lists_and_hides_internal_ones():
     axis = [float(v) for v in np.linspace(2.0, 25.0, 2000)]  # as the Design space submits
-    assert rc.params_text({"wing_loading": axis}) == \
-        "wing_loading=2:25:0.0115058 (2000 points)"
+    assert rc.params_text({"wing_loading": axis}) == "w_l = 2 to 25 kg/m² (2,000 points)"
     # a long list that is no range: its first values, the last and how many
     uneven = [float(v) for v in np.geomspace(1.0, 20.0, 1000)]
-    assert rc.params_text({"wingspan": uneven}) == "wingspan=1,1.003,1.00602,…,20 (1000 values)"
+    assert rc.params_text({"wingspan": uneven}) == \
+        "d = 1, 1.003, 1.00602, …, 20 m (1,000 values)"
     # short lists stay as written, also when they are ranges (the range text is not shorter)
     assert rc.params_text({"wind": [0.0, 2.0, 4.0], "aircraft": ["heavy", "light"]}) == \
-        "wind=0,2,4 · aircraft=heavy,light"
-    assert rc.params_text({"wind": [0.0, 1.0, 5.0, 6.0]}) == "wind=0,1,5,6"
-    assert rc.params_text({"x": [1.0] * 20}) == "x=1,1,1,…,1 (20 values)"  # step 0: no range
+        "mean wind = 0, 2, 4 m/s · aircraft = heavy, light"
+    assert rc.params_text({"wind": [0.0, 1.0, 5.0, 6.0]}) == "mean wind = 0, 1, 5, 6 m/s"
+    assert rc.params_text({"x": [1.0] * 20}) == "x = 1, 1, 1, …, 1 (20 values)"  # no range
     # chunking is internal; a study's round_flights is the user's
     text = rc.params_text({"flights": 10, "chunk_flights": 5, "round_flights": 2})
-    assert text == "flights=10 · round_flights=2"
+    assert text == "flights = 10 · flights per round = 2"
     # a campaign's Dryden intensities: None follows the wind
-    assert rc.params_text({"turbulence": [None, 7.5]}) == "turbulence=auto,7.5"
+    assert rc.params_text({"disturbance": "dryden", "turbulence": [None, 7.5]}) == \
+        ("turbulence = Dryden (MIL-F-8785C) · Dryden W20 = auto (max(mean wind, 3 m/s)), "
+         "7.5 m/s")
 
 
 def test_runs_list_of_large_sweeps_stays_short(svc):
@@ -436,10 +439,10 @@ def test_runs_list_of_large_sweeps_stays_short(svc):
                              seed=None, n_chunks=1, units_total=n * n, unit_name="designs",
                              backend="inline")
     rows = rc.run_rows(svc.list_runs())
-    assert rows[0]["params"] == ("wing_loading=2:25:0.0115058 (2000 points) · "
-                                 "wingspan=1:20:0.00950475 (2000 points) · "
-                                 "ground_power_form=expanded")
-    assert "(1000 points)" in rows[1]["params"] and len(rows[1]["params"]) < 120
+    assert rows[0]["params"] == ("w_l = 2 to 25 kg/m² (2,000 points) · "
+                                 "d = 1 to 20 m (2,000 points) · "
+                                 "Eq. (20.4) form = expanded")
+    assert "(1,000 points)" in rows[1]["params"] and len(rows[1]["params"]) < 120
 
 
 def test_runs_compare_shares_wind_colours_and_shows_b_minus_a(svc, page):

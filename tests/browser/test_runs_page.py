@@ -11,7 +11,7 @@ import pytest
 
 from jobs import kinds
 
-from .conftest import screenshot, severe_logs
+from .conftest import screenshot, severe_logs, text_of
 from .test_jobs_pages import finish, wait_until
 
 
@@ -50,7 +50,7 @@ def test_runs_page_stays_short_with_large_sweeps(app_duo, stored):
     duo.wait_for_page(url=duo.server_url + "/runs")
     row = f"#runs-list tr[id*='{stored['real']}']"
     duo.wait_for_element(row, timeout=20)
-    assert "wing_loading=2:25:0.0115058 (2000 points)" in duo.find_element(row).text
+    assert "w_l = 2 to 25 kg/m² (2,000 points)" in duo.find_element(row).text
     for run_id in stored["fake"]:
         text = duo.find_element(f"#runs-list tr[id*='{run_id}']").text
         assert "points)" in text and "values)" in text  # the range, and the uneven axis
@@ -92,4 +92,24 @@ def test_compare_fits_the_window_with_shared_colours_and_a_difference(app_duo, s
     assert colours[0]["w4.0"] == colours[1]["w4.0"]  # one wind, one colour on both sides
     assert len({*colours[0].values(), *colours[1].values()}) == 3
     screenshot(duo, "runs_compare_difference")
+    assert severe_logs(duo) == []
+
+
+def test_rows_say_how_long_and_what_came_of_it_and_compare_refuses_one_run_twice(app_duo,
+                                                                                stored):
+    duo = app_duo
+    duo.wait_for_page(url=duo.server_url + f"/runs?a={stored['a']}&b={stored['a']}")
+    row = f"#runs-list tr[id*='{stored['a']}']"
+    duo.wait_for_element(row, timeout=20)
+    head = duo.find_element("#runs-table thead").text
+    assert "took" in head and "outcome" in head
+    cells = [c.text for c in duo.find_elements(f"{row} td")]
+    assert any(c.endswith("of 12 flights landed") for c in cells), cells  # 6 flights x 2 winds
+    assert any(c.endswith(" s") and c[0].isdigit() for c in cells), cells
+    # one campaign as both A and B: refused beside B, no B - A table
+    wait_until(lambda: "same run as A" in text_of(duo, "#runs-b-feedback"), 20,
+               "the same-run message beside B")
+    assert duo.find_elements("#runs-diff-table") == []
+    assert "two different campaigns" in text_of(duo, "#runs-diff")
+    screenshot(duo, "runs_same_run_refused")
     assert severe_logs(duo) == []
