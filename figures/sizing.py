@@ -395,9 +395,17 @@ def table201_rows(comparison: pd.DataFrame, units: dict) -> list[dict]:
             row[f"{r.aircraft}|ours"] = _fmt(float(r.ours), scale)
             row[f"{r.aircraft}|chapter"] = "–" if chapter is None else _fmt(chapter, scale)
             diff = r.relative_difference
-            row[f"{r.aircraft}|diff"] = "" if diff is None or pd.isna(diff) else f"{diff:+.1%}"
+            row[f"{r.aircraft}|diff"] = "" if diff is None or pd.isna(diff) else \
+                _percent_difference(float(diff))
         rows.append(row)
     return rows
+
+
+def _percent_difference(diff: float) -> str:
+    """A relative difference in % to one decimal, signed (``+1.2 %``, ``-3.4 %``); one that
+    rounds to zero is ``0.0 %``, never ``-0.0 %``."""
+    shown = round(100.0 * diff, 1)
+    return "0.0 %" if shown == 0 else f"{shown:+.1f} %"
 
 
 def _rounding(printed: float) -> float:

@@ -95,7 +95,13 @@ def layout(**query):
                 html.Div(id=f"{P}-notice"),
                 dbc.Card([
                     dbc.CardHeader("Results", class_name="py-1 fw-semibold"),
-                    dbc.CardBody(html.Div(id=f"{P}-results"), class_name="py-2"),
+                    # sized on load by the callback: a spinner until it answers
+                    dbc.CardBody(dcc.Loading(html.Div(
+                        html.Span([dbc.Spinner(size="sm", spinner_class_name="me-2"),
+                                   "Sizing the design…"], className="small text-muted",
+                                  id=f"{P}-results-pending"),
+                        id=f"{P}-results"), delay_show=200, type="circle"),
+                        class_name="py-2"),
                 ], class_name="mb-2"),
                 dcc.Graph(id=f"{P}-terms", config={"displayModeBar": False},
                           figure=empty_figure("")),

@@ -110,3 +110,48 @@ def test_every_preset_is_feasible_and_sized_like_the_model():
     ref = size(TABLE_20_1_INPUTS["Aircraft 3"])
     view = sizing_view(preset_texts("table201-3"))
     assert math.isclose(view.outputs["onboard_power_W"], float(ref.onboard_power_W))
+
+
+def test_table_201_differences_never_read_minus_zero():
+    """A difference that rounds to zero is 0.0 %, not -0.0 %; the others keep their sign."""
+    from dash import html
+
+    from sizing.compare import table201_comparison
+
+    page = sizing_page()
+    table = page.table201_component(table201_comparison())
+    cells = []
+
+    def walk(node):
+        if isinstance(node, html.Td):
+            cells.append(str(node.children))
+        for child in getattr(node, "children", None) or []:
+            if not isinstance(child, str):
+                walk(child)
+
+    walk(table)
+    diffs = [c for c in cells if c.endswith("%")]
+    assert diffs and "0.0 %" in diffs
+    assert not [c for c in diffs if c.startswith("-0.0")]
+    assert all(c == "0.0 %" or c[0] in "+-" for c in diffs)
+
+
+def test_the_results_panel_shows_a_spinner_until_the_design_is_sized():
+    from dash import dcc
+
+    page = sizing_page()
+    layout = page.layout()
+    found = []
+
+    def walk(node, inside=False):
+        if getattr(node, "id", None) == "sz-results":
+            found.append((inside, node.children))
+        children = getattr(node, "children", None)
+        for child in children if isinstance(children, list) else [children]:
+            if child is not None and not isinstance(child, str | int | float):
+                walk(child, inside or isinstance(node, dcc.Loading))
+
+    walk(layout)
+    (inside, pending), = found
+    assert inside  # a dcc.Loading spins while the callback sizes it
+    assert "Sizing the design" in str(pending)
