@@ -179,7 +179,8 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     custom = np.stack([_column(frame, c)[order].reshape(shape) * hover[c][2]
                        for c in hover_cols], axis=-1).astype(np.float32)
     (xl, xu), (yl, yu) = AXIS_VARIABLES[x], AXIS_VARIABLES[y]
-    axes_lines = [f"{xl} = %{{x:.4g}} {xu}", f"{yl} = %{{y:.4g}} {yu}"]
+    fx, fy = _grid_format(xs), _grid_format(ys)
+    axes_lines = [f"{xl} = %{{x:{fx}}} {xu}", f"{yl} = %{{y:{fy}}} {yu}"]
     outputs = {c: f"{hover[c][0]} = %{{customdata[{i}]:{hover[c][3]}}} {hover[c][1]}"
                for i, c in enumerate(hover_cols)}
     lines = [*axes_lines, "<b>feasible design</b>", *outputs.values()]
@@ -196,7 +197,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                                                  labelfont=dict(size=11, color="white"))))
     n_bad = int(infeasible.sum())
     if n_bad:
-        _add_infeasible(fig, xs, ys, infeasible, (xl, xu), (yl, yu))
+        _add_infeasible(fig, xs, ys, infeasible, axes_lines)
     if no_power.any():
         # undefined without power: the cut-in, the capacity factor, P_g / P_rated
         shown = [line for c, line in outputs.items()
@@ -216,6 +217,23 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     fig.update_xaxes(title_text=f"{xl} ({xu})", range=_grid_range(xs, kind == "heatmap"))
     fig.update_yaxes(title_text=f"{yl} ({yu})", range=_grid_range(ys, kind == "heatmap"))
     return fig
+
+
+def grid_decimals(step: float) -> int:
+    """The decimals that tell grid values ``step`` apart, no more: the fewest ``d`` with
+    10^-d <= step (0.23 -> 1, 0.019 -> 2, 5 -> 0, 50 -> -1: tens)."""
+    return math.ceil(-math.log10(step) - 1e-9)
+
+
+def _grid_format(values: np.ndarray) -> str:
+    """The hover's d3 format of a map axis' grid values: to the grid's resolution
+    (:func:`grid_decimals` of its smallest step, trailing zeros trimmed), as the clicked
+    design reads; 4 significant digits for a single value."""
+    steps = np.diff(np.asarray(values, dtype=float))
+    steps = steps[steps > 0]
+    if not steps.size:
+        return ".4g"
+    return f".{max(grid_decimals(float(steps.min())), 0)}~f"
 
 
 def _grid_range(values: np.ndarray, cells: bool) -> list[float]:
@@ -241,16 +259,15 @@ def mark_cell(x: float, y: float, dx: float, dy: float, text: str) -> list[dict]
             {**ring, "line": {"color": "white", "width": 1.5}}]
 
 
-def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray, x_axis: tuple[str, str],
-                    y_axis: tuple[str, str]) -> None:
-    """The grey mask of the infeasible designs, its legend entry and a label at the middle of
-    the infeasible cells."""
-    (xl, xu), (yl, yu) = x_axis, y_axis
+def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray,
+                    axes_lines: list[str]) -> None:
+    """The grey mask of the infeasible designs (``axes_lines``: the hover's lines of the two
+    axis values), its legend entry and a label at the middle of the infeasible cells."""
     mask = np.where(infeasible, 1.0, np.nan)
     fig.add_trace(go.Heatmap(
         x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
         showscale=False, hoverongaps=False, name="infeasible",
-        hovertemplate=f"{xl} = %{{x:.4g}} {xu}<br>{yl} = %{{y:.4g}} {yu}<br>"
+        hovertemplate="<br>".join(axes_lines) + "<br>"
         f"<b>{INFEASIBLE_TEXT}</b><br>(each added kilogram needs more than a kilogram of "
         "batteries and motors)<extra></extra>",
     ))

@@ -19,6 +19,7 @@ import pandas as pd
 import plotly.graph_objects as go
 
 from figures import sizing as sizing_figures
+from figures.sizing import grid_decimals
 from sizing import SizingInputs, sweep
 
 from ._forms import (
@@ -297,12 +298,6 @@ def _axis_values(c: Controls) -> dict[str, np.ndarray]:
     return {y: np.linspace(*c.ranges[y], c.ny), x: np.linspace(*c.ranges[x], c.nx)}
 
 
-def grid_decimals(step: float) -> int:
-    """The decimals that tell neighbouring grid values ``step`` apart, no more: the fewest
-    ``d`` with 10^-d <= step (0.23 -> 1, 0.019 -> 2, 5 -> 0, 50 -> -1: tens)."""
-    return math.ceil(-math.log10(step) - 1e-9)
-
-
 def grid_text(value: float, step: float | None) -> str:
     """A grid value as shown and carried: rounded to the grid's resolution
     (:func:`grid_decimals`; 15.0101 on a 0.23 step is 15, 4.0707 on a 0.19 step 4.1), or to
@@ -329,8 +324,10 @@ class ClickedCell:
 
 def clicked_cell(click: dict | None, values: dict[str, object]) -> ClickedCell | None:
     """The cell of a map click (``clickData``) on the grid of these controls, or None (no
-    point, or not a number). The grid step of each axis gives its values' decimals; while
-    the grid's controls are invalid (the map is the last valid one), 4 significant digits."""
+    point, or not a number). The drawn grid's step of each axis (a background sweep is drawn
+    on at most PLOT_MAX_PER_AXIS points) gives its values' decimals, as the hover shows them;
+    while the grid's controls are invalid (the map is the last valid one), 4 significant
+    digits."""
     points = (click or {}).get("points") or []
     c = parse_controls(values)
     if not points or c.errors.get("axes"):
@@ -346,6 +343,8 @@ def clicked_cell(click: dict | None, values: dict[str, object]) -> ClickedCell |
     for name, n_key in ((x_name, "nx"), (y_name, "ny")):
         lo_hi = c.ranges.get(name)
         n = getattr(c, n_key) if not c.errors.get(n_key) else None
+        if n and c.background:  # drawn on at most PLOT_MAX_PER_AXIS of its points
+            n = len(plot_indices(n))
         steps.append((lo_hi[1] - lo_hi[0]) / (n - 1) if lo_hi and n else None)
     sx, sy = steps
     return ClickedCell(x_name, y_name, x, y, sx or 0.0, sy or 0.0, grid_text(x, sx),

@@ -316,7 +316,7 @@ def test_the_grid_step_sets_the_clicked_digits(lo, hi, n, value, text):
     from pages._design_space_core import clicked_cell
 
     neighbours = (float(hi) - float(lo)) / (int(n) - 1)
-    values = {"axes": "wl-d", "d_min": lo, "d_max": hi, "ny": n}
+    values = {"axes": "wl-d", "d_min": lo, "d_max": hi, "ny": n, "nx": "20"}  # sized inline
     cell = clicked_cell({"points": [{"x": 10.0, "y": value}]}, values)
     assert cell.y_text == text and cell.dy == pytest.approx(neighbours)
     # the neighbouring cells read differently
@@ -358,3 +358,23 @@ def test_the_range_of_an_input_off_the_axes_is_not_offered():
     assert not range_rows_view("wl-L", {})["wingspan_m"][0]
     ds = page()
     assert ds.range_rows("wl-d", "15", "10", "12")[2] == {"display": "none"}
+
+
+def test_the_hover_reads_the_axis_values_as_the_clicked_design_does():
+    """The hover shows a cell's w_l and d to the grid's step, as the click panel does (not
+    14.55 beside a clicked 14.5)."""
+    view = design_space_view({"wl_min": "2", "wl_max": "25", "nx": "40",
+                              "d_min": "1", "d_max": "20", "ny": "1000"})
+    template = view.map_figure.data[0].hovertemplate
+    assert "%{x:.1~f} kg/m²" in template and "%{y:.2~f} m" in template
+    coarse = design_space_view({"L_min": "2", "L_max": "30", "nx": "29", "axes": "L-d"})
+    assert "%{x:.0~f} m" in coarse.map_figure.data[0].hovertemplate
+
+
+def test_a_background_grid_clicked_reads_to_the_step_drawn():
+    """A 2000-point axis is drawn on 400 of its points: a click reads to that step."""
+    from pages._design_space_core import clicked_cell
+
+    cell = clicked_cell({"points": [{"x": 10.0, "y": 4.0707}]},
+                        {"axes": "wl-d", "nx": "2000", "ny": "2000"})
+    assert cell.y_text == "4.07" and cell.dy == pytest.approx(19 / 399)
