@@ -83,8 +83,8 @@ PARAM_WORDS: dict[str, tuple[str, str, float]] = {
     "gust_amplitude": ("gust amplitude", "% of the mean wind", 100.0),
     "gust_period": ("gust period", "s", 1.0),
     "launch_gust_limit": ("launch gust limit", "m/s", 1.0),
-    "flights": ("flights", "", 1.0),
-    "round_flights": ("flights per round", "", 1.0),
+    "flights": ("flights per wind", "", 1.0),
+    "round_flights": ("flights per wind in a round", "", 1.0),
     "threshold": ("landing threshold", "%", 100.0),
     "confidence": ("confidence", "%", 100.0),
     "objective": ("objective", "", 1.0),
@@ -174,10 +174,10 @@ def _word_text(key: str, value: Any) -> str:
 
 def params_text(params: dict[str, Any] | None) -> str:
     """A run's parameters as its page's form words them, with units: ``aircraft = heavy ·
-    mean wind = 0, 2 m/s · flights = 10 · gust amplitude = 30 % of the mean wind``; a sized
-    design by d, w_l, L and what differs from the sizing's defaults; only the chosen
-    turbulence model's own inputs; None values and :data:`HIDDEN` ones left out; long lists
-    shortened."""
+    mean wind = 0, 2 m/s · flights per wind = 10 · gust amplitude = 30 % of the mean
+    wind``; a sized design by d, w_l, L and what differs from the sizing's defaults; only
+    the chosen turbulence model's own inputs; None values and :data:`HIDDEN` ones left out;
+    long lists shortened."""
     from studies import DESIGN_OPTIONS
 
     params = dict(params or {})

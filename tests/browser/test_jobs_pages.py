@@ -249,7 +249,7 @@ def test_runs_lists_reopens_and_compares(app_duo, job_service):
     duo.wait_for_page(url=duo.server_url + "/runs")
     duo.wait_for_element(f"#runs-list tr[id*='{ids[1]}']", timeout=15)
     row = duo.find_element(f"#runs-list tr[id*='{ids[1]}']").text
-    assert "selftest_campaign" in row and "succeeded" in row and "flights=8" in row
+    assert "selftest_campaign" in row and "succeeded" in row and "flights per wind = 8" in row
     # filtering by kind changes the list
     duo.select_dcc_dropdown("#runs-kind", value="takeoff")
     wait_until(lambda: not duo.driver.find_elements("css selector",
