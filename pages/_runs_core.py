@@ -15,7 +15,7 @@ COMPARABLE = ("campaign", "selftest_campaign")
 #: newest runs listed
 LIST_LIMIT = 100
 #: parameters that only say how a run is cut into chunks: not shown
-HIDDEN = ("chunk_flights",)
+HIDDEN = ("chunk_flights", "chunk_points")
 #: a long list that is no range shows this many values, "…" and its last
 _FIRST = 3
 
@@ -206,6 +206,8 @@ def params_text(params: dict[str, Any] | None) -> str:
             text = _sizing_text(key, value)
             if text:
                 parts.append(text)
+        elif key in ("flights", "round_flights") and "wind" not in params:
+            parts.append(_word_text(key, value).replace(" per wind", ""))  # no winds to fly
         else:
             parts.append(_word_text(key, value))
     return " · ".join(parts)

@@ -422,8 +422,9 @@ def test_runs_params_text_shortens_long_lists_and_hides_internal_ones():
     assert rc.params_text({"wind": [0.0, 1.0, 5.0, 6.0]}) == "mean wind = 0, 1, 5, 6 m/s"
     assert rc.params_text({"x": [1.0] * 20}) == "x = 1, 1, 1, …, 1 (20 values)"  # no range
     # chunking is internal; a study's round_flights is the user's
-    text = rc.params_text({"flights": 10, "chunk_flights": 5, "round_flights": 2})
-    assert text == "flights per wind = 10 · flights per wind in a round = 2"
+    text = rc.params_text({"wind": 0.0, "flights": 10, "chunk_flights": 5, "round_flights": 2})
+    assert text == "mean wind = 0 m/s · flights per wind = 10 · flights per wind in a round = 2"
+    assert rc.params_text({"flights": 4, "chunk_points": 2}) == "flights = 4"  # no winds
     # a campaign's Dryden intensities: None follows the wind
     assert rc.params_text({"disturbance": "dryden", "turbulence": [None, 7.5]}) == \
         ("turbulence = Dryden (MIL-F-8785C) · Dryden W20 = auto (max(mean wind, 3 m/s)), "
