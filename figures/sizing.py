@@ -17,7 +17,7 @@ from sizing.plots import fig204_figure
 
 __all__ = [
     "MAP_QUANTITIES", "POWER_QUANTITIES", "AXIS_VARIABLES", "HOVER_OUTPUTS",
-    "POWER_HOVER_OUTPUTS", "design_space_figure",
+    "POWER_HOVER_OUTPUTS", "design_space_figure", "mark_cell",
     "fig204_lines", "table201_rows", "table201_figure", "ground_power_breakdown_figure",
     "INFEASIBLE_TEXT",
 ]
@@ -179,7 +179,8 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     custom = np.stack([_column(frame, c)[order].reshape(shape) * hover[c][2]
                        for c in hover_cols], axis=-1).astype(np.float32)
     (xl, xu), (yl, yu) = AXIS_VARIABLES[x], AXIS_VARIABLES[y]
-    axes_lines = [f"{xl} = %{{x:.4g}} {xu}", f"{yl} = %{{y:.4g}} {yu}"]
+    fx, fy = _grid_format(xs), _grid_format(ys)
+    axes_lines = [f"{xl} = %{{x:{fx}}} {xu}", f"{yl} = %{{y:{fy}}} {yu}"]
     outputs = {c: f"{hover[c][0]} = %{{customdata[{i}]:{hover[c][3]}}} {hover[c][1]}"
                for i, c in enumerate(hover_cols)}
     lines = [*axes_lines, "<b>feasible design</b>", *outputs.values()]
@@ -196,7 +197,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                                                  labelfont=dict(size=11, color="white"))))
     n_bad = int(infeasible.sum())
     if n_bad:
-        _add_infeasible(fig, xs, ys, infeasible, (xl, xu), (yl, yu))
+        _add_infeasible(fig, xs, ys, infeasible, axes_lines)
     if no_power.any():
         # undefined without power: the cut-in, the capacity factor, P_g / P_rated
         shown = [line for c, line in outputs.items()
@@ -211,21 +212,62 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         margin=dict(l=70, r=20, t=80, b=60),
         legend=dict(orientation="h", x=0, y=-0.18), height=560,
     )
-    fig.update_xaxes(title_text=f"{xl} ({xu})")
-    fig.update_yaxes(title_text=f"{yl} ({yu})")
+    # the axes hold the grid (a heatmap's cells to their edges) whatever is drawn on it later:
+    # a budget's contour or a legend entry would otherwise stretch them (down to 0)
+    fig.update_xaxes(title_text=f"{xl} ({xu})", range=_grid_range(xs, kind == "heatmap"))
+    fig.update_yaxes(title_text=f"{yl} ({yu})", range=_grid_range(ys, kind == "heatmap"))
     return fig
 
 
-def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray, x_axis: tuple[str, str],
-                    y_axis: tuple[str, str]) -> None:
-    """The grey mask of the infeasible designs, its legend entry and a label at the middle of
-    the infeasible cells."""
-    (xl, xu), (yl, yu) = x_axis, y_axis
+def grid_decimals(step: float) -> int:
+    """The decimals that tell grid values ``step`` apart, no more: the fewest ``d`` with
+    10^-d <= step (0.23 -> 1, 0.019 -> 2, 5 -> 0, 50 -> -1: tens)."""
+    return math.ceil(-math.log10(step) - 1e-9)
+
+
+def _grid_format(values: np.ndarray) -> str:
+    """The hover's d3 format of a map axis' grid values: to the grid's resolution
+    (:func:`grid_decimals` of its smallest step, trailing zeros trimmed), as the clicked
+    design reads; 4 significant digits for a single value."""
+    steps = np.diff(np.asarray(values, dtype=float))
+    steps = steps[steps > 0]
+    if not steps.size:
+        return ".4g"
+    return f".{max(grid_decimals(float(steps.min())), 0)}~f"
+
+
+def _grid_range(values: np.ndarray, cells: bool) -> list[float]:
+    """An axis range over a map's grid values: to the outer cells' edges (``cells``, half a
+    step beyond the ends) or from the first value to the last."""
+    lo, hi = float(values[0]), float(values[-1])
+    if not cells or values.size < 2:
+        return [lo, hi] if hi > lo else [lo - 0.5, hi + 0.5]
+    return [lo - (float(values[1]) - lo) / 2, hi + (hi - float(values[-2])) / 2]
+
+
+def mark_cell(x: float, y: float, dx: float, dy: float, text: str) -> list[dict]:
+    """Layout shapes that mark the grid cell centred on (``x``, ``y``) of size ``dx`` x
+    ``dy`` (a clicked design): the cell outlined, and a ring of fixed size round it (a cell
+    of a fine grid is a few pixels), black round white so that they read on every colour;
+    ``text`` is the shapes' name (what the design is)."""
+    cell = dict(type="rect", xref="x", yref="y", x0=x - dx / 2, x1=x + dx / 2,
+                y0=y - dy / 2, y1=y + dy / 2, layer="above", name=text,
+                line={"color": "black", "width": 1.5})
+    ring = dict(type="circle", xref="x", yref="y", xsizemode="pixel", ysizemode="pixel",
+                xanchor=x, yanchor=y, x0=-11, x1=11, y0=-11, y1=11, layer="above", name=text)
+    return [cell, {**ring, "line": {"color": "black", "width": 4}},
+            {**ring, "line": {"color": "white", "width": 1.5}}]
+
+
+def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray,
+                    axes_lines: list[str]) -> None:
+    """The grey mask of the infeasible designs (``axes_lines``: the hover's lines of the two
+    axis values), its legend entry and a label at the middle of the infeasible cells."""
     mask = np.where(infeasible, 1.0, np.nan)
     fig.add_trace(go.Heatmap(
         x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
         showscale=False, hoverongaps=False, name="infeasible",
-        hovertemplate=f"{xl} = %{{x:.4g}} {xu}<br>{yl} = %{{y:.4g}} {yu}<br>"
+        hovertemplate="<br>".join(axes_lines) + "<br>"
         f"<b>{INFEASIBLE_TEXT}</b><br>(each added kilogram needs more than a kilogram of "
         "batteries and motors)<extra></extra>",
     ))
@@ -274,22 +316,23 @@ _BUDGET_COLOURS = ("#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b")
 
 
 def add_budgets(fig: go.Figure, frame: pd.DataFrame, x: str, y: str,
-                limits: dict[str, tuple[float, str, str]]) -> go.Figure:
+                limits: dict[str, tuple]) -> go.Figure:
     """Each budget's boundary (the contour where the quantity equals its limit) on a design
     map, and the designs that break any budget shaded. ``limits``: sizing column ->
-    (limit in the column's SI unit, symbol, unit)."""
+    (limit in the column's SI unit, symbol, unit shown[, shown per SI unit: 1e-3 for kW])."""
     xs, ys, order = _grid(frame, x, y)
     shape = (ys.size, xs.size)
     feasible = frame["feasible"].to_numpy()[order].reshape(shape).astype(bool)
     broken = np.zeros(shape, dtype=bool)
-    for i, (column, (limit, symbol, unit)) in enumerate(limits.items()):
+    for i, (column, (limit, symbol, unit, *scale)) in enumerate(limits.items()):
         z = frame[column].to_numpy(dtype=float)[order].reshape(shape)
         broken |= feasible & (z > limit)
         colour = _BUDGET_COLOURS[i % len(_BUDGET_COLOURS)]
         fig.add_trace(go.Contour(
             x=xs, y=ys, z=np.where(feasible, z, np.nan), showscale=False, hoverinfo="skip",
             contours=dict(start=limit, end=limit, size=1.0, coloring="none", showlabels=False),
-            line=dict(color=colour, width=3), name=f"{symbol} = {limit:g} {unit}",
+            line=dict(color=colour, width=3),
+            name=f"{symbol} = {limit * (scale[0] if scale else 1.0):g} {unit}",
             showlegend=True))
     if broken.any():
         fig.add_trace(go.Heatmap(
@@ -369,9 +412,17 @@ def table201_rows(comparison: pd.DataFrame, units: dict) -> list[dict]:
             row[f"{r.aircraft}|ours"] = _fmt(float(r.ours), scale)
             row[f"{r.aircraft}|chapter"] = "–" if chapter is None else _fmt(chapter, scale)
             diff = r.relative_difference
-            row[f"{r.aircraft}|diff"] = "" if diff is None or pd.isna(diff) else f"{diff:+.1%}"
+            row[f"{r.aircraft}|diff"] = "" if diff is None or pd.isna(diff) else \
+                _percent_difference(float(diff))
         rows.append(row)
     return rows
+
+
+def _percent_difference(diff: float) -> str:
+    """A relative difference in % to one decimal, signed (``+1.2 %``, ``-3.4 %``); one that
+    rounds to zero is ``0.0 %``, never ``-0.0 %``."""
+    shown = round(100.0 * diff, 1)
+    return "0.0 %" if shown == 0 else f"{shown:+.1f} %"
 
 
 def _rounding(printed: float) -> float:
