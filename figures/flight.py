@@ -14,12 +14,22 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
-from figures.common import empty_figure, legend_below
+from figures.common import (
+    PLAN_VIEW,
+    PLAN_VIEW_3D,
+    Y_TITLE,
+    empty_figure,
+    legend_below,
+    with_subtitle,
+)
 
 __all__ = [
     "flight_path_figure",
     "tension_figure",
     "takeoff_figure",
+    "winch_peak",
+    "winch_peak_text",
+    "scene_box",
     "touchdown_figure",
     "approach_figure",
     "winch_figure",
@@ -57,6 +67,63 @@ def _segments_by(ts: pd.DataFrame, column: str):
         yield values[start], ts.iloc[start:min(end + 1, len(values))]
 
 
+#: the round factors a 3-D view's height may be drawn larger by
+_HEIGHT_FACTORS = (1, 2, 3, 5, 10, 20, 30, 50, 100)
+
+
+def _span(values, pad: float) -> tuple[float, float]:
+    lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
+    return lo - pad, hi + pad
+
+
+def scene_box(x, y, height, min_side: float = 0.3, min_height: float = 0.2):
+    """Ranges and box of a 3-D view of the ground plane: X and Y to scale (the shorter of the
+    two widened about its middle to at least ``min_side`` of the longer, so a straight climb
+    does not draw the rails' width as long as the climb-out), the height drawn larger by a
+    round factor until it is at least ``min_height`` of the longer side.
+
+    Returns ``(ranges, aspect, factor)``: the (low, high) range of X, Y and height [m], the
+    box's aspect ratio (the longer side 2) and the height's factor (1: to scale)."""
+    x_lo, x_hi = _span(x, 0.0)
+    y_lo, y_hi = _span(y, 0.0)
+    pad = 0.03 * max(x_hi - x_lo, y_hi - y_lo, 1.0)
+    x_lo, x_hi, y_lo, y_hi = x_lo - pad, x_hi + pad, y_lo - pad, y_hi + pad
+    longer = max(x_hi - x_lo, y_hi - y_lo)
+    if x_hi - x_lo < min_side * longer:
+        mid = (x_lo + x_hi) / 2
+        x_lo, x_hi = mid - min_side * longer / 2, mid + min_side * longer / 2
+    if y_hi - y_lo < min_side * longer:
+        mid = (y_lo + y_hi) / 2
+        y_lo, y_hi = mid - min_side * longer / 2, mid + min_side * longer / 2
+    z_hi = max(float(np.nanmax(height)), 0.1) * 1.05
+    factor = next((f for f in _HEIGHT_FACTORS if f * z_hi >= min_height * longer),
+                  _HEIGHT_FACTORS[-1])
+    scale = 2.0 / longer
+    aspect = dict(x=(x_hi - x_lo) * scale, y=(y_hi - y_lo) * scale, z=factor * z_hi * scale)
+    return dict(x=(x_lo, x_hi), y=(y_lo, y_hi), z=(0.0, z_hi)), aspect, factor
+
+
+def scene_ticks(lo: float, hi: float, length: float, gap: float = 0.15) -> list[float]:
+    """Tick values of a 3-D axis from ``lo`` to ``hi`` drawn ``length`` of the box's longest
+    side: the finest round step whose ticks are at least ``gap`` of that side apart, none
+    within 8 % of either end (where two axes meet and their labels would overlap)."""
+    span = hi - lo
+    if not (span > 0 and length > 0):
+        return []
+    inner = (lo + 0.08 * span, hi - 0.08 * span)
+    base = 10.0 ** np.floor(np.log10(span)) / 100
+    for step in (m * base * 10 ** k for k in range(4) for m in (1, 2, 2.5, 5)):
+        if step / span * length >= gap:
+            break
+    ticks = np.arange(np.ceil(inner[0] / step) * step, inner[1] + 1e-9 * span, step)
+    return [float(np.round(v, 9)) + 0.0 for v in ticks]
+
+
+def _scene_scale_text(factor: float) -> str:
+    return ("X, Y and height to scale" if factor == 1 else
+            f"X and Y to scale, height drawn {factor:g} times larger")
+
+
 def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
                        title: str = "Flight path",
                        rails_m: tuple[float, float] = (RAILS_LENGTH_M, RAILS_WIDTH_M)
@@ -65,6 +132,10 @@ def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
 
     ``waypoints``: array (n, 3) of inertial positions [m], Z down, or None; ``rails_m``: the
     rails' length and width [m] (Table 20.2's by default; a sized design's are its own).
+    Drawn as every view of the ground (:data:`figures.common.PLAN_VIEW`): the Y axis flipped,
+    so that seen from above the circuit turns as in the top view; X and Y to scale, the
+    height drawn larger by a round factor the subtitle states (:func:`scene_box`); seen from
+    above and behind the take-off.
     """
     fig = go.Figure()
     shown = set()
@@ -78,12 +149,13 @@ def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
         ))
         shown.add(phase)
     half_l, half_w = rails_m[0] / 2, rails_m[1] / 2
+    rx, ry = _rails_xy(rails_m)
     fig.add_trace(go.Scatter3d(
-        x=[-half_l, half_l, half_l, -half_l, -half_l], y=[-half_w, -half_w, half_w, half_w,
-                                                           -half_w],
-        z=[0, 0, 0, 0, 0], mode="lines", line=dict(width=6, color="black"), name="rails",
-        hoverinfo="name",
+        x=rx, y=ry, z=[0, 0, 0, 0, 0], mode="lines", line=dict(width=6, color="black"),
+        name="rails", hoverinfo="name",
     ))
+    xs, ys, zs = [ts["pX_m"], [-half_l, half_l]], [ts["pY_m"], [-half_w, half_w]], \
+        [-ts["pZ_m"], [0.0]]
     if waypoints is not None and len(waypoints):
         wp = np.asarray(waypoints, dtype=float)
         fig.add_trace(go.Scatter3d(
@@ -93,10 +165,29 @@ def flight_path_figure(ts: pd.DataFrame, waypoints: np.ndarray | None = None,
             hovertemplate="X %{x:.0f} m<br>Y %{y:.0f} m<br>height %{z:.0f} m<extra>%{text}"
             "</extra>",
         ))
+        xs, ys, zs = [*xs, wp[:, 0]], [*ys, wp[:, 1]], [*zs, -wp[:, 2]]
+    ranges, aspect, factor = scene_box(np.concatenate([np.asarray(v, float) for v in xs]),
+                                       np.concatenate([np.asarray(v, float) for v in ys]),
+                                       np.concatenate([np.asarray(v, float) for v in zs]))
+    longest = max(aspect.values())
+
+    def axis(name, text):
+        return dict(title_text=text, range=list(ranges[name]), autorange=False,
+                    # the height's labels stack one line high: closer together
+                    tickvals=scene_ticks(*ranges[name], aspect[name] / longest,
+                                         0.08 if name == "z" else 0.15),
+                    tickfont=dict(size=11))
+
+    yaxis = axis("y", "Y (m)")  # its sign: the subtitle (a longer title meets the height's)
+    yaxis["range"] = yaxis["range"][::-1]  # flipped: seen from above, as the top view
     fig.update_layout(
-        title=title, margin=dict(l=0, r=0, t=40, b=0), legend=dict(orientation="h", y=-0.05),
-        scene=dict(xaxis_title="X along the rails (m)", yaxis_title="Y (m)",
-                   zaxis_title="height (m)", aspectmode="data"),
+        title=with_subtitle(title, f"{PLAN_VIEW_3D};<br>{_scene_scale_text(factor)}"),
+        margin=dict(l=0, r=0, t=90, b=0), legend=dict(orientation="h", y=-0.05),
+        scene=dict(xaxis=axis("x", "X along the rails (m)"), yaxis=yaxis,
+                   zaxis=axis("z", "height (m)"), aspectmode="manual", aspectratio=aspect,
+                   # above and behind the take-off, to its right (the flipped Y axis puts
+                   # the box's -y side at +Y): the circuit, flown to the right, in front
+                   camera=dict(eye=dict(x=-1.75, y=-1.65, z=1.3), up=dict(x=0, y=0, z=1))),
     )
     return fig
 
@@ -122,33 +213,116 @@ def tension_figure(ts: pd.DataFrame, title: str = "Tether tension and length") -
     return fig
 
 
+def winch_peak(ts: pd.DataFrame) -> dict | None:
+    """What the winch M1 does at its peak power (the largest |power_M1_W| of ``ts``), from the
+    logged data: the time [s] and its distance to the lift-off (the first row off the slide),
+    the power [W] (positive: the motor drives the drum; negative: it brakes it), the torque
+    [N m], the reel speed [m/s] (positive paying out), the tension before and at the peak
+    [N] (the lowest in the 0.1 s before it; the highest within 0.1 s of it), and for how long
+    the power stays above half the peak [s]. None without the winch's power."""
+    if "power_M1_W" not in ts or len(ts) < 2:
+        return None
+    t = _time(ts)
+    power = ts["power_M1_W"].to_numpy(dtype=float)
+    i = int(np.nanargmax(np.abs(power)))
+    out = dict(t_s=float(t[i]), power_W=float(power[i]), liftoff_s=np.nan, reel_speed_ms=np.nan,
+               torque_Nm=float(ts["torque_M1_Nm"].iloc[i]) if "torque_M1_Nm" in ts else np.nan,
+               tension_before_N=np.nan, tension_N=np.nan)
+    if "phase" in ts:
+        off = np.flatnonzero(ts["phase"].astype(str).to_numpy() != "on_slide")
+        out["liftoff_s"] = float(t[off[0]]) if off.size and off[0] > 0 else np.nan
+    if "tether_paid_out_m" in ts:
+        out["reel_speed_ms"] = float(np.gradient(ts["tether_paid_out_m"].to_numpy(dtype=float),
+                                                 t)[i])
+    if "tension_N" in ts:
+        tension = ts["tension_N"].to_numpy(dtype=float)
+        before = tension[(t >= t[i] - 0.1) & (t < t[i])]
+        out["tension_before_N"] = float(before.min()) if before.size else float(tension[i])
+        out["tension_N"] = float(tension[np.abs(t - t[i]) <= 0.1].max())
+    # the stretch around the peak above half of it
+    high = np.abs(power) >= 0.5 * abs(power[i])
+    lo, hi = i, i
+    while lo > 0 and high[lo - 1]:
+        lo -= 1
+    while hi < len(t) - 1 and high[hi + 1]:
+        hi += 1
+    out["above_half_s"] = float(t[hi] - t[lo]) + float(np.median(np.diff(t)))
+    return out
+
+
+def winch_peak_text(peak: dict | None) -> str:
+    """The winch's peak power in words: when, what the tether and the winch do then."""
+    if not peak or not peak["power_W"]:
+        return ""
+    when = f"{peak['t_s']:.2f} s"
+    if np.isfinite(peak["liftoff_s"]):
+        dt = peak["t_s"] - peak["liftoff_s"]
+        when += (f", {dt:.2f} s after lift-off" if dt >= 0 else
+                 f", on the slide {-dt:.2f} s before lift-off")
+    what = []
+    before, at = peak["tension_before_N"], peak["tension_N"]
+    if np.isfinite(at) and at > 0 and before <= 0.05 * at:
+        what.append(f"the slack tether goes taut (tension {before:,.0f} → {at:,.0f} N within "
+                    "0.1 s)")
+    drive = "drives" if peak["power_W"] > 0 else "brakes"
+    reel = peak["reel_speed_ms"]
+    how = (f"paying out at {reel:.1f} m/s" if reel > 0 else
+           f"reeling in at {-reel:.1f} m/s" if reel < 0 else "at rest")
+    torque = (f" with {abs(peak['torque_Nm']):,.0f} N m" if np.isfinite(peak["torque_Nm"])
+              else "")
+    what.append(f"the winch motor M1 {drive} its drum{torque}, {how}")
+    return (f"Winch peak {abs(peak['power_W']) / 1e3:.3g} kW at {when}: " + " and ".join(what)
+            + f"; above half this for {peak['above_half_s']:.2g} s. (P_g, Eq. 20.4, is the "
+            "slide motor M2's power, not the winch's.)")
+
+
+#: the take-off time series' traces: (row, column, name, scale, colour, dash, unit); each its
+#: own colour (one legend for the three panels)
+_TAKEOFF_TRACES = (
+    (1, "pX_m", "aircraft X", 1.0, "#1f5fa8", "solid", "m"),
+    (1, "slide_x_m", "slide X", 1.0, "#7f8c8d", "dash", "m"),
+    (1, "altitude_m", "aircraft height", 1.0, "#2ca02c", "solid", "m"),
+    (2, "torque_M1_Nm", "winch torque M1", 1.0, "#8e44ad", "solid", "N m"),
+    (2, "torque_M2_Nm", "slide-motor torque M2", 1.0, "#d35400", "solid", "N m"),
+    (2, "thrust_N", "propeller thrust", 1.0, "#17becf", "dash", "N"),
+    (3, "power_M1_W", "winch M1", 1e-3, "#e377c2", "solid", "kW"),
+    (3, "power_M2_W", "slide motor M2", 1e-3, "#8c564b", "solid", "kW"),
+    (3, "power_onboard_W", "on board (propeller)", 1e-3, "#c0392b", "solid", "kW"),
+)
+
+
 def takeoff_figure(ts: pd.DataFrame, until_s: float | None = None,
-                   title: str = "Take-off") -> go.Figure:
+                   title: str = "Take-off", max_points: int = 4000) -> go.Figure:
     """The take-off time series (Figs. 20.8, 20.9): positions and height; motor torques and
-    thrust; powers of the winch, the slide motor and the propeller."""
+    thrust; powers of the winch, the slide motor and the propeller, the winch's peak marked
+    and said in words (:func:`winch_peak_text`), found on every row before thinning to
+    ``max_points``."""
     if until_s is not None:
         ts = ts[_time(ts) <= until_s]
+    peak = winch_peak(ts)
+    ts = _thin(ts, max_points)
     t = _time(ts)
     fig = make_subplots(rows=3, cols=1, shared_xaxes=True, vertical_spacing=0.06,
                         subplot_titles=("positions", "torques and thrust", "powers"))
-    rows = [
-        (1, "pX_m", "aircraft X", 1.0, "#1f5fa8", "solid", "m"),
-        (1, "slide_x_m", "slide X", 1.0, "#7f8c8d", "dash", "m"),
-        (1, "altitude_m", "aircraft height", 1.0, "#16a085", "solid", "m"),
-        (2, "torque_M1_Nm", "winch torque M1", 1.0, "#8e44ad", "solid", "N m"),
-        (2, "torque_M2_Nm", "slide-motor torque M2", 1.0, "#d35400", "solid", "N m"),
-        (2, "thrust_N", "propeller thrust", 1.0, "#16a085", "dash", "N"),
-        (3, "power_M1_W", "winch M1", 1e-3, "#8e44ad", "solid", "kW"),
-        (3, "power_M2_W", "slide motor M2", 1e-3, "#d35400", "solid", "kW"),
-        (3, "power_onboard_W", "on board (propeller)", 1e-3, "#16a085", "solid", "kW"),
-    ]
-    for row, column, name, scale, colour, dash, unit in rows:
+    for row, column, name, scale, colour, dash, unit in _TAKEOFF_TRACES:
         if column not in ts:
             continue
         fig.add_trace(go.Scatter(
             x=t, y=ts[column] * scale, name=name, line=dict(color=colour, dash=dash),
             hovertemplate="%{y:.3g} " + unit + "<extra>" + name + "</extra>",
         ), row=row, col=1)
+    if peak is not None and peak["power_W"]:
+        # the words beside the peak, wrapped at the clause: they stand to its right (left
+        # when it is in the last third of the window)
+        words = winch_peak_text(peak).replace(": ", ":<br>", 1).replace(" and the winch",
+                                                                        "<br>and the winch")
+        words = words.replace("; above", ";<br>above").replace(" (P_g", "<br>(P_g")
+        right = len(t) and peak["t_s"] > t[0] + 0.66 * (t[-1] - t[0])
+        fig.add_annotation(x=peak["t_s"], y=peak["power_W"] / 1e3, xref="x3", yref="y3",
+                           text=words, showarrow=True, arrowhead=2, arrowcolor="#2c3e50",
+                           ax=-40 if right else 40, ay=12, xanchor="right" if right else "left",
+                           yanchor="top", align="left", font=dict(size=10, color="#2c3e50"),
+                           bgcolor="rgba(255,255,255,0.85)")
     fig.update_yaxes(title_text="position (m)", row=1, col=1)
     fig.update_yaxes(title_text="torque (N m), thrust (N)", row=2, col=1)
     fig.update_yaxes(title_text="power (kW)", row=3, col=1)
@@ -184,10 +358,13 @@ def touchdown_figure(flights: pd.DataFrame, title: str = "Touch-down points",
                 hovertemplate="X %{x:.2f} m<br>Y %{y:.3f} m<br>%{customdata[0]}<extra>"
                 + f"{wind:g} m/s</extra>",
             ), row=row, col=1)
-        fig.update_yaxes(title_text="Y (m)", row=row, col=1)
+        # seen from above as every view of the ground: +Y (right of the take-off) down
+        fig.update_yaxes(title_text="Y (m), + right of the take-off", autorange="reversed",
+                         row=row, col=1)
     fig.update_xaxes(title_text=f"X along the rails (m); the rails: {rails_m[0]:.3g} m x "
                      f"{rails_m[1]:.3g} m", row=len(aircraft), col=1)
-    fig.update_layout(title=title, height=260 * len(aircraft) + 120,
+    fig.update_layout(title=with_subtitle(title, PLAN_VIEW + " (Y magnified)"),
+                      height=260 * len(aircraft) + 120,
                       legend=dict(orientation="h", y=-0.2))
     return fig
 
@@ -328,7 +505,7 @@ def approach_figure(ts: pd.DataFrame, aim_m, glide_angle_rad: float,
          _glide_name(glide_angle_rad, flare), "#7f8c8d", "m", "dash")
     line(2, part["airspeed_ms"], "airspeed", "#16a085", "m/s")
     vx, vy, _vz = inertial_velocity(part)
-    line(2, np.hypot(vx, vy), "ground speed", "#16a085", "m/s", "dot")
+    line(2, np.hypot(vx, vy), "ground speed", "#8c564b", "m/s", "dot")
     line(3, sink_rate(part), "sink rate", "#d35400", "m/s")
     if max_sink_rate_ms is not None:
         fig.add_hline(y=max_sink_rate_ms, line=dict(color="#c0392b", dash="dash", width=1),
@@ -431,8 +608,8 @@ def catch_figure(ts: pd.DataFrame, events=None,
     for row, y, name, colour, dash, unit in (
             (1, part["pX_m"], "aircraft X", "#1f5fa8", "solid", "m"),
             (1, part["slide_x_m"], "slide X", "#7f8c8d", "dash", "m"),
-            (2, inertial_velocity(part)[0], "aircraft speed along X", "#1f5fa8", "solid", "m/s"),
-            (2, part["slide_speed_ms"], "slide speed", "#7f8c8d", "dash", "m/s"),
+            (2, inertial_velocity(part)[0], "aircraft speed along X", "#17becf", "solid", "m/s"),
+            (2, part["slide_speed_ms"], "slide speed", "#2c3e50", "dash", "m/s"),
             (3, part["torque_M2_Nm"], "slide-motor torque M2 (− brakes)", "#d35400", "solid",
              "N m")):
         fig.add_trace(go.Scatter(x=t, y=y, name=name, line=dict(color=colour, dash=dash),
@@ -521,7 +698,7 @@ def top_view_figure(ts: pd.DataFrame, waypoints=None,
                                  hovertemplate="X %{x:.2f} m<br>Y %{y:.3f} m<extra>touch-down"
                                  "</extra>"), row=1, col=2)
     # seen from above with X to the right, +Y (to the right of the take-off) points down
-    fig.update_yaxes(autorange="reversed", title_text="Y (m), + to the right of the take-off")
+    fig.update_yaxes(autorange="reversed", title_text=Y_TITLE)
     fig.update_yaxes(scaleanchor="x", scaleratio=1, row=1, col=1)
     fig.update_xaxes(title_text="X along the rails (m)")
     x0 = -rails_m[0] / 2 - final_m
@@ -530,8 +707,8 @@ def top_view_figure(ts: pd.DataFrame, waypoints=None,
     y_max = min(max(1.5 * rails_m[1] / 2, 1.2 * float(inside.max()) if len(inside) else 0.0),
                 max(10.0, rails_m[1]))
     fig.update_yaxes(range=[y_max, -y_max], autorange=False, row=1, col=2)
-    fig.update_layout(title=title)
-    legend_below(fig, 500, top=70)
+    fig.update_layout(title=with_subtitle(title, PLAN_VIEW))
+    legend_below(fig, 500, top=80)
     return fig
 
 

@@ -279,7 +279,7 @@ def side_view(c: _Campaign, side: str, ranges=None, colours=None):
             trace.marker.color = colours.get(wind, trace.marker.color)
         if ranges:
             fig.update_xaxes(range=ranges[0])
-            fig.update_yaxes(range=ranges[1])
+            fig.update_yaxes(range=ranges[1][::-1], autorange=False)  # +Y down, as drawn
     else:
         fig = empty_figure("no flights", 300)
     return html.Div([

@@ -651,17 +651,11 @@ def results_view(svc, done: dict | None) -> list:
     path = flight_figures.flight_path_figure(
         shown, waypoints if flight else waypoints_in_view(shown, waypoints),
         title="Flight path", rails_m=jui.rails_of_run(params, summary))
-    if flight:
-        # the circuit is long and flat: stretched so that the height reads, seen from behind
-        # the take-off's right; the margins leave room for the axis titles
-        path.update_scenes(aspectmode="manual", aspectratio=dict(x=2.2, y=1.0, z=0.45),
-                           camera=dict(eye=dict(x=-1.1, y=-1.9, z=0.9)))
-        path.update_layout(height=640, margin=dict(l=10, r=10, t=40, b=10))
-    else:
-        # to scale unless one axis is over 4 times another (a short climb-out is long and flat)
-        path.update_scenes(aspectmode="auto")
-        path.update_layout(height=460)
-    takeoff = flight_figures.takeoff_figure(shown, until_s=until, title=title)
+    # its box, its scale and its camera are the figure's (the same for a take-off and a full
+    # cycle); the margins leave room for the axis titles
+    path.update_layout(height=640 if flight else 460, margin=dict(l=10, r=10, t=90, b=10))
+    # every row: the figure finds the winch's peak before it thins them
+    takeoff = flight_figures.takeoff_figure(ts, until_s=until, title=title)
     # the legend below the time axis' title, whatever width the column has
     takeoff.update_layout(legend=dict(orientation="h", yanchor="top", y=-0.1),
                           margin=dict(b=120))
