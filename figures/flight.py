@@ -708,7 +708,7 @@ def top_view_figure(ts: pd.DataFrame, waypoints=None,
                 max(10.0, rails_m[1]))
     fig.update_yaxes(range=[y_max, -y_max], autorange=False, row=1, col=2)
     fig.update_layout(title=with_subtitle(title, PLAN_VIEW))
-    legend_below(fig, 500, top=80)
+    legend_below(fig, 510, top=95)
     return fig
 
 
