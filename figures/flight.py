@@ -71,9 +71,8 @@ def _segments_by(ts: pd.DataFrame, column: str):
 _HEIGHT_FACTORS = (1, 2, 3, 5, 10, 20, 30, 50, 100)
 
 
-def _span(values, pad: float) -> tuple[float, float]:
-    lo, hi = float(np.nanmin(values)), float(np.nanmax(values))
-    return lo - pad, hi + pad
+def _span(values) -> tuple[float, float]:
+    return float(np.nanmin(values)), float(np.nanmax(values))
 
 
 def scene_box(x, y, height, min_side: float = 0.3, min_height: float = 0.2):
@@ -84,8 +83,8 @@ def scene_box(x, y, height, min_side: float = 0.3, min_height: float = 0.2):
 
     Returns ``(ranges, aspect, factor)``: the (low, high) range of X, Y and height [m], the
     box's aspect ratio (the longer side 2) and the height's factor (1: to scale)."""
-    x_lo, x_hi = _span(x, 0.0)
-    y_lo, y_hi = _span(y, 0.0)
+    x_lo, x_hi = _span(x)
+    y_lo, y_hi = _span(y)
     pad = 0.03 * max(x_hi - x_lo, y_hi - y_lo, 1.0)
     x_lo, x_hi, y_lo, y_hi = x_lo - pad, x_hi + pad, y_lo - pad, y_hi + pad
     longer = max(x_hi - x_lo, y_hi - y_lo)
