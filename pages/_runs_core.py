@@ -34,6 +34,8 @@ def reopen_href(kind: str, run_id: str) -> str | None:
         return f"/study?run={run_id}"
     if kind == "selftest_design_study":
         return f"/study?kind=selftest_design_study&run={run_id}"
+    if kind == "sensitivity":
+        return f"/sensitivity?run={run_id}"
     return None
 
 
@@ -91,6 +93,10 @@ PARAM_WORDS: dict[str, tuple[str, str, float]] = {
     "sequential": ("sequential test", "", 1.0),
     "ground_power_form": ("Eq. (20.4) form", "", 1.0),
     "sleep_ms": ("sleep per flight", "ms", 1.0),
+    "factors": ("factors", "", 1.0),
+    "trajectories": ("Morris trajectories", "", 1.0),
+    "levels": ("Morris levels", "", 1.0),
+    "flights_total": ("flights in all", "", 1.0),
 }
 #: the three sizing inputs a design is known by: always shown (others only where they differ
 #: from the sizing's defaults)
@@ -206,6 +212,12 @@ def params_text(params: dict[str, Any] | None) -> str:
             text = _sizing_text(key, value)
             if text:
                 parts.append(text)
+        elif key == "ranges" and isinstance(value, dict):  # a screening's factor ranges
+            parts.append("ranges: " + ", ".join(
+                f"{k} {_value_text(v[0])} to {_value_text(v[1])}" if isinstance(v, list)
+                and len(v) == 2 else f"{k} {_value_text(v)}" for k, v in value.items()))
+        elif key == "flights" and "trajectories" in params:
+            parts.append(f"flights per point = {_value_text(value)}")
         elif key in ("flights", "round_flights") and "wind" not in params:
             parts.append(_word_text(key, value).replace(" per wind", ""))  # no winds to fly
         else:
@@ -255,6 +267,16 @@ def outcome_text(run: dict[str, Any]) -> str:
         if isinstance(travel, int | float) and travel == travel:
             return f"{outcome}: lift-off after {travel:.2f} m"
         return outcome
+    if kind == "sensitivity" and "morris" in summary:
+        outcomes = summary.get("outcomes") or {}
+        landed = summary.get("morris") and [r for r in summary["morris"]
+                                            if r.get("output") == "landed_share"]
+        top = max(landed, key=lambda r: r.get("mu_star") or 0.0) if landed else None
+        text = (f"{int(outcomes.get('landed', 0)):,} of {int(summary.get('flights', 0)):,} "
+                "flights landed")
+        if top and (top.get("mu_star") or 0.0) > 0:
+            text += f"; landings moved most by {top.get('label', top.get('factor'))}"
+        return text
     if "outcomes" in summary or kind in ("campaign", "selftest_campaign"):
         outcomes = summary.get("outcomes") or {}
         flown = int(summary.get("flights", sum(outcomes.values())))

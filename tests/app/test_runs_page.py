@@ -98,3 +98,22 @@ def test_compare_refuses_one_run_as_both_a_and_b(svc, runs_page):
     assert "runs-a-table" in str(a_view) and b_view == ""
     assert "runs-diff-table" not in str(diff) and "two different campaigns" in str(diff)
     assert rc.same_run_message(run_id, None) == ""
+
+
+def test_a_screening_run_reads_in_words_and_reopens_on_the_sensitivity_page():
+    from pages import _runs_core as rc
+
+    params = {"aircraft": "heavy", "controller": "scheduled+go-around",
+              "factors": ["mass", "wind"], "ranges": {"mass": [0.9, 1.1], "wind": [0.0, 6.0]},
+              "trajectories": 4, "levels": 4, "flights": 3, "seed": 1, "chunk_points": 2,
+              "flights_total": 36}
+    text = rc.params_text(params)
+    assert "ranges: mass 0.9 to 1.1, wind 0 to 6" in text and "flights per point = 3" in text
+    assert "Morris trajectories = 4" in text and "chunk_points" not in text
+    assert rc.reopen_href("sensitivity", "abc123") == "/sensitivity?run=abc123"
+    run = {"kind": "sensitivity", "status": "succeeded", "summary": {
+        "flights": 36, "outcomes": {"landed": 30, "crash": 6},
+        "morris": [{"output": "landed_share", "factor": "mass", "label": "aircraft mass",
+                    "mu_star": 0.1}, {"output": "landed_share", "factor": "wind",
+                                      "label": "mean wind", "mu_star": 0.3}]}}
+    assert rc.outcome_text(run) == "30 of 36 flights landed; landings moved most by mean wind"

@@ -73,8 +73,9 @@ def test_the_factors_perturb_what_they_name():
     assert airframe.CL_alpha == pytest.approx(1.05 * base.airframe.CL_alpha)
     assert airframe.Cm_alpha == pytest.approx(0.8 * base.airframe.Cm_alpha)
     assert airframe.CD0 == pytest.approx(1.2 * base.airframe.CD0)
-    assert plant.tether.youngs_modulus_Pa == pytest.approx(0.7 * base.plant.tether.youngs_modulus_Pa)
-    assert plant.tether.drag_coefficient == pytest.approx(1.3 * base.plant.tether.drag_coefficient)
+    t0, t1 = base.plant.tether, plant.tether
+    assert t1.youngs_modulus_Pa == pytest.approx(0.7 * t0.youngs_modulus_Pa)
+    assert t1.drag_coefficient == pytest.approx(1.3 * t0.drag_coefficient)
     assert (wind, gust) == (4.0, 0.2)
     assert plant.ground_station == base.plant.ground_station
 
