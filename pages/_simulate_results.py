@@ -308,7 +308,8 @@ OUTCOME_METRICS = {
         "peak_slide_power_accelerating_W": ("peak slide-motor power, accelerating", "kW", 1e-3),
         "peak_slide_power_W": ("peak slide-motor power", "kW", 1e-3),
         "peak_slide_torque_Nm": ("peak slide-motor torque", "N m", 1.0),
-        "peak_winch_power_W": ("peak winch power", "kW", 1e-3),
+        "peak_winch_power_W": ("peak winch power (a transient, marked and explained in the "
+                               "take-off figure; not P_g)", "kW", 1e-3),
         "peak_onboard_power_W": ("peak on-board power", "kW", 1e-3),
         "peak_thrust_N": ("peak thrust", "N", 1.0),
         "climb_rate_ms": ("climb rate", "m/s", 1.0),

@@ -482,7 +482,8 @@ def test_outcome_figures_read_to_their_meaning_and_a_takeoff_has_no_landing_head
     assert rows["ground travel to lift-off"] == "2.913 m"
     assert rows["slide at rest at X"] == "3.206 m"
     assert rows["height at the end"] == "203.7 m"
-    assert rows["peak winch power"] == "141.4 kW"
+    winch = next(k for k in rows if k.startswith("peak winch power"))
+    assert rows[winch] == "141.4 kW" and "take-off figure" in winch and "not P_g" in winch
     landed = outcome_groups({**summary, "touchdown_x_m": 0.41, "touchdown_y_m": -3e-13})
     assert dict(landed["landing"])["touch-down Y"] == "0 m"
     assert "slide at rest at X" in dict(landed["landing"])
