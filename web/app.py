@@ -1,6 +1,7 @@
 """The web app: a multi-page Dash dashboard for the linear take-off and landing of AWE aircraft.
 
     python app.py                      # in a checkout: serves at $HOST:$PORT (127.0.0.1:8050)
+                                       # (waitress, with the embedded job backend)
     python -m web                      # the same, installed (pip install .)
     gunicorn -c gunicorn.conf.py app:server   # production: the Flask server, built on first access
                                               # (web.app:server where the project is installed)
@@ -114,6 +115,7 @@ def create_app(job_backend=None, auth="env") -> Dash:
     else:
         webauth.install(app.server, auth)
     _reject_junk_callbacks(app)
+    _slim_validation_layout(app)
     if job_backend is not None:
         mount_job_backend(app, job_backend)
     return app
@@ -135,6 +137,36 @@ def _load_pages() -> None:
         page = dash.page_registry.get(name)
         if page is not None and not page["supplied_layout"]:
             page["layout"] = module.layout
+
+
+def _slim_validation_layout(app: Dash) -> None:
+    """Send the browser a validation layout of ids only.
+
+    With pages, Dash puts every page's whole layout (figures, tables, texts) into each page's
+    HTML as the "validation layout", so that the browser can check that every callback's ids
+    exist: 450 kB of HTML per page view, serialised afresh for each request. The check needs
+    the components' ids and types only; once Dash has built it (at the first request), it is
+    replaced by a flat list of those components with every other property dropped (a page
+    view then weighs about 70 kB, and callbacks are validated as before)."""
+    import copy
+
+    slim_done = [False]
+
+    @app.server.before_request
+    def _slim_once():
+        if slim_done[0] or app.validation_layout is None:
+            return None
+        app.validation_layout = html.Div([_id_only(c) for c in app.validation_layout._traverse()
+                                          if getattr(c, "id", None) is not None])
+        slim_done[0] = True
+        return None
+
+    def _id_only(component):
+        slim = copy.copy(component)
+        for prop in component._prop_names:
+            if prop != "id" and prop in slim.__dict__:
+                delattr(slim, prop)
+        return slim
 
 
 def _reject_junk_callbacks(app: Dash) -> None:
@@ -192,8 +224,15 @@ def _reject_junk_callbacks(app: Dash) -> None:
             return err
         if request.path != "/_dash-update-component" or os.environ.get("DASH_DEBUG") == "1":
             raise err
+        from sqlalchemy.exc import OperationalError
+
         body = request.get_json(silent=True) or {}
         output = str(body.get("output", "?"))[:120] if isinstance(body, dict) else "?"
+        if isinstance(err, OperationalError):  # the store restarts, or its disk is full
+            reason = str(err.orig or err).strip().splitlines()[0][:200]
+            app.logger.error("event=store_unavailable callback=%s error=%r", output, reason)
+            return jsonify({"error": f"the run store is unavailable: {reason}",
+                            "field": None}), 503
         app.logger.warning("callback %s could not handle its request: %s: %s", output,
                            type(err).__name__, str(err)[:200])
         return jsonify({"error": "the callback could not handle these values",
@@ -275,15 +314,29 @@ def browser_url(host: str, port: int) -> str:
     return f"http://[{host}]:{port}/" if ":" in host else f"http://{host}:{port}/"
 
 
-def _serve(app: Dash, host: str, port: int) -> None:
-    """Bind, say where to point the browser, serve until Ctrl-C or SIGTERM (what ``app.run``
-    does without debug, with the address printed once the socket is listening)."""
-    from werkzeug.serving import make_server
+#: the threads of ``make run``'s server (``WEB_THREADS``, as in gunicorn.conf.py): requests
+#: waiting on the store or the workers do not hold up the others
+SERVE_THREADS = 8
 
-    server = make_server(host, port, app.server, threaded=True)
+
+def _serve(app: Dash, host: str, port: int) -> None:
+    """Bind, say where to point the browser, serve until Ctrl-C or SIGTERM.
+
+    The server is waitress (a production WSGI server, pure Python, in this process, so the
+    embedded job backend and its workers stay this process's own): ``WEB_THREADS`` request
+    threads (default 8). Ctrl-C and SIGTERM raise KeyboardInterrupt in its loop, which then
+    finishes the requests in flight (at most a few seconds) and returns."""
+    from waitress import create_server
+
+    threads = int(os.environ.get("WEB_THREADS") or SERVE_THREADS)
+    server = create_server(app.server, host=host, port=port, threads=threads,
+                           asyncore_use_poll=True, ident="awe-ltol", channel_timeout=60)
     print(f"The app is serving: open {browser_url(host, port)} in a browser (start on the "
           "Overview page, then Sizing). Ctrl-C stops it.", flush=True)
-    server.serve_forever()  # returns on KeyboardInterrupt, with the socket closed
+    try:
+        server.run()  # returns on KeyboardInterrupt, its request threads ended
+    finally:
+        server.close()
 
 
 def _stop_jobs(service) -> None:

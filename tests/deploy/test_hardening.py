@@ -147,7 +147,7 @@ def test_debug_is_off_unless_make_run_asks(monkeypatch):
     from create_app never has it, whatever the environment says."""
     seen = {}
     monkeypatch.setattr("dash.Dash.run", lambda self, **kw: seen.update(kw))
-    # without DASH_DEBUG main serves app.server with werkzeug's make_server itself: no
+    # without DASH_DEBUG main serves app.server with waitress (_serve) itself: no
     # debugger, no reloader, Flask's debug off
     monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(
         debug=app.server.debug, served_by="make_server"))
