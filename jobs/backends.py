@@ -25,12 +25,17 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
+from sqlalchemy.exc import OperationalError
+
 from .store import CHUNK_FINAL, Store
-from .worker import execute_chunk, store_for
+from .worker import execute_chunk, fail_run, lower_priority, store_for
 
 __all__ = ["EmbeddedBackend", "CeleryBackend", "InlineBackend", "backend_from_env"]
 
 log = logging.getLogger("jobs.backends")
+#: how often a chunk the store refused is run again before its run is failed (1 + 2 + 4 ...
+#: up to 60 s apart: about 10 minutes in all)
+STORE_RETRIES = 14
 
 
 def _init_embedded_worker(kind_names: list[str]) -> None:
@@ -41,6 +46,8 @@ def _init_embedded_worker(kind_names: list[str]) -> None:
     # Ctrl-C in the terminal reaches the whole process group: the app (or the CLI) cancels
     # its jobs; a worker that died of it mid-chunk would leave the chunk claimed for ever
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # the web process beside it stays responsive while every core flies
+    lower_priority()
 
     if "selftest_campaign" in kind_names:
         kinds.register_selftest_kinds()
@@ -77,6 +84,8 @@ class EmbeddedBackend:
         self._pool: ProcessPoolExecutor | None = None
         self._lock = threading.Lock()
         self._closed = False
+        #: (run, chunk) -> the tries that failed on the store (:meth:`_retry_later`)
+        self._store_tries: dict[tuple[str, int], int] = {}
         if recover:
             self.recover()
 
@@ -101,16 +110,51 @@ class EmbeddedBackend:
             except BrokenProcessPool:
                 self._rebuild(pool)
                 return
-            future.add_done_callback(lambda f, p=pool: self._done(f, p))
+            future.add_done_callback(
+                lambda f, p=pool, r=run_id, c=int(i): self._done(f, p, r, c))
 
-    def _done(self, future, pool) -> None:
+    def _done(self, future, pool, run_id: str = "", index: int = -1) -> None:
         if future.cancelled():
             return
         err = future.exception()
         if isinstance(err, BrokenProcessPool):
             threading.Thread(target=self._rebuild, args=(pool,), daemon=True).start()
+        elif isinstance(err, OperationalError):
+            self._retry_later(run_id, index, err)
         elif err is not None:
             log.error("embedded chunk raised: %r", err)
+
+    def _retry_later(self, run_id: str, index: int, err: Exception) -> None:
+        """The store did not answer for a chunk (locked, restarting, its disk full): one log
+        line, and the chunk runs again after 1, 2, 4 ... 60 s (what Celery's autoretry does
+        for the other backend); stored once whenever it gets through. After
+        :data:`STORE_RETRIES` tries the run is failed with the store's error, if the store
+        takes that."""
+        key = (run_id, index)
+        tries = self._store_tries.get(key, 0) + 1
+        self._store_tries[key] = tries
+        reason = str(getattr(err, "orig", None) or err).strip().splitlines()[0][:200]
+        if tries > STORE_RETRIES:
+            log.error("event=chunk_store_failed run=%s chunk=%d tries=%d error=%r: giving up",
+                      run_id, index, tries - 1, reason)
+            try:
+                fail_run(self.store, run_id, "?", f"chunk {index}: the run store could not be "
+                         f"written ({reason})")
+            except OperationalError:
+                log.error("event=chunk_store_failed run=%s: the run could not be marked failed "
+                          "either; the next app start resumes it", run_id)
+            return
+        delay = min(60.0, 2.0 ** (tries - 1))
+        log.error("event=chunk_store_failed run=%s chunk=%d try=%d error=%r: again in %.0f s",
+                  run_id, index, tries, reason, delay)
+
+        def again():
+            if not self._closed:
+                self.enqueue(run_id, [index])
+
+        timer = threading.Timer(delay, again)
+        timer.daemon = True
+        timer.start()
 
     def _rebuild(self, broken: ProcessPoolExecutor) -> None:
         """A worker process died: start a new pool and queue again every unfinished chunk."""

@@ -14,6 +14,8 @@ Configured from the environment (the web app and every worker must agree):
   with workers on several machines it must be PostgreSQL.
 - ``WORKER_CONCURRENCY`` (default: the number of cores): worker processes of one
   ``celery worker`` (its ``--concurrency`` option, when given, wins).
+- ``JOBS_WORKER_NICE`` (0-19, default 10): the worker processes' CPU priority
+  (:func:`jobs.worker.lower_priority`).
 - ``LOG_LEVEL`` / ``LOG_FORMAT``: the worker logs structured lines on stdout
   (:mod:`jobs.logsetup`); ``LOG_LEVEL`` wins over ``-l``.
 
@@ -27,13 +29,13 @@ import logging
 import os
 
 from celery import Celery, Task
-from celery.signals import setup_logging
+from celery.signals import setup_logging, worker_init, worker_process_init
 from sqlalchemy.exc import OperationalError
 
 import jobs.kinds  # noqa: F401  (registers the kinds; AWE_JOBS_SELFTEST=1 adds the test ones)
 
 from .logsetup import configure as configure_logging
-from .worker import execute_chunk, fail_run, store_for
+from .worker import execute_chunk, fail_run, lower_priority, store_for
 
 __all__ = ["app", "run_chunk", "make_app"]
 
@@ -82,6 +84,14 @@ def _structured_logging(loglevel=None, **_):
     configure_logging(os.environ.get("LOG_LEVEL") or loglevel)
 
 
+@worker_init.connect
+@worker_process_init.connect
+def _lower_priority(**_):
+    """A worker (its main process, and each prefork child) flies at ``JOBS_WORKER_NICE``
+    (:func:`jobs.worker.lower_priority`): a web process on the same machine keeps its share."""
+    lower_priority()
+
+
 app = make_app()
 log = logging.getLogger("jobs.celery")
 
@@ -97,8 +107,15 @@ class _ChunkTask(Task):
             log.exception("could not mark run %s failed", args[0])
 
 
+#: a chunk whose store did not answer (PostgreSQL restarting) runs again after up to 1, 2, 4 ...
+#: 60 s: 20 tries (about 15 minutes) ride out
+#: a restart or an outage of several minutes before its run is failed
+STORE_RETRIES = 20
+
+
 @app.task(name="jobs.run_chunk", bind=True, base=_ChunkTask, autoretry_for=(OperationalError,),
-          retry_backoff=True, retry_backoff_max=60, max_retries=8)
+          retry_backoff=True, retry_backoff_max=60, retry_jitter=False,
+          max_retries=STORE_RETRIES)
 def run_chunk(self, run_id: str, index: int) -> str:
     """Run one chunk of a run and store it (idempotent: a redelivered chunk is stored once)."""
     return execute_chunk(store_for(), run_id, index)

@@ -16,13 +16,16 @@ import threading
 import time
 import traceback
 
+from sqlalchemy.exc import OperationalError
+
 import jobs.kinds as kinds_module
 
 from .kinds import ChunkOutput, JobFailed
 from .logsetup import event
 from .store import CHUNK_FINAL, FINAL_STATES, Store, now
 
-__all__ = ["execute_chunk", "try_finish", "store_for", "fail_run", "await_dependencies"]
+__all__ = ["execute_chunk", "try_finish", "store_for", "fail_run", "await_dependencies",
+           "lower_priority", "WORKER_NICE"]
 
 log = logging.getLogger("jobs.worker")
 
@@ -38,6 +41,31 @@ DEPENDENCY_STALE_S = 6 * HEARTBEAT_S
 DEPENDENCY_POLL_S = 0.1
 
 _STORES: dict[tuple[str, str | None], Store] = {}
+
+#: the CPU priority (niceness, 0-19) of a worker process: ``JOBS_WORKER_NICE``, default 10. The
+#: flights then take the cores only when nothing else wants them: a web process on the same
+#: machine (``make run``'s, or gunicorn beside Celery workers) keeps about nine tenths of a
+#: core while both cores fly (the kernel's weights: 1024 at nice 0, 110 at nice 10). The
+#: flights are the same, only scheduled later.
+WORKER_NICE = 10
+
+
+def lower_priority() -> int:
+    """Lower this process's CPU priority to ``JOBS_WORKER_NICE`` (never raise it: a worker
+    started at a higher niceness keeps it); returns the niceness now in force. Called once in
+    each worker process before it runs a chunk (the threads it starts later inherit it)."""
+    text = os.environ.get("JOBS_WORKER_NICE", "").strip()
+    try:
+        wanted = int(text) if text else WORKER_NICE
+    except ValueError:
+        log.warning("JOBS_WORKER_NICE=%r is not a whole number from 0 to 19; using %d", text,
+                    WORKER_NICE)
+        wanted = WORKER_NICE
+    wanted = max(0, min(19, wanted))
+    current = os.getpriority(os.PRIO_PROCESS, 0)
+    if wanted > current:
+        os.setpriority(os.PRIO_PROCESS, 0, wanted)
+    return os.getpriority(os.PRIO_PROCESS, 0)
 
 
 def store_for(url: str | None = None, schema: str | None = None) -> Store:
@@ -129,6 +157,10 @@ def execute_chunk(store: Store, run_id: str, index: int) -> str:
                 try_finish(store, run_id)
                 return "cancelled while waiting"
             output = kind.run_chunk(run.params, chunk, progress, should_cancel, results)
+    except OperationalError:
+        # the store did not answer (restarting, a full disk) while the chunk ran: not the
+        # run's failure; the backend runs the chunk again (stored once) once it answers
+        raise
     except JobFailed as err:
         event(log, "chunk_failed", logging.WARNING, run=run_id, chunk=index, error=str(err))
         fail_run(store, run_id, run.kind, str(err))
