@@ -188,7 +188,10 @@ class JobService:
             try:
                 self.backend.enqueue(run_id, range(len(plan)))
             except Exception as err:  # a broker that is down must not leave a queued ghost
-                message = f"could not queue the job: {type(err).__name__}: {err}"
+                where = ("the broker (Redis) is unreachable"
+                         if self.backend.name == "celery" else "the job backend refused it")
+                message = (f"could not queue the job: {where} ({type(err).__name__}: {err}); "
+                           "try again in a minute")
                 self.store.fail(run_id, message)
                 event(log, "job_not_queued", logging.ERROR, run=run_id, kind=job_kind.name,
                       error=message)

@@ -130,6 +130,21 @@ def check_run_id(run_id: object) -> str | None:
     return run_id if isinstance(run_id, str) and RUN_ID_RE.match(run_id) else None
 
 
+def store_problem(err: Exception) -> str:
+    """What the page says when the run store did not answer (a database restarting, a full
+    disk), logged once as a line, not a traceback: nothing stored is lost, the page reads it
+    again once the store answers."""
+    import logging
+
+    reason = str(getattr(err, "orig", None) or err).strip().splitlines()[0][:200]
+    logging.getLogger("app").error("event=store_unavailable error=%r", reason)
+    if "full" in reason.lower():
+        return (f"The run store's disk is full ({reason}): nothing new can be stored until "
+                "space is freed; the runs already stored are kept.")
+    return (f"The run store does not answer ({reason}): the runs are kept there, and this "
+            "shows them again when it answers.")
+
+
 def stored_run(run_id: object) -> dict[str, Any] | None:
     """The status of the stored run ``run_id`` (``jobs.status``), or None for an id that is
     malformed or not in the store (the job panel reports those)."""
@@ -250,6 +265,7 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
     the app-level id list, the message beside Run, and the inputs' values (filled from the
     run's parameters when it is reopened without them)."""
     from dash import no_update
+    from sqlalchemy.exc import OperationalError
 
     from jobs.api import BackendUnavailable, JobNotFound, JobParamsError, QueueFull
 
@@ -273,6 +289,9 @@ def choose_job(svc, n_clicks, values: Mapping[str, Any], ids, current, fill, *, 
                     f"running, at most {err.limit}): try again when one has finished.", *keep]
         except BackendUnavailable as err:
             return [no_update, no_update, f"The job could not be started: {err}", *keep]
+        except OperationalError as err:
+            return [no_update, no_update, f"The job could not be started. {store_problem(err)}",
+                    *keep]
         return [run_id, remember(ids, run_id), "", *keep]
     if current:
         rid = check_run_id(current)
@@ -320,6 +339,7 @@ def panel_state(svc, run_id: object, done: object) -> list:
     status line, poll disabled, Cancel disabled, the ``done`` store (``{"id", "status",
     "has_result"}`` once finished, so the results are built once)."""
     from dash import no_update
+    from sqlalchemy.exc import OperationalError
 
     from jobs.api import JobNotFound
 
@@ -333,6 +353,9 @@ def panel_state(svc, run_id: object, done: object) -> list:
             view = job_view(svc.status(rid))
         except JobNotFound:
             view = job_view(None, unknown_id=rid)
+        except OperationalError as err:  # the store restarts: say so, keep polling
+            return [no_update, no_update, "warning", no_update, store_problem(err), False,
+                    no_update, no_update]
     # the label runs on past the bar's end over the empty track (web/assets/jobs.css), so a
     # narrow bar keeps its whole label
     value, label = view.progress_pct, view.label

@@ -164,7 +164,13 @@ def list_view(svc, kind, status, signature=None, chosen=()) -> list:
     State(f"{P}-b", "value"),
 )
 def update_list(kind, status, _n, signature, a, b):
-    return list_view(jui.service(), kind, status, signature, (a, b))
+    from sqlalchemy.exc import OperationalError
+
+    try:
+        return list_view(jui.service(), kind, status, signature, (a, b))
+    except OperationalError as err:  # the store restarts: say so; the list comes back
+        return [html.Div(jui.store_problem(err), className="text-danger small"), no_update,
+                no_update, None]
 
 
 @callback(
