@@ -90,21 +90,6 @@ NO_POWER_TEXT = "no power at this site: no wind up to the cut-out gives the cycl
 _NO_POWER_COLOUR = "rgb(40, 40, 40)"
 
 
-#: significant digits of the hover's values sent to the browser: more than any hover format
-#: shows (".4g"), fewer than a float's 17 (a map of 10,000 cells with 15 outputs each is then
-#: about 0.3 MB of JSON per redraw, not 1 MB)
-HOVER_DIGITS = 6
-
-
-def significant(values, digits: int = HOVER_DIGITS) -> np.ndarray:
-    """``values`` rounded to ``digits`` significant digits (NaN, inf and 0 kept): short in JSON."""
-    values = np.asarray(values, dtype=float)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        magnitude = np.floor(np.log10(np.abs(values)))
-    scale = 10.0 ** np.where(np.isfinite(magnitude), digits - 1 - magnitude, 0.0)
-    return np.round(values * scale) / scale
-
-
 def _column(frame: pd.DataFrame, name: str) -> np.ndarray:
     if name == "added_mass_frac":
         return frame["added_mass_kg"].to_numpy() / frame["mass_kg"].to_numpy()
@@ -191,8 +176,8 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                         tickvals=np.log10(ticks).tolist(), ticktext=[f"{t:g}" for t in ticks])
     hover = {**HOVER_OUTPUTS, **(POWER_HOVER_OUTPUTS if has_power else {})}
     hover_cols = list(hover)
-    custom = significant(np.stack([_column(frame, c)[order].reshape(shape) * hover[c][2]
-                                   for c in hover_cols], axis=-1))
+    custom = np.stack([_column(frame, c)[order].reshape(shape) * hover[c][2]
+                       for c in hover_cols], axis=-1).astype(np.float32)
     (xl, xu), (yl, yu) = AXIS_VARIABLES[x], AXIS_VARIABLES[y]
     fx, fy = _grid_format(xs), _grid_format(ys)
     axes_lines = [f"{xl} = %{{x:{fx}}} {xu}", f"{yl} = %{{y:{fy}}} {yu}"]
