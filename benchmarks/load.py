@@ -350,8 +350,9 @@ AUTH = None
 # -- after the load ------------------------------------------------------------------------------
 
 def _flights_once(table: list[dict]) -> bool:
-    keys = [k for k in ("design_index", "wind_index", "wind_ms", "flight", "flight_index")
-            if table and k in table[0]]
+    # a study's flight: design, wind, flight; a campaign's: aircraft, wind, its index
+    keys = [k for k in ("design_index", "wind_index", "flight", "aircraft", "wind_ms", "index",
+                        "flight_index") if table and k in table[0]]
     seen = [tuple(row[k] for k in keys) for row in table]
     return len(seen) == len(set(seen))
 
