@@ -72,8 +72,9 @@ JSB_SLUGTOLB = 32.174049  #: FGJSBBase::slugtolb: JSBSim's mass is emptywt [lb] 
 PLANET_RADIUS_M = 1.0e9
 #: the property that picks the air density [kg/m^3]: 0 JSBSim's atmosphere, > 0 constant
 DENSITY_PROPERTY = "awe/air-density-kg_m3"
-#: the cradle's static compression under the aircraft's weight, a share of its height [-]
-_CRADLE_COMPRESSION = 0.01
+#: the natural frequency of the aircraft on the cradle's springs [rad/s]: low enough for
+#: JSBSim's default 120 Hz step (omega dt = 0.17), which sets the static compression g / omega^2
+_CRADLE_FREQUENCY_RAD_S = 20.0
 #: the cradle's supports: half their spacing along x and across y, shares of the span [-]
 _CRADLE_HALF_LENGTH, _CRADLE_HALF_WIDTH = 0.15, 0.05
 #: damping ratio of the cradle's supports [-]
@@ -352,27 +353,32 @@ def _aerodynamics(model: ExportedAircraft) -> str:
 def _cradle(model: ExportedAircraft) -> str:
     """The slide's cradle: three supports (one ahead of the centre of mass, two behind) whose
     tips lie on level ground when the aircraft sits at the cradle's height and pitch; springs
-    stiff enough for a compression of ``_CRADLE_COMPRESSION`` of that height under the weight
-    (shared 1/2 ahead, 1/4 each behind), placed that much lower."""
+    for the natural frequency ``_CRADLE_FREQUENCY_RAD_S`` under their share of the weight (about
+    1/2 ahead, 1/4 each behind), placed lower by their static compression ``g / omega^2``."""
     a, gs = model.airframe, model.plant.ground_station
     h, pitch = gs.cg_height_on_slide_m, a.slide_pitch_rad
     weight = model.plant.aircraft.mass_kg * model.gravity_m_s2
     dx, dy = _CRADLE_HALF_LENGTH * a.span_m, _CRADLE_HALF_WIDTH * a.span_m
-    sink = _CRADLE_COMPRESSION * max(h, 0.01 * a.span_m)
+    sink = model.gravity_m_s2 / _CRADLE_FREQUENCY_RAD_S**2
+    supports = (("cradle front", dx, 0.0), ("cradle rear left", -dx, -dy),
+                ("cradle rear right", -dx, dy))
+    # below the centre of mass in body axes, so that the tip is ``sink`` under level ground
+    below = [(h + x_fwd * math.sin(pitch) + sink) / math.cos(pitch) for _, x_fwd, _ in supports]
+    # the loads that hold the weight without a pitching moment about the centre of mass, from
+    # the tips' horizontal distances ahead of it
+    ahead = [x_fwd * math.cos(pitch) + z * math.sin(pitch)
+             for (_, x_fwd, _), z in zip(supports, below, strict=True)]
+    front = weight * -ahead[1] / (ahead[0] - ahead[1])
+    loads = (front, 0.5 * (weight - front), 0.5 * (weight - front))
     out = ["<ground_reactions>"]
-    for name, x_fwd, y, share in (("cradle front", dx, 0.0, 0.5),
-                                  ("cradle rear left", -dx, -dy, 0.25),
-                                  ("cradle rear right", -dx, dy, 0.25)):
-        # below the centre of mass in body axes, so that the tip is at height 0 at the pitch
-        below = (h + x_fwd * math.sin(pitch)) / math.cos(pitch) + sink
-        load = share * weight
+    for (name, x_fwd, y), z, load in zip(supports, below, loads, strict=True):
         k = load / sink  # [N/m]
         mass = load / model.gravity_m_s2
         c = 2.0 * _CRADLE_DAMPING * math.sqrt(k * mass)  # [N s/m]
         lbs_ft = LBF_N / FT_M
         out.append(
             f'  <contact type="BOGEY" name="{name}"><location unit="IN">'
-            f"{_xyz(-x_fwd, y, -below)}</location>"
+            f"{_xyz(-x_fwd, y, -z)}</location>"
             "<static_friction>0.8</static_friction><dynamic_friction>0.5</dynamic_friction>"
             "<rolling_friction>0.0</rolling_friction>"
             f'<spring_coeff unit="LBS/FT">{_n(k / lbs_ft)}</spring_coeff>'
@@ -459,6 +465,7 @@ landing tool for rigid-wing airborne-wind-energy aircraft. Load it as it is:
 import jsbsim
 fdm = jsbsim.FGFDMExec(None)
 fdm.set_aircraft_path("PARENT")      # the folder that holds {model.name}/
+fdm.set_dt(1 / 120)                  # before load_model: the actuators take their step then
 fdm.load_model("{model.name}")
 ```
 

@@ -209,9 +209,11 @@ def with_rate_lengths(xml: str, span_m: float, chord_m: float) -> str:
     return out
 
 
-def load_export(model: ex.ExportedAircraft, root: Path, xml_edit=None, altitude_m=0.0):
+def load_export(model: ex.ExportedAircraft, root: Path, dt: float, xml_edit=None,
+                altitude_m=0.0):
     """JSBSim with the export of ``model`` loaded as it is from ``root``, on the export's flat
-    planet with the gravity at ``altitude_m``; ``xml_edit``: a change of the aircraft file."""
+    planet with the gravity at ``altitude_m``, stepping ``dt`` (set before loading: JSBSim's
+    actuators take their step at load); ``xml_edit``: a change of the aircraft file."""
     import jsbsim
 
     path = ex.write_folder(model, root / model.name)
@@ -224,6 +226,7 @@ def load_export(model: ex.ExportedAircraft, root: Path, xml_edit=None, altitude_
     fdm.set_debug_level(0)
     fdm.set_aircraft_path(str(root))
     fdm.load_planet(str(planet), False)
+    fdm.set_dt(dt)
     if not fdm.load_model(model.name):
         raise RuntimeError(f"JSBSim could not load {path}")
     return fdm
@@ -235,8 +238,7 @@ def fly_jsbsim(case: FlightCase, root: Path, duration_s: float, dt: float, every
     or ``xml_edit`` break it on purpose), from the case's trim."""
     trim = case.trim()
     model = case.model if model is None else model
-    fdm = load_export(model, root, xml_edit, case.altitude_m)
-    fdm.set_dt(dt)
+    fdm = load_export(model, root, dt, xml_edit, case.altitude_m)
     for prop in ("rate/rotational", "rate/translational", "position/rotational",
                  "position/translational"):
         fdm[f"simulation/integrator/{prop}"] = AB4
