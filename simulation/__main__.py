@@ -17,7 +17,10 @@
   [-o FILE]``: the Monte Carlo landing campaign of Table 20.3, with a progress bar on stderr;
   several Dryden intensities (``--turbulence light,moderate,severe`` or W20 values in m/s)
   add the landing envelope: each outcome's share against W20 and where the landed share
-  falls below ``--threshold``.
+  falls below ``--threshold``;
+* ``python -m simulation export --aircraft heavy|light | --design FILE [--format jsbsim]
+  -o DIR``: the aircraft as a JSBSim aircraft folder DIR (``DIR/<name of DIR>.xml``, a README.md
+  of what is and is not modelled, the flat planet; :mod:`simulation.export_jsbsim`).
 
 Bad arguments print one line on stderr naming the argument and what is allowed, exit status 2.
 """
@@ -191,6 +194,16 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--format", choices=("text", "json", "csv"), default="text")
     cp.add_argument("-o", "--output", metavar="FILE", help="write the report to FILE")
     _add_design_options(cp)
+
+    ex = sub.add_parser("export", help="write the aircraft as a JSBSim aircraft folder")
+    ex.add_argument("--aircraft", choices=AIRCRAFT, default=None,
+                    help="preset of Table 20.2 (default heavy)")
+    ex.add_argument("--format", choices=("jsbsim",), default="jsbsim",
+                    help="the format: a JSBSim aircraft folder (default)")
+    ex.add_argument("-o", "--output", metavar="DIR", required=True,
+                    help="the aircraft folder to write; its name is the JSBSim model's "
+                    "(DIR/<name>.xml)")
+    _add_design_options(ex)
     return parser
 
 
@@ -461,9 +474,32 @@ def _campaign(args: argparse.Namespace) -> str:
     return text
 
 
+def _export(args: argparse.Namespace) -> str:
+    """Write the export of ``--aircraft`` or ``--design`` to ``-o``; one line saying what."""
+    from pathlib import Path
+
+    from simulation import export_jsbsim as ex
+
+    sized = _sized_from(args)
+    model = (ex.design_export(sized) if sized is not None
+             else ex.preset_export(args.aircraft, args.ground_station))
+    folder = Path(args.output)
+    try:
+        ex.check_model_name(folder.resolve().name)
+    except SimulationParameterError as err:
+        raise UsageError(f"argument -o/--output: the folder's name {folder.resolve().name!r} "
+                         f"names the JSBSim model: must be {err.allowed}") from None
+    path = ex.write_folder(model, folder)
+    return (f"wrote the JSBSim aircraft {path.stem!r} to {folder} ({path.name}, README.md, "
+            f"flat_planet.xml): {model.title}")
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
+        if args.command == "export":
+            print(_export(args))
+            return 0
         if args.command == "campaign":
             text = _campaign(args)
             if args.output:
@@ -483,7 +519,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"python -m simulation: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:
-        arg = "-o/--output" if getattr(args, "command", "") == "campaign" else "--csv"
+        arg = "-o/--output" if getattr(args, "command", "") in ("campaign", "export") \
+            else "--csv"
         print(f"python -m simulation: error: argument {arg}: cannot write: {exc}", file=sys.stderr)
         return 2
     if args.format == "json":

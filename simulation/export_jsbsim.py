@@ -469,7 +469,8 @@ fdm.set_dt(1 / 120)                  # before load_model: the actuators take the
 fdm.load_model("{model.name}")
 ```
 
-(or `JSBSim --aircraft={model.name}` with this folder under the root's `aircraft/`).
+(the JSBSim program: `--aircraft={model.name}` with this folder under `ROOT/aircraft/`,
+and an initialisation file of yours).
 
 ## Where the numbers come from
 
@@ -517,9 +518,9 @@ project's world (flat, non-rotating, g = {model.gravity_m_s2:g} m/s^2):
   out and reels it in. A JSBSim flight is the free aircraft.
 - **The slide and the ground station**: the slide's motor and its drive line, the rails'
   viscous friction, the cradle's latch, the winch, the catch at touch-down. The cradle's
-  contact points are static ground: the aircraft does not ride a moving slide, and it cannot
-  take off from it on its propellers alone (the slide accelerates it to lift-off in the
-  project).
+  contact points are static ground: the aircraft does not ride a moving slide; pushed along
+  the ground by its propellers alone it is not the project's take-off (the slide's motor
+  accelerates it to lift-off there).
 - **The flight controllers**: the LQR, the way-point guidance, the phase machine of take-off,
   pattern and landing. JSBSim receives the surfaces and the throttle.
 - **Propeller details**: torque, slipstream, gyroscopic moments, the propellers' positions (the
