@@ -13,6 +13,7 @@ from figures import flight as flight_figures
 from figures.common import empty_figure
 
 from . import _jobs_ui as jui
+from . import _jsbsim_export as jsbsim_export
 from ._forms import (
     FIELD_GROUPS,
     FIELDS,
@@ -317,6 +318,7 @@ def layout(**query):
                         style=SHOWN if texts["mode"] == "flight" else HIDDEN),
                     _turbulence_card(texts),
                     *jui.run_and_download(P, run_id, "Download time series (CSV)"),
+                    jsbsim_export.controls(P),
                 ], class_name="py-2"), class_name="mb-2"),
                 jui.view_link(P),
             ], lg=3),
@@ -758,6 +760,18 @@ def download_payload(svc, done: dict | None):
 
 
 jui.register_download_callback(P, download_payload)
+
+
+@callback(
+    Output(f"{P}-jsbsim-download", "data"),
+    Output(f"{P}-jsbsim-note", "children"),
+    Input(f"{P}-jsbsim-button", "n_clicks"),
+    [State(cid(k), "value") for k in INPUTS],
+    prevent_initial_call=True,
+)
+def jsbsim_download(_n, *values):
+    """The form's aircraft as a JSBSim aircraft folder (zip), or why not beside the button."""
+    return jsbsim_export.simulate_download(dict(zip(INPUTS, values, strict=True)))
 
 
 jui.register_url_sync(P)

@@ -6,13 +6,14 @@ import math
 
 import dash
 import dash_bootstrap_components as dbc
-from dash import Input, Output, callback, clientside_callback, dcc, html, no_update
+from dash import Input, Output, State, callback, clientside_callback, dcc, html, no_update
 
 from figures import sizing as sizing_figures
 from figures.common import empty_figure
 from sizing.compare import QUANTITY_UNITS, table201_comparison
 from sizing.model import DM_DEPENDENT
 
+from . import _jsbsim_export as jsbsim_export
 from ._forms import (
     FIELDS,
     PRESET_NOTES,
@@ -119,6 +120,7 @@ def layout(**query):
                                color="outline-success", size="sm"),
                     html.Div(id=f"{P}-simulate-note", className="small text-muted mt-1"),
                 ], className="mt-2", id=f"{P}-simulate"),
+                jsbsim_export.controls(P),
                 html.Div([
                     html.Span("Link to this design: ", className="small"),
                     html.Code(id=f"{P}-link", className="small"),
@@ -179,6 +181,18 @@ def simulate_links(texts: dict[str, object]) -> list:
 )
 def simulate_links_callback(*values):
     return simulate_links(dict(zip(FIELD_NAMES, values, strict=True)))
+
+
+@callback(
+    Output(f"{P}-jsbsim-download", "data"),
+    Output(f"{P}-jsbsim-note", "children"),
+    Input(f"{P}-jsbsim-button", "n_clicks"),
+    [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
+    prevent_initial_call=True,
+)
+def jsbsim_download(_n, *values):
+    """The design as a JSBSim aircraft folder (zip), or why not beside the button."""
+    return jsbsim_export.sizing_download(dict(zip(FIELD_NAMES, values, strict=True)))
 
 
 @callback(
