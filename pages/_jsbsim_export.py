@@ -22,7 +22,7 @@ HINT = ("A zip of a JSBSim aircraft folder (mass, inertias, aerodynamics, propel
 def controls(prefix: str) -> html.Div:
     """The button, its note and the download of a page with the id prefix ``prefix``."""
     return html.Div([
-        dbc.Button(BUTTON_TEXT, id=f"{prefix}-jsbsim-button", color="outline-secondary",
+        dbc.Button(BUTTON_TEXT, id=f"{prefix}-jsbsim-button", color="outline-primary",
                    size="sm"),
         html.Div(HINT, id=f"{prefix}-jsbsim-note", className="small text-muted mt-1"),
         dcc.Download(id=f"{prefix}-jsbsim-download"),

@@ -10,6 +10,8 @@ import re
 import zipfile
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from pages import _jsbsim_export as jx
 from pages._forms import DEFAULT_TEXTS
@@ -115,3 +117,25 @@ def test_both_pages_show_the_button_with_what_it_leaves_out(page):
     for name in ("simulate", "sizing"):
         text = str(page(name).layout())
         assert jx.BUTTON_TEXT in text and "not JSBSim's" in text
+
+
+_junk = st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats() \
+    | st.text(max_size=8) | st.lists(st.integers(), max_size=2)
+
+
+@given(st.data())
+@settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+def test_junk_form_values_give_a_download_or_a_note_never_an_exception(data):
+    from pages._simulate_core import CUSTOM_INPUTS, DESIGN_INPUTS
+
+    keys = ("aircraft", "ground_station", *CUSTOM_INPUTS, *DESIGN_INPUTS)
+    values = _simulate(**{k: data.draw(_junk) for k in data.draw(
+        st.lists(st.sampled_from(keys), max_size=4, unique=True))})
+    payload, note = jx.simulate_download(values)
+    assert isinstance(note, str) and note
+    assert payload is None or payload["filename"].endswith(".zip")
+    texts = {**DEFAULT_TEXTS, **{k: data.draw(_junk) for k in data.draw(
+        st.lists(st.sampled_from(sorted(DEFAULT_TEXTS)), max_size=3, unique=True))}}
+    payload, note = jx.sizing_download(texts)
+    assert isinstance(note, str) and note
+    assert payload is None or payload["filename"].endswith(".zip")
