@@ -84,12 +84,12 @@ def _gust_period(text: str) -> float:
     return _number_in(text, 0.05, 60.0, "a time in seconds", "s")
 
 
-def _add_design_options(p: argparse.ArgumentParser) -> None:
+def _add_design_options(p: argparse.ArgumentParser, verb: str = "fly") -> None:
     """The options every command shares: a sized design, the presets' ground station."""
     from simulation.plant.presets import GROUND_STATIONS
 
     p.add_argument("--design", metavar="FILE",
-                   help="fly a sized design instead of a preset: the JSON of one design from "
+                   help=f"{verb} a sized design instead of a preset: the JSON of one design from "
                    "'python -m sizing sweep --format json' ('-': stdin)")
     p.add_argument("--ground-station", choices=tuple(GROUND_STATIONS), default="table-20.2",
                    help="the presets' ground station: Table 20.2 as printed (default) or "
@@ -203,7 +203,7 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("-o", "--output", metavar="DIR", required=True,
                     help="the aircraft folder to write; its name is the JSBSim model's "
                     "(DIR/<name>.xml)")
-    _add_design_options(ex)
+    _add_design_options(ex, "export")
     return parser
 
 
