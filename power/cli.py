@@ -1,5 +1,6 @@
-"""``python -m power curve | yield | sensitivity``: a design's pumping-cycle power curve, its
-year at a site, and the Sobol' indices of that year over uncertain sizing inputs.
+"""``python -m power curve | yield | sensitivity | system``: a design's pumping-cycle power
+curve, its year at a site, the Sobol' indices of that year over uncertain sizing inputs, and
+the design as an awesIO system file.
 
 Bad input prints one line naming it and exits 2.
 """
@@ -140,6 +141,17 @@ def _build_parser() -> _Parser:
                    help="downtime after a failed landing [days] (7)")
     y.add_argument("--format", choices=("text", "json", "csv"), default="text")
     y.add_argument("-o", "--output", metavar="FILE")
+    s = sub.add_parser("system", help="one design as an awesIO system file (system_schema.yml)",
+                       description="One sized design as an awesIO 0.1.0 system file: the wing "
+                       "(fixed_wing), the pumping cycle's tether and winch. What the format "
+                       "cannot hold (the flight controller, the linear take-off system, the "
+                       "generator's type) is left out and stated in the file's metadata.note "
+                       "(docs/power.md, 'awesIO').")
+    _add_design(s)
+    _add_cycle(s)
+    s.add_argument("--name", default=None, metavar="TEXT",
+                   help="metadata.name (default: the span and wing loading)")
+    s.add_argument("-o", "--output", metavar="FILE", help="the YAML file (default: stdout)")
     from power.sensitivity import DEFAULT_ENERGY_ROWS
     from sizing.cli_sensitivity import add_parser as add_sensitivity
 
@@ -382,6 +394,19 @@ def _run_curve(args) -> None:
         _emit(_curve_text(summary, frame), args.output)
 
 
+def _run_system(args) -> None:
+    import yaml
+
+    from power.awesio_system import system_document
+
+    row = _design_row(args)
+    system, _ = _system(args, row)
+    name = args.name or (f"awe-ltol {row['wingspan_m']:g} m, {row['wing_loading_kg_m2']:g} "
+                         "kg/m2")
+    doc = system_document(row, name, system)
+    _emit(yaml.safe_dump(doc, sort_keys=False), args.output)
+
+
 def _site(args):
     from power.site import awesio_site, parse_weibull, table_site, weibull_site
 
@@ -591,6 +616,8 @@ def main(argv: list[str] | None = None) -> int:
             _run_curve(args)
         elif args.command == "sensitivity":
             _run_sensitivity(args)
+        elif args.command == "system":
+            _run_system(args)
         else:
             _run_yield(args)
     except (CliError, PowerInputError) as exc:
