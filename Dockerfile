@@ -45,7 +45,7 @@ subprocess.check_call([sys.executable, '-m', 'pip', 'install', '--no-cache-dir',
 # is compiled here, since the app user cannot write it at run time
 COPY . .
 RUN python -m compileall -q app.py gunicorn.conf.py \
-    figures jobs pages power simulation sizing studies vocabulary web
+    awe_ltol figures jobs pages power simulation sizing studies vocabulary web
 
 USER 10001:10001
 # compile every kernel now, then check that a fresh process loads them all from the cache

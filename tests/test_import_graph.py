@@ -10,7 +10,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 #: the project's packages and top-level modules (tests, benchmarks and scripts stand outside)
 PACKAGES = ("vocabulary", "sizing", "simulation", "power", "studies", "jobs", "figures", "web",
-            "pages")
+            "pages", "awe_ltol")
 TOP_MODULES = ("app",)
 
 #: package -> the project's packages it may import (docs/ARCHITECTURE.md's layers)
@@ -26,6 +26,8 @@ LAYERS: dict[str, set[str]] = {
     "web": {"vocabulary", "sizing", "simulation", "power", "studies", "jobs", "figures", "pages"},
     "pages": {"vocabulary", "sizing", "simulation", "power", "studies", "jobs", "figures", "web"},
     "app": {"vocabulary", "jobs", "pages", "figures", "web"},
+    # the one command and the public API: every command line's entry, the app for serve
+    "awe_ltol": {"vocabulary", "sizing", "simulation", "power", "studies", "jobs", "web"},
 }
 #: inside a package: module prefix -> module prefixes it must not import
 INNER: dict[str, tuple[str, ...]] = {
