@@ -137,7 +137,7 @@ def test_every_package_page_and_asset_comes_from_the_installed_project(installed
     expected = {f"pages.{p.stem}" for p in pages_dir.glob("*.py") if p.stem != "__init__"}
     assert expected <= set(out["modules"]), expected - set(out["modules"])
     assert set(out["pages"]) == {"/", "/sizing", "/design-space", "/simulate", "/campaign",
-                                 "/study", "/power", "/runs"}
+                                 "/study", "/power", "/sensitivity", "/runs"}
     assert set(out["status"].values()) == {200}, out["status"]
 
 
@@ -160,6 +160,32 @@ def test_the_command_lines_run_installed(installed):
     token = _run(installed, "-m", "web.auth", "token", "ci")
     assert token.returncode == 0, token.stderr[-3000:]
     assert token.stdout.startswith("ci:sha256:")
+
+
+def test_the_awe_ltol_command_is_installed(installed):
+    """``[project.scripts]``: the ``awe-ltol`` script beside the installed interpreter, its help
+    and one subcommand run from outside the checkout."""
+    python, _, work = installed
+    script = python.parent / ("awe-ltol.exe" if os.name == "nt" else "awe-ltol")
+    assert script.exists(), sorted(p.name for p in python.parent.iterdir())
+
+    def run(*args):
+        return subprocess.run([str(script), *args], cwd=work, env=_clean_env(),
+                              capture_output=True, text=True, timeout=180)
+
+    top = run("--help")
+    assert top.returncode == 0, top.stderr[-3000:]
+    assert top.stdout.startswith("usage: awe-ltol")
+    for command in ("sizing", "simulate", "study", "power", "auth", "serve"):
+        assert f"    {command} " in top.stdout, command
+    table = run("sizing", "table")
+    assert table.returncode == 0, table.stderr[-3000:]
+    assert "Table 20.1" in table.stdout and "wingspan d (m)" in table.stdout
+    takeoff = run("simulate", "takeoff", "--help")
+    assert takeoff.returncode == 0 and takeoff.stdout.startswith("usage: awe-ltol simulate "
+                                                                 "takeoff"), takeoff.stderr
+    api = _run(installed, "-c", "import awe_ltol.api as a; print(a.__file__)")
+    assert api.returncode == 0 and api.stdout.startswith(str(installed[1])), api.stderr
 
 
 def test_the_checkout_is_not_what_runs(installed):
