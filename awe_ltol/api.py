@@ -31,8 +31,8 @@ import sizing
 from sizing.reference import TABLE_20_1_INPUTS, fig204_inputs
 
 __all__ = ["TABLE_20_1", "Design", "Flight", "Campaign", "Run", "size", "sweep", "solve",
-           "table_20_1", "fig_20_4", "takeoff", "fly", "campaign", "study", "read_run",
-           "list_runs"]
+           "table_20_1", "fig_20_4", "sized_plant", "takeoff", "fly", "campaign", "study",
+           "read_run", "list_runs"]
 
 #: Table 20.1's three aircraft, as sizing inputs ("Aircraft 1" 5 m, "Aircraft 2" 10 m,
 #: "Aircraft 3" 20 m)
@@ -196,6 +196,17 @@ def _aircraft(aircraft: Design | str):
         raise SimulationParameterError("aircraft", aircraft,
                                        f"a Design or a preset, one of {', '.join(PRESETS)}")
     return aircraft, None
+
+
+def sized_plant(design: Design) -> pd.DataFrame:
+    """What the simulation makes of a sized design (:func:`simulation.plant.scaling.
+    plant_for_design`): one row per sized quantity, ``group`` (aircraft, propulsion,
+    ground_station, tether, pattern), ``quantity`` (SI units in the names), ``value``. Raises
+    :class:`simulation.plant.scaling.DesignError` naming why a design cannot be flown."""
+    report = _sized(design).report
+    return pd.DataFrame([(group, name, float(value)) for group, values in report.items()
+                         for name, value in values.items()],
+                        columns=["group", "quantity", "value"])
 
 
 def takeoff(aircraft: Design | str = "heavy", wind_ms: float = 0.0,

@@ -84,6 +84,15 @@ def test_table_20_1_is_a_frame():
     assert {"aircraft", "quantity", "ours", "chapter"} <= set(table.columns)
 
 
+def test_sized_plant_is_a_long_frame(design):
+    plant = api.sized_plant(design)
+    assert list(plant.columns) == ["group", "quantity", "value"]
+    rails = plant.set_index("quantity")["value"]
+    # the sized wing is the design's; the rails at least the design's rail length
+    assert rails["wingspan_m"] == pytest.approx(design.wingspan_m)
+    assert rails["rails_length_m"] >= design.row["rail_length_m"]
+
+
 def test_takeoff_of_the_design(design):
     flight = api.takeoff(design, duration_s=5.0)
     _no_dicts(flight)
