@@ -19,39 +19,89 @@ from power.site import awesio_site
 DATA = Path(__file__).parent / "data"
 FIXTURE = DATA / "wind_resource_minimal.yml"
 
-#: the required structure of awesIO 0.1.0's two schemas, written here by hand from what
-#: awegroup/awesIO's src/awesio/schemas/{wind_resource,power_curves}_schema.yml require (a check
-#: with a second, independent validator; not the schema files themselves)
+#: awesIO 0.1.0's two schemas, transcribed by hand as draft-07 JSON Schema (every required field,
+#: type, range, constant and closed object) from awegroup/awesIO's
+#: src/awesio/schemas/wind_resource_schema.yml (commit 6cd76ceb357c) and power_curves_schema.yml
+#: (commit 120b7417bf38), so a second, independent validator checks what the project reads and
+#: writes; the schema files are not vendored (their repository's licence could not be read).
+#: The wind resource's profiles are ``clusters`` / ``n_clusters`` in that commit and
+#: ``profiles`` / ``n_profiles`` in the draft power/awesio.py follows; the reader takes both, so
+#: the transcription is given for either name.
 _NUMBERS = {"type": "array", "items": {"type": "number"}}
-WIND_RESOURCE_REQUIRED = {
-    "type": "object",
-    "required": ["metadata", "altitudes", "profiles", "probability_matrix"],
-    "properties": {
-        "metadata": {"type": "object", "required": [
-            "name", "description", "note", "awesIO_version", "schema", "n_profiles",
-            "reference_height", "data_source", "time_created"],
-            "properties": {"schema": {"const": "wind_resource_schema.yml"},
-                           "n_profiles": {"type": "integer", "minimum": 1},
-                           "reference_height": {"type": "number", "minimum": 0}}},
-        "altitudes": _NUMBERS,
-        "profiles": {"type": "array", "items": {
-            "type": "object", "required": ["id", "u_normalized", "v_normalized"],
-            "properties": {"id": {"type": "integer", "minimum": 1}}}},
-        "probability_matrix": {"type": "object", "required": ["data"], "properties": {
-            "data": {"type": "array", "items": {"type": "array", "items": _NUMBERS}}}},
-    },
-}
+_STRING = {"type": "string"}
+
+
+def wind_resource_schema(profiles: str = "profiles") -> dict:
+    count = "n_" + profiles
+    bins = {"type": "object", "properties": {"bin_edges": _NUMBERS, "bin_centers": _NUMBERS},
+            "additionalProperties": False}
+    return {
+        "$schema": "http://json-schema.org/draft-07/schema#",
+        "type": "object", "additionalProperties": False,
+        "required": ["metadata", "altitudes", profiles, "probability_matrix"],
+        "properties": {
+            "metadata": {"type": "object", "additionalProperties": True, "required": [
+                "name", "description", "note", "awesIO_version", "schema", count,
+                "reference_height", "data_source", "time_created"], "properties": {
+                **{k: _STRING for k in ("name", "description", "note", "awesIO_version",
+                                        "data_source", "time_created")},
+                "schema": {"type": "string", "const": "wind_resource_schema.yml"},
+                count: {"type": "integer", "minimum": 1},
+                "n_wind_speed_bins": {"type": "integer", "minimum": 1},
+                "n_wind_direction_bins": {"type": "integer", "minimum": 1},
+                "wind_direction_bin_width": {"type": "number", "minimum": 0},
+                "reference_height": {"type": "number", "minimum": 0},
+                "total_samples": {"type": "integer", "minimum": 1},
+                "wind_speed_range": {"type": "array", "minItems": 2, "maxItems": 2},
+                "location": {"type": "object", "additionalProperties": False, "properties": {
+                    "latitude": {"type": "number"}, "longitude": {"type": "number"}}},
+                "altitude_range": {"type": "array"}}},
+            "altitudes": _NUMBERS,
+            "wind_speed_bins": bins, "wind_direction_bins": bins,
+            profiles: {"type": "array", "items": {
+                "type": "object", "additionalProperties": False,
+                "required": ["id", "u_normalized", "v_normalized"], "properties": {
+                    "id": {"type": "integer", "minimum": 1},
+                    "n_samples": {"type": "integer", "minimum": 0},
+                    "frequency": {"type": "number", "minimum": 0, "maximum": 1},
+                    "u_ref_mean": {"type": "number", "minimum": 0},
+                    "u_ref_std": {"type": "number", "minimum": 0},
+                    "v_ref_mean": {"type": "number"},
+                    "v_ref_std": {"type": "number", "minimum": 0},
+                    **{k: _NUMBERS for k in ("u_normalized", "v_normalized",
+                                             "wind_speed_distribution",
+                                             "wind_direction_distribution")}}}},
+            "probability_matrix": {"type": "object", "additionalProperties": False,
+                                   "required": ["data"], "properties": {
+                "description": _STRING, "dimensions": _STRING,
+                "data": {"type": "array", "items": {"type": "array", "items": _NUMBERS}}}},
+        },
+    }
+
+
+WIND_RESOURCE_REQUIRED = wind_resource_schema()
 POWER_CURVES_REQUIRED = {
+    "$schema": "http://json-schema.org/draft-07/schema#",
     "type": "object",
     "required": ["metadata", "altitudes", "reference_wind_speeds", "power_curves"],
     "properties": {
         "metadata": {"type": "object", "required": [
             "name", "description", "note", "awesIO_version", "schema", "time_created",
             "model_config"],
-            "properties": {"schema": {"const": "power_curves_schema.yml"},
+            "properties": {**{k: _STRING for k in ("name", "description", "note",
+                                                   "awesIO_version", "time_created")},
+                           "schema": {"type": "string", "const": "power_curves_schema.yml"},
                            "model_config": {"type": "object"},
                            "wind_resource": {"type": "object",
-                                             "required": ["reference_height"]}}},
+                                             "required": ["reference_height"], "properties": {
+                               "n_clusters": {"type": "integer", "minimum": 1},
+                               "reference_height": {"type": "number", "minimum": 0},
+                               "location": {"type": "object", "additionalProperties": False,
+                                            "properties": {"latitude": {"type": "number"},
+                                                           "longitude": {"type": "number"}}},
+                               "time_range": {"type": "object", "properties": {
+                                   "start_date": _STRING, "end_date": _STRING}},
+                               "data_source": _STRING}}}},
         "altitudes": _NUMBERS,
         "reference_wind_speeds": _NUMBERS,
         "power_curves": {"type": "array", "items": {
@@ -60,11 +110,24 @@ POWER_CURVES_REQUIRED = {
                 "profile_id": {"type": "integer", "minimum": 1},
                 "probability_weight": {"type": "number", "minimum": 0, "maximum": 1},
                 "wind_profile": {"type": "object",
-                                 "required": ["u_normalized", "v_normalized"]},
+                                 "required": ["u_normalized", "v_normalized"],
+                                 "properties": {"u_normalized": _NUMBERS,
+                                                "v_normalized": _NUMBERS}},
                 "wind_speed_data": {"type": "array", "items": {
                     "type": "object", "required": ["wind_speed", "performance"],
-                    "properties": {"wind_speed": {"type": "number", "minimum": 0},
-                                   "performance": {"type": "object"}}}}}}},
+                    "properties": {
+                        "wind_speed": {"type": "number", "minimum": 0},
+                        "performance": {"type": "object", "properties": {
+                            "power": {"type": "object", "properties": {
+                                k: {"type": "number"} for k in (
+                                    "average_cycle_power", "average_reel_out_power",
+                                    "average_reel_in_power")}},
+                            "timing": {"type": "object", "properties": {
+                                k: {"type": "number", "minimum": 0} for k in (
+                                    "reel_out_time", "reel_in_time", "cycle_time")}}}}}}}}}},
+        "time_history": {"type": "object", "required": ["channels", "filename"],
+                         "properties": {"channels": {"type": "array", "items": _STRING},
+                                        "filename": _STRING}},
     },
 }
 
@@ -206,6 +269,41 @@ def test_broken_wind_resource_names_the_field(tmp_path, case):
     _one_line_naming(error, field)
     with pytest.raises(PowerInputError):
         awesio_site(_write(tmp_path, doc))
+
+
+#: the cases above that break a rule of the published schema itself (the others break this
+#: project's checks beyond it: shapes, sums, orders, finiteness, versions, the metadata's counts)
+SCHEMA_RULES = [
+    "missing metadata", "missing reference height", "missing time_created", "missing profiles",
+    "missing matrix", "missing matrix data", "missing u", "reference height text",
+    "reference height negative", "n_profiles a bool", "n_profiles 1.5", "schema name",
+    "name a number", "latitude text", "extra key in a profile", "profile id 0",
+    "altitude text", "frequency above 1", "matrix text", "matrix extra key",
+]
+
+
+def test_the_schema_transcriptions_are_draft_07():
+    for schema in (WIND_RESOURCE_REQUIRED, wind_resource_schema("clusters"),
+                   POWER_CURVES_REQUIRED):
+        jsonschema.Draft7Validator.check_schema(schema)
+
+
+@pytest.mark.parametrize("case", SCHEMA_RULES)
+def test_what_the_reader_refuses_the_schema_refuses(case):
+    """Each schema rule the reader enforces is the published schema's (the transcription
+    refuses the same document), so its one-line error is the schema's rule, named."""
+    change, _ = BROKEN[case]
+    doc = _fixture()
+    change(doc)
+    assert list(jsonschema.Draft7Validator(WIND_RESOURCE_REQUIRED).iter_errors(doc)), case
+
+
+def test_the_clusters_form_follows_the_schema_of_its_commit(tmp_path):
+    doc = _fixture()
+    doc["clusters"] = doc.pop("profiles")
+    doc["metadata"]["n_clusters"] = doc["metadata"].pop("n_profiles")
+    jsonschema.validate(doc, wind_resource_schema("clusters"))
+    awesio.read_wind_resource(_write(tmp_path, doc))
 
 
 @pytest.mark.parametrize(("text", "field"), [
@@ -436,6 +534,22 @@ PC_BROKEN = {
     "time history without file": (_set({"channels": ["time"]}, "time_history"),
                                   "power_curves.time_history.filename"),
 }
+
+
+#: the power curves cases that break a rule of the published schema itself
+PC_SCHEMA_RULES = [
+    "missing model_config", "missing reference speeds", "schema name",
+    "wind resource without height", "profile id 0", "weight above 1", "u missing",
+    "performance missing", "negative cycle time", "power text", "time history without file",
+]
+
+
+@pytest.mark.parametrize("case", PC_SCHEMA_RULES)
+def test_what_the_power_curves_reader_refuses_the_schema_refuses(case):
+    change, _ = PC_BROKEN[case]
+    doc = copy.deepcopy(awesio.power_curves_document(_curve(), META))
+    change(doc)
+    assert list(jsonschema.Draft7Validator(POWER_CURVES_REQUIRED).iter_errors(doc)), case
 
 
 @pytest.mark.parametrize("case", list(PC_BROKEN))
