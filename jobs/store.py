@@ -10,6 +10,11 @@ Three tables (names prefixed ``jobs_``; on PostgreSQL optionally in their own sc
   units it completed, its summary, the number of attempts (deliveries).
 - ``jobs_tables``: one row per (run_id, chunk_index, table name): the chunk's table as Parquet
   bytes (zstd). A run's table is the concatenation of its chunks' tables in chunk order.
+- ``jobs_counters``: one row per (counter name, labels): counts every process shares (the
+  refused submissions of :mod:`jobs.metrics`).
+
+The schema is versioned by Alembic migrations (:mod:`jobs.migrations`); a Store brings its store
+to this release's revision when it opens it, or refuses (``AWE_DB_MIGRATE``).
 
 Writes are idempotent: a chunk's results are stored by the one transaction that moves its row
 from ``running`` to a final state; a chunk delivered twice is stored once. Finishing a run is a
@@ -57,7 +62,6 @@ from sqlalchemy import (
 )
 from sqlalchemy.engine import Engine
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.schema import CreateSchema
 
 __all__ = ["Store", "RunRecord", "STATES", "FINAL_STATES", "code_version", "database_url",
            "now"]
@@ -188,10 +192,14 @@ def _owner() -> str:
 
 class Store:
     """The run store. ``url``: a SQLAlchemy URL (default :func:`database_url`); ``schema``: a
-    PostgreSQL schema to keep the tables in (default ``AWE_DB_SCHEMA``, else the default schema).
+    PostgreSQL schema to keep the tables in (default ``AWE_DB_SCHEMA``, else the default schema);
+    ``migrate``: ``upgrade`` the store to this release's schema, ``check`` that it is there
+    (else :class:`~jobs.migrations.StoreSchemaError`) or ``none`` (default ``AWE_DB_MIGRATE``,
+    else ``upgrade``).
     """
 
-    def __init__(self, url: str | None = None, schema: str | None = None):
+    def __init__(self, url: str | None = None, schema: str | None = None,
+                 migrate: str | None = None):
         self.url = url or database_url()
         self.schema = schema if schema is not None else (os.environ.get("AWE_DB_SCHEMA") or None)
         driver = _driver_url(self.url)
@@ -247,6 +255,8 @@ class Store:
             #: last sign of life of the worker running the chunk (claim, then every few s)
             Column("heartbeat_at", DateTime),
             Column("finished_at", DateTime),
+            #: seconds from the claim of its last attempt to its results' commit
+            Column("duration_s", Float),
             PrimaryKeyConstraint("run_id", "chunk_index"),
         )
         self.tables = Table(
@@ -258,36 +268,32 @@ class Store:
             Column("data", LargeBinary, nullable=False),
             PrimaryKeyConstraint("run_id", "chunk_index", "name"),
         )
+        self.counters = Table(
+            "jobs_counters", meta,
+            Column("name", String(64), nullable=False),
+            #: ``key=value`` pairs, sorted, comma-separated
+            Column("labels", String(255), nullable=False),
+            Column("value", BigInteger, nullable=False),
+            PrimaryKeyConstraint("name", "labels"),
+        )
         self.metadata = meta
-        self.create()
+        from .migrations import ensure
+
+        try:
+            ensure(self, migrate or os.environ.get("AWE_DB_MIGRATE") or "upgrade")
+        except BaseException:
+            self.engine.dispose()
+            raise
 
     # -- schema --------------------------------------------------------------------------------
 
-    def create(self) -> None:
-        """Create the schema (PostgreSQL) and the tables if they do not exist."""
-        with self.engine.begin() as conn:
-            if not self.is_sqlite:  # web and workers may start at once on a fresh database
-                conn.exec_driver_sql("SELECT pg_advisory_xact_lock(7305481)")
-            if self.schema:
-                conn.execute(CreateSchema(self.schema, if_not_exists=True))
-            self.metadata.create_all(conn)
-            self._add_missing_columns(conn)
-
-    def _add_missing_columns(self, conn) -> None:
-        """Columns added since a store was created (``submitter``): added in place, with
-        their default, so an older store keeps every run."""
-        from sqlalchemy import inspect
-
-        have = {c["name"] for c in inspect(conn).get_columns("jobs_runs", schema=self.schema)}
-        if "submitter" not in have:
-            table = f'"{self.schema}".jobs_runs' if self.schema else "jobs_runs"
-            conn.exec_driver_sql(f"ALTER TABLE {table} ADD COLUMN submitter VARCHAR(255) "
-                                 "NOT NULL DEFAULT ''")
-
     def drop(self) -> None:
         """Drop the tables (and the schema, when the store has its own). Tests use it."""
+        from .migrations import VERSION_TABLE
+
         with self.engine.begin() as conn:
             self.metadata.drop_all(conn)
+            Table(VERSION_TABLE, MetaData(schema=self.schema)).drop(conn, checkfirst=True)
             if self.schema:
                 conn.exec_driver_sql(f'DROP SCHEMA IF EXISTS "{self.schema}" CASCADE')
 
@@ -467,10 +473,15 @@ class Store:
         blobs = {name: (len(frame), _to_parquet(frame)) for name, frame in tables.items()}
         state = "partial" if partial else "done"
         with self.engine.begin() as conn:
+            started = conn.execute(select(self.chunks.c.started_at).where(
+                self.chunks.c.run_id == run_id, self.chunks.c.chunk_index == index)) \
+                .scalar_one_or_none()
+            t = now()
             res = conn.execute(update(self.chunks).where(
                 self.chunks.c.run_id == run_id, self.chunks.c.chunk_index == index,
                 self.chunks.c.state == "running").values(
-                state=state, units=units, summary=_clean_json(summary), finished_at=now()))
+                state=state, units=units, summary=_clean_json(summary), finished_at=t,
+                duration_s=None if started is None else (t - started).total_seconds()))
             if res.rowcount == 0:
                 return False
             if blobs:
@@ -534,6 +545,30 @@ class Store:
             rows = conn.execute(select(self.chunks.c.state, func.count()).where(
                 self.chunks.c.run_id == run_id).group_by(self.chunks.c.state)).all()
         return {state: int(n) for state, n in rows}
+
+    # -- shared counters ------------------------------------------------------------------------
+
+    def increment(self, name: str, labels: dict[str, str], by: int = 1) -> None:
+        """Add ``by`` to counter ``name`` with ``labels`` (one atomic upsert: every process of
+        a deployment counts into the same row)."""
+        if self.is_sqlite:
+            from sqlalchemy.dialects.sqlite import insert as dialect_insert
+        else:
+            from sqlalchemy.dialects.postgresql import insert as dialect_insert
+        key = ",".join(f"{k}={labels[k]}" for k in sorted(labels))[:255]
+        stmt = dialect_insert(self.counters).values(name=name, labels=key, value=by)
+        with self.engine.begin() as conn:
+            conn.execute(stmt.on_conflict_do_update(
+                index_elements=["name", "labels"],
+                set_={"value": self.counters.c.value + stmt.excluded.value}))
+
+    def counter_values(self, name: str) -> list[tuple[dict[str, str], int]]:
+        """``(labels, value)`` of every row of counter ``name``."""
+        with self.engine.connect() as conn:
+            rows = conn.execute(select(self.counters.c.labels, self.counters.c.value).where(
+                self.counters.c.name == name).order_by(self.counters.c.labels)).all()
+        return [(dict(p.split("=", 1) for p in labels.split(",") if "=" in p), int(value))
+                for labels, value in rows]
 
     # -- results -------------------------------------------------------------------------------
 
