@@ -175,7 +175,32 @@ class JobService:
                submitter: str = "") -> str:
         """Validate, store a queued run, hand its chunks to the backend; returns the job id.
         Raises :class:`QueueFull` (nothing stored) when MAX_ACTIVE_JOBS jobs, or
-        MAX_ACTIVE_JOBS_PER_USER of this submitter's, are queued or running."""
+        MAX_ACTIVE_JOBS_PER_USER of this submitter's, are queued or running. A refusal is
+        counted in the store (:meth:`refused`)."""
+        try:
+            return self._submit(kind, params, submitter)
+        except JobParamsError:
+            self.refused("bad_params", kind)
+            raise
+        except QueueFull:
+            self.refused("queue_full", kind)
+            raise
+        except BackendUnavailable:
+            self.refused("backend_unavailable", kind)
+            raise
+
+    def refused(self, reason: str, kind: object = None) -> None:
+        """Count a refused submission in the store, where every process of a deployment
+        counts (:mod:`jobs.metrics`); a store that does not answer loses the count, never the
+        refusal's own answer."""
+        label = kind if isinstance(kind, str) and kind in kinds_module.KINDS else "unknown"
+        try:
+            self.store.increment("submissions_refused", {"reason": reason, "kind": label})
+        except Exception as err:
+            log.warning("could not count a refused submission (%s): %s", reason,
+                        str(err).splitlines()[0] if str(err) else type(err).__name__)
+
+    def _submit(self, kind: str, params: Mapping[str, Any] | None, submitter: str) -> str:
         job_kind, normal = self.validate(kind, params)
         plan = job_kind.plan(normal)
         units = int(sum(job_kind.units(normal, c) for c in plan))

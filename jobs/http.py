@@ -165,6 +165,7 @@ def _add_job_routes(bp: Blueprint, svc: Callable[[], JobService]) -> None:
     def submit_job():
         body, refused = _job_request()
         if refused is not None:
+            svc().refused("bad_request")
             return refused
         # the user the app's access control (webauth) let in, "" when it is off
         job_id = svc().submit(body["kind"], body.get("params", {}),

@@ -45,6 +45,7 @@ from sqlalchemy import (
     Column,
     DateTime,
     Float,
+    Index,
     Integer,
     LargeBinary,
     MetaData,
@@ -72,6 +73,8 @@ FINAL_STATES = ("succeeded", "failed", "cancelled")
 CHUNK_FINAL = ("done", "partial", "skipped")
 #: the chunk index under which a run's own tables (made at its end) are stored
 SUMMARY_CHUNK = -1
+#: the indexed columns of ``jobs_runs``
+RUN_INDEXES = ("kind", "status", "created_at", "submitter")
 
 
 def now() -> datetime:
@@ -220,17 +223,17 @@ class Store:
         self.runs = Table(
             "jobs_runs", meta,
             Column("id", String(32), primary_key=True),
-            Column("kind", String(64), nullable=False, index=True),
+            Column("kind", String(64), nullable=False),
             Column("params", JSON, nullable=False),
             Column("code_version", String(128), nullable=False),
             Column("seed", BigInteger),
-            Column("status", String(16), nullable=False, index=True),
+            Column("status", String(16), nullable=False),
             Column("units_done", Float, nullable=False, default=0.0),
             Column("units_total", BigInteger, nullable=False),
             Column("unit_name", String(32), nullable=False),
             Column("n_chunks", Integer, nullable=False),
             Column("message", Text, nullable=False, default=""),
-            Column("created_at", DateTime, nullable=False, index=True),
+            Column("created_at", DateTime, nullable=False),
             Column("started_at", DateTime),
             Column("finished_at", DateTime),
             Column("updated_at", DateTime, nullable=False),
@@ -240,7 +243,9 @@ class Store:
             Column("cancel_requested", Boolean, nullable=False, default=False),
             Column("backend", String(32), nullable=False, default=""),
             Column("owner", String(255), nullable=False, default=""),
-            Column("submitter", String(255), nullable=False, default="", index=True),
+            Column("submitter", String(255), nullable=False, default=""),
+            # named as migrations name them (SQLAlchemy's own names carry the schema)
+            *(Index(f"ix_jobs_runs_{c}", c) for c in RUN_INDEXES),
         )
         self.chunks = Table(
             "jobs_chunks", meta,

@@ -6,7 +6,8 @@
                                               # (web.app:server where the project is installed)
 
 ``GET /healthz`` answers 200 when the run store (and the broker, with the Celery backend)
-answers, else 503, with ``{"ok", "store", "broker", "backend"}`` as JSON.
+answers, else 503, with ``{"ok", "store", "broker", "backend"}`` as JSON. ``GET /metrics`` is
+the job layer's Prometheus metrics (:mod:`jobs.metrics`).
 
 The Bootstrap theme (Bootswatch Flatly 5.3.8, MIT) is served from ``web/assets/`` rather than
 a CDN, so the app works offline. Building the app does no physics: the pages' layouts are cheap
@@ -63,6 +64,16 @@ def mount_job_backend(app: Dash, job_service) -> None:
     app.server.extensions["job_backend"] = job_service
     app.server.register_blueprint(create_blueprint(job_service))
     app.server.add_url_rule("/healthz", "healthz", lambda: _healthz(job_service))
+    app.server.add_url_rule("/metrics", "metrics", lambda: _metrics(job_service))
+
+
+def _metrics(job_service):
+    """Prometheus's text format of the job layer's figures, read from the run store
+    (:mod:`jobs.metrics`); behind the login like /api (a scraper sends an API token)."""
+    from jobs.metrics import render
+
+    body, content_type = render(job_service)
+    return flask.Response(body, headers={"Content-Type": content_type})
 
 
 def _healthz(job_service):

@@ -4,8 +4,9 @@
   ``python -m web.auth user NAME``). With it set, every page, every Dash callback and every
   ``/api`` route needs HTTP Basic credentials of a listed user.
 - ``API_TOKENS_FILE``: ``name:sha256:<hex>`` lines (``python -m web.auth token NAME`` makes a
-  token and its line); ``/api`` also accepts ``Authorization: Bearer <token>`` for them. A token
-  is 32 random bytes, so a fast hash suffices (what is stored cannot be replayed).
+  token and its line); ``/api`` and ``/metrics`` (a Prometheus scraper's) also accept
+  ``Authorization: Bearer <token>`` for them. A token is 32 random bytes, so a fast hash
+  suffices (what is stored cannot be replayed).
 - ``/healthz`` stays open: it reveals nothing but "ok".
 
 Wrong or missing credentials answer 401 with ``WWW-Authenticate`` and nothing else: no page,
@@ -32,6 +33,8 @@ __all__ = ["Credentials", "load", "install", "current_user", "AuthConfigError"]
 REALM = "awe-ltol"
 #: paths that never need credentials
 OPEN_PATHS = ("/healthz",)
+#: paths outside /api that take an API token too (and answer 401 as JSON, as /api does)
+TOKEN_PATHS = ("/api", "/metrics")
 
 
 class AuthConfigError(ValueError):
@@ -149,7 +152,7 @@ def install(server, creds: Credentials | None) -> None:
     def _authenticate():
         if request.path in OPEN_PATHS:
             return None
-        api = request.path.startswith("/api/") or request.path == "/api"
+        api = request.path.startswith("/api/") or request.path in TOKEN_PATHS
         header = request.headers.get("Authorization", "")
         if api and header[:7].lower() == "bearer ":
             name = creds.check_token(header[7:].strip())

@@ -93,16 +93,23 @@ def _legacy_revision(connection: Connection, schema: str | None) -> str | None:
 
 
 def _stamp_legacy(connection: Connection, schema: str | None, revision: str) -> None:
-    """A store made before migrations: record the revision its tables show. The store then
-    added ``submitter`` without its index; a store of that kind gets the index here."""
+    """A store made before migrations: its indexes named as migrations name them, then the
+    revision its tables show recorded. Before migrations, SQLAlchemy named an index after the
+    schema too (``ix_<schema>_jobs_runs_kind`` in a PostgreSQL schema: renamed), and the store
+    added ``submitter`` without its index (created)."""
     from alembic import command
 
-    inspector = inspect(connection)
-    if revision == "0002" and "ix_jobs_runs_submitter" not in {
-            i["name"] for i in inspector.get_indexes("jobs_runs", schema=schema)}:
-        table = f'"{schema}".jobs_runs' if schema else "jobs_runs"
-        connection.exec_driver_sql(f"CREATE INDEX ix_jobs_runs_submitter ON {table} "
-                                   "(submitter)")
+    have = {i["name"] for i in inspect(connection).get_indexes("jobs_runs", schema=schema)}
+    table = f'"{schema}".jobs_runs' if schema else "jobs_runs"
+    columns = ("kind", "status", "created_at") + (("submitter",) if revision == "0002" else ())
+    for column in columns:
+        name, old = f"ix_jobs_runs_{column}", f"ix_{schema}_jobs_runs_{column}"
+        if name in have:
+            continue
+        if schema and old in have:
+            connection.exec_driver_sql(f'ALTER INDEX "{schema}"."{old}" RENAME TO "{name}"')
+        else:
+            connection.exec_driver_sql(f'CREATE INDEX "{name}" ON {table} ({column})')
     command.stamp(_config(connection, schema), revision)
 
 
