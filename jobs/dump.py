@@ -146,10 +146,10 @@ def _decode(kind: str, row: Any, table: Table, n: int) -> dict:
                         f"release's {table.name} does not (a dump of a newer release?)")
     out = {}
     for column in table.c:
-        if column.name not in row:
-            if column.primary_key or (not column.nullable and column.default is None
-                                      and column.server_default is None):
+        if column.name not in row:  # a dump of an older revision: the column's default
+            if column.primary_key or (not column.nullable and column.default is None):
                 raise DumpError(f"line {n}: the {kind} has no {column.name}")
+            out[column.name] = column.default.arg if column.default is not None else None
             continue
         value = row[column.name]
         try:
@@ -169,7 +169,7 @@ def _decode(kind: str, row: Any, table: Table, n: int) -> dict:
 
 def _fill_duration(chunk: dict) -> None:
     """A chunk of a dump made before revision 0003: its duration as that migration fills it."""
-    if "duration_s" not in chunk and chunk["state"] in ("done", "partial") and \
+    if chunk.get("duration_s") is None and chunk["state"] in ("done", "partial") and \
             chunk.get("started_at") and chunk.get("finished_at"):
         chunk["duration_s"] = (chunk["finished_at"] - chunk["started_at"]).total_seconds()
 
@@ -218,7 +218,8 @@ def _runs(store: Store, path) -> Iterator[tuple[dict, list[dict], list[dict]]]:
         if run is None or row["run_id"] != run["id"]:
             raise DumpError(f"line {n}: a {kind} of run {row['run_id']} outside that run")
         if kind == "chunk":
-            _fill_duration(row)
+            if head["revision"] < "0003":
+                _fill_duration(row)
             chunks.append(row)
             counts["chunks"] += 1
         else:

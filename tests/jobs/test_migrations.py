@@ -77,7 +77,7 @@ def _durations_filled(store: Store) -> None:
     for row in rows:
         if row["state"] in ("done", "partial"):
             expected = (row["finished_at"] - row["started_at"]).total_seconds()
-            assert row["duration_s"] == pytest.approx(expected, abs=1e-3), row
+            assert row["duration_s"] == expected, row
             assert row["duration_s"] > 0
         else:
             assert row["duration_s"] is None, row
