@@ -1,4 +1,5 @@
 # docker compose up -d --build            the web app on :8050, one Celery worker, Redis, PostgreSQL
+#                                          (the migrate one-off upgrades the run store first)
 # docker compose up -d --scale worker=4    four workers (each runs WORKER_CONCURRENCY processes)
 # Configuration: only environment variables, from .env beside this file (copy .env.example).
 # Redis and PostgreSQL are reachable only inside the compose network; runs live in the
@@ -14,6 +15,8 @@ x-app-env: &app-env
   JOBS_STALE_AFTER: ${JOBS_STALE_AFTER:-600}
   LOG_LEVEL: ${LOG_LEVEL:-info}
   LOG_FORMAT: ${LOG_FORMAT:-kv}
+  # web and workers refuse a store not at their release's schema; the migrate service upgrades it
+  AWE_DB_MIGRATE: check
 
 x-app: &app
   build:
@@ -35,9 +38,36 @@ x-app: &app
       condition: service_healthy
       restart: true
 
+# web and workers start once the run store is at their release's schema
+x-migrated: &migrated
+  redis:
+    condition: service_healthy
+    restart: true
+  postgres:
+    condition: service_healthy
+    restart: true
+  migrate:
+    condition: service_completed_successfully
+
 services:
+  # a one-off: the run store's migrations (python -m jobs store upgrade), then it exits
+  migrate:
+    <<: *app
+    command: ["python", "-m", "jobs", "store", "upgrade"]
+    environment:
+      <<: *app-env
+    depends_on:
+      postgres:
+        condition: service_healthy
+    # a failed migration stops the deployment here (docker compose logs migrate), it is not
+    # retried: the store is left as it was (one transaction)
+    restart: "no"
+    healthcheck:
+      disable: true
+
   web:
     <<: *app
+    depends_on: *migrated
     command: ["gunicorn", "--config", "gunicorn.conf.py", "app:server"]
     environment:
       <<: *app-env
@@ -67,6 +97,7 @@ services:
 
   worker:
     <<: *app
+    depends_on: *migrated
     command: ["celery", "-A", "jobs.celery_app", "--quiet", "worker", "--pool=prefork"]
     environment:
       <<: *app-env

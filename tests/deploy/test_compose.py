@@ -31,6 +31,8 @@ from .conftest import (
 )
 
 APP_SERVICES = ("web", "worker")
+#: run to completion before the app services start (the run store's migrations)
+ONE_OFF_SERVICES = ("migrate",)
 #: read by the official images, not by our code (redis: redis-cli; postgres: its entrypoint)
 IMAGE_VARIABLES = {"redis": {"REDISCLI_AUTH"},
                    "postgres": {"POSTGRES_USER", "POSTGRES_PASSWORD", "POSTGRES_DB"}}
@@ -66,7 +68,7 @@ def test_the_schema_rejects_a_broken_file(compose):
 
 
 def test_services_and_named_volumes(compose):
-    assert set(compose["services"]) == {"web", "worker", "redis", "postgres"}
+    assert set(compose["services"]) == {"web", "worker", "migrate", "redis", "postgres"}
     assert set(compose["volumes"]) >= {"pgdata", "redisdata"}
     pg_volumes = compose["services"]["postgres"]["volumes"]
     assert "pgdata:/var/lib/postgresql/data" in pg_volumes
@@ -76,7 +78,7 @@ def test_services_and_named_volumes(compose):
 
 def test_only_web_publishes_a_port_and_it_is_8050(compose):
     services = compose["services"]
-    for name in ("worker", "redis", "postgres"):
+    for name in ("worker", "migrate", "redis", "postgres"):
         assert "ports" not in services[name], f"{name} must not be published"
         assert "network_mode" not in services[name]
     (port,) = services["web"]["ports"]
@@ -89,18 +91,67 @@ def test_only_web_publishes_a_port_and_it_is_8050(compose):
 
 def test_every_service_has_a_healthcheck_and_a_restart_policy(compose):
     for name, service in compose["services"].items():
+        if name in ONE_OFF_SERVICES:  # it runs and exits: no health, never restarted
+            assert service["healthcheck"] == {"disable": True}, name
+            assert service["restart"] == "no", name
+            continue
         check = service.get("healthcheck")
         assert check and check.get("test") and not check.get("disable"), name
         assert check["test"][0] in ("CMD", "CMD-SHELL"), name
         assert service.get("restart") in ("unless-stopped", "always", "on-failure"), name
 
 
-def test_app_services_wait_for_healthy_redis_and_postgres(compose):
+def test_app_services_wait_for_healthy_redis_and_postgres_and_the_migrations(compose):
     for name in APP_SERVICES:
         depends = compose["services"][name]["depends_on"]
-        assert set(depends) == {"redis", "postgres"}, name
-        for dep in depends.values():
-            assert dep["condition"] == "service_healthy", name
+        assert set(depends) == {"redis", "postgres", "migrate"}, name
+        assert depends["redis"]["condition"] == depends["postgres"]["condition"] \
+            == "service_healthy", name
+        assert depends["migrate"]["condition"] == "service_completed_successfully", name
+    assert compose["services"]["migrate"]["depends_on"] == {
+        "postgres": {"condition": "service_healthy"}}
+
+
+def test_migrate_upgrades_the_store_the_app_services_check(compose):
+    """The one-off runs ``python -m jobs store upgrade`` of the same image on the same store;
+    web and workers then refuse a store not at their schema (AWE_DB_MIGRATE=check) rather
+    than migrate it themselves, several at once, from a rolling restart's older image."""
+    services = compose["services"]
+    migrate = services["migrate"]
+    command = migrate["command"]
+    assert command[:3] == ["python", "-m", "jobs"]
+    from jobs.cli import ACTIONS, _parser
+
+    args = _parser().parse_args(command[3:])
+    assert (args.command, args.action) == ("store", "upgrade") and args.action in ACTIONS
+    assert args.revision == "head" and args.url is None and args.schema is None
+    for name in APP_SERVICES:
+        assert services[name]["image"] == migrate["image"]
+        env = services[name]["environment"]
+        assert env["DATABASE_URL"] == migrate["environment"]["DATABASE_URL"], name
+        assert env["AWE_DB_MIGRATE"] == "check", name
+
+
+def test_the_compose_sequence_natively_refuse_migrate_serve(compose, tmp_path):
+    """What compose does, on a SQLite store: the web app with AWE_DB_MIGRATE=check refuses an
+    empty store naming the command, the migrate service's command upgrades it, then the web
+    app starts."""
+    env = {**os.environ, "JOBS_BACKEND": "inline", "AWE_DATA_DIR": str(tmp_path),
+           "PYTHONPATH": str(ROOT), "AWE_DB_MIGRATE": "check"}
+    env.pop("DATABASE_URL", None)
+    serve = [sys.executable, "-c", "from gunicorn.util import import_app; "
+             "import_app('app:server'); print('served')"]
+    refused = subprocess.run(serve, cwd=ROOT, env=env, capture_output=True, text=True,
+                             timeout=300)
+    assert refused.returncode != 0 and "python -m jobs store upgrade" in refused.stderr
+    command = compose["services"]["migrate"]["command"]
+    migrate = subprocess.run([sys.executable, *command[1:]], cwd=ROOT, env=env,
+                             capture_output=True, text=True, timeout=300)
+    assert migrate.returncode == 0 and "upgraded from an empty store" in migrate.stdout, \
+        migrate.stderr[-2000:]
+    served = subprocess.run(serve, cwd=ROOT, env=env, capture_output=True, text=True,
+                            timeout=300)
+    assert served.returncode == 0 and served.stdout.strip() == "served", served.stderr[-2000:]
 
 
 def test_web_and_worker_run_one_image_as_built_here(compose):
@@ -157,7 +208,7 @@ def test_web_healthcheck_module_exists(compose):
 def test_app_environment_is_read_by_the_code(compose):
     """Every variable compose gives the web app and the workers is read by our code."""
     read = variables_read_by_code()
-    for name in APP_SERVICES:
+    for name in APP_SERVICES + ONE_OFF_SERVICES:
         missing = set(compose["services"][name]["environment"]) - read
         assert not missing, f"{name}: {sorted(missing)} are set by compose but never read"
     for name, allowed in IMAGE_VARIABLES.items():
@@ -166,7 +217,7 @@ def test_app_environment_is_read_by_the_code(compose):
 
 def test_app_urls_point_at_the_compose_services(compose_example):
     example = env_example()
-    for name in APP_SERVICES:
+    for name in APP_SERVICES + ONE_OFF_SERVICES:
         env = compose_example["services"][name]["environment"]
         assert env["JOBS_BACKEND"] == "celery"
         redis_url = urlsplit(env["REDIS_URL"])

@@ -92,7 +92,7 @@ class Topology:
             "JOBS_VISIBILITY_TIMEOUT": "60", "JOBS_STALE_AFTER": "600",
             "HOST": "127.0.0.1", "PORT": str(self.port),
             "WEB_CONCURRENCY": "2", "WEB_THREADS": "4", "WORKER_CONCURRENCY": "1",
-            "LOG_LEVEL": "info", "LOG_FORMAT": "kv", "DASH_DEBUG": "1",
+            "LOG_LEVEL": "info", "LOG_FORMAT": "kv", "DASH_DEBUG": "1", "AWE_DB_MIGRATE": "check",
             "PYTHONPATH": str(ROOT), "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
         })
         import hashlib
@@ -117,9 +117,13 @@ class Topology:
 
     def start(self) -> None:
         services = self.compose["services"]
-        for name in ("web", "worker"):  # the test sets every variable compose sets
+        for name in ("web", "worker", "migrate"):  # the test sets every variable compose sets
             missing = set(services[name]["environment"]) - set(self.env)
             assert not missing, f"{name}: compose sets {missing}, the test does not"
+        # compose's one-off first: web and workers refuse a store it has not upgraded
+        migrate = subprocess.run(_resolve(services["migrate"]["command"]), cwd=ROOT,
+                                 env=self.env, capture_output=True, text=True, timeout=300)
+        assert migrate.returncode == 0, migrate.stdout + migrate.stderr
         self.web = Proc("web", _resolve(services["web"]["command"]), self.env,
                         self.log_dir / "web.log")
         self.procs.append(self.web)
