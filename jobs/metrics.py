@@ -72,16 +72,21 @@ class StoreCollector:
         with store.engine.connect() as conn:
             by_state = conn.execute(select(runs.c.kind, runs.c.status, func.count())
                                     .group_by(runs.c.kind, runs.c.status)).all()
-            stored = chunks.c.state.in_(("done", "partial"))
+            # per run first (the chunks' primary key order), then per kind: half the time
+            # of joining every chunk to its run
             timed = chunks.c.duration_s.is_not(None)
-            buckets = [func.sum(case((stored & timed & (chunks.c.duration_s <= b), 1),
-                                     else_=0)) for b in BUCKETS]
+            per_run = select(
+                chunks.c.run_id.label("run_id"), func.sum(chunks.c.units).label("units"),
+                func.sum(case((timed, 1), else_=0)).label("n"),
+                func.sum(func.coalesce(chunks.c.duration_s, 0.0)).label("seconds"),
+                *(func.sum(case((chunks.c.duration_s <= b, 1), else_=0)).label(f"b{i}")
+                  for i, b in enumerate(BUCKETS))).where(
+                chunks.c.state.in_(("done", "partial"))).group_by(chunks.c.run_id).subquery()
             per_kind = conn.execute(select(
-                runs.c.kind, runs.c.unit_name,
-                func.sum(case((stored, chunks.c.units), else_=0.0)),
-                func.sum(case((stored & timed, 1), else_=0)),
-                func.sum(case((stored & timed, chunks.c.duration_s), else_=0.0)), *buckets)
-                .select_from(chunks.join(runs, runs.c.id == chunks.c.run_id))
+                runs.c.kind, runs.c.unit_name, func.sum(per_run.c.units),
+                func.sum(per_run.c.n), func.sum(per_run.c.seconds),
+                *(func.sum(per_run.c[f"b{i}"]) for i in range(len(BUCKETS))))
+                .select_from(per_run.join(runs, runs.c.id == per_run.c.run_id))
                 .group_by(runs.c.kind, runs.c.unit_name)).all()
             oldest = conn.execute(select(func.min(func.coalesce(
                 chunks.c.heartbeat_at, chunks.c.started_at))).where(

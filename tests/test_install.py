@@ -157,6 +157,11 @@ def test_the_command_lines_run_installed(installed):
     assert study.returncode == 0, study.stderr[-3000:]
     assert study.stdout.startswith("usage: python -m studies study")
 
+    # the store's migrations are installed with the package (jobs/migrations/versions)
+    history = _run(installed, "-m", "jobs", "store", "history")
+    assert history.returncode == 0, history.stderr[-3000:]
+    assert history.stdout.startswith("0001 ") and history.stdout.rstrip().endswith("(head)")
+
     token = _run(installed, "-m", "web.auth", "token", "ci")
     assert token.returncode == 0, token.stderr[-3000:]
     assert token.stdout.startswith("ci:sha256:")

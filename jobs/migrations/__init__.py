@@ -16,10 +16,13 @@ roll DDL back): an upgrade that fails leaves the store as it was.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 
 from sqlalchemy import inspect
 from sqlalchemy.engine import Connection
+
+from ..logsetup import event
 
 __all__ = ["VERSION_TABLE", "MODES", "StoreSchemaError", "head", "revisions", "current",
            "ensure", "upgrade"]
@@ -32,6 +35,12 @@ _DIR = Path(__file__).resolve().parent
 #: the advisory lock taken while a PostgreSQL store is created or upgraded (processes that
 #: start together on a fresh database wait for the first one)
 PG_LOCK = 7305481
+
+
+log = logging.getLogger("jobs.migrations")
+# Alembic's own lines (its plugins, the dialect, one per migration) at every start are noise
+# in the app's and the workers' logs: an upgrade logs one store_upgraded event instead
+logging.getLogger("alembic").setLevel(logging.WARNING)
 
 
 class StoreSchemaError(RuntimeError):
@@ -134,7 +143,11 @@ def upgrade(store, revision: str = "head") -> tuple[str | None, str]:
         if before is not None and not _is_stamped(conn, store.schema):
             _stamp_legacy(conn, store.schema, before)
         command.upgrade(_config(conn, store.schema), revision)
-        return before, current(conn, store.schema)
+        after = current(conn, store.schema)
+    if after != before:
+        event(log, "store_upgraded", store=location(store), before=before or "empty",
+              after=after)
+    return before, after
 
 
 def location(store) -> str:
