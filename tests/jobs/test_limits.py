@@ -74,9 +74,13 @@ def test_an_older_store_gains_the_submitter_column(tmp_path):
 
     path = tmp_path / "old.sqlite"
     Store(f"sqlite:///{path}").dispose()
-    with sqlite3.connect(path) as conn:  # the table as a store before this column made it
+    with sqlite3.connect(path) as conn:  # the tables as a store before this column made them
         conn.execute("DROP INDEX ix_jobs_runs_submitter")
         conn.execute("ALTER TABLE jobs_runs DROP COLUMN submitter")
+        # and before migrations (jobs.migrations stamps it 0001 and upgrades it)
+        conn.execute("ALTER TABLE jobs_chunks DROP COLUMN duration_s")
+        conn.execute("DROP TABLE jobs_counters")
+        conn.execute("DROP TABLE jobs_alembic_version")
     store = Store(f"sqlite:///{path}")
     service = JobService(store, InlineBackend(store, run=False))
     job = service.submit("selftest_campaign", FAKE, submitter="ana")
