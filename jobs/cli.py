@@ -107,7 +107,9 @@ def _upgrade(args) -> int:
         before, after = upgrade(store, args.revision)
     finally:
         store.dispose()
-    print(f"{location(store)}: " + (f"at {after}, nothing to do" if before == after else
+    past = f", past {args.revision} (upgrade never goes back)" if args.revision not in (
+        "head", after) else ""
+    print(f"{location(store)}: " + (f"at {after}{past}, nothing to do" if before == after else
                                   f"upgraded from {before or 'an empty store'} to {after}"))
     return 0
 
