@@ -52,7 +52,7 @@ def _embedded_chunk(url: str, schema: str | None, run_id: str, index: int) -> st
 
 def _owner_alive(owner: str) -> bool:
     host, _, pid = owner.rpartition(":")
-    if host != socket.gethostname() or not pid.isdigit():
+    if host != socket.gethostname() or not (pid.isascii() and pid.isdigit()):
         return True  # another machine's process: not ours to judge
     try:
         os.kill(int(pid), 0)

@@ -284,7 +284,7 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
         if x is not None:
             params[name] = x
     seed = texts["seed"].replace(",", "").replace("_", "")
-    if seed.isdigit() and int(seed) <= 2**63 - 1:  # exactly: a float would round big seeds
+    if seed.isascii() and seed.isdigit() and int(seed) <= 2**63 - 1:  # exact, ASCII digits only
         params["seed"] = int(seed)
     else:
         errors["seed"] = (f"seed = {texts['seed']} is not allowed: an integer from 0 to "

@@ -296,7 +296,8 @@ def parse_inputs(values: dict[str, object]) -> JobInputs:
             + (f"within [{lo:g}, {hi:g}] s for a take-off" if not flight else
                f"above 0 and at most {hi:g} s for a full cycle (it ends when it lands; "
                f"{DURATION_DEFAULTS['flight']} s is the cycle's own limit)"))
-    if texts["seed"].isdigit():  # exact: a float loses the last digits of a large seed
+    # exact: a float loses the last digits of a large seed; ASCII digits only ("²" is a digit)
+    if texts["seed"].isascii() and texts["seed"].isdigit():
         numbers["seed"] = int(texts["seed"])
     if "seed" in numbers and not (float(numbers["seed"]).is_integer()
                                   and 0 <= numbers["seed"] <= 2**63 - 1):

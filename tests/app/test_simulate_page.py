@@ -504,3 +504,11 @@ def test_the_final_window_is_named_in_round_metres(default_svc, page, monkeypatc
     figures = sim.landing_view(default_svc, done)[3:]
     text = " ".join(str(f.to_plotly_json()) for f in figures)
     assert "the last 204 m" in text and "203.68" not in text
+
+
+def test_a_superscript_digit_in_the_seed_is_a_message_not_a_crash():
+    """'²'.isdigit() is True in Python but int('²') fails: the seed must be ASCII digits."""
+    from pages._simulate_core import parse_inputs
+
+    checked = parse_inputs({"seed": "²"})
+    assert checked.errors["seed"] and "seed" in checked.errors["seed"]
