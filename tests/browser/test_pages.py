@@ -26,4 +26,5 @@ def test_page_loads_without_console_errors(app_duo, path, ready, name):
         app_duo.wait_for_contains_text("#ds-summary", "designs")
     nav = app_duo.find_elements(".navbar .nav-link")
     assert [n.text for n in nav] == ["Overview", "Sizing", "Design space", "Simulate",
-                                    "Landing campaign", "Design study", "Power & yield", "Runs"]
+                                    "Landing campaign", "Design study", "Power & yield",
+                                    "Sensitivity", "Runs"]

@@ -4,6 +4,7 @@ niceness 10 by default (``JOBS_WORKER_NICE``), under the embedded backend and un
 from __future__ import annotations
 
 import os
+import time
 
 from jobs import JobService
 from jobs.backends import EmbeddedBackend
@@ -30,8 +31,16 @@ def test_embedded_workers_run_at_the_worker_niceness(tmp_path, monkeypatch):
             job = service.submit("selftest_campaign", {"flights": 4, "chunk_flights": 1,
                                                        "sleep_ms": 50})
             assert wait_finished(service, job, 60)["status"] == "succeeded"
-            pids = [p.pid for p in backend._pool._processes.values()]
             expected = max(_nice(0), int(wanted or WORKER_NICE))
+            # a worker the pool has just started may not have run its initialiser yet: each
+            # reaches the worker niceness once it has (within a few seconds)
+            deadline = time.monotonic() + 15.0
+            while True:
+                pids = [p.pid for p in backend._pool._processes.values()]
+                if (pids and all(_nice(pid) == expected for pid in pids)) \
+                        or time.monotonic() > deadline:
+                    break
+                time.sleep(0.1)
             assert pids and all(_nice(pid) == expected for pid in pids), \
                 [(pid, _nice(pid)) for pid in pids]
             assert _nice(0) < expected  # the web (here: the test) process keeps its priority
