@@ -114,6 +114,20 @@ def click(duo, selector: str) -> None:
                               "arguments[0].click();", elem)
 
 
+def wait_until(predicate, timeout: float, what: str):
+    """``predicate()``'s first true value, polled every 0.1 s; an AssertionError naming
+    ``what`` after ``timeout`` seconds."""
+    import time
+
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.1)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
 def text_of(duo, selector: str) -> str:
     """An element's text, or "" while it is being replaced (a graph or a table re-rendering
     makes the element found a moment ago stale)."""

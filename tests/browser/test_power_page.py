@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import re
 import shutil
-import time
 from urllib.parse import parse_qs, urlparse
 
 from selenium.webdriver.common.keys import Keys
@@ -14,7 +13,7 @@ from selenium.webdriver.common.keys import Keys
 from pages._forms import preset_texts
 from pages._power_core import power_link
 
-from .conftest import click, screenshot, severe_logs, text_of
+from .conftest import click, screenshot, severe_logs, text_of, wait_until
 
 CARDS = ("energy", "capacity", "rated", "winds", "launches", "launch_limit")
 
@@ -28,16 +27,6 @@ def _type_into(duo, selector, text):
 
 def _search_params(duo):
     return {k: v[0] for k, v in parse_qs(urlparse(duo.driver.current_url).query).items()}
-
-
-def _wait_until(predicate, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 def _drawn(duo, graph: str) -> int:
@@ -62,7 +51,7 @@ def test_a_design_link_opens_the_page_with_numbers_and_figures(app_duo):
     assert "MWh/yr" in cards["energy"] and "%" in cards["capacity"]
     assert "kW" in cards["rated"] and cards["winds"].count(" / ") == 2
     for graph, traces in (("curve", 5), ("distribution", 3), ("budget", 7)):
-        assert _wait_until(lambda g=graph: _drawn(app_duo, g), 20, graph) == traces
+        assert wait_until(lambda g=graph: _drawn(app_duo, g), 20, graph) == traces
         assert app_duo.find_elements(f"#pw-{graph} .xtitle"), graph
     assert "20 m" in text_of(app_duo, "#pw-design-table")
     app_duo.wait_for_contains_text("#pw-not-simulated", "not simulated")
@@ -93,7 +82,7 @@ def test_the_sizing_page_links_its_design_here(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/sizing?wingspan_m=5")
     app_duo.wait_for_element("#sz-results-table", timeout=20)
     button = app_duo.find_element("#sz-power")
-    _wait_until(lambda: "design.wingspan_m=5" in (button.get_attribute("href") or ""), 10,
+    wait_until(lambda: "design.wingspan_m=5" in (button.get_attribute("href") or ""), 10,
                 "the design in the link")
     click(app_duo, "#sz-power")
     _wait_for_cards(app_duo)

@@ -4,22 +4,11 @@ draws its mu*-sigma plot; the link carries the inputs."""
 
 from __future__ import annotations
 
-import time
 from urllib.parse import parse_qs, urlparse
 
 from selenium.webdriver.common.keys import Keys
 
-from .conftest import click, screenshot, severe_logs, text_of
-
-
-def _wait_until(predicate, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.2)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+from .conftest import click, screenshot, severe_logs, text_of, wait_until
 
 
 def _traces(duo, graph: str) -> int:
@@ -30,11 +19,11 @@ def _traces(duo, graph: str) -> int:
 
 def test_the_page_computes_on_opening_and_marks_a_bad_range(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/sensitivity?samples=1024")
-    _wait_until(lambda: "designs sized" in text_of(app_duo, "#sen-headline"), 60, "indices")
+    wait_until(lambda: "designs sized" in text_of(app_duo, "#sen-headline"), 60, "indices")
     assert "12,288 designs sized" in text_of(app_duo, "#sen-headline")
     assert _traces(app_duo, "sen-indices") == 10
     assert _traces(app_duo, "sen-fig204") == 8
-    _wait_until(lambda: _traces(app_duo, "sen-map") == 1, 30, "the map")
+    wait_until(lambda: _traces(app_duo, "sen-map") == 1, 30, "the map")
     table = text_of(app_duo, "#sen-t201-table")
     assert "added on-board mass dm [kg]" in table and "chapter inside the band" in table
     area = app_duo.find_element("#sen-vary")
@@ -42,7 +31,7 @@ def test_the_page_computes_on_opening_and_marks_a_bad_range(app_duo):
     area.send_keys(Keys.DELETE)
     area.send_keys("drag-coefficient=0.2:0.1")
     app_duo.find_element("#sen-sseed").click()          # leave the area: its text is sent
-    _wait_until(lambda: "is not allowed" in text_of(app_duo, "#sen-vary-feedback"), 20,
+    wait_until(lambda: "is not allowed" in text_of(app_duo, "#sen-vary-feedback"), 20,
                 "the message beside the range")
     assert "reversed" in text_of(app_duo, "#sen-vary-feedback")
     query = parse_qs(urlparse(app_duo.driver.current_url).query)
@@ -54,11 +43,11 @@ def test_the_page_computes_on_opening_and_marks_a_bad_range(app_duo):
 def test_a_small_screening_runs_and_draws_its_plot(app_duo):
     app_duo.wait_for_page(url=app_duo.server_url + "/sensitivity?samples=1024&factors=mass,wind"
                           "&trajectories=2&flights=1")
-    _wait_until(lambda: "= 6 points x 1 flights = 6 flights" in text_of(app_duo,
+    wait_until(lambda: "= 6 points x 1 flights = 6 flights" in text_of(app_duo,
                                                                         "#scr-availability"),
                 30, "the stated flights")
     click(app_duo, "#scr-run")
-    _wait_until(lambda: "6 of 6 flights" in text_of(app_duo, "#scr-outcome"), 240,
+    wait_until(lambda: "6 of 6 flights" in text_of(app_duo, "#scr-outcome"), 240,
                 "the screening")
     assert _traces(app_duo, "scr-figure") == 3         # two factors and the sigma = mu* line
     assert "aircraft mass" in text_of(app_duo, "#scr-morris-table")
