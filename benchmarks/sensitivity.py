@@ -22,7 +22,7 @@ from sizing import SizingInputs, size  # noqa: E402
 from sizing.sensitivity import (  # noqa: E402
     DEFAULT_UNCERTAIN,
     Uncertain,
-    _designs,
+    designs_at,
     sample,
     sizing_sensitivity,
 )
@@ -46,7 +46,7 @@ def main() -> None:
     points = s.stacked()
     sampled = time.perf_counter() - start
     start = time.perf_counter()
-    values = size(_designs(SizingInputs(), UNCERTAIN, points)).as_dict()
+    values = size(designs_at(SizingInputs(), UNCERTAIN, points)).as_dict()
     sized = time.perf_counter() - start
     from SALib.analyze import sobol
 

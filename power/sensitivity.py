@@ -20,9 +20,9 @@ from sizing.sensitivity import (
     DEFAULT_UNCERTAIN,
     SobolResult,
     Uncertain,
-    _check_rows,
-    _check_uncertain,
-    _designs,
+    check_rows,
+    check_uncertain,
+    designs_at,
     sample,
     sobol_indices,
 )
@@ -45,11 +45,11 @@ def energy_sensitivity(site, design: SizingInputs | None = None,
     from power.maps import annual_energy_map
 
     design = design or SizingInputs()
-    _check_uncertain(uncertain)
+    check_uncertain(uncertain)
     d = len(uncertain)
-    _check_rows(rows, d, False)
+    check_rows(rows, d, False)
     s = sample(d, rows, seed, second_order=False)
-    frame = design_frame(_designs(design, uncertain, s.stacked()))
+    frame = design_frame(designs_at(design, uncertain, s.stacked()))
     year = annual_energy_map(frame, site)
     infeasible = 1.0 - float(frame["feasible"].mean())
     names = tuple(u.name for u in uncertain)
@@ -72,9 +72,9 @@ def energy_bands(site, design: SizingInputs | None = None,
     from power.maps import annual_energy_map
 
     design = design or SizingInputs()
-    _check_uncertain(uncertain)
+    check_uncertain(uncertain)
     u = qmc.Sobol(d=len(uncertain), scramble=True, seed=seed).random(draws)
-    year = annual_energy_map(design_frame(_designs(design, uncertain, u)), site)
+    year = annual_energy_map(design_frame(designs_at(design, uncertain, u)), site)
     return {name: tuple(float(q) for q in np.nanquantile(year[name].to_numpy(float),
                                                          [0.05, 0.5, 0.95]))
             for name in ENERGY_OUTPUTS}

@@ -43,6 +43,8 @@ __all__ = [
     "DISTRIBUTIONS", "DEFAULT_UNCERTAIN", "SENSITIVITY_OUTPUTS", "Uncertain", "SobolResult",
     "sample", "sobol_indices", "sizing_sensitivity", "uncertainty_bands", "table201_bands",
     "fig204_bands", "sensitivity_map", "relative", "DEFAULT_SAMPLES", "MAX_SAMPLE_DESIGNS",
+    "designs_at",
+    "check_rows", "check_uncertain",
 ]
 
 #: the distributions an uncertain input may take; LO:HI is read as the text says
@@ -142,7 +144,7 @@ DEFAULT_UNCERTAIN = (
 )
 
 
-def _check_uncertain(uncertain: Sequence[Uncertain]) -> None:
+def check_uncertain(uncertain: Sequence[Uncertain]) -> None:
     if not uncertain:
         raise SizingInputError("vary", "", "at least one uncertain input")
     seen = set()
@@ -283,7 +285,7 @@ def sobol_indices(output: str, inputs: Sequence[str], fA: np.ndarray, fB: np.nda
                        infeasible_share)
 
 
-def _designs(design: SizingInputs, uncertain: Sequence[Uncertain], points: np.ndarray
+def designs_at(design: SizingInputs, uncertain: Sequence[Uncertain], points: np.ndarray
              ) -> SizingInputs:
     """The designs at the unit-cube ``points`` (..., D): the uncertain inputs from their
     distributions, the rest from ``design`` (broadcast)."""
@@ -313,7 +315,7 @@ class SizingSensitivity:
         return pd.concat([r.frame() for r in self.results.values()], ignore_index=True)
 
 
-def _check_rows(rows: int, dimensions: int, second_order: bool) -> None:
+def check_rows(rows: int, dimensions: int, second_order: bool) -> None:
     if not isinstance(rows, int | np.integer) or rows < 8:
         raise SizingInputError("samples", rows, "an integer >= 8 (a power of 2)")
     if rows & (rows - 1):
@@ -340,7 +342,7 @@ def uncertainty_bands(design: SizingInputs, uncertain: Sequence[Uncertain] = DEF
     """The 5-50-95 % quantiles of ``outputs`` for ``design`` (any broadcast shape: one band per
     design) over ``draws`` quasi-random draws of the uncertain inputs; with the infeasible share.
     Columns: the design's index ``design``, output, p5, p50, p95, infeasible_share."""
-    _check_uncertain(uncertain)
+    check_uncertain(uncertain)
     d = len(uncertain)
     u = qmc.Sobol(d=d, scramble=True, seed=seed).random(draws)        # (draws, D)
     shape = design.shape
@@ -376,15 +378,15 @@ def sizing_sensitivity(design: SizingInputs | None = None,
     if math.prod(design.shape) != 1:
         raise SizingInputError("design", f"{math.prod(design.shape)} designs",
                                "one design (scalar inputs)")
-    _check_uncertain(uncertain)
+    check_uncertain(uncertain)
     for o in outputs:
         if o not in SENSITIVITY_OUTPUTS:
             raise SizingInputError("outputs", o, "among " + ", ".join(SENSITIVITY_OUTPUTS))
     d = len(uncertain)
-    _check_rows(rows, d, second_order)
+    check_rows(rows, d, second_order)
     s = sample(d, rows, seed, second_order)
     stack = s.stacked()
-    sized = size(_designs(design, uncertain, stack), ground_power_form).as_dict()
+    sized = size(designs_at(design, uncertain, stack), ground_power_form).as_dict()
     feasible = np.asarray(sized["feasible"]).reshape(-1)
     width = 2 * d + 2 if second_order else d + 2
     infeasible = 1.0 - float(feasible.mean())
@@ -484,12 +486,12 @@ def sensitivity_map(base: SizingInputs, axes: Mapping[str, Sequence[float]], out
         raise SizingInputError("output", output, "one of " + ", ".join(SENSITIVITY_OUTPUTS))
     if len(axes) != 2:
         raise SizingInputError("axes", list(axes), "two inputs")
-    _check_uncertain(uncertain)
+    check_uncertain(uncertain)
     for name in axes:
         if name in {u.name for u in uncertain}:
             raise SizingInputError(name, "an axis", "an axis or an uncertain input, not both")
     d = len(uncertain)
-    _check_rows(rows, d, False)
+    check_rows(rows, d, False)
     (xname, xs), (yname, ys) = ((k, np.asarray(v, float)) for k, v in axes.items())
     cells = xs.size * ys.size
     if cells * rows * (d + 2) > MAX_SAMPLE_DESIGNS:

@@ -15,7 +15,7 @@ from power.maps import annual_energy_map
 from power.sensitivity import energy_bands, energy_sensitivity
 from power.site import weibull_site
 from sizing import SizingInputs
-from sizing.sensitivity import DEFAULT_UNCERTAIN, Uncertain, _designs, sample
+from sizing.sensitivity import DEFAULT_UNCERTAIN, Uncertain, designs_at, sample
 from sizing.sweep import design_frame
 
 SITE = weibull_site(8.5, 2.0)
@@ -25,7 +25,7 @@ def test_the_energy_indices_are_salibs_on_the_same_sample():
     uncertain = DEFAULT_UNCERTAIN[2:]                     # C_D,eq, c_v, propeller efficiency
     res = energy_sensitivity(SITE, SizingInputs(), uncertain, rows=64, seed=3)
     s = sample(len(uncertain), 64, 3, second_order=False)
-    year = annual_energy_map(design_frame(_designs(SizingInputs(), uncertain, s.stacked())),
+    year = annual_energy_map(design_frame(designs_at(SizingInputs(), uncertain, s.stacked())),
                              SITE)
     problem = {"num_vars": 3, "names": [u.name for u in uncertain], "bounds": [[0, 1]] * 3}
     theirs = salib_sobol.analyze(problem, year["annual_energy_MWh"].to_numpy(float),

@@ -15,7 +15,7 @@ from sizing import SizingInputError, SizingInputs, size
 from sizing.sensitivity import (
     DEFAULT_UNCERTAIN,
     Uncertain,
-    _designs,
+    designs_at,
     printed_resolution,
     sample,
     sensitivity_map,
@@ -68,7 +68,7 @@ def test_same_indices_as_salib_on_the_same_sample():
     design = SizingInputs(wingspan_m=5.0, viscous_friction_kg_s=0.1)
     res = sizing_sensitivity(design, DEFAULT_UNCERTAIN, rows=1024, seed=5)
     s = sample(len(DEFAULT_UNCERTAIN), 1024, 5, True)
-    values = size(_designs(design, DEFAULT_UNCERTAIN, s.stacked())).as_dict()
+    values = size(designs_at(design, DEFAULT_UNCERTAIN, s.stacked())).as_dict()
     problem = {"num_vars": len(DEFAULT_UNCERTAIN), "bounds": [[0, 1]] * len(DEFAULT_UNCERTAIN),
                "names": [u.name for u in DEFAULT_UNCERTAIN]}
     for output in ("ground_power_W", "onboard_power_W", "added_mass_kg"):
@@ -91,7 +91,7 @@ def test_indices_match_a_brute_force_variance_decomposition():
     u, w = 0.5 * (nodes + 1.0), 0.5 * weights
     U1, U2 = np.meshgrid(u, u, indexing="ij")
     grid = np.stack([U1.reshape(-1), U2.reshape(-1)], axis=-1)
-    f = size(_designs(SizingInputs(), (cd, eta), grid)).onboard_power_W.reshape(60, 60)
+    f = size(designs_at(SizingInputs(), (cd, eta), grid)).onboard_power_W.reshape(60, 60)
     W = np.outer(w, w)
     mean = np.sum(W * f)
     var = np.sum(W * (f - mean) ** 2)
@@ -113,7 +113,7 @@ def test_infeasible_samples_are_counted_and_the_indices_use_whole_feasible_rows(
     battery = Uncertain("battery_energy_density_Wh_kg", 20.0, 250.0)
     res = sizing_sensitivity(heavy, (motor, battery), rows=1024, seed=2)
     s = sample(2, 1024, 2, True)
-    feasible = size(_designs(heavy, (motor, battery), s.stacked())).feasible.reshape(1024, 6)
+    feasible = size(designs_at(heavy, (motor, battery), s.stacked())).feasible.reshape(1024, 6)
     assert res.infeasible_share == pytest.approx(1.0 - feasible.mean())
     assert 0.0 < res.infeasible_share < 1.0
     pg = res.results["ground_power_W"]
