@@ -70,6 +70,9 @@ def main() -> None:
                     help="fly the designs the circuit's budget or the wind limit refuses too "
                          "(ScalingRules.circuit_height_loss_altitudes = 0, max_wind_fraction "
                          "= 10)")
+    ap.add_argument("--within-limit", action="store_true",
+                    help="fly a design the wind limit refuses at the winds within its limit "
+                         "(the others are listed), instead of refusing it whole")
     args = ap.parse_args()
 
     from simulation.campaign import campaign_tasks, run_campaign
@@ -86,8 +89,17 @@ def main() -> None:
             print(f"{name}  infeasible: {err}", flush=True)
             continue
         design = DesignInputs.from_mapping(row)
+        winds = args.winds
         try:
-            plant_for_design(design).check_winds(args.winds)
+            sized = plant_for_design(design)
+            if args.within_limit:
+                winds = [w for w in args.winds if w <= sized.max_wind_ms]
+                if len(winds) < len(args.winds):
+                    print(f"{name}  flown at {winds} m/s only: the wind limit is "
+                          f"{sized.max_wind_ms:.3g} m/s", flush=True)
+                if not winds:
+                    continue
+            sized.check_winds(winds)
         except (SimulationParameterError, ArithmeticError) as err:
             print(f"{name}  refused: {err}", flush=True)
             if not args.no_budget:
@@ -95,7 +107,7 @@ def main() -> None:
             design = (design, ScalingRules(circuit_height_loss_altitudes=0.0,
                                            max_wind_fraction=10.0))
         t0 = time.perf_counter()
-        tasks = campaign_tasks(["design"], args.winds, args.flights, args.seed,
+        tasks = campaign_tasks(["design"], winds, args.flights, args.seed,
                                "scheduled+go-around", "uniform", design=design)
         flights = run_campaign(tasks, workers=args.workers).flights
         counts = collections.Counter(flights["outcome"])

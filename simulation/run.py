@@ -225,7 +225,7 @@ def design_controllers(
             "air_density_kg_m3", plant.environment.air_density_kg_m3, "> 0 to design the LQR"
         )
     overrides = {name: getattr(settings, name) for name in
-                 ("takeoff_travel_m", "brake_margin_m", "initial_slack_m")
+                 ("takeoff_travel_m", "brake_margin_m", "initial_slack_m", "tension_ref_N")
                  if getattr(settings, name) is not None}
     if settings.slide_loop_with_aircraft:
         overrides["slide_design_mass_kg"] = plant.aircraft.mass_kg

@@ -69,6 +69,9 @@ class RunSettings:
     #: cradle carries 5-6 times its own mass, and the loop designed empty overshot the rear
     #: end on a retried take-off)
     slide_loop_with_aircraft: bool = False
+    #: the winch's tension set-point in flight (None: :func:`design_ground_station`'s 10 % of
+    #: the weight) [N]
+    tension_ref_N: float | None = None
 
     def __post_init__(self) -> None:
         if not 1e-4 <= self.dt_s <= 0.01:
@@ -83,7 +86,8 @@ class RunSettings:
             )
         if self.takeoff_retries < 0:
             raise SimulationParameterError("takeoff_retries", self.takeoff_retries, ">= 0")
-        for name in ("takeoff_travel_m", "initial_slack_m", "liftoff_speed_ramp_ms2"):
+        for name in ("takeoff_travel_m", "initial_slack_m", "liftoff_speed_ramp_ms2",
+                     "tension_ref_N"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0.0):
                 raise SimulationParameterError(name, value, "a finite number > 0 or None")
@@ -256,6 +260,28 @@ class StationSettings:
     winch_hold_brake: bool = False
     #: gain G of the winch's tension feedback in flight [-]
     winch_tension_gain: float = 20.0
+    #: the catch's slide slows as the tension rises past this, and stops at twice it, in
+    #: weights (0: it keeps its speed; a sized design: 0.5, below the hold's 2.5): a slide
+    #: running at half the reel-in speed outran a light aircraft slowing in a head wind, and
+    #: the taut tether's tension read as a go-around [-]
+    catch_soft_tension_weights: float = 0.0
+    #: the winch holds a longer tether by the way the slide loses while it speeds up,
+    #: (v_slide^2 / a_slide), so that the slack pulley still meets the aircraft at the catch
+    #: point (a sized design; the presets' slide is at speed within centimetres): a small
+    #: fast design met the lagging pulley 4 m early, still above its cradle, and overran it
+    catch_slide_lag: bool = False
+    #: the winch holds only when the tether's elevation at the pulley (its angle sensor) puts
+    #: the aircraft within twice the go-around monitor's height limit (``go_around_dh_m``) of
+    #: the glide line at its distance, and a hold is released when it climbs above it (a
+    #: sized design; off: the paid-out length alone): a go-around climbing low over a
+    #: long-rail station otherwise met the held winch [-]
+    hold_glide_check: bool = False
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.catch_soft_tension_weights)
+                and self.catch_soft_tension_weights >= 0.0):
+            raise SimulationParameterError("catch_soft_tension_weights",
+                                           self.catch_soft_tension_weights, ">= 0 (0: off)")
 
 
 @dataclass(frozen=True)

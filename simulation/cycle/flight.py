@@ -168,6 +168,7 @@ class CycleFlight:
         c[H.C_T_GAIN] = cycle.station.winch_tension_gain
         c[H.C_CATCH_REACH] = cycle.station.catch_reach_m
         c[H.C_HOLD_BRAKE] = 1.0 if cycle.station.winch_hold_brake else 0.0
+        c[H.C_SLIDE_T_SOFT] = cycle.station.catch_soft_tension_weights * weight_N
         self.c = c
 
     def fly(self) -> Result:

@@ -56,6 +56,15 @@ class GroundStationLogic:
         self.release_m = cycle.approach.release_m
         self.flight_gain = cycle.station.winch_tension_gain
         self.hold_max_N = flight.hold_max_N
+        # the catch's slide, empty, at full torque (CycleSettings.station.catch_slide_lag)
+        self.slide_lag = cycle.station.catch_slide_lag
+        self.slide_accel = gs.drum_peak_torque_Nm / self.r2 / (
+            gs.slide_mass_kg + gs.drum_inertia_kgm2 / self.r2**2)
+        # the glide line the hold is checked against (CycleSettings.station.hold_glide_check)
+        self.glide_check = cycle.station.hold_glide_check
+        self.glide_tan = math.tan(cycle.glide.glide_angle_rad)
+        self.aim_x, self.aim_h = flight.aim.x_m, -flight.aim.z_m
+        self.glide_margin_m = 2.0 * cycle.go_around.dh_m
         self.retrier = TakeoffRetries(self.rear, gsd.takeoff_travel_m, cycle.takeoff_retries,
                                       flight.settings.retry_wait_s)
         self.state = StationState.TAKEOFF
@@ -96,7 +105,8 @@ class GroundStationLogic:
         if self.state is StationState.RETURNING or self.state is StationState.WAITING:
             self._tension_or_hold(flight, s)
         elif (self.state is StationState.CATCH and s.free
-              and H.tension_of(x, flight.p) > self.hold_max_N):
+              and (H.tension_of(x, flight.p) > self.hold_max_N
+                   or (self.glide_check and not self._on_glide(flight, x)))):
             self._release_hold(flight, t)
         if s.ph is Phase.TOUCHDOWN and slide_at_rest:
             flight.touchdown["slide_stop_x_m"] = self.rear + self.r2 * x[H.X_TH2]
@@ -132,17 +142,33 @@ class GroundStationLogic:
         c[H.C_T_GAIN] = self.approach_gain if landing else self.flight_gain
         reel_in = max(-x[H.X_DTH1] * self.r1, 0.0)
         stopping = 1.5 * reel_in**2 / (2.0 * self.winch_accel)
-        if self.armed_length and lp - stopping <= design.hold_length_m:
+        hold = design.hold_length_m
+        if self.slide_lag:
+            # the pulley lags v^2 / (2 a) behind the taut tether while the slide speeds up
+            # to v, and the aircraft meets it twice that early
+            hold += (0.5 * reel_in) ** 2 / self.slide_accel
+        if (self.armed_length and lp - stopping <= hold
+                and (not self.glide_check or self._on_glide(flight, x))):
             # the winch stops at the hold length; the slide runs at half the speed the
             # tether was reeled in at, so the held tether stays as it is and the pulley
             # meets the aircraft at X = x_winch + hold length
             self.state = StationState.CATCH
             c[H.C_WINCH_MODE] = H.WINCH_HOLD
-            c[H.C_WINCH_REF] = (design.hold_length_m - self.l0_init) / self.r1
+            c[H.C_WINCH_REF] = (hold - self.l0_init) / self.r1
             c[H.C_SLIDE_MODE] = H.SLIDE_SPEED
             c[H.C_SLIDE_REF] = 0.5 * reel_in
             flight.events.append(Event(s.t, "winch_stop", {"paid_out_m": lp,
                                                            "reel_in_ms": reel_in}))
+
+    def _on_glide(self, flight, x) -> bool:
+        """The tether's elevation at the pulley (its angle sensor) and its free length put the
+        aircraft within ``glide_margin_m`` above the glide line at its distance."""
+        _, _, free, _, _, ez = H.tether_geometry(x, flight.p)
+        height = -ez * free
+        behind = math.sqrt(max(free * free - height * height, 0.0))
+        x_slide = self.rear + self.r2 * x[H.X_TH2]
+        line = self.aim_h + self.glide_tan * max(self.aim_x - (x_slide - behind), 0.0)
+        return height <= line + self.glide_margin_m
 
     def _release_hold(self, flight, t: float) -> None:
         """The held winch pays out again: the aircraft is climbing away (a go-around)."""

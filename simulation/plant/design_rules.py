@@ -255,6 +255,16 @@ class ScalingRules:
     #: climb when it decayed and touched the ground in 6 of 10 flights at 0 m/s (none of 30
     #: at 0-6 m/s with full thrust) [-]
     liftoff_thrust_fraction: float = 1.0
+    #: the winch's tension set-point in flight is at most this fraction of the slide's peak
+    #: force (else the presets' 10 % of the weight): behind the rails both of the tether's
+    #: runs pull the waiting slide back, and the tension loop overshoots its set-point by
+    #: about 17 %; at 10 % of the weight a 2 kg/m^2 wing's slide (0.22 weights) was pulled
+    #: past the rails' rear end in 3 of 20 approaches [-]
+    slide_hold_tension_fraction: float = 0.35
+    #: the catch's slide slows from this tension and stops at twice it, in weights
+    #: (``CycleSettings.station.catch_soft_tension_weights``; well below the hold's 2.5, well
+    #: above the approach's 0.02) [-]
+    catch_soft_tension_weights: float = 0.5
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
@@ -280,6 +290,20 @@ class ScalingRules:
     #: and 17 of 20 (0 and 6 m/s) on another, 0.73 19 of 30, 0.78 9 of 30, 0.82 1-2 of 10
     #: per span; the presets fly 6 m/s at 0.41 and 0.59 of theirs [-]
     max_wind_fraction: float = 0.65
+    #: the circuit's wind limit: in a mean wind w the chapter's gusts (``circuit_gust_fraction``
+    #: of w, a new one every ``circuit_gust_period_s``) take that much airspeed away each
+    #: period, and regaining it costs m a w / P of the thrust left at the far corner; what is
+    #: left must still be this fraction of the tether's drag there. Measured at 3-6 m/s
+    #: (best controller, 20 flights each, docs/simulation.md "Circuits and the tether's
+    #: drag"): at 0.18 and below the designs crashed in the far turn in 2-10 of 20 flights
+    #: (1 m at 12 and 12.5 kg/m^2, 1.2 m at 14, 1.4 m at 15, all landing 20 of 20 at 4.5 m/s),
+    #: at 0.185-0.19 1.6 m at 16 kg/m^2 landed 58 of 60 (three seeds), 1.2 m at 13 19 of 20
+    #: and 1 m at 11 20 of 20, from 0.2 every design 20 of 20 [-]
+    circuit_gust_thrust_ratio: float = 0.19
+    #: the gusts the circuit's wind limit is sized for: the chapter's uniform disturbance,
+    #: +/- this fraction of the mean wind, a new sample every period [-], [s]
+    circuit_gust_fraction: float = 0.3
+    circuit_gust_period_s: float = 2.0
     #: the better controllers' latch opens at this fraction of the still-air lift-off speed
     #: as airspeed (``CycleSettings.protection.release_airspeed_fraction``; the presets'
     #: 0.9), below the abort speed (``abort_speed_factor``): at 0.9 the 1.6 m wing at 2
@@ -319,6 +343,10 @@ class ScalingRules:
         for name in ("rails_friction_share",):
             if not getattr(self, name) <= 1.0:
                 raise SimulationParameterError(f"rules.{name}", getattr(self, name), "<= 1")
+        if not self.slide_hold_tension_fraction < 0.5:
+            raise SimulationParameterError(
+                "rules.slide_hold_tension_fraction", self.slide_hold_tension_fraction,
+                "< 0.5 (both of the tether's runs pull on the slide)")
         if not self.stall_margin >= 1.0 or not self.abort_speed_factor >= 1.0:
             raise SimulationParameterError("rules.stall_margin / abort_speed_factor",
                                            (self.stall_margin, self.abort_speed_factor), ">= 1")

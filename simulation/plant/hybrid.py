@@ -381,7 +381,10 @@ C_AC_MODE, C_PROP_ON, C_FLAPS_CMD, C_ELE_SLIDE, C_V_RELEASE = range(12, 17)
 C_WINCH_REF, C_HOLD_T_MAX, C_TD_ARMED, C_CATCH_REACH, C_HOLD_BRAKE = range(17, 22)
 #: the cradle's latch opens at an airspeed (1) rather than a slide speed (0)
 C_LATCH_AIR = 22
-NC = 23
+#: the catch's slide speed falls from ``C_SLIDE_REF`` at this tension to zero at twice it
+#: (0: the reference at any tension) [N]
+C_SLIDE_T_SOFT = 23
+NC = 24
 #: slide loop modes: torque off / position loop / brake (speed loop to rest, gain ``C_SLIDE_KD``)
 #: / speed loop to ``C_SLIDE_REF`` read as a speed [m/s] (the landing's catch)
 SLIDE_OFF, SLIDE_POSITION, SLIDE_BRAKE, SLIDE_SPEED = 0, 1, 2, 3
@@ -521,8 +524,13 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
     elif c[C_SLIDE_MODE] == SLIDE_BRAKE:
         tau2 = -c[C_SLIDE_KD] * x[X_DTH2]
     elif c[C_SLIDE_MODE] == SLIDE_SPEED:
-        # speed loop to the reference speed C_SLIDE_REF [m/s] (same gain as the brake)
-        tau2 = c[C_SLIDE_KD] * (c[C_SLIDE_REF] / r2 - x[X_DTH2])
+        # speed loop to the reference speed C_SLIDE_REF [m/s] (same gain as the brake); a
+        # taut tether slows it (the slide outruns a decelerating aircraft), C_SLIDE_T_SOFT
+        v_ref = c[C_SLIDE_REF]
+        soft = c[C_SLIDE_T_SOFT]
+        if soft > 0.0 and tension > soft:
+            v_ref = v_ref * max(0.0, 2.0 - tension / soft)
+        tau2 = c[C_SLIDE_KD] * (v_ref / r2 - x[X_DTH2])
     if c[C_SLIDE_MODE] != SLIDE_OFF and c[C_BRAKE_ON] > 0.0 and vs > 0.0:
         # the aircraft's mass counts once it is on the slide or about to be caught
         loaded = mode == MODE_ON_SLIDE or c[C_TD_ARMED] > 0.0

@@ -129,17 +129,36 @@ class SizedDesign:
         of its pattern airspeed) [m/s]."""
         return self.report["pattern"]["max_wind_ms"]
 
+    def _gust_thrust_needed(self, wind_ms: float) -> float:
+        """The peak thrust whose far-corner margin meets the circuit's wind limit at
+        ``wind_ms`` (``ScalingRules.circuit_gust_*``) [N]."""
+        rules, pattern = self.rules, self.report["pattern"]
+        mass = self.plant.aircraft.mass_kg
+        need = (rules.circuit_gust_thrust_ratio * pattern["far_corner_tether_drag_N"]
+                + mass * rules.circuit_gust_fraction * wind_ms / rules.circuit_gust_period_s)
+        return self.report["propulsion"]["peak_thrust_N"] + need - pattern["thrust_left_N"]
+
     def check_winds(self, winds_ms, name: str = "wind") -> None:
         """Refuse a mean wind above :attr:`max_wind_ms`, naming it and the limit."""
-        limit = self.max_wind_ms
+        limit, pattern = self.max_wind_ms, self.report["pattern"]
         for wind in winds_ms:
-            if not float(wind) <= limit:
-                raise DesignError(
-                    name, float(wind),
-                    f"at most {limit:.3g} m/s for this design: "
-                    f"{self.rules.max_wind_fraction:g} of its "
-                    f"{self.report['aircraft']['pattern_airspeed_ms']:.3g} m/s pattern airspeed "
-                    "(ScalingRules.max_wind_fraction); in a stronger wind its circuit stalls")
+            if float(wind) <= limit:
+                continue
+            if limit < pattern["airspeed_wind_limit_ms"]:
+                why = (f"in a stronger wind the chapter's gusts ({self.rules.circuit_gust_fraction:g}"
+                       " of the wind) leave less than "
+                       f"{self.rules.circuit_gust_thrust_ratio:g} of the far corner's "
+                       f"{pattern['far_corner_tether_drag_N']:.3g} N of tether drag as thrust "
+                       "(ScalingRules.circuit_gust_thrust_ratio); a peak thrust of at least "
+                       f"{self._gust_thrust_needed(float(wind)):.3g} N, or a smaller circuit, "
+                       "would fly it")
+            else:
+                why = (f"{self.rules.max_wind_fraction:g} of its "
+                       f"{self.report['aircraft']['pattern_airspeed_ms']:.3g} m/s pattern "
+                       "airspeed (ScalingRules.max_wind_fraction); in a stronger wind its "
+                       "circuit stalls")
+            raise DesignError(name, float(wind), f"at most {limit:.3g} m/s for this design: "
+                              + why)
 
 
 def scaled_airframe(span_m: float, aspect_ratio: float, base: Airframe = FOAM_168) -> Airframe:
@@ -509,6 +528,13 @@ class CircuitBudget:
     #: the aircraft's weight [N]
     weight_N: float
 
+    def wind_limit_ms(self, rules: ScalingRules, g: float) -> float:
+        """The strongest mean wind whose gusts leave ``rules.circuit_gust_thrust_ratio`` of
+        the tether's drag as thrust at the far corner (``ScalingRules.circuit_gust_*``) [m/s]."""
+        spare = self.thrust_left_N - rules.circuit_gust_thrust_ratio * self.tether_drag_N
+        per_ms = self.weight_N / g * rules.circuit_gust_fraction / rules.circuit_gust_period_s
+        return max(spare / per_ms, 0.0)
+
     @property
     def height_loss_m(self) -> float:
         """The height the drag the thrust does not cover would cost across the base leg [m]."""
@@ -533,6 +559,13 @@ def _circuit_shape(s: _Scales, gs: GroundStationParams, cycle: CycleSettings, v:
     return far, width
 
 
+def _flight_tension_ref(s: _Scales, gs: GroundStationParams) -> float | None:
+    """The winch's tension set-point in flight when ``ScalingRules.slide_hold_tension_fraction``
+    of the slide's peak force caps it [N]; None: the presets' 10 % of the weight."""
+    cap = s.rules.slide_hold_tension_fraction * gs.drum_peak_torque_Nm / gs.drum_radius_m
+    return cap if cap < TENSION_REF_WEIGHTS * s.weight else None
+
+
 def _circuit_budget(s: _Scales, aircraft: AircraftParams, gs: GroundStationParams,
                     tether: TetherParams, climb: _Climb, cycle: CycleSettings, v: float
                     ) -> CircuitBudget:
@@ -544,8 +577,9 @@ def _circuit_budget(s: _Scales, aircraft: AircraftParams, gs: GroundStationParam
     20 flights, with less height to trade."""
     weight = aircraft.mass_kg * s.g
     drag_per_m = 0.25 * 0.5 * s.rho * tether.drag_coefficient * tether.diameter_m * v * v
+    pull = _flight_tension_ref(s, gs)
     left = (aircraft.peak_thrust_N - weight * climb.cd / climb.cl
-            - TENSION_REF_WEIGHTS * weight)
+            - (TENSION_REF_WEIGHTS * weight if pull is None else pull))
     far, width = _circuit_shape(s, gs, cycle, v)
     budget = CircuitBudget(cycle.circuit.pattern_altitude_m, width, far, drag_per_m * far,
                            left, weight)
@@ -630,6 +664,8 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
                                     rules.launch_gust_fraction * v_pattern),
         "turn_bank_rad": rules.turn_bank_rad, "chapter_turn_bank_rad": rules.chapter_turn_bank_rad,
         "winch_hold_brake": True,
+        "catch_soft_tension_weights": rules.catch_soft_tension_weights,
+        "catch_slide_lag": True, "hold_glide_check": True,
         "release_airspeed_fraction": rules.release_airspeed_fraction,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * st.m_w / (0.1 * s.weight)
                                   - 1.0),
@@ -672,7 +708,8 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
         liftoff_speed_ramp_ms2=rules.liftoff_speed_ramp_g * g, slide_loop_with_aircraft=True,
         release_speed_fraction=min(0.95, max(0.6, latch)),
         liftoff_thrust_fraction=rules.liftoff_thrust_fraction,
-        climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt))
+        climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt),
+        tension_ref_N=_flight_tension_ref(s, st.gs))
     return _apply(run, changes, "run")
 
 
@@ -686,6 +723,7 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
     v_pattern, climb_thrust, v_climb = pattern.v_pattern, climb.thrust_N, climb.speed_ms
     L, x_abort = st.design_travel_m, st.abort_travel_m
     s_dyn, span_scale, froude_time = pattern.s_dyn, s.span_scale, s.froude_time
+    pull = _flight_tension_ref(s, gs)
     return {
         "aircraft": {
             "wingspan_m": airframe.span_m, "aspect_ratio": airframe.aspect_ratio,
@@ -736,6 +774,9 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "breaking_elongation": tether.breaking_elongation,
             "mass_per_length_kg_m": tether.mass_per_length_kg_m,
             "hold_release_tension_N": cycle.station.hold_max_tension_weights * weight,
+            # ScalingRules.slide_hold_tension_fraction: both runs' pull within the slide's hold
+            "flight_tension_ref_N": (TENSION_REF_WEIGHTS * weight if pull is None else pull),
+            "catch_slide_slows_from_N": cycle.station.catch_soft_tension_weights * weight,
         },
         "pattern": {
             "pattern_altitude_m": cycle.circuit.pattern_altitude_m, "length_scale": s_dyn,
@@ -751,7 +792,10 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "circuit_height_loss_m": pattern.budget.height_loss_m,
             "circuit_height_loss_limit_m": s.rules.circuit_height_loss_altitudes
             * pattern.budget.altitude_m,
-            "max_wind_ms": s.rules.max_wind_fraction * v_pattern,
+            "airspeed_wind_limit_ms": s.rules.max_wind_fraction * v_pattern,
+            "circuit_wind_limit_ms": pattern.budget.wind_limit_ms(s.rules, s.g),
+            "max_wind_ms": min(s.rules.max_wind_fraction * v_pattern,
+                               pattern.budget.wind_limit_ms(s.rules, s.g)),
         },
     }
 
