@@ -271,10 +271,11 @@ class StationSettings:
     #: fast design met the lagging pulley 4 m early, still above its cradle, and overran it
     catch_slide_lag: bool = False
     #: the winch holds only when the tether's elevation at the pulley (its angle sensor) puts
-    #: the aircraft within twice the go-around monitor's height limit (``go_around_dh_m``) of
+    #: the aircraft within the go-around monitor's height limit (``go_around_dh_m``) above
     #: the glide line at its distance, and a hold is released when it climbs above it (a
     #: sized design; off: the paid-out length alone): a go-around climbing low over a
-    #: long-rail station otherwise met the held winch [-]
+    #: long-rail station otherwise met the held winch (at twice the limit a 20 m wing's
+    #: go-around, 7 m above the line, was still held) [-]
     hold_glide_check: bool = False
 
     def __post_init__(self) -> None:

@@ -56,15 +56,18 @@ class GroundStationLogic:
         self.release_m = cycle.approach.release_m
         self.flight_gain = cycle.station.winch_tension_gain
         self.hold_max_N = flight.hold_max_N
-        # the catch's slide, empty, at full torque (CycleSettings.station.catch_slide_lag)
+        # the catch's slide, empty (CycleSettings.station.catch_slide_lag): its speed loop's
+        # gain, inertia and torque limit, and the high level's period (its latency)
         self.slide_lag = cycle.station.catch_slide_lag
-        self.slide_accel = gs.drum_peak_torque_Nm / self.r2 / (
-            gs.slide_mass_kg + gs.drum_inertia_kgm2 / self.r2**2)
+        self.slide_kd = flight.c[H.C_SLIDE_KD]
+        self.slide_inertia = gs.drum_inertia_kgm2 + gs.slide_mass_kg * self.r2**2
+        self.slide_torque = gs.drum_peak_torque_Nm
+        self.tick_s = flight.dt
         # the glide line the hold is checked against (CycleSettings.station.hold_glide_check)
         self.glide_check = cycle.station.hold_glide_check
         self.glide_tan = math.tan(cycle.glide.glide_angle_rad)
         self.aim_x, self.aim_h = flight.aim.x_m, -flight.aim.z_m
-        self.glide_margin_m = 2.0 * cycle.go_around.dh_m
+        self.glide_margin_m = cycle.go_around.dh_m
         self.retrier = TakeoffRetries(self.rear, gsd.takeoff_travel_m, cycle.takeoff_retries,
                                       flight.settings.retry_wait_s)
         self.state = StationState.TAKEOFF
@@ -144,9 +147,10 @@ class GroundStationLogic:
         stopping = 1.5 * reel_in**2 / (2.0 * self.winch_accel)
         hold = design.hold_length_m
         if self.slide_lag:
-            # the pulley lags v^2 / (2 a) behind the taut tether while the slide speeds up
-            # to v, and the aircraft meets it twice that early
-            hold += (0.5 * reel_in) ** 2 / self.slide_accel
+            # while the slide speeds up it falls behind the taut tether's pulley, while the
+            # braking winch reels in ``stopping`` more, half of which the pulley gains: the
+            # aircraft meets a slack pulley twice the difference early
+            hold += max(2.0 * self.slide_lag_m(0.5 * reel_in) - stopping, 0.0)
         if (self.armed_length and lp - stopping <= hold
                 and (not self.glide_check or self._on_glide(flight, x))):
             # the winch stops at the hold length; the slide runs at half the speed the
@@ -159,6 +163,18 @@ class GroundStationLogic:
             c[H.C_SLIDE_REF] = 0.5 * reel_in
             flight.events.append(Event(s.t, "winch_stop", {"paid_out_m": lp,
                                                            "reel_in_ms": reel_in}))
+
+    def slide_lag_m(self, speed_ms: float) -> float:
+        """How far the empty slide falls behind a pulley running at ``speed_ms`` from rest
+        while its speed loop (gain K_d, torque limit) takes it there, one high-level period
+        late [m]: at full torque up to the speed where the loop leaves the limit, then with
+        the loop's time constant J / K_d."""
+        omega, kd = speed_ms / self.r2, self.slide_kd
+        accel = self.slide_torque / self.slide_inertia  # rad/s^2 at full torque
+        omega_1 = max(omega - self.slide_torque / kd, 0.0) if kd > 0.0 else omega
+        t_1 = omega_1 / accel
+        tail = (omega - omega_1) * self.slide_inertia / kd if kd > 0.0 else 0.0
+        return self.r2 * (omega * t_1 - 0.5 * accel * t_1 * t_1 + tail) + speed_ms * self.tick_s
 
     def _on_glide(self, flight, x) -> bool:
         """The tether's elevation at the pulley (its angle sensor) and its free length put the

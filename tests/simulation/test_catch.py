@@ -108,13 +108,13 @@ def _glide_height(flight, behind_m: float) -> float:
 
 def test_the_winch_holds_only_for_an_aircraft_on_the_glide_line():
     hold = None
-    for height_above_line, holds in ((0.0, True), (0.5, True), (5.0, False)):
+    for dh_above_line, holds in ((0.0, True), (0.9, True), (1.1, False), (10.0, False)):
         flight = _flight(hold_glide_check=True)
-        hold = flight.design.hold_length_m
+        hold, dh = flight.design.hold_length_m, flight.cycle.go_around.dh_m
         behind = hold - (flight.station.rear - flight.plant.ground_station.winch_x_m)
-        _place(flight, behind, _glide_height(flight, behind) + height_above_line, hold - 0.01)
+        _place(flight, behind, _glide_height(flight, behind) + dh_above_line * dh, hold - 0.01)
         flight.station.step(flight, _sense(flight))
-        assert (flight.station.state is StationState.CATCH) is holds, height_above_line
+        assert (flight.station.state is StationState.CATCH) is holds, dh_above_line
     # without the check the paid-out length alone decides, as before
     flight = _flight()
     _place(flight, 20.0, 30.0, hold - 0.01)
@@ -130,30 +130,42 @@ def test_a_held_winch_lets_go_of_an_aircraft_climbing_above_the_glide_line():
     _place(flight, behind, _glide_height(flight, behind), hold - 0.01)
     flight.station.step(flight, _sense(flight))
     assert flight.station.state is StationState.CATCH
-    # a go-around: 2 go-around height limits above the line is the limit, 3 are past it
+    # a go-around: the go-around monitor's height limit above the line is the hold's limit
     dh = flight.cycle.go_around.dh_m
-    _place(flight, behind, _glide_height(flight, behind) + 1.5 * dh, hold - 0.01)
+    _place(flight, behind, _glide_height(flight, behind) + 0.5 * dh, hold - 0.01)
     assert H.tension_of(flight.x, flight.p) == 0.0
     flight.station.step(flight, _sense(flight))
     assert flight.station.state is StationState.CATCH
-    _place(flight, behind, _glide_height(flight, behind) + 3.0 * dh, hold - 0.01)
+    _place(flight, behind, _glide_height(flight, behind) + 1.5 * dh, hold - 0.01)
     flight.station.step(flight, _sense(flight))
     assert flight.station.state is StationState.RETURNING
     assert flight.events[-1].kind == "catch_aborted"
     assert flight.c[H.C_WINCH_MODE] == H.WINCH_TENSION
 
 
-@pytest.mark.parametrize("reel_in", [4.0, 12.0])
-def test_the_catch_lag_holds_the_tether_longer_by_the_slides_speed_up(reel_in):
-    gs = plant_preset("light").ground_station
-    accel = gs.drum_peak_torque_Nm / gs.drum_radius_m / (
-        gs.slide_mass_kg + gs.drum_inertia_kgm2 / gs.drum_radius_m**2)
-    lag = (0.5 * reel_in) ** 2 / accel
-    for compensate, extra in ((False, 0.0), (True, lag)):
+def test_the_slide_lag_is_the_speed_loops_integral_error():
+    """The lag of the slide's speed loop from rest, in closed form, against the loop
+    integrated in small steps (J dw/dt = sat(K_d (w_ref - w)), started one period late)."""
+    station = _flight().station
+    r2, inertia, kd = station.r2, station.slide_inertia, station.slide_kd
+    for speed in (0.5, 4.0, 12.0):
+        omega_ref, omega, lag, dt = speed / r2, 0.0, speed * station.tick_s, 1e-5
+        for _ in range(int(2.0 / dt)):
+            torque = max(-station.slide_torque, min(station.slide_torque,
+                                                     kd * (omega_ref - omega)))
+            lag += r2 * (omega_ref - omega) * dt
+            omega += torque / inertia * dt
+        assert station.slide_lag_m(speed) == pytest.approx(lag, rel=2e-3)
+
+
+@pytest.mark.parametrize("reel_in", [4.0, 12.0, 30.0])
+def test_the_catch_lag_holds_the_tether_longer_by_what_the_slide_loses(reel_in):
+    for compensate in (False, True):
         flight = _flight(catch_slide_lag=compensate)
         station = flight.station
-        assert station.slide_accel == pytest.approx(accel)
         stopping = 1.5 * reel_in**2 / (2.0 * station.winch_accel)
+        extra = max(2.0 * station.slide_lag_m(0.5 * reel_in) - stopping, 0.0) \
+            if compensate else 0.0
         hold = flight.design.hold_length_m
         # just short of the trigger: still waiting; just inside it: the hold, longer by the lag
         _place(flight, 30.0, 1.0, hold + extra + stopping + 0.01, reel_in)
@@ -164,6 +176,7 @@ def test_the_catch_lag_holds_the_tether_longer_by_the_slides_speed_up(reel_in):
         assert station.state is StationState.CATCH
         assert flight.c[H.C_WINCH_REF] == pytest.approx((hold + extra - station.l0_init)
                                                         / station.r1)
+    assert extra > 0.0 or reel_in < 30.0  # a fast reel-in does lengthen the hold
 
 
 def test_a_light_wings_flight_tension_is_capped_by_the_slides_hold():
@@ -201,7 +214,6 @@ def test_a_small_fast_wing_is_caught_at_its_catch_point():
     pulley met the aircraft 4 m early, still above its cradle, and the aircraft overran the
     held tether (a tether break in 3 of 10 flights at 0 m/s)."""
     small = _sized(1.0, 12.0)
-    catch_x = small.cycle_settings.station.catch_x_m
     gaps = []
     for seed in (3163663483315803465, 7417701358254835180, 5):
         res = run_flight("design", 0.0, seed, "scheduled+go-around", "uniform",
@@ -209,9 +221,9 @@ def test_a_small_fast_wing_is_caught_at_its_catch_point():
                          cycle=small.cycle_settings, plant=small.plant,
                          airframe=small.airframe)
         assert res.outcome.value == "landed", seed
-        gaps.append(res.metrics["touchdown_x_m"] - catch_x)
-    # caught near the design catch point, not metres before it
-    assert max(abs(g) for g in gaps) < 1.5, gaps
+        gaps.append(res.metrics["catch_gap_m"])
+    # the pulley met the aircraft where it touched down (the cradle moved it centimetres)
+    assert max(abs(g) for g in gaps) < 0.5, gaps
 
 
 def test_a_wind_whose_gusts_the_circuit_cannot_carry_is_refused_naming_the_thrust():
