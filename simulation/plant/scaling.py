@@ -57,7 +57,6 @@ from scipy.optimize import brentq
 from simulation.control.ground_station import TENSION_REF_WEIGHTS
 from simulation.control.guidance import GuidanceGains
 from simulation.control.lqr import DEFAULT_STATE_SCALES
-from simulation.control.pattern import pattern_geometry, turn_radius
 from simulation.errors import SimulationParameterError
 from simulation.plant.aircraft import propeller_power
 from simulation.plant.airframe import (
@@ -68,6 +67,12 @@ from simulation.plant.airframe import (
     drag_coefficient,
     helmbold_lift_slope,
     lift_coefficient,
+)
+from simulation.plant.circuit_budget import (
+    CircuitBudget,
+    circuit_budget,
+    disc_area,
+    flight_tension_ref,
 )
 from simulation.plant.design_rules import (  # re-exported: the types of a sized design
     DESIGN_LIMITS,
@@ -145,8 +150,8 @@ class SizedDesign:
             if float(wind) <= limit:
                 continue
             if limit < pattern["airspeed_wind_limit_ms"]:
-                why = (f"in a stronger wind the chapter's gusts ({self.rules.circuit_gust_fraction:g}"
-                       " of the wind) leave less than "
+                why = ("in a stronger wind the chapter's gusts "
+                       f"({self.rules.circuit_gust_fraction:g} of the wind) leave less than "
                        f"{self.rules.circuit_gust_thrust_ratio:g} of the far corner's "
                        f"{pattern['far_corner_tether_drag_N']:.3g} N of tether drag as thrust "
                        "(ScalingRules.circuit_gust_thrust_ratio); a peak thrust of at least "
@@ -347,11 +352,6 @@ class _Climb:
     cd: float
 
 
-def _disc_area(propeller_diameter_m: float) -> float:
-    """The two propellers' disc area [m^2]."""
-    return 2.0 * math.pi * 0.25 * propeller_diameter_m**2
-
-
 def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
                      ) -> tuple[AircraftParams, _Climb]:
     """Two propellers of c / 2, with the thrust for the climb the guidance flies; the mass
@@ -366,7 +366,7 @@ def _size_propulsion(s: _Scales, af: _SizedAirframe, changes: dict[str, Any]
     climb_thrust = weight * (math.sin(math.radians(rules.climb_angle_deg)) + cd_climb / cl_climb)
     peak_thrust = rules.thrust_margin * climb_thrust
     prop_d = 0.5 * d.chord_m
-    disc = _disc_area(prop_d)
+    disc = disc_area(prop_d)
     peak_power = float(propeller_power(peak_thrust, rules.power_speed_factor * v_climb, rho,
                                        disc, d.propeller_efficiency))
     jxx, jyy, jzz = scaled_inertias(s.mass, s.span_scale)
@@ -512,109 +512,6 @@ def _size_tether(s: _Scales, changes: dict[str, Any]) -> TetherParams:
 
 
 @dataclass(frozen=True)
-class CircuitBudget:
-    """The circuit's thrust budget at its far corner
-    (``ScalingRules.circuit_height_loss_altitudes``)."""
-
-    #: the circuit's altitude [m] and its width, the base leg's length [m]
-    altitude_m: float
-    base_leg_m: float
-    #: the far corner's distance from the winch (the tether paid out there) [m]
-    far_corner_m: float
-    #: the tether's drag there at the pattern airspeed, the tether across the flight [N]
-    tether_drag_N: float
-    #: the peak thrust less the aircraft's drag and the winch's pull at the pattern airspeed [N]
-    thrust_left_N: float
-    #: the aircraft's weight [N]
-    weight_N: float
-
-    def wind_limit_ms(self, rules: ScalingRules, g: float) -> float:
-        """The strongest mean wind whose gusts leave ``rules.circuit_gust_thrust_ratio`` of
-        the tether's drag as thrust at the far corner (``ScalingRules.circuit_gust_*``) [m/s]."""
-        spare = self.thrust_left_N - rules.circuit_gust_thrust_ratio * self.tether_drag_N
-        per_ms = self.weight_N / g * rules.circuit_gust_fraction / rules.circuit_gust_period_s
-        return max(spare / per_ms, 0.0)
-
-    @property
-    def height_loss_m(self) -> float:
-        """The height the drag the thrust does not cover would cost across the base leg [m]."""
-        return max(self.tether_drag_N - self.thrust_left_N, 0.0) / self.weight_N \
-            * self.base_leg_m
-
-
-def _circuit_shape(s: _Scales, gs: GroundStationParams, cycle: CycleSettings, v: float
-                   ) -> tuple[float, float]:
-    """The farthest corner of the circuit from the winch and its width (the base leg) [m]
-    (the circuit of :func:`simulation.cycle.design.circuit`, with either controller's aim)."""
-    radius = turn_radius(v, cycle.circuit.bank_limit_rad, s.g)
-    aim_z = -gs.cg_height_on_slide_m + cycle.glide.aim_below_cradle_m
-    far = width = 0.0
-    for lead in (cycle.glide.aim_lead_m, cycle.glide.aim_lead_precise_m):
-        pattern = pattern_geometry(radius, cycle.circuit.pattern_altitude_m,
-                                   cycle.circuit.climb_angle_rad, cycle.glide.glide_angle_rad,
-                                   cycle.station.catch_x_m - lead, aim_z)
-        far = max(far, *(math.dist((w.x_m, w.y_m, w.z_m), (gs.winch_x_m, 0.0, 0.0))
-                         for w in pattern.corners))
-        width = max(width, *(abs(w.y_m) for w in pattern.corners))
-    return far, width
-
-
-def _flight_tension_ref(s: _Scales, gs: GroundStationParams) -> float | None:
-    """The winch's tension set-point in flight when ``ScalingRules.slide_hold_tension_fraction``
-    of the slide's peak force caps it [N]; None: the presets' 10 % of the weight."""
-    cap = s.rules.slide_hold_tension_fraction * gs.drum_peak_torque_Nm / gs.drum_radius_m
-    return cap if cap < TENSION_REF_WEIGHTS * s.weight else None
-
-
-def _circuit_budget(s: _Scales, aircraft: AircraftParams, gs: GroundStationParams,
-                    tether: TetherParams, climb: _Climb, cycle: CycleSettings, v: float
-                    ) -> CircuitBudget:
-    """The circuit's thrust budget; a :class:`DesignError` naming the numbers that would fix
-    it when the circuit misses ``ScalingRules.circuit_height_loss_altitudes``.
-
-    Lowering the circuit, which shortens its glide and so its down-wind leg, was tried and
-    does not help: the 1.6 m wing at 17-19 kg/m^2 lowered to 15 m still crashed in 7-20 of
-    20 flights, with less height to trade."""
-    weight = aircraft.mass_kg * s.g
-    drag_per_m = 0.25 * 0.5 * s.rho * tether.drag_coefficient * tether.diameter_m * v * v
-    pull = _flight_tension_ref(s, gs)
-    left = (aircraft.peak_thrust_N - weight * climb.cd / climb.cl
-            - (TENSION_REF_WEIGHTS * weight if pull is None else pull))
-    far, width = _circuit_shape(s, gs, cycle, v)
-    budget = CircuitBudget(cycle.circuit.pattern_altitude_m, width, far, drag_per_m * far,
-                           left, weight)
-    limit = s.rules.circuit_height_loss_altitudes * budget.altitude_m
-    if limit == 0.0 or budget.height_loss_m <= limit:
-        return budget
-    raise DesignError("design.peak_thrust_N", round(aircraft.peak_thrust_N, 3),
-                      _cannot_fly_text(s, aircraft, climb, budget, limit))
-
-
-def _cannot_fly_text(s: _Scales, aircraft: AircraftParams, climb: _Climb,
-                     budget: CircuitBudget, limit_m: float) -> str:
-    """Why the circuit cannot be flown, and the peak thrust (power) or circuit that would."""
-    d = s.d
-    # the thrust left at which the height lost across the base leg is the limit
-    covered = budget.tether_drag_N - limit_m * budget.weight_N / budget.base_leg_m
-    need = aircraft.peak_thrust_N + covered - budget.thrust_left_N
-    disc = _disc_area(aircraft.propeller_diameter_m)
-    power = float(propeller_power(need, s.rules.power_speed_factor * climb.speed_ms, s.rho, disc,
-                                  aircraft.propeller_efficiency))
-    far_max = (budget.thrust_left_N + limit_m * budget.weight_N / budget.base_leg_m) \
-        / (budget.tether_drag_N / budget.far_corner_m)
-    return (f"at least {need:.3g} N to fly the circuit: at its far corner, "
-            f"{budget.far_corner_m:.0f} m from the winch, the tether's drag at the pattern "
-            f"airspeed is {budget.tether_drag_N:.3g} N and the thrust left after the aircraft's "
-            f"drag and the winch's pull {budget.thrust_left_N:.3g} N; across the "
-            f"{budget.base_leg_m:.0f} m base leg the difference would cost "
-            f"{budget.height_loss_m:.0f} m of height, more than the {limit_m:.0f} m "
-            f"(ScalingRules.circuit_height_loss_altitudes x the {budget.altitude_m:g} m "
-            f"circuit); a peak on-board power of {power:.3g} W against the sized "
-            f"{aircraft.propeller_power_W:.3g} W (Eq. 20.7: {d.onboard_power_W:.3g} W), or a "
-            f"circuit whose far corner is at most {far_max:.0f} m")
-
-
-@dataclass(frozen=True)
 class _Pattern:
     #: the pattern's airspeed [m/s], the landing's length scale and the Froude time [-], the
     #: circuit's altitude [m]
@@ -681,7 +578,7 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
         * froude_time,
     }
     cycle = base_cycle.replace_flat(**cycle_values)
-    budget = _circuit_budget(s, aircraft, st.gs, tether, climb, cycle, v_pattern)
+    budget = circuit_budget(s, aircraft, st.gs, tether, climb, cycle, v_pattern)
     cycle = _apply_flat(cycle, changes)
     return cycle, _Pattern(v_pattern, s_dyn, budget.altitude_m, budget)
 
@@ -709,7 +606,7 @@ def _size_run(s: _Scales, af: _SizedAirframe, st: _SizedStation, pattern: _Patte
         release_speed_fraction=min(0.95, max(0.6, latch)),
         liftoff_thrust_fraction=rules.liftoff_thrust_fraction,
         climb_waypoint_m=(climb_alt * 250.0 / 30.0, -climb_alt),
-        tension_ref_N=_flight_tension_ref(s, st.gs))
+        tension_ref_N=flight_tension_ref(s, st.gs))
     return _apply(run, changes, "run")
 
 
@@ -723,7 +620,7 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
     v_pattern, climb_thrust, v_climb = pattern.v_pattern, climb.thrust_N, climb.speed_ms
     L, x_abort = st.design_travel_m, st.abort_travel_m
     s_dyn, span_scale, froude_time = pattern.s_dyn, s.span_scale, s.froude_time
-    pull = _flight_tension_ref(s, gs)
+    pull = flight_tension_ref(s, gs)
     return {
         "aircraft": {
             "wingspan_m": airframe.span_m, "aspect_ratio": airframe.aspect_ratio,
