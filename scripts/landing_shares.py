@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import math
 import sys
 import time
 
@@ -71,8 +72,8 @@ def main() -> None:
                          "(ScalingRules.circuit_height_loss_altitudes = 0, max_wind_fraction "
                          "= 10)")
     ap.add_argument("--within-limit", action="store_true",
-                    help="fly a design the wind limit refuses at the winds within its limit "
-                         "(the others are listed), instead of refusing it whole")
+                    help="fly a design the wind limit refuses a wind at its limit instead "
+                         "(rounded down to 0.1 m/s; listed), rather than refusing it whole")
     args = ap.parse_args()
 
     from simulation.campaign import campaign_tasks, run_campaign
@@ -93,12 +94,11 @@ def main() -> None:
         try:
             sized = plant_for_design(design)
             if args.within_limit:
-                winds = [w for w in args.winds if w <= sized.max_wind_ms]
-                if len(winds) < len(args.winds):
-                    print(f"{name}  flown at {winds} m/s only: the wind limit is "
+                at_limit = math.floor(10.0 * sized.max_wind_ms) / 10.0
+                winds = sorted({w if w <= sized.max_wind_ms else at_limit for w in args.winds})
+                if winds != sorted(args.winds):
+                    print(f"{name}  flown at {winds} m/s: the wind limit is "
                           f"{sized.max_wind_ms:.3g} m/s", flush=True)
-                if not winds:
-                    continue
             sized.check_winds(winds)
         except (SimulationParameterError, ArithmeticError) as err:
             print(f"{name}  refused: {err}", flush=True)

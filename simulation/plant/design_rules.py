@@ -204,8 +204,13 @@ class ScalingRules:
     #: the winch's viscous friction as a fraction of its inertia (Table 20.2: 0.04 / 0.08) [1/s]
     winch_friction_per_inertia_s: float = 0.5
     #: a take-off that does not lift off may accelerate to this multiple of v* before the
-    #: rails must stop it (the heavy preset's rails allow 1.07) [-]
-    abort_speed_factor: float = 1.1
+    #: rails must stop it (the heavy preset's rails allow 1.07). At 1.1, a downdraft of 0.3
+    #: m/s at a light wing's v* of 9.5 m/s (the chapter's zero-wind gusts are +/-1 m/s) kept
+    #: the lift below the weight up to the rails' top speed: 25 retried take-offs in 20
+    #: flights of a 17.7 m wing at 5.4 kg/m^2, one flight aborted after 8 retries; at 1.2, 6
+    #: retries and none aborted (seed 6007; four other designs of 1.6-18.5 m: 21 retries
+    #: against 9). Rails 20 % longer; the lift-off in still air is unchanged [-]
+    abort_speed_factor: float = 1.2
     #: rails' width per metre of span (Table 20.2: 0.4 m at 1.68 m) [-]
     rails_width_per_span: float = 0.4 / 1.68
     #: tether: breaking strength and modulus of a braided UHMWPE (Dyneema SK75) rope: the
