@@ -329,8 +329,14 @@ class ProtectionSettings:
     #: the cradle's latch opens at this fraction of the still-air lift-off speed as
     #: airspeed along the rails [-]
     release_airspeed_fraction: float = 0.9
+    #: ... and at most at this multiple of it, whatever the head wind (0: no cap, the
+    #: presets'; the head wind otherwise adds to the latch's airspeed) [-]
+    release_airspeed_cap: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.release_airspeed_cap) and self.release_airspeed_cap >= 0.0):
+            raise SimulationParameterError("release_airspeed_cap", self.release_airspeed_cap,
+                                           ">= 0 (0: no cap)")
         object.__setattr__(self, "vertical_gust_feedforward_phases",
                            tuple(str(v) for v in self.vertical_gust_feedforward_phases))
         for name in self.vertical_gust_feedforward_phases:

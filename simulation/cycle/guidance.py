@@ -198,7 +198,12 @@ class PreciseGuidance(ChapterGuidance):
             # at an airspeed along the rails (the aircraft's air data), so that a tail gust
             # keeps it shut: the slide speed alone let a 2.4 m/s tail gust and an up-gust lift
             # the heavy aircraft off at 9.3 m/s airspeed in still air, and it sank back
-            flight.c[H.C_V_RELEASE] = max(setup.release_speed_ms + flight.wind.speed_ms,
+            latch = setup.release_speed_ms + flight.wind.speed_ms
+            if cycle.protection.release_airspeed_cap > 0.0:
+                # a head wind near a light wing's lift-off speed held it down lifting three
+                # times its weight, at an airspeed the slide could not reach against its drag
+                latch = min(latch, cycle.protection.release_airspeed_cap * v_lo)
+            flight.c[H.C_V_RELEASE] = max(latch,
                                           cycle.protection.release_airspeed_fraction * v_lo)
             flight.c[H.C_LATCH_AIR] = 1.0
 

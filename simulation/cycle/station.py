@@ -107,9 +107,7 @@ class GroundStationLogic:
             self._return_slide(flight.dt)
         if self.state is StationState.RETURNING or self.state is StationState.WAITING:
             self._tension_or_hold(flight, s)
-        elif (self.state is StationState.CATCH and s.free
-              and (H.tension_of(x, flight.p) > self.hold_max_N
-                   or (self.glide_check and not self._on_glide(flight, x)))):
+        elif self.state is StationState.CATCH and s.free and self._climbing_away(flight, x):
             self._release_hold(flight, t)
         if s.ph is Phase.TOUCHDOWN and slide_at_rest:
             flight.touchdown["slide_stop_x_m"] = self.rear + self.r2 * x[H.X_TH2]
@@ -163,6 +161,15 @@ class GroundStationLogic:
             c[H.C_SLIDE_REF] = 0.5 * reel_in
             flight.events.append(Event(s.t, "winch_stop", {"paid_out_m": lp,
                                                            "reel_in_ms": reel_in}))
+
+    def _climbing_away(self, flight, x) -> bool:
+        """The held winch lets go: the aircraft is above the glide line (with the glide
+        check), else the tension is past the hold's limit. With the check, a tension on an
+        aircraft still on the line is the slide outrunning it, which the slide's soft
+        tension slows (and the kernel's winch pays out past the hold's limit on its own)."""
+        if self.glide_check:
+            return not self._on_glide(flight, x)
+        return H.tension_of(x, flight.p) > self.hold_max_N
 
     def slide_lag_m(self, speed_ms: float) -> float:
         """How far the empty slide falls behind a pulley running at ``speed_ms`` from rest

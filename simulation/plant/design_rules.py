@@ -268,8 +268,9 @@ class ScalingRules:
     slide_hold_tension_fraction: float = 0.35
     #: the catch's slide slows from this tension and stops at twice it, in weights
     #: (``CycleSettings.station.catch_soft_tension_weights``; well below the hold's 2.5, well
-    #: above the approach's 0.02) [-]
-    catch_soft_tension_weights: float = 0.5
+    #: above the approach's 0.02; at 0.5 a 1 m wing's short stiff line went from it to the
+    #: hold's 2.5 within the slide's stopping distance) [-]
+    catch_soft_tension_weights: float = 0.25
     #: pattern altitude: at least 25 m (the presets'), and this many spans [m], [-]
     pattern_altitude_min_m: float = 25.0
     pattern_altitude_spans: float = 1.5
@@ -302,9 +303,10 @@ class ScalingRules:
     #: (best controller, 20 flights each, docs/simulation.md "Circuits and the tether's
     #: drag"): at 0.18 and below the designs crashed in the far turn in 2-10 of 20 flights
     #: (1 m at 12 and 12.5 kg/m^2, 1.2 m at 14, 1.4 m at 15, all landing 20 of 20 at 4.5 m/s),
-    #: at 0.185-0.19 1.6 m at 16 kg/m^2 landed 58 of 60 (three seeds), 1.2 m at 13 19 of 20
-    #: and 1 m at 11 20 of 20, from 0.2 every design 20 of 20 [-]
-    circuit_gust_thrust_ratio: float = 0.19
+    #: at 0.185-0.19 1.6 m at 16 kg/m^2 landed 58 of 60 (three seeds) and 19 of 20 at its
+    #: 5.9 m/s limit at 0.19, 1.2 m at 13 19 of 20 and 1 m at 11 20 of 20; from 0.2 every
+    #: design 20 of 20 [-]
+    circuit_gust_thrust_ratio: float = 0.2
     #: the gusts the circuit's wind limit is sized for: the chapter's uniform disturbance,
     #: +/- this fraction of the mean wind, a new sample every period [-], [s]
     circuit_gust_fraction: float = 0.3
@@ -316,6 +318,12 @@ class ScalingRules:
     #: onto the ground in 13 of 20 flights at 0 m/s, at 1.05 it landed 20 of 20 (the 10 m
     #: wing at 15 kg/m^2: 20 of 20 at 0.9, 0.95 and 1.1) [-]
     release_airspeed_fraction: float = 1.05
+    #: ... and at most at this multiple of it in a head wind
+    #: (``CycleSettings.protection.release_airspeed_cap``): uncapped, a head wind adds to the
+    #: latch's airspeed, and an 18.3 m wing at 2.1 kg/m^2 (v* 5.9 m/s) in 4.8 m/s stayed
+    #: latched lifting 3.5 times its weight, its slide short of the 10.1 m/s asked against
+    #: the wing's drag: 2 of 10 flights aborted after 8 take-offs [-]
+    release_airspeed_cap: float = 1.3
     #: the glide of the approach is the presets' 4.5 deg, or shallower so that its still-air
     #: sink rate at the pattern airspeed stays below this fraction of the crash limit (the
     #: heavy preset's 4.5 deg at 14.8 m/s: 1.16 m/s, 58 % of 2 m/s; the Table 20.1 designs

@@ -513,7 +513,7 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
     r1, r2 = p[P_R1], p[P_R2]
     xs = p[P_X_REAR] + r2 * x[X_TH2]
     vs = r2 * x[X_DTH2]
-    length, unstretched, _, _, _, _ = tether_geometry(x, p)
+    length, unstretched, _, ex, _, _ = tether_geometry(x, p)
     tension = tether_tension(length, unstretched, p[P_EA])
 
     # --- slide drum M2: position loop (PD, loop-shaped) + brake supervisor
@@ -525,10 +525,11 @@ def controllers(t, x, mode, dt, p, coeffs, c, gain, xref, utrim, cs, wx, wy, wz,
         tau2 = -c[C_SLIDE_KD] * x[X_DTH2]
     elif c[C_SLIDE_MODE] == SLIDE_SPEED:
         # speed loop to the reference speed C_SLIDE_REF [m/s] (same gain as the brake); a
-        # taut tether slows it (the slide outruns a decelerating aircraft), C_SLIDE_T_SOFT
+        # tether taut towards an aircraft behind the pulley slows it (the slide outruns a
+        # decelerating aircraft), C_SLIDE_T_SOFT
         v_ref = c[C_SLIDE_REF]
         soft = c[C_SLIDE_T_SOFT]
-        if soft > 0.0 and tension > soft:
+        if soft > 0.0 and tension > soft and ex < 0.0:
             v_ref = v_ref * max(0.0, 2.0 - tension / soft)
         tau2 = c[C_SLIDE_KD] * (v_ref / r2 - x[X_DTH2])
     if c[C_SLIDE_MODE] != SLIDE_OFF and c[C_BRAKE_ON] > 0.0 and vs > 0.0:

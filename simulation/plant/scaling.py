@@ -564,6 +564,7 @@ def _size_cycle(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, st: _S
         "catch_soft_tension_weights": rules.catch_soft_tension_weights,
         "catch_slide_lag": True, "hold_glide_check": True,
         "release_airspeed_fraction": rules.release_airspeed_fraction,
+        "release_airspeed_cap": rules.release_airspeed_cap,
         "winch_tension_gain": max(1.0, rules.slack_takeup_accel_ms2 * st.m_w / (0.1 * s.weight)
                                   - 1.0),
         # the LQRs' Bryson scales; positions with the span (and time)

@@ -36,13 +36,15 @@ def _sized(span: float, wing_loading: float, **inputs: float):
     return plant_for_design(DesignInputs.from_mapping(row))
 
 
-def _slide_torque(tension_soft_N: float, tension_scale: float) -> tuple[float, float, float]:
+def _slide_torque(tension_soft_N: float, tension_scale: float, ahead: bool = False
+                  ) -> tuple[float, float, float]:
     """The slide's torque in the catch's speed loop with the tether stretched to
-    ``tension_scale`` times ``tension_soft_N`` (0: the speed loop alone), and the loop's
-    gain and drum radius."""
+    ``tension_scale`` times ``tension_soft_N`` (0: the speed loop alone) towards an aircraft
+    behind the pulley (or ``ahead`` of it), and the loop's gain and drum radius."""
     p = H.pack_plant(plant_preset("light"), 0.1, FOAM_168.slide_pitch_rad)
     x = H.initial_state(p)
-    x[H.X_PX], x[H.X_PZ] = p[H.P_X_REAR] + 1.0, -1.0  # the tether stretched
+    # the tether stretched, to an aircraft behind the pulley (or ahead of it)
+    x[H.X_PX], x[H.X_PZ] = p[H.P_X_REAR] + (1.0 if ahead else -1.0), -1.0
     x[H.X_DTH2] = 0.5 / p[H.P_R2]  # the slide at 0.5 m/s
     tension = H.tension_of(x, p)
     assert tension > 0.0
@@ -66,6 +68,9 @@ def test_the_catch_slide_slows_linearly_between_the_soft_tension_and_twice_it():
     torque, kd, r2 = _slide_torque(1.0, 3.0)
     assert torque == pytest.approx(kd * (0.0 - 0.5 / r2))
     torque, kd, r2 = _slide_torque(1.0, 0.8)  # below it: the reference
+    assert torque == pytest.approx(kd * (1.0 / r2 - 0.5 / r2))
+    # an aircraft ahead of the pulley pulls it forward: the slide keeps its speed
+    torque, kd, r2 = _slide_torque(1.0, 3.0, ahead=True)
     assert torque == pytest.approx(kd * (1.0 / r2 - 0.5 / r2))
 
 
@@ -134,6 +139,11 @@ def test_a_held_winch_lets_go_of_an_aircraft_climbing_above_the_glide_line():
     dh = flight.cycle.go_around.dh_m
     _place(flight, behind, _glide_height(flight, behind) + 0.5 * dh, hold - 0.01)
     assert H.tension_of(flight.x, flight.p) == 0.0
+    flight.station.step(flight, _sense(flight))
+    assert flight.station.state is StationState.CATCH
+    # on the line, a taut tether (the slide outrunning the aircraft) does not let go
+    _place(flight, behind + 3.0, _glide_height(flight, behind + 3.0), hold - 0.01)
+    assert H.tension_of(flight.x, flight.p) > flight.station.hold_max_N
     flight.station.step(flight, _sense(flight))
     assert flight.station.state is StationState.CATCH
     _place(flight, behind, _glide_height(flight, behind) + 1.5 * dh, hold - 0.01)
