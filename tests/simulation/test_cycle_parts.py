@@ -108,7 +108,7 @@ def test_the_precise_guidance_refuses_a_launch_past_its_gust_limit():
 def test_every_flat_name_reads_and_writes_its_nested_field():
     defaults = CycleSettings()
     flat = defaults.flat()
-    assert set(flat) == set(FLAT_NAMES) and len(flat) == 80
+    assert set(flat) == set(FLAT_NAMES) and len(flat) == 81
     for name, (group, key) in FLAT_NAMES.items():
         nested = getattr(defaults, key) if group is None else getattr(getattr(defaults, group), key)
         assert flat[name] == nested
