@@ -74,6 +74,7 @@ class GroundStationLogic:
         self.armed_length = False
         self.seen_far = False
         self.approach_min_lp = math.inf
+        self.climbing_out = False
         # in the approach, a slack tether is reeled in with the flight's pull (1 + G) T_ref
         self.approach_gain = cycle.station.winch_tension_gain
         if cycle.station.keep_slack_pull and flight.design.landing_tension_N > 0.0:
@@ -109,6 +110,7 @@ class GroundStationLogic:
             self._tension_or_hold(flight, s)
         elif self.state is StationState.CATCH and s.free and self._climbing_away(flight, x):
             self._release_hold(flight, t)
+            self.climbing_out = self.glide_check
         if s.ph is Phase.TOUCHDOWN and slide_at_rest:
             flight.touchdown["slide_stop_x_m"] = self.rear + self.r2 * x[H.X_TH2]
             flight.events.append(Event(t, "slide_stop",
@@ -132,6 +134,10 @@ class GroundStationLogic:
         x, c, design = flight.x, self.c, self.design
         lp = self.l0_init + self.r1 * s.th1  # the paid-out length
         self.armed_length = self.armed_length or lp > self.arm_length_m
+        # a go-around the glide check let go of: no slack taken up at the flight's gain
+        # while it climbs out over the station (reeled in at that rate, the slack tether
+        # snapped taut as the aircraft flew on), until it is out past the arm length again
+        self.climbing_out = self.climbing_out and not self.armed_length
         # the approach: from near the down-wind end back inside the approach range
         self.seen_far = self.seen_far or lp > design.approach_far_m
         landing = self.seen_far and lp < design.approach_range_m
@@ -140,7 +146,8 @@ class GroundStationLogic:
             if lp > self.approach_min_lp + self.release_m:  # climbing away
                 self.seen_far, landing, self.approach_min_lp = False, False, math.inf
         c[H.C_T_REF] = design.landing_tension_N if landing else self.tension_ref_N
-        c[H.C_T_GAIN] = self.approach_gain if landing else self.flight_gain
+        c[H.C_T_GAIN] = (0.0 if self.climbing_out else
+                         self.approach_gain if landing else self.flight_gain)
         reel_in = max(-x[H.X_DTH1] * self.r1, 0.0)
         stopping = 1.5 * reel_in**2 / (2.0 * self.winch_accel)
         hold = design.hold_length_m
@@ -149,8 +156,10 @@ class GroundStationLogic:
             # braking winch reels in ``stopping`` more, half of which the pulley gains: the
             # aircraft meets a slack pulley twice the difference early
             hold += max(2.0 * self.slide_lag_m(0.5 * reel_in) - stopping, 0.0)
-        if (self.armed_length and lp - stopping <= hold
-                and (not self.glide_check or self._on_glide(flight, x))):
+        at_hold = self.armed_length and lp - stopping <= hold
+        if at_hold and self.glide_check and not self._on_glide(flight, x):
+            self.climbing_out = True  # at the hold length, above the glide line
+        elif at_hold:
             # the winch stops at the hold length; the slide runs at half the speed the
             # tether was reeled in at, so the held tether stays as it is and the pulley
             # meets the aircraft at X = x_winch + hold length
