@@ -294,8 +294,11 @@ class ScalingRules:
     #: disturbance, 10 flights each; docs/simulation.md "Circuits and the tether's drag"):
     #: 0.62 and 0.65 of the airspeed landed 60 of 60 on two seeds, 0.69 30 of 30 on one
     #: and 17 of 20 (0 and 6 m/s) on another, 0.73 19 of 30, 0.78 9 of 30, 0.82 1-2 of 10
-    #: per span; the presets fly 6 m/s at 0.41 and 0.59 of theirs [-]
-    max_wind_fraction: float = 0.65
+    #: per span; the presets fly 6 m/s at 0.41 and 0.59 of theirs. With the catch and the
+    #: latch of issue 24 (20 flights each, seed 7001): 2-2.2 kg/m^2 wings of 3, 4.8 and 10 m
+    #: landed 60 of 60 at 0.54 and 0.59 of their airspeed and 53 of 60 at 0.64 (stalls in
+    #: the long climb into the wind); 3.3-3.5 kg/m^2 wings 40 of 40 at 0.56-0.62 [-]
+    max_wind_fraction: float = 0.6
     #: the circuit's wind limit: in a mean wind w the chapter's gusts (``circuit_gust_fraction``
     #: of w, a new one every ``circuit_gust_period_s``) take that much airspeed away each
     #: period, and regaining it costs m a w / P of the thrust left at the far corner; what is
