@@ -16,6 +16,7 @@ import dash_bootstrap_components as dbc
 from dash import html
 
 from sizing import SizingInputError, SizingInputs
+from sizing.inputs import check_input
 from sizing.reference import TABLE_20_1_INPUTS
 from vocabulary import PRECISE_CONTROLLERS
 
@@ -156,7 +157,7 @@ def parse_field(name: str, text: object) -> tuple[float | None, str | None]:
     except ValueError as err:
         return None, f"{spec.symbol} {err}" + ("" if not shown else f": {shown!r}")
     try:
-        SizingInputs(**{name: value})
+        check_input(name, value)
     except SizingInputError as err:
         return None, f"{spec.symbol} = {shown} is not allowed: must be {err.allowed}"
     return value, None

@@ -14,7 +14,7 @@ from typing import Literal
 
 import numpy as np
 
-__all__ = ["SizingInputs", "SizingInputError", "INPUT_RULES", "GroundPowerForm"]
+__all__ = ["SizingInputs", "SizingInputError", "INPUT_RULES", "GroundPowerForm", "check_input"]
 
 ArrayLike = float | np.ndarray
 GroundPowerForm = Literal["expanded", "factored"]
@@ -109,6 +109,15 @@ def allowed_range(name: str) -> str:
     if np.isinf(hi):
         return f"{kind} {lower}" + (" (inf allowed)" if inf_ok else "")
     return f"{kind} {lower} and {'<=' if hi_in else '<'} {hi:g}"
+
+
+def check_input(name: str, value: object) -> None:
+    """Raise :class:`SizingInputError` unless ``value`` is allowed for the input ``name``:
+    the check ``SizingInputs`` makes of each of its fields, for one field (a form checks each
+    field as it is typed without building whole inputs, 15 checks, per field)."""
+    if name not in INPUT_RULES:
+        raise KeyError(f"{name!r} is not a sizing input: must be one of {', '.join(INPUT_RULES)}")
+    _check(name, value)
 
 
 def _check(name: str, value: object) -> None:

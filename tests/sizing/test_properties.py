@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from sizing import SizingInputError, SizingInputs, size
-from sizing.inputs import INPUT_RULES
+from sizing.inputs import INPUT_RULES, check_input
 
 NAMES = [f.name for f in fields(SizingInputs)]
 BAD_EVERYWHERE = [math.nan, -1.0, -1e-300]
@@ -39,6 +39,23 @@ def test_efficiency_outside_unit_interval_rejected(value):
 def test_zero_rejected_for_strictly_positive_inputs(name):
     with pytest.raises(SizingInputError, match=name):
         SizingInputs(**{name: 0.0})
+
+
+@pytest.mark.parametrize("value", [-1.0, 0.0, math.nan, math.inf, 0.5, 2.0, 1e6])
+@pytest.mark.parametrize("name", sorted(INPUT_RULES))
+def test_one_input_is_checked_as_the_whole_inputs_check_it(name, value):
+    """check_input (a form's check of one field) refuses what SizingInputs refuses, with the
+    same message."""
+    try:
+        SizingInputs(**{name: value})
+    except SizingInputError as err:
+        with pytest.raises(SizingInputError) as one:
+            check_input(name, value)
+        assert str(one.value) == str(err)
+    else:
+        check_input(name, value)
+    with pytest.raises(KeyError, match="'span' is not a sizing input"):
+        check_input("span", 1.0)
 
 
 def test_a_bad_element_inside_an_array_is_found():
