@@ -8,6 +8,7 @@ No Dash and no I/O here. Inputs are the sizing package's result types: ``sizing.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -17,7 +18,8 @@ from sizing.plots import fig204_figure
 
 __all__ = [
     "MAP_QUANTITIES", "POWER_QUANTITIES", "AXIS_VARIABLES", "HOVER_OUTPUTS",
-    "POWER_HOVER_OUTPUTS", "design_space_figure", "mark_cell",
+    "POWER_HOVER_OUTPUTS", "HOVER_MAIN", "POWER_HOVER_MAIN", "hover_outputs", "design_rows",
+    "design_space_figure", "mark_cell",
     "fig204_lines", "table201_rows", "table201_figure", "ground_power_breakdown_figure",
     "INFEASIBLE_TEXT",
 ]
@@ -56,7 +58,8 @@ AXIS_VARIABLES: dict[str, tuple[str, str]] = {
     "rail_length_m": ("ground travel L", "m"),
 }
 
-#: every output shown when hovering a design: column -> (label, unit, scale, format)
+#: every output of a design, as its hover or the page's clicked-design panel shows it:
+#: column -> (label, unit, scale, format)
 HOVER_OUTPUTS: dict[str, tuple[str, str, float, str]] = {
     "wing_area_m2": ("wing area A", "m²", 1.0, ".3g"),
     "chord_m": ("chord c", "m", 1.0, ".3g"),
@@ -82,6 +85,17 @@ POWER_HOVER_OUTPUTS: dict[str, tuple[str, str, float, str]] = {
     "capacity_factor": ("capacity factor", "%", 100.0, ".3g"),
     "ground_power_over_rated_power": ("P_g / P_rated", "%", 100.0, ".3g"),
 }
+
+#: what a map's hover shows of each design besides the map's own quantity: the budgets'
+#: quantities (what a design is sized against). The rest of HOVER_OUTPUTS is one click away
+#: (the clicked design's panel): every column in the hover is 10,000 float32 values more per
+#: 100 x 100 map to build, encode and send (15 columns were 1 MB of JSON)
+HOVER_MAIN = ("ground_power_W", "onboard_power_W", "added_mass_kg", "takeoff_speed_ms",
+              "ground_area_m2")
+#: and of the yield at a site, when the frame has it
+POWER_HOVER_MAIN = ("rated_power_W", "annual_energy_MWh", "capacity_factor")
+#: the hover's last line: where the rest is
+HOVER_MORE_TEXT = "<i>click the design for all its outputs</i>"
 
 INFEASIBLE_TEXT = "infeasible: no added mass dm satisfies Eq. (20.8)"
 _INFEASIBLE_COLOUR = "rgb(150, 150, 150)"
@@ -118,6 +132,30 @@ def _log_ticks(lo: float, hi: float) -> list[float]:
     return inside or [lo, hi]
 
 
+def hover_outputs(quantity: str, has_power: bool) -> dict[str, tuple[str, str, float, str]]:
+    """What a map of ``quantity`` shows in each design's hover, in order: the quantity, then
+    HOVER_MAIN (and POWER_HOVER_MAIN when the frame has the yield); as HOVER_OUTPUTS."""
+    every = {**HOVER_OUTPUTS, **(POWER_HOVER_OUTPUTS if has_power else {})}
+    main = HOVER_MAIN + (POWER_HOVER_MAIN if has_power else ())
+    return {c: every[c] for c in dict.fromkeys((quantity, *main)) if c in every}
+
+
+def design_rows(row: dict[str, float], has_power: bool = False) -> list[tuple[str, str, str]]:
+    """Every output of one design (``row``: a sweep frame's row, SI units; with the yield's
+    columns when ``has_power``) as ``(label, value, unit)``, in HOVER_OUTPUTS' order, to the
+    hover's digits, as d3 writes them (41.0 and 1.68e+3 to 3 digits, not 41 and 1.68e+03); an
+    output with no value (NaN: e.g. the cut-in without power) reads "none"."""
+    every = {**HOVER_OUTPUTS, **(POWER_HOVER_OUTPUTS if has_power else {})}
+    out = []
+    for column, (label, unit, scale, fmt) in every.items():
+        value = (float(row["added_mass_kg"]) / float(row["mass_kg"])
+                 if column == "added_mass_frac" else float(row[column]))
+        text = "none" if not math.isfinite(value) else re.sub(
+            r"e([+-])0*(\d)", r"e\1\2", f"{value * scale:#{fmt}}".rstrip("."))
+        out.append((label, text, unit))
+    return out
+
+
 def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
                         kind: str = "heatmap", title: str | None = None,
                         log_colour: bool = False,
@@ -126,7 +164,10 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     """A map of ``quantity`` over the grid ``x`` x ``y`` of a ``sizing.sweep`` frame.
 
     Infeasible designs (``feasible`` False) are masked in grey, labelled on the map and in the
-    legend; hovering any design shows every output of ``HOVER_OUTPUTS`` with its unit.
+    legend; hovering any design shows the quantity and the main outputs (:func:`hover_outputs`)
+    with their units, and says that a click shows the rest (:func:`design_rows`, the page's
+    clicked-design panel). The grids travel as float32 (colours and 3-4 digit hover values
+    need no more; the axes' values stay exact: a click reads them back).
     ``kind`` is "heatmap" or "contour"; ``log_colour`` spaces the colours logarithmically (the
     colour bar is labelled in the quantity's unit). ``of_designs``: the frame is a thinned
     grid of this many designs (a large background sweep); the subtitle says so.
@@ -135,7 +176,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     nor grey), and the subtitle says how many were sized.
 
     A quantity of POWER_QUANTITIES needs the frame to carry those columns (the page adds
-    ``power.maps.annual_energy_map``'s); the hover then shows them all (POWER_HOVER_OUTPUTS),
+    ``power.maps.annual_energy_map``'s); the hover then shows the yield too (POWER_HOVER_MAIN),
     and a feasible design with no power at the site (rated power 0), or a value the colour
     scale cannot hold (none, or 0 on a log scale), is drawn dark and named in the legend:
     neither blank nor grey.
@@ -157,7 +198,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     sized = (frame["sized"].to_numpy()[order].reshape(shape).astype(bool)
              if "sized" in frame else np.ones(shape, dtype=bool))
     infeasible = sized & ~feasible  # grey; a design not sized is blank
-    z = (_column(frame, quantity)[order] * scale).reshape(shape)
+    z = (_column(frame, quantity)[order] * scale).reshape(shape).astype(np.float32)
     z = np.where(feasible, z, np.nan)
     no_power = np.zeros(shape, dtype=bool)
     if quantity in POWER_QUANTITIES:
@@ -174,7 +215,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         colorbar = dict(title=dict(text=f"{label.split(',')[0]}<br>({unit}, log scale)",
                                    side="right"),
                         tickvals=np.log10(ticks).tolist(), ticktext=[f"{t:g}" for t in ticks])
-    hover = {**HOVER_OUTPUTS, **(POWER_HOVER_OUTPUTS if has_power else {})}
+    hover = hover_outputs(quantity, has_power)
     hover_cols = list(hover)
     custom = np.stack([_column(frame, c)[order].reshape(shape) * hover[c][2]
                        for c in hover_cols], axis=-1).astype(np.float32)
@@ -183,19 +224,32 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
     axes_lines = [f"{xl} = %{{x:{fx}}} {xu}", f"{yl} = %{{y:{fy}}} {yu}"]
     outputs = {c: f"{hover[c][0]} = %{{customdata[{i}]:{hover[c][3]}}} {hover[c][1]}"
                for i, c in enumerate(hover_cols)}
-    lines = [*axes_lines, "<b>feasible design</b>", *outputs.values()]
+    lines = [*axes_lines, "<b>feasible design</b>", *outputs.values(), HOVER_MORE_TEXT]
     common = dict(
         x=xs, y=ys, z=z, customdata=custom, colorscale="Viridis", colorbar=colorbar,
         hovertemplate="<br>".join(lines) + "<extra></extra>", name=label,
     )
+    n_bad = int(infeasible.sum())
+    subtitle = _map_subtitle(int(sized.sum()), n_bad, of_designs, sized_designs)
+    # the layout given whole to the figure: plotly's update_layout / update_xaxes on a built
+    # figure took two thirds of this function's time. The axes hold the grid (a heatmap's
+    # cells to their edges) whatever is drawn on it later: a budget's contour or a legend
+    # entry would otherwise stretch them (down to 0)
+    layout = dict(
+        title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
+        margin=dict(l=70, r=20, t=80, b=60),
+        legend=dict(orientation="h", x=0, y=-0.18), height=560,
+        xaxis=dict(title=dict(text=f"{xl} ({xu})"), range=_grid_range(xs, kind == "heatmap")),
+        yaxis=dict(title=dict(text=f"{yl} ({yu})"), range=_grid_range(ys, kind == "heatmap")),
+    )
     if kind == "heatmap":
-        fig = go.Figure(go.Heatmap(**common, hoverongaps=False))
+        fig = go.Figure(go.Heatmap(**common, hoverongaps=False), layout=layout)
     else:
         # contour labels would show log10 values on a log colour scale: the bar says it all
         fig = go.Figure(go.Contour(**common, connectgaps=False, ncontours=15,
                                    contours=dict(showlabels=not log_colour,
-                                                 labelfont=dict(size=11, color="white"))))
-    n_bad = int(infeasible.sum())
+                                                 labelfont=dict(size=11, color="white"))),
+                        layout=layout)
     if n_bad:
         _add_infeasible(fig, xs, ys, infeasible, axes_lines)
     if no_power.any():
@@ -205,17 +259,7 @@ def design_space_figure(frame: pd.DataFrame, x: str, y: str, quantity: str,
         zero = (f"0 {unit}" if quantity in ("rated_power_W", "annual_energy_MWh",
                                             "capacity_factor") else "none")
         _add_no_power(fig, xs, ys, no_power, custom,
-                      [*axes_lines, f"<b>{NO_POWER_TEXT}</b>", *shown], zero)
-    subtitle = _map_subtitle(int(sized.sum()), n_bad, of_designs, sized_designs)
-    fig.update_layout(
-        title=dict(text=f"{title or label}<br><sup>{subtitle}</sup>"),
-        margin=dict(l=70, r=20, t=80, b=60),
-        legend=dict(orientation="h", x=0, y=-0.18), height=560,
-    )
-    # the axes hold the grid (a heatmap's cells to their edges) whatever is drawn on it later:
-    # a budget's contour or a legend entry would otherwise stretch them (down to 0)
-    fig.update_xaxes(title_text=f"{xl} ({xu})", range=_grid_range(xs, kind == "heatmap"))
-    fig.update_yaxes(title_text=f"{yl} ({yu})", range=_grid_range(ys, kind == "heatmap"))
+                      [*axes_lines, f"<b>{NO_POWER_TEXT}</b>", *shown, HOVER_MORE_TEXT], zero)
     return fig
 
 
@@ -263,7 +307,7 @@ def _add_infeasible(fig: go.Figure, xs, ys, infeasible: np.ndarray,
                     axes_lines: list[str]) -> None:
     """The grey mask of the infeasible designs (``axes_lines``: the hover's lines of the two
     axis values), its legend entry and a label at the middle of the infeasible cells."""
-    mask = np.where(infeasible, 1.0, np.nan)
+    mask = np.where(infeasible, 1.0, np.nan).astype(np.float32)
     fig.add_trace(go.Heatmap(
         x=xs, y=ys, z=mask, colorscale=[[0, _INFEASIBLE_COLOUR], [1, _INFEASIBLE_COLOUR]],
         showscale=False, hoverongaps=False, name="infeasible",
@@ -287,7 +331,7 @@ def _add_no_power(fig: go.Figure, xs, ys, no_power: np.ndarray, custom: np.ndarr
     """The dark cells of the feasible designs without power at the site (``hover_lines`` their
     hover) and their legend entry, naming the map's value there (``zero``)."""
     fig.add_trace(go.Heatmap(
-        x=xs, y=ys, z=np.where(no_power, 1.0, np.nan), customdata=custom,
+        x=xs, y=ys, z=np.where(no_power, 1.0, np.nan).astype(np.float32), customdata=custom,
         colorscale=[[0, _NO_POWER_COLOUR], [1, _NO_POWER_COLOUR]], showscale=False,
         hoverongaps=False, name="no power",
         hovertemplate="<br>".join(hover_lines) + "<extra></extra>"))
@@ -329,14 +373,16 @@ def add_budgets(fig: go.Figure, frame: pd.DataFrame, x: str, y: str,
         broken |= feasible & (z > limit)
         colour = _BUDGET_COLOURS[i % len(_BUDGET_COLOURS)]
         fig.add_trace(go.Contour(
-            x=xs, y=ys, z=np.where(feasible, z, np.nan), showscale=False, hoverinfo="skip",
+            x=xs, y=ys, z=np.where(feasible, z, np.nan).astype(np.float32), showscale=False,
+            hoverinfo="skip",
             contours=dict(start=limit, end=limit, size=1.0, coloring="none", showlabels=False),
             line=dict(color=colour, width=3),
             name=f"{symbol} = {limit * (scale[0] if scale else 1.0):g} {unit}",
             showlegend=True))
     if broken.any():
         fig.add_trace(go.Heatmap(
-            x=xs, y=ys, z=np.where(broken, 1.0, np.nan), showscale=False, hoverongaps=False,
+            x=xs, y=ys, z=np.where(broken, 1.0, np.nan).astype(np.float32), showscale=False,
+            hoverongaps=False,
             colorscale=[[0, "rgba(255,255,255,0.6)"], [1, "rgba(255,255,255,0.6)"]],
             name="breaks a budget", hovertemplate="breaks a budget<extra></extra>"))
         fig.add_trace(go.Scatter(x=[None], y=[None], mode="markers", name="breaks a budget "
@@ -467,13 +513,15 @@ def ground_power_breakdown_figure(parts_W: dict[str, float], form: str) -> go.Fi
     """The three terms of Eq. (20.4) for one design: inertia, drag, viscous friction (kW)."""
     names = list(parts_W)
     values = [parts_W[n] / 1e3 for n in names]
-    fig = go.Figure(go.Bar(x=values, y=names, orientation="h", marker_color="#1f5fa8",
-                           text=[f"{v:.3g} kW" for v in values], textposition="auto",
-                           hovertemplate="%{y}: %{x:.4g} kW<extra></extra>"))
-    fig.update_layout(
-        height=220, margin=dict(l=200, r=20, t=50, b=45),
-        title=dict(text=f"Terms of the peak ground power P_g, Eq. (20.4), {form} form",
-                   font=dict(size=13)),
-        xaxis_title="power (kW)", yaxis=dict(autorange="reversed"),
-    )
-    return fig
+    # the layout given whole: update_layout on the built figure took half the Sizing page's
+    # callback (the page redraws this on every input typed)
+    return go.Figure(
+        go.Bar(x=values, y=names, orientation="h", marker_color="#1f5fa8",
+               text=[f"{v:.3g} kW" for v in values], textposition="auto",
+               hovertemplate="%{y}: %{x:.4g} kW<extra></extra>"),
+        layout=dict(
+            height=220, margin=dict(l=200, r=20, t=50, b=45),
+            title=dict(text=f"Terms of the peak ground power P_g, Eq. (20.4), {form} form",
+                       font=dict(size=13)),
+            xaxis=dict(title=dict(text="power (kW)")), yaxis=dict(autorange="reversed"),
+        ))

@@ -10,6 +10,7 @@ factor, P_g / P_rated, cut-in) adds ``power.maps.annual_energy_map``'s columns f
 
 from __future__ import annotations
 
+import functools
 import math
 import threading
 from dataclasses import dataclass, field, replace
@@ -43,8 +44,7 @@ __all__ = ["AXES", "RANGE_KEYS", "CONTROL_DEFAULTS", "CONTROL_LABELS", "GRID_LIM
            "sweep_job_params", "texts_of_sweep_params", "job_matches", "job_plot_frame",
            "plot_indices", "BUDGET_CONTROLS", "solved_curve", "POWER_INLINE_MAX_DESIGNS",
            "POWER_INLINE_GRID", "SITE_HEIGHT_M", "site_words", "power_columns",
-           "power_grid_message", "grid_decimals", "grid_text", "ClickedCell", "clicked_cell",
-           "range_rows_view"]
+           "power_grid_message", "grid_decimals", "range_rows_view", "sized_grid"]
 
 #: choices of the map's axes: key -> (x column, y column)
 AXES = {
@@ -298,59 +298,6 @@ def _axis_values(c: Controls) -> dict[str, np.ndarray]:
     return {y: np.linspace(*c.ranges[y], c.ny), x: np.linspace(*c.ranges[x], c.nx)}
 
 
-def grid_text(value: float, step: float | None) -> str:
-    """A grid value as shown and carried: rounded to the grid's resolution
-    (:func:`grid_decimals`; 15.0101 on a 0.23 step is 15, 4.0707 on a 0.19 step 4.1), or to
-    4 significant digits without a grid step."""
-    if not step or not math.isfinite(step) or step <= 0:
-        return f"{value:.4g}"
-    return format_value(round(value, grid_decimals(step)) + 0.0)  # + 0.0: no "-0"
-
-
-@dataclass
-class ClickedCell:
-    """A clicked map cell: its axis variables (sizing columns), the cell's centre and size
-    (the map's units) and its values as shown and carried, to the grid's resolution."""
-
-    x_name: str
-    y_name: str
-    x: float
-    y: float
-    dx: float
-    dy: float
-    x_text: str
-    y_text: str
-
-
-def clicked_cell(click: dict | None, values: dict[str, object]) -> ClickedCell | None:
-    """The cell of a map click (``clickData``) on the grid of these controls, or None (no
-    point, or not a number). The drawn grid's step of each axis (a background sweep is drawn
-    on at most PLOT_MAX_PER_AXIS points) gives its values' decimals, as the hover shows them;
-    while the grid's controls are invalid (the map is the last valid one), 4 significant
-    digits."""
-    points = (click or {}).get("points") or []
-    c = parse_controls(values)
-    if not points or c.errors.get("axes"):
-        return None
-    try:
-        x, y = float(points[0]["x"]), float(points[0]["y"])
-    except (KeyError, TypeError, ValueError):
-        return None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        return None
-    x_name, y_name = AXES[c.axes]
-    steps = []
-    for name, n_key in ((x_name, "nx"), (y_name, "ny")):
-        lo_hi = c.ranges.get(name)
-        n = getattr(c, n_key) if not c.errors.get(n_key) else None
-        if n and c.background:  # drawn on at most PLOT_MAX_PER_AXIS of its points
-            n = len(plot_indices(n))
-        steps.append((lo_hi[1] - lo_hi[0]) / (n - 1) if lo_hi and n else None)
-    sx, sy = steps
-    return ClickedCell(x_name, y_name, x, y, sx or 0.0, sy or 0.0, grid_text(x, sx),
-                       grid_text(y, sy))
-
-
 #: the 'Other inputs' card that holds each axis variable when it is not on the map's axes
 _HELD_IN = {"wing_loading_kg_m2": "Wing", "wingspan_m": "Wing",
             "rail_length_m": "Linear motion system"}
@@ -380,8 +327,19 @@ def range_rows_view(axes: object, values: dict[str, object]) -> dict[str, tuple[
 
 
 def design_space_frame(c: Controls) -> pd.DataFrame:
-    """The sweep shown on the map: every input and output per design (``sizing.sweep``)."""
-    return sweep(c.base, c.form, **_axis_values(c))
+    """The sweep shown on the map: every input and output per design (``sizing.sweep``);
+    shared with the last few callers of the same grid (:func:`sized_grid`): not to be changed."""
+    x, y = AXES[c.axes]
+    return sized_grid(c.base, c.form, x, c.ranges[x], c.nx, y, c.ranges[y], c.ny)
+
+
+@functools.lru_cache(maxsize=4)
+def sized_grid(base: SizingInputs, form: str, x: str, x_range: tuple[float, float], nx: int,
+               y: str, y_range: tuple[float, float], ny: int) -> pd.DataFrame:
+    """``sizing.sweep`` of a map's grid, kept for the last 4 grids (at most 4 x 40,000 rows,
+    about 40 MB): a new colour scale, map kind, quantity or budget, and the CSV of the map
+    shown, do not size the grid again."""
+    return sweep(base, form, **{y: np.linspace(*y_range, ny), x: np.linspace(*x_range, nx)})
 
 
 def fig204_frame_for(c: Controls) -> pd.DataFrame:
@@ -522,15 +480,17 @@ def _map_texts(c: Controls) -> tuple[str, str, str]:
 def design_space_view(values: dict[str, object],
                       job_frame: pd.DataFrame | None = None,
                       job_summary: dict | None = None,
-                      job_partial: bool = False) -> DesignSpaceView:
+                      job_partial: bool = False,
+                      controls: Controls | None = None) -> DesignSpaceView:
     """Validate, size the grid, build the map (the Fig. 20.4 lines: ``lines_figure``).
 
     A grid larger than INLINE_MAX_DESIGNS is not sized here: the map comes from a finished
     background sweep, ``job_frame`` (its designs thinned by :func:`job_plot_frame`) with
     ``job_summary`` (the job's own counts, over every design it sized); without one the view
     has no map (``map_figure`` None). ``job_partial``: the sweep was cancelled and sized only
-    ``job_summary["designs"]`` of the grid's designs; the map and the summary say so."""
-    c = parse_controls(values)
+    ``job_summary["designs"]`` of the grid's designs; the map and the summary say so.
+    ``controls``: ``parse_controls(values)`` when the caller has it already."""
+    c = controls or parse_controls(values)
     view = DesignSpaceView(controls=c)
     if not c.map_valid:
         return view

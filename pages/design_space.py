@@ -190,8 +190,9 @@ def layout(**query):
         html.H2("Design space of the take-off"),
         html.P(
             "Every design of the grid sized by Eqs. (20.1)-(20.8). Grey cells are infeasible: "
-            "there no added mass satisfies Eq. (20.8). Hover a design for all its outputs; the "
-            "link below reproduces this view.", className="lead-sm"),
+            "there no added mass satisfies Eq. (20.8). Hover a design for its main outputs, "
+            "click it for all of them; the link below reproduces this view.",
+            className="lead-sm"),
         html.Div([dbc.Alert(n, color="warning", class_name="py-2 small") for n in notes],
                  id=f"{P}-link-notes"),
         dbc.Row([
@@ -260,21 +261,35 @@ def layout(**query):
     ], fluid=True, class_name="py-3")
 
 
-CLICK_HINT = "Click a design on the map to simulate it."
+CLICK_HINT = "Click a design on the map to simulate it and to see all its outputs."
 #: the controls a clicked cell's values are rounded by (the grid's ranges and points)
 GRID_CONTROLS = ["wl_min", "wl_max", "d_min", "d_max", "L_min", "L_max", "nx", "ny"]
+#: and those its outputs depend on besides the sizing fields
+CELL_CONTROLS = ["form", "quantity", "site"]
+
+
+def outputs_list(rows: list[tuple[str, str, str]]):
+    """A clicked design's every output (``cell_outputs``), in columns."""
+    return html.Div([
+        html.Div("Every output of the clicked design, at its grid values:",
+                 className="small fw-semibold mt-1"),
+        html.Ul([html.Li(f"{label}: none" if value == "none" else f"{label} = {value} {unit}")
+                 for label, value, unit in rows],
+                className="small list-unstyled mb-0", style={"columns": "3 15em"}),
+    ], id=f"{P}-clicked-outputs")
 
 
 def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
     """The design of a clicked map cell: its two axis values (rounded to the grid's
-    resolution, as the links carry them) with the other inputs as set, and the links that
-    fly it (Simulate: take-off, full cycle; Landing campaign) and give its year (Power &
-    yield). ``values``: the sizing fields, and the grid's controls (GRID_CONTROLS; their
-    defaults where absent)."""
+    resolution, as the links carry them) with the other inputs as set, the links that fly it
+    (Simulate: take-off, full cycle; Landing campaign) and give its year (Power & yield), and
+    every output of the cell (the hover has the main ones). ``values``: the sizing fields, and
+    the grid's and cell's controls (GRID_CONTROLS, CELL_CONTROLS; their defaults where
+    absent)."""
     from ._campaign_core import design_campaign_link
-    from ._design_space_core import clicked_cell
+    from ._design_space_cell import cell_outputs, clicked_cell
     from ._power_core import power_link
-    from ._simulate_core import design_link
+    from ._simulate_core import design_link, design_problem
     from ._sizing_core import sizing_view
 
     cell = clicked_cell(click, {**values, "axes": axes})
@@ -283,23 +298,21 @@ def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
     x_name, y_name = cell.x_name, cell.y_name
     texts = {**{n: values.get(n) for n in FIELD_NAMES},
              x_name: cell.x_text, y_name: cell.y_text}
-    view = sizing_view(texts)
+    view = sizing_view(texts, str(values.get("form") or "expanded"))
     what = (f"{FIELDS[x_name].symbol} = {cell.x_text} {FIELDS[x_name].unit}, "
             f"{FIELDS[y_name].symbol} = {cell.y_text} {FIELDS[y_name].unit}")
-    from ._simulate_core import design_problem
-
+    rows = cell_outputs(cell, {**values, "axes": axes})
+    outputs = [outputs_list(rows)] if rows else []
     problem = design_problem(texts) if view.valid and view.feasible else None
     if not view.valid or not view.feasible or problem:
         why = ("not valid with the other inputs." if not view.valid
                else "infeasible: it cannot be simulated." if not view.feasible
                else f"not flyable: {problem}")
-        return dbc.Alert(f"The clicked design ({what}, outlined on the map) is {why}",
-                         color="secondary", class_name="py-1 small mb-2",
-                         id=f"{P}-clicked-alert")
+        return html.Div([dbc.Alert(f"The clicked design ({what}, outlined on the map) is {why}",
+                                   color="secondary", class_name="py-1 small mb-1",
+                                   id=f"{P}-clicked-alert"), *outputs])
     return html.Div([
-        html.Span(f"Clicked (outlined on the map): {what} (P_g = "
-                  f"{view.outputs['ground_power_W'] / 1e3:.3g} kW, "
-                  f"v* = {view.outputs['takeoff_speed_ms']:.3g} m/s). ", className="small"),
+        html.Span(f"Clicked (outlined on the map): {what}. ", className="small"),
         dbc.Button("Simulate this design: take-off", href=design_link(texts), size="sm",
                    color="primary", class_name="me-1", id=f"{P}-simulate-takeoff"),
         dbc.Button("full cycle", href=design_link(texts, "flight"), size="sm",
@@ -308,6 +321,7 @@ def clicked_design(click: dict | None, axes: object, values: dict[str, object]):
                    color="outline-primary", class_name="me-1", id=f"{P}-simulate-campaign"),
         dbc.Button("Power & yield", href=power_link(texts), size="sm",
                    color="outline-success", id=f"{P}-power-link"),
+        *outputs,
     ])
 
 
@@ -316,7 +330,7 @@ def clicked_view(click: dict | None, axes: object, values: dict[str, object],
     """The click callback's body: the clicked design's panel, and the map's outline of its
     cell (a Patch of the figure's shapes). A redrawn map (``redrawn``: new inputs) has no
     outline, and the panel goes back to the hint."""
-    from ._design_space_core import clicked_cell
+    from ._design_space_cell import clicked_cell
 
     if redrawn:
         return [html.Span(CLICK_HINT, className="small text-muted"), no_update]
@@ -333,12 +347,12 @@ def clicked_view(click: dict | None, axes: object, values: dict[str, object],
     Input(f"{P}-map", "clickData"),
     Input(f"{P}-map-drawn", "data"),
     State(f"{P}-axes", "value"),
-    [State(f"{P}-{k}", "value") for k in GRID_CONTROLS],
+    [State(f"{P}-{k}", "value") for k in GRID_CONTROLS + CELL_CONTROLS],
     [State(f"{P}-{n}", "value") for n in FIELD_NAMES],
     prevent_initial_call=True,
 )
 def clicked(click, _drawn, axes, *values):
-    names = GRID_CONTROLS + FIELD_NAMES
+    names = GRID_CONTROLS + CELL_CONTROLS + FIELD_NAMES
     return clicked_view(click, axes, dict(zip(names, values, strict=True)),
                         dash.ctx.triggered_id == f"{P}-map-drawn")
 
@@ -426,7 +440,7 @@ def update_view(values: dict[str, object], initial: bool, done=None, svc=None,
     running = partial = False
     if c.map_valid and c.background and not c.power:
         job_frame, job_summary, bg_notice, running, partial = _job_map(svc, c, done, run_id)
-    view = design_space_view(values, job_frame, job_summary, job_partial=partial)
+    view = design_space_view(values, job_frame, job_summary, job_partial=partial, controls=c)
     c = view.controls
     text_invalid = [c.errors[k] is not None for k in MAP_TEXT]
     feedback = [c.errors[k] or "" for k in MAP_FEEDBACK]

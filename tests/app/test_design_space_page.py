@@ -313,7 +313,7 @@ def test_a_clicked_cell_is_rounded_to_the_grid_step_shown_and_carried():
     ("100", "5000", "50", 1200.0, "1200"),      # step 100: to hundreds
 ])
 def test_the_grid_step_sets_the_clicked_digits(lo, hi, n, value, text):
-    from pages._design_space_core import clicked_cell
+    from pages._design_space_cell import clicked_cell
 
     neighbours = (float(hi) - float(lo)) / (int(n) - 1)
     values = {"axes": "wl-d", "d_min": lo, "d_max": hi, "ny": n, "nx": "20"}  # sized inline
@@ -373,8 +373,60 @@ def test_the_hover_reads_the_axis_values_as_the_clicked_design_does():
 
 def test_a_background_grid_clicked_reads_to_the_step_drawn():
     """A 2000-point axis is drawn on 400 of its points: a click reads to that step."""
-    from pages._design_space_core import clicked_cell
+    from pages._design_space_cell import clicked_cell
 
     cell = clicked_cell({"points": [{"x": 10.0, "y": 4.0707}]},
                         {"axes": "wl-d", "nx": "2000", "ny": "2000"})
     assert cell.y_text == "4.07" and cell.dy == pytest.approx(19 / 399)
+
+
+def test_a_clicked_cell_lists_every_output_its_hover_left_out():
+    """The hover shows the main outputs (the map's 1 MB of JSON was mostly the rest); the
+    clicked design's panel lists every output with its unit, at the cell's grid values: the
+    values the full hover showed."""
+    from pages._design_space_cell import cell_outputs, clicked_cell
+    from pages._forms import DEFAULT_TEXTS
+
+    ds = page()
+    values = {**DEFAULT_TEXTS, "form": "factored"}
+    panel = ds.clicked_design(CELL, "wl-d", values)
+    listed = next(c for c in panel.children if getattr(c, "id", None) == "ds-clicked-outputs")
+    items = [li.children for li in listed.children[1].children]
+    assert len(items) == len(sizing_figures.HOVER_OUTPUTS)
+    for (label, unit, _, _), item in zip(sizing_figures.HOVER_OUTPUTS.values(), items,
+                                         strict=True):
+        assert item.startswith(f"{label} = ") and item.endswith(f" {unit}")
+    # the cell's own row of the map's sweep (not the rounded design the links carry), in the
+    # form chosen
+    c = parse_controls(values)
+    frame = design_space_frame(c)
+    x, y = CELL["points"][0]["x"], CELL["points"][0]["y"]
+    row = frame.loc[np.isclose(frame.wing_loading_kg_m2, x) & np.isclose(frame.wingspan_m, y)]
+    assert len(row) == 1
+    expected = sizing_figures.design_rows(row.iloc[0].to_dict())
+    assert cell_outputs(clicked_cell(CELL, {**values, "axes": "wl-d"}), values) == expected
+    assert f"ground power P_g = {row.iloc[0].ground_power_W / 1e3:#.3g} kW" in items
+    expanded = cell_outputs(clicked_cell(CELL, {"axes": "wl-d"}), dict(DEFAULT_TEXTS))
+    assert expanded != expected  # Eq. (20.4)'s form changes P_g
+    # an infeasible cell has no outputs (nor had its hover)
+    bad = {**values, "target_height_m": "3000"}
+    assert cell_outputs(clicked_cell({"points": [{"x": 60.0, "y": 10.0}]}, bad), bad) is None
+
+
+def test_the_map_callback_sends_a_few_hundred_kilobytes_and_sizes_a_grid_once():
+    """The default 100 x 100 map was 1 MB of JSON (15 hover values a design, float64 colours):
+    now the main hover values in float32; and a grid is sized once for its map, its CSV and
+    another colour scale."""
+    from dash._utils import to_json
+
+    from pages._design_space_core import sized_grid
+
+    ds = page()
+    sized_grid.cache_clear()
+    out = ds.update_view({}, initial=True)
+    assert len(to_json(out)) < 450_000
+    ds.update_view({"scale": "linear", "kind": "contour"}, initial=False)
+    ds.download_payload({})
+    info = sized_grid.cache_info()
+    assert (info.misses, info.hits) == (1, 2)
+    assert design_space_frame(parse_controls({})) is design_space_frame(parse_controls({}))

@@ -60,7 +60,8 @@ def test_each_power_quantity_is_annual_energy_map_on_the_grid(quantity):
     has_power = rated > 0
     assert has_power.sum() >= 20 and (~has_power).any()  # both kinds of design on this grid
     assert np.isfinite(z[has_power]).all() and np.isnan(z[~has_power]).all()
-    assert z[has_power] == pytest.approx(expected[has_power], rel=1e-9)
+    # the map's colours travel as float32 (figures.sizing): 7 digits, not the frame's 16
+    assert z[has_power] == pytest.approx(expected[has_power], rel=1e-6)
     # the designs without power are drawn dark and named, not left blank
     dark = next(t for t in view.map_figure.data if t.name == "no power")
     assert np.array_equal(np.isfinite(np.asarray(dark.z, dtype=float)), ~has_power)
@@ -80,13 +81,18 @@ def test_no_power_reads_as_zero_energy_and_the_hover_has_the_yield():
     names = [t.name for t in fig.data]
     assert "no power at this site (0 MWh/yr)" in names
     assert "MWh/yr, log scale" in heat.colorbar.title.text
-    n_sizing, n_power = len(sizing_figures.HOVER_OUTPUTS), len(sizing_figures.POWER_HOVER_OUTPUTS)
-    assert np.shape(heat.customdata)[-1] == n_sizing + n_power
-    for label, unit, _, _ in sizing_figures.POWER_HOVER_OUTPUTS.values():
+    # the hover: the map's quantity, the main sizing outputs and the main yield figures
+    hover = sizing_figures.hover_outputs("annual_energy_MWh", has_power=True)
+    assert list(hover)[0] == "annual_energy_MWh"
+    assert set(sizing_figures.POWER_HOVER_MAIN) | set(sizing_figures.HOVER_MAIN) <= set(hover)
+    assert np.shape(heat.customdata)[-1] == len(hover)
+    for label, unit, _, _ in hover.values():
         assert f"{label} = " in heat.hovertemplate and unit in heat.hovertemplate
+    assert "click the design for all its outputs" in heat.hovertemplate
     dark = fig.data[names.index("no power")]
-    assert "annual energy = " in dark.hovertemplate and "cut-in" not in dark.hovertemplate
-    energy = np.asarray(dark.customdata, dtype=float)[..., n_sizing + 2]
+    assert "annual energy = " in dark.hovertemplate and "capacity factor" not in \
+        dark.hovertemplate
+    energy = np.asarray(dark.customdata, dtype=float)[..., list(hover).index("annual_energy_MWh")]
     on = np.isfinite(np.asarray(dark.z, dtype=float))
     assert np.all(energy[on] == 0.0)
 
@@ -99,7 +105,7 @@ def test_another_site_moves_the_year_and_is_named():
     both = np.isfinite(z_low) & np.isfinite(z_def)
     assert both.any() and np.all(z_low[both] < z_def[both])
     expected, _ = _expected_grid(low, "annual_energy_MWh", site=(6.0, 2.2))
-    assert z_low[both] == pytest.approx(expected[both], rel=1e-9)
+    assert z_low[both] == pytest.approx(expected[both], rel=1e-6)  # float32 colours
     view = design_space_view(low)
     assert "Weibull A = 6 m/s, k = 2.2 at 100 m" in view.map_figure.layout.title.text
     assert "onshore" not in view.summary
@@ -212,9 +218,30 @@ def test_the_clicked_design_links_to_power_and_yield(page):
     p = page("design_space")
     values = {**DEFAULT_TEXTS, "battery_energy_density_Wh_kg": "150"}
     panel = p.clicked_design({"points": [{"x": 12, "y": 6}]}, "wl-d", values)
-    buttons = {c.id: c.href for c in panel.children if getattr(c, "id", None)}
+    buttons = {c.id: c.href for c in panel.children if getattr(c, "href", None)}
     texts = {**{n: values.get(n) for n in p.FIELD_NAMES}, X: "12", Y: "6"}
     assert buttons["ds-power-link"] == power_link(texts)
     assert buttons["ds-power-link"].startswith("/power?")
     assert "design.wingspan_m=6" in buttons["ds-power-link"]
     assert {"ds-simulate-takeoff", "ds-simulate-flight", "ds-simulate-campaign"} <= set(buttons)
+
+
+def test_a_clicked_design_on_a_power_map_lists_its_year_too():
+    """The hover of a power map has the main yield figures; the clicked design's panel every
+    one, equal to ``annual_energy_map`` of the map's grid at that cell."""
+    from pages._design_space_cell import cell_outputs, clicked_cell
+
+    values = {**SMALL, "quantity": "capacity_factor", "site": "7,2"}
+    c = parse_controls(values)
+    frame = design_space_frame(c)
+    full = frame.join(annual_energy_map(frame, weibull_site(7.0, 2.0)))
+    row = full[full["rated_power_W"] > 0].iloc[3]
+    click = {"points": [{"x": float(row[X]), "y": float(row[Y])}]}
+    rows = cell_outputs(clicked_cell(click, values), values)
+    assert rows == sizing_figures.design_rows(row.to_dict(), has_power=True)
+    labels = [r[0] for r in rows]
+    for label, unit, _, _ in sizing_figures.POWER_HOVER_OUTPUTS.values():
+        assert label in labels and (label, unit) in [(r[0], r[2]) for r in rows]
+    # a sizing map's click lists no yield
+    assert len(cell_outputs(clicked_cell(click, SMALL), SMALL)) == \
+        len(sizing_figures.HOVER_OUTPUTS)

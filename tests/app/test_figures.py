@@ -20,14 +20,28 @@ def grid(base=None, nx=6, ny=5):
                  wing_loading_kg_m2=np.linspace(2, 25, nx))
 
 
-def test_hover_shows_every_output_with_its_unit():
-    fig = sizing_figures.design_space_figure(grid(), "wing_loading_kg_m2", "wingspan_m",
-                                             "ground_power_W")
+def test_hover_shows_the_main_outputs_with_their_units_and_a_click_every_one():
+    frame = grid()
+    fig = sizing_figures.design_space_figure(frame, "wing_loading_kg_m2", "wingspan_m",
+                                             "added_mass_frac")
     trace = fig.data[0]
-    assert np.shape(trace.customdata) == (5, 6, len(sizing_figures.HOVER_OUTPUTS))
-    for i, (label, unit, _, _) in enumerate(sizing_figures.HOVER_OUTPUTS.values()):
+    hover = sizing_figures.hover_outputs("added_mass_frac", has_power=False)
+    # the map's quantity first, then the budgets' quantities; no more (each is a grid to send)
+    assert list(hover) == ["added_mass_frac", *sizing_figures.HOVER_MAIN]
+    assert np.shape(trace.customdata) == (5, 6, len(hover))
+    assert np.asarray(trace.customdata).dtype == np.float32
+    for i, (label, unit, _, _) in enumerate(hover.values()):
         assert f"{label} = %{{customdata[{i}]" in trace.hovertemplate
         assert unit in trace.hovertemplate
+    assert "click the design for all its outputs" in trace.hovertemplate
+    # the rest is in a clicked design's rows: every output, with its unit, to the hover's digits
+    rows = sizing_figures.design_rows(frame.iloc[7].to_dict())
+    assert [r[0] for r in rows] == [v[0] for v in sizing_figures.HOVER_OUTPUTS.values()]
+    assert [r[2] for r in rows] == [v[1] for v in sizing_figures.HOVER_OUTPUTS.values()]
+    by_label = {label: value for label, value, _ in rows}
+    assert by_label["on-board power P_ob"] == f"{frame.iloc[7].onboard_power_W / 1e3:#.3g}"
+    assert by_label["dm / m"] == \
+        f"{100 * frame.iloc[7].added_mass_kg / frame.iloc[7].mass_kg:#.3g}".rstrip(".")
 
 
 def test_hover_values_are_the_sweeps_outputs_in_display_units():
@@ -35,7 +49,7 @@ def test_hover_values_are_the_sweeps_outputs_in_display_units():
     fig = sizing_figures.design_space_figure(frame, "wing_loading_kg_m2", "wingspan_m",
                                              "onboard_power_W")
     custom = np.asarray(fig.data[0].customdata)
-    i = list(sizing_figures.HOVER_OUTPUTS).index("onboard_power_W")
+    i = list(sizing_figures.hover_outputs("onboard_power_W", False)).index("onboard_power_W")
     row = frame[(frame.wingspan_m == frame.wingspan_m.max())
                 & (frame.wing_loading_kg_m2 == frame.wing_loading_kg_m2.min())].iloc[0]
     assert custom[-1, 0, i] == pytest.approx(row.onboard_power_W / 1e3, rel=1e-6)
@@ -136,7 +150,7 @@ def test_added_mass_fraction_map():
                                              "added_mass_frac")
     z = np.asarray(fig.data[0].z, dtype=float)
     expected = (frame.added_mass_kg / frame.mass_kg * 100).to_numpy()
-    assert np.nanmax(z) == pytest.approx(expected.max(), rel=1e-9)
+    assert np.nanmax(z) == pytest.approx(expected.max(), rel=1e-6)  # float32 colours
     assert isinstance(frame, pd.DataFrame)
 
 

@@ -1,6 +1,7 @@
 """A clicked Design space cell in headless Chromium (issue 29): outlined on the map, its
-values rounded to the grid's step, and those rounded values carried into the Simulate form
-and its outcome; a redrawn map forgets the click."""
+values rounded to the grid's step, every output of the cell listed (the hover has the main
+ones), the rounded values carried into the Simulate form and its outcome; a redrawn map
+forgets the click."""
 
 from __future__ import annotations
 
@@ -39,6 +40,10 @@ def test_clicked_values_are_rounded_to_the_grid_marked_and_carried_into_simulate
     for value in (w_l, d):
         assert re.fullmatch(r"\d+(\.\d)?", value), value
     wait_until(lambda: duo.driver.execute_script(SHAPES) == 3, 10, "the clicked cell's outline")
+    # the hover has the main outputs; the panel every one, with its unit
+    outputs = text_of(duo, "#ds-clicked-outputs")
+    assert re.search(r"climb thrust F_T = [0-9.]+ N", outputs), outputs
+    assert "v* (m alone) = " in outputs and "wing area A = " in outputs
     screenshot(duo, "design_space_clicked")
     # a redrawn map (another grid) has no outline and the hint is back
     type_into(duo, "#ds-nx", "60")
