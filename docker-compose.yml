@@ -73,6 +73,8 @@ services:
       <<: *app-env
       HOST: 0.0.0.0
       PORT: "8050"
+      # gunicorn.conf.py's defaults (and their reason); gunicorn itself reads
+      # WEB_CONCURRENCY and stops on an empty one, so compose falls back to the same numbers
       WEB_CONCURRENCY: ${WEB_CONCURRENCY:-2}
       WEB_THREADS: ${WEB_THREADS:-4}
       # published beyond loopback only with a login: gunicorn.conf.py refuses to start
@@ -80,8 +82,9 @@ services:
       WEB_BIND: ${WEB_BIND:-127.0.0.1}
       AUTH_USERS_FILE: ${AUTH_USERS_FILE:-}
       API_TOKENS_FILE: ${API_TOKENS_FILE:-}
-      MAX_ACTIVE_JOBS: ${MAX_ACTIVE_JOBS:-16}
-      MAX_ACTIVE_JOBS_PER_USER: ${MAX_ACTIVE_JOBS_PER_USER:-0}
+      # empty: the web app's defaults (jobs/api.py, CELERY_MAX_ACTIVE_JOBS; no per-user limit)
+      MAX_ACTIVE_JOBS: "${MAX_ACTIVE_JOBS:-}"
+      MAX_ACTIVE_JOBS_PER_USER: "${MAX_ACTIVE_JOBS_PER_USER:-}"
     # the users and tokens files, read-only (AUTH_USERS_FILE=/run/awe-auth/users in .env)
     volumes:
       - ${AUTH_DIR:-./auth}:/run/awe-auth:ro

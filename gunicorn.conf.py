@@ -4,8 +4,9 @@ Everything comes from the environment (the same variables in the image, compose 
 native test of the topology):
 
 - ``HOST`` / ``PORT`` (default 127.0.0.1 / 8050; the image sets HOST=0.0.0.0): where to listen.
-- ``WEB_CONCURRENCY`` (default 2): gunicorn worker processes; ``WEB_THREADS`` (default 4):
-  threads each (the pages poll job status; a request never runs a simulation).
+- ``WEB_CONCURRENCY`` (default WEB_PROCESSES, 2): gunicorn worker processes; ``WEB_THREADS``
+  (default WEB_THREADS_EACH, 4): threads each (the pages poll job status; a request never runs
+  a simulation). docker-compose.yml falls back to the same numbers (a test holds them equal).
 - ``WEB_TIMEOUT`` (default 60 s): a worker silent this long is restarted.
 - ``LOG_LEVEL`` / ``LOG_FORMAT``: structured lines on stdout (:mod:`jobs.logsetup`), the
   access log included (``event=http_request ...``).
@@ -42,9 +43,18 @@ def on_starting(server):
         sys.exit(2)
 
 bind = f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8050')}"
-workers = int(os.environ.get("WEB_CONCURRENCY") or 2)
+#: worker processes by default: one per core of the 2-core machine the team topology was
+#: measured on (each process has one GIL: a callback's Python holds it, so a second process
+#: answers beside it); with 4 threads each, 20 users beside a design study got every p95 under
+#: its target with both cores busy besides (docs/jobs.md, "Measured under load")
+WEB_PROCESSES = 2
+#: request threads per process: a request mostly waits on the store or the client, never on a
+#: simulation (the workers fly)
+WEB_THREADS_EACH = 4
+
+workers = int(os.environ.get("WEB_CONCURRENCY") or WEB_PROCESSES)
 worker_class = "gthread"
-threads = int(os.environ.get("WEB_THREADS") or 4)
+threads = int(os.environ.get("WEB_THREADS") or WEB_THREADS_EACH)
 timeout = int(os.environ.get("WEB_TIMEOUT") or 60)
 graceful_timeout = 30
 keepalive = 5

@@ -350,13 +350,22 @@ class JobService:
         return left
 
 
-def _limits(backend) -> tuple[int, int]:
-    """``(MAX_ACTIVE_JOBS, MAX_ACTIVE_JOBS_PER_USER)`` from the environment; 0 is no limit.
+#: MAX_ACTIVE_JOBS' default per process of the embedded backend: a queue a few jobs deep per
+#: worker keeps every worker busy, and one visitor cannot queue hours of work
+JOBS_PER_EMBEDDED_WORKER = 4
+#: MAX_ACTIVE_JOBS' default with Celery, whose workers the web app cannot count: 4 jobs for
+#: each of up to 4 worker processes. Measured on one 2-core machine with two workers
+#: (docs/jobs.md, "Measured under load"): 20 users' 2-flight campaigns beside a design study
+#: were refused 0-3 % of the time and every latency target was met at this bound, with both
+#: cores busy besides: a lower one would refuse more and was not needed
+CELERY_MAX_ACTIVE_JOBS = 16
 
-    MAX_ACTIVE_JOBS defaults to 4 jobs per worker process of the embedded backend (a queue a
-    few jobs deep per worker keeps every worker busy, and one visitor cannot queue hours of
-    work), 16 for Celery (whose workers the web app cannot count) and none inline (tests,
-    scripts); the per-user limit is off unless set."""
+
+def _limits(backend) -> tuple[int, int]:
+    """``(MAX_ACTIVE_JOBS, MAX_ACTIVE_JOBS_PER_USER)`` from the environment; 0 is no limit,
+    unset or empty the default: JOBS_PER_EMBEDDED_WORKER per embedded worker,
+    CELERY_MAX_ACTIVE_JOBS for Celery, none inline (tests, scripts); the per-user limit is off
+    unless set."""
     def number(name: str, text: str, default: int) -> int:
         text = text.strip()
         if not text:
@@ -370,8 +379,8 @@ def _limits(backend) -> tuple[int, int]:
         return value
 
     name = getattr(backend, "name", "")
-    default = 4 * int(getattr(backend, "workers", 1)) if name == "embedded" else (
-        16 if name == "celery" else 0)
+    default = JOBS_PER_EMBEDDED_WORKER * int(getattr(backend, "workers", 1)) \
+        if name == "embedded" else (CELERY_MAX_ACTIVE_JOBS if name == "celery" else 0)
     return (number("MAX_ACTIVE_JOBS", os.environ.get("MAX_ACTIVE_JOBS", ""), default),
             number("MAX_ACTIVE_JOBS_PER_USER", os.environ.get("MAX_ACTIVE_JOBS_PER_USER", ""),
                    0))

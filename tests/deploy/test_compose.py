@@ -280,3 +280,23 @@ def test_no_literal_credentials(name):
         assert value.startswith("${") or value == "change-me", f"{name}: {m.group(0)!r}"
     for m in re.finditer(r"://([^/@\s:]*):([^/@\s]*)@", text):  # user:password@ in a URL
         assert m.group(2).startswith("${"), f"{name}: {m.group(0)!r}"
+
+
+def test_the_web_sizes_and_the_queue_bound_are_the_codes_numbers(compose_example, monkeypatch):
+    """Each number has one definition with its reason: gunicorn's processes and threads in
+    gunicorn.conf.py (compose falls back to the same numbers: gunicorn stops on an empty
+    WEB_CONCURRENCY), the queue bound in jobs/api.py (compose passes it empty)."""
+    import runpy
+
+    from jobs.api import CELERY_MAX_ACTIVE_JOBS, _limits
+
+    for name in ("WEB_CONCURRENCY", "WEB_THREADS"):
+        monkeypatch.delenv(name, raising=False)
+    conf = runpy.run_path(str(ROOT / "gunicorn.conf.py"))
+    web = compose_example["services"]["web"]["environment"]
+    assert (int(web["WEB_CONCURRENCY"]), int(web["WEB_THREADS"])) == \
+        (conf["WEB_PROCESSES"], conf["WEB_THREADS_EACH"]) == (conf["workers"], conf["threads"])
+    assert web["MAX_ACTIVE_JOBS"] == web["MAX_ACTIVE_JOBS_PER_USER"] == ""
+    monkeypatch.setenv("MAX_ACTIVE_JOBS", web["MAX_ACTIVE_JOBS"])
+    monkeypatch.setenv("MAX_ACTIVE_JOBS_PER_USER", web["MAX_ACTIVE_JOBS_PER_USER"])
+    assert _limits(type("Celery", (), {"name": "celery"})()) == (CELERY_MAX_ACTIVE_JOBS, 0)

@@ -24,10 +24,11 @@ from pathlib import Path
 
 import pytest
 import requests
+import yaml
 
 from tests.jobs.conftest import PG_URL, REDIS_HOST, REDIS_PORT, _pg_up, _redis_up, require, wait_for
 
-from .conftest import BIN, ROOT
+from .conftest import BIN, COMPOSE_FILE, ROOT, env_example, interpolate
 
 TOKEN = secrets.token_hex(4)
 SCHEMA = f"awe_deploy_{TOKEN}"
@@ -91,7 +92,6 @@ class Topology:
             "JOBS_QUEUE": f"awe-deploy-{TOKEN}", "JOBS_REDIS_PREFIX": self.prefix,
             "JOBS_VISIBILITY_TIMEOUT": "60", "JOBS_STALE_AFTER": "600",
             "HOST": "127.0.0.1", "PORT": str(self.port),
-            "WEB_CONCURRENCY": "2", "WEB_THREADS": "4", "WORKER_CONCURRENCY": "1",
             "LOG_LEVEL": "info", "LOG_FORMAT": "kv", "DASH_DEBUG": "1", "AWE_DB_MIGRATE": "check",
             "PYTHONPATH": str(ROOT), "PATH": f"{BIN}{os.pathsep}{os.environ['PATH']}",
         })
@@ -104,8 +104,15 @@ class Topology:
                          .decode() + "\n")
         tokens.write_text(f"ci:sha256:{hashlib.sha256(API_TOKEN.encode()).hexdigest()}\n")
         env.update({"WEB_BIND": "0.0.0.0", "AUTH_USERS_FILE": str(users),
-                    "API_TOKENS_FILE": str(tokens), "MAX_ACTIVE_JOBS": "16",
-                    "MAX_ACTIVE_JOBS_PER_USER": "0"})
+                    "API_TOKENS_FILE": str(tokens)})
+        # the sizes and bounds a deployment from .env.example gets (the load benchmark's
+        # --target team measures these)
+        example = yaml.safe_load(interpolate(COMPOSE_FILE.read_text(), env_example()))
+        web_env = example["services"]["web"]["environment"]
+        env.update({k: str(web_env[k]) for k in ("WEB_CONCURRENCY", "WEB_THREADS",
+                                                 "MAX_ACTIVE_JOBS", "MAX_ACTIVE_JOBS_PER_USER")})
+        env["WORKER_CONCURRENCY"] = str(example["services"]["worker"]["environment"][
+            "WORKER_CONCURRENCY"])
         self.env = env
         #: requests as the team's user (every route but /healthz needs a login)
         self.http = requests.Session()
