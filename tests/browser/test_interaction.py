@@ -137,16 +137,23 @@ def test_design_space_link_round_trip_and_input_changes_the_map(app_duo):
 
 
 @pytest.mark.parametrize("kind", ["heatmap", "contour"])
-def test_design_space_hover_shows_every_output(app_duo, kind):
+def test_design_space_hover_shows_the_main_outputs_and_a_click_every_one(app_duo, kind):
     app_duo.wait_for_page(url=app_duo.server_url + f"/design-space?nx=20&ny=20&kind={kind}")
     app_duo.wait_for_contains_text("#ds-summary", "400 designs")
     plot = app_duo.find_element("#ds-map .nsewdrag")
     ActionChains(app_duo.driver).move_to_element(plot).perform()
     app_duo.wait_for_element("#ds-map .hoverlayer .hovertext", timeout=10)
     text = app_duo.find_element("#ds-map .hoverlayer").text
-    for words in ("added mass dm", "ground power P_g", "on-board power P_ob", "P_g / P_m",
-                  "climb thrust F_T", "ground area A_g", "v* (m + dm)", "kW", "m²"):
+    for words in ("added mass dm", "ground power P_g", "on-board power P_ob", "ground area A_g",
+                  "v* (m + dm)", "kW", "m²", "click the design for all its outputs"):
         assert words in text
+    assert "climb thrust F_T" not in text  # one click away
+    ActionChains(app_duo.driver).move_to_element(plot).click().perform()
+    app_duo.wait_for_element("#ds-clicked-outputs", timeout=15)
+    listed = app_duo.find_element("#ds-clicked-outputs").text
+    for words in ("P_g / P_m = ", "climb thrust F_T = ", "wing area A = ", "chord c = ",
+                  "v* (m alone) = ", " N", " kg", " %"):
+        assert words in listed
     assert severe_logs(app_duo) == []
 
 
