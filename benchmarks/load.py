@@ -28,10 +28,11 @@ values. After the load, every accepted job is waited for (at most ``--settle`` s
 succeeded, and its flights table holds every flight once.
 
 Printed: requests per second; p50/p95/p99 (ms) and the count of each kind of request; the
-share of submissions answered 429 (the queue bound); the count of 5xx (must be 0) and of other
-failures; whether every job finished with every flight stored once; the targets (p95 of the
-solve and of the callbacks under 500 ms, of a page under 1 s) met or not; the 1-minute load
-average of the machine before and after. Run it on a quiet machine: the load generator, the web
+share of submissions answered 429 (the queue bound) and how many of those named fewer active
+jobs than the bound (must be 0); the count of 5xx (must be 0) and of other failures; whether
+every job finished with every flight stored once; the targets (p95 of the solve and of the
+callbacks under 500 ms, of a page under 1 s) met or not; the 1-minute load average of the
+machine before and after. Run it on a quiet machine: the load generator, the web
 process and the workers share its cores.
 """
 
@@ -41,6 +42,7 @@ import argparse
 import json
 import os
 import random
+import re
 import shutil
 import signal
 import socket
@@ -86,6 +88,8 @@ CALLBACKS = {
 TARGETS_MS = {"api solve": 500, "callback sizing": 500, "callback design-space": 500,
               "page": 1000}
 FINAL = ("succeeded", "failed", "cancelled")
+#: a 429's words (jobs.api.QueueFull): the jobs active when it was refused, and the bound
+QUEUE_FULL = re.compile(r"\((\d+) jobs waiting or running[^)]*, at most (\d+)\)")
 
 
 def _load1() -> float:
@@ -256,6 +260,8 @@ class Tally:
         self.other_failures: dict[str, int] = {}
         self.submitted = 0
         self.refused_429 = 0
+        #: 429s whose answer names fewer active jobs than its bound (the target: none)
+        self.refused_below_bound = 0
         self.jobs: list[str] = []
 
 
@@ -328,6 +334,9 @@ class Browser(HttpUser):
             TALLY.submitted += 1
             if r.status_code == 429:  # the queue bound: an answer, not a failure
                 TALLY.refused_429 += 1
+                said = QUEUE_FULL.search(r.text)
+                if not said or int(said.group(1)) < int(said.group(2)):
+                    TALLY.refused_below_bound += 1
                 r.success()
             elif _check(r, "api submit", ok=(200, 201, 202)):
                 job = r.json()["id"]
@@ -464,6 +473,7 @@ def main(argv=None) -> int:
             "rps": round(total.num_requests / elapsed, 2), "requests": total.num_requests,
             "requests_by_kind": stats,
             "submitted": TALLY.submitted, "refused_429": TALLY.refused_429,
+            "refused_below_bound": TALLY.refused_below_bound,
             "share_429": round(TALLY.refused_429 / TALLY.submitted, 3) if TALLY.submitted
             else 0.0,
             "count_5xx": TALLY.server_errors, "other_failures": TALLY.other_failures,

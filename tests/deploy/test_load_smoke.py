@@ -25,6 +25,7 @@ def test_the_load_benchmark_runs_and_reports_every_figure():
     for key in ("rps", "requests", "share_429", "refused_429", "submitted", "other_failures",
                 "targets_met", "load1_before", "load1_after"):
         assert key in result, key
+    assert result["refused_below_bound"] == 0, result  # a 429 only at the queue bound
     kinds = result["requests_by_kind"]
     assert {"page", "callback sizing", "callback design-space"} <= set(kinds), kinds
     for figures in kinds.values():
