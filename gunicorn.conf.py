@@ -42,6 +42,13 @@ def on_starting(server):
         sys.stderr.write(f"gunicorn.conf.py: {err}\n")
         sys.exit(2)
 
+def post_worker_init(worker):
+    """The worker has loaded the app: keep its start's objects out of the garbage collector's
+    full passes (:func:`web.app.freeze_startup_objects`: 100-140 ms of GIL each, otherwise)."""
+    from web.app import freeze_startup_objects
+
+    freeze_startup_objects()
+
 bind = f"{os.environ.get('HOST', '127.0.0.1')}:{os.environ.get('PORT', '8050')}"
 #: worker processes by default: one per core of the 2-core machine the team topology was
 #: measured on (each process has one GIL: a callback's Python holds it, so a second process

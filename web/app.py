@@ -18,6 +18,7 @@ backend and its HTTP API get mounted.
 
 from __future__ import annotations
 
+import gc
 import importlib.util
 import os
 import signal
@@ -295,6 +296,7 @@ def main() -> None:
         if debug:
             app.run(host=host, port=port, debug=True)
         else:
+            freeze_startup_objects()
             _serve(app, host, port)
     except KeyboardInterrupt:
         pass
@@ -306,6 +308,17 @@ def main() -> None:
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
+
+
+def freeze_startup_objects() -> None:
+    """Leave the objects made until now out of the garbage collector's full passes
+    (``gc.freeze``, after one last collection): the built app, its pages and the libraries are
+    about 300,000 objects that live as long as the process, and a full pass over them held the
+    GIL for 100-140 ms, every request of the process waiting. Reference counting still frees
+    them. Called once the app is built and before it serves: by :func:`main` and, in each
+    gunicorn worker, by gunicorn.conf.py's ``post_worker_init``."""
+    gc.collect()
+    gc.freeze()
 
 
 def _interrupt(signum, frame):

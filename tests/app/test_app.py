@@ -89,8 +89,30 @@ def test_python_app_py_serves_the_app(monkeypatch):
     monkeypatch.delenv("DASH_DEBUG", raising=False)
     monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(port=port))
     monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
+    # the start's objects frozen before it serves (not in the test's own process)
+    monkeypatch.setattr(app_module, "freeze_startup_objects",
+                        lambda: seen.update(frozen_before="port" not in seen))
     runpy.run_path(str(Path(__file__).resolve().parents[2] / "app.py"), run_name="__main__")
-    assert seen == {"port": 8050}
+    assert seen == {"frozen_before": True, "port": 8050}
+
+
+def test_the_start_s_objects_are_left_out_of_full_collections(monkeypatch):
+    """A full collection over a built app's 300,000 objects held the GIL 100-140 ms, every
+    request waiting: ``make run`` and each gunicorn worker freeze them once built."""
+    import gc
+
+    app_module.create_app(None)
+    try:
+        app_module.freeze_startup_objects()
+        assert gc.get_freeze_count() > 100_000
+        assert sum(gc.get_count()) < 100  # nothing left in the young generations
+    finally:
+        gc.unfreeze()
+    conf = runpy.run_path(str(Path(__file__).resolve().parents[2] / "gunicorn.conf.py"))
+    called = []
+    monkeypatch.setattr(app_module, "freeze_startup_objects", lambda: called.append(True))
+    conf["post_worker_init"](None)  # gunicorn's hook once the worker has loaded the app
+    assert called == [True]
 
 
 @pytest.mark.parametrize(("env", "expected"), [
@@ -110,6 +132,7 @@ def test_main_reads_host_port_and_debug(monkeypatch, env, expected):
     monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(
         host=host, port=port, debug=False))
     monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
+    monkeypatch.setattr(app_module, "freeze_startup_objects", lambda: None)
     app_module.main()
     assert (seen["host"], seen["port"], seen["debug"]) == expected
 

@@ -152,6 +152,7 @@ def test_debug_is_off_unless_make_run_asks(monkeypatch):
     monkeypatch.setattr(app_module, "_serve", lambda app, host, port: seen.update(
         debug=app.server.debug, served_by="make_server"))
     monkeypatch.setattr(app_module, "_default_job_service", lambda: None)
+    monkeypatch.setattr(app_module, "freeze_startup_objects", lambda: None)  # not the tests'
     monkeypatch.delenv("DASH_DEBUG", raising=False)
     app_module.main()
     assert seen == {"debug": False, "served_by": "make_server"}
