@@ -134,9 +134,10 @@ class GroundStationLogic:
         x, c, design = flight.x, self.c, self.design
         lp = self.l0_init + self.r1 * s.th1  # the paid-out length
         self.armed_length = self.armed_length or lp > self.arm_length_m
-        # a go-around the glide check let go of: no slack taken up at the flight's gain
-        # while it climbs out over the station (reeled in at that rate, the slack tether
-        # snapped taut as the aircraft flew on), until it is out past the arm length again
+        # a go-around the glide check let go of (or would not hold): no slack taken up at the
+        # flight's gain while it climbs out over the station (reeled in at that rate, the
+        # slack tether snapped taut as the aircraft flew on); after a release until it is out
+        # past the arm length again, at a refused hold while it stays above the line
         self.climbing_out = self.climbing_out and not self.armed_length
         # the approach: from near the down-wind end back inside the approach range
         self.seen_far = self.seen_far or lp > design.approach_far_m
