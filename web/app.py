@@ -128,6 +128,7 @@ def create_app(job_backend=None, auth="env") -> Dash:
         webauth.install(app.server, auth)
     _reject_junk_callbacks(app)
     _slim_validation_layout(app)
+    _unique_inline_scripts(app)
     if job_backend is not None:
         mount_job_backend(app, job_backend)
     return app
@@ -149,6 +150,30 @@ def _load_pages() -> None:
         page = dash.page_registry.get(name)
         if page is not None and not page["supplied_layout"]:
             page["layout"] = module.layout
+
+
+def _unique_inline_scripts(app: Dash) -> None:
+    """Each clientside callback's script once in the page.
+
+    Dash keeps the scripts of clientside callbacks in a process-wide list until an app's first
+    page is served, and every app built runs the page modules again: in a process that builds
+    several apps (the tests do) an app served later sent every earlier app's copies too, 146
+    scripts and 110 kB more per page view. Before each request the list is taken into this
+    app's own (Dash's ``_inline_scripts``, which its first request's set-up extends the same
+    way) and its repeats dropped, whenever it has grown."""
+    from dash import _callback
+
+    size = [0]
+
+    @app.server.before_request
+    def _take_scripts():
+        scripts = app._inline_scripts
+        scripts.extend(_callback.GLOBAL_INLINE_SCRIPTS)
+        _callback.GLOBAL_INLINE_SCRIPTS.clear()
+        if len(scripts) != size[0]:
+            scripts[:] = list(dict.fromkeys(scripts))
+            size[0] = len(scripts)
+        return None
 
 
 def _slim_validation_layout(app: Dash) -> None:

@@ -50,3 +50,18 @@ def test_a_page_view_is_light_and_still_names_every_callback_id(tmp_path, monkey
     types = {n["props"]["id"]: n["type"] for n in _config(html)["validation_layout"]["props"][
         "children"] if isinstance(n["props"].get("id"), str)}
     assert types["sz-wingspan_m"] == "Input" and types["ds-map"] == "Graph"
+
+
+def test_a_page_sends_each_clientside_script_once_however_many_apps_were_built(tmp_path,
+                                                                                 monkeypatch):
+    """Dash holds clientside scripts process-wide until an app's first page is served: a
+    second app built in the process (unserved apps before it) sent every copy."""
+    monkeypatch.setenv("AWE_DATA_DIR", str(tmp_path))
+    from web.app import create_app
+
+    create_app(None)  # built, never served: its scripts wait in Dash's process-wide list
+    app = create_app(None)
+    html = app.server.test_client().get("/").get_data(as_text=True)
+    scripts = re.findall(r"<script>(.*?)</script>", html, re.S)
+    assert scripts and len(scripts) == len(set(scripts))
+    assert any("aweUrlSync" in s for s in scripts)  # the URL sync's script is still there
