@@ -22,7 +22,8 @@ from simulation.plant.design_rules import DesignError, ScalingRules
 from simulation.plant.params import AircraftParams, GroundStationParams, TetherParams
 from simulation.settings import CycleSettings
 
-__all__ = ["CircuitBudget", "circuit_budget", "disc_area", "flight_tension_ref"]
+__all__ = ["CircuitBudget", "circuit_budget", "disc_area", "flight_tension_N",
+           "flight_tension_ref", "gust_thrust_per_ms"]
 
 
 def disc_area(propeller_diameter_m: float) -> float:
@@ -51,14 +52,27 @@ class CircuitBudget:
         """The strongest mean wind whose gusts leave ``rules.circuit_gust_thrust_ratio`` of
         the tether's drag as thrust at the far corner (``ScalingRules.circuit_gust_*``) [m/s]."""
         spare = self.thrust_left_N - rules.circuit_gust_thrust_ratio * self.tether_drag_N
-        per_ms = self.weight_N / g * rules.circuit_gust_fraction / rules.circuit_gust_period_s
-        return max(spare / per_ms, 0.0)
+        return max(spare / gust_thrust_per_ms(self.weight_N / g, rules), 0.0)
 
     @property
     def height_loss_m(self) -> float:
         """The height the drag the thrust does not cover would cost across the base leg [m]."""
         return max(self.tether_drag_N - self.thrust_left_N, 0.0) / self.weight_N \
             * self.base_leg_m
+
+
+def gust_thrust_per_ms(mass_kg: float, rules: ScalingRules) -> float:
+    """The thrust the chapter's gusts take per m/s of mean wind: their airspeed
+    (``circuit_gust_fraction`` of the wind) regained within one ``circuit_gust_period_s``
+    [N s/m]."""
+    return mass_kg * rules.circuit_gust_fraction / rules.circuit_gust_period_s
+
+
+def flight_tension_N(s: Any, gs: GroundStationParams, weight_N: float) -> float:
+    """The winch's tension set-point in flight: :func:`flight_tension_ref`, else the presets'
+    10 % of ``weight_N`` [N]."""
+    pull = flight_tension_ref(s, gs)
+    return TENSION_REF_WEIGHTS * weight_N if pull is None else pull
 
 
 def _circuit_shape(s: Any, gs: GroundStationParams, cycle: CycleSettings, v: float
@@ -96,9 +110,8 @@ def circuit_budget(s: Any, aircraft: AircraftParams, gs: GroundStationParams,
     20 flights, with less height to trade."""
     weight = aircraft.mass_kg * s.g
     drag_per_m = 0.25 * 0.5 * s.rho * tether.drag_coefficient * tether.diameter_m * v * v
-    pull = flight_tension_ref(s, gs)
     left = (aircraft.peak_thrust_N - weight * climb.cd / climb.cl
-            - (TENSION_REF_WEIGHTS * weight if pull is None else pull))
+            - flight_tension_N(s, gs, weight))
     far, width = _circuit_shape(s, gs, cycle, v)
     budget = CircuitBudget(cycle.circuit.pattern_altitude_m, width, far, drag_per_m * far,
                            left, weight)

@@ -54,7 +54,6 @@ from typing import Any
 
 from scipy.optimize import brentq
 
-from simulation.control.ground_station import TENSION_REF_WEIGHTS
 from simulation.control.guidance import GuidanceGains
 from simulation.control.lqr import DEFAULT_STATE_SCALES
 from simulation.errors import SimulationParameterError
@@ -72,7 +71,9 @@ from simulation.plant.circuit_budget import (
     CircuitBudget,
     circuit_budget,
     disc_area,
+    flight_tension_N,
     flight_tension_ref,
+    gust_thrust_per_ms,
 )
 from simulation.plant.design_rules import (  # re-exported: the types of a sized design
     DESIGN_LIMITS,
@@ -138,9 +139,8 @@ class SizedDesign:
         """The peak thrust whose far-corner margin meets the circuit's wind limit at
         ``wind_ms`` (``ScalingRules.circuit_gust_*``) [N]."""
         rules, pattern = self.rules, self.report["pattern"]
-        mass = self.plant.aircraft.mass_kg
         need = (rules.circuit_gust_thrust_ratio * pattern["far_corner_tether_drag_N"]
-                + mass * rules.circuit_gust_fraction * wind_ms / rules.circuit_gust_period_s)
+                + gust_thrust_per_ms(self.plant.aircraft.mass_kg, rules) * wind_ms)
         return self.report["propulsion"]["peak_thrust_N"] + need - pattern["thrust_left_N"]
 
     def check_winds(self, winds_ms, name: str = "wind") -> None:
@@ -621,7 +621,6 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
     v_pattern, climb_thrust, v_climb = pattern.v_pattern, climb.thrust_N, climb.speed_ms
     L, x_abort = st.design_travel_m, st.abort_travel_m
     s_dyn, span_scale, froude_time = pattern.s_dyn, s.span_scale, s.froude_time
-    pull = flight_tension_ref(s, gs)
     return {
         "aircraft": {
             "wingspan_m": airframe.span_m, "aspect_ratio": airframe.aspect_ratio,
@@ -673,7 +672,7 @@ def _report(s: _Scales, af: _SizedAirframe, aircraft: AircraftParams, climb: _Cl
             "mass_per_length_kg_m": tether.mass_per_length_kg_m,
             "hold_release_tension_N": cycle.station.hold_max_tension_weights * weight,
             # ScalingRules.slide_hold_tension_fraction: both runs' pull within the slide's hold
-            "flight_tension_ref_N": (TENSION_REF_WEIGHTS * weight if pull is None else pull),
+            "flight_tension_ref_N": flight_tension_N(s, gs, weight),
             "catch_slide_slows_from_N": cycle.station.catch_soft_tension_weights * weight,
         },
         "pattern": {
