@@ -20,7 +20,7 @@ from selenium.webdriver.common.keys import Keys
 from jobs.store import FINAL_STATES
 from pages._jobs_ui import kind_problem
 
-from .conftest import click, screenshot, severe_logs
+from .conftest import click, screenshot, severe_logs, wait_until
 
 PAGES = [
     ("/simulate", "#sim-job-status", "simulate"),
@@ -38,16 +38,6 @@ def type_into(duo, selector, text):
 
 def query(duo) -> dict[str, str]:
     return {k: v[0] for k, v in parse_qs(urlparse(duo.driver.current_url).query).items()}
-
-
-def wait_until(predicate, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 def wait_download(duo, name: str, timeout: float = 15) -> list[dict]:

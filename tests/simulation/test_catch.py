@@ -15,17 +15,16 @@ import pytest
 from simulation.control.ground_station import TENSION_REF_WEIGHTS
 from simulation.control.phases import Phase
 from simulation.cycle import run_flight
-from simulation.cycle.design import cached_design
-from simulation.cycle.flight import CycleFlight
 from simulation.cycle.station import StationState
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.airframe import FOAM_168, airframe_coefficients
 from simulation.plant.presets import plant_preset
 from simulation.plant.scaling import DesignInputs, plant_for_design
-from simulation.plant.wind import WindField
-from simulation.settings import CycleSettings, RunSettings, StationSettings
+from simulation.settings import CycleSettings, StationSettings
 from studies.design_flight import size_design
+
+from .station_flights import preset_flight, sense
 
 COEFFS = airframe_coefficients(FOAM_168)
 
@@ -80,17 +79,14 @@ def test_a_negative_soft_tension_is_refused():
 
 
 def _flight(**station: object):
-    plant, settings = plant_preset("light"), RunSettings(log_every=10)
-    cycle = CycleSettings().replace_flat(**station)
-    design = cached_design(plant, "scheduled+go-around", RunSettings(log_every=1),
-                           cycle.replace_flat(max_flight_s=1.0))
-    flight = CycleFlight(plant, WindField(), 0, "scheduled+go-around", settings, cycle, design)
+    """The light preset's flight waiting for the catch, armed, with ``station`` settings."""
+    flight = preset_flight(cycle=CycleSettings().replace_flat(**station))
     flight.station.state, flight.station.armed_length = StationState.WAITING, True
     return flight
 
 
 def _sense(flight, ph: Phase = Phase.FINAL) -> SimpleNamespace:
-    return SimpleNamespace(t=10.0, ph=ph, free=True, dth2=0.0, th1=float(flight.x[H.X_TH1]))
+    return sense(flight, ph)
 
 
 def _place(flight, behind_m: float, height_m: float, paid_out_m: float,

@@ -4,50 +4,36 @@ settings' flat names (simulation.cycle.station, .guidance; simulation.settings).
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
 import pytest
 
 from simulation.control.phases import Phase
-from simulation.cycle.design import cached_design
-from simulation.cycle.flight import CycleFlight
 from simulation.cycle.guidance import ChapterGuidance, PreciseGuidance
 from simulation.cycle.station import StationState
 from simulation.errors import SimulationParameterError
 from simulation.plant import hybrid as H
 from simulation.plant.presets import plant_preset
-from simulation.plant.wind import WindField
-from simulation.settings import FLAT_NAMES, CycleSettings, RunSettings
+from simulation.settings import FLAT_NAMES, CycleSettings
 
-
-def _flight(controller: str = "scheduled+go-around", cycle: CycleSettings | None = None):
-    plant, settings = plant_preset("light"), RunSettings(log_every=10)
-    cycle = cycle or CycleSettings()
-    design = cached_design(plant, controller, RunSettings(log_every=1),
-                           cycle.replace_flat(max_flight_s=1.0))
-    return CycleFlight(plant, WindField(), 0, controller, settings, cycle, design)
-
-
-def _sense(flight, ph: Phase, free: bool = True, dth2: float = 0.0) -> SimpleNamespace:
-    return SimpleNamespace(t=10.0, ph=ph, free=free, dth2=dth2, th1=float(flight.x[H.X_TH1]))
+from .station_flights import preset_flight, sense
 
 
 def test_the_ground_station_brakes_returns_and_waits_after_lift_off():
-    flight = _flight()
+    flight = preset_flight()
     station = flight.station
     assert station.state is StationState.TAKEOFF
     station.lifted_off()
     assert station.state is StationState.BRAKING
     # the slide still moving: it keeps braking
-    assert not station.step(flight, _sense(flight, Phase.CLIMB, dth2=1.0))
+    assert not station.step(flight, sense(flight, Phase.CLIMB, dth2=1.0))
     assert station.state is StationState.BRAKING
     # at rest: it returns on a position reference, then waits at home
     flight.x[H.X_TH2] = 1.0 / station.r2  # 1 m along the rails
-    station.step(flight, _sense(flight, Phase.CLIMB))
+    station.step(flight, sense(flight, Phase.CLIMB))
     assert station.state is StationState.RETURNING
     assert flight.c[H.C_SLIDE_MODE] == H.SLIDE_POSITION
     for _ in range(2000):
-        station.step(flight, _sense(flight, Phase.PATTERN))
+        station.step(flight, sense(flight, Phase.PATTERN))
         if station.state is StationState.WAITING:
             break
     assert station.state is StationState.WAITING
@@ -56,7 +42,7 @@ def test_the_ground_station_brakes_returns_and_waits_after_lift_off():
 
 
 def test_the_winch_holds_at_the_hold_length_once_armed():
-    flight = _flight()
+    flight = preset_flight()
     station, design = flight.station, flight.design
     station.state = StationState.WAITING
 
@@ -64,20 +50,20 @@ def test_the_winch_holds_at_the_hold_length_once_armed():
         flight.x[H.X_TH1] = (length_m - station.l0_init) / station.r1
 
     paid_out(design.hold_length_m + 1.0)  # not yet armed: no hold
-    station.step(flight, _sense(flight, Phase.PATTERN))
+    station.step(flight, sense(flight, Phase.PATTERN))
     assert station.state is StationState.WAITING and not station.armed_length
     paid_out(flight.cycle.station.arm_length_m + 10.0)  # out beyond the arm length: armed
-    station.step(flight, _sense(flight, Phase.PATTERN))
+    station.step(flight, sense(flight, Phase.PATTERN))
     assert station.armed_length
     paid_out(design.hold_length_m - 0.01)  # back in to the hold length: the catch
-    station.step(flight, _sense(flight, Phase.FINAL))
+    station.step(flight, sense(flight, Phase.FINAL))
     assert station.state is StationState.CATCH
     assert flight.c[H.C_WINCH_MODE] == H.WINCH_HOLD
     assert [e.kind for e in flight.events][-1] == "winch_stop"
 
 
 def test_the_chapter_guidance_integrates_only_near_the_axis_the_precise_always():
-    chapter, precise = _flight("chapter").guidance, _flight().guidance
+    chapter, precise = preset_flight("chapter").guidance, preset_flight().guidance
     assert type(chapter) is ChapterGuidance and type(precise) is PreciseGuidance
     window = CycleSettings().align.align_integral_window_rad
     assert chapter.integrates(0.5 * window) and not chapter.integrates(2.0 * window)
@@ -85,7 +71,7 @@ def test_the_chapter_guidance_integrates_only_near_the_axis_the_precise_always()
 
 
 def test_the_precise_circuit_heading_is_limited_the_chapters_passed_on():
-    chapter, precise = _flight("chapter").guidance, _flight().guidance
+    chapter, precise = preset_flight("chapter").guidance, preset_flight().guidance
     limit = precise.precise_limit
     assert precise.circuit_heading(1.0, 0.0) == pytest.approx(limit)
     assert precise.circuit_heading(-1.0, 0.0) == pytest.approx(-limit)
@@ -96,10 +82,12 @@ def test_the_precise_circuit_heading_is_limited_the_chapters_passed_on():
 
 
 def test_the_precise_guidance_refuses_a_launch_past_its_gust_limit():
+
     from simulation.cycle import run_flight
 
     # still air: the record's sigma is 0, below any limit
-    assert _flight(cycle=CycleSettings.from_flat(launch_gust_limit_ms=1e-3)).outcome is None
+    flight = preset_flight(cycle=CycleSettings.from_flat(launch_gust_limit_ms=1e-3))
+    assert flight.outcome is None
     res = run_flight("light", 6.0, 3, "scheduled+go-around", "uniform",
                      cycle=CycleSettings.from_flat(launch_gust_limit_ms=1e-3))
     assert res.outcome.value == "aborted" and res.events[0].kind == "launch_refused"
